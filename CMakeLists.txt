@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(usv_autopilot VERSION 0.1.0 LANGUAGES CXX C)
+
+# Layering (enforced by target_link_libraries, see docs/architecture.md):
+#   control   -> Eigen only (no I/O, no OS, no heap)
+#   hal       -> OS (SocketCAN backend) ; hal/nmea2000 -> nothing (pure codec)
+#   firmware  -> control, hal, nmea2000
+#   sim_host  -> hal, nmea2000 (and the firmware library for in-process runs)
+#   nothing depends on sim_host
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(USV_BUILD_TESTS "Build unit and integration tests" ON)
+option(USV_BUILD_BENCH "Build Google Benchmark benches (host only)" ON)
+option(USV_BUILD_SIM "Build the host-side vessel simulator" ON)
+option(USV_SCALAR_FLOAT "Build control/ with float instead of double" OFF)
+option(USV_WERROR "Treat warnings as errors" ON)
+option(USV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Warnings)
+include(Dependencies)
+
+if(USV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(CMAKE_CROSSCOMPILING)
+  set(USV_BUILD_BENCH OFF)
+endif()
+
+add_subdirectory(control)
+add_subdirectory(hal)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/firmware/CMakeLists.txt")
+  add_subdirectory(firmware)
+endif()
+if(USV_BUILD_SIM AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_host/CMakeLists.txt")
+  add_subdirectory(sim_host)
+endif()
+
+if(USV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(Packaging)

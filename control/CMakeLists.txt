@@ -1,0 +1,3 @@
+add_library(usv_control INTERFACE)
+target_include_directories(usv_control INTERFACE include)
+target_link_libraries(usv_control INTERFACE usv_eigen)

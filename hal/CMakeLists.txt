@@ -1,0 +1,2 @@
+add_library(usv_hal INTERFACE)
+target_include_directories(usv_hal INTERFACE include)

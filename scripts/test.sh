@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The whole test suite, as CI runs it (.ci/run calls exactly this).
+# Installs missing Debian packages, then for each build it configures, builds and runs:
+#   host-release  every test, including the real-vcan ones (label vcan, through
+#                 scripts/vcan-run: native vcan or a QEMU guest) and the bench smoke runs
+#   host-asan     unit and closed-loop tests under AddressSanitizer + UBSan
+#   host-float    control/ tests with float as the scalar type
+#   aarch64       the SL-20Y cross build; its unit tests under qemu-aarch64-static
+#   cortex-m4     control/ compiled for a bare-metal Cortex-M4F (size reported)
+# Usage: scripts/test.sh [stage ...]   (default: all stages)
+set -uo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+JOBS=${JOBS:-$(nproc)}
+stages=("$@")
+((${#stages[@]})) || stages=(host-release host-asan host-float aarch64 cortex-m4)
+
+"$ROOT/scripts/install-deps.sh" || { echo "test.sh: package installation failed"; exit 1; }
+
+total_pass=0
+total_fail=0
+failed_stages=()
+declare -A stage_secs
+
+run_ctest_preset() {  # preset [extra ctest args]
+  local preset=$1; shift
+  local log="$ROOT/build/$preset/ctest.log"
+  ctest --preset "$preset" -j "$JOBS" --timeout 900 "$@" 2>&1 | tee "$log"
+  local rc=${PIPESTATUS[0]}
+  local line p f
+  line=$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -1)
+  if [[ -n $line ]]; then
+    f=$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1/' <<<"$line")
+    p=$(( $(sed -E 's/.*out of ([0-9]+).*/\1/' <<<"$line") - f ))
+    total_pass=$((total_pass + p)); total_fail=$((total_fail + f))
+  elif ((rc != 0)); then
+    total_fail=$((total_fail + 1))
+  fi
+  if grep -q "No tests were found" "$log"; then
+    echo "test.sh: stage $preset ran no test"; return 1
+  fi
+  return "$rc"
+}
+
+build_preset() {
+  local preset=$1
+  cmake --preset "$preset" >"$ROOT/build/$preset.configure.log" 2>&1 \
+    || { cat "$ROOT/build/$preset.configure.log"; return 1; }
+  cmake --build --preset "$preset" -j "$JOBS" 2>&1 | grep -vE '^\[ *[0-9]+%\] (Building|Linking)' ; return "${PIPESTATUS[0]}"
+}
+
+mkdir -p "$ROOT/build"
+for stage in "${stages[@]}"; do
+  start=$(date +%s)
+  echo "=== test.sh: stage $stage ==="
+  ok=1
+  case $stage in
+    host-release|host-asan|host-float|aarch64)
+      build_preset "$stage" && run_ctest_preset "$stage" || ok=0 ;;
+    cortex-m4)
+      if [[ -x "$ROOT/scripts/build-cortex-m4.sh" ]]; then
+        "$ROOT/scripts/build-cortex-m4.sh" || ok=0
+      else
+        echo "test.sh: scripts/build-cortex-m4.sh missing"; ok=0
+      fi ;;
+    *) echo "test.sh: unknown stage $stage"; ok=0 ;;
+  esac
+  stage_secs[$stage]=$(( $(date +%s) - start ))
+  if ((ok)); then echo "=== stage $stage passed (${stage_secs[$stage]} s) ==="
+  else echo "=== stage $stage FAILED (${stage_secs[$stage]} s) ==="; failed_stages+=("$stage"); fi
+done
+
+echo
+echo "=== test.sh summary ==="
+for stage in "${stages[@]}"; do echo "  $stage: ${stage_secs[$stage]} s"; done
+if ((${#failed_stages[@]})); then
+  echo "failed stages: ${failed_stages[*]}"
+  ((total_fail > 0)) || total_fail=${#failed_stages[@]}
+fi
+echo "tests: $total_pass passed, $total_fail failed"
+((${#failed_stages[@]} == 0))

@@ -1,0 +1,19 @@
+# Tests mirror the sources: tests/<layer>/ for each layer, tests/bench/ for benches.
+# Labels: unit (fast, no OS resources), vcan (needs a real kernel vcan: run through
+# scripts/vcan-run), closedloop (simulation-level), bench (benchmarks, smoke-run only).
+
+# Heap-allocation counter linked into the no-allocation tests.
+add_library(usv_test_alloc_counter STATIC support/alloc_counter.cpp)
+target_include_directories(usv_test_alloc_counter PUBLIC support)
+if(NOT USV_SANITIZE)
+  target_compile_definitions(usv_test_alloc_counter PRIVATE USV_ALLOC_HOOK_MALLOC)
+endif()
+
+# Runner that executes a command against a real kernel vcan (native or QEMU guest).
+set(USV_VCAN_RUN "${PROJECT_SOURCE_DIR}/scripts/vcan-run" CACHE INTERNAL "")
+
+foreach(sub control hal nmea2000 firmware sim_host bench)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt")
+    add_subdirectory(${sub})
+  endif()
+endforeach()
