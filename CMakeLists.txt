@@ -16,6 +16,7 @@ option(USV_BUILD_TESTS "Build unit and integration tests" ON)
 option(USV_BUILD_BENCH "Build Google Benchmark benches (host only)" ON)
 option(USV_BUILD_SIM "Build the host-side vessel simulator" ON)
 option(USV_SCALAR_FLOAT "Build control/ with float instead of double" OFF)
+option(USV_ONLY_CONTROL "Configure only control/ and its tests (float and bare-metal checks)" OFF)
 option(USV_WERROR "Treat warnings as errors" ON)
 option(USV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -33,6 +34,7 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 add_subdirectory(control)
+if(NOT USV_ONLY_CONTROL)
 add_subdirectory(hal)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/hal/nmea2000/CMakeLists.txt")
   add_subdirectory(hal/nmea2000)
@@ -46,6 +48,7 @@ endif()
 if(USV_BUILD_SIM AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_host/CMakeLists.txt")
   add_subdirectory(sim_host)
 endif()
+endif()  # NOT USV_ONLY_CONTROL
 
 if(USV_BUILD_TESTS)
   enable_testing()
