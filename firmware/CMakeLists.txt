@@ -1,0 +1,50 @@
+# firmware/: the autopilot.
+#   usv_fw_config   board.toml / mission.toml parsing (firmware/config, fwconfig helper)
+#   usv_fw_core     pure loop logic: CLI, modes, failsafes/alarms, sensor freshness,
+#                   tick scheduler, diagnostics, telemetry lines (no OS, no heap)
+#   usv_firmware    Autopilot (one run_tick per 0.08 s) + the real-time / lock-step /
+#                   replay runners; links control, hal, nmea2000, config
+#   usv-autopilot   the executable (firmware/src/main.cpp owns every object)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/config/CMakeLists.txt")
+  add_subdirectory(config)
+endif()
+
+add_library(usv_fw_core STATIC
+  src/cli.cpp
+  src/modes.cpp
+  src/alarms.cpp
+  src/scheduler.cpp
+  src/telemetry.cpp)
+target_include_directories(usv_fw_core PUBLIC include)
+target_link_libraries(usv_fw_core PUBLIC usv_hal_api usv_control PRIVATE usv_warnings)
+
+set(USV_FW_DEPS usv_control usv_hal usv_nmea2000 usv_fw_config)
+set(USV_FW_DEPS_OK ON)
+foreach(dep ${USV_FW_DEPS})
+  if(NOT TARGET ${dep})
+    set(USV_FW_DEPS_OK OFF)
+    message(STATUS "firmware: ${dep} not available yet; usv_firmware and usv-autopilot skipped")
+  endif()
+endforeach()
+if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/autopilot.cpp")
+  set(USV_FW_DEPS_OK OFF)
+endif()
+set(USV_FW_AVAILABLE ${USV_FW_DEPS_OK} CACHE INTERNAL "usv_firmware target exists")
+
+if(USV_FW_DEPS_OK)
+  add_library(usv_firmware STATIC
+    src/autopilot.cpp
+    src/runners.cpp
+    src/replay.cpp)
+  target_include_directories(usv_firmware PUBLIC include)
+  target_link_libraries(usv_firmware
+    PUBLIC usv_fw_core usv_control usv_hal usv_nmea2000 usv_fw_config
+    PRIVATE usv_warnings)
+
+  add_executable(usv-autopilot src/main.cpp src/platform_linux.cpp)
+  target_link_libraries(usv-autopilot PRIVATE usv_firmware usv_hal_socketcan usv_warnings
+                                              Threads::Threads)
+  target_compile_definitions(usv-autopilot PRIVATE
+    USV_VERSION="${PROJECT_VERSION}")
+  install(TARGETS usv-autopilot RUNTIME DESTINATION bin)
+endif()
