@@ -9,12 +9,11 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/config/CMakeLists.txt")
   add_subdirectory(config)
 endif()
 
-add_library(usv_fw_core STATIC
-  src/cli.cpp
-  src/modes.cpp
-  src/alarms.cpp
-  src/scheduler.cpp
-  src/telemetry.cpp)
+file(GLOB USV_FW_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+if(NOT USV_FW_CORE_SOURCES)
+  return()
+endif()
+add_library(usv_fw_core STATIC ${USV_FW_CORE_SOURCES})
 target_include_directories(usv_fw_core PUBLIC include)
 target_link_libraries(usv_fw_core PUBLIC usv_hal_api usv_control PRIVATE usv_warnings)
 
@@ -32,10 +31,10 @@ endif()
 set(USV_FW_AVAILABLE ${USV_FW_DEPS_OK} CACHE INTERNAL "usv_firmware target exists")
 
 if(USV_FW_DEPS_OK)
-  add_library(usv_firmware STATIC
-    src/autopilot.cpp
-    src/runners.cpp
-    src/replay.cpp)
+  file(GLOB USV_FIRMWARE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+  list(REMOVE_ITEM USV_FIRMWARE_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp"
+       "${CMAKE_CURRENT_SOURCE_DIR}/src/platform_linux.cpp")
+  add_library(usv_firmware STATIC ${USV_FIRMWARE_SOURCES})
   target_include_directories(usv_firmware PUBLIC include)
   target_link_libraries(usv_firmware
     PUBLIC usv_fw_core usv_control usv_hal usv_nmea2000 usv_fw_config
