@@ -1,0 +1,152 @@
+#pragma once
+// The board file (boards/<name>/board.toml): what the autopilot must know about the boat
+// it is installed in and the bus it sits on. Schema, units, defaults and ranges:
+// docs/configuration.md. In the file angles are degrees and durations seconds; in this
+// struct angles are radians and durations microseconds (the loop's time base).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "usv/fw/config_error.hpp"
+#include "usv/fw/fixed_string.hpp"
+
+namespace usv::fw {
+
+// Each trusted device role accepts frames from 1 to this many source addresses.
+inline constexpr std::size_t kMaxTrustedSources = 4;
+// The one tick period the controller and its precomputed gains are built for.
+inline constexpr std::uint64_t kTickPeriodUs = 80000;
+// NMEA 2000 source addresses 0..251 can be claimed; 252..255 are special.
+inline constexpr std::uint8_t kMaxClaimableAddress = 251;
+// Manufacturer code used when the file gives none. NOT an NMEA-assigned code: a real
+// product must set its own (can.manufacturer_code and iso_name.manufacturer_code).
+inline constexpr std::uint16_t kDefaultManufacturerCode = 2046;
+
+// The fields of the 64-bit ISO NAME sent in the address claim (PGN 60928).
+struct IsoName {
+  std::uint32_t unique_number = 0;                             // 21 bits, required
+  std::uint16_t manufacturer_code = kDefaultManufacturerCode;  // 11 bits
+  std::uint8_t device_instance_lower = 0;                      // 3 bits
+  std::uint8_t device_instance_upper = 0;                      // 5 bits
+  std::uint8_t device_function = 150;                          // 150 = autopilot
+  std::uint8_t device_class = 40;                              // 7 bits, 40 = steering
+  std::uint8_t system_instance = 0;                            // 4 bits
+  std::uint8_t industry_group = 4;                             // 3 bits, 4 = marine
+  bool arbitrary_address_capable = true;
+};
+
+// The NAME as the 64-bit little-endian field value of PGN 60928 (bit 0 = first bit on
+// the wire). Fields are masked to their widths (the loader has range-checked them). O(1),
+// cannot fail.
+[[nodiscard]] std::uint64_t pack_iso_name(const IsoName& name) noexcept;
+
+// 1..kMaxTrustedSources distinct source addresses (count == 0 means "nobody": every frame
+// of that role is rejected; only allowed for the optional perception role).
+struct SourceList {
+  std::array<std::uint8_t, kMaxTrustedSources> address{};
+  std::uint8_t count = 0;
+
+  // O(count), cannot fail.
+  [[nodiscard]] bool contains(std::uint8_t source_address) const noexcept {
+    for (std::uint8_t i = 0; i < count; ++i) {
+      if (address[i] == source_address) return true;
+    }
+    return false;
+  }
+};
+
+// Who may send what. A sensor frame or command from any other address is ignored and
+// counted by the firmware.
+struct TrustedSources {
+  SourceList heading;       // 127250 vessel heading
+  SourceList rate_of_turn;  // 127251
+  SourceList position;      // 129025 position rapid update
+  SourceList cog_sog;       // 129026 COG & SOG rapid update
+  SourceList rudder;        // 127245 rudder feedback (position)
+  SourceList perception;    // proprietary obstacle detection / velocity (optional)
+  SourceList command;       // proprietary autopilot command (command station)
+};
+
+// What the rudder does while heading or rate of turn is stale.
+enum class HeadingLossAction : std::uint8_t {
+  kCentre,  // "centre": rudder to 0
+  kHold,    // "hold": keep the last commanded angle
+};
+
+// What the autopilot does after the last waypoint.
+enum class ArrivalAction : std::uint8_t {
+  kHoldHeading,  // "hold_heading": HEADING_HOLD on the last leg's course
+  kStandby,      // "standby": rudder centred, no steering
+};
+
+// Stable file spelling of the enums ("centre", "hold_heading", ...). O(1), cannot fail.
+[[nodiscard]] const char* to_string(HeadingLossAction a) noexcept;
+[[nodiscard]] const char* to_string(ArrivalAction a) noexcept;
+
+struct BoardConfig {
+  // [board]
+  FixedString<32> name;  // required, e.g. "sl20y"
+
+  // [can]
+  FixedString<16> can_interface;        // required, e.g. "can0" (IFNAMSIZ incl. terminator)
+  std::uint32_t can_bitrate = 250000;   // expected bitrate of the interface, bit/s
+  std::uint8_t preferred_address = 35;  // own source address to claim first (0x23)
+  std::uint16_t proprietary_manufacturer_code = kDefaultManufacturerCode;  // proprietary PGNs
+
+  // [iso_name]
+  IsoName iso_name;
+
+  // [sources]
+  TrustedSources sources;
+
+  // [vessel]: the first-order Nomoto model T r' + r = K delta
+  double vessel_K_per_s = 0.0;     // required, 1/s (rad/s of yaw rate per rad of rudder)
+  double vessel_T_s = 0.0;         // required, s
+  double nominal_speed_mps = 2.0;  // used until a speed over ground arrives
+
+  // [rudder]
+  std::uint8_t rudder_instance = 0;                     // instance field of 127245
+  double rudder_limit_rad = 0.5235987755982988;         // 30 deg
+  double rudder_rate_limit_radps = 0.6981317007977318;  // 40 deg/s
+  double rudder_deadband_rad = 0.0;  // commands closer than this to 0 are sent as 0
+
+  // [timeouts] (file: seconds)
+  std::uint64_t heading_timeout_us = 500000;
+  std::uint64_t rate_timeout_us = 500000;
+  std::uint64_t position_timeout_us = 2000000;
+  std::uint64_t speed_timeout_us = 2000000;
+  std::uint64_t rudder_feedback_timeout_us = 1000000;
+  std::uint64_t obstacle_timeout_us = 1000000;       // a detection not refreshed is dropped
+  std::uint64_t dead_reckoning_limit_us = 10000000;  // then TRACK falls back to HEADING_HOLD
+
+  // [alarms]
+  double off_track_alarm_m = 10.0;
+  double off_heading_alarm_rad = 0.5235987755982988;  // 30 deg
+  double rudder_jam_error_rad = 0.08726646259971647;  // 5 deg between command and feedback
+  std::uint64_t rudder_jam_time_us = 2000000;         // for this long
+
+  // [actions]
+  HeadingLossAction heading_loss_action = HeadingLossAction::kCentre;
+  ArrivalAction arrival_action = ArrivalAction::kHoldHeading;
+
+  // [loop]
+  std::uint64_t tick_period_us = kTickPeriodUs;  // only 0.08 s is accepted
+  int realtime_priority = 50;                    // SCHED_FIFO priority 1..99; 0 = normal scheduling
+  bool watchdog = true;       // sd_notify WATCHDOG=1 each tick when systemd asks for it
+  FixedString<256> csv_path;  // per-tick CSV for tuning; empty = none
+};
+
+// Parses and validates a board file. Allocates while parsing (start-up only); file I/O.
+// On success fills `out` completely (defaults for every optional key) and returns kOk.
+// On failure returns the first problem found, fills `err` (file, key, line, message) and
+// leaves `out` unspecified. Failure modes: every ConfigStatus except kOk.
+[[nodiscard]] ConfigStatus load_board(const std::string& path, BoardConfig& out, ConfigError& err);
+
+// Same, from TOML text in memory; `source_name` stands in for the path in messages.
+[[nodiscard]] ConfigStatus load_board_from_string(std::string_view toml_text,
+                                                  std::string_view source_name, BoardConfig& out,
+                                                  ConfigError& err);
+
+}  // namespace usv::fw
