@@ -1,0 +1,42 @@
+#pragma once
+// Command line of usv-autopilot (getopt_long). Parsing is separate from main() so it is
+// tested without starting anything.
+//
+//   usv-autopilot --board FILE --mission FILE [--can IFACE] [--lockstep]
+//                 [--replay FILE.log --out DIR] [--csv FILE] [--help] [--version]
+#include <cstddef>
+#include <cstdint>
+
+namespace usv::fw {
+
+enum class RunMode : std::uint8_t { kRealTime, kLockstep, kReplay };
+
+struct CliOptions {
+  const char* board_path = nullptr;    // required
+  const char* mission_path = nullptr;  // required
+  const char* can_iface = nullptr;     // nullptr: the board file's interface
+  const char* replay_path = nullptr;   // --replay: candump -L log to run offline
+  const char* out_dir = nullptr;       // --out: where replay writes commands.log, ticks.csv
+  const char* csv_path = nullptr;      // --csv: per-tick CSV (overrides the board file)
+  RunMode mode = RunMode::kRealTime;
+};
+
+enum class CliStatus : std::uint8_t {
+  kRun,      // options complete: start
+  kHelp,     // --help given: print cli_usage() on stdout, exit 0
+  kVersion,  // --version given: print the version, exit 0
+  kError,    // bad or missing option: message in the error buffer, exit 2
+};
+
+// Parses argv into opts. Pointers in opts alias argv (no copies, no heap).
+// Cost: O(argc). Failure: kError with a one-line message (naming the option) written to
+// error (always NUL-terminated when error_len > 0). Resets getopt's global state, so it can
+// be called more than once in one process (tests). --lockstep and --replay exclude each
+// other; --replay needs --out.
+[[nodiscard]] CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
+                                  std::size_t error_len) noexcept;
+
+// The --help text (static storage).
+[[nodiscard]] const char* cli_usage() noexcept;
+
+}  // namespace usv::fw

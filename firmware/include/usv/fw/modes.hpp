@@ -1,0 +1,133 @@
+#pragma once
+// Steering modes (issue 4 item 3) as a small state machine with no I/O. The Autopilot
+// feeds it commands from the trusted command station and events from guidance and the
+// failsafes; every change comes back as a ModeChange so the caller logs and reports it.
+//
+//   STANDBY       rudder centred, no steering (start-up state)
+//   HEADING_HOLD  hold a heading with the same MPC on a virtual straight path
+//   TRACK         follow the mission route with obstacle avoidance
+//   ARRIVED       after the last waypoint: hold the final heading, or standby (board file)
+#include <cstdint>
+
+namespace usv::fw {
+
+enum class Mode : std::uint8_t { kStandby = 0, kHeadingHold = 1, kTrack = 2, kArrived = 3 };
+
+[[nodiscard]] constexpr const char* to_string(Mode m) noexcept {
+  switch (m) {
+    case Mode::kStandby:
+      return "STANDBY";
+    case Mode::kHeadingHold:
+      return "HEADING_HOLD";
+    case Mode::kTrack:
+      return "TRACK";
+    case Mode::kArrived:
+      return "ARRIVED";
+  }
+  return "?";
+}
+
+enum class ModeCommand : std::uint8_t { kStandby, kHeadingHold, kTrack, kResume };
+
+[[nodiscard]] constexpr const char* to_string(ModeCommand c) noexcept {
+  switch (c) {
+    case ModeCommand::kStandby:
+      return "standby";
+    case ModeCommand::kHeadingHold:
+      return "heading-hold";
+    case ModeCommand::kTrack:
+      return "track";
+    case ModeCommand::kResume:
+      return "resume";
+  }
+  return "?";
+}
+
+enum class ArrivalBehaviour : std::uint8_t { kHoldHeading, kStandby };
+
+// Why a mode changed (or why a command was refused).
+enum class ModeReason : std::uint8_t {
+  kNone,               // nothing changed
+  kCommand,            // accepted command
+  kArrived,            // last waypoint reached
+  kPositionFallback,   // position stale beyond the dead-reckoning limit in TRACK
+  kRefusedNoHeading,   // engage refused: heading or rate of turn not fresh
+  kRefusedNoPosition,  // TRACK refused: no fresh position
+  kRefusedNoRoute,     // TRACK refused: route finished or unusable
+  kRefusedBadHeading,  // HEADING_HOLD refused: heading to hold not finite
+  kRefusedNothingToResume,
+};
+
+[[nodiscard]] constexpr const char* to_string(ModeReason r) noexcept {
+  switch (r) {
+    case ModeReason::kNone:
+      return "none";
+    case ModeReason::kCommand:
+      return "command";
+    case ModeReason::kArrived:
+      return "arrived";
+    case ModeReason::kPositionFallback:
+      return "position-lost";
+    case ModeReason::kRefusedNoHeading:
+      return "refused:no-heading";
+    case ModeReason::kRefusedNoPosition:
+      return "refused:no-position";
+    case ModeReason::kRefusedNoRoute:
+      return "refused:no-route";
+    case ModeReason::kRefusedBadHeading:
+      return "refused:bad-heading";
+    case ModeReason::kRefusedNothingToResume:
+      return "refused:nothing-to-resume";
+  }
+  return "?";
+}
+
+struct ModeChange {
+  Mode from = Mode::kStandby;
+  Mode to = Mode::kStandby;
+  ModeReason reason = ModeReason::kNone;
+  [[nodiscard]] bool changed() const noexcept { return from != to; }
+  [[nodiscard]] bool refused() const noexcept { return reason >= ModeReason::kRefusedNoHeading; }
+};
+
+// What the machine needs to know to accept an engage command.
+struct EngageConditions {
+  bool heading_ok = false;   // heading and rate of turn fresh
+  bool position_ok = false;  // position fresh (not dead-reckoned)
+  bool route_ok = false;     // route configured and not yet finished
+};
+
+class ModeMachine {
+ public:
+  // Cost of every call: O(1), no heap. None can fail; refusals are reported in the result.
+  [[nodiscard]] Mode mode() const noexcept { return mode_; }
+  // Heading held in HEADING_HOLD (and ARRIVED with hold), compass rad.
+  [[nodiscard]] double held_heading_rad() const noexcept { return held_heading_rad_; }
+  // In ARRIVED: true when the board asked to keep holding the final heading (else the
+  // rudder is centred as in STANDBY).
+  [[nodiscard]] bool arrived_holds_heading() const noexcept {
+    return arrival_ == ArrivalBehaviour::kHoldHeading;
+  }
+
+  // A command from the trusted command station. heading_rad is used by kHeadingHold
+  // (the heading to hold); kResume re-engages the last steering mode left through a
+  // standby command or a position fallback (TRACK, else HEADING_HOLD on the held heading).
+  ModeChange command(ModeCommand cmd, double heading_rad, const EngageConditions& c) noexcept;
+
+  // Guidance reported arrival at the last waypoint (only acts in TRACK).
+  ModeChange arrived(ArrivalBehaviour behaviour, double heading_rad) noexcept;
+
+  // Position stale past the dead-reckoning limit (only acts in TRACK): HEADING_HOLD on
+  // heading_rad (the course being steered when the fix was lost).
+  ModeChange position_fallback(double heading_rad) noexcept;
+
+ private:
+  ModeChange go(Mode to, ModeReason why) noexcept;
+
+  Mode mode_ = Mode::kStandby;
+  Mode resume_mode_ = Mode::kStandby;
+  double held_heading_rad_ = 0.0;
+  ArrivalBehaviour arrival_ = ArrivalBehaviour::kHoldHeading;
+};
+
+}  // namespace usv::fw

@@ -1,0 +1,132 @@
+#include "usv/fw/cli.hpp"
+
+#include <getopt.h>
+
+#include <cstdio>
+#include <cstring>
+
+namespace usv::fw {
+namespace {
+
+void set_error(char* error, std::size_t len, const char* fmt, const char* arg) noexcept {
+  if (error == nullptr || len == 0) return;
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+  std::snprintf(error, len, fmt, arg);
+#pragma GCC diagnostic pop
+}
+
+}  // namespace
+
+const char* cli_usage() noexcept {
+  return "usage: usv-autopilot --board FILE --mission FILE [options]\n"
+         "\n"
+         "  --board FILE      board file (TOML): CAN interface, addresses, vessel, limits\n"
+         "  --mission FILE    mission file (TOML): route, obstacles, controller\n"
+         "  --can IFACE       CAN interface to use instead of the board file's (e.g. vcan0)\n"
+         "  --lockstep        take each tick from the simulator's clock frame, not the\n"
+         "                    wall clock (host-in-the-loop runs)\n"
+         "  --replay FILE     run offline on a candump -L log, time from its timestamps\n"
+         "  --out DIR         (with --replay) write DIR/commands.log (candump -L of every\n"
+         "                    frame the autopilot would have sent) and DIR/ticks.csv\n"
+         "  --csv FILE        per-tick CSV for tuning (real-time and lock-step runs)\n"
+         "  --help            this text\n"
+         "  --version         print the version\n"
+         "\n"
+         "Exit status: 0 after SIGINT/SIGTERM (rudder centred, last status sent) or the\n"
+         "end of a replay; 1 when the board/mission file is invalid, the controller fails\n"
+         "its start-up stability check or the CAN interface cannot be opened; 2 for a bad\n"
+         "command line.\n";
+}
+
+CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
+                    std::size_t error_len) noexcept {
+  opts = CliOptions{};
+  if (error != nullptr && error_len > 0) error[0] = '\0';
+  static const option kLong[] = {
+      {"board", required_argument, nullptr, 'b'},  {"mission", required_argument, nullptr, 'm'},
+      {"can", required_argument, nullptr, 'c'},    {"lockstep", no_argument, nullptr, 'l'},
+      {"replay", required_argument, nullptr, 'r'}, {"out", required_argument, nullptr, 'o'},
+      {"csv", required_argument, nullptr, 'x'},    {"help", no_argument, nullptr, 'h'},
+      {"version", no_argument, nullptr, 'V'},      {nullptr, 0, nullptr, 0},
+  };
+  optind = 0;  // full re-initialisation of getopt (glibc): parse_cli may be called again
+  opterr = 0;  // we print our own messages
+  bool help = false;
+  bool version = false;
+  bool lockstep = false;
+  for (;;) {
+    int index = 0;
+    const int c = getopt_long(argc, argv, ":", kLong, &index);
+    if (c == -1) break;
+    switch (c) {
+      case 'b':
+        opts.board_path = optarg;
+        break;
+      case 'm':
+        opts.mission_path = optarg;
+        break;
+      case 'c':
+        opts.can_iface = optarg;
+        break;
+      case 'l':
+        lockstep = true;
+        break;
+      case 'r':
+        opts.replay_path = optarg;
+        break;
+      case 'o':
+        opts.out_dir = optarg;
+        break;
+      case 'x':
+        opts.csv_path = optarg;
+        break;
+      case 'h':
+        help = true;
+        break;
+      case 'V':
+        version = true;
+        break;
+      case ':':
+        set_error(error, error_len, "option %s needs a value", argv[optind - 1]);
+        return CliStatus::kError;
+      default:
+        set_error(error, error_len, "unknown option %s (see --help)", argv[optind - 1]);
+        return CliStatus::kError;
+    }
+  }
+  if (help) return CliStatus::kHelp;
+  if (version) return CliStatus::kVersion;
+  if (optind < argc) {
+    set_error(error, error_len, "unexpected argument '%s' (see --help)", argv[optind]);
+    return CliStatus::kError;
+  }
+  if (opts.board_path == nullptr) {
+    set_error(error, error_len, "%s", "--board FILE is required");
+    return CliStatus::kError;
+  }
+  if (opts.mission_path == nullptr) {
+    set_error(error, error_len, "%s", "--mission FILE is required");
+    return CliStatus::kError;
+  }
+  if (lockstep && opts.replay_path != nullptr) {
+    set_error(error, error_len, "%s", "--lockstep and --replay exclude each other");
+    return CliStatus::kError;
+  }
+  if (opts.replay_path != nullptr && opts.out_dir == nullptr) {
+    set_error(error, error_len, "%s", "--replay needs --out DIR");
+    return CliStatus::kError;
+  }
+  if (opts.replay_path == nullptr && opts.out_dir != nullptr) {
+    set_error(error, error_len, "%s", "--out is only used with --replay");
+    return CliStatus::kError;
+  }
+  if (opts.replay_path != nullptr) {
+    opts.mode = RunMode::kReplay;
+  } else if (lockstep) {
+    opts.mode = RunMode::kLockstep;
+  }
+  return CliStatus::kRun;
+}
+
+}  // namespace usv::fw

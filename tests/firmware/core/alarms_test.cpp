@@ -1,0 +1,64 @@
+#include "usv/fw/alarms.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using namespace usv::fw;
+
+TEST(Alarms, SetReportsTransitionsAndCountsRaises) {
+  AlarmSet s;
+  EXPECT_TRUE(s.set(Alarm::kHeadingLost, true));
+  EXPECT_FALSE(s.set(Alarm::kHeadingLost, true));
+  EXPECT_TRUE(s.active(Alarm::kHeadingLost));
+  EXPECT_EQ(s.bits(), alarm_bit(Alarm::kHeadingLost));
+  EXPECT_TRUE(s.set(Alarm::kHeadingLost, false));
+  EXPECT_TRUE(s.set(Alarm::kHeadingLost, true));
+  EXPECT_EQ(s.raised_count(Alarm::kHeadingLost), 2u);
+  EXPECT_EQ(s.raised_count(Alarm::kRudderJam), 0u);
+  for (std::size_t i = 0; i < kAlarmCount; ++i) {
+    EXPECT_STRNE(to_string(static_cast<Alarm>(i)), "?");
+  }
+}
+
+TEST(Freshness, TimeoutBoundary) {
+  Freshness f;
+  EXPECT_FALSE(f.fresh(0, 1000));
+  f.accept(5000);
+  EXPECT_TRUE(f.fresh(6000, 1000));
+  EXPECT_FALSE(f.fresh(6001, 1000));
+  f.accept(4000);  // older stamp does not move the freshness back
+  EXPECT_EQ(f.last_us(), 5000u);
+  EXPECT_TRUE(f.fresh(4500, 1000));
+  EXPECT_EQ(f.age_us(5600), 600u);
+}
+
+TEST(JamDetector, NeedsPersistentError) {
+  JamDetector j(0.1, 2000000);
+  EXPECT_FALSE(j.update(0, 0.3, 0.0, true));
+  EXPECT_FALSE(j.update(1999999, 0.3, 0.0, true));
+  EXPECT_TRUE(j.update(2000000, 0.3, 0.0, true));
+  // Error shrinks below the threshold but above half: stays latched.
+  EXPECT_TRUE(j.update(2100000, 0.3, 0.22, true));
+  EXPECT_FALSE(j.update(2200000, 0.3, 0.28, true));
+  // A transient error shorter than the hold time never raises.
+  EXPECT_FALSE(j.update(3000000, 0.5, 0.0, true));
+  EXPECT_FALSE(j.update(3500000, 0.5, 0.45, true));
+  EXPECT_FALSE(j.update(6000000, 0.5, 0.0, true));
+  EXPECT_FALSE(j.update(7000000, 0.5, 0.0, false));  // feedback lost: suspended, reset
+  EXPECT_FALSE(j.update(8500000, 0.5, 0.0, true));   // timer restarted at 8.5 s
+  EXPECT_TRUE(j.update(10500000, 0.5, 0.0, true));
+}
+
+TEST(LimitMonitor, HysteresisAndNaN) {
+  LimitMonitor m(10.0);
+  EXPECT_FALSE(m.update(9.9));
+  EXPECT_TRUE(m.update(-10.5));
+  EXPECT_TRUE(m.update(8.5));   // above 80 %: still raised
+  EXPECT_FALSE(m.update(7.9));  // cleared
+  EXPECT_TRUE(m.update(std::nan("")));
+}
+
+}  // namespace

@@ -1,0 +1,105 @@
+#include "usv/fw/cli.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace {
+
+using usv::fw::CliOptions;
+using usv::fw::CliStatus;
+using usv::fw::RunMode;
+
+struct Argv {
+  explicit Argv(std::vector<std::string> a) : args(std::move(a)) {
+    for (auto& s : args) ptrs.push_back(s.data());
+    ptrs.push_back(nullptr);
+  }
+  int argc() const { return static_cast<int>(args.size()); }
+  std::vector<std::string> args;
+  std::vector<char*> ptrs;
+};
+
+CliStatus parse(std::vector<std::string> a, CliOptions& o, std::string& err) {
+  a.insert(a.begin(), "usv-autopilot");
+  Argv v(std::move(a));
+  std::array<char, 256> buf{};
+  const CliStatus s = usv::fw::parse_cli(v.argc(), v.ptrs.data(), o, buf.data(), buf.size());
+  err = buf.data();
+  // The options alias argv: copy what the tests look at before v goes away.
+  return s;
+}
+
+TEST(Cli, MinimalRealTime) {
+  CliOptions o;
+  std::string err;
+  std::vector<std::string> a{"usv-autopilot", "--board", "b.toml", "--mission", "m.toml"};
+  Argv v(a);
+  std::array<char, 128> buf{};
+  ASSERT_EQ(usv::fw::parse_cli(v.argc(), v.ptrs.data(), o, buf.data(), buf.size()),
+            CliStatus::kRun);
+  EXPECT_STREQ(o.board_path, "b.toml");
+  EXPECT_STREQ(o.mission_path, "m.toml");
+  EXPECT_EQ(o.can_iface, nullptr);
+  EXPECT_EQ(o.mode, RunMode::kRealTime);
+}
+
+TEST(Cli, AllOptions) {
+  std::vector<std::string> a{"x",     "--board", "b",     "--mission", "m",
+                             "--can", "vcan0",   "--csv", "t.csv",     "--lockstep"};
+  Argv v(a);
+  CliOptions o;
+  std::array<char, 128> buf{};
+  ASSERT_EQ(usv::fw::parse_cli(v.argc(), v.ptrs.data(), o, buf.data(), buf.size()),
+            CliStatus::kRun);
+  EXPECT_STREQ(o.can_iface, "vcan0");
+  EXPECT_STREQ(o.csv_path, "t.csv");
+  EXPECT_EQ(o.mode, RunMode::kLockstep);
+  // Parsing twice in one process works (getopt state reset).
+  std::vector<std::string> b{"x", "--board=b2", "--mission=m2", "--replay", "r.log", "--out", "d"};
+  Argv w(b);
+  ASSERT_EQ(usv::fw::parse_cli(w.argc(), w.ptrs.data(), o, buf.data(), buf.size()),
+            CliStatus::kRun);
+  EXPECT_STREQ(o.board_path, "b2");
+  EXPECT_EQ(o.mode, RunMode::kReplay);
+  EXPECT_STREQ(o.replay_path, "r.log");
+  EXPECT_STREQ(o.out_dir, "d");
+  EXPECT_EQ(o.can_iface, nullptr);  // not carried over from the previous parse
+}
+
+TEST(Cli, HelpAndVersion) {
+  CliOptions o;
+  std::string err;
+  EXPECT_EQ(parse({"--help"}, o, err), CliStatus::kHelp);
+  EXPECT_EQ(parse({"--version"}, o, err), CliStatus::kVersion);
+  EXPECT_NE(std::string(usv::fw::cli_usage()).find("--replay"), std::string::npos);
+}
+
+struct BadCase {
+  std::vector<std::string> args;
+  const char* message_part;
+};
+
+TEST(Cli, ErrorsNameTheProblem) {
+  const std::vector<BadCase> cases = {
+      {{"--mission", "m"}, "--board FILE is required"},
+      {{"--board", "b"}, "--mission FILE is required"},
+      {{"--board"}, "needs a value"},
+      {{"--board", "b", "--mission", "m", "--bogus"}, "unknown option --bogus"},
+      {{"--board", "b", "--mission", "m", "extra"}, "unexpected argument 'extra'"},
+      {{"--board", "b", "--mission", "m", "--lockstep", "--replay", "r", "--out", "d"},
+       "exclude each other"},
+      {{"--board", "b", "--mission", "m", "--replay", "r"}, "--replay needs --out"},
+      {{"--board", "b", "--mission", "m", "--out", "d"}, "only used with --replay"},
+  };
+  for (const auto& c : cases) {
+    CliOptions o;
+    std::string err;
+    EXPECT_EQ(parse(c.args, o, err), CliStatus::kError) << c.message_part;
+    EXPECT_NE(err.find(c.message_part), std::string::npos) << "got: " << err;
+  }
+}
+
+}  // namespace
