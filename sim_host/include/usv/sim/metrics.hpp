@@ -1,0 +1,73 @@
+#pragma once
+// One trajectory row per firmware tick and the run's figures of merit. The CSV header
+// is fixed by issue 5; metrics.json carries every key listed there (docs/scenarios.md).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "usv/sim/scenario.hpp"
+
+namespace usv::sim {
+
+inline constexpr const char* kTrajectoryHeader =
+    "t_s,x_m,y_m,heading_deg,yaw_rate_dps,xte_m,heading_error_deg,rudder_cmd_deg,rudder_deg,"
+    "mode";
+
+// The hull is a 1.05 m boat: its centre closer than half a length to an obstacle's edge
+// means contact.
+inline constexpr double kCollisionClearance_m = 0.525;
+
+struct TrajectoryRow {
+  double t_s = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double heading_deg = 0.0;  // compass, [0, 360)
+  double yaw_rate_dps = 0.0;
+  double xte_m = 0.0;              // + = starboard of the nearest segment
+  double heading_error_deg = 0.0;  // heading - course of that segment, (-180, 180]
+  double rudder_cmd_deg = 0.0;     // last order received over the bus
+  double rudder_deg = 0.0;         // actual servo angle
+  std::string mode;                // from the firmware's status frame; "none" before one
+};
+
+// What only the firmware knows, as far as the bus (or, in-process, its diagnostics
+// after the run) tells. Empty optionals are written as null.
+struct FirmwareFigures {
+  std::optional<std::uint64_t> qp_iterations_max;
+  std::optional<std::uint64_t> qp_fallbacks;
+  std::optional<std::uint64_t> tick_overruns;
+  std::optional<std::uint64_t> failsafe_entries;
+  std::uint64_t frames_rejected = 0;  // by the simulator's decoder (+ the firmware's if known)
+  std::uint64_t lockstep_timeouts = 0;
+  std::uint64_t alarms_seen = 0;  // status frames with any alarm/fault flag set
+};
+
+struct Metrics {
+  bool collided = false;
+  double min_clearance_m = 0.0;  // null in JSON when there are no obstacles
+  bool has_obstacles = false;
+  double max_abs_xte_m = 0.0;
+  double rms_xte_m = 0.0;
+  double final_xte_m = 0.0;                // |xte| at the last row
+  double xte_after_obstacles_max_m = 0.0;  // max |xte| once 20 m past the last obstacle
+  bool goal_reached = false;
+  double time_to_goal_s = 0.0;  // null in JSON when not reached
+  double rudder_saturation_fraction = 0.0;
+  double max_abs_rudder_deg = 0.0;
+  double rudder_reversals_per_min = 0.0;
+  FirmwareFigures fw;
+};
+
+// Figures from the rows (and the world's step-resolution clearance, if smaller).
+// O(rows * obstacles). Cannot fail; empty rows give zeros.
+[[nodiscard]] Metrics compute_metrics(const Scenario& sc, const std::vector<TrajectoryRow>& rows,
+                                      double step_min_clearance_m, const FirmwareFigures& fw);
+
+// Writers. Return false (with errno set by the C library) when the file cannot be written.
+[[nodiscard]] bool write_trajectory_csv(const std::string& path,
+                                        const std::vector<TrajectoryRow>& rows);
+[[nodiscard]] bool write_metrics_json(const std::string& path, const Scenario& sc, const Metrics& m,
+                                      const std::string& bus_mode);
+
+}  // namespace usv::sim

@@ -1,0 +1,158 @@
+#include "usv/sim/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "usv/sim/path.hpp"
+
+namespace usv::sim {
+
+Metrics compute_metrics(const Scenario& sc, const std::vector<TrajectoryRow>& rows,
+                        double step_min_clearance_m, const FirmwareFigures& fw) {
+  Metrics m;
+  m.fw = fw;
+  m.has_obstacles = !sc.obstacles.empty();
+  if (rows.empty()) return m;
+  const double limit_deg = sc.vessel.rudder_limit_rad * 180.0 / 3.14159265358979323846;
+  const Waypoint& goal = sc.route.waypoints.back();
+  // Along-route distance past which the obstacles are behind: 20 m beyond the foot point of
+  // the farthest obstacle centre.
+  double clear_along_m = -std::numeric_limits<double>::infinity();
+  for (const ObstacleSpec& o : sc.obstacles) {
+    const PathError pe = path_error(sc.route.waypoints, o.x_m, o.y_m);
+    clear_along_m = std::max(clear_along_m, pe.along_m + 20.0);
+  }
+  double min_clear = step_min_clearance_m;
+  double sum_sq = 0.0;
+  std::size_t saturated = 0;
+  int last_dir = 0;
+  double extreme = rows.front().rudder_deg;
+  std::size_t reversals = 0;
+  for (const TrajectoryRow& r : rows) {
+    for (const ObstacleSpec& o : sc.obstacles) {
+      min_clear = std::min(min_clear, obstacle_clearance_m(o, r.t_s, r.x_m, r.y_m));
+    }
+    const double axte = std::fabs(r.xte_m);
+    m.max_abs_xte_m = std::max(m.max_abs_xte_m, axte);
+    sum_sq += r.xte_m * r.xte_m;
+    if (m.has_obstacles && path_error(sc.route.waypoints, r.x_m, r.y_m).along_m > clear_along_m) {
+      m.xte_after_obstacles_max_m = std::max(m.xte_after_obstacles_max_m, axte);
+    }
+    const double ar = std::fabs(r.rudder_deg);
+    m.max_abs_rudder_deg = std::max(m.max_abs_rudder_deg, ar);
+    if (ar >= limit_deg - 0.5) ++saturated;
+    // A reversal: the rudder's direction of motion changes after it has moved more than
+    // 1 deg from the last turning point (hysteresis, so dead-band chatter is not counted).
+    if (last_dir == 0) {
+      if (r.rudder_deg > extreme + 1.0) last_dir = 1;
+      if (r.rudder_deg < extreme - 1.0) last_dir = -1;
+      if (last_dir != 0) extreme = r.rudder_deg;
+    } else if (last_dir > 0) {
+      if (r.rudder_deg > extreme) {
+        extreme = r.rudder_deg;
+      } else if (r.rudder_deg < extreme - 1.0) {
+        ++reversals;
+        last_dir = -1;
+        extreme = r.rudder_deg;
+      }
+    } else {
+      if (r.rudder_deg < extreme) {
+        extreme = r.rudder_deg;
+      } else if (r.rudder_deg > extreme + 1.0) {
+        ++reversals;
+        last_dir = 1;
+        extreme = r.rudder_deg;
+      }
+    }
+    if (!m.goal_reached &&
+        std::hypot(r.x_m - goal.x_m, r.y_m - goal.y_m) <= sc.route.acceptance_radius_m) {
+      m.goal_reached = true;
+      m.time_to_goal_s = r.t_s;
+    }
+  }
+  const double n = static_cast<double>(rows.size());
+  m.rms_xte_m = std::sqrt(sum_sq / n);
+  m.final_xte_m = std::fabs(rows.back().xte_m);
+  m.rudder_saturation_fraction = static_cast<double>(saturated) / n;
+  const double span_min = std::max(rows.back().t_s - rows.front().t_s, 1e-9) / 60.0;
+  m.rudder_reversals_per_min = static_cast<double>(reversals) / span_min;
+  m.min_clearance_m = min_clear;
+  m.collided = m.has_obstacles && min_clear < kCollisionClearance_m;
+  return m;
+}
+
+bool write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "%s\n", kTrajectoryHeader);
+  for (const TrajectoryRow& r : rows) {
+    std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%s\n", r.t_s, r.x_m, r.y_m,
+                 r.heading_deg, r.yaw_rate_dps, r.xte_m, r.heading_error_deg, r.rudder_cmd_deg,
+                 r.rudder_deg, r.mode.c_str());
+  }
+  return std::fclose(f) == 0;
+}
+
+namespace {
+void put_opt(std::FILE* f, const char* key, const std::optional<std::uint64_t>& v) {
+  if (v) {
+    std::fprintf(f, "  \"%s\": %llu,\n", key, static_cast<unsigned long long>(*v));
+  } else {
+    std::fprintf(f, "  \"%s\": null,\n", key);
+  }
+}
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) o += c;
+  }
+  return o;
+}
+}  // namespace
+
+bool write_metrics_json(const std::string& path, const Scenario& sc, const Metrics& m,
+                        const std::string& bus_mode) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "{\n");
+  std::fprintf(f, "  \"scenario\": \"%s\",\n", json_escape(sc.name).c_str());
+  std::fprintf(f, "  \"seed\": %llu,\n", static_cast<unsigned long long>(sc.seed));
+  std::fprintf(f, "  \"bus\": \"%s\",\n", json_escape(bus_mode).c_str());
+  std::fprintf(f, "  \"plant\": \"%s\",\n", to_string(sc.vessel.model));
+  std::fprintf(f, "  \"collided\": %s,\n", m.collided ? "true" : "false");
+  if (m.has_obstacles) {
+    std::fprintf(f, "  \"min_clearance_m\": %.4f,\n", m.min_clearance_m);
+    std::fprintf(f, "  \"xte_after_obstacles_max_m\": %.4f,\n", m.xte_after_obstacles_max_m);
+  } else {
+    std::fprintf(f, "  \"min_clearance_m\": null,\n");
+    std::fprintf(f, "  \"xte_after_obstacles_max_m\": null,\n");
+  }
+  std::fprintf(f, "  \"max_abs_xte_m\": %.4f,\n", m.max_abs_xte_m);
+  std::fprintf(f, "  \"rms_xte_m\": %.4f,\n", m.rms_xte_m);
+  std::fprintf(f, "  \"final_xte_m\": %.4f,\n", m.final_xte_m);
+  std::fprintf(f, "  \"goal_reached\": %s,\n", m.goal_reached ? "true" : "false");
+  if (m.goal_reached) {
+    std::fprintf(f, "  \"time_to_goal_s\": %.3f,\n", m.time_to_goal_s);
+  } else {
+    std::fprintf(f, "  \"time_to_goal_s\": null,\n");
+  }
+  std::fprintf(f, "  \"rudder_saturation_fraction\": %.4f,\n", m.rudder_saturation_fraction);
+  std::fprintf(f, "  \"max_abs_rudder_deg\": %.3f,\n", m.max_abs_rudder_deg);
+  std::fprintf(f, "  \"rudder_reversals_per_min\": %.3f,\n", m.rudder_reversals_per_min);
+  put_opt(f, "qp_iterations_max", m.fw.qp_iterations_max);
+  put_opt(f, "qp_fallbacks", m.fw.qp_fallbacks);
+  put_opt(f, "tick_overruns", m.fw.tick_overruns);
+  put_opt(f, "failsafe_entries", m.fw.failsafe_entries);
+  std::fprintf(f, "  \"alarms_seen\": %llu,\n", static_cast<unsigned long long>(m.fw.alarms_seen));
+  std::fprintf(f, "  \"lockstep_timeouts\": %llu,\n",
+               static_cast<unsigned long long>(m.fw.lockstep_timeouts));
+  std::fprintf(f, "  \"frames_rejected\": %llu\n",
+               static_cast<unsigned long long>(m.fw.frames_rejected));
+  std::fprintf(f, "}\n");
+  return std::fclose(f) == 0;
+}
+
+}  // namespace usv::sim

@@ -1,0 +1,385 @@
+#include "usv/sim/scenario.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+namespace usv::sim {
+
+const char* to_string(FaultKind k) noexcept {
+  switch (k) {
+    case FaultKind::kHeadingStop:
+      return "heading_stop";
+    case FaultKind::kHeadingFreeze:
+      return "heading_freeze";
+    case FaultKind::kRateStop:
+      return "rate_stop";
+    case FaultKind::kRateFreeze:
+      return "rate_freeze";
+    case FaultKind::kPositionStop:
+      return "position_stop";
+    case FaultKind::kPositionFreeze:
+      return "position_freeze";
+    case FaultKind::kCogSogStop:
+      return "cogsog_stop";
+    case FaultKind::kRudderFeedbackStop:
+      return "rudder_feedback_stop";
+    case FaultKind::kRudderJam:
+      return "rudder_jam";
+    case FaultKind::kObstacleSensorStop:
+      return "obstacle_sensor_stop";
+  }
+  return "?";
+}
+
+const char* to_string(ScenarioStatus s) noexcept {
+  switch (s) {
+    case ScenarioStatus::kOk:
+      return "ok";
+    case ScenarioStatus::kFileError:
+      return "file-error";
+    case ScenarioStatus::kParseError:
+      return "parse-error";
+    case ScenarioStatus::kMissingKey:
+      return "missing-key";
+    case ScenarioStatus::kWrongType:
+      return "wrong-type";
+    case ScenarioStatus::kOutOfRange:
+      return "out-of-range";
+    case ScenarioStatus::kUnknownValue:
+      return "unknown-value";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+// Collects the first error; every getter becomes a no-op once one is recorded, so the
+// loader reads straight through without an if after every key.
+class Reader {
+ public:
+  Reader(std::string file, ScenarioError& err) : file_(std::move(file)), err_(err) {}
+
+  [[nodiscard]] bool ok() const { return err_.status == ScenarioStatus::kOk; }
+
+  void fail(ScenarioStatus s, const std::string& key, const toml::node* where,
+            const std::string& what) {
+    if (!ok()) return;
+    err_.status = s;
+    err_.key = key;
+    std::ostringstream m;
+    m << file_;
+    if (where != nullptr && where->source().begin.line > 0) {
+      m << ':' << where->source().begin.line;
+    }
+    m << ": " << key << ": " << what;
+    err_.message = m.str();
+  }
+
+  // A number (integer or float), finite and within [lo, hi]. Missing: the default if one
+  // is given, else an error.
+  double number(const toml::node* n, const std::string& key, double lo, double hi,
+                std::optional<double> def, const toml::node* parent) {
+    if (!ok()) return 0.0;
+    if (n == nullptr) {
+      if (def) return *def;
+      fail(ScenarioStatus::kMissingKey, key, parent, "required key is missing");
+      return 0.0;
+    }
+    std::optional<double> v;
+    if (const auto* f = n->as_floating_point()) v = f->get();
+    if (const auto* i = n->as_integer()) v = static_cast<double>(i->get());
+    if (!v) {
+      fail(ScenarioStatus::kWrongType, key, n, "expected a number");
+      return 0.0;
+    }
+    if (!std::isfinite(*v) || *v < lo || *v > hi) {
+      std::ostringstream m;
+      m << "value " << *v << " out of range [" << lo << ", " << hi << "]";
+      fail(ScenarioStatus::kOutOfRange, key, n, m.str());
+      return 0.0;
+    }
+    return *v;
+  }
+
+  std::string string(const toml::node* n, const std::string& key, std::optional<std::string> def,
+                     const toml::node* parent) {
+    if (!ok()) return {};
+    if (n == nullptr) {
+      if (def) return *def;
+      fail(ScenarioStatus::kMissingKey, key, parent, "required key is missing");
+      return {};
+    }
+    const auto* s = n->as_string();
+    if (s == nullptr) {
+      fail(ScenarioStatus::kWrongType, key, n, "expected a string");
+      return {};
+    }
+    return s->get();
+  }
+
+  const toml::table* table(const toml::table& root, const std::string& key, bool required) {
+    if (!ok()) return nullptr;
+    const toml::node* n = root.get(key);
+    if (n == nullptr) {
+      if (required) fail(ScenarioStatus::kMissingKey, key, &root, "required table is missing");
+      return nullptr;
+    }
+    const auto* t = n->as_table();
+    if (t == nullptr) fail(ScenarioStatus::kWrongType, key, n, "expected a table");
+    return t;
+  }
+
+  // An array of tables ([[name]]); absent = empty.
+  const toml::array* table_array(const toml::table& root, const std::string& key) {
+    if (!ok()) return nullptr;
+    const toml::node* n = root.get(key);
+    if (n == nullptr) return nullptr;
+    const auto* a = n->as_array();
+    if (a == nullptr || !a->is_array_of_tables()) {
+      fail(ScenarioStatus::kWrongType, key, n, "expected an array of tables ([[" + key + "]])");
+      return nullptr;
+    }
+    return a;
+  }
+
+ private:
+  std::string file_;
+  ScenarioError& err_;
+};
+
+const toml::node* get(const toml::table* t, const char* key) {
+  return t == nullptr ? nullptr : t->get(key);
+}
+
+void load_vessel(Reader& rd, const toml::table& root, VesselSpec& v) {
+  const toml::table* t = rd.table(root, "vessel", true);
+  if (t == nullptr) return;
+  v.K_per_s = rd.number(get(t, "K"), "vessel.K", 0.01, 10.0, std::nullopt, t);
+  v.T_s = rd.number(get(t, "T"), "vessel.T", 0.01, 100.0, std::nullopt, t);
+  v.speed_mps = rd.number(get(t, "speed_mps"), "vessel.speed_mps", 0.1, 5.0, std::nullopt, t);
+  const std::string model = rd.string(get(t, "model"), "vessel.model", "nomoto1", t);
+  if (rd.ok()) {
+    if (model == "nomoto1") {
+      v.model = PlantModel::kNomoto1;
+    } else if (model == "nomoto2") {
+      v.model = PlantModel::kNomoto2;
+    } else {
+      rd.fail(ScenarioStatus::kUnknownValue, "vessel.model", get(t, "model"),
+              "unknown model \"" + model + "\" (accepted: \"nomoto1\", \"nomoto2\")");
+    }
+  }
+  v.rudder_limit_rad =
+      rd.number(get(t, "rudder_limit_deg"), "vessel.rudder_limit_deg", 1.0, 45.0, 30.0, t) *
+      kDegToRad;
+  v.rudder_rate_radps =
+      rd.number(get(t, "rudder_rate_dps"), "vessel.rudder_rate_dps", 1.0, 500.0, 40.0, t) *
+      kDegToRad;
+  v.rudder_deadband_rad =
+      rd.number(get(t, "rudder_deadband_deg"), "vessel.rudder_deadband_deg", 0.0, 5.0, 0.0, t) *
+      kDegToRad;
+}
+
+void load_start(Reader& rd, const toml::table& root, StartSpec& s) {
+  const toml::table* t = rd.table(root, "start", true);
+  if (t == nullptr) return;
+  s.x_m = rd.number(get(t, "x_m"), "start.x_m", -1e5, 1e5, std::nullopt, t);
+  s.y_m = rd.number(get(t, "y_m"), "start.y_m", -1e5, 1e5, std::nullopt, t);
+  s.heading_rad =
+      rd.number(get(t, "heading_deg"), "start.heading_deg", 0.0, 360.0, std::nullopt, t) *
+      kDegToRad;
+  s.yaw_rate_radps =
+      rd.number(get(t, "yaw_rate_dps"), "start.yaw_rate_dps", -90.0, 90.0, 0.0, t) * kDegToRad;
+}
+
+void load_route(Reader& rd, const toml::table& root, RouteSpec& r) {
+  const toml::table* t = rd.table(root, "route", true);
+  if (t == nullptr) return;
+  const toml::node* wn = get(t, "waypoints_m");
+  if (wn == nullptr) {
+    rd.fail(ScenarioStatus::kMissingKey, "route.waypoints_m", t, "required key is missing");
+    return;
+  }
+  const toml::array* wa = wn->as_array();
+  if (wa == nullptr) {
+    rd.fail(ScenarioStatus::kWrongType, "route.waypoints_m", wn,
+            "expected an array of [x_m, y_m] pairs");
+    return;
+  }
+  if (wa->size() < 2 || wa->size() > 64) {
+    rd.fail(ScenarioStatus::kOutOfRange, "route.waypoints_m", wn,
+            "needs 2 to 64 waypoints, got " + std::to_string(wa->size()));
+    return;
+  }
+  for (std::size_t i = 0; i < wa->size() && rd.ok(); ++i) {
+    const std::string key = "route.waypoints_m[" + std::to_string(i) + "]";
+    const toml::array* p = (*wa)[i].as_array();
+    if (p == nullptr || p->size() != 2) {
+      rd.fail(ScenarioStatus::kWrongType, key, &(*wa)[i], "expected a pair [x_m, y_m]");
+      return;
+    }
+    Waypoint w;
+    w.x_m = rd.number(p->get(0), key + "[0]", -1e5, 1e5, std::nullopt, p);
+    w.y_m = rd.number(p->get(1), key + "[1]", -1e5, 1e5, std::nullopt, p);
+    if (!r.waypoints.empty() && rd.ok()) {
+      const Waypoint& q = r.waypoints.back();
+      if (std::hypot(w.x_m - q.x_m, w.y_m - q.y_m) < 1.0) {
+        rd.fail(ScenarioStatus::kOutOfRange, key, p,
+                "waypoint closer than 1 m to the previous one");
+      }
+    }
+    r.waypoints.push_back(w);
+  }
+  r.datum_lat_deg =
+      rd.number(get(t, "datum_lat_deg"), "route.datum_lat_deg", -85.0, 85.0, std::nullopt, t);
+  r.datum_lon_deg =
+      rd.number(get(t, "datum_lon_deg"), "route.datum_lon_deg", -180.0, 180.0, std::nullopt, t);
+  r.acceptance_radius_m =
+      rd.number(get(t, "acceptance_radius_m"), "route.acceptance_radius_m", 0.5, 50.0, 3.0, t);
+}
+
+void load_obstacles(Reader& rd, const toml::table& root, std::vector<ObstacleSpec>& obs) {
+  const toml::array* a = rd.table_array(root, "obstacle");
+  if (a == nullptr) return;
+  if (a->size() > 16) {
+    rd.fail(ScenarioStatus::kOutOfRange, "obstacle", a, "at most 16 obstacles");
+    return;
+  }
+  for (std::size_t i = 0; i < a->size() && rd.ok(); ++i) {
+    const toml::table* t = (*a)[i].as_table();
+    const std::string k = "obstacle[" + std::to_string(i) + "].";
+    ObstacleSpec o;
+    o.x_m = rd.number(get(t, "x_m"), k + "x_m", -1e5, 1e5, std::nullopt, t);
+    o.y_m = rd.number(get(t, "y_m"), k + "y_m", -1e5, 1e5, std::nullopt, t);
+    o.diameter_m = rd.number(get(t, "diameter_m"), k + "diameter_m", 0.01, 500.0, std::nullopt, t);
+    o.safety_factor =
+        rd.number(get(t, "safety_factor"), k + "safety_factor", 1.0, 50.0, std::nullopt, t);
+    o.eta = rd.number(get(t, "eta"), k + "eta", 0.0, 1e6, std::nullopt, t);
+    o.xi = rd.number(get(t, "xi"), k + "xi", 0.0, 10.0, std::nullopt, t);
+    o.vx_mps = rd.number(get(t, "vx_mps"), k + "vx_mps", -10.0, 10.0, 0.0, t);
+    o.vy_mps = rd.number(get(t, "vy_mps"), k + "vy_mps", -10.0, 10.0, 0.0, t);
+    obs.push_back(o);
+  }
+}
+
+void load_environment(Reader& rd, const toml::table& root, EnvironmentSpec& e) {
+  const toml::table* t = rd.table(root, "environment", false);
+  const std::string k = "environment.";
+  e.current_mps = rd.number(get(t, "current_mps"), k + "current_mps", 0.0, 3.0, 0.0, t);
+  e.current_to_rad =
+      rd.number(get(t, "current_to_deg"), k + "current_to_deg", 0.0, 360.0, 0.0, t) * kDegToRad;
+  e.heading_noise_rad =
+      rd.number(get(t, "heading_noise_deg"), k + "heading_noise_deg", 0.0, 20.0, 0.0, t) *
+      kDegToRad;
+  e.rate_noise_radps =
+      rd.number(get(t, "rate_noise_dps"), k + "rate_noise_dps", 0.0, 20.0, 0.0, t) * kDegToRad;
+  e.position_noise_m =
+      rd.number(get(t, "position_noise_m"), k + "position_noise_m", 0.0, 20.0, 0.0, t);
+  e.wave_yaw_rate_radps =
+      rd.number(get(t, "wave_yaw_rate_dps"), k + "wave_yaw_rate_dps", 0.0, 30.0, 0.0, t) *
+      kDegToRad;
+  e.wave_correlation_s =
+      rd.number(get(t, "wave_correlation_s"), k + "wave_correlation_s", 0.05, 60.0, 2.0, t);
+  e.sensor_latency_s =
+      rd.number(get(t, "sensor_latency_s"), k + "sensor_latency_s", 0.0, 1.0, 0.0, t);
+  e.obstacle_range_m =
+      rd.number(get(t, "obstacle_range_m"), k + "obstacle_range_m", 1.0, 1000.0, 60.0, t);
+}
+
+void load_faults(Reader& rd, const toml::table& root, double duration_s,
+                 std::vector<FaultSpec>& faults) {
+  const toml::array* a = rd.table_array(root, "fault");
+  if (a == nullptr) return;
+  for (std::size_t i = 0; i < a->size() && rd.ok(); ++i) {
+    const toml::table* t = (*a)[i].as_table();
+    const std::string k = "fault[" + std::to_string(i) + "].";
+    FaultSpec f;
+    const std::string kind = rd.string(get(t, "kind"), k + "kind", std::nullopt, t);
+    if (!rd.ok()) return;
+    bool found = false;
+    for (std::size_t j = 0; j < kFaultKinds; ++j) {
+      const auto fk = static_cast<FaultKind>(j);
+      if (kind == to_string(fk)) {
+        f.kind = fk;
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string accepted;
+      for (std::size_t j = 0; j < kFaultKinds; ++j) {
+        accepted += (j ? ", " : "") + std::string(to_string(static_cast<FaultKind>(j)));
+      }
+      rd.fail(ScenarioStatus::kUnknownValue, k + "kind", get(t, "kind"),
+              "unknown fault kind \"" + kind + "\" (accepted: " + accepted + ")");
+      return;
+    }
+    f.start_s = rd.number(get(t, "start_s"), k + "start_s", 0.0, duration_s, std::nullopt, t);
+    f.end_s = rd.number(get(t, "end_s"), k + "end_s", 0.0, 1e6, std::nullopt, t);
+    if (rd.ok() && f.end_s <= f.start_s) {
+      rd.fail(ScenarioStatus::kOutOfRange, k + "end_s", get(t, "end_s"),
+              "end_s must be greater than start_s");
+    }
+    faults.push_back(f);
+  }
+}
+
+}  // namespace
+
+ScenarioStatus load_scenario_from_string(const std::string& text, const std::string& source_name,
+                                         Scenario& out, ScenarioError& err) {
+  err = ScenarioError{};
+  out = Scenario{};
+  out.path = source_name;
+  Reader rd(source_name, err);
+  toml::parse_result parsed = toml::parse(text, source_name);
+  if (!parsed) {
+    const auto& e = parsed.error();
+    err.status = ScenarioStatus::kParseError;
+    err.key = "";
+    std::ostringstream m;
+    m << source_name << ':' << e.source().begin.line << ": not valid TOML: " << e.description();
+    err.message = m.str();
+    return err.status;
+  }
+  const toml::table& root = parsed.table();
+  out.name = rd.string(root.get("name"), "name", std::nullopt, &root);
+  if (rd.ok() && out.name.empty()) {
+    rd.fail(ScenarioStatus::kOutOfRange, "name", root.get("name"), "must not be empty");
+  }
+  out.duration_s =
+      rd.number(root.get("duration_s"), "duration_s", 0.1, 3600.0, std::nullopt, &root);
+  out.seed = static_cast<std::uint64_t>(
+      rd.number(root.get("seed"), "seed", 0.0, 4294967295.0, 1.0, &root));
+  load_vessel(rd, root, out.vessel);
+  load_start(rd, root, out.start);
+  load_route(rd, root, out.route);
+  load_obstacles(rd, root, out.obstacles);
+  load_environment(rd, root, out.environment);
+  load_faults(rd, root, out.duration_s, out.faults);
+  if (rd.ok()) {
+    if (const toml::node* c = root.get("controller"); c != nullptr && !c->is_table()) {
+      rd.fail(ScenarioStatus::kWrongType, "controller", c, "expected a table");
+    }
+  }
+  return err.status;
+}
+
+ScenarioStatus load_scenario(const std::string& path, Scenario& out, ScenarioError& err) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    err = ScenarioError{};
+    err.status = ScenarioStatus::kFileError;
+    err.message = path + ": cannot open the scenario file";
+    return err.status;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_scenario_from_string(ss.str(), path, out, err);
+}
+
+}  // namespace usv::sim

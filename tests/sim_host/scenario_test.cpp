@@ -1,0 +1,183 @@
+// Scenario files: every shipped file loads; bad files give clear errors naming file/key.
+#include "usv/sim/scenario.hpp"
+
+#include <dirent.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "usv/control/angles.hpp"
+
+namespace usv::sim {
+namespace {
+
+std::vector<std::string> shipped() {
+  std::vector<std::string> out;
+  DIR* d = opendir(USV_SCENARIO_DIR);
+  if (d == nullptr) return out;
+  while (dirent* e = readdir(d)) {
+    const std::string n = e->d_name;
+    if (n.size() > 5 && n.substr(n.size() - 5) == ".toml") out.push_back(n);
+  }
+  closedir(d);
+  return out;
+}
+
+TEST(Scenario, EveryShippedFileLoads) {
+  const auto files = shipped();
+  ASSERT_GE(files.size(), 15u);
+  for (const std::string& f : files) {
+    Scenario sc;
+    ScenarioError err;
+    const std::string path = std::string(USV_SCENARIO_DIR) + "/" + f;
+    EXPECT_EQ(load_scenario(path, sc, err), ScenarioStatus::kOk) << err.message;
+    EXPECT_EQ(sc.name + ".toml", f) << "name must match the file name";
+  }
+}
+
+TEST(Scenario, PaperScenarioTwoTranslatedOnce) {
+  Scenario sc;
+  ScenarioError err;
+  ASSERT_EQ(load_scenario(std::string(USV_SCENARIO_DIR) + "/paper-2-single-obstacle.toml", sc, err),
+            ScenarioStatus::kOk)
+      << err.message;
+  // The paper's start heading 90 deg (CCW from X) is compass 0; its path heading 45 deg
+  // is compass 45 deg: check both against the one conversion function.
+  EXPECT_NEAR(sc.start.heading_rad, control::compass_from_paper_rad(control::deg_to_rad(90.0)),
+              1e-12);
+  const auto& w = sc.route.waypoints;
+  const double course = std::atan2(w[1].x_m - w[0].x_m, w[1].y_m - w[0].y_m);
+  EXPECT_NEAR(course, control::compass_from_paper_rad(control::deg_to_rad(45.0)), 1e-12);
+  ASSERT_EQ(sc.obstacles.size(), 1u);
+  EXPECT_DOUBLE_EQ(sc.obstacles[0].diameter_m, 5.0);
+  EXPECT_DOUBLE_EQ(sc.obstacles[0].safety_factor, 8.0);
+}
+
+const char* kGood = R"(
+name = "t"
+duration_s = 10.0
+seed = 3
+[vessel]
+K = 0.6463
+T = 1.0674
+speed_mps = 2.0
+[start]
+x_m = 0.0
+y_m = 0.0
+heading_deg = 45.0
+[route]
+waypoints_m = [[0.0, 0.0], [10.0, 10.0]]
+datum_lat_deg = 30.0
+datum_lon_deg = 120.0
+[controller]
+Np = 60
+extra_key_is_fine = 1
+)";
+
+TEST(Scenario, MinimalFileGivesDefaults) {
+  Scenario sc;
+  ScenarioError err;
+  ASSERT_EQ(load_scenario_from_string(kGood, "mem.toml", sc, err), ScenarioStatus::kOk)
+      << err.message;
+  EXPECT_EQ(sc.seed, 3u);
+  EXPECT_EQ(sc.vessel.model, PlantModel::kNomoto1);
+  EXPECT_NEAR(sc.vessel.rudder_limit_rad, control::deg_to_rad(30.0), 1e-12);
+  EXPECT_TRUE(sc.faults.empty());
+  EXPECT_TRUE(sc.obstacles.empty());
+}
+
+struct BadCase {
+  const char* what;
+  std::string from;  // text replaced in kGood ...
+  std::string to;    // ... by this
+  ScenarioStatus status;
+  const char* key;
+  const char* message_part;
+};
+
+std::string patched(const BadCase& c) {
+  std::string s = kGood;
+  const auto pos = s.find(c.from);
+  EXPECT_NE(pos, std::string::npos) << c.what;
+  if (pos != std::string::npos) s.replace(pos, c.from.size(), c.to);
+  return s;
+}
+
+TEST(Scenario, BadFilesGiveClearErrors) {
+  const std::vector<BadCase> cases = {
+      {"missing name", "name = \"t\"\n", "", ScenarioStatus::kMissingKey, "name", "missing"},
+      {"missing duration", "duration_s = 10.0\n", "", ScenarioStatus::kMissingKey, "duration_s",
+       "missing"},
+      {"missing vessel.K", "K = 0.6463\n", "", ScenarioStatus::kMissingKey, "vessel.K", "missing"},
+      {"missing [start]", "[start]\nx_m = 0.0\ny_m = 0.0\nheading_deg = 45.0\n", "",
+       ScenarioStatus::kMissingKey, "start", "missing"},
+      {"missing waypoints", "waypoints_m = [[0.0, 0.0], [10.0, 10.0]]\n", "",
+       ScenarioStatus::kMissingKey, "route.waypoints_m", "missing"},
+      {"missing datum", "datum_lat_deg = 30.0\n", "", ScenarioStatus::kMissingKey,
+       "route.datum_lat_deg", "missing"},
+      {"negative K", "K = 0.6463", "K = -1.0", ScenarioStatus::kOutOfRange, "vessel.K",
+       "[0.01, 10]"},
+      {"speed too high", "speed_mps = 2.0", "speed_mps = 9.0", ScenarioStatus::kOutOfRange,
+       "vessel.speed_mps", "out of range"},
+      {"heading as string", "heading_deg = 45.0", "heading_deg = \"north\"",
+       ScenarioStatus::kWrongType, "start.heading_deg", "expected a number"},
+      {"nan", "T = 1.0674", "T = nan", ScenarioStatus::kOutOfRange, "vessel.T", "out of range"},
+      {"one waypoint", "[[0.0, 0.0], [10.0, 10.0]]", "[[0.0, 0.0]]", ScenarioStatus::kOutOfRange,
+       "route.waypoints_m", "2 to 64"},
+      {"waypoint not a pair", "[[0.0, 0.0], [10.0, 10.0]]", "[[0.0, 0.0], [10.0]]",
+       ScenarioStatus::kWrongType, "route.waypoints_m[1]", "pair"},
+      {"unknown model", "speed_mps = 2.0", "speed_mps = 2.0\nmodel = \"nomoto3\"",
+       ScenarioStatus::kUnknownValue, "vessel.model", "nomoto3"},
+      {"unknown fault kind", "[controller]",
+       "[[fault]]\nkind = \"gps_spoof\"\nstart_s = 1.0\nend_s = 2.0\n[controller]",
+       ScenarioStatus::kUnknownValue, "fault[0].kind", "heading_stop"},
+      {"fault end before start", "[controller]",
+       "[[fault]]\nkind = \"heading_stop\"\nstart_s = 5.0\nend_s = 2.0\n[controller]",
+       ScenarioStatus::kOutOfRange, "fault[0].end_s", "greater"},
+      {"fault missing start", "[controller]",
+       "[[fault]]\nkind = \"rudder_jam\"\nend_s = 2.0\n[controller]", ScenarioStatus::kMissingKey,
+       "fault[0].start_s", "missing"},
+      {"obstacle zero diameter", "[controller]",
+       "[[obstacle]]\nx_m = 1.0\ny_m = 1.0\ndiameter_m = 0.0\nsafety_factor = 5.0\neta = 1.0\n"
+       "xi = 0.001\n[controller]",
+       ScenarioStatus::kOutOfRange, "obstacle[0].diameter_m", "out of range"},
+      {"obstacle missing eta", "[controller]",
+       "[[obstacle]]\nx_m = 1.0\ny_m = 1.0\ndiameter_m = 2.0\nsafety_factor = 5.0\nxi = 0.001\n"
+       "[controller]",
+       ScenarioStatus::kMissingKey, "obstacle[0].eta", "missing"},
+      {"negative noise", "[controller]", "[environment]\nheading_noise_deg = -1.0\n[controller]",
+       ScenarioStatus::kOutOfRange, "environment.heading_noise_deg", "out of range"},
+      {"not TOML", "duration_s = 10.0", "duration_s = = 10.0", ScenarioStatus::kParseError, "",
+       "not valid TOML"},
+  };
+  for (const BadCase& c : cases) {
+    Scenario sc;
+    ScenarioError err;
+    const ScenarioStatus s = load_scenario_from_string(patched(c), "bad.toml", sc, err);
+    EXPECT_EQ(s, c.status) << c.what << ": " << err.message;
+    EXPECT_EQ(err.key, c.key) << c.what;
+    EXPECT_NE(err.message.find("bad.toml"), std::string::npos) << c.what << ": " << err.message;
+    EXPECT_NE(err.message.find(c.key), std::string::npos) << c.what << ": " << err.message;
+    EXPECT_NE(err.message.find(c.message_part), std::string::npos) << c.what << ": " << err.message;
+  }
+}
+
+TEST(Scenario, ErrorCarriesTheLine) {
+  Scenario sc;
+  ScenarioError err;
+  std::string s = kGood;
+  s.replace(s.find("K = 0.6463"), 10, "K = 99.0");
+  ASSERT_EQ(load_scenario_from_string(s, "f.toml", sc, err), ScenarioStatus::kOutOfRange);
+  EXPECT_NE(err.message.find("f.toml:6: vessel.K"), std::string::npos) << err.message;
+}
+
+TEST(Scenario, MissingFile) {
+  Scenario sc;
+  ScenarioError err;
+  EXPECT_EQ(load_scenario("/nonexistent/x.toml", sc, err), ScenarioStatus::kFileError);
+  EXPECT_NE(err.message.find("/nonexistent/x.toml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace usv::sim
