@@ -1,0 +1,300 @@
+#include "usv/n2k/messages.hpp"
+
+#include <array>
+
+#include "fields.hpp"
+
+namespace usv::n2k {
+namespace {
+using detail::get_bits;
+using detail::put_bits;
+using detail::Scaled;
+
+constexpr double kAngleScale = 1.0e4;      // 1e-4 rad per bit
+constexpr std::int64_t kTwoPiRaw = 62832;  // 2*pi rounded to 1e-4 rad
+constexpr std::int64_t kPiRaw = 31416;
+constexpr std::int64_t kRudderRaw = 15708;    // pi/2
+constexpr double kRateScale = 32.0e6;         // 3.125e-8 rad/s per bit
+constexpr std::int64_t kRateRaw = 100530965;  // pi rad/s
+constexpr double kLatLonScale = 1.0e7;
+
+constexpr Scaled kHeadingF{8, 16, false, kAngleScale, 0, kTwoPiRaw};
+constexpr Scaled kDeviationF{24, 16, true, kAngleScale, -kPiRaw, kPiRaw};
+constexpr Scaled kVariationF{40, 16, true, kAngleScale, -kPiRaw, kPiRaw};
+constexpr Scaled kRateF{8, 32, true, kRateScale, -kRateRaw, kRateRaw};
+constexpr Scaled kAngleOrderF{16, 16, true, kAngleScale, -kRudderRaw, kRudderRaw};
+constexpr Scaled kPositionF{32, 16, true, kAngleScale, -kRudderRaw, kRudderRaw};
+constexpr Scaled kLatF{0, 32, true, kLatLonScale, -900000000, 900000000};
+constexpr Scaled kLonF{32, 32, true, kLatLonScale, -1800000000, 1800000000};
+constexpr Scaled kCogF{16, 16, false, kAngleScale, 0, kTwoPiRaw};
+constexpr Scaled kSogF{32, 16, false, 100.0, 0, 0xFFFC};
+constexpr Scaled kXteF{16, 32, true, 100.0, -2147483647 - 1, 0x7FFFFFFC};
+
+using Payload = std::array<std::uint8_t, 8>;
+
+Payload ones() noexcept {
+  Payload p;
+  p.fill(0xFF);
+  return p;
+}
+
+template <typename T>
+std::optional<std::uint8_t> narrow_u8(const std::optional<T>& v) noexcept {
+  if (!v) return std::nullopt;
+  return static_cast<std::uint8_t>(*v);
+}
+
+EncodeStatus put_scaled(Payload& p, const Scaled& f, const std::optional<double>& v) noexcept {
+  std::uint64_t bits = 0;
+  USV_N2K_TRY_ENC(detail::to_raw(f, v, bits));
+  put_bits(p.data(), f.off, f.len, bits);
+  return EncodeStatus::kOk;
+}
+
+template <typename T>
+EncodeStatus put_uint(Payload& p, unsigned off, unsigned len, const std::optional<T>& v) noexcept {
+  std::uint64_t bits = 0;
+  USV_N2K_TRY_ENC(detail::uint_to_raw(v, len, bits));
+  put_bits(p.data(), off, len, bits);
+  return EncodeStatus::kOk;
+}
+
+template <typename E>
+EncodeStatus put_enum(Payload& p, unsigned off, unsigned len, unsigned defined,
+                      const std::optional<E>& v) noexcept {
+  std::uint64_t bits = 0;
+  USV_N2K_TRY_ENC(detail::enum_to_raw(v, len, defined, bits));
+  put_bits(p.data(), off, len, bits);
+  return EncodeStatus::kOk;
+}
+
+DecodeStatus get_u8(const std::uint8_t* d, unsigned off,
+                    std::optional<std::uint8_t>& out) noexcept {
+  std::optional<std::uint64_t> v;
+  const DecodeStatus s = detail::read_uint(d, off, 8, v);
+  out = narrow_u8(v);
+  return s;
+}
+
+EncodeStatus finish(Pgn pgn, std::uint8_t prio, std::uint8_t source, const Payload& p,
+                    hal::CanFrame& out) noexcept {
+  return detail::finish_frame(pgn, prio, source, kGlobalAddress, p.data(), 8, false, out);
+}
+}  // namespace
+
+// --- 127250 -------------------------------------------------------------------------
+EncodeStatus encode(const VesselHeading& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
+  USV_N2K_TRY_ENC(put_scaled(p, kHeadingF, m.heading_rad));
+  USV_N2K_TRY_ENC(put_scaled(p, kDeviationF, m.deviation_rad));
+  USV_N2K_TRY_ENC(put_scaled(p, kVariationF, m.variation_rad));
+  USV_N2K_TRY_ENC(put_enum(p, 56, 2, 2, m.reference));
+  return finish(pgn::kVesselHeading, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, VesselHeading& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kVesselHeading, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, get_u8(d, 0, out.sid));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kHeadingF, out.heading_rad));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kDeviationF, out.deviation_rad));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kVariationF, out.variation_rad));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 56, 2, 2, out.reference, 2));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 127251 -------------------------------------------------------------------------
+EncodeStatus encode(const RateOfTurn& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
+  USV_N2K_TRY_ENC(put_scaled(p, kRateF, m.rate_radps));
+  return finish(pgn::kRateOfTurn, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, RateOfTurn& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kRateOfTurn, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, get_u8(d, 0, out.sid));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kRateF, out.rate_radps));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 127245 -------------------------------------------------------------------------
+EncodeStatus encode(const Rudder& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.instance));
+  USV_N2K_TRY_ENC(put_enum(p, 8, 3, 3, m.direction_order));
+  USV_N2K_TRY_ENC(put_scaled(p, kAngleOrderF, m.angle_order_rad));
+  USV_N2K_TRY_ENC(put_scaled(p, kPositionF, m.position_rad));
+  return finish(pgn::kRudder, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, Rudder& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kRudder, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, get_u8(d, 0, out.instance));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 8, 3, 3, out.direction_order));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kAngleOrderF, out.angle_order_rad));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kPositionF, out.position_rad));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 129025 -------------------------------------------------------------------------
+EncodeStatus encode(const PositionRapid& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_scaled(p, kLatF, m.latitude_deg));
+  USV_N2K_TRY_ENC(put_scaled(p, kLonF, m.longitude_deg));
+  return finish(pgn::kPositionRapid, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, PositionRapid& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kPositionRapid, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kLatF, out.latitude_deg));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kLonF, out.longitude_deg));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 129026 -------------------------------------------------------------------------
+EncodeStatus encode(const CogSogRapid& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
+  USV_N2K_TRY_ENC(put_enum(p, 8, 2, 2, m.cog_reference));
+  USV_N2K_TRY_ENC(put_scaled(p, kCogF, m.cog_rad));
+  USV_N2K_TRY_ENC(put_scaled(p, kSogF, m.sog_mps));
+  return finish(pgn::kCogSogRapid, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, CogSogRapid& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kCogSogRapid, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, get_u8(d, 0, out.sid));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 8, 2, 2, out.cog_reference, 2));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kCogF, out.cog_rad));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kSogF, out.sog_mps));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 129283 -------------------------------------------------------------------------
+EncodeStatus encode(const CrossTrackError& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
+  USV_N2K_TRY_ENC(put_enum(p, 8, 4, 5, m.mode));
+  std::optional<std::uint8_t> term;
+  if (m.navigation_terminated) term = *m.navigation_terminated ? 1 : 0;
+  USV_N2K_TRY_ENC(put_enum(p, 14, 2, 2, term));
+  USV_N2K_TRY_ENC(put_scaled(p, kXteF, m.xte_m));
+  return finish(pgn::kCrossTrackError, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, CrossTrackError& out,
+                    DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kCrossTrackError, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, get_u8(d, 0, out.sid));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 8, 4, 5, out.mode));
+  std::optional<std::uint8_t> term;
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 14, 2, 2, term, 2));
+  out.navigation_terminated.reset();
+  if (term) out.navigation_terminated = (*term == 1);
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kXteF, out.xte_m));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 126993 -------------------------------------------------------------------------
+EncodeStatus encode(const Heartbeat& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_uint(p, 0, 16, m.interval_ms));
+  USV_N2K_TRY_ENC(put_uint(p, 16, 8, m.sequence_counter));
+  USV_N2K_TRY_ENC(put_enum(p, 24, 2, 3, m.can1_state));
+  USV_N2K_TRY_ENC(put_enum(p, 26, 2, 3, m.can2_state));
+  USV_N2K_TRY_ENC(put_enum(p, 28, 2, 2, m.equipment_status));
+  return finish(pgn::kHeartbeat, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, Heartbeat& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kHeartbeat, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  std::optional<std::uint64_t> interval;
+  USV_N2K_TRY_DEC(diag, detail::read_uint(d, 0, 16, interval));
+  out.interval_ms.reset();
+  if (interval) out.interval_ms = static_cast<std::uint16_t>(*interval);
+  USV_N2K_TRY_DEC(diag, get_u8(d, 16, out.sequence_counter));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 24, 2, 3, out.can1_state));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 26, 2, 3, out.can2_state));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 28, 2, 2, out.equipment_status));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 60928 --------------------------------------------------------------------------
+std::uint64_t name_of(const AddressClaim& c) noexcept {
+  std::uint64_t n = 0;
+  n |= std::uint64_t{c.unique_number} & detail::all_ones(21);
+  n |= (std::uint64_t{c.manufacturer_code} & detail::all_ones(11)) << 21;
+  n |= (std::uint64_t{c.device_instance_lower} & detail::all_ones(3)) << 32;
+  n |= (std::uint64_t{c.device_instance_upper} & detail::all_ones(5)) << 35;
+  n |= std::uint64_t{c.device_function} << 40;
+  // bit 48: spare, 0
+  n |= (std::uint64_t{c.device_class} & detail::all_ones(7)) << 49;
+  n |= (std::uint64_t{c.system_instance} & detail::all_ones(4)) << 56;
+  n |= (std::uint64_t{c.industry_group} & detail::all_ones(3)) << 60;
+  n |= std::uint64_t{c.arbitrary_address_capable ? 1u : 0u} << 63;
+  return n;
+}
+
+EncodeStatus encode(const AddressClaim& m, std::uint8_t source, std::uint8_t destination,
+                    hal::CanFrame& out, std::uint8_t prio) noexcept {
+  if (m.unique_number > detail::all_ones(21) || m.manufacturer_code > detail::all_ones(11) ||
+      m.device_instance_lower > 7 || m.device_instance_upper > 31 || m.device_class > 127 ||
+      m.system_instance > 15 || m.industry_group > 7) {
+    return EncodeStatus::kOutOfRange;
+  }
+  const std::uint64_t n = name_of(m);
+  Payload p{};
+  for (unsigned i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(n >> (8 * i));
+  return detail::finish_frame(pgn::kIsoAddressClaim, prio, source, destination, p.data(), 8, true,
+                              out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, AddressClaim& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kIsoAddressClaim, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  out.unique_number = static_cast<std::uint32_t>(get_bits(d, 0, 21));
+  out.manufacturer_code = static_cast<std::uint16_t>(get_bits(d, 21, 11));
+  out.device_instance_lower = static_cast<std::uint8_t>(get_bits(d, 32, 3));
+  out.device_instance_upper = static_cast<std::uint8_t>(get_bits(d, 35, 5));
+  out.device_function = static_cast<std::uint8_t>(get_bits(d, 40, 8));
+  out.device_class = static_cast<std::uint8_t>(get_bits(d, 49, 7));
+  out.system_instance = static_cast<std::uint8_t>(get_bits(d, 56, 4));
+  out.industry_group = static_cast<std::uint8_t>(get_bits(d, 60, 3));
+  out.arbitrary_address_capable = get_bits(d, 63, 1) != 0;
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 59904 --------------------------------------------------------------------------
+EncodeStatus encode(const IsoRequest& m, std::uint8_t source, std::uint8_t destination,
+                    hal::CanFrame& out, std::uint8_t prio) noexcept {
+  if (m.requested_pgn > 0x3FFFFu) return EncodeStatus::kOutOfRange;
+  const std::array<std::uint8_t, 3> p{static_cast<std::uint8_t>(m.requested_pgn),
+                                      static_cast<std::uint8_t>(m.requested_pgn >> 8),
+                                      static_cast<std::uint8_t>(m.requested_pgn >> 16)};
+  return detail::finish_frame(pgn::kIsoRequest, prio, source, destination, p.data(), 3, false, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, IsoRequest& out, DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kIsoRequest, 3, 8));
+  const auto v = static_cast<Pgn>(get_bits(f.data.data(), 0, 24));
+  if (v > 0x3FFFFu) return diag.count(DecodeStatus::kOutOfRange);
+  out.requested_pgn = v;
+  return diag.count(DecodeStatus::kOk);
+}
+
+}  // namespace usv::n2k
