@@ -1,0 +1,363 @@
+#pragma once
+// Risk-augmented MPC (paper eqs. 15-26, corrected as in docs/control.md).
+//
+// Prediction over Np steps, Nc free moves (the last one held to the end of the horizon):
+//   Y = F x0 + Phi U + T P + g d           (Y: outputs y(1..Np), 3 per step)
+//   J = Y' Q Y + U' R U (+ P' H P, constant: P is not a decision variable)
+//     = 1/2 U' Hs U + f' U + const,  Hs = 2 (Phi' Q Phi + R I),  f = 2 Phi' Q (F x0 + T P + g d)
+// subject to, for every move k = 0..Nc-1,
+//   -umax <= u_k <= umax                                  (rudder amplitude)
+//   -rate Ts <= u_k - u_(k-1) <= rate Ts, u_(-1) = u_prev  (rudder rate; optional)
+//
+// The QP is solved by a dual active-set method (Goldfarb-Idnani) on the paper's dual
+// (multipliers >= 0, eqs. 24-26) with the Cholesky factor of Hs precomputed per speed:
+// finite termination, exact to rounding, warm-started from the previous tick's shifted
+// active set. Plain Hildreth (the paper's reference [40]) is kept as a selectable
+// reference method. Everything that does not change between ticks is computed in
+// configure(). solve(), predict() and explicit_control() never allocate.
+//
+// Storage: O(3 Np (Nc + 4) + Nc (Np + Nc) + (4 Nc)^2) scalars inside the object (about
+// 45 KB for <80,10> in double); keep instances static or as members, not on small stacks.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "usv/control/model.hpp"
+#include "usv/control/scalar.hpp"
+
+namespace usv::control {
+
+enum class OutputSelection : std::uint8_t {
+  kTrackOffset,  // y = [r, psi_bar, e - U_sum]: the risk state shifts the tracked path (default)
+  kPaperRUpsiE,  // y = [r, psi_bar, e]: the paper's reading; T = 0, risk cannot reach the rudder
+};
+
+struct MpcWeights {
+  Scalar q_r;    // weight on r per step
+  Scalar q_psi;  // weight on psi_bar per step
+  Scalar q_e;    // weight on e (or e - U_sum) per step
+  Scalar R;      // weight on every move u_k^2
+  Scalar H;      // weight on P' H P: reported in the cost, inert for U (P is fixed)
+  Scalar q_terminal_scale = Scalar(1);  // multiplies the three weights of the last step
+};
+
+struct MpcLimits {
+  Scalar rudder_limit_rad;         // amplitude bound on every move (> 0)
+  Scalar rudder_rate_limit_radps;  // rate bound; <= 0 means no rate constraint
+};
+
+enum class SolverMethod : std::uint8_t {
+  kDualActiveSet,  // Goldfarb-Idnani dual active set (default)
+  kHildreth,       // plain Hildreth coordinate ascent on the dual (reference, slow)
+};
+
+struct MpcSettings {
+  SolverMethod method = SolverMethod::kDualActiveSet;
+  // Active-set changes (adds + drops) before the fallback; <= 0 selects the default
+  // kDefaultIterationCap(Nc) (see docs/control.md for why it is never reached in tests).
+  int max_iterations = 0;
+  int hildreth_max_sweeps = 2000;
+  bool warm_start = true;
+  Scalar speed_step_mps = Scalar(0.1);  // update_speed() recomputes beyond this change
+  Scalar kkt_tol = kScalarIsFloat ? Scalar(2e-4) : Scalar(1e-9);         // certificate
+  Scalar primal_tol_rad = kScalarIsFloat ? Scalar(2e-5) : Scalar(1e-9);  // certificate
+};
+
+enum class MpcStatus : std::uint8_t {
+  kOk,
+  kModelInvalid,     // see model_status()
+  kWeightsInvalid,   // a weight negative / non-finite, or R <= 0 with Q = 0
+  kLimitsInvalid,    // rudder limit <= 0 or non-finite, rate non-finite
+  kSettingsInvalid,  // non-positive step, tolerance, or sweeps
+  kHessianNotPositiveDefinite,
+  kNotConfigured,
+  kSpeedInvalid,  // non-finite speed given to update_speed (configuration kept)
+  kSpeedClamped,  // speed outside [0.3, 5] m/s: configured at the nearest bound
+};
+
+enum class SolveStatus : std::uint8_t {
+  kOptimal,               // the QP optimum (see certified for the certificate)
+  kIterationCapFallback,  // cap hit: u0 is a feasible fallback (fallback = true)
+  kInvalidInput,          // non-finite input: u0 holds the (clamped) previous rudder or 0
+  kNotConfigured,         // configure() never succeeded: u0 = 0
+};
+
+[[nodiscard]] const char* to_string(OutputSelection s) noexcept;
+[[nodiscard]] const char* to_string(MpcStatus s) noexcept;
+[[nodiscard]] const char* to_string(SolveStatus s) noexcept;
+
+template <int Np>
+struct MpcInput {
+  StateVec x0 = StateVec::Zero();
+  Eigen::Matrix<Scalar, Np, 1> risk = Eigen::Matrix<Scalar, Np, 1>::Zero();  // p_0..p_(Np-1)
+  Scalar drift_mps = Scalar(0);
+  Scalar u_prev_rad = Scalar(0);  // measured or last commanded rudder (rate bound only)
+};
+
+// Number of one-sided constraints: 2 amplitude bounds per move, 2 rate bounds per move
+// after the first (the first move's rate bound is folded into its amplitude box).
+constexpr int mpc_num_constraints(int nc) { return 4 * nc - 2; }
+
+template <int Nc>
+struct MpcSolution {
+  Eigen::Matrix<Scalar, Nc, 1> U = Eigen::Matrix<Scalar, Nc, 1>::Zero();
+  Scalar u0_rad = Scalar(0);  // always finite, within the amplitude and rate bounds
+  SolveStatus status = SolveStatus::kNotConfigured;
+  int iterations = 0;                   // active-set changes (or Hildreth sweeps)
+  Scalar kkt_residual = Scalar(0);      // relative, see docs/control.md
+  Scalar primal_violation = Scalar(0);  // rad, max bound violation of U
+  bool certified = false;               // both above below MpcSettings tolerances
+  bool fallback = false;                // u0 is not the QP optimum (cap hit or invalid input)
+  bool u_prev_clamped = false;          // u_prev was outside the amplitude bound and was clamped
+  int active_count = 0;
+  // Multipliers of the one-sided constraints, ordered: for k = 0..Nc-1 (u_k >= lb_k,
+  // u_k <= ub_k), then for k = 1..Nc-1 (u_k - u_(k-1) >= -rate Ts, <= rate Ts).
+  Eigen::Matrix<Scalar, mpc_num_constraints(Nc), 1> multipliers =
+      Eigen::Matrix<Scalar, mpc_num_constraints(Nc), 1>::Zero();
+  Scalar u0_unconstrained_rad = Scalar(0);  // the explicit-gain move, for comparison
+};
+
+// Non-fatal faults and events; counters only grow.
+struct MpcDiagnostics {
+  std::uint32_t solves = 0;
+  std::uint32_t cap_fallbacks = 0;
+  std::uint32_t invalid_inputs = 0;
+  std::uint32_t not_configured_solves = 0;
+  std::uint32_t uncertified = 0;
+  std::uint32_t u_prev_clamped = 0;
+  std::uint32_t infeasible_detected = 0;  // cannot happen with u_prev clamped; counted anyway
+  std::uint32_t speed_recomputes = 0;
+  std::uint32_t speed_clamped = 0;
+  std::uint32_t speed_invalid = 0;
+  std::uint32_t configure_failures = 0;
+};
+
+// Default cap on active-set changes. Each full step adds one constraint and each partial
+// step drops one; the cold start from the unconstrained optimum with every bound active
+// needs about Nc adds, and the tests observe at most ~2 Nc changes (docs/control.md).
+constexpr int kDefaultIterationCap(int nc) { return 8 * nc + 16; }
+
+template <int Np, int Nc>
+class Mpc {
+  static_assert(Nc >= 1 && Np >= 1, "horizons must be positive");
+  static_assert(Nc <= Np, "the control horizon cannot exceed the prediction horizon");
+
+ public:
+  static constexpr int kNp = Np;
+  static constexpr int kNc = Nc;
+  static constexpr int kNY = kNy * Np;
+  static constexpr int kM = mpc_num_constraints(Nc);
+  static constexpr std::size_t kNcU = static_cast<std::size_t>(Nc);
+  static constexpr std::size_t kMU = static_cast<std::size_t>(kM);
+
+  using VecNc = Eigen::Matrix<Scalar, Nc, 1>;
+  using VecNp = Eigen::Matrix<Scalar, Np, 1>;
+  using MatNc = Eigen::Matrix<Scalar, Nc, Nc>;
+  using MatF = Eigen::Matrix<Scalar, kNY, kNx>;
+  using MatPhi = Eigen::Matrix<Scalar, kNY, Nc>;
+  using VecNY = Eigen::Matrix<Scalar, kNY, 1>;
+  using RowNY = Eigen::Matrix<Scalar, 1, kNY>;
+  using MatSp = Eigen::Matrix<Scalar, Nc, Np>;
+  using MatSx = Eigen::Matrix<Scalar, Nc, kNx>;
+  using MatM = Eigen::Matrix<Scalar, kM, kM>;
+  using VecM = Eigen::Matrix<Scalar, kM, 1>;
+  using StatePred = Eigen::Matrix<Scalar, kNx, Np>;
+  using Markov = Eigen::Matrix<Scalar, kNy, Np>;
+  using OutputMatrix = Eigen::Matrix<Scalar, kNy, kNx>;
+
+  Mpc() noexcept = default;
+
+  // Precomputes the discrete model, F, Phi, T (as its Markov parameters), g, the Hessian
+  // Hs, its Cholesky factor and inverse, the explicit gain row, the linear-term maps and
+  // the Hildreth dual matrix. Cost: O(Np^2 Nc + Np Nc^2 + Nc^3 + (4 Nc)^2 Nc) flops, e.g.
+  // ~0.3 Mflop for <80,10> (well under a millisecond); no heap. On failure the previous
+  // configuration (if any) is kept and the status says why.
+  [[nodiscard]] MpcStatus configure(
+      const ModelParams& params, const MpcWeights& weights, const MpcLimits& limits,
+      OutputSelection selection = OutputSelection::kTrackOffset) noexcept;
+  [[nodiscard]] MpcStatus configure(const ModelParams& params, const MpcWeights& weights,
+                                    const MpcLimits& limits, OutputSelection selection,
+                                    const MpcSettings& settings) noexcept;
+
+  // Follows the surge speed: when |speed - configured_speed| > settings.speed_step_mps the
+  // whole cache is recomputed for the new speed (cost of configure()). Speeds outside
+  // [0.3, 5] m/s are clamped to the range and reported (kSpeedClamped); a non-finite
+  // speed keeps the configuration and returns kSpeedInvalid. The gain in use is always
+  // the one for configured_speed_mps(); never another speed silently.
+  [[nodiscard]] MpcStatus update_speed(Scalar speed_mps, bool& recomputed) noexcept;
+
+  // Solves the constrained QP. Cost (dual active set): O(Nc (Np + Nc)) for the linear
+  // term plus O(Nc^2) per active-set change; at most max_iterations changes. Never
+  // allocates. Failure modes: see SolveStatus; u0_rad is always finite and within both
+  // bounds. Not reentrant (the warm-start memory lives in the object).
+  [[nodiscard]] SolveStatus solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noexcept;
+
+  // The unconstrained first move (eq. 20, first row): one dot product of length Np + 5.
+  // Not clamped. Returns 0 when not configured; NaN in gives NaN out.
+  [[nodiscard]] Scalar explicit_control(const MpcInput<Np>& in) const noexcept;
+
+  // States x(1..Np) of the discrete model for moves U (held after Nc), risk and drift.
+  // Cost: O(16 Np). No failure modes (garbage in, garbage out; zeros when not configured).
+  void predict(const StateVec& x0, const VecNc& U, const VecNp& risk, Scalar drift_mps,
+               StatePred& x_pred) const noexcept;
+
+  // Forgets the warm-start active set (e.g. after a mode change).
+  void reset_warm_start() noexcept { prev_q_ = 0; }
+
+  [[nodiscard]] bool configured() const noexcept { return configured_; }
+  [[nodiscard]] Scalar configured_speed_mps() const noexcept { return params_.speed_mps; }
+  [[nodiscard]] const ModelParams& model_params() const noexcept { return params_; }
+  [[nodiscard]] ModelStatus model_status() const noexcept { return model_status_; }
+  [[nodiscard]] const MpcWeights& weights() const noexcept { return weights_; }
+  [[nodiscard]] const MpcLimits& limits() const noexcept { return limits_; }
+  [[nodiscard]] const MpcSettings& settings() const noexcept { return settings_; }
+  [[nodiscard]] OutputSelection output_selection() const noexcept { return selection_; }
+  [[nodiscard]] const MpcDiagnostics& diagnostics() const noexcept { return diag_; }
+  [[nodiscard]] int iteration_cap() const noexcept { return cap_; }
+
+  [[nodiscard]] const DiscreteModel& discrete_model() const noexcept { return model_; }
+  [[nodiscard]] const OutputMatrix& output_matrix() const noexcept { return C_; }
+  [[nodiscard]] const MatF& F() const noexcept { return F_; }
+  [[nodiscard]] const MatPhi& Phi() const noexcept { return Phi_; }
+  // T is block Toeplitz (3 Np x Np); stored as its Markov parameters C Ad^m Dd.
+  [[nodiscard]] const Markov& T_markov() const noexcept { return cd_; }
+  [[nodiscard]] Scalar T_entry(int row, int col) const noexcept {
+    const int i = row / kNy;  // output step i+1
+    return (col <= i) ? cd_(row % kNy, i - col) : Scalar(0);
+  }
+  // Writes T into any Eigen matrix of size 3 Np x Np (e.g. a MatrixXd in tests).
+  template <typename Derived>
+  void fill_T(Eigen::MatrixBase<Derived>& out) const noexcept {
+    for (int r = 0; r < kNY; ++r)
+      for (int c = 0; c < Np; ++c) out(r, c) = T_entry(r, c);
+  }
+  [[nodiscard]] const VecNY& drift_column() const noexcept { return g_; }
+  [[nodiscard]] const VecNY& q_diagonal() const noexcept { return qdiag_; }
+  [[nodiscard]] const MatNc& hessian() const noexcept { return H_; }
+  [[nodiscard]] const MatNc& hessian_inverse() const noexcept { return Hinv_; }
+  // First row of (Phi'Q Phi + R)^-1 Phi'Q: u0 = -gain_row (F x0 + T P + g d).
+  [[nodiscard]] const RowNY& gain_row() const noexcept { return gain_row_; }
+  [[nodiscard]] const Row4& gain_x() const noexcept { return gain_x_; }
+  [[nodiscard]] const Eigen::Matrix<Scalar, 1, Np>& gain_risk() const noexcept { return gain_p_; }
+  [[nodiscard]] Scalar gain_drift() const noexcept { return gain_d_; }
+  // f = Sx x0 + Sp P + Sd d.
+  [[nodiscard]] const MatSx& linear_x() const noexcept { return Sx_; }
+  [[nodiscard]] const MatSp& linear_risk() const noexcept { return Sp_; }
+  [[nodiscard]] const VecNc& linear_drift() const noexcept { return Sd_; }
+  // Linear term f and the unconstrained optimum for an input. Cost O(Nc (Np + Nc)).
+  void linear_term(const MpcInput<Np>& in, VecNc& f) const noexcept {
+    f.noalias() = Sx_ * in.x0;
+    f.noalias() += Sp_ * in.risk;
+    f += Sd_ * in.drift_mps;
+  }
+  // Cost J (without the constant P'HP term) of moves U for an input. Cost O(Np (Nc + 4)).
+  [[nodiscard]] Scalar cost(const MpcInput<Np>& in, const VecNc& U) const noexcept;
+
+ private:
+  // --- constraints, j in [0, m): see MpcSolution::multipliers for the order ---
+  Scalar cdot(int j, const VecNc& v) const noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      return (j & 1) ? -v(k) : v(k);
+    }
+    const int k = ((j - 2 * Nc) >> 1) + 1;
+    const Scalar dv = v(k) - v(k - 1);
+    return (j & 1) ? -dv : dv;
+  }
+  Scalar cb(int j) const noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      if (k == 0) return (j & 1) ? -ub0_ : lb0_;
+      return -umax_;
+    }
+    return -dmax_;
+  }
+  void caxpy(int j, Scalar a, VecNc& v) const noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      v(k) += (j & 1) ? -a : a;
+      return;
+    }
+    const int k = ((j - 2 * Nc) >> 1) + 1;
+    const Scalar s = (j & 1) ? -a : a;
+    v(k) += s;
+    v(k - 1) -= s;
+  }
+  // d = J' n_j
+  void jtn(int j, const MatNc& J, VecNc& d) const noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      if (j & 1)
+        d = -J.row(k).transpose();
+      else
+        d = J.row(k).transpose();
+      return;
+    }
+    const int k = ((j - 2 * Nc) >> 1) + 1;
+    if (j & 1)
+      d = (J.row(k - 1) - J.row(k)).transpose();
+    else
+      d = (J.row(k) - J.row(k - 1)).transpose();
+  }
+  int num_constraints() const noexcept { return rate_on_ ? kM : 2 * Nc; }
+  Scalar primal_violation(const VecNc& U) const noexcept;
+  void make_feasible(VecNc& U) const noexcept;
+
+  bool solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
+  bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
+  void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry
+  void drop_constraint(int l) noexcept;
+  void shifted_guess(int& count, int* ids) const noexcept;
+  MpcStatus build(const ModelParams& params, const MpcWeights& weights, const MpcLimits& limits,
+                  OutputSelection selection, const MpcSettings& settings) noexcept;
+
+  bool configured_ = false;
+  ModelParams params_{};
+  ModelStatus model_status_ = ModelStatus::kOk;
+  MpcWeights weights_{};
+  MpcLimits limits_{};
+  MpcSettings settings_{};
+  OutputSelection selection_ = OutputSelection::kTrackOffset;
+  MpcDiagnostics diag_{};
+  int cap_ = kDefaultIterationCap(Nc);
+
+  DiscreteModel model_{};
+  OutputMatrix C_ = OutputMatrix::Zero();
+  MatF F_ = MatF::Zero();
+  MatPhi Phi_ = MatPhi::Zero();
+  Markov cd_ = Markov::Zero();  // C Ad^m D_risk, m = 0..Np-1
+  VecNY g_ = VecNY::Zero();
+  VecNY qdiag_ = VecNY::Zero();
+  MatNc H_ = MatNc::Zero();
+  MatNc Hinv_ = MatNc::Zero();
+  MatNc J0_ = MatNc::Zero();  // L^-T, Hs = L L'
+  RowNY gain_row_ = RowNY::Zero();
+  Row4 gain_x_ = Row4::Zero();
+  Eigen::Matrix<Scalar, 1, Np> gain_p_ = Eigen::Matrix<Scalar, 1, Np>::Zero();
+  Scalar gain_d_ = Scalar(0);
+  MatSx Sx_ = MatSx::Zero();
+  MatSp Sp_ = MatSp::Zero();
+  VecNc Sd_ = VecNc::Zero();
+  MatM P_ = MatM::Zero();  // Hildreth dual matrix n_i' Hs^-1 n_j
+  Scalar h_scale_ = Scalar(1);
+
+  // --- per-solve state ---
+  bool rate_on_ = false;
+  Scalar umax_ = Scalar(0), dmax_ = Scalar(0), lb0_ = Scalar(0), ub0_ = Scalar(0);
+  MatNc J_ = MatNc::Zero();
+  MatNc R_ = MatNc::Zero();
+  int q_ = 0;
+  int active_[kNcU] = {};
+  Scalar u_[kNcU + 1] = {};
+  VecM lambda_ = VecM::Zero();
+  // warm start memory (previous tick's active set)
+  int prev_q_ = 0;
+  int prev_active_[kNcU] = {};
+  VecM prev_lambda_ = VecM::Zero();
+};
+
+}  // namespace usv::control
+
+#include "usv/control/mpc_impl.hpp"

@@ -1,0 +1,630 @@
+#pragma once
+// Implementation of Mpc<Np, Nc> (included by mpc.hpp; do not include directly).
+#include <Eigen/Cholesky>
+
+namespace usv::control {
+
+namespace detail {
+template <typename Derived>
+inline bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+    if (!std::isfinite(m.derived().coeff(i))) return false;
+  return true;
+}
+}  // namespace detail
+
+template <int Np, int Nc>
+MpcStatus Mpc<Np, Nc>::configure(const ModelParams& params, const MpcWeights& weights,
+                                 const MpcLimits& limits, OutputSelection selection) noexcept {
+  return configure(params, weights, limits, selection, settings_);
+}
+
+template <int Np, int Nc>
+MpcStatus Mpc<Np, Nc>::configure(const ModelParams& params, const MpcWeights& weights,
+                                 const MpcLimits& limits, OutputSelection selection,
+                                 const MpcSettings& settings) noexcept {
+  const MpcStatus s = build(params, weights, limits, selection, settings);
+  if (s != MpcStatus::kOk) ++diag_.configure_failures;
+  return s;
+}
+
+template <int Np, int Nc>
+MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
+                             const MpcLimits& limits, OutputSelection selection,
+                             const MpcSettings& settings) noexcept {
+  const ModelStatus ms = validate(params);
+  if (ms != ModelStatus::kOk) {
+    model_status_ = ms;
+    return MpcStatus::kModelInvalid;
+  }
+  const Scalar wv[] = {w.q_r, w.q_psi, w.q_e, w.R, w.H, w.q_terminal_scale};
+  for (Scalar v : wv)
+    if (!std::isfinite(v) || v < Scalar(0)) return MpcStatus::kWeightsInvalid;
+  if (w.R <= Scalar(0) && w.q_r + w.q_psi + w.q_e <= Scalar(0)) return MpcStatus::kWeightsInvalid;
+  if (!std::isfinite(limits.rudder_limit_rad) || limits.rudder_limit_rad <= Scalar(0) ||
+      !std::isfinite(limits.rudder_rate_limit_radps))
+    return MpcStatus::kLimitsInvalid;
+  if (selection != OutputSelection::kTrackOffset && selection != OutputSelection::kPaperRUpsiE)
+    return MpcStatus::kSettingsInvalid;
+  if (!(settings.speed_step_mps > Scalar(0)) || !(settings.kkt_tol > Scalar(0)) ||
+      !(settings.primal_tol_rad > Scalar(0)) || settings.hildreth_max_sweeps <= 0 ||
+      (settings.method != SolverMethod::kDualActiveSet &&
+       settings.method != SolverMethod::kHildreth))
+    return MpcStatus::kSettingsInvalid;
+
+  DiscreteModel m{};
+  const ModelStatus ds = discretise(params, m);
+  if (ds != ModelStatus::kOk) {
+    model_status_ = ds;
+    return MpcStatus::kModelInvalid;
+  }
+
+  OutputMatrix C = OutputMatrix::Zero();
+  C(0, 0) = Scalar(1);
+  C(1, 1) = Scalar(1);
+  C(2, 2) = Scalar(1);
+  if (selection == OutputSelection::kTrackOffset) C(2, 3) = Scalar(-1);
+
+  // Markov parameters C Ad^m {B, D, G} and C Ad^(m+1) for F.
+  Eigen::Matrix<Scalar, kNy, Np> cb, cg;
+  Markov cd;
+  Eigen::Matrix<Scalar, kNy, kNx> CA = C;  // C Ad^m
+  for (int mm = 0; mm < Np; ++mm) {
+    cb.col(mm).noalias() = CA * m.B;
+    cd.col(mm).noalias() = CA * m.D_risk;
+    cg.col(mm).noalias() = CA * m.G_drift;
+    const Eigen::Matrix<Scalar, kNy, kNx> next = CA * m.A;
+    CA = next;
+    F_.template block<kNy, kNx>(kNy * mm, 0) = CA;
+  }
+  // Phi: block (i, j) = C Ad^(i-1-j) B for j < Nc-1; the held last move sums the tail.
+  Phi_.setZero();
+  g_.setZero();
+  for (int i = 1; i <= Np; ++i) {
+    const int r0 = kNy * (i - 1);
+    for (int j = 0; j < Nc - 1 && j < i; ++j)
+      Phi_.template block<kNy, 1>(r0, j) = cb.col(i - 1 - j);
+    Eigen::Matrix<Scalar, kNy, 1> acc = Eigen::Matrix<Scalar, kNy, 1>::Zero();
+    for (int mm = 0; mm <= i - Nc; ++mm) acc += cb.col(mm);
+    Phi_.template block<kNy, 1>(r0, Nc - 1) = acc;
+    Eigen::Matrix<Scalar, kNy, 1> accg = Eigen::Matrix<Scalar, kNy, 1>::Zero();
+    for (int mm = 0; mm < i; ++mm) accg += cg.col(mm);
+    g_.template segment<kNy>(r0) = accg;
+  }
+  cd_ = cd;
+  for (int i = 0; i < Np; ++i) {
+    const Scalar sc = (i == Np - 1) ? w.q_terminal_scale : Scalar(1);
+    qdiag_(kNy * i + 0) = w.q_r * sc;
+    qdiag_(kNy * i + 1) = w.q_psi * sc;
+    qdiag_(kNy * i + 2) = w.q_e * sc;
+  }
+
+  // E = Phi' Q Phi + R I; Hs = 2 E.
+  MatNc E = MatNc::Zero();
+  for (int a = 0; a < Nc; ++a)
+    for (int b = a; b < Nc; ++b) {
+      Scalar s = Scalar(0);
+      for (int r = 0; r < kNY; ++r) s += Phi_(r, a) * qdiag_(r) * Phi_(r, b);
+      E(a, b) = s;
+      E(b, a) = s;
+    }
+  E.diagonal().array() += w.R;
+  H_ = Scalar(2) * E;
+  Eigen::LLT<MatNc> llt(H_);
+  if (llt.info() != Eigen::Success) return MpcStatus::kHessianNotPositiveDefinite;
+  const MatNc L = llt.matrixL();
+  for (int i = 0; i < Nc; ++i)
+    if (!(L(i, i) > Scalar(0)) || !std::isfinite(L(i, i)))
+      return MpcStatus::kHessianNotPositiveDefinite;
+  MatNc Linv = MatNc::Identity();
+  L.template triangularView<Eigen::Lower>().solveInPlace(Linv);
+  J0_ = Linv.transpose();
+  Hinv_.noalias() = J0_ * Linv;
+  Hinv_ = Scalar(0.5) * (Hinv_ + Hinv_.transpose()).eval();
+
+  // Linear-term maps f = 2 Phi'Q (F x0 + T P + g d).
+  Sx_.setZero();
+  Sp_.setZero();
+  Sd_.setZero();
+  for (int a = 0; a < Nc; ++a) {
+    for (int r = 0; r < kNY; ++r) {
+      const Scalar pq = Scalar(2) * Phi_(r, a) * qdiag_(r);
+      if (pq == Scalar(0)) continue;
+      Sx_.row(a) += pq * F_.row(r);
+      Sd_(a) += pq * g_(r);
+      const int i = r / kNy, o = r % kNy;  // output o of step i+1
+      for (int c = 0; c <= i; ++c) Sp_(a, c) += pq * cd(o, i - c);
+    }
+  }
+  // Explicit gain row: first row of E^-1 Phi'Q = first row of 2 Hs^-1 Phi'Q.
+  for (int r = 0; r < kNY; ++r) {
+    Scalar s = Scalar(0);
+    for (int a = 0; a < Nc; ++a) s += Hinv_(0, a) * Phi_(r, a);
+    gain_row_(r) = Scalar(2) * s * qdiag_(r);
+  }
+  gain_x_.noalias() = Hinv_.row(0) * Sx_;
+  gain_p_.noalias() = Hinv_.row(0) * Sp_;
+  gain_d_ = Hinv_.row(0).dot(Sd_);
+
+  // Hildreth's dual matrix over all constraints.
+  for (int i = 0; i < kM; ++i) {
+    VecNc ni = VecNc::Zero(), hn;
+    caxpy(i, Scalar(1), ni);
+    hn.noalias() = Hinv_ * ni;
+    for (int j = 0; j < kM; ++j) P_(i, j) = cdot(j, hn);
+  }
+  h_scale_ = H_.cwiseAbs().maxCoeff();
+
+  params_ = params;
+  model_status_ = ModelStatus::kOk;
+  weights_ = w;
+  limits_ = limits;
+  settings_ = settings;
+  selection_ = selection;
+  cap_ = settings.max_iterations > 0 ? settings.max_iterations : kDefaultIterationCap(Nc);
+  model_ = m;
+  C_ = C;
+  configured_ = true;
+  prev_q_ = 0;
+  return MpcStatus::kOk;
+}
+
+template <int Np, int Nc>
+MpcStatus Mpc<Np, Nc>::update_speed(Scalar speed_mps, bool& recomputed) noexcept {
+  recomputed = false;
+  if (!configured_) return MpcStatus::kNotConfigured;
+  if (!std::isfinite(speed_mps)) {
+    ++diag_.speed_invalid;
+    return MpcStatus::kSpeedInvalid;
+  }
+  const Scalar v = std::clamp(speed_mps, kMinSpeed_mps, kMaxSpeed_mps);
+  const bool clamped = v != speed_mps;
+  if (clamped) ++diag_.speed_clamped;
+  // At a range bound, recompute as soon as the clamped speed differs at all, so a gain
+  // for another speed is never kept just because the step was not exceeded.
+  const Scalar diff = std::abs(v - params_.speed_mps);
+  if (diff > settings_.speed_step_mps || (clamped && diff > Scalar(0))) {
+    ModelParams p = params_;
+    p.speed_mps = v;
+    const MpcStatus s = configure(p, weights_, limits_, selection_, settings_);
+    if (s != MpcStatus::kOk) return s;
+    recomputed = true;
+    ++diag_.speed_recomputes;
+  }
+  return clamped ? MpcStatus::kSpeedClamped : MpcStatus::kOk;
+}
+
+template <int Np, int Nc>
+Scalar Mpc<Np, Nc>::explicit_control(const MpcInput<Np>& in) const noexcept {
+  if (!configured_) return Scalar(0);
+  return -(gain_x_.dot(in.x0) + gain_p_.dot(in.risk) + gain_d_ * in.drift_mps);
+}
+
+template <int Np, int Nc>
+void Mpc<Np, Nc>::predict(const StateVec& x0, const VecNc& U, const VecNp& risk, Scalar drift_mps,
+                          StatePred& x_pred) const noexcept {
+  StateVec x = x0;
+  for (int k = 0; k < Np; ++k) {
+    const Scalar u = U(k < Nc ? k : Nc - 1);
+    StateVec xn;
+    xn.noalias() = model_.A * x;
+    xn += model_.B * u + model_.D_risk * risk(k) + model_.G_drift * drift_mps;
+    x = xn;
+    x_pred.col(k) = x;
+  }
+}
+
+template <int Np, int Nc>
+Scalar Mpc<Np, Nc>::cost(const MpcInput<Np>& in, const VecNc& U) const noexcept {
+  Scalar J = weights_.R * U.squaredNorm();
+  for (int i = 0; i < kNY; ++i) {
+    Scalar y = F_.row(i).dot(in.x0) + Phi_.row(i).dot(U) + g_(i) * in.drift_mps;
+    const int st = i / kNy, o = i % kNy;
+    for (int c = 0; c <= st; ++c) y += cd_(o, st - c) * in.risk(c);
+    J += qdiag_(i) * y * y;
+  }
+  return J;
+}
+
+template <int Np, int Nc>
+Scalar Mpc<Np, Nc>::primal_violation(const VecNc& U) const noexcept {
+  Scalar v = Scalar(0);
+  const int m = num_constraints();
+  for (int j = 0; j < m; ++j) v = std::max(v, cb(j) - cdot(j, U));
+  return v;
+}
+
+// Sequential clamping: u_k into the intersection of the amplitude box and the rate box
+// around u_(k-1). Always non-empty because u_(k-1) lies in the amplitude box.
+template <int Np, int Nc>
+void Mpc<Np, Nc>::make_feasible(VecNc& U) const noexcept {
+  for (int k = 0; k < Nc; ++k) {
+    Scalar lo = (k == 0) ? lb0_ : -umax_;
+    Scalar hi = (k == 0) ? ub0_ : umax_;
+    if (rate_on_ && k > 0) {
+      lo = std::max(lo, U(k - 1) - dmax_);
+      hi = std::min(hi, U(k - 1) + dmax_);
+    }
+    const Scalar v = std::isfinite(U(k)) ? U(k) : Scalar(0);
+    U(k) = std::clamp(v, lo, hi);
+  }
+}
+
+template <int Np, int Nc>
+void Mpc<Np, Nc>::add_constraint(int j, VecNc& d) noexcept {
+  // Rotate d(q+1..n-1) into d(q); the same rotations on J's columns keep J' N = [R; 0].
+  for (int i = Nc - 1; i > q_; --i) {
+    const Scalar a = d(i - 1), b = d(i);
+    if (b == Scalar(0)) continue;
+    const Scalar h = std::sqrt(a * a + b * b);
+    const Scalar c = a / h, s = b / h;
+    d(i - 1) = h;
+    d(i) = Scalar(0);
+    for (int k = 0; k < Nc; ++k) {
+      const Scalar t1 = J_(k, i - 1), t2 = J_(k, i);
+      J_(k, i - 1) = c * t1 + s * t2;
+      J_(k, i) = -s * t1 + c * t2;
+    }
+  }
+  for (int i = 0; i <= q_; ++i) R_(i, q_) = d(i);
+  active_[q_] = j;
+  ++q_;
+}
+
+template <int Np, int Nc>
+void Mpc<Np, Nc>::drop_constraint(int l) noexcept {
+  for (int k = l; k < q_ - 1; ++k) {
+    active_[k] = active_[k + 1];
+    u_[k] = u_[k + 1];
+    for (int i = 0; i <= k + 1; ++i) R_(i, k) = R_(i, k + 1);
+  }
+  // R is now upper Hessenberg from column l: restore it with row rotations.
+  for (int k = l; k < q_ - 1; ++k) {
+    const Scalar a = R_(k, k), b = R_(k + 1, k);
+    if (b == Scalar(0)) continue;
+    const Scalar h = std::sqrt(a * a + b * b);
+    const Scalar c = a / h, s = b / h;
+    R_(k, k) = h;
+    R_(k + 1, k) = Scalar(0);
+    for (int col = k + 1; col < q_ - 1; ++col) {
+      const Scalar t1 = R_(k, col), t2 = R_(k + 1, col);
+      R_(k, col) = c * t1 + s * t2;
+      R_(k + 1, col) = -s * t1 + c * t2;
+    }
+    for (int r = 0; r < Nc; ++r) {
+      const Scalar t1 = J_(r, k), t2 = J_(r, k + 1);
+      J_(r, k) = c * t1 + s * t2;
+      J_(r, k + 1) = -s * t1 + c * t2;
+    }
+  }
+  --q_;
+  for (int i = 0; i < Nc; ++i) R_(i, q_) = Scalar(0);
+}
+
+// The previous tick's active set shifted by one move (the plan moves one step ahead);
+// the last move is held, so its constraints stay. The old first move's rate bound
+// becomes the new first move's box (where the rate bound is folded in).
+template <int Np, int Nc>
+void Mpc<Np, Nc>::shifted_guess(int& count, int* ids) const noexcept {
+  count = 0;
+  bool used[kMU] = {};
+  const int m = num_constraints();
+  auto push = [&](int j) {
+    if (j < 0 || j >= m || used[j] || used[j ^ 1] || count >= Nc) return;
+    used[j] = true;
+    ids[count++] = j;
+  };
+  for (int t = 0; t < prev_q_; ++t) {
+    const int j = prev_active_[t];
+    if (j < 2 * Nc) {
+      const int k = j >> 1, side = j & 1;
+      if (k >= 1) push(2 * (k - 1) + side);
+      if (k == Nc - 1) push(j);
+    } else {
+      const int k = ((j - 2 * Nc) >> 1) + 1, side = j & 1;
+      if (k >= 2)
+        push(2 * Nc + 2 * (k - 2) + side);
+      else
+        push(side);  // u_1 - u_0 bound -> the first move's box
+      if (k == Nc - 1) push(j);
+    }
+  }
+}
+
+template <int Np, int Nc>
+bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& iterations) noexcept {
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  const Scalar feas_tol = kScalarIsFloat ? Scalar(1e-6) : Scalar(1e-12);
+  const int m = num_constraints();
+  J_ = J0_;
+  R_.setZero();
+  q_ = 0;
+  x = u_unc;
+  iterations = 0;
+  VecNc d, z;
+  Scalar r[kNcU] = {};
+
+  if (settings_.warm_start && prev_q_ > 0) {
+    int ids[kNcU] = {};
+    int count = 0;
+    shifted_guess(count, ids);
+    for (int t = 0; t < count; ++t) {
+      if (q_ >= Nc) break;
+      jtn(ids[t], J_, d);
+      const Scalar dn = d.squaredNorm();
+      Scalar tail = Scalar(0);
+      for (int i = q_; i < Nc; ++i) tail += d(i) * d(i);
+      if (tail <= Scalar(64) * eps * dn) continue;  // dependent on the ones already in
+      add_constraint(ids[t], d);
+    }
+    // Equality-constrained optimum on the guess; drop guesses with negative multipliers
+    // until the pair (x, u) is dual feasible, which is where Goldfarb-Idnani may start.
+    while (q_ > 0) {
+      Scalar v[kNcU] = {};
+      for (int i = 0; i < q_; ++i) {  // R' v = b_A - N_A' x_unc
+        Scalar s = cb(active_[i]) - cdot(active_[i], u_unc);
+        for (int k = 0; k < i; ++k) s -= R_(k, i) * v[k];
+        v[i] = s / R_(i, i);
+      }
+      int worst = -1;
+      Scalar worst_val = Scalar(0);
+      for (int i = q_ - 1; i >= 0; --i) {  // R lambda = v
+        Scalar s = v[i];
+        for (int k = i + 1; k < q_; ++k) s -= R_(i, k) * u_[k];
+        u_[i] = s / R_(i, i);
+        if (u_[i] < worst_val) {
+          worst_val = u_[i];
+          worst = i;
+        }
+      }
+      if (worst < 0) {
+        x = u_unc;
+        for (int i = 0; i < q_; ++i) x += J_.col(i) * v[i];
+        break;
+      }
+      drop_constraint(worst);
+      ++iterations;
+    }
+    if (q_ == 0) x = u_unc;
+  }
+
+  for (;;) {
+    // Step 1: the most violated constraint.
+    int p = -1;
+    Scalar sp = -feas_tol;
+    for (int j = 0; j < m; ++j) {
+      const Scalar s = cdot(j, x) - cb(j);
+      if (s < sp) {
+        sp = s;
+        p = j;
+      }
+    }
+    if (p < 0) return true;
+    Scalar up = Scalar(0);
+    // Step 2: move until p is active, dropping blocking constraints on the way.
+    for (;;) {
+      if (iterations >= cap_) return false;
+      ++iterations;
+      jtn(p, J_, d);
+      z.setZero();
+      Scalar zz = Scalar(0);
+      for (int i = q_; i < Nc; ++i) {
+        z += J_.col(i) * d(i);
+        zz += d(i) * d(i);
+      }
+      for (int i = q_ - 1; i >= 0; --i) {
+        Scalar s = d(i);
+        for (int k = i + 1; k < q_; ++k) s -= R_(i, k) * r[k];
+        r[i] = s / R_(i, i);
+      }
+      Scalar t1 = std::numeric_limits<Scalar>::infinity();
+      int l = -1;
+      for (int i = 0; i < q_; ++i) {
+        if (r[i] > Scalar(0)) {
+          const Scalar ratio = u_[i] / r[i];
+          if (ratio < t1) {
+            t1 = ratio;
+            l = i;
+          }
+        }
+      }
+      const bool dependent = zz <= Scalar(64) * eps * d.squaredNorm();
+      // max(0, .): rounding may leave p barely satisfied after a partial step.
+      const Scalar t2 =
+          dependent ? std::numeric_limits<Scalar>::infinity() : std::max(Scalar(0), -sp / zz);
+      if (dependent && l < 0) {
+        ++diag_.infeasible_detected;
+        return false;
+      }
+      if (dependent) {  // dual step only
+        for (int i = 0; i < q_; ++i) u_[i] -= t1 * r[i];
+        up += t1;
+        u_[l] = Scalar(0);
+        drop_constraint(l);
+        continue;
+      }
+      const Scalar t = std::min(t1, t2);
+      x += t * z;
+      for (int i = 0; i < q_; ++i) u_[i] -= t * r[i];
+      up += t;
+      if (t2 <= t1) {
+        u_[q_] = up;
+        add_constraint(p, d);
+        break;
+      }
+      u_[l] = Scalar(0);
+      drop_constraint(l);
+      sp = cdot(p, x) - cb(p);
+    }
+  }
+}
+
+template <int Np, int Nc>
+bool Mpc<Np, Nc>::solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept {
+  const int m = num_constraints();
+  const Scalar tol = kScalarIsFloat ? Scalar(1e-7) : Scalar(1e-14);
+  VecM w0 = VecM::Zero();
+  for (int j = 0; j < m; ++j) w0(j) = cb(j) - cdot(j, u_unc);
+  lambda_.setZero();
+  if (settings_.warm_start) lambda_ = prev_lambda_;
+  for (int j = m; j < kM; ++j) lambda_(j) = Scalar(0);
+  bool converged = false;
+  iterations = 0;
+  for (int sweep = 0; sweep < settings_.hildreth_max_sweeps; ++sweep) {
+    ++iterations;
+    Scalar max_change = Scalar(0), max_l = Scalar(0);
+    for (int i = 0; i < m; ++i) {
+      Scalar pl = Scalar(0);
+      for (int j = 0; j < m; ++j) pl += P_(i, j) * lambda_(j);
+      const Scalar wi = lambda_(i) + (w0(i) - pl) / P_(i, i);
+      const Scalar nl = std::max(Scalar(0), wi);
+      max_change = std::max(max_change, std::abs(nl - lambda_(i)));
+      lambda_(i) = nl;
+      max_l = std::max(max_l, nl);
+    }
+    if (max_change <= tol * (Scalar(1) + max_l)) {
+      converged = true;
+      break;
+    }
+  }
+  VecNc nl = VecNc::Zero();
+  for (int j = 0; j < m; ++j)
+    if (lambda_(j) != Scalar(0)) caxpy(j, lambda_(j), nl);
+  x = u_unc;
+  x.noalias() += Hinv_ * nl;
+  return converged;
+}
+
+template <int Np, int Nc>
+SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noexcept {
+  ++diag_.solves;
+  out.iterations = 0;
+  out.kkt_residual = Scalar(0);
+  out.primal_violation = Scalar(0);
+  out.certified = false;
+  out.fallback = false;
+  out.u_prev_clamped = false;
+  out.active_count = 0;
+  out.multipliers.setZero();
+  if (!configured_) {
+    ++diag_.not_configured_solves;
+    out.U.setZero();
+    out.u0_rad = Scalar(0);
+    out.u0_unconstrained_rad = Scalar(0);
+    out.fallback = true;
+    out.status = SolveStatus::kNotConfigured;
+    return out.status;
+  }
+  umax_ = limits_.rudder_limit_rad;
+  rate_on_ = limits_.rudder_rate_limit_radps > Scalar(0);
+  dmax_ = rate_on_ ? limits_.rudder_rate_limit_radps * params_.Ts_s : Scalar(0);
+  const bool uprev_ok = std::isfinite(in.u_prev_rad);
+  if (!detail::all_finite(in.x0) || !detail::all_finite(in.risk) || !std::isfinite(in.drift_mps) ||
+      (rate_on_ && !uprev_ok)) {
+    ++diag_.invalid_inputs;
+    // Hold the previous rudder if it is usable (clamped: within both bounds), else centre.
+    const Scalar hold = uprev_ok ? std::clamp(in.u_prev_rad, -umax_, umax_) : Scalar(0);
+    out.U.setConstant(hold);
+    out.u0_rad = hold;
+    out.u0_unconstrained_rad = hold;
+    out.fallback = true;
+    out.status = SolveStatus::kInvalidInput;
+    prev_q_ = 0;
+    return out.status;
+  }
+  lb0_ = -umax_;
+  ub0_ = umax_;
+  if (rate_on_) {
+    const Scalar up = std::clamp(in.u_prev_rad, -umax_, umax_);
+    if (up != in.u_prev_rad) {
+      out.u_prev_clamped = true;
+      ++diag_.u_prev_clamped;
+    }
+    lb0_ = std::max(-umax_, up - dmax_);
+    ub0_ = std::min(umax_, up + dmax_);
+  }
+
+  VecNc f, u_unc, x;
+  linear_term(in, f);
+  u_unc.noalias() = -(Hinv_ * f);
+  out.u0_unconstrained_rad = u_unc(0);
+
+  int iters = 0;
+  bool ok;
+  if (settings_.method == SolverMethod::kHildreth) {
+    ok = solve_hildreth(u_unc, x, iters);
+  } else {
+    ok = solve_dual_active_set(u_unc, x, iters);
+    lambda_.setZero();
+    for (int i = 0; i < q_; ++i) lambda_(active_[i]) = u_[i];
+  }
+  out.iterations = iters;
+  const int m = num_constraints();
+
+  if (!ok) {
+    ++diag_.cap_fallbacks;
+    make_feasible(x);
+    out.U = x;
+    out.u0_rad = x(0);
+    out.primal_violation = primal_violation(x);
+    out.kkt_residual = std::numeric_limits<Scalar>::infinity();
+    out.fallback = true;
+    out.status = SolveStatus::kIterationCapFallback;
+    prev_q_ = 0;
+    prev_lambda_.setZero();
+    ++diag_.uncertified;
+    return out.status;
+  }
+
+  // Certificate: primal feasibility and the KKT residual (stationarity, complementarity,
+  // dual feasibility), relative to the size of the linear term.
+  out.primal_violation = primal_violation(x);
+  VecNc grad;
+  grad.noalias() = H_ * x;
+  grad += f;
+  Scalar comp = Scalar(0), dual_inf = Scalar(0);
+  int active = 0;
+  for (int j = 0; j < m; ++j) {
+    const Scalar lj = lambda_(j);
+    if (lj != Scalar(0)) {
+      caxpy(j, -lj, grad);
+      ++active;
+    }
+    comp = std::max(comp, std::abs(lj * (cdot(j, x) - cb(j))));
+    dual_inf = std::max(dual_inf, -lj);
+  }
+  const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + h_scale_ * umax_;
+  out.kkt_residual = std::max({grad.cwiseAbs().maxCoeff(), comp, dual_inf}) / scale;
+  out.certified =
+      out.primal_violation <= settings_.primal_tol_rad && out.kkt_residual <= settings_.kkt_tol;
+  if (!out.certified) ++diag_.uncertified;
+  out.multipliers = lambda_;
+  out.active_count = active;
+  out.U = x;
+  // The returned move honours both bounds even when rounding left U slightly outside.
+  out.u0_rad = std::clamp(x(0), lb0_, ub0_);
+  out.status = SolveStatus::kOptimal;
+
+  // Warm-start memory for the next tick.
+  if (settings_.method == SolverMethod::kHildreth) {
+    prev_lambda_.setZero();
+    for (int j = 0; j < m; ++j) {  // shift the multipliers one move ahead
+      const Scalar lj = lambda_(j);
+      if (lj == Scalar(0)) continue;
+      if (j < 2 * Nc) {
+        const int k = j >> 1;
+        if (k >= 1) prev_lambda_(j - 2) = lj;
+      } else {
+        const int k = ((j - 2 * Nc) >> 1) + 1;
+        if (k >= 2) prev_lambda_(j - 2) = lj;
+      }
+    }
+    prev_q_ = 0;
+  } else {
+    prev_q_ = q_;
+    for (int i = 0; i < q_; ++i) prev_active_[i] = active_[i];
+  }
+  return out.status;
+}
+
+}  // namespace usv::control

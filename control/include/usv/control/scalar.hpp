@@ -1,0 +1,27 @@
+#pragma once
+// The scalar type of control/: double by default, float when USV_SCALAR_FLOAT is defined
+// (the float preset and the Cortex-M4F build). Every control/ type is built from it.
+#include <Eigen/Core>
+
+namespace usv::control {
+
+#if defined(USV_SCALAR_FLOAT)
+using Scalar = float;
+#else
+using Scalar = double;
+#endif
+
+// Number of model states: x = [r, psi_bar, e, U_sum].
+inline constexpr int kNx = 4;
+// Number of tracked outputs per prediction step (r, psi_bar and e or e - U_sum).
+inline constexpr int kNy = 3;
+
+using StateVec = Eigen::Matrix<Scalar, kNx, 1>;
+using Mat4 = Eigen::Matrix<Scalar, kNx, kNx>;
+using Vec4 = Eigen::Matrix<Scalar, kNx, 1>;
+using Row4 = Eigen::Matrix<Scalar, 1, kNx>;
+
+// True when the build uses float (tests pick their tolerances from this).
+inline constexpr bool kScalarIsFloat = sizeof(Scalar) == sizeof(float);
+
+}  // namespace usv::control
