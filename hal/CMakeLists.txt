@@ -1,4 +1,12 @@
-# usv_hal_api: the pure interface headers (CanBus, CanFrame, MonotonicClock).
-# The HAL helper adds the backends below.
+# usv_hal_api: the pure interface headers (CanBus, CanFrame, MonotonicClock, backends'
+# declarations). No OS header is reachable from here.
 add_library(usv_hal_api INTERFACE)
 target_include_directories(usv_hal_api INTERFACE include)
+
+# usv_hal: OS-light pieces (loopback network, POSIX monotonic clock).
+add_library(usv_hal STATIC src/loopback_bus.cpp src/posix_clock.cpp)
+target_link_libraries(usv_hal PUBLIC usv_hal_api PRIVATE usv_warnings)
+
+# usv_hal_socketcan: the SocketCAN backend, the only code that includes <linux/can.h>.
+add_library(usv_hal_socketcan STATIC src/socketcan_bus.cpp)
+target_link_libraries(usv_hal_socketcan PUBLIC usv_hal PRIVATE usv_warnings)

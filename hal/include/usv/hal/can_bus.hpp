@@ -12,24 +12,31 @@
 namespace usv::hal {
 
 enum class CanStatus : std::uint8_t {
-  kOk,            // frame sent / received / wait satisfied
-  kWouldBlock,    // receive: nothing queued; send: TX queue full (frame counted as dropped)
-  kTimeout,       // wait: no frame within the timeout
-  kDown,          // interface administratively down or gone; recoverable
-  kBusOff,        // controller bus-off; recoverable when the bus recovers
+  kOk,               // frame sent / received / wait satisfied
+  kWouldBlock,       // receive: nothing queued; send: TX queue full (frame counted as dropped)
+  kTimeout,          // wait: no frame within the timeout
+  kDown,             // interface administratively down or gone; recoverable
+  kBusOff,           // controller bus-off; recoverable when the bus recovers
   kInvalidArgument,  // bad frame (len > 8, id out of range) or too many filters
-  kIoError,       // any other OS error (errno counted in CanCounters::last_errno)
+  kIoError,          // any other OS error (errno counted in CanCounters::last_errno)
 };
 
 [[nodiscard]] constexpr const char* to_string(CanStatus s) noexcept {
   switch (s) {
-    case CanStatus::kOk: return "ok";
-    case CanStatus::kWouldBlock: return "would-block";
-    case CanStatus::kTimeout: return "timeout";
-    case CanStatus::kDown: return "down";
-    case CanStatus::kBusOff: return "bus-off";
-    case CanStatus::kInvalidArgument: return "invalid-argument";
-    case CanStatus::kIoError: return "io-error";
+    case CanStatus::kOk:
+      return "ok";
+    case CanStatus::kWouldBlock:
+      return "would-block";
+    case CanStatus::kTimeout:
+      return "timeout";
+    case CanStatus::kDown:
+      return "down";
+    case CanStatus::kBusOff:
+      return "bus-off";
+    case CanStatus::kInvalidArgument:
+      return "invalid-argument";
+    case CanStatus::kIoError:
+      return "io-error";
   }
   return "?";
 }
@@ -38,25 +45,29 @@ enum class CanBusState : std::uint8_t { kErrorActive, kErrorPassive, kBusOff, kD
 
 [[nodiscard]] constexpr const char* to_string(CanBusState s) noexcept {
   switch (s) {
-    case CanBusState::kErrorActive: return "error-active";
-    case CanBusState::kErrorPassive: return "error-passive";
-    case CanBusState::kBusOff: return "bus-off";
-    case CanBusState::kDown: return "down";
+    case CanBusState::kErrorActive:
+      return "error-active";
+    case CanBusState::kErrorPassive:
+      return "error-passive";
+    case CanBusState::kBusOff:
+      return "bus-off";
+    case CanBusState::kDown:
+      return "down";
   }
   return "?";
 }
 
 // Diagnostics: monotonically increasing counters, never reset by the backend.
 struct CanCounters {
-  std::uint64_t tx_frames = 0;          // accepted by the driver / queue
-  std::uint64_t tx_dropped_full = 0;    // refused because the TX queue was full
-  std::uint64_t tx_errors = 0;          // refused for any other reason (down, bus-off, io)
-  std::uint64_t rx_frames = 0;          // delivered to the caller
+  std::uint64_t tx_frames = 0;            // accepted by the driver / queue
+  std::uint64_t tx_dropped_full = 0;      // refused because the TX queue was full
+  std::uint64_t tx_errors = 0;            // refused for any other reason (down, bus-off, io)
+  std::uint64_t rx_frames = 0;            // delivered to the caller
   std::uint64_t rx_dropped_overflow = 0;  // lost before delivery (queue/socket overflow)
-  std::uint64_t rx_error_frames = 0;    // error frames seen (not delivered as data)
+  std::uint64_t rx_error_frames = 0;      // error frames seen (not delivered as data)
   std::uint64_t bus_off_events = 0;
-  std::uint64_t down_events = 0;        // transitions into kDown
-  std::uint64_t recoveries = 0;         // transitions back to kErrorActive
+  std::uint64_t down_events = 0;  // transitions into kDown
+  std::uint64_t recoveries = 0;   // transitions back to kErrorActive
   int last_errno = 0;
 };
 

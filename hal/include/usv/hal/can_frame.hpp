@@ -10,9 +10,9 @@ struct CanFrame {
   static constexpr std::uint32_t kExtIdMask = 0x1FFFFFFFu;  // 29-bit identifier
   static constexpr std::uint32_t kStdIdMask = 0x7FFu;       // 11-bit identifier
 
-  std::uint32_t id = 0;     // 29-bit when extended, 11-bit otherwise; no flag bits
-  bool extended = true;     // NMEA 2000 uses 29-bit identifiers only
-  std::uint8_t len = 0;     // 0..8 data bytes
+  std::uint32_t id = 0;  // 29-bit when extended, 11-bit otherwise; no flag bits
+  bool extended = true;  // NMEA 2000 uses 29-bit identifiers only
+  std::uint8_t len = 0;  // 0..8 data bytes
   std::array<std::uint8_t, 8> data{};
   std::uint64_t timestamp_us = 0;  // receive time on the bus clock (monotonic), 0 on TX
 };
@@ -24,5 +24,23 @@ struct CanFilter {
   std::uint32_t mask = 0;
   bool extended = true;
 };
+
+// The validity rule every backend applies before sending: len <= 8 and the id fits in
+// 29 (extended) or 11 (standard) bits. O(1).
+[[nodiscard]] constexpr bool frame_is_valid(const CanFrame& frame) noexcept {
+  return frame.len <= 8 &&
+         frame.id <= (frame.extended ? CanFrame::kExtIdMask : CanFrame::kStdIdMask);
+}
+
+// Filters hold 29-bit values (id and mask); set_filters() rejects anything wider. O(1).
+[[nodiscard]] constexpr bool filter_is_valid(const CanFilter& filter) noexcept {
+  return (filter.id & ~CanFrame::kExtIdMask) == 0 && (filter.mask & ~CanFrame::kExtIdMask) == 0;
+}
+
+// The acceptance rule of one filter (what CAN_RAW_FILTER does in the kernel). O(1).
+[[nodiscard]] constexpr bool filter_accepts(const CanFilter& filter,
+                                            const CanFrame& frame) noexcept {
+  return filter.extended == frame.extended && (frame.id & filter.mask) == (filter.id & filter.mask);
+}
 
 }  // namespace usv::hal

@@ -1,0 +1,174 @@
+#include "usv/hal/loopback_bus.hpp"
+
+namespace usv::hal {
+
+LoopbackNetwork::~LoopbackNetwork() {
+  // Nodes normally die first; if not, cut them loose so they do not touch freed memory.
+  for (std::size_t i = 0; i < count_; ++i) nodes_[i]->attached_ = false;
+}
+
+bool LoopbackNetwork::attach(LoopbackBus* node) noexcept {
+  if (count_ >= kMaxNodes) return false;
+  nodes_[count_++] = node;
+  return true;
+}
+
+void LoopbackNetwork::detach(LoopbackBus* node) noexcept {
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (nodes_[i] == node) {
+      // Keep attach order (delivery order is by node, any order is fine, but stable
+      // order keeps multi-node runs reproducible).
+      for (std::size_t j = i + 1; j < count_; ++j) nodes_[j - 1] = nodes_[j];
+      nodes_[--count_] = nullptr;
+      return;
+    }
+  }
+}
+
+void LoopbackNetwork::set_down(bool down) noexcept {
+  down_ = down;
+  for (std::size_t i = 0; i < count_; ++i) nodes_[i]->update_link();
+}
+
+void LoopbackNetwork::broadcast(const LoopbackBus* from, const CanFrame& frame) noexcept {
+  CanFrame stamped = frame;
+  stamped.timestamp_us = clock_.now_us();
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (nodes_[i] != from) nodes_[i]->deliver(stamped);
+  }
+}
+
+LoopbackBus::LoopbackBus(LoopbackNetwork& net, std::size_t rx_capacity)
+    : net_(net),
+      ring_(new CanFrame[rx_capacity == 0 ? 1 : rx_capacity]),
+      capacity_(rx_capacity == 0 ? 1 : rx_capacity) {
+  attached_ = net_.attach(this);
+  update_link();
+}
+
+LoopbackBus::~LoopbackBus() {
+  if (attached_) net_.detach(this);
+}
+
+namespace {
+// No filters = accept all; otherwise any filter matching (as CAN_RAW_FILTER).
+bool filters_accept(const CanFilter* filters, std::size_t count, const CanFrame& frame) {
+  if (count == 0) return true;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (filter_accepts(filters[i], frame)) return true;
+  }
+  return false;
+}
+}  // namespace
+
+bool LoopbackBus::link_down() const noexcept { return node_down_ || net_.is_down(); }
+
+void LoopbackBus::update_link() noexcept {
+  const bool down = link_down();
+  if (down && !was_down_) ++counters_.down_events;
+  if (!down && was_down_) ++counters_.recoveries;
+  was_down_ = down;
+}
+
+CanBusState LoopbackBus::state() const noexcept {
+  return link_down() ? CanBusState::kDown : controller_;
+}
+
+CanStatus LoopbackBus::send(const CanFrame& frame) noexcept {
+  if (!attached_) {
+    ++counters_.tx_errors;
+    return CanStatus::kIoError;
+  }
+  if (!frame_is_valid(frame)) {
+    ++counters_.tx_errors;
+    return CanStatus::kInvalidArgument;
+  }
+  if (link_down()) {
+    ++counters_.tx_errors;
+    return CanStatus::kDown;
+  }
+  if (controller_ == CanBusState::kBusOff) {
+    ++counters_.tx_errors;
+    return CanStatus::kBusOff;
+  }
+  if (tx_full_) {
+    ++counters_.tx_dropped_full;
+    return CanStatus::kWouldBlock;
+  }
+  ++counters_.tx_frames;
+  net_.broadcast(this, frame);
+  return CanStatus::kOk;
+}
+
+void LoopbackBus::deliver(const CanFrame& frame) noexcept {
+  if (link_down()) return;  // not on the bus: the frame never reaches this node
+  if (!filters_accept(filters_, filter_count_, frame)) return;
+  if (size_ == capacity_) {
+    ++counters_.rx_dropped_overflow;
+    return;
+  }
+  ring_[(head_ + size_) % capacity_] = frame;
+  ++size_;
+}
+
+CanStatus LoopbackBus::receive(CanFrame& frame) noexcept {
+  if (!attached_) return CanStatus::kIoError;
+  if (link_down()) return CanStatus::kDown;
+  if (size_ == 0) return CanStatus::kWouldBlock;
+  frame = ring_[head_];
+  head_ = (head_ + 1) % capacity_;
+  --size_;
+  ++counters_.rx_frames;
+  if (controller_ == CanBusState::kBusOff) {
+    // A controller that receives is back on the bus (SocketCanBus does the same).
+    controller_ = CanBusState::kErrorActive;
+    ++counters_.recoveries;
+  }
+  return CanStatus::kOk;
+}
+
+CanStatus LoopbackBus::wait_readable(std::uint32_t /*timeout_us*/) noexcept {
+  if (!attached_) return CanStatus::kIoError;
+  if (link_down()) return CanStatus::kDown;
+  return size_ > 0 ? CanStatus::kOk : CanStatus::kTimeout;
+}
+
+CanStatus LoopbackBus::set_filters(const CanFilter* filters, std::size_t count) noexcept {
+  if (count > kMaxCanFilters || (count > 0 && filters == nullptr)) {
+    return CanStatus::kInvalidArgument;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!filter_is_valid(filters[i])) return CanStatus::kInvalidArgument;
+  }
+  for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
+  filter_count_ = count;
+  return CanStatus::kOk;
+}
+
+void LoopbackBus::set_down(bool down) noexcept {
+  node_down_ = down;
+  update_link();
+}
+
+void LoopbackBus::inject_bus_off() noexcept {
+  ++counters_.rx_error_frames;
+  if (controller_ != CanBusState::kBusOff) {
+    controller_ = CanBusState::kBusOff;
+    ++counters_.bus_off_events;
+  }
+}
+
+void LoopbackBus::inject_error_passive() noexcept {
+  ++counters_.rx_error_frames;
+  if (controller_ == CanBusState::kErrorActive) controller_ = CanBusState::kErrorPassive;
+}
+
+void LoopbackBus::inject_restart() noexcept {
+  ++counters_.rx_error_frames;
+  if (controller_ != CanBusState::kErrorActive) {
+    controller_ = CanBusState::kErrorActive;
+    ++counters_.recoveries;
+  }
+}
+
+}  // namespace usv::hal
