@@ -3,8 +3,5 @@
 file(GLOB USV_FW_CONFIG_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(usv_fw_config STATIC ${USV_FW_CONFIG_SOURCES})
 target_include_directories(usv_fw_config PUBLIC include)
-target_link_libraries(usv_fw_config PRIVATE usv_tomlpp usv_warnings)
-if(TARGET usv_control)
-  # Geodesy (waypoints_deg -> local frame) and the compiled horizon pairs.
-  target_link_libraries(usv_fw_config PRIVATE usv_control)
-endif()
+# usv_control: geodesy (waypoints_deg -> local frame) and the compiled horizon pairs.
+target_link_libraries(usv_fw_config PRIVATE usv_tomlpp usv_control usv_warnings)

@@ -1,0 +1,35 @@
+# Board data and its installation (the root CMakeLists.txt adds this directory; the
+# package metadata lives in cmake/Packaging.cmake).
+#
+#   /etc/usv-autopilot/board.toml, mission.toml   SL-20Y board file and sample mission
+#                                                  (dpkg conffiles: kept on upgrade)
+#   /lib/systemd/system/usv-autopilot.service      the unit
+#   /usr/share/usv-autopilot/boards/<board>/       pristine copies of every board's files
+#
+# The /etc and /lib destinations are absolute (that is where Debian wants them whatever
+# the prefix): `cpack` stages them correctly; a plain `cmake --install` needs DESTDIR or
+# root.
+set(USV_ETC_DIR "/etc/usv-autopilot" CACHE PATH "Where the board and mission files go")
+set(USV_SYSTEMD_UNIT_DIR "/lib/systemd/system" CACHE PATH "Where the systemd unit goes")
+
+install(FILES sl20y/board.toml sl20y/mission.toml
+        DESTINATION "${USV_ETC_DIR}")
+install(FILES sl20y/usv-autopilot.service
+        DESTINATION "${USV_SYSTEMD_UNIT_DIR}")
+foreach(board sl20y host-sim)
+  install(FILES ${board}/board.toml ${board}/mission.toml
+          DESTINATION share/usv-autopilot/boards/${board})
+endforeach()
+install(FILES sl20y/usv-autopilot.service
+        DESTINATION share/usv-autopilot/boards/sl20y)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../docs/configuration.md")
+  install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/../docs/configuration.md"
+          DESTINATION share/doc/usv-autopilot)
+endif()
+
+# dpkg must treat the files under /etc as conffiles (a local edit survives an upgrade);
+# CPack does not mark them by itself, so list them in the control archive.
+set(USV_CONFFILES "${CMAKE_CURRENT_BINARY_DIR}/conffiles")
+file(WRITE "${USV_CONFFILES}" "${USV_ETC_DIR}/board.toml\n${USV_ETC_DIR}/mission.toml\n")
+list(APPEND CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${USV_CONFFILES}")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA}" PARENT_SCOPE)

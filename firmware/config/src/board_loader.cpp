@@ -1,0 +1,330 @@
+// Board file loader: every key of docs/configuration.md "Board file", checked in file
+// order of the tables so the first message is about the first problem a reader meets.
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "toml_reader.hpp"
+#include "usv/fw/board_config.hpp"
+
+namespace usv::fw {
+namespace {
+
+using detail::Range;
+using detail::Reader;
+
+constexpr double kDegToRad = 0.017453292519943295;
+constexpr std::int64_t kAddrMax = kMaxClaimableAddress;
+
+#define USV_TRY(expr)                                     \
+  do {                                                    \
+    const ConfigStatus usv_try_s = (expr);                \
+    if (usv_try_s != ConfigStatus::kOk) return usv_try_s; \
+  } while (false)
+
+std::uint64_t seconds_to_us(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e6)); }
+
+// 1..kMaxTrustedSources distinct addresses, 0..251 each.
+ConfigStatus read_sources(Reader& rd, const toml::table* t, std::string_view key, bool required,
+                          SourceList& out) {
+  const std::string k = detail::join_key("sources", key);
+  const std::string accepted = "an array of 1 to " + std::to_string(kMaxTrustedSources) +
+                               " distinct source addresses, each an integer from 0 to " +
+                               std::to_string(kAddrMax);
+  const toml::node* n = t == nullptr ? nullptr : t->get(key);
+  out = SourceList{};
+  if (n == nullptr) {
+    if (!required) return ConfigStatus::kOk;
+    return rd.fail(ConfigStatus::kMissingKey, k, t, "missing required key (" + accepted + ")");
+  }
+  const toml::array* a = n->as_array();
+  if (a == nullptr) {
+    return rd.fail(ConfigStatus::kWrongType, k, n,
+                   "wrong type: expected " + accepted + ", got " + detail::type_name(*n));
+  }
+  if (a->empty()) {
+    return rd.fail(ConfigStatus::kOutOfRange, k, n, "empty list (accepted: " + accepted + ")");
+  }
+  if (a->size() > kMaxTrustedSources) {
+    return rd.fail(ConfigStatus::kTooMany, k, n,
+                   std::to_string(a->size()) + " addresses (accepted: " + accepted + ")");
+  }
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    const std::string ek = k + "[" + std::to_string(i) + "]";
+    const auto* v = e.as_integer();
+    if (v == nullptr) {
+      return rd.fail(ConfigStatus::kWrongType, ek, &e,
+                     std::string("wrong type: expected an integer from 0 to ") +
+                         std::to_string(kAddrMax) + ", got " + detail::type_name(e));
+    }
+    if (v->get() < 0 || v->get() > kAddrMax) {
+      return rd.fail(ConfigStatus::kOutOfRange, ek, &e,
+                     "out of range: " + std::to_string(v->get()) +
+                         " (accepted: a source address from 0 to " + std::to_string(kAddrMax) +
+                         ")");
+    }
+    const auto sa = static_cast<std::uint8_t>(v->get());
+    if (out.contains(sa)) {
+      return rd.fail(
+          ConfigStatus::kDuplicate, ek, &e,
+          "duplicate source address " + std::to_string(sa) + " (accepted: " + accepted + ")");
+    }
+    out.address[out.count] = sa;
+    ++out.count;
+  }
+  return ConfigStatus::kOk;
+}
+
+ConfigStatus seconds(Reader& rd, const toml::table* t, std::string_view prefix,
+                     std::string_view key, const Range& r, std::uint64_t& out_us) {
+  double s = static_cast<double>(out_us) * 1e-6;
+  USV_TRY(rd.number(t, prefix, key, r, false, s));
+  out_us = seconds_to_us(s);
+  return ConfigStatus::kOk;
+}
+
+ConfigStatus degrees(Reader& rd, const toml::table* t, std::string_view prefix,
+                     std::string_view key, const Range& r, double& out_rad) {
+  double d = out_rad / kDegToRad;
+  USV_TRY(rd.number(t, prefix, key, r, false, d));
+  out_rad = d * kDegToRad;
+  return ConfigStatus::kOk;
+}
+
+const toml::node* get(const toml::table* t, std::string_view key) {
+  return t == nullptr ? nullptr : t->get(key);
+}
+
+template <std::size_t N>
+ConfigStatus fixed(Reader& rd, const toml::table* t, std::string_view prefix, std::string_view key,
+                   std::size_t min_len, bool required, FixedString<N>& out) {
+  std::string v;
+  const bool present = get(t, key) != nullptr;
+  USV_TRY(rd.string(t, prefix, key, min_len, FixedString<N>::kCapacity, required, v));
+  if (present && !out.assign(v)) {
+    return rd.fail(ConfigStatus::kTooLong, detail::join_key(prefix, key), get(t, key),
+                   "does not fit its storage");
+  }
+  return ConfigStatus::kOk;
+}
+
+ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
+  b = BoardConfig{};
+  if (root.get("route") != nullptr && root.get("board") == nullptr) {
+    return rd.fail(ConfigStatus::kUnknownKey, "route", root.get("route"),
+                   "a [route] table in a board file: is this a mission file? (usv-autopilot "
+                   "--board BOARD.toml --mission MISSION.toml)");
+  }
+  USV_TRY(rd.check_keys(root, "",
+                        {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts",
+                         "alarms", "actions", "loop"}));
+
+  // [board]
+  const toml::table* t = nullptr;
+  USV_TRY(rd.table(root, "", "board", true, t));
+  USV_TRY(rd.check_keys(*t, "board", {"name"}));
+  USV_TRY(fixed(rd, t, "board", "name", 1, true, b.name));
+
+  // [can]
+  USV_TRY(rd.table(root, "", "can", true, t));
+  USV_TRY(
+      rd.check_keys(*t, "can", {"interface", "bitrate", "preferred_address", "manufacturer_code"}));
+  USV_TRY(fixed(rd, t, "can", "interface", 1, true, b.can_interface));
+  for (char c : b.can_interface.view()) {
+    if (c == '/' || c == ' ' || c == '\t' || c == ':') {
+      return rd.fail(ConfigStatus::kOutOfRange, "can.interface", get(t, "interface"),
+                     "not a network interface name: \"" + std::string(b.can_interface.view()) +
+                         "\" (accepted: 1 to 15 bytes without '/', ':' or blanks, e.g. \"can0\")");
+    }
+  }
+  if (const toml::node* n = get(t, "bitrate"); n != nullptr) {
+    std::int64_t v = 0;
+    USV_TRY(rd.integer(t, "can", "bitrate", 10000, 1000000, false, v));
+    if (v != 125000 && v != 250000 && v != 500000 && v != 1000000) {
+      return rd.fail(ConfigStatus::kOutOfRange, "can.bitrate", n,
+                     "unsupported bitrate " + std::to_string(v) +
+                         " (accepted: 125000, 250000, 500000 or 1000000 bit/s; NMEA 2000 is "
+                         "250000)");
+    }
+    b.can_bitrate = static_cast<std::uint32_t>(v);
+  }
+  std::int64_t iv = b.preferred_address;
+  USV_TRY(rd.integer(t, "can", "preferred_address", 0, kAddrMax, false, iv));
+  b.preferred_address = static_cast<std::uint8_t>(iv);
+  iv = b.proprietary_manufacturer_code;
+  USV_TRY(rd.integer(t, "can", "manufacturer_code", 0, 2047, false, iv));
+  b.proprietary_manufacturer_code = static_cast<std::uint16_t>(iv);
+
+  // [iso_name]
+  USV_TRY(rd.table(root, "", "iso_name", true, t));
+  USV_TRY(rd.check_keys(*t, "iso_name",
+                        {"unique_number", "manufacturer_code", "device_function", "device_class",
+                         "industry_group", "device_instance_lower", "device_instance_upper",
+                         "system_instance", "arbitrary_address_capable"}));
+  IsoName& nm = b.iso_name;
+  iv = 0;
+  USV_TRY(rd.integer(t, "iso_name", "unique_number", 0, 0x1FFFFF, true, iv));
+  nm.unique_number = static_cast<std::uint32_t>(iv);
+  iv = b.proprietary_manufacturer_code;  // one code for both unless the file says otherwise
+  USV_TRY(rd.integer(t, "iso_name", "manufacturer_code", 0, 2047, false, iv));
+  nm.manufacturer_code = static_cast<std::uint16_t>(iv);
+  iv = nm.device_function;
+  USV_TRY(rd.integer(t, "iso_name", "device_function", 0, 255, false, iv));
+  nm.device_function = static_cast<std::uint8_t>(iv);
+  iv = nm.device_class;
+  USV_TRY(rd.integer(t, "iso_name", "device_class", 0, 127, false, iv));
+  nm.device_class = static_cast<std::uint8_t>(iv);
+  iv = nm.industry_group;
+  USV_TRY(rd.integer(t, "iso_name", "industry_group", 0, 7, false, iv));
+  nm.industry_group = static_cast<std::uint8_t>(iv);
+  iv = nm.device_instance_lower;
+  USV_TRY(rd.integer(t, "iso_name", "device_instance_lower", 0, 7, false, iv));
+  nm.device_instance_lower = static_cast<std::uint8_t>(iv);
+  iv = nm.device_instance_upper;
+  USV_TRY(rd.integer(t, "iso_name", "device_instance_upper", 0, 31, false, iv));
+  nm.device_instance_upper = static_cast<std::uint8_t>(iv);
+  iv = nm.system_instance;
+  USV_TRY(rd.integer(t, "iso_name", "system_instance", 0, 15, false, iv));
+  nm.system_instance = static_cast<std::uint8_t>(iv);
+  USV_TRY(
+      rd.boolean(t, "iso_name", "arbitrary_address_capable", false, nm.arbitrary_address_capable));
+
+  // [sources]
+  USV_TRY(rd.table(root, "", "sources", true, t));
+  USV_TRY(rd.check_keys(
+      *t, "sources",
+      {"heading", "rate_of_turn", "position", "cog_sog", "rudder", "perception", "command"}));
+  TrustedSources& s = b.sources;
+  USV_TRY(read_sources(rd, t, "heading", true, s.heading));
+  USV_TRY(read_sources(rd, t, "rate_of_turn", true, s.rate_of_turn));
+  USV_TRY(read_sources(rd, t, "position", true, s.position));
+  USV_TRY(read_sources(rd, t, "cog_sog", true, s.cog_sog));
+  USV_TRY(read_sources(rd, t, "rudder", true, s.rudder));
+  USV_TRY(read_sources(rd, t, "perception", false, s.perception));
+  USV_TRY(read_sources(rd, t, "command", true, s.command));
+  // Trusting our own address would let a second node that claimed it steer us.
+  const std::pair<const char*, const SourceList*> roles[] = {
+      {"heading", &s.heading},   {"rate_of_turn", &s.rate_of_turn},
+      {"position", &s.position}, {"cog_sog", &s.cog_sog},
+      {"rudder", &s.rudder},     {"perception", &s.perception},
+      {"command", &s.command}};
+  for (const auto& [role, list] : roles) {
+    if (list->contains(b.preferred_address)) {
+      return rd.fail(ConfigStatus::kInconsistent, std::string("sources.") + role, get(t, role),
+                     "lists the autopilot's own address " + std::to_string(b.preferred_address) +
+                         " (can.preferred_address); a trusted device must have another address");
+    }
+  }
+
+  // [vessel]
+  USV_TRY(rd.table(root, "", "vessel", true, t));
+  USV_TRY(rd.check_keys(*t, "vessel", {"K", "T", "speed_mps"}));
+  USV_TRY(rd.number(t, "vessel", "K", Range{0.0, 10.0, "1/s", true}, true, b.vessel_K_per_s));
+  USV_TRY(rd.number(t, "vessel", "T", Range{0.0, 100.0, "s", true}, true, b.vessel_T_s));
+  USV_TRY(rd.number(t, "vessel", "speed_mps", Range{0.1, 10.0, "m/s"}, false, b.nominal_speed_mps));
+
+  // [rudder]
+  USV_TRY(rd.table(root, "", "rudder", false, t));
+  if (t != nullptr) {
+    USV_TRY(rd.check_keys(*t, "rudder", {"instance", "limit_deg", "rate_dps", "deadband_deg"}));
+  }
+  iv = b.rudder_instance;
+  USV_TRY(rd.integer(t, "rudder", "instance", 0, 252, false, iv));
+  b.rudder_instance = static_cast<std::uint8_t>(iv);
+  USV_TRY(degrees(rd, t, "rudder", "limit_deg", Range{1.0, 45.0, "deg"}, b.rudder_limit_rad));
+  USV_TRY(
+      degrees(rd, t, "rudder", "rate_dps", Range{1.0, 500.0, "deg/s"}, b.rudder_rate_limit_radps));
+  USV_TRY(degrees(rd, t, "rudder", "deadband_deg", Range{0.0, 5.0, "deg"}, b.rudder_deadband_rad));
+  if (b.rudder_deadband_rad >= b.rudder_limit_rad) {
+    return rd.fail(ConfigStatus::kInconsistent, "rudder.deadband_deg", get(t, "deadband_deg"),
+                   "must be smaller than rudder.limit_deg");
+  }
+
+  // [timeouts]
+  USV_TRY(rd.table(root, "", "timeouts", false, t));
+  if (t != nullptr) {
+    USV_TRY(rd.check_keys(*t, "timeouts",
+                          {"heading_s", "rate_of_turn_s", "position_s", "speed_s",
+                           "rudder_feedback_s", "obstacle_s", "dead_reckoning_limit_s"}));
+  }
+  // A timeout shorter than one tick would declare every sensor stale between two ticks.
+  const Range sensor{0.08, 10.0, "s"};
+  const Range slow{0.08, 60.0, "s"};
+  USV_TRY(seconds(rd, t, "timeouts", "heading_s", sensor, b.heading_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "rate_of_turn_s", sensor, b.rate_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "position_s", slow, b.position_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "speed_s", slow, b.speed_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "rudder_feedback_s", sensor, b.rudder_feedback_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "obstacle_s", slow, b.obstacle_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "dead_reckoning_limit_s", Range{0.0, 120.0, "s"},
+                  b.dead_reckoning_limit_us));
+
+  // [alarms]
+  USV_TRY(rd.table(root, "", "alarms", false, t));
+  if (t != nullptr) {
+    USV_TRY(rd.check_keys(
+        *t, "alarms",
+        {"off_track_m", "off_heading_deg", "rudder_jam_error_deg", "rudder_jam_time_s"}));
+  }
+  USV_TRY(
+      rd.number(t, "alarms", "off_track_m", Range{0.5, 1000.0, "m"}, false, b.off_track_alarm_m));
+  USV_TRY(degrees(rd, t, "alarms", "off_heading_deg", Range{1.0, 180.0, "deg"},
+                  b.off_heading_alarm_rad));
+  USV_TRY(degrees(rd, t, "alarms", "rudder_jam_error_deg", Range{0.5, 90.0, "deg"},
+                  b.rudder_jam_error_rad));
+  USV_TRY(
+      seconds(rd, t, "alarms", "rudder_jam_time_s", Range{0.08, 60.0, "s"}, b.rudder_jam_time_us));
+
+  // [actions]
+  USV_TRY(rd.table(root, "", "actions", false, t));
+  if (t != nullptr) USV_TRY(rd.check_keys(*t, "actions", {"heading_loss", "arrival"}));
+  std::size_t w = 0;
+  USV_TRY(rd.word(t, "actions", "heading_loss", {"centre", "hold"}, false, w));
+  b.heading_loss_action = w == 1 ? HeadingLossAction::kHold : HeadingLossAction::kCentre;
+  w = 0;
+  USV_TRY(rd.word(t, "actions", "arrival", {"hold_heading", "standby"}, false, w));
+  b.arrival_action = w == 1 ? ArrivalAction::kStandby : ArrivalAction::kHoldHeading;
+
+  // [loop]
+  USV_TRY(rd.table(root, "", "loop", false, t));
+  if (t != nullptr) {
+    USV_TRY(rd.check_keys(*t, "loop", {"tick_s", "realtime_priority", "watchdog", "csv_path"}));
+  }
+  double tick_s = 0.08;
+  USV_TRY(rd.number(t, "loop", "tick_s", Range{0.001, 10.0, "s"}, false, tick_s));
+  if (std::fabs(tick_s - 0.08) > 1e-9) {
+    return rd.fail(ConfigStatus::kOutOfRange, "loop.tick_s", get(t, "tick_s"),
+                   "unsupported tick period " + detail::number_text(tick_s) +
+                       " s (accepted: only 0.08 s; the controller's horizons, gains and "
+                       "timeouts are built for it)");
+  }
+  b.tick_period_us = kTickPeriodUs;
+  iv = b.realtime_priority;
+  USV_TRY(rd.integer(t, "loop", "realtime_priority", 0, 99, false, iv));
+  b.realtime_priority = static_cast<int>(iv);
+  USV_TRY(rd.boolean(t, "loop", "watchdog", false, b.watchdog));
+  USV_TRY(fixed(rd, t, "loop", "csv_path", 0, false, b.csv_path));
+  return ConfigStatus::kOk;
+}
+
+}  // namespace
+
+ConfigStatus load_board_from_string(std::string_view toml_text, std::string_view source_name,
+                                    BoardConfig& out, ConfigError& err) {
+  err = ConfigError{};
+  Reader rd(source_name, err);
+  toml::table root;
+  USV_TRY(rd.parse_text(toml_text, root));
+  return load(rd, root, out);
+}
+
+ConfigStatus load_board(const std::string& path, BoardConfig& out, ConfigError& err) {
+  err = ConfigError{};
+  Reader rd(path, err);
+  toml::table root;
+  USV_TRY(rd.parse_file(path, root));
+  return load(rd, root, out);
+}
+
+}  // namespace usv::fw

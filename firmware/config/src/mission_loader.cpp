@@ -1,0 +1,356 @@
+// Mission file loader. The accepted schema is the firmware's part of the simulator's
+// scenario schema (issue 5 item 4): [route], [[obstacle]], [controller]. The simulator's
+// own tables are recognised and skipped (and reported), everything else is an error.
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "toml_reader.hpp"
+#include "usv/control/geodesy.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/mission_config.hpp"
+
+namespace usv::fw {
+namespace {
+
+using detail::Range;
+using detail::Reader;
+
+constexpr double kDegToRad = 0.017453292519943295;
+// The local frame is a tangent plane: geodesy refuses points beyond 50 km of the datum.
+constexpr double kMaxLocal_m = 50000.0;
+
+#define USV_TRY(expr)                                     \
+  do {                                                    \
+    const ConfigStatus usv_try_s = (expr);                \
+    if (usv_try_s != ConfigStatus::kOk) return usv_try_s; \
+  } while (false)
+
+const toml::node* get(const toml::table* t, std::string_view key) {
+  return t == nullptr ? nullptr : t->get(key);
+}
+
+// (Np, Nc) pairs the firmware is compiled for.
+struct HorizonPair {
+  int np;
+  int nc;
+};
+constexpr HorizonPair kCompiledPairs[] = {{10, 10}, {20, 20}, {60, 10}, {80, 10}};
+
+std::string compiled_pairs_text() {
+  std::string s;
+  for (const HorizonPair& p : kCompiledPairs) {
+    if (!s.empty()) s += ", ";
+    s += "(" + std::to_string(p.np) + ", " + std::to_string(p.nc) + ")";
+  }
+  return s;
+}
+
+// An array of 2-element numeric arrays, each element in its range.
+ConfigStatus read_pairs(Reader& rd, const toml::node& n, const std::string& key, const Range& first,
+                        const Range& second, const char* shape, std::size_t& count,
+                        double (&a)[kMaxWaypoints][2]) {
+  const std::string accepted = "an array of 2 to " + std::to_string(kMaxWaypoints) + " " + shape;
+  const toml::array* arr = n.as_array();
+  if (arr == nullptr) {
+    return rd.fail(ConfigStatus::kWrongType, key, &n,
+                   "wrong type: expected " + accepted + ", got " + detail::type_name(n));
+  }
+  if (arr->size() > kMaxWaypoints) {
+    return rd.fail(ConfigStatus::kTooMany, key, &n,
+                   std::to_string(arr->size()) + " waypoints (accepted: " + accepted + ")");
+  }
+  if (arr->size() < 2) {
+    return rd.fail(ConfigStatus::kOutOfRange, key, &n,
+                   std::to_string(arr->size()) + " waypoint(s): a route needs at least one leg " +
+                       "(accepted: " + accepted + ")");
+  }
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& e = *arr->get(i);
+    const std::string ek = key + "[" + std::to_string(i) + "]";
+    const toml::array* p = e.as_array();
+    if (p == nullptr || p->size() != 2) {
+      return rd.fail(ConfigStatus::kWrongType, ek, &e,
+                     std::string("wrong type: expected ") + shape + ", got " +
+                         (p == nullptr ? std::string(detail::type_name(e))
+                                       : "an array of " + std::to_string(p->size())));
+    }
+    USV_TRY(rd.number_node(*p->get(0), ek + "[0]", first, a[i][0]));
+    USV_TRY(rd.number_node(*p->get(1), ek + "[1]", second, a[i][1]));
+  }
+  count = arr->size();
+  return ConfigStatus::kOk;
+}
+
+ConfigStatus read_route(Reader& rd, const toml::table& root, MissionConfig& m) {
+  const toml::table* t = nullptr;
+  USV_TRY(rd.table(root, "", "route", true, t));
+  USV_TRY(rd.check_keys(
+      *t, "route",
+      {"waypoints_m", "waypoints_deg", "datum_lat_deg", "datum_lon_deg", "acceptance_radius_m"}));
+  const toml::node* wm = get(t, "waypoints_m");
+  const toml::node* wd = get(t, "waypoints_deg");
+  if (wm != nullptr && wd != nullptr) {
+    return rd.fail(ConfigStatus::kInconsistent, "route.waypoints_deg", wd,
+                   "give either route.waypoints_m or route.waypoints_deg, not both");
+  }
+  if (wm == nullptr && wd == nullptr) {
+    return rd.fail(ConfigStatus::kMissingKey, "route.waypoints_m", t,
+                   "missing required key: route.waypoints_m ([[x_m, y_m], ...], x east, y north) "
+                   "or route.waypoints_deg ([[lat_deg, lon_deg], ...])");
+  }
+  const Range lat_r{-85.0, 85.0, "deg"};
+  const Range lon_r{-180.0, 180.0, "deg"};
+  const bool have_lat = get(t, "datum_lat_deg") != nullptr;
+  const bool have_lon = get(t, "datum_lon_deg") != nullptr;
+  // waypoints_m without a datum would leave GNSS positions (129025) unusable.
+  const bool datum_required = wm != nullptr;
+  if (datum_required || have_lat || have_lon) {
+    USV_TRY(rd.number(t, "route", "datum_lat_deg", lat_r, true, m.datum_lat_deg));
+    USV_TRY(rd.number(t, "route", "datum_lon_deg", lon_r, true, m.datum_lon_deg));
+    m.datum_given = true;
+  }
+  USV_TRY(rd.number(t, "route", "acceptance_radius_m", Range{0.5, 50.0, "m"}, false,
+                    m.acceptance_radius_m));
+
+  double pts[kMaxWaypoints][2] = {};
+  std::size_t n = 0;
+  if (wm != nullptr) {
+    const Range xy{-kMaxLocal_m, kMaxLocal_m, "m"};
+    USV_TRY(read_pairs(rd, *wm, "route.waypoints_m", xy, xy, "[x_m, y_m] pairs", n, pts));
+    for (std::size_t i = 0; i < n; ++i) m.waypoints[i] = Waypoint{pts[i][0], pts[i][1]};
+  } else {
+    m.route_given_in_degrees = true;
+    const Range wlat{-90.0, 90.0, "deg"};
+    USV_TRY(read_pairs(rd, *wd, "route.waypoints_deg", wlat, lon_r, "[lat_deg, lon_deg] pairs", n,
+                       pts));
+    if (!m.datum_given) {
+      m.datum_lat_deg = pts[0][0];
+      m.datum_lon_deg = pts[0][1];
+      m.datum_given = true;
+      if (!(std::fabs(m.datum_lat_deg) <= 85.0)) {
+        return rd.fail(ConfigStatus::kOutOfRange, "route.waypoints_deg[0][0]",
+                       wd->as_array()->get(0),
+                       "the first waypoint is the default datum and must be within " +
+                           detail::range_text(lat_r) + " (or give route.datum_lat_deg)");
+      }
+    }
+    control::GeodeticDatum datum{};
+    if (control::make_datum(m.datum_lat_deg * kDegToRad, m.datum_lon_deg * kDegToRad, 0.0, datum) !=
+        control::GeodesyStatus::kOk) {
+      return rd.fail(
+          ConfigStatus::kOutOfRange, "route.datum_lat_deg", get(t, "datum_lat_deg"),
+          "cannot build a local frame at this datum (accepted: " + detail::range_text(lat_r) + ")");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      control::LocalPoint p{};
+      if (control::geodetic_to_local(datum, pts[i][0] * kDegToRad, pts[i][1] * kDegToRad, p) !=
+          control::GeodesyStatus::kOk) {
+        return rd.fail(ConfigStatus::kOutOfRange, "route.waypoints_deg[" + std::to_string(i) + "]",
+                       wd->as_array()->get(i),
+                       "farther than " + detail::number_text(kMaxLocal_m / 1000.0) +
+                           " km from the datum (the local frame is a tangent plane)");
+      }
+      m.waypoints[i] = Waypoint{p.east_m, p.north_m};
+    }
+  }
+  m.waypoint_count = n;
+  const toml::node* wn = wm != nullptr ? wm : wd;
+  const std::string wkey = wm != nullptr ? "route.waypoints_m" : "route.waypoints_deg";
+  for (std::size_t i = 1; i < n; ++i) {
+    const double d = std::hypot(m.waypoints[i].x_m - m.waypoints[i - 1].x_m,
+                                m.waypoints[i].y_m - m.waypoints[i - 1].y_m);
+    if (!(d >= m.acceptance_radius_m)) {
+      return rd.fail(
+          ConfigStatus::kInconsistent, wkey + "[" + std::to_string(i) + "]", wn->as_array()->get(i),
+          "only " + detail::number_text(d) + " m from waypoint " + std::to_string(i - 1) +
+              " (accepted: consecutive waypoints at least route.acceptance_radius_m = " +
+              detail::number_text(m.acceptance_radius_m) + " m apart)");
+    }
+  }
+  return ConfigStatus::kOk;
+}
+
+ConfigStatus read_obstacles(Reader& rd, const toml::table& root, MissionConfig& m) {
+  const toml::node* n = root.get("obstacle");
+  m.obstacle_count = 0;
+  if (n == nullptr) return ConfigStatus::kOk;
+  const toml::array* a = n->as_array();
+  if (a == nullptr || !a->is_array_of_tables()) {
+    return rd.fail(
+        ConfigStatus::kWrongType, "obstacle", n,
+        std::string("wrong type: expected [[obstacle]] tables, got ") + detail::type_name(*n));
+  }
+  if (a->size() > kMaxObstacles) {
+    return rd.fail(ConfigStatus::kTooMany, "obstacle", n,
+                   std::to_string(a->size()) + " obstacles (accepted: at most " +
+                       std::to_string(kMaxObstacles) + ")");
+  }
+  const Range xy{-kMaxLocal_m, kMaxLocal_m, "m"};
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table* t = a->get(i)->as_table();
+    const std::string k = "obstacle[" + std::to_string(i) + "]";
+    USV_TRY(rd.check_keys(
+        *t, k, {"x_m", "y_m", "diameter_m", "safety_factor", "eta", "xi", "vx_mps", "vy_mps"}));
+    MissionObstacle o{};
+    USV_TRY(rd.number(t, k, "x_m", xy, true, o.x_m));
+    USV_TRY(rd.number(t, k, "y_m", xy, true, o.y_m));
+    USV_TRY(rd.number(t, k, "diameter_m", Range{0.0, 500.0, "m", true}, true, o.diameter_m));
+    USV_TRY(rd.number(t, k, "safety_factor", Range{1.0, 50.0, ""}, true, o.safety_factor));
+    USV_TRY(rd.number(t, k, "eta", Range{0.0, 1e6, ""}, true, o.eta));
+    USV_TRY(rd.number(t, k, "xi", Range{0.0, 10.0, ""}, true, o.xi));
+    USV_TRY(rd.number(t, k, "vx_mps", Range{-10.0, 10.0, "m/s"}, false, o.vx_mps));
+    USV_TRY(rd.number(t, k, "vy_mps", Range{-10.0, 10.0, "m/s"}, false, o.vy_mps));
+    m.obstacles[i] = o;
+  }
+  m.obstacle_count = a->size();
+  return ConfigStatus::kOk;
+}
+
+ConfigStatus read_controller(Reader& rd, const toml::table& root, MissionConfig& m) {
+  const toml::table* t = nullptr;
+  USV_TRY(rd.table(root, "", "controller", false, t));
+  ControllerConfig& c = m.controller;
+  c = ControllerConfig{};
+  if (t == nullptr) return ConfigStatus::kOk;
+  USV_TRY(rd.check_keys(
+      *t, "controller",
+      {"Np", "Nc", "Ts_s", "Q", "R", "H", "K", "T", "risk_gain", "xi", "discretisation"}));
+  std::int64_t np = c.Np;
+  std::int64_t nc = c.Nc;
+  USV_TRY(rd.integer(t, "controller", "Np", 1, 200, false, np));
+  USV_TRY(rd.integer(t, "controller", "Nc", 1, 200, false, nc));
+  if (nc > np) {
+    return rd.fail(ConfigStatus::kInconsistent, "controller.Nc", get(t, "Nc"),
+                   "Nc = " + std::to_string(nc) + " exceeds Np = " + std::to_string(np) +
+                       " (accepted: Nc <= Np)");
+  }
+  bool compiled = false;
+  for (const HorizonPair& p : kCompiledPairs) compiled = compiled || (p.np == np && p.nc == nc);
+  if (!compiled) {
+    const toml::node* where = get(t, "Np") != nullptr ? get(t, "Np") : get(t, "Nc");
+    return rd.fail(ConfigStatus::kOutOfRange,
+                   get(t, "Np") != nullptr ? "controller.Np" : "controller.Nc", where,
+                   "(Np, Nc) = (" + std::to_string(np) + ", " + std::to_string(nc) +
+                       ") is not compiled into this firmware (accepted (Np, Nc) pairs: " +
+                       compiled_pairs_text() + ")");
+  }
+  c.Np = static_cast<int>(np);
+  c.Nc = static_cast<int>(nc);
+  USV_TRY(rd.number(t, "controller", "Ts_s", Range{0.001, 10.0, "s"}, false, c.Ts_s));
+  if (std::fabs(c.Ts_s - 0.08) > 1e-9) {
+    return rd.fail(ConfigStatus::kOutOfRange, "controller.Ts_s", get(t, "Ts_s"),
+                   "unsupported sample period " + detail::number_text(c.Ts_s) +
+                       " s (accepted: only 0.08 s, the firmware tick)");
+  }
+  c.Ts_s = 0.08;
+  if (const toml::node* q = get(t, "Q"); q != nullptr) {
+    const toml::array* a = q->as_array();
+    const Range qr{0.0, 1e6, ""};
+    const std::string accepted =
+        "an array of 3 numbers [q_r, q_psi, q_e], each " + detail::range_text(qr);
+    if (a == nullptr || a->size() != 3) {
+      return rd.fail(ConfigStatus::kWrongType, "controller.Q", q,
+                     "wrong type: expected " + accepted + ", got " +
+                         (a == nullptr ? std::string(detail::type_name(*q))
+                                       : "an array of " + std::to_string(a->size())));
+    }
+    USV_TRY(rd.number_node(*a->get(0), "controller.Q[0]", qr, c.q_r));
+    USV_TRY(rd.number_node(*a->get(1), "controller.Q[1]", qr, c.q_psi));
+    USV_TRY(rd.number_node(*a->get(2), "controller.Q[2]", qr, c.q_e));
+    if (c.q_r + c.q_psi + c.q_e <= 0.0) {
+      return rd.fail(ConfigStatus::kOutOfRange, "controller.Q", q,
+                     "all weights are zero: nothing would be tracked (accepted: " + accepted +
+                         ", not all zero)");
+    }
+  }
+  USV_TRY(rd.number(t, "controller", "R", Range{0.0, 1e6, "", true}, false, c.R));
+  USV_TRY(rd.number(t, "controller", "H", Range{0.0, 1e6, ""}, false, c.H));
+  if (get(t, "K") != nullptr) {
+    double k = 0.0;
+    USV_TRY(rd.number(t, "controller", "K", Range{0.0, 10.0, "1/s", true}, true, k));
+    c.K_per_s = k;
+  }
+  if (get(t, "T") != nullptr) {
+    double tt = 0.0;
+    USV_TRY(rd.number(t, "controller", "T", Range{0.0, 100.0, "s", true}, true, tt));
+    c.T_s = tt;
+  }
+  USV_TRY(rd.number(t, "controller", "risk_gain", Range{0.0, 100.0, ""}, false, c.risk_gain));
+  USV_TRY(rd.number(t, "controller", "xi", Range{0.0, 10.0, "1/s"}, false, c.xi_per_s));
+  std::size_t w = c.discretisation == Discretisation::kEuler ? 0 : 1;
+  USV_TRY(rd.word(t, "controller", "discretisation", {"euler", "zoh"}, false, w));
+  c.discretisation = w == 0 ? Discretisation::kEuler : Discretisation::kZoh;
+  return ConfigStatus::kOk;
+}
+
+template <std::size_t N>
+ConfigStatus fixed(Reader& rd, const toml::table* t, std::string_view key, FixedString<N>& out) {
+  std::string v;
+  USV_TRY(rd.string(t, "", key, 1, FixedString<N>::kCapacity, true, v));
+  if (!out.assign(v)) {
+    return rd.fail(ConfigStatus::kTooLong, key, get(t, key), "does not fit its storage");
+  }
+  return ConfigStatus::kOk;
+}
+
+ConfigStatus load(Reader& rd, const toml::table& root, MissionConfig& m) {
+  m = MissionConfig{};
+  if (root.get("board") != nullptr && root.get("route") == nullptr) {
+    return rd.fail(ConfigStatus::kUnknownKey, "board", root.get("board"),
+                   "a [board] table in a mission file: is this a board file? (usv-autopilot "
+                   "--board BOARD.toml --mission MISSION.toml)");
+  }
+  USV_TRY(rd.check_keys(root, "",
+                        {"name", "route", "obstacle", "controller", "duration_s", "seed", "vessel",
+                         "start", "environment", "fault"}));
+  USV_TRY(fixed(rd, &root, "name", m.name));
+  USV_TRY(read_route(rd, root, m));
+  USV_TRY(read_obstacles(rd, root, m));
+  USV_TRY(read_controller(rd, root, m));
+  // The simulator validates its own tables; the firmware only notes that they were there.
+  const std::pair<const char*, std::uint32_t> sim_only[] = {
+      {"duration_s", kSimDurationS},    {"seed", kSimSeed},
+      {"vessel", kSimVessel},           {"start", kSimStart},
+      {"environment", kSimEnvironment}, {"fault", kSimFault}};
+  for (const auto& [key, flag] : sim_only) {
+    if (root.get(key) != nullptr) m.simulator_only |= flag;
+  }
+  return ConfigStatus::kOk;
+}
+
+}  // namespace
+
+ConfigStatus load_mission_from_string(std::string_view toml_text, std::string_view source_name,
+                                      MissionConfig& out, ConfigError& err) {
+  err = ConfigError{};
+  Reader rd(source_name, err);
+  toml::table root;
+  USV_TRY(rd.parse_text(toml_text, root));
+  return load(rd, root, out);
+}
+
+ConfigStatus load_mission(const std::string& path, MissionConfig& out, ConfigError& err) {
+  err = ConfigError{};
+  Reader rd(path, err);
+  toml::table root;
+  USV_TRY(rd.parse_file(path, root));
+  return load(rd, root, out);
+}
+
+std::string simulator_only_note(const MissionConfig& mission, std::string_view source_name) {
+  if (mission.simulator_only == 0) return {};
+  const std::pair<const char*, std::uint32_t> names[] = {
+      {"duration_s", kSimDurationS},      {"seed", kSimSeed},
+      {"[vessel]", kSimVessel},           {"[start]", kSimStart},
+      {"[environment]", kSimEnvironment}, {"[[fault]]", kSimFault}};
+  std::string list;
+  for (const auto& [name, flag] : names) {
+    if ((mission.simulator_only & flag) == 0) continue;
+    if (!list.empty()) list += ", ";
+    list += name;
+  }
+  return std::string(source_name) + ": simulator-only, ignored by the firmware: " + list;
+}
+
+}  // namespace usv::fw

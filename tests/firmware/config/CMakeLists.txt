@@ -1,0 +1,24 @@
+# Tests of firmware/config (board and mission files). Added by tests/firmware/CMakeLists.txt.
+add_executable(usv_fw_config_test board_config_test.cpp mission_config_test.cpp)
+target_link_libraries(usv_fw_config_test PRIVATE usv_fw_config usv_warnings GTest::gtest_main)
+target_include_directories(usv_fw_config_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The shipped boards/ and sim_host/scenarios/ files are read from the source tree.
+get_filename_component(USV_FW_CONFIG_SRC_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
+target_compile_definitions(usv_fw_config_test PRIVATE USV_SOURCE_DIR="${USV_FW_CONFIG_SRC_ROOT}")
+gtest_discover_tests(usv_fw_config_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The real executable refuses a bad file: non-zero exit, the key and range on stderr, and
+# (checked by the script) nothing else started. Only where fwloop's usv-autopilot exists.
+if(TARGET usv-autopilot)
+  foreach(case board_range board_missing mission_range mission_unknown missing_file)
+    add_test(NAME fw_config_cli_${case}
+             COMMAND ${CMAKE_COMMAND}
+                     -DEXE=$<TARGET_FILE:usv-autopilot>
+                     "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                     -DSRC=${USV_FW_CONFIG_SRC_ROOT}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_${case}
+                     -DCASE=${case}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_file.cmake)
+    set_tests_properties(fw_config_cli_${case} PROPERTIES LABELS unit TIMEOUT 60)
+  endforeach()
+endif()
