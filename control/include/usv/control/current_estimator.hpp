@@ -1,0 +1,114 @@
+#pragma once
+// Drift (cross-track current) estimator: the d of e' = w sin(psi_bar) + d.
+//
+// A one-state disturbance observer on the cross-track error: each tick it predicts the
+// next e from the kinematics (midpoint heading error over the tick) and its estimate d_hat,
+// and corrects d_hat by the prediction error: d_hat += (Ts / tau) * innovation / Ts. With e
+// measured, a constant d gives a first-order error decay (1 - Ts/tau)^k, stable for
+// 0 < Ts/tau < 2 (the gain is capped at 1). d_hat is bounded by max_drift_mps and by
+// max_speed_fraction * w (a current faster than the boat cannot be compensated by heading).
+// Innovations beyond a gate (a position jump, a leg switch) are rejected and counted.
+// No heap, no I/O.
+#include <cmath>
+#include <cstdint>
+
+#include "usv/control/scalar.hpp"
+
+namespace usv::control {
+
+struct CurrentParams {
+  bool enabled = true;
+  Scalar time_constant_s = Scalar(3.0);     // tau of the estimate's convergence (> 0)
+  Scalar max_drift_mps = Scalar(1.5);       // |d_hat| bound
+  Scalar max_speed_fraction = Scalar(0.7);  // |d_hat| <= this * w as well
+  Scalar innovation_gate_m = Scalar(1.0);   // reject one-tick prediction errors beyond this
+  Scalar min_speed_mps = Scalar(0.3);       // no update below this speed (kinematics poor)
+};
+
+enum class CurrentStatus : std::uint8_t { kOk = 0, kBadParams };
+
+struct CurrentDiagnostics {
+  std::uint32_t updates = 0;
+  std::uint32_t innovations_rejected = 0;
+  std::uint32_t saturated = 0;  // ticks the estimate sat at its bound
+};
+
+class CurrentEstimator {
+ public:
+  // Cost: trivial. Fails (params kept) on non-positive tau/Ts or negative bounds.
+  [[nodiscard]] CurrentStatus configure(const CurrentParams& p, Scalar Ts_s) noexcept {
+    if (!(p.time_constant_s > Scalar(0)) || !(Ts_s > Scalar(0)) || !(p.max_drift_mps >= 0) ||
+        !(p.max_speed_fraction >= 0) || !(p.innovation_gate_m > 0) || !std::isfinite(Ts_s))
+      return CurrentStatus::kBadParams;
+    params_ = p;
+    Ts_s_ = Ts_s;
+    gain_ = Ts_s / p.time_constant_s;
+    if (gain_ > Scalar(1)) gain_ = Scalar(1);
+    reset();
+    return CurrentStatus::kOk;
+  }
+
+  // Forgets the estimate and the pending prediction.
+  void reset() noexcept {
+    drift_mps_ = 0;
+    have_prediction_ = false;
+  }
+
+  // Forgets only the pending prediction (the path changed: e is measured on a new leg) but
+  // keeps d_hat, which belongs to the water, not to the leg... projected on the old leg's
+  // normal, so a corner changes it; it re-converges within ~tau.
+  void path_changed() noexcept { have_prediction_ = false; }
+
+  // One tick with the measured e (m), heading error psi_bar (rad), yaw rate (rad/s) and
+  // surge speed w (m/s); returns d_hat (m/s). Cost: one sin. Non-finite input: no update.
+  Scalar update(Scalar e_m, Scalar psi_bar_rad, Scalar yaw_rate_radps, Scalar speed_mps) noexcept {
+    if (!params_.enabled) return drift_mps_ = 0;
+    if (!std::isfinite(e_m) || !std::isfinite(psi_bar_rad) || !std::isfinite(yaw_rate_radps) ||
+        !std::isfinite(speed_mps)) {
+      have_prediction_ = false;
+      return drift_mps_;
+    }
+    if (speed_mps < params_.min_speed_mps) {
+      have_prediction_ = false;
+      return drift_mps_;
+    }
+    if (have_prediction_) {
+      const Scalar innovation = e_m - e_predicted_m_;
+      if (std::fabs(innovation) <= params_.innovation_gate_m) {
+        drift_mps_ += gain_ * innovation / Ts_s_;
+        ++diag_.updates;
+      } else {
+        ++diag_.innovations_rejected;
+      }
+    }
+    Scalar bound = params_.max_drift_mps;
+    const Scalar speed_bound = params_.max_speed_fraction * speed_mps;
+    if (speed_bound < bound) bound = speed_bound;
+    if (drift_mps_ > bound) {
+      drift_mps_ = bound;
+      ++diag_.saturated;
+    } else if (drift_mps_ < -bound) {
+      drift_mps_ = -bound;
+      ++diag_.saturated;
+    }
+    const Scalar psi_mid = psi_bar_rad + Scalar(0.5) * yaw_rate_radps * Ts_s_;
+    e_predicted_m_ = e_m + Ts_s_ * (speed_mps * std::sin(psi_mid) + drift_mps_);
+    have_prediction_ = true;
+    return drift_mps_;
+  }
+
+  [[nodiscard]] Scalar drift_mps() const noexcept { return drift_mps_; }
+  [[nodiscard]] const CurrentDiagnostics& diagnostics() const noexcept { return diag_; }
+  [[nodiscard]] const CurrentParams& params() const noexcept { return params_; }
+
+ private:
+  CurrentParams params_{};
+  CurrentDiagnostics diag_{};
+  Scalar Ts_s_ = Scalar(0.08);
+  Scalar gain_ = Scalar(0.08) / Scalar(3.0);
+  Scalar drift_mps_ = 0;
+  Scalar e_predicted_m_ = 0;
+  bool have_prediction_ = false;
+};
+
+}  // namespace usv::control

@@ -1,0 +1,269 @@
+#pragma once
+// The risk model: the paper's artificial potential fields (eqs. 8-11) and the risk input
+// sequence p_0..p_{Np-1} of the MPC (U_sum' = -xi e + w k_r p), computed along the
+// vessel's PREDICTED motion with the obstacles' predicted positions. The formulation and
+// why it is stable: docs/guidance-and-risk.md.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+
+#include "usv/control/guidance.hpp"
+#include "usv/control/obstacle.hpp"
+#include "usv/control/scalar.hpp"
+#include "usv/control/side_rule.hpp"
+
+namespace usv::control {
+
+// ---- Potential fields (eqs. 8-11) --------------------------------------------------------
+
+// U_att = 1/2 xi e^2 (eq. 8).
+[[nodiscard]] inline Scalar attractive_potential(Scalar xi, Scalar e_m) noexcept {
+  return Scalar(0.5) * xi * e_m * e_m;
+}
+// F_att = -dU_att/de = -xi e (eq. 9).
+[[nodiscard]] inline Scalar attractive_force(Scalar xi, Scalar e_m) noexcept { return -xi * e_m; }
+
+// Below this gap to the obstacle edge the field is held at its value here: the paper's
+// field is infinite at the edge, and a finite input is needed even after a collision.
+inline constexpr Scalar kDefaultMinGap_m = Scalar(0.05);
+
+// U_rep(d) = 1/2 eta (1/(d-a) - 1/d0)^2 for d - a <= d0, else 0 (eq. 10); d = distance
+// from the vessel to the obstacle centre. Cost: a few flops.
+[[nodiscard]] inline Scalar repulsive_potential(const Obstacle& o, Scalar d_m,
+                                                Scalar min_gap_m = kDefaultMinGap_m) noexcept {
+  const Scalar d0 = influence_distance_m(o);
+  Scalar gap = d_m - o.radius_m;
+  if (gap > d0) return Scalar(0);
+  if (gap < min_gap_m) gap = min_gap_m;
+  const Scalar k = Scalar(1) / gap - Scalar(1) / d0;
+  return Scalar(0.5) * o.eta * k * k;
+}
+
+// rho(d) = -dU_rep/dd = eta/(d-a)^2 (1/(d-a) - 1/d0) >= 0 (eq. 11's magnitude; the force
+// points from the obstacle to the vessel). Held at its min_gap value below min_gap.
+[[nodiscard]] inline Scalar repulsive_force_magnitude(
+    const Obstacle& o, Scalar d_m, Scalar min_gap_m = kDefaultMinGap_m) noexcept {
+  const Scalar d0 = influence_distance_m(o);
+  Scalar gap = d_m - o.radius_m;
+  if (gap > d0) return Scalar(0);
+  if (gap < min_gap_m) gap = min_gap_m;
+  return o.eta / (gap * gap) * (Scalar(1) / gap - Scalar(1) / d0);
+}
+
+// Repulsive force vector (east, north) on a vessel at (x, y) from obstacle o at time t_s
+// ahead (constant-velocity prediction): rho(d) * unit(X - X_c) (eq. 11). At the centre
+// itself (no direction) the force is zero. Cost: one sqrt.
+inline void repulsive_force(const Obstacle& o, Scalar x_m, Scalar y_m, Scalar t_s, Scalar& fx,
+                            Scalar& fy, Scalar min_gap_m = kDefaultMinGap_m) noexcept {
+  Scalar cx = 0, cy = 0;
+  predicted_centre(o, t_s, cx, cy);
+  const Scalar dx = x_m - cx, dy = y_m - cy;
+  const Scalar d = std::sqrt(dx * dx + dy * dy);
+  fx = fy = Scalar(0);
+  if (!(d > Scalar(0))) return;
+  const Scalar rho = repulsive_force_magnitude(o, d, min_gap_m);
+  fx = rho * dx / d;
+  fy = rho * dy / d;
+}
+
+// Component of a force (east, north) along the starboard normal of leg l (the SF frame's
+// lateral axis, + = towards larger e). The along-track component is leg.tx*fx + leg.ty*fy.
+[[nodiscard]] inline Scalar lateral_component(const Leg& l, Scalar fx, Scalar fy) noexcept {
+  return fx * l.ty - fy * l.tx;
+}
+
+// ---- Risk sequence over the horizon ------------------------------------------------------
+
+struct RiskParams {
+  // Obstacles whose centre is within this of the path are passed to starboard (m).
+  Scalar side_deadband_m = Scalar(0.5);
+  // The risk push on U_sum stops at obstacle edge + this margin (m): the "clip a few metres
+  // beyond the obstacle edge" that keeps the avoidance from growing without bound.
+  Scalar clearance_margin_m = Scalar(3.0);
+  // Field held constant below this gap (m); see kDefaultMinGap_m.
+  Scalar min_gap_m = kDefaultMinGap_m;
+  // Ticks out of the release band before a side is forgotten.
+  int release_ticks = 12;
+  // Hard bound on |U_sum| (m), whatever the obstacles.
+  Scalar max_offset_m = Scalar(30.0);
+};
+
+enum class RiskStatus : std::uint8_t {
+  kOk = 0,
+  kObstacleRejected,  // at least one obstacle was invalid and ignored (counted)
+  kBadParams,
+};
+
+struct RiskDiagnostics {
+  std::uint32_t obstacles_rejected = 0;  // invalid obstacles ignored
+  std::uint32_t push_clipped_steps = 0;  // horizon steps whose push was cut at the clip
+};
+
+// Per-tick summary (for telemetry and the tests).
+struct RiskSummary {
+  int obstacles_valid = 0;
+  int obstacles_engaged = 0;
+  Scalar offset_high_m = 0;                  // U_sum push limit to starboard this tick (>= 0)
+  Scalar offset_low_m = 0;                   // ... to port (<= 0)
+  Scalar min_predicted_gap_m = Scalar(1e9);  // smallest vessel-to-edge gap over the horizon
+  Scalar current_gap_m = Scalar(1e9);        // now
+};
+
+// Inputs describing the predicted motion, all in the SF frame of the active leg.
+template <int Np>
+struct RiskRollout {
+  Leg leg{};             // the active leg (extended as a line)
+  Scalar along0_m = 0;   // vessel's along-track distance now
+  Scalar speed_mps = 0;  // surge speed used for the along-track advance
+  Scalar Ts_s = Scalar(0.08);
+  StateVec x0 = StateVec::Zero();                                        // state now
+  Eigen::Matrix<Scalar, kNx, Np> x_pred = decltype(x_pred)::Zero();      // x(1..Np)
+  Eigen::Matrix<Scalar, Np, 1> risk_used = decltype(risk_used)::Zero();  // p behind x_pred
+  // Discrete U_sum response to one step of p (D_risk(3) = Ts w k_r): used to apply the clip.
+  Scalar risk_to_offset = 0;
+};
+
+template <int Np>
+class RiskModel {
+ public:
+  [[nodiscard]] RiskStatus configure(const RiskParams& p) noexcept {
+    if (!(p.side_deadband_m >= Scalar(0)) || !(p.clearance_margin_m >= Scalar(0)) ||
+        !(p.min_gap_m > Scalar(0)) || p.release_ticks < 1 || !(p.max_offset_m > Scalar(0)))
+      return RiskStatus::kBadParams;
+    params_ = p;
+    return RiskStatus::kOk;
+  }
+
+  void reset() noexcept { sides_.reset(); }
+
+  // Computes p_k for k = 0..Np-1 along the rollout, engaging/holding/releasing each
+  // obstacle's side. p_k = sum over engaged obstacles, not yet behind the vessel, of
+  // sigma_i * rho_i(d_ik), cut where the predicted U_sum would pass the clip. Cost:
+  // O(Np * n) with one sqrt per pair (Np = 60, n = 16: ~1k sqrt). Invalid obstacles are
+  // ignored and counted (kObstacleRejected); n > kMaxObstacles uses the first kMaxObstacles.
+  [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,
+                                   Eigen::Matrix<Scalar, Np, 1>& risk,
+                                   RiskSummary& summary) noexcept {
+    risk.setZero();
+    summary = RiskSummary{};
+    RiskStatus status = RiskStatus::kOk;
+    if (n > kMaxObstacles) n = kMaxObstacles;
+    if (obs == nullptr) n = 0;
+
+    // Predicted vessel positions in SF coordinates: along s_k, lateral e_k.
+    s_(0) = ro.along0_m;
+    e_(0) = ro.x0(2);
+    Scalar psi = ro.x0(1);
+    for (int k = 1; k < Np; ++k) {
+      s_(k) = s_(k - 1) + ro.Ts_s * ro.speed_mps * std::cos(psi);
+      e_(k) = ro.x_pred(2, k - 1);
+      psi = ro.x_pred(1, k - 1);
+    }
+
+    sides_.begin_tick();
+    Scalar hi = 0, lo = 0;
+    int engaged_count = 0;
+    for (int i = 0; i < n; ++i) {
+      const Obstacle& o = obs[i];
+      if (validate(o) != ObstacleStatus::kOk) {
+        ++diag_.obstacles_rejected;
+        status = RiskStatus::kObstacleRejected;
+        active_[i] = false;
+        continue;
+      }
+      ++summary.obstacles_valid;
+      const Scalar d0 = influence_distance_m(o);
+      Scalar min_gap = Scalar(1e9), lat_at_min = 0;
+      for (int k = 0; k < Np; ++k) {
+        Scalar cx = 0, cy = 0;
+        predicted_centre(o, Scalar(k) * ro.Ts_s, cx, cy);
+        const Scalar dx = cx - ro.leg.x0_m, dy = cy - ro.leg.y0_m;
+        so_(k) = dx * ro.leg.tx + dy * ro.leg.ty;  // obstacle along-track
+        co_(k) = dx * ro.leg.ty - dy * ro.leg.tx;  // obstacle lateral offset from the path
+        const Scalar ds = s_(k) - so_(k), de = e_(k) - co_(k);
+        gap_(i, k) = std::sqrt(ds * ds + de * de) - o.radius_m;
+        behind_(i, k) = (s_(k) - so_(k)) > o.radius_m;
+        if (gap_(i, k) < min_gap) {
+          min_gap = gap_(i, k);
+          lat_at_min = co_(k);
+        }
+      }
+      if (gap_(i, 0) < summary.current_gap_m) summary.current_gap_m = gap_(i, 0);
+      if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
+      SideRule::Slot* slot = sides_.find_or_add(o.id);
+      active_[i] = false;
+      if (slot == nullptr) continue;  // cannot happen with n <= kMaxObstacles
+      const bool engaged =
+          sides_.update(*slot, min_gap <= d0, min_gap <= Scalar(1.2) * d0, lat_at_min,
+                        params_.side_deadband_m, params_.release_ticks);
+      if (!engaged) continue;
+      active_[i] = true;
+      sigma_[i] = slot->sigma;
+      ++engaged_count;
+      if (slot->sigma > 0) {
+        const Scalar h = lat_at_min + o.radius_m + params_.clearance_margin_m;
+        if (h > hi) hi = h;
+      } else {
+        const Scalar l = lat_at_min - o.radius_m - params_.clearance_margin_m;
+        if (l < lo) lo = l;
+      }
+    }
+    sides_.end_tick();
+    if (hi > params_.max_offset_m) hi = params_.max_offset_m;
+    if (lo < -params_.max_offset_m) lo = -params_.max_offset_m;
+    summary.obstacles_engaged = engaged_count;
+    summary.offset_high_m = hi;
+    summary.offset_low_m = lo;
+    if (engaged_count == 0) return status;
+
+    // Accumulate the pushes, then cut each step where the predicted offset would pass the
+    // clip. The rollout's U_sum used risk_used; with the inputs fixed, U_sum does not feed
+    // back into r, psi_bar, e, so the new U_sum is the old one plus D * cumsum(p - p_used).
+    Scalar cum = 0;  // sum over j < k of (p_j - p_used_j)
+    const Scalar D = ro.risk_to_offset;
+    for (int k = 0; k < Np; ++k) {
+      Scalar p = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!active_[i] || behind_(i, k)) continue;
+        const Scalar rho =
+            repulsive_force_magnitude(obs[i], gap_(i, k) + obs[i].radius_m, params_.min_gap_m);
+        p += Scalar(sigma_[i]) * rho;
+      }
+      // Predicted U_sum(k+1) without and with this push.
+      const Scalar base = ro.x_pred(3, k) + D * (cum - ro.risk_used(k));
+      const Scalar next = base + D * p;
+      Scalar p_cut = p;
+      if (D > Scalar(0)) {
+        if (p > Scalar(0) && next > hi) {
+          p_cut = (hi - base) / D;
+          if (p_cut < Scalar(0)) p_cut = 0;
+          ++diag_.push_clipped_steps;
+        } else if (p < Scalar(0) && next < lo) {
+          p_cut = (lo - base) / D;
+          if (p_cut > Scalar(0)) p_cut = 0;
+          ++diag_.push_clipped_steps;
+        }
+      }
+      risk(k) = p_cut;
+      cum += p_cut - ro.risk_used(k);
+    }
+    return status;
+  }
+
+  [[nodiscard]] const RiskParams& params() const noexcept { return params_; }
+  [[nodiscard]] const RiskDiagnostics& diagnostics() const noexcept { return diag_; }
+  [[nodiscard]] const SideRule& side_rule() const noexcept { return sides_; }
+
+ private:
+  RiskParams params_{};
+  SideRule sides_{};
+  RiskDiagnostics diag_{};
+  using VecNp = Eigen::Matrix<Scalar, Np, 1>;
+  VecNp s_ = VecNp::Zero(), e_ = VecNp::Zero(), so_ = VecNp::Zero(), co_ = VecNp::Zero();
+  Eigen::Matrix<Scalar, kMaxObstacles, Np> gap_ = decltype(gap_)::Zero();
+  Eigen::Matrix<bool, kMaxObstacles, Np> behind_ = decltype(behind_)::Constant(false);
+  bool active_[kMaxObstacles]{};
+  int sigma_[kMaxObstacles]{};
+};
+
+}  // namespace usv::control

@@ -1,0 +1,25 @@
+# Tests of guidance, geodesy, risk, current estimate and TrackController (guidance helper).
+#   usv_guidance_test      unit;control       geometry, fields, side rule, observer, geodesy
+#   usv_track_ctrl_test    unit;control       TrackController contract: statuses, no heap,
+#                                              risk reaching the rudder
+#   usv_closed_loop_test   closedloop;control paper scenarios 1-3 and the extra cases on an
+#                                              RK4 Nomoto plant at 1, 2 and 4 m/s
+include(GoogleTest)
+
+add_executable(usv_guidance_test
+  geodesy_test.cpp guidance_test.cpp risk_test.cpp current_test.cpp)
+target_link_libraries(usv_guidance_test PRIVATE usv_control usv_warnings GTest::gtest_main)
+gtest_discover_tests(usv_guidance_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
+
+if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp"
+   AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_test.cpp")
+  add_executable(usv_track_ctrl_test track_controller_test.cpp)
+  target_link_libraries(usv_track_ctrl_test PRIVATE usv_control usv_warnings
+                        usv_test_alloc_counter GTest::gtest_main)
+  gtest_discover_tests(usv_track_ctrl_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
+
+  add_executable(usv_closed_loop_test closed_loop_test.cpp)
+  target_link_libraries(usv_closed_loop_test PRIVATE usv_control usv_warnings GTest::gtest_main)
+  gtest_discover_tests(usv_closed_loop_test PROPERTIES LABELS "closedloop;control"
+                       DISCOVERY_TIMEOUT 120)
+endif()
