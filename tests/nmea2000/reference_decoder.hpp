@@ -227,6 +227,11 @@ inline std::int64_t field(const Layout& l, const std::uint8_t* d, std::size_t n,
   return f->kind == Kind::kSigned ? as_signed(v, f->len) : static_cast<std::int64_t>(v);
 }
 
+inline std::int64_t field(const Field& f, const std::uint8_t* d, std::size_t n) {
+  const std::uint64_t v = raw(d, n, f.off, f.len);
+  return f.kind == Kind::kSigned ? as_signed(v, f.len) : static_cast<std::int64_t>(v);
+}
+
 // True when every reserved field is all ones and every spare field all zeros.
 inline bool reserved_ok(const Layout& l, const std::uint8_t* d, std::size_t n) {
   for (const auto& f : l.fields) {
@@ -237,4 +242,15 @@ inline bool reserved_ok(const Layout& l, const std::uint8_t* d, std::size_t n) {
   return true;
 }
 
+}  // namespace usv::n2k::ref
+
+namespace usv::n2k::ref {
+// Test-side injection of a raw value into a field (for sentinel / corruption tests).
+inline void put(std::uint8_t* d, const Field& f, std::uint64_t v) {
+  for (unsigned i = 0; i < f.len; ++i) {
+    const unsigned bit = f.off + i;
+    const auto m = static_cast<std::uint8_t>(1u << (bit % 8));
+    d[bit / 8] = static_cast<std::uint8_t>(((v >> i) & 1u) ? (d[bit / 8] | m) : (d[bit / 8] & ~m));
+  }
+}
 }  // namespace usv::n2k::ref
