@@ -7,6 +7,7 @@
 
 #include "toml_reader.hpp"
 #include "usv/control/geodesy.hpp"
+#include "usv/control/horizons.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/mission_config.hpp"
 
@@ -30,16 +31,15 @@ const toml::node* get(const toml::table* t, std::string_view key) {
   return t == nullptr ? nullptr : t->get(key);
 }
 
-// (Np, Nc) pairs the firmware is compiled for.
-struct HorizonPair {
-  int np;
-  int nc;
-};
-constexpr HorizonPair kCompiledPairs[] = {{10, 10}, {20, 20}, {60, 10}, {80, 10}};
+// The documented defaults of ControllerConfig are the control core's.
+static_assert(ControllerConfig{}.Np == control::kDefaultNp, "default Np drifted from horizons.hpp");
+static_assert(ControllerConfig{}.Nc == control::kDefaultNc, "default Nc drifted from horizons.hpp");
+static_assert(control::is_compiled_horizon(control::kDefaultNp, control::kDefaultNc),
+              "the default horizons must be compiled");
 
 std::string compiled_pairs_text() {
   std::string s;
-  for (const HorizonPair& p : kCompiledPairs) {
+  for (const control::HorizonPair& p : control::kCompiledHorizons) {
     if (!s.empty()) s += ", ";
     s += "(" + std::to_string(p.np) + ", " + std::to_string(p.nc) + ")";
   }
@@ -225,9 +225,7 @@ ConfigStatus read_controller(Reader& rd, const toml::table& root, MissionConfig&
                    "Nc = " + std::to_string(nc) + " exceeds Np = " + std::to_string(np) +
                        " (accepted: Nc <= Np)");
   }
-  bool compiled = false;
-  for (const HorizonPair& p : kCompiledPairs) compiled = compiled || (p.np == np && p.nc == nc);
-  if (!compiled) {
+  if (!control::is_compiled_horizon(static_cast<int>(np), static_cast<int>(nc))) {
     const toml::node* where = get(t, "Np") != nullptr ? get(t, "Np") : get(t, "Nc");
     return rd.fail(ConfigStatus::kOutOfRange,
                    get(t, "Np") != nullptr ? "controller.Np" : "controller.Nc", where,

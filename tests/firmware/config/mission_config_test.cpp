@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "toml_doc.hpp"
+#include "usv/control/horizons.hpp"
+#include "usv/control/model.hpp"
 
 namespace usv::fw {
 namespace {
@@ -99,6 +101,33 @@ TEST(MissionConfig, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(c.risk_gain, 5.0);
   EXPECT_EQ(c.xi_per_s, 0.1);
   EXPECT_EQ(c.discretisation, Discretisation::kZoh);
+}
+
+TEST(MissionConfig, ControllerDefaultsAreTheControlCoreDefaults) {
+  const ControllerConfig c{};
+  const control::ModelParams p = control::sl20y_default_model();
+  EXPECT_EQ(c.Np, control::kDefaultNp);
+  EXPECT_EQ(c.Nc, control::kDefaultNc);
+  EXPECT_NEAR(c.Ts_s, static_cast<double>(p.Ts_s), 1e-7);
+  EXPECT_NEAR(c.xi_per_s, static_cast<double>(p.xi_per_s), 1e-7);
+  EXPECT_NEAR(c.risk_gain, static_cast<double>(p.risk_gain), 1e-7);
+  EXPECT_EQ(c.discretisation == Discretisation::kZoh,
+            p.discretisation == control::Discretisation::kZeroOrderHold);
+  // Every compiled pair is accepted, and only those (every Np up to 100, a spread of Nc).
+  std::set<std::pair<int, int>> accepted;
+  for (int np = 1; np <= 100; ++np) {
+    for (int nc : {1, 2, 5, 10, 20, 40, 60, 80, np}) {
+      if (nc > np) continue;
+      TomlDoc d = minimal_mission();
+      d.section("[controller]").kv("Np", std::to_string(np)).kv("Nc", std::to_string(nc));
+      MissionConfig m;
+      ConfigError e;
+      const bool ok = load(d, m, e) == ConfigStatus::kOk;
+      EXPECT_EQ(ok, control::is_compiled_horizon(np, nc)) << np << "," << nc << ": " << e.message;
+      if (ok) accepted.insert({np, nc});
+    }
+  }
+  EXPECT_EQ(accepted.size(), static_cast<std::size_t>(control::kNumCompiledHorizons));
 }
 
 TEST(MissionConfig, FullFileValues) {
