@@ -1,0 +1,62 @@
+#pragma once
+// Firmware diagnostics: every non-fatal fault of the loop is counted here. Counters only
+// grow (never reset while the autopilot runs), so a monitor can difference snapshots.
+#include <cstdint>
+
+#include "usv/n2k/status.hpp"
+
+namespace usv::fw {
+
+struct FirmwareDiagnostics {
+  // Receive path
+  std::uint64_t frames_received = 0;        // taken from the bus
+  std::uint64_t frames_deferred_ticks = 0;  // ticks that hit the per-tick drain cap
+  std::uint64_t frames_not_extended = 0;    // 11-bit frames (not NMEA 2000)
+  std::uint64_t frames_unhandled_pgn = 0;   // PGNs the autopilot does not use
+  std::uint64_t frames_untrusted = 0;       // sensor frame from an address not in the board file
+  std::uint64_t frames_own_address = 0;     // our own source address seen (echo/replay/conflict)
+  std::uint64_t frames_rejected = 0;        // decode failed (per reason: decode below)
+  std::uint64_t frames_not_ours = 0;        // proprietary frame of another manufacturer
+  n2k::DecodeDiagnostics decode{};          // per-reason decode counters
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_refused = 0;        // trusted but refused by the mode machine
+  std::uint64_t commands_unauthorised = 0;   // command frame from an untrusted address
+  std::uint64_t commands_repeated = 0;       // same sequence number again (ignored)
+  std::uint64_t obstacles_dropped_full = 0;  // detections beyond the obstacle table
+  std::uint64_t fast_packet_dropped = 0;     // (reserved: the autopilot receives none)
+  std::uint64_t lockstep_clock_frames = 0;
+  // Transmit path
+  std::uint64_t tx_frames = 0;
+  std::uint64_t tx_failed = 0;      // send returned an error (down, bus-off, full)
+  std::uint64_t encode_failed = 0;  // encoder refused a value (never sent)
+  // Bus health
+  std::uint64_t bus_fault_entries = 0;  // bus went down/bus-off/TX failing
+  std::uint64_t bus_recoveries = 0;
+  // Control
+  std::uint64_t controller_calls = 0;
+  std::uint64_t solver_fallbacks = 0;    // uncertified solve: not sent to the rudder
+  std::uint64_t controller_rejects = 0;  // the controller refused its input
+  std::uint64_t nonfinite_blocked = 0;   // a non-finite command stopped at the last check
+  std::uint64_t command_clamped = 0;     // command pulled into the amplitude/rate limits
+  std::uint64_t gain_recomputes = 0;     // MPC re-configured for a new speed
+  // Failsafes
+  std::uint64_t heading_failsafe_entries = 0;
+  std::uint64_t position_dead_reckoning_entries = 0;
+  std::uint64_t position_fallbacks = 0;
+  std::uint64_t jam_alarms = 0;
+  std::uint64_t off_track_alarms = 0;
+  std::uint64_t off_heading_alarms = 0;
+  std::uint64_t mode_changes = 0;
+  // Network management
+  std::uint64_t address_claims_sent = 0;
+  std::uint64_t address_conflicts = 0;  // another NAME claimed our address
+  std::uint64_t address_changes = 0;    // we moved to another address (lost arbitration)
+  std::uint64_t iso_requests_answered = 0;
+  std::uint64_t iso_requests_unsupported = 0;
+  // Timing (filled by the runner through note_tick_timing)
+  std::uint64_t overruns = 0;
+  std::uint64_t skipped_ticks = 0;
+  std::uint64_t worst_compute_us = 0;
+};
+
+}  // namespace usv::fw

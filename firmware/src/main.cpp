@@ -1,0 +1,150 @@
+// usv-autopilot: the program that runs on the boat. This file owns every object (board
+// and mission configuration, bus, clock, logger, Autopilot) and passes references down;
+// nothing below it reaches for a global.
+//
+// Exit status: 0 after SIGINT/SIGTERM (rudder centred, last status sent) or a finished
+// replay; 1 for an invalid board/mission file, a controller that fails its start-up
+// stability check, or a CAN interface that cannot be opened; 2 for a bad command line.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "usv/fw/autopilot.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/cli.hpp"
+#include "usv/fw/mission_config.hpp"
+#include "usv/fw/platform.hpp"
+#include "usv/fw/replay.hpp"
+#include "usv/fw/runners.hpp"
+#include "usv/hal/posix_clock.hpp"
+#include "usv/hal/socketcan_bus.hpp"
+
+#ifndef USV_VERSION
+#define USV_VERSION "0.0.0"
+#endif
+
+namespace {
+
+using namespace usv;
+
+int run(int argc, char** argv) {
+  fw::CliOptions opts;
+  char cli_error[256];
+  switch (fw::parse_cli(argc, argv, opts, cli_error, sizeof cli_error)) {
+    case fw::CliStatus::kHelp:
+      std::fputs(fw::cli_usage(), stdout);
+      return 0;
+    case fw::CliStatus::kVersion:
+      std::printf("usv-autopilot %s\n", USV_VERSION);
+      return 0;
+    case fw::CliStatus::kError:
+      std::fprintf(stderr, "usv-autopilot: %s\n", cli_error);
+      return 2;
+    case fw::CliStatus::kRun:
+      break;
+  }
+  fw::platform::StderrLogger log;
+
+  // Configuration: both files fully validated before anything touches the bus.
+  // Heap-allocated (large, fixed-size structs; start-up only).
+  auto board = std::make_unique<fw::BoardConfig>();
+  auto mission = std::make_unique<fw::MissionConfig>();
+  fw::ConfigError err;
+  if (fw::load_board(opts.board_path, *board, err) != fw::ConfigStatus::kOk) {
+    std::fprintf(stderr, "usv-autopilot: invalid board file: %s\n", err.message.c_str());
+    return 1;
+  }
+  if (fw::load_mission(opts.mission_path, *mission, err) != fw::ConfigStatus::kOk) {
+    std::fprintf(stderr, "usv-autopilot: invalid mission file: %s\n", err.message.c_str());
+    return 1;
+  }
+  const std::string note = fw::simulator_only_note(*mission, opts.mission_path);
+  if (!note.empty()) log.line(note.c_str());
+
+  if (opts.mode == fw::RunMode::kReplay) {
+    fw::ReplayResult rr;
+    std::string why;
+    const int rc = fw::run_replay(*board, *mission, opts.replay_path, opts.out_dir, log, rr, why);
+    if (rc != 0) {
+      std::fprintf(stderr, "usv-autopilot: replay: %s\n", why.c_str());
+      return rc;
+    }
+    std::fprintf(stderr,
+                 "usv-autopilot: replay: %llu frames, %llu ticks (%s), %llu frames written to "
+                 "%s/commands.log, %llu bad lines\n",
+                 static_cast<unsigned long long>(rr.frames),
+                 static_cast<unsigned long long>(rr.ticks),
+                 rr.ticks_from_log ? "times of the logged 127245" : "80 ms grid",
+                 static_cast<unsigned long long>(rr.frames_sent), opts.out_dir,
+                 static_cast<unsigned long long>(rr.bad_lines));
+    return 0;
+  }
+
+  const char* iface = opts.can_iface != nullptr ? opts.can_iface : board->can_interface.c_str();
+  hal::PosixMonotonicClock clock;
+  auto bus = std::make_unique<hal::SocketCanBus>();
+  fw::Autopilot ap(*board, *mission, *bus, log,
+                   opts.mode == fw::RunMode::kLockstep ? fw::TimestampPolicy::kTickTime
+                                                       : fw::TimestampPolicy::kReceiveTime);
+  // The socket is opened first (init() installs its filters) but nothing is sent until
+  // init() has built the controller and passed the closed-loop check.
+  const hal::SocketCanOpenResult o = bus->open(iface);
+  if (o.status != hal::CanStatus::kOk) {
+    std::fprintf(stderr, "usv-autopilot: cannot open CAN interface %s: %s\n", iface, o.message);
+    return 1;
+  }
+  char why[256] = {};
+  if (ap.init(why, sizeof why) != fw::AutopilotStatus::kOk) {
+    std::fprintf(stderr, "usv-autopilot: refusing to start: %s\n", why);
+    return 1;
+  }
+  fw::CsvWriter csv;
+  const char* csv_path = opts.csv_path != nullptr  ? opts.csv_path
+                         : board->csv_path.empty() ? nullptr
+                                                   : board->csv_path.c_str();
+  if (csv_path != nullptr && !csv.open(csv_path)) {
+    std::fprintf(stderr, "usv-autopilot: cannot write CSV %s: %s\n", csv_path,
+                 std::strerror(errno));
+    return 1;
+  }
+  if (!fw::platform::install_stop_handlers()) log.line("warning: cannot install signal handlers");
+  if (opts.mode == fw::RunMode::kRealTime)
+    fw::platform::enter_realtime(board->realtime_priority, log);
+  fw::platform::SdNotify notify;
+  fw::platform::WatchdogObserver watchdog(notify, clock);
+  fw::ObserverPair observers(csv_path != nullptr ? &csv : nullptr,
+                             board->watchdog ? &watchdog : nullptr);
+  char line[fw::kLogLineMax];
+  std::snprintf(line, sizeof line, "running on %s (%s), tick 80 ms", iface,
+                opts.mode == fw::RunMode::kLockstep ? "lock-step" : "real-time");
+  log.line(line);
+  notify.send("READY=1");
+  fw::RunSummary s;
+  if (opts.mode == fw::RunMode::kLockstep) {
+    s = fw::run_lockstep(ap, *bus, clock, fw::platform::g_stop, &observers);
+  } else {
+    s = fw::run_realtime(ap, clock, fw::platform::g_stop, &observers);
+  }
+  notify.send("STOPPING=1");
+  const fw::FirmwareDiagnostics& d = ap.diagnostics();
+  std::snprintf(line, sizeof line,
+                "stopped: ticks=%llu overruns=%llu skipped=%llu worst_compute_us=%llu "
+                "max_late_us=%llu rx=%llu untrusted=%llu rejected=%llu tx_failed=%llu",
+                static_cast<unsigned long long>(s.stats.ticks),
+                static_cast<unsigned long long>(s.stats.overruns),
+                static_cast<unsigned long long>(s.stats.skipped_ticks),
+                static_cast<unsigned long long>(s.stats.max_compute_us),
+                static_cast<unsigned long long>(s.stats.max_late_us),
+                static_cast<unsigned long long>(d.frames_received),
+                static_cast<unsigned long long>(d.frames_untrusted),
+                static_cast<unsigned long long>(d.frames_rejected),
+                static_cast<unsigned long long>(d.tx_failed));
+  log.line(line);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return run(argc, argv); }

@@ -1,0 +1,95 @@
+#include <errno.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "usv/fw/platform.hpp"
+
+namespace usv::fw::platform {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+namespace {
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+}  // namespace
+
+bool install_stop_handlers() noexcept {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  return sigaction(SIGINT, &sa, nullptr) == 0 && sigaction(SIGTERM, &sa, nullptr) == 0;
+}
+
+void enter_realtime(int priority, Logger& log) noexcept {
+  if (priority <= 0) return;
+  char msg[kLogLineMax];
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  const int lock_errno = errno;
+  sched_param sp;
+  std::memset(&sp, 0, sizeof sp);
+  sp.sched_priority = priority;
+  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+  const int fifo_errno = errno;
+  if (locked && fifo) {
+    std::snprintf(msg, sizeof msg, "real-time: memory locked, SCHED_FIFO priority %d", priority);
+  } else {
+    std::snprintf(msg, sizeof msg,
+                  "warning: real-time not permitted (%s%s%s%s): normal scheduling, tick jitter "
+                  "may be higher (grant CAP_SYS_NICE/CAP_IPC_LOCK or run the systemd unit)",
+                  locked ? "" : "mlockall: ", locked ? "" : std::strerror(lock_errno),
+                  fifo ? "" : (locked ? "SCHED_FIFO: " : ", SCHED_FIFO: "),
+                  fifo ? "" : std::strerror(fifo_errno));
+  }
+  log.line(msg);
+}
+
+SdNotify::SdNotify() noexcept {
+  const char* path = std::getenv("NOTIFY_SOCKET");
+  if (path == nullptr || path[0] == '\0') return;
+  const std::size_t len = std::strlen(path);
+  sockaddr_un sa;
+  if (len >= sizeof sa.sun_path || len >= sizeof addr_ - 2) return;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sun_family = AF_UNIX;
+  std::memcpy(sa.sun_path, path, len);
+  if (path[0] == '@') sa.sun_path[0] = '\0';  // abstract namespace
+  std::memcpy(addr_, &sa, sizeof sa < sizeof addr_ ? sizeof sa : sizeof addr_);
+  addr_len_ = static_cast<unsigned>(offsetof(sockaddr_un, sun_path) + len);
+  fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  const char* wd = std::getenv("WATCHDOG_USEC");
+  if (wd != nullptr) watchdog_us_ = std::strtoull(wd, nullptr, 10);
+}
+
+SdNotify::~SdNotify() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void SdNotify::send(const char* text) noexcept {
+  if (fd_ < 0) return;
+  (void)sendto(fd_, text, std::strlen(text), MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(addr_),
+               static_cast<socklen_t>(addr_len_));
+}
+
+void WatchdogObserver::after_tick(const Autopilot&, const TickStart&) noexcept {
+  if (!n_.enabled() || n_.watchdog_us() == 0) return;
+  const std::uint64_t now = clock_.now_us();
+  if (now - last_us_ >= n_.watchdog_us() / 2) {
+    n_.send("WATCHDOG=1");
+    last_us_ = now;
+  }
+}
+
+void StderrLogger::line(const char* text) noexcept {
+  std::fprintf(stderr, "usv-autopilot: %s\n", text);
+}
+
+}  // namespace usv::fw::platform

@@ -1,0 +1,235 @@
+// The control core behind the firmware's Steering interface: TrackController<Np, Nc> for
+// the mission's horizons, configured and stability-checked once at start-up.
+#include "usv/fw/steering.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <new>
+
+#include "usv/control/analysis.hpp"
+#include "usv/control/horizons.hpp"
+#include "usv/control/track_controller.hpp"
+
+namespace usv::fw {
+namespace {
+
+using control::Scalar;
+
+template <int Np, int Nc>
+class TrackSteering final : public Steering {
+ public:
+  SteeringInitStatus configure(const BoardConfig& board, const MissionConfig& mission, char* why,
+                               std::size_t why_len) {
+    const ControllerConfig& cc = mission.controller;
+    control::TrackControllerConfig c;
+    c.model.K = static_cast<Scalar>(cc.K_per_s.value_or(board.vessel_K_per_s));
+    c.model.T_s = static_cast<Scalar>(cc.T_s.value_or(board.vessel_T_s));
+    double v0 = board.nominal_speed_mps;
+    if (v0 < control::kMinSpeed_mps) v0 = control::kMinSpeed_mps;
+    if (v0 > control::kMaxSpeed_mps) v0 = control::kMaxSpeed_mps;
+    c.model.speed_mps = static_cast<Scalar>(v0);
+    c.model.xi_per_s = static_cast<Scalar>(cc.xi_per_s);
+    c.model.risk_gain = static_cast<Scalar>(cc.risk_gain);
+    c.model.Ts_s = static_cast<Scalar>(cc.Ts_s);
+    c.model.discretisation = cc.discretisation == Discretisation::kEuler
+                                 ? control::Discretisation::kEuler
+                                 : control::Discretisation::kZeroOrderHold;
+    c.weights.q_r = static_cast<Scalar>(cc.q_r);
+    c.weights.q_psi = static_cast<Scalar>(cc.q_psi);
+    c.weights.q_e = static_cast<Scalar>(cc.q_e);
+    c.weights.R = static_cast<Scalar>(cc.R);
+    c.weights.H = static_cast<Scalar>(cc.H);
+    c.limits.rudder_limit_rad = static_cast<Scalar>(board.rudder_limit_rad);
+    c.limits.rudder_rate_limit_radps = static_cast<Scalar>(board.rudder_rate_limit_radps);
+    c.guidance.acceptance_radius_m = static_cast<Scalar>(mission.acceptance_radius_m);
+    c.guidance.arrival_radius_m = static_cast<Scalar>(mission.acceptance_radius_m);
+    const control::TrackConfigStatus s = ctrl_.configure(c);
+    if (s != control::TrackConfigStatus::kOk) {
+      std::snprintf(why, why_len, "TrackController refused the configuration (%s)",
+                    s == control::TrackConfigStatus::kMpcRejected
+                        ? control::to_string(ctrl_.mpc_status())
+                        : "guidance/risk/current parameters");
+      return SteeringInitStatus::kModelRejected;
+    }
+    std::array<control::Waypoint, kMaxWaypoints> wps{};
+    const std::size_t n = mission.waypoint_count;
+    for (std::size_t i = 0; i < n && i < wps.size(); ++i) {
+      wps[i].x_m = static_cast<Scalar>(mission.waypoints[i].x_m);
+      wps[i].y_m = static_cast<Scalar>(mission.waypoints[i].y_m);
+    }
+    route_ = wps;
+    route_count_ = static_cast<int>(n);
+    const control::RouteStatus rs = ctrl_.set_route(route_.data(), route_count_);
+    if (rs != control::RouteStatus::kOk) {
+      std::snprintf(why, why_len, "route rejected: %s", control::to_string(rs));
+      return SteeringInitStatus::kRouteRejected;
+    }
+    path_ = Path::kRoute;
+    // Closed-loop check of the unconstrained receding-horizon law at the configured speed
+    // and over the whole speed range the gains are scheduled on (paper-notes item 3).
+    control::ClosedLoopReport rep;
+    control::AnalysisStatus as = control::check_closed_loop_stable(ctrl_.mpc(), rep);
+    if (as != control::AnalysisStatus::kOk) {
+      std::snprintf(why, why_len, "closed loop not stable at %.2f m/s: %s (spectral radius %.6f)",
+                    v0, rep.reason, rep.spectral_radius);
+      return SteeringInitStatus::kUnstable;
+    }
+    auto scratch = std::make_unique<typename control::TrackController<Np, Nc>::MpcType>();
+    Scalar worst = 0;
+    as = control::check_closed_loop_stable_over_speeds(*scratch, c.model, c.weights, c.limits,
+                                                       c.output, 8, rep, worst);
+    if (as != control::AnalysisStatus::kOk) {
+      std::snprintf(why, why_len, "closed loop not stable at %.2f m/s: %s (spectral radius %.6f)",
+                    static_cast<double>(worst), rep.reason, rep.spectral_radius);
+      return SteeringInitStatus::kUnstable;
+    }
+    spectral_radius_ = rep.spectral_radius;
+    return SteeringInitStatus::kOk;
+  }
+
+  void step_track(const SteerInput& in, SteerOutput& out) noexcept override {
+    if (path_ != Path::kRoute) {
+      if (ctrl_.set_route(route_.data(), route_count_) != control::RouteStatus::kOk) {
+        out = SteerOutput{};
+        out.status = SteerStatus::kInvalidInput;
+        return;
+      }
+      path_ = Path::kRoute;
+    }
+    run(in, out);
+  }
+
+  void step_heading_hold(const SteerInput& in, double heading_rad,
+                         SteerOutput& out) noexcept override {
+    if (path_ != Path::kLine || heading_rad != line_heading_rad_) {
+      if (ctrl_.set_heading_hold(static_cast<Scalar>(in.x_m), static_cast<Scalar>(in.y_m),
+                                 static_cast<Scalar>(heading_rad)) != control::RouteStatus::kOk) {
+        out = SteerOutput{};
+        out.status = SteerStatus::kInvalidInput;
+        return;
+      }
+      path_ = Path::kLine;
+      line_heading_rad_ = heading_rad;
+    }
+    run(in, out);
+  }
+
+  void reset() noexcept override {
+    ctrl_.reset();
+    // A held heading is re-anchored at the vessel's position on the next HEADING_HOLD tick.
+    if (path_ == Path::kLine) path_ = Path::kNone;
+  }
+  [[nodiscard]] int np() const noexcept override { return Np; }
+  [[nodiscard]] int nc() const noexcept override { return Nc; }
+
+ private:
+  enum class Path : std::uint8_t { kNone, kRoute, kLine };
+
+  void run(const SteerInput& in, SteerOutput& out) noexcept {
+    control::NavInput& n = nav_;
+    n.x_m = static_cast<Scalar>(in.x_m);
+    n.y_m = static_cast<Scalar>(in.y_m);
+    n.heading_rad = static_cast<Scalar>(in.heading_rad);
+    n.yaw_rate_radps = static_cast<Scalar>(in.yaw_rate_radps);
+    n.speed_mps = static_cast<Scalar>(in.speed_mps);
+    n.rudder_prev_rad = static_cast<Scalar>(in.rudder_prev_rad);
+    const std::size_t k = in.obstacle_count < static_cast<std::size_t>(control::kMaxObstacles)
+                              ? in.obstacle_count
+                              : static_cast<std::size_t>(control::kMaxObstacles);
+    for (std::size_t i = 0; i < k; ++i) {
+      const SteerObstacle& s = in.obstacles[i];
+      control::Obstacle& o = n.obstacles[i];
+      o.id = s.id;
+      o.x_m = static_cast<Scalar>(s.x_m);
+      o.y_m = static_cast<Scalar>(s.y_m);
+      o.radius_m = static_cast<Scalar>(s.radius_m);
+      o.vx_mps = static_cast<Scalar>(s.vx_mps);
+      o.vy_mps = static_cast<Scalar>(s.vy_mps);
+      o.lambda0 = static_cast<Scalar>(s.lambda0);
+      o.eta = static_cast<Scalar>(s.eta);
+    }
+    n.obstacle_count = static_cast<int>(k);
+    const control::TrackStatus st = ctrl_.step(n, tout_);
+    out.rudder_rad = static_cast<double>(tout_.rudder_cmd_rad);
+    out.xte_m = static_cast<double>(tout_.xte_m);
+    out.heading_error_rad = static_cast<double>(tout_.heading_error_rad);
+    out.heading_to_steer_rad = static_cast<double>(tout_.psi_path_rad);
+    out.track_course_rad = static_cast<double>(tout_.path_angle_rad);
+    out.leg = static_cast<std::uint32_t>(tout_.leg_index < 0 ? 0 : tout_.leg_index);
+    out.arrived = tout_.arrived && path_ == Path::kRoute;
+    out.gain_recomputed = tout_.gain_recomputed;
+    out.iterations = static_cast<std::uint32_t>(tout_.solver_iterations);
+    out.kkt_residual = static_cast<double>(tout_.kkt_residual);
+    switch (st) {
+      case control::TrackStatus::kOk:
+      case control::TrackStatus::kObstacleRejected:
+        out.status = tout_.certified ? SteerStatus::kOk : SteerStatus::kFallback;
+        break;
+      case control::TrackStatus::kSolverFallback:
+        out.status = SteerStatus::kFallback;
+        break;
+      case control::TrackStatus::kNotConfigured:
+        out.status = SteerStatus::kNotReady;
+        break;
+      case control::TrackStatus::kInvalidInput:
+      case control::TrackStatus::kNoPath:
+      case control::TrackStatus::kInternalError:
+        out.status = SteerStatus::kInvalidInput;
+        break;
+    }
+  }
+
+  control::TrackController<Np, Nc> ctrl_{};
+  control::NavInput nav_{};
+  control::TrackOutput tout_{};
+  std::array<control::Waypoint, kMaxWaypoints> route_{};
+  int route_count_ = 0;
+  Path path_ = Path::kNone;
+  double line_heading_rad_ = 0;
+  double spectral_radius_ = 0;
+};
+
+template <int Np, int Nc>
+SteeringInitStatus build(const BoardConfig& b, const MissionConfig& m,
+                         std::unique_ptr<Steering>& out, char* why, std::size_t why_len) {
+  auto s = std::make_unique<TrackSteering<Np, Nc>>();
+  const SteeringInitStatus st = s->configure(b, m, why, why_len);
+  if (st == SteeringInitStatus::kOk) out = std::move(s);
+  return st;
+}
+
+}  // namespace
+
+const char* to_string(SteeringInitStatus s) noexcept {
+  switch (s) {
+    case SteeringInitStatus::kOk:
+      return "ok";
+    case SteeringInitStatus::kHorizonNotCompiled:
+      return "horizon pair not compiled";
+    case SteeringInitStatus::kModelRejected:
+      return "model/weights/limits rejected";
+    case SteeringInitStatus::kRouteRejected:
+      return "route rejected";
+    case SteeringInitStatus::kUnstable:
+      return "unstable closed loop";
+    case SteeringInitStatus::kObstacleRejected:
+      return "obstacle rejected";
+  }
+  return "?";
+}
+
+SteeringInitStatus make_steering(const BoardConfig& board, const MissionConfig& mission,
+                                 std::unique_ptr<Steering>& out, char* why, std::size_t why_len) {
+  if (why != nullptr && why_len > 0) why[0] = '\0';
+  const int np = mission.controller.Np;
+  const int nc = mission.controller.Nc;
+  if (np == 10 && nc == 10) return build<10, 10>(board, mission, out, why, why_len);
+  if (np == 20 && nc == 20) return build<20, 20>(board, mission, out, why, why_len);
+  if (np == 60 && nc == 10) return build<60, 10>(board, mission, out, why, why_len);
+  if (np == 80 && nc == 10) return build<80, 10>(board, mission, out, why, why_len);
+  std::snprintf(why, why_len, "Np=%d Nc=%d is not a compiled pair (10/10, 20/20, 60/10, 80/10)", np,
+                nc);
+  return SteeringInitStatus::kHorizonNotCompiled;
+}
+
+}  // namespace usv::fw
