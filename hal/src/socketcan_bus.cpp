@@ -229,6 +229,12 @@ bool SocketCanBus::try_recover() noexcept {
     gone_ = false;
     kernel_drops_seen_ = 0;
   }
+  // The interface is verified up: an error the kernel left pending on the socket
+  // (ENETDOWN from the down, or from a bind while down) is stale; clear it so the first
+  // call after recovery does not fail on it.
+  int stale = 0;
+  socklen_t len = sizeof stale;
+  (void)getsockopt(fd_, SOL_SOCKET, SO_ERROR, &stale, &len);
   down_ = false;
   controller_ = CanBusState::kErrorActive;
   ++counters_.recoveries;

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "usv/hal/can_frame.hpp"
+#include "usv/n2k/can_id.hpp"
 #include "usv/n2k/pgns.hpp"
 #include "usv/n2k/status.hpp"
 

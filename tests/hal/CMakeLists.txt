@@ -1,0 +1,24 @@
+# HAL tests. One behavioural suite (can_bus_contract.hpp), two backends:
+#   usv_hal_unit_tests  loopback + clocks + SocketCAN open errors, label unit
+#   usv_hal_vcan_tests  SocketCAN on a real kernel vcan via scripts/vcan-run, label vcan
+add_executable(usv_hal_unit_tests
+  clock_test.cpp
+  loopback_test.cpp
+  loopback_contract_test.cpp
+  socketcan_open_test.cpp)
+target_link_libraries(usv_hal_unit_tests PRIVATE
+  usv_hal usv_hal_socketcan usv_test_alloc_counter GTest::gtest_main Threads::Threads
+  usv_warnings)
+gtest_discover_tests(usv_hal_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The real-vcan suite needs a kernel with vcan (natively or in the QEMU guest that
+# scripts/vcan-run boots); the cross build cannot run x86 QEMU guests of its binaries.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(usv_hal_vcan_tests socketcan_contract_test.cpp socketcan_test.cpp)
+  target_link_libraries(usv_hal_vcan_tests PRIVATE
+    usv_hal usv_hal_socketcan usv_test_alloc_counter GTest::gtest_main usv_warnings)
+  add_test(NAME hal.socketcan.vcan COMMAND ${USV_VCAN_RUN} -- $<TARGET_FILE:usv_hal_vcan_tests>)
+  # The guest limit sits below ctest's, so a hung guest reports itself.
+  set_tests_properties(hal.socketcan.vcan PROPERTIES
+    LABELS vcan TIMEOUT 600 ENVIRONMENT "USV_VCAN_TIMEOUT_S=540")
+endif()

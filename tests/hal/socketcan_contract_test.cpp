@@ -1,0 +1,69 @@
+// The CanBus contract suite against SocketCAN on a real kernel vcan (label vcan; run
+// through scripts/vcan-run, which provides vcan0 and vcan1 and root).
+#include <cstdlib>
+
+#include "can_bus_contract.hpp"
+#include "usv/hal/posix_clock.hpp"
+#include "usv/hal/socketcan_bus.hpp"
+
+namespace usv::hal::test {
+namespace {
+
+const char* test_ifname() {
+  const char* env = std::getenv("USV_VCAN_IF");
+  return env != nullptr && *env != '\0' ? env : "vcan0";
+}
+
+bool ip_link(const char* args) {
+  std::string cmd = std::string("ip link set dev ") + test_ifname() + " " + args;
+  return std::system(cmd.c_str()) == 0;
+}
+
+struct SocketCanBackend {
+  static constexpr bool kRealTime = true;
+  // Realtime->monotonic offset error plus emulation jitter under QEMU TCG.
+  static constexpr std::uint64_t kTimestampSlackUs = 2000;
+
+  ~SocketCanBackend() {
+    if (touched_link) (void)ip_link("up");
+  }
+  bool setup(std::string& why) {
+    SocketCanOptions opts;
+    opts.recovery_retry_interval_us = 10000;  // keep the down/up test short
+    const SocketCanOpenResult ra = a.open(test_ifname(), opts);
+    const SocketCanOpenResult rc = c.open(test_ifname(), opts);
+    if (ra.status != CanStatus::kOk || rc.status != CanStatus::kOk) {
+      why = std::string(ra.message) + " / " + rc.message;
+      return false;
+    }
+    return true;
+  }
+  CanBus& tx() { return a; }
+  CanBus& rx() { return c; }
+  std::uint64_t now_us() { return clock.now_us(); }
+  void let_time_pass(std::uint64_t us) { clock.sleep_until_us(clock.now_us() + us); }
+  void set_link_up(bool up) {
+    touched_link = true;
+    ASSERT_TRUE(ip_link(up ? "up" : "down"));
+  }
+  void inject(std::uint32_t error_class, std::uint8_t ctrl) {
+    const std::uint8_t data[8] = {0, ctrl, 0, 0, 0, 0, 0, 0};
+    ASSERT_EQ(a.inject_error_frame(error_class, data), CanStatus::kOk);
+    ASSERT_EQ(c.wait_readable(1000000), CanStatus::kOk);
+  }
+  void inject_bus_off_at_rx() { inject(CanErrorClass::kBusOff, 0); }
+  void inject_error_passive_at_rx() {
+    inject(CanErrorClass::kController, CanErrorClass::kCtrlRxPassive);
+  }
+  void inject_restart_at_rx() { inject(CanErrorClass::kRestarted, 0); }
+
+  PosixMonotonicClock clock;
+  SocketCanBus a;
+  SocketCanBus c;
+  bool touched_link = false;
+};
+
+INSTANTIATE_TYPED_TEST_SUITE_P(SocketCan, CanBusContract, SocketCanBackend);
+
+}  // namespace
+}  // namespace usv::hal::test
