@@ -3,6 +3,7 @@ add_executable(usv_n2k_test
   can_id_test.cpp
   golden_test.cpp
   roundtrip_test.cpp
-  fast_packet_test.cpp)
+  fast_packet_test.cpp
+  proprietary_test.cpp)
 target_link_libraries(usv_n2k_test PRIVATE usv_nmea2000 usv_warnings GTest::gtest_main)
 gtest_discover_tests(usv_n2k_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
