@@ -147,6 +147,20 @@ bool write_metrics_json(const std::string& path, const Scenario& sc, const Metri
   put_opt(f, "tick_overruns", m.fw.tick_overruns);
   put_opt(f, "failsafe_entries", m.fw.failsafe_entries);
   std::fprintf(f, "  \"alarms_seen\": %llu,\n", static_cast<unsigned long long>(m.fw.alarms_seen));
+  // Names of the status frame's fault bits (n2k::fault, bit 0 first), every one seen.
+  static const char* const kFlagNames[] = {
+      "heading_stale",     "rate_stale", "position_stale", "rudder_feedback_stale",
+      "rudder_jam",        "off_track",  "off_heading",    "solver_fallback",
+      "non_finite_output", "bus_error",  "overrun",        "dead_reckoning"};
+  std::fprintf(f, "  \"alarm_flags_seen\": [");
+  bool first = true;
+  for (unsigned b = 0; b < 12; ++b) {
+    if ((m.fw.fault_flags_ever >> b) & 1u) {
+      std::fprintf(f, "%s\"%s\"", first ? "" : ", ", kFlagNames[b]);
+      first = false;
+    }
+  }
+  std::fprintf(f, "],\n");
   std::fprintf(f, "  \"lockstep_timeouts\": %llu,\n",
                static_cast<unsigned long long>(m.fw.lockstep_timeouts));
   std::fprintf(f, "  \"frames_rejected\": %llu\n",

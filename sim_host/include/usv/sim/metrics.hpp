@@ -40,7 +40,8 @@ struct FirmwareFigures {
   std::optional<std::uint64_t> failsafe_entries;
   std::uint64_t frames_rejected = 0;  // by the simulator's decoder (+ the firmware's if known)
   std::uint64_t lockstep_timeouts = 0;
-  std::uint64_t alarms_seen = 0;  // status frames with any alarm/fault flag set
+  std::uint64_t alarms_seen = 0;       // rising edges of any fault flag in status frames
+  std::uint16_t fault_flags_ever = 0;  // OR of every status frame's n2k::fault bits
 };
 
 struct Metrics {

@@ -1,0 +1,33 @@
+#pragma once
+// The firmware linked into the simulator for fast runs: a real usv::fw::Autopilot on its
+// own LoopbackBus node. It still sees only CAN frames (the simulator's clock frame makes it
+// tick), with receive times taken as tick times exactly as usv-autopilot --lockstep does.
+#include <memory>
+#include <string>
+
+#include "usv/hal/loopback_bus.hpp"
+#include "usv/sim/runner.hpp"
+
+namespace usv::sim {
+
+class LoopbackFirmware final : public FirmwarePeer {
+ public:
+  // Loads the board and mission files (the scenario file is the mission, as for
+  // usv-autopilot --mission), builds the Autopilot, init() + start(0). Allocates.
+  // Returns null with a message when a file is bad or the controller refuses.
+  static std::unique_ptr<LoopbackFirmware> create(const std::string& board_path,
+                                                  const std::string& scenario_path,
+                                                  hal::LoopbackNetwork& net, std::string& error);
+  ~LoopbackFirmware() override;
+
+  bool pump(std::uint64_t now_us) override;
+  void collect(FirmwareFigures& fig) const override;
+  [[nodiscard]] bool in_process() const override { return true; }
+
+ private:
+  struct Impl;
+  explicit LoopbackFirmware(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace usv::sim

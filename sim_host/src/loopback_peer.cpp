@@ -1,0 +1,70 @@
+#include "usv/sim/loopback_peer.hpp"
+
+#include <algorithm>
+
+#include "usv/fw/autopilot.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/mission_config.hpp"
+#include "usv/fw/telemetry.hpp"
+
+namespace usv::sim {
+
+struct LoopbackFirmware::Impl {
+  explicit Impl(hal::LoopbackNetwork& net) : bus(net, 4096) {}
+  fw::BoardConfig board;
+  fw::MissionConfig mission;
+  hal::LoopbackBus bus;
+  fw::NullLogger logger;
+  std::unique_ptr<fw::Autopilot> ap;
+  std::uint64_t iterations_max = 0;
+};
+
+LoopbackFirmware::LoopbackFirmware(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+LoopbackFirmware::~LoopbackFirmware() = default;
+
+std::unique_ptr<LoopbackFirmware> LoopbackFirmware::create(const std::string& board_path,
+                                                           const std::string& scenario_path,
+                                                           hal::LoopbackNetwork& net,
+                                                           std::string& error) {
+  auto impl = std::make_unique<Impl>(net);
+  fw::ConfigError err;
+  if (fw::load_board(board_path, impl->board, err) != fw::ConfigStatus::kOk) {
+    error = err.message;
+    return nullptr;
+  }
+  if (fw::load_mission(scenario_path, impl->mission, err) != fw::ConfigStatus::kOk) {
+    error = err.message;
+    return nullptr;
+  }
+  impl->ap = std::make_unique<fw::Autopilot>(impl->board, impl->mission, impl->bus, impl->logger,
+                                             fw::TimestampPolicy::kTickTime);
+  char why[256] = {};
+  if (impl->ap->init(why, sizeof why) != fw::AutopilotStatus::kOk) {
+    error = std::string("autopilot init: ") + why;
+    return nullptr;
+  }
+  impl->ap->start(0);
+  return std::unique_ptr<LoopbackFirmware>(new LoopbackFirmware(std::move(impl)));
+}
+
+bool LoopbackFirmware::pump(std::uint64_t now_us) {
+  bool ran = false;
+  fw::ClockMsg c;
+  while (impl_->ap->poll_for_clock(now_us, c)) {
+    impl_->ap->run_tick(c.time_us);
+    impl_->iterations_max =
+        std::max<std::uint64_t>(impl_->iterations_max, impl_->ap->last_tick().iterations);
+    ran = true;
+  }
+  return ran;
+}
+
+void LoopbackFirmware::collect(FirmwareFigures& fig) const {
+  const fw::FirmwareDiagnostics& d = impl_->ap->diagnostics();
+  fig.qp_iterations_max = impl_->iterations_max;
+  fig.qp_fallbacks = d.solver_fallbacks;
+  fig.tick_overruns = d.overruns;
+  fig.frames_rejected += d.frames_rejected;
+}
+
+}  // namespace usv::sim

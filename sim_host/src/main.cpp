@@ -1,0 +1,527 @@
+// usv-sim: the vessel simulator on the far side of the bus.
+//
+//   usv-sim run SCENARIO.toml --out DIR [--loopback | --can IFACE [--autopilot PATH]]
+//                [--board FILE] [--seed N] [--realtime] [--progress]
+//                [--tick-timeout-ms N] [--startup-timeout-ms N] [--step-us N]
+//   usv-sim sweep SCENARIO.toml --out DIR [--seeds A-B|a,b,c] [--vary KEY=v1,v2,...]
+//                [--jobs N] [--board FILE]
+//   usv-sim check SCENARIO.toml...
+//
+// Exit status: 0 ok; 1 collision; 2 usage or scenario error; 3 no answer from the
+// autopilot / bus error; 4 output error. sweep: 0 when every case exited 0, else 1.
+#include <getopt.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <toml++/toml.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "usv/hal/loopback_bus.hpp"
+#include "usv/hal/manual_clock.hpp"
+#include "usv/hal/posix_clock.hpp"
+#include "usv/sim/runner.hpp"
+#include "usv/sim/scenario.hpp"
+#if defined(USV_SIM_HAVE_SOCKETCAN)
+#include "usv/hal/socketcan_bus.hpp"
+#endif
+#if defined(USV_SIM_HAVE_FIRMWARE)
+#include "usv/sim/loopback_peer.hpp"
+#endif
+
+namespace {
+
+using namespace usv;
+
+constexpr const char* kDefaultBoard = USV_SOURCE_DIR "/boards/host-sim/board.toml";
+
+void usage(std::FILE* out) {
+  std::fprintf(
+      out,
+      "usage:\n"
+      "  usv-sim run SCENARIO.toml --out DIR [--loopback | --can IFACE [--autopilot PATH]]\n"
+      "              [--board FILE] [--seed N] [--realtime] [--progress]\n"
+      "              [--tick-timeout-ms N] [--startup-timeout-ms N] [--step-us N]\n"
+      "  usv-sim sweep SCENARIO.toml --out DIR [--seeds A-B|a,b,c] [--vary KEY=v1,v2,...]\n"
+      "              [--jobs N] [--board FILE]\n"
+      "  usv-sim check SCENARIO.toml...\n"
+      "--loopback (default): the firmware linked in, over an in-process CAN bus.\n"
+      "--can IFACE: a real SocketCAN interface; usv-autopilot runs as its own process,\n"
+      "  started by usv-sim with --autopilot PATH (recommended: it is then listening\n"
+      "  before the autopilot claims its address), or by the caller AFTER usv-sim.\n"
+      "Outputs in DIR: trajectory.csv, metrics.json, candump.log (+ autopilot.log).\n");
+}
+
+bool make_dir(const std::string& d) {
+  std::string cur;
+  std::stringstream ss(d);
+  std::string part;
+  if (!d.empty() && d[0] == '/') cur = "/";
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    cur += part + "/";
+    if (::mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST) return false;
+  }
+  return true;
+}
+
+struct RunArgs {
+  std::string scenario;
+  std::string out;
+  std::string can;
+  std::string autopilot;
+  std::string board = kDefaultBoard;
+  bool loopback = false;
+  long seed = -1;
+  sim::RunOptions opt;
+};
+
+int do_run(RunArgs& a) {
+  sim::Scenario sc;
+  sim::ScenarioError err;
+  if (sim::load_scenario(a.scenario, sc, err) != sim::ScenarioStatus::kOk) {
+    std::fprintf(stderr, "usv-sim: %s\n", err.message.c_str());
+    return 2;
+  }
+  if (a.seed >= 0) sc.seed = static_cast<std::uint64_t>(a.seed);
+  if (a.out.empty()) {
+    std::fprintf(stderr, "usv-sim: --out DIR is required\n");
+    return 2;
+  }
+  if (!make_dir(a.out)) {
+    std::fprintf(stderr, "usv-sim: %s: cannot create: %s\n", a.out.c_str(), std::strerror(errno));
+    return 4;
+  }
+  a.opt.out_dir = a.out;
+  sim::SimAddresses addr;
+  std::string aerr;
+  if (!sim::load_sim_addresses(a.board, addr, aerr)) {
+    std::fprintf(stderr, "usv-sim: %s\n", aerr.c_str());
+    return 2;
+  }
+  hal::PosixMonotonicClock wall;
+  sim::RunResult res;
+  if (a.can.empty()) {
+#if defined(USV_SIM_HAVE_FIRMWARE)
+    hal::ManualClock stamp;
+    hal::LoopbackNetwork net(stamp);
+    hal::LoopbackBus sim_bus(net, 8192);
+    std::string ferr;
+    auto fw = sim::LoopbackFirmware::create(a.board, a.scenario, net, ferr);
+    if (!fw) {
+      std::fprintf(stderr, "usv-sim: %s\n", ferr.c_str());
+      return 2;
+    }
+    a.opt.iface = "sim0";
+    a.opt.bus_mode = "loopback";
+    res = sim::run_lockstep(sc, addr, sim_bus, wall, &stamp, fw.get(), a.opt);
+#else
+    std::fprintf(stderr, "usv-sim: built without usv_firmware: --loopback unavailable\n");
+    return 2;
+#endif
+  } else {
+#if defined(USV_SIM_HAVE_SOCKETCAN)
+    hal::SocketCanBus bus;
+    const hal::SocketCanOpenResult o = bus.open(a.can.c_str());
+    if (o.status != hal::CanStatus::kOk) {
+      std::fprintf(stderr, "usv-sim: %s: %s\n", a.can.c_str(), o.message);
+      return 3;
+    }
+    a.opt.iface = a.can;
+    a.opt.bus_mode = "socketcan";
+    pid_t child = -1;
+    if (!a.autopilot.empty()) {
+      const std::string log = a.out + "/autopilot.log";
+      child = ::fork();
+      if (child == 0) {
+        std::FILE* lf = std::freopen(log.c_str(), "w", stdout);
+        if (lf != nullptr) ::dup2(::fileno(stdout), 2);
+        std::vector<std::string> args = {a.autopilot, "--board", a.board, "--mission",
+                                         a.scenario,  "--can",   a.can,   "--lockstep"};
+        std::vector<char*> argv;
+        for (auto& s : args) argv.push_back(s.data());
+        argv.push_back(nullptr);
+        ::execv(argv[0], argv.data());
+        std::fprintf(stderr, "usv-sim: exec %s: %s\n", argv[0], std::strerror(errno));
+        ::_exit(127);
+      }
+      if (child < 0) {
+        std::fprintf(stderr, "usv-sim: fork: %s\n", std::strerror(errno));
+        return 3;
+      }
+    }
+    res = sim::run_lockstep(sc, addr, bus, wall, nullptr, nullptr, a.opt);
+    if (child > 0) {
+      ::kill(child, SIGTERM);
+      int st = 0;
+      ::waitpid(child, &st, 0);
+    }
+#else
+    std::fprintf(stderr, "usv-sim: built without usv_hal_socketcan: --can unavailable\n");
+    return 2;
+#endif
+  }
+  const sim::Metrics& m = res.metrics;
+  std::printf(
+      "%s: %s  goal=%s t=%.1f s  min_clearance=%s m  max|xte|=%.2f m  rms_xte=%.2f m  "
+      "max|rudder|=%.1f deg  timeouts=%llu\n",
+      sc.name.c_str(), sim::to_string(res.status), m.goal_reached ? "yes" : "no",
+      m.goal_reached ? m.time_to_goal_s : 0.0,
+      m.has_obstacles ? std::to_string(m.min_clearance_m).c_str() : "-", m.max_abs_xte_m,
+      m.rms_xte_m, m.max_abs_rudder_deg, static_cast<unsigned long long>(m.fw.lockstep_timeouts));
+  if (!res.message.empty()) std::fprintf(stderr, "usv-sim: %s\n", res.message.c_str());
+  switch (res.status) {
+    case sim::RunStatus::kOk:
+      return 0;
+    case sim::RunStatus::kCollision:
+      return 1;
+    case sim::RunStatus::kNoFirmware:
+    case sim::RunStatus::kBusError:
+      return 3;
+    case sim::RunStatus::kOutputError:
+      return 4;
+  }
+  return 4;
+}
+
+// --- sweep ------------------------------------------------------------------------------
+
+std::vector<std::string> split(const std::string& s, char c) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string p;
+  while (std::getline(ss, p, c)) out.push_back(p);
+  return out;
+}
+
+// Sets a dotted key ("vessel.K", "environment.current_mps", "seed") in a parsed file.
+bool set_key(toml::table& root, const std::string& dotted, const std::string& value,
+             std::string& err) {
+  std::vector<std::string> parts = split(dotted, '.');
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (n == nullptr) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    t = n->as_table();
+    if (t == nullptr) {
+      err = dotted + ": " + parts[i] + " is not a table";
+      return false;
+    }
+  }
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (end != nullptr && *end == '\0' && !value.empty()) {
+    if (value.find_first_of(".eE") == std::string::npos) {
+      t->insert_or_assign(parts.back(), static_cast<std::int64_t>(std::llround(v)));
+    } else {
+      t->insert_or_assign(parts.back(), v);
+    }
+  } else {
+    t->insert_or_assign(parts.back(), value);
+  }
+  return true;
+}
+
+std::map<std::string, std::string> read_json_flat(const std::string& path) {
+  std::map<std::string, std::string> kv;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto q1 = line.find('"');
+    const auto q2 = line.find('"', q1 + 1);
+    const auto colon = line.find(':', q2);
+    if (q1 == std::string::npos || q2 == std::string::npos || colon == std::string::npos) continue;
+    std::string v = line.substr(colon + 1);
+    while (!v.empty() && (v.back() == ',' || v.back() == ' ')) v.pop_back();
+    while (!v.empty() && v.front() == ' ') v.erase(0, 1);
+    if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
+    for (char& c : v) {
+      if (c == ',') c = ';';
+    }
+    kv[line.substr(q1 + 1, q2 - q1 - 1)] = v;
+  }
+  return kv;
+}
+
+int do_sweep(const std::string& self, const std::string& scenario, const std::string& out,
+             const std::string& seeds, const std::vector<std::string>& varies, long jobs,
+             const std::string& board) {
+  toml::parse_result base = toml::parse_file(scenario);
+  if (!base) {
+    std::fprintf(stderr, "usv-sim: %s: not valid TOML: %s\n", scenario.c_str(),
+                 std::string(base.error().description()).c_str());
+    return 2;
+  }
+  // Cases: the cartesian product of the --vary lists, times the seeds.
+  std::vector<std::vector<std::pair<std::string, std::string>>> cases = {{}};
+  for (const std::string& v : varies) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos) {
+      std::fprintf(stderr, "usv-sim: --vary %s: expected KEY=v1,v2,...\n", v.c_str());
+      return 2;
+    }
+    std::vector<std::vector<std::pair<std::string, std::string>>> next;
+    for (const auto& c : cases) {
+      for (const std::string& val : split(v.substr(eq + 1), ',')) {
+        auto d = c;
+        d.emplace_back(v.substr(0, eq), val);
+        next.push_back(d);
+      }
+    }
+    cases = next;
+  }
+  std::vector<long> seed_list;
+  if (!seeds.empty()) {
+    const auto dash = seeds.find('-');
+    if (dash != std::string::npos) {
+      const long a = std::atol(seeds.substr(0, dash).c_str());
+      const long b = std::atol(seeds.substr(dash + 1).c_str());
+      for (long s = a; s <= b; ++s) seed_list.push_back(s);
+    } else {
+      for (const std::string& s : split(seeds, ',')) seed_list.push_back(std::atol(s.c_str()));
+    }
+  }
+  if (seed_list.empty()) seed_list.push_back(-1);
+  if (!make_dir(out)) {
+    std::fprintf(stderr, "usv-sim: %s: cannot create\n", out.c_str());
+    return 4;
+  }
+  struct Case {
+    std::string dir, file, label;
+  };
+  std::vector<Case> all;
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    for (long seed : seed_list) {
+      toml::table t = base.table();
+      std::string label;
+      for (const auto& kv : cases[ci]) {
+        std::string e;
+        if (!set_key(t, kv.first, kv.second, e)) {
+          std::fprintf(stderr, "usv-sim: --vary: %s\n", e.c_str());
+          return 2;
+        }
+        label += kv.first + "=" + kv.second + " ";
+      }
+      if (seed >= 0) {
+        t.insert_or_assign("seed", static_cast<std::int64_t>(seed));
+        label += "seed=" + std::to_string(seed);
+      }
+      Case c;
+      c.dir = out + "/case-" + std::to_string(all.size());
+      c.file = c.dir + "/scenario.toml";
+      c.label = label;
+      if (!make_dir(c.dir)) return 4;
+      std::ofstream f(c.file);
+      f << t << "\n";
+      all.push_back(c);
+    }
+  }
+  if (jobs <= 0) jobs = std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN));
+  std::vector<int> exit_code(all.size(), -1);
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  while (next < all.size() || !running.empty()) {
+    while (next < all.size() && static_cast<long>(running.size()) < jobs) {
+      const Case& c = all[next];
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        const std::string log = c.dir + "/sim.log";
+        std::FILE* lf = std::freopen(log.c_str(), "w", stdout);
+        if (lf != nullptr) ::dup2(::fileno(stdout), 2);
+        std::vector<std::string> args = {self,  "run",        c.file,    "--out",
+                                         c.dir, "--loopback", "--board", board};
+        std::vector<char*> argv;
+        for (auto& s : args) argv.push_back(s.data());
+        argv.push_back(nullptr);
+        ::execv(argv[0], argv.data());
+        ::_exit(127);
+      }
+      if (pid < 0) {
+        std::fprintf(stderr, "usv-sim: fork: %s\n", std::strerror(errno));
+        return 3;
+      }
+      running[pid] = next++;
+    }
+    int st = 0;
+    const pid_t done = ::wait(&st);
+    if (done < 0) break;
+    const auto it = running.find(done);
+    if (it == running.end()) continue;
+    exit_code[it->second] = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+    std::fprintf(stderr, "usv-sim sweep: %zu/%zu done\n",
+                 all.size() - running.size() + 1 - (all.size() - next), all.size());
+    running.erase(it);
+  }
+  static const char* const kCols[] = {"collided",           "min_clearance_m",
+                                      "max_abs_xte_m",      "rms_xte_m",
+                                      "final_xte_m",        "goal_reached",
+                                      "time_to_goal_s",     "rudder_saturation_fraction",
+                                      "max_abs_rudder_deg", "rudder_reversals_per_min",
+                                      "qp_iterations_max",  "qp_fallbacks",
+                                      "failsafe_entries",   "lockstep_timeouts"};
+  const std::string summary = out + "/summary.csv";
+  std::FILE* f = std::fopen(summary.c_str(), "w");
+  if (f == nullptr) return 4;
+  std::fprintf(f, "case,parameters,exit_code");
+  for (const char* c : kCols) std::fprintf(f, ",%s", c);
+  std::fprintf(f, "\n");
+  int worst = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const auto kv = read_json_flat(all[i].dir + "/metrics.json");
+    std::fprintf(f, "case-%zu,%s,%d", i, all[i].label.c_str(), exit_code[i]);
+    for (const char* c : kCols) {
+      const auto it = kv.find(c);
+      std::fprintf(f, ",%s", it == kv.end() ? "" : it->second.c_str());
+    }
+    std::fprintf(f, "\n");
+    if (exit_code[i] != 0) worst = 1;
+  }
+  std::fclose(f);
+  std::printf("usv-sim sweep: %zu cases, summary in %s\n", all.size(), summary.c_str());
+  return worst;
+}
+
+std::string self_path(const char* argv0) {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n > 0) return std::string(buf, static_cast<std::size_t>(n));
+  return argv0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "check") {
+    int rc = 0;
+    for (int i = 2; i < argc; ++i) {
+      sim::Scenario sc;
+      sim::ScenarioError err;
+      if (sim::load_scenario(argv[i], sc, err) != sim::ScenarioStatus::kOk) {
+        std::fprintf(stderr, "usv-sim: %s\n", err.message.c_str());
+        rc = 2;
+      } else {
+        std::printf("%s: ok (%s)\n", argv[i], sc.name.c_str());
+      }
+    }
+    return rc;
+  }
+  if (cmd != "run" && cmd != "sweep") {
+    std::fprintf(stderr, "usv-sim: unknown command \"%s\"\n", cmd.c_str());
+    usage(stderr);
+    return 2;
+  }
+  RunArgs a;
+  std::string seeds;
+  std::vector<std::string> varies;
+  long jobs = 0;
+  static const option kLong[] = {{"out", required_argument, nullptr, 'o'},
+                                 {"can", required_argument, nullptr, 'c'},
+                                 {"loopback", no_argument, nullptr, 'l'},
+                                 {"autopilot", required_argument, nullptr, 'a'},
+                                 {"board", required_argument, nullptr, 'b'},
+                                 {"seed", required_argument, nullptr, 's'},
+                                 {"seeds", required_argument, nullptr, 'S'},
+                                 {"vary", required_argument, nullptr, 'v'},
+                                 {"jobs", required_argument, nullptr, 'j'},
+                                 {"realtime", no_argument, nullptr, 'r'},
+                                 {"progress", no_argument, nullptr, 'p'},
+                                 {"tick-timeout-ms", required_argument, nullptr, 't'},
+                                 {"startup-timeout-ms", required_argument, nullptr, 'T'},
+                                 {"step-us", required_argument, nullptr, 'd'},
+                                 {"help", no_argument, nullptr, 'h'},
+                                 {nullptr, 0, nullptr, 0}};
+  optind = 2;
+  int c;
+  while ((c = getopt_long(argc, argv, "o:c:la:b:s:S:v:j:rpt:T:d:h", kLong, nullptr)) != -1) {
+    switch (c) {
+      case 'o':
+        a.out = optarg;
+        break;
+      case 'c':
+        a.can = optarg;
+        break;
+      case 'l':
+        a.loopback = true;
+        break;
+      case 'a':
+        a.autopilot = optarg;
+        break;
+      case 'b':
+        a.board = optarg;
+        break;
+      case 's':
+        a.seed = std::atol(optarg);
+        break;
+      case 'S':
+        seeds = optarg;
+        break;
+      case 'v':
+        varies.emplace_back(optarg);
+        break;
+      case 'j':
+        jobs = std::atol(optarg);
+        break;
+      case 'r':
+        a.opt.realtime = true;
+        break;
+      case 'p':
+        a.opt.progress = true;
+        break;
+      case 't':
+        a.opt.tick_timeout_ms = static_cast<std::uint32_t>(std::atol(optarg));
+        break;
+      case 'T':
+        a.opt.startup_timeout_ms = static_cast<std::uint32_t>(std::atol(optarg));
+        break;
+      case 'd':
+        a.opt.step_us = static_cast<std::uint64_t>(std::atol(optarg));
+        break;
+      case 'h':
+        usage(stdout);
+        return 0;
+      default:
+        usage(stderr);
+        return 2;
+    }
+  }
+  if (optind != argc - 1) {
+    std::fprintf(stderr, "usv-sim: exactly one SCENARIO.toml expected\n");
+    usage(stderr);
+    return 2;
+  }
+  a.scenario = argv[optind];
+  if (a.loopback && !a.can.empty()) {
+    std::fprintf(stderr, "usv-sim: --loopback and --can exclude each other\n");
+    return 2;
+  }
+  if (a.opt.step_us == 0 || a.opt.step_us > 10000 || 80000 % a.opt.step_us != 0) {
+    std::fprintf(stderr, "usv-sim: --step-us must divide 80000 and be at most 10000\n");
+    return 2;
+  }
+  if (cmd == "sweep") {
+    if (a.out.empty()) {
+      std::fprintf(stderr, "usv-sim: --out DIR is required\n");
+      return 2;
+    }
+    return do_sweep(self_path(argv[0]), a.scenario, a.out, seeds, varies, jobs, a.board);
+  }
+  return do_run(a);
+}

@@ -1,0 +1,205 @@
+#include "usv/sim/sim_frames.hpp"
+
+#include <cmath>
+
+#include "usv/control/angles.hpp"
+#include "usv/n2k/can_id.hpp"
+#include "usv/n2k/messages.hpp"
+#include "usv/n2k/proprietary.hpp"
+
+#if defined(USV_SIM_HAVE_FW_CONFIG)
+#include "usv/fw/board_config.hpp"
+#endif
+
+namespace usv::sim {
+
+bool load_sim_addresses(const std::string& board_path, SimAddresses& out, std::string& error) {
+#if defined(USV_SIM_HAVE_FW_CONFIG)
+  fw::BoardConfig b;
+  fw::ConfigError err;
+  if (fw::load_board(board_path, b, err) != fw::ConfigStatus::kOk) {
+    error = err.message;
+    return false;
+  }
+  const auto first = [](const fw::SourceList& l, std::uint8_t def) {
+    return l.count > 0 ? l.address[0] : def;
+  };
+  out.heading = first(b.sources.heading, out.heading);
+  out.rate = first(b.sources.rate_of_turn, out.rate);
+  out.position = first(b.sources.position, out.position);
+  out.cog_sog = first(b.sources.cog_sog, out.cog_sog);
+  out.rudder = first(b.sources.rudder, out.rudder);
+  out.perception = first(b.sources.perception, out.perception);
+  out.command = first(b.sources.command, out.command);
+  out.clock = out.command;
+  out.manufacturer_code = b.proprietary_manufacturer_code;
+  out.rudder_instance = b.rudder_instance;
+  return true;
+#else
+  (void)out;
+  error = board_path + ": usv-sim was built without usv_fw_config; default addresses used";
+  return false;
+#endif
+}
+
+SimFrames::SimFrames(const SimAddresses& a, const RouteSpec& route) : a_(a) {
+  datum_ok_ = control::make_datum(control::deg_to_rad(route.datum_lat_deg),
+                                  control::deg_to_rad(route.datum_lon_deg), 0.0,
+                                  datum_) == control::GeodesyStatus::kOk;
+}
+
+namespace {
+std::uint8_t next_sid(std::uint8_t& s) {
+  const std::uint8_t v = s;
+  s = static_cast<std::uint8_t>(s >= 252 ? 0 : s + 1);
+  return v;
+}
+}  // namespace
+
+#define USV_SIM_ENCODE(expr)                \
+  do {                                      \
+    if ((expr) != n2k::EncodeStatus::kOk) { \
+      ++encode_failures;                    \
+      return false;                         \
+    }                                       \
+    return true;                            \
+  } while (false)
+
+bool SimFrames::heading(const Measurements& m, hal::CanFrame& f) noexcept {
+  n2k::VesselHeading h;
+  h.sid = next_sid(sid_heading_);
+  h.heading_rad = m.heading_rad;
+  h.reference = n2k::DirectionReference::kTrue;
+  USV_SIM_ENCODE(n2k::encode(h, a_.heading, f));
+}
+
+bool SimFrames::rate(const Measurements& m, hal::CanFrame& f) noexcept {
+  n2k::RateOfTurn r;
+  r.sid = next_sid(sid_rate_);
+  r.rate_radps = m.yaw_rate_radps;
+  USV_SIM_ENCODE(n2k::encode(r, a_.rate, f));
+}
+
+bool SimFrames::position(const Measurements& m, hal::CanFrame& f) noexcept {
+  control::GeodeticPoint g;
+  if (!datum_ok_ ||
+      control::local_to_geodetic(datum_, m.x_m, m.y_m, g) != control::GeodesyStatus::kOk) {
+    ++encode_failures;
+    return false;
+  }
+  n2k::PositionRapid p;
+  p.latitude_deg = control::rad_to_deg(g.lat_rad);
+  p.longitude_deg = control::rad_to_deg(g.lon_rad);
+  USV_SIM_ENCODE(n2k::encode(p, a_.position, f));
+}
+
+bool SimFrames::cog_sog(const Measurements& m, hal::CanFrame& f) noexcept {
+  n2k::CogSogRapid c;
+  c.sid = next_sid(sid_cog_);
+  c.cog_reference = n2k::DirectionReference::kTrue;
+  c.cog_rad = m.cog_rad;
+  c.sog_mps = m.sog_mps;
+  USV_SIM_ENCODE(n2k::encode(c, a_.cog_sog, f));
+}
+
+bool SimFrames::rudder_feedback(const Measurements& m, hal::CanFrame& f) noexcept {
+  n2k::Rudder r;
+  r.instance = a_.rudder_instance;
+  r.direction_order = n2k::RudderDirectionOrder::kNoOrder;
+  r.position_rad = m.rudder_rad;
+  USV_SIM_ENCODE(n2k::encode(r, a_.rudder, f));
+}
+
+bool SimFrames::obstacle(std::uint8_t id, double range_m, double bearing_rad, double radius_m,
+                         hal::CanFrame& f) noexcept {
+  n2k::ObstacleDetection o;
+  o.obstacle_id = id;
+  o.range_m = range_m;
+  o.bearing_rad = bearing_rad;
+  o.radius_m = radius_m;
+  USV_SIM_ENCODE(n2k::encode(o, n2k::ProprietaryConfig{a_.manufacturer_code}, a_.perception, f));
+}
+
+bool SimFrames::obstacle_velocity(std::uint8_t id, double ve_mps, double vn_mps,
+                                  hal::CanFrame& f) noexcept {
+  n2k::ObstacleVelocity v;
+  v.obstacle_id = id;
+  v.velocity_east_mps = ve_mps;
+  v.velocity_north_mps = vn_mps;
+  USV_SIM_ENCODE(n2k::encode(v, n2k::ProprietaryConfig{a_.manufacturer_code}, a_.perception, f));
+}
+
+bool SimFrames::command_track(std::uint8_t sequence, hal::CanFrame& f) noexcept {
+  n2k::AutopilotCommand c;
+  c.command = n2k::AutopilotCommandKind::kTrack;
+  c.sequence = sequence;
+  USV_SIM_ENCODE(n2k::encode(c, n2k::ProprietaryConfig{a_.manufacturer_code}, a_.command, f));
+}
+
+bool SimFrames::clock(std::uint32_t tick, hal::CanFrame& f) noexcept {
+  n2k::LockstepClock c;
+  c.tick = tick;
+  c.tick_period_us = 80000;
+  USV_SIM_ENCODE(n2k::encode(c, n2k::ProprietaryConfig{a_.manufacturer_code}, a_.clock, f));
+}
+
+bool SimFrames::request_address_claim(hal::CanFrame& f) noexcept {
+  n2k::IsoRequest r;
+  r.requested_pgn = n2k::pgn::kIsoAddressClaim;
+  USV_SIM_ENCODE(n2k::encode(r, a_.command, n2k::kGlobalAddress, f));
+}
+
+#undef USV_SIM_ENCODE
+
+bool SimFrames::own_address(std::uint8_t sa) const noexcept {
+  return sa == a_.heading || sa == a_.rate || sa == a_.position || sa == a_.cog_sog ||
+         sa == a_.rudder || sa == a_.perception || sa == a_.command || sa == a_.clock;
+}
+
+SimFrames::Rx SimFrames::decode(const hal::CanFrame& f) noexcept {
+  Rx rx;
+  if (!f.extended) return rx;
+  const n2k::CanId id = n2k::parse_id(f.id);
+  rx.source = id.source;
+  if (own_address(id.source)) return rx;
+  switch (id.pgn) {
+    case n2k::pgn::kRudder: {
+      n2k::Rudder r;
+      if (n2k::decode(f, r, decode_diag) != n2k::DecodeStatus::kOk) {
+        rx.kind = Rx::kRejected;
+      } else if (r.angle_order_rad) {
+        rx.kind = Rx::kRudderOrder;
+        rx.rudder_order_rad = *r.angle_order_rad;
+      }
+      return rx;
+    }
+    case n2k::pgn::kPropAutopilotStatus: {
+      n2k::AutopilotStatus s;
+      const n2k::DecodeStatus st =
+          n2k::decode(f, n2k::ProprietaryConfig{a_.manufacturer_code}, s, decode_diag);
+      if (st == n2k::DecodeStatus::kOk) {
+        rx.kind = Rx::kStatus;
+        rx.mode = static_cast<std::uint8_t>(s.mode);
+        rx.fault_flags = s.fault_flags;
+        rx.overruns = s.overrun_count;
+      } else if (st != n2k::DecodeStatus::kNotOurs) {
+        rx.kind = Rx::kRejected;
+      }
+      return rx;
+    }
+    case n2k::pgn::kIsoAddressClaim: {
+      n2k::AddressClaim c;
+      if (n2k::decode(f, c, decode_diag) == n2k::DecodeStatus::kOk) {
+        rx.kind = Rx::kAddressClaim;
+        rx.device_function = c.device_function;
+      } else {
+        rx.kind = Rx::kRejected;
+      }
+      return rx;
+    }
+    default:
+      return rx;
+  }
+}
+
+}  // namespace usv::sim
