@@ -20,9 +20,10 @@ namespace usv::n2k {
 // Longest interface name (Linux IFNAMSIZ - 1).
 inline constexpr std::size_t kMaxInterfaceName = 15;
 // Longest line format_candump_line() writes, without the terminating NUL:
-// '(' + 20 digits + '.' + 6 digits + ") " + 15 + ' ' + 8 + '#' + 16.
+// '(' + 14 digits (UINT64_MAX us is 18446744073709 s) + '.' + 6 digits + ") " +
+// 15 + ' ' + 8 + '#' + 16.
 inline constexpr std::size_t kMaxCandumpLine =
-    1 + 20 + 1 + 6 + 2 + kMaxInterfaceName + 1 + 8 + 1 + 16;
+    1 + 14 + 1 + 6 + 2 + kMaxInterfaceName + 1 + 8 + 1 + 16;
 
 enum class CandumpStatus : std::uint8_t {
   kOk,
