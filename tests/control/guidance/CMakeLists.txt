@@ -23,3 +23,9 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp"
   gtest_discover_tests(usv_closed_loop_test PROPERTIES LABELS "closedloop;control"
                        DISCOVERY_TIMEOUT 120)
 endif()
+
+# The metrics sweep behind the default horizons (run by hand; not a test).
+if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp")
+  add_executable(usv_closed_loop_sweep closed_loop_sweep.cpp)
+  target_link_libraries(usv_closed_loop_sweep PRIVATE usv_control usv_warnings)
+endif()

@@ -1,0 +1,413 @@
+#pragma once
+// TrackController<Np, Nc>: everything the firmware runs once per control tick (0.08 s):
+// guidance (Serret-Frenet projection, leg switching, arrival), the drift estimate, the
+// risk sequence along the predicted motion, the constrained MPC solve and the update of the
+// risk state U_sum (the lateral offset of the tracked path). Allocation-free after
+// configure(); no I/O; no exceptions. docs/guidance-and-risk.md explains the formulation.
+//
+// Storage: the Mpc (about 45 KB for <80,10> in double) plus ~12 KB; keep the object static
+// or a member of a long-lived object, not on a small stack.
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "usv/control/angles.hpp"
+#include "usv/control/current_estimator.hpp"
+#include "usv/control/guidance.hpp"
+#include "usv/control/model.hpp"
+#include "usv/control/mpc.hpp"
+#include "usv/control/obstacle.hpp"
+#include "usv/control/risk.hpp"
+#include "usv/control/route.hpp"
+#include "usv/control/scalar.hpp"
+
+namespace usv::control {
+
+// How the drift estimate d_hat reaches the MPC.
+enum class CurrentCompensation : std::uint8_t {
+  kCrabAngle,   // heading error measured from the crab heading psi_SF + asin(-d/w) (default)
+  kDriftInput,  // d_hat given to the model as the known input d of e' = w psi_bar + d
+  kOff,         // no compensation (only the U_sum integrator acts)
+};
+
+struct TrackControllerConfig {
+  ModelParams model{};  // model.speed_mps: the initial scheduling speed
+  MpcWeights weights{};
+  MpcLimits limits{};
+  OutputSelection output = OutputSelection::kTrackOffset;
+  MpcSettings mpc_settings{};
+  GuidanceParams guidance{};
+  RiskParams risk{};
+  CurrentParams current{};
+  CurrentCompensation current_mode = CurrentCompensation::kCrabAngle;
+};
+
+// One tick of navigation data, local frame (see angles.hpp).
+struct NavInput {
+  Scalar x_m = 0, y_m = 0;     // position (east, north)
+  Scalar heading_rad = 0;      // compass heading
+  Scalar yaw_rate_radps = 0;   // + = turning to starboard
+  Scalar speed_mps = 0;        // surge speed (through the water)
+  Scalar rudder_prev_rad = 0;  // measured (or last commanded) rudder: the rate bound's start
+  int obstacle_count = 0;      // valid entries of obstacles (clamped to kMaxObstacles)
+  std::array<Obstacle, kMaxObstacles> obstacles{};
+};
+
+enum class TrackStatus : std::uint8_t {
+  kOk = 0,
+  kObstacleRejected,  // command computed; one or more invalid obstacles were ignored
+  kSolverFallback,    // command is the solver's feasible fallback (cap hit), not the optimum
+  kInvalidInput,      // non-finite / negative nav input: the previous command is held
+  kNoPath,            // no route or line set: the previous command is held
+  kNotConfigured,     // configure() never succeeded: rudder 0
+  kInternalError,     // model/solver state unusable (should not happen): previous command held
+};
+
+[[nodiscard]] constexpr const char* to_string(TrackStatus s) noexcept {
+  switch (s) {
+    case TrackStatus::kOk:
+      return "ok";
+    case TrackStatus::kObstacleRejected:
+      return "invalid obstacle ignored";
+    case TrackStatus::kSolverFallback:
+      return "solver iteration cap: feasible fallback command";
+    case TrackStatus::kInvalidInput:
+      return "invalid navigation input: command held";
+    case TrackStatus::kNoPath:
+      return "no route or heading line: command held";
+    case TrackStatus::kNotConfigured:
+      return "controller not configured";
+    case TrackStatus::kInternalError:
+      return "internal error: command held";
+  }
+  return "unknown";
+}
+
+// True when the command was computed by the controller from this tick's data (possibly as the
+// solver's feasible fallback); false when it is a held/zero command.
+[[nodiscard]] constexpr bool command_computed(TrackStatus s) noexcept {
+  return s == TrackStatus::kOk || s == TrackStatus::kObstacleRejected ||
+         s == TrackStatus::kSolverFallback;
+}
+
+struct TrackOutput {
+  Scalar rudder_cmd_rad = 0;  // always finite, within the amplitude limit
+  TrackStatus status = TrackStatus::kNotConfigured;
+  // Guidance
+  Scalar xte_m = 0;              // e (+ = vessel to starboard of the track)
+  Scalar heading_error_rad = 0;  // psi_bar = wrap_pi(psi - psi_SF)
+  Scalar path_angle_rad = 0;     // psi_SF, compass [0, 2 pi)
+  Scalar psi_path_rad = 0;       // heading to steer to hold the line (psi_SF + crab), compass
+  Scalar along_m = 0;            // along the active leg
+  Scalar dist_to_leg_end_m = 0;
+  int leg_index = 0;
+  bool leg_changed = false;
+  bool arrived = false;
+  // Current and risk
+  Scalar drift_mps = 0;  // d_hat
+  Scalar offset_m = 0;   // U_sum now (the lateral offset being tracked)
+  Scalar risk_now = 0;   // p_0
+  int obstacles_engaged = 0;
+  int obstacles_rejected = 0;               // this tick
+  Scalar min_obstacle_gap_m = Scalar(1e9);  // vessel centre to nearest obstacle edge now
+  // Solver
+  SolveStatus solve_status = SolveStatus::kNotConfigured;
+  int solver_iterations = 0;
+  Scalar kkt_residual = 0;
+  bool certified = false;
+  bool fallback = false;
+  bool gain_recomputed = false;    // the MPC cache was rebuilt for a new speed this tick
+  bool speed_clamped = false;      // speed outside [0.3, 5] m/s: gains for the nearest bound
+  Scalar scheduled_speed_mps = 0;  // the speed the gains in use belong to
+};
+
+// Counters only grow.
+struct TrackDiagnostics {
+  std::uint32_t ticks = 0;
+  std::uint32_t invalid_inputs = 0;
+  std::uint32_t no_path_ticks = 0;
+  std::uint32_t not_configured_ticks = 0;
+  std::uint32_t solver_fallbacks = 0;
+  std::uint32_t uncertified_solves = 0;
+  std::uint32_t obstacles_rejected = 0;
+  std::uint32_t gain_recomputes = 0;
+  std::uint32_t speed_clamped_ticks = 0;
+  std::uint32_t internal_errors = 0;
+  std::uint32_t leg_switches = 0;
+  std::uint32_t arrivals = 0;
+};
+
+enum class TrackConfigStatus : std::uint8_t {
+  kOk = 0,
+  kMpcRejected,  // see mpc_status()
+  kGuidanceParams,
+  kRiskParams,
+  kCurrentParams,
+  kBadCurrentMode,
+};
+
+template <int Np, int Nc>
+class TrackController {
+ public:
+  using MpcType = Mpc<Np, Nc>;
+  using VecNp = Eigen::Matrix<Scalar, Np, 1>;
+  using VecNc = Eigen::Matrix<Scalar, Nc, 1>;
+
+  // Configures every part (MPC cache for config.model.speed_mps, guidance, risk, current).
+  // Cost: one Mpc::configure (well under a millisecond). On failure nothing changes except
+  // that a partially applied configuration leaves the controller not configured.
+  // The route is kept; the controller state (U_sum, drift, side memory, warm start) resets.
+  [[nodiscard]] TrackConfigStatus configure(const TrackControllerConfig& c) noexcept {
+    configured_ = false;
+    if (c.current_mode != CurrentCompensation::kCrabAngle &&
+        c.current_mode != CurrentCompensation::kDriftInput &&
+        c.current_mode != CurrentCompensation::kOff)
+      return TrackConfigStatus::kBadCurrentMode;
+    if (guidance_.set_params(c.guidance) != GuidanceStatus::kOk)
+      return TrackConfigStatus::kGuidanceParams;
+    if (risk_.configure(c.risk) != RiskStatus::kOk) return TrackConfigStatus::kRiskParams;
+    if (current_.configure(c.current, c.model.Ts_s) != CurrentStatus::kOk)
+      return TrackConfigStatus::kCurrentParams;
+    mpc_status_ = mpc_.configure(c.model, c.weights, c.limits, c.output, c.mpc_settings);
+    if (mpc_status_ != MpcStatus::kOk) return TrackConfigStatus::kMpcRejected;
+    config_ = c;
+    configured_ = true;
+    reset();
+    return TrackConfigStatus::kOk;
+  }
+
+  // Follow a waypoint route from leg 0 (cost O(count)); resets the controller state. On
+  // failure the previous path is kept.
+  [[nodiscard]] RouteStatus set_route(const Waypoint* wps, int count) noexcept {
+    const RouteStatus s = guidance_.set_route(wps, count);
+    if (s == RouteStatus::kOk) reset();
+    return s;
+  }
+  // HEADING_HOLD: follow the endless line from (x, y) along `heading_rad` (compass), so a
+  // cross current is compensated like on a route. Resets the controller state.
+  [[nodiscard]] RouteStatus set_heading_hold(Scalar x_m, Scalar y_m, Scalar heading_rad) noexcept {
+    const RouteStatus s = guidance_.set_line(x_m, y_m, heading_rad);
+    if (s == RouteStatus::kOk) reset();
+    return s;
+  }
+  void clear_path() noexcept { guidance_.clear(); }
+
+  // Forgets the dynamic state: U_sum, drift estimate, side memory, warm start, previous plan,
+  // and restarts the route at leg 0. The configuration and the path are kept.
+  void reset() noexcept {
+    guidance_.restart();
+    offset_m_ = 0;
+    current_.reset();
+    risk_.reset();
+    mpc_.reset_warm_start();
+    have_plan_ = false;
+    plan_.setZero();
+    plan_risk_.setZero();
+    last_cmd_rad_ = 0;
+  }
+
+  // One control tick. Cost: guidance O(1), risk O(Np * obstacles) (one sqrt each), one
+  // Mpc::predict (O(16 Np)) and one Mpc::solve; plus a full MPC rebuild (configure cost) on
+  // the ticks where the speed moved by more than the speed step (gain_recomputed). Never
+  // allocates. The command is always finite and within the amplitude limit; a held command
+  // (invalid input, no path, internal error) is the previous command. Returns out.status.
+  [[nodiscard]] TrackStatus step(const NavInput& in, TrackOutput& out) noexcept {
+    out = TrackOutput{};
+    ++diag_.ticks;
+    if (!configured_) {
+      ++diag_.not_configured_ticks;
+      out.rudder_cmd_rad = 0;
+      return out.status = TrackStatus::kNotConfigured;
+    }
+    out.rudder_cmd_rad = last_cmd_rad_;
+    if (!nav_valid(in)) {
+      ++diag_.invalid_inputs;
+      return out.status = TrackStatus::kInvalidInput;
+    }
+    GuidanceState g{};
+    const GuidanceStatus gs = guidance_.update(in.x_m, in.y_m, in.heading_rad, g);
+    if (gs == GuidanceStatus::kNoRoute) {
+      ++diag_.no_path_ticks;
+      return out.status = TrackStatus::kNoPath;
+    }
+    if (gs != GuidanceStatus::kOk) {
+      ++diag_.invalid_inputs;
+      return out.status = TrackStatus::kInvalidInput;
+    }
+    if (g.leg_changed) {
+      ++diag_.leg_switches;
+      current_.path_changed();
+      // The plan was made in the old leg's frame; its rollout would place the risk wrongly.
+      have_plan_ = false;
+    }
+    if (g.arrived && !arrived_before_) ++diag_.arrivals;
+    arrived_before_ = g.arrived;
+
+    // Gains for this speed (never another speed silently: clamping is reported).
+    bool recomputed = false;
+    const MpcStatus ss = mpc_.update_speed(in.speed_mps, recomputed);
+    if (ss != MpcStatus::kOk && ss != MpcStatus::kSpeedClamped) {
+      ++diag_.internal_errors;
+      return out.status = TrackStatus::kInternalError;
+    }
+    out.speed_clamped = ss == MpcStatus::kSpeedClamped;
+    if (out.speed_clamped) ++diag_.speed_clamped_ticks;
+    out.gain_recomputed = recomputed;
+    if (recomputed) ++diag_.gain_recomputes;
+    const Scalar w = mpc_.configured_speed_mps();
+    out.scheduled_speed_mps = w;
+
+    // Drift estimate and how it reaches the model.
+    const Scalar psi_bar = g.frame.heading_error_rad;
+    const Scalar d_hat = current_.update(g.frame.xte_m, psi_bar, in.yaw_rate_radps, in.speed_mps);
+    Scalar crab = 0, drift_in = 0;
+    if (config_.current_mode == CurrentCompensation::kCrabAngle) {
+      Scalar s = -d_hat / w;
+      if (s > Scalar(0.9)) s = Scalar(0.9);
+      if (s < Scalar(-0.9)) s = Scalar(-0.9);
+      crab = std::asin(s);
+    } else if (config_.current_mode == CurrentCompensation::kDriftInput) {
+      drift_in = d_hat;
+    }
+
+    MpcInput<Np>& mi = input_;
+    mi.x0 << in.yaw_rate_radps, wrap_pi(psi_bar - crab), g.frame.xte_m, offset_m_;
+    mi.drift_mps = drift_in;
+    mi.u_prev_rad = in.rudder_prev_rad;
+
+    // Rollout of the previous plan shifted by one tick: the predicted motion the risk is
+    // evaluated along.
+    if (!have_plan_) {
+      plan_.setConstant(clamp_rudder(in.rudder_prev_rad));
+      plan_risk_.setZero();
+    } else {
+      for (int k = 0; k + 1 < Nc; ++k) plan_(k) = plan_(k + 1);
+      for (int k = 0; k + 1 < Np; ++k) plan_risk_(k) = plan_risk_(k + 1);
+      plan_risk_(Np - 1) = plan_risk_(Np - 2 >= 0 ? Np - 2 : 0);
+    }
+    RiskRollout<Np>& ro = rollout_;
+    ro.leg = g.leg;
+    ro.along0_m = g.frame.along_m;
+    ro.speed_mps = w;
+    ro.Ts_s = config_.model.Ts_s;
+    ro.x0 = mi.x0;
+    ro.risk_used = plan_risk_;
+    ro.risk_to_offset = mpc_.discrete_model().D_risk(3);
+    mpc_.predict(mi.x0, plan_, plan_risk_, drift_in, ro.x_pred);
+
+    RiskSummary rs{};
+    const int n_obs = in.obstacle_count < 0
+                          ? 0
+                          : (in.obstacle_count > kMaxObstacles ? kMaxObstacles : in.obstacle_count);
+    const std::uint32_t rejected_before = risk_.diagnostics().obstacles_rejected;
+    const RiskStatus rks = risk_.compute(ro, in.obstacles.data(), n_obs, mi.risk, rs);
+    out.obstacles_rejected =
+        static_cast<int>(risk_.diagnostics().obstacles_rejected - rejected_before);
+    diag_.obstacles_rejected += static_cast<std::uint32_t>(out.obstacles_rejected);
+    out.obstacles_engaged = rs.obstacles_engaged;
+    out.min_obstacle_gap_m = rs.current_gap_m;
+
+    MpcSolution<Nc>& sol = solution_;
+    const SolveStatus sst = mpc_.solve(mi, sol);
+    out.solve_status = sst;
+    out.solver_iterations = sol.iterations;
+    out.kkt_residual = sol.kkt_residual;
+    out.certified = sol.certified;
+    out.fallback = sol.fallback;
+    if (!sol.certified) ++diag_.uncertified_solves;
+    if (sst == SolveStatus::kInvalidInput || sst == SolveStatus::kNotConfigured ||
+        !std::isfinite(sol.u0_rad)) {
+      ++diag_.internal_errors;
+      fill_guidance(g, crab, d_hat, out);
+      return out.status = TrackStatus::kInternalError;
+    }
+    const Scalar cmd = clamp_rudder(sol.u0_rad);
+
+    // Advance the risk state with the model's own U_sum row (exact for the discretisation in
+    // use), bounded.
+    const DiscreteModel& dm = mpc_.discrete_model();
+    Scalar next = dm.A.row(3).dot(mi.x0) + dm.B(3) * cmd + dm.D_risk(3) * mi.risk(0) +
+                  dm.G_drift(3) * drift_in;
+    const Scalar lim = config_.risk.max_offset_m;
+    if (!std::isfinite(next)) next = 0;
+    if (next > lim) next = lim;
+    if (next < -lim) next = -lim;
+    offset_m_ = next;
+
+    plan_ = sol.U;
+    plan_risk_ = mi.risk;
+    have_plan_ = true;
+    last_cmd_rad_ = cmd;
+
+    out.rudder_cmd_rad = cmd;
+    out.risk_now = mi.risk(0);
+    fill_guidance(g, crab, d_hat, out);
+    TrackStatus st = TrackStatus::kOk;
+    if (rks == RiskStatus::kObstacleRejected) st = TrackStatus::kObstacleRejected;
+    if (sst == SolveStatus::kIterationCapFallback || sol.fallback) {
+      ++diag_.solver_fallbacks;
+      st = TrackStatus::kSolverFallback;
+    }
+    return out.status = st;
+  }
+
+  [[nodiscard]] bool configured() const noexcept { return configured_; }
+  [[nodiscard]] MpcStatus mpc_status() const noexcept { return mpc_status_; }
+  [[nodiscard]] const MpcType& mpc() const noexcept { return mpc_; }
+  [[nodiscard]] const Guidance& guidance() const noexcept { return guidance_; }
+  [[nodiscard]] const CurrentEstimator& current_estimator() const noexcept { return current_; }
+  [[nodiscard]] const RiskModel<Np>& risk_model() const noexcept { return risk_; }
+  [[nodiscard]] const TrackDiagnostics& diagnostics() const noexcept { return diag_; }
+  [[nodiscard]] const TrackControllerConfig& config() const noexcept { return config_; }
+  [[nodiscard]] Scalar offset_m() const noexcept { return offset_m_; }
+  // The last tick's MPC input (risk sequence included) and solution, for telemetry/tests.
+  [[nodiscard]] const MpcInput<Np>& last_input() const noexcept { return input_; }
+  [[nodiscard]] const MpcSolution<Nc>& last_solution() const noexcept { return solution_; }
+  [[nodiscard]] const RiskRollout<Np>& last_rollout() const noexcept { return rollout_; }
+
+ private:
+  static bool nav_valid(const NavInput& in) noexcept {
+    return std::isfinite(in.x_m) && std::isfinite(in.y_m) && std::isfinite(in.heading_rad) &&
+           std::isfinite(in.yaw_rate_radps) && std::isfinite(in.speed_mps) &&
+           std::isfinite(in.rudder_prev_rad) && in.speed_mps >= Scalar(0);
+  }
+  Scalar clamp_rudder(Scalar u) const noexcept {
+    const Scalar m = config_.limits.rudder_limit_rad;
+    if (!std::isfinite(u)) return 0;
+    return u > m ? m : (u < -m ? -m : u);
+  }
+  void fill_guidance(const GuidanceState& g, Scalar crab, Scalar d_hat,
+                     TrackOutput& out) const noexcept {
+    out.xte_m = g.frame.xte_m;
+    out.heading_error_rad = g.frame.heading_error_rad;
+    out.path_angle_rad = g.frame.psi_sf_rad;
+    out.psi_path_rad = wrap_two_pi(g.frame.psi_sf_rad + crab);
+    out.along_m = g.frame.along_m;
+    out.dist_to_leg_end_m = g.dist_to_leg_end_m;
+    out.leg_index = g.leg_index;
+    out.leg_changed = g.leg_changed;
+    out.arrived = g.arrived;
+    out.drift_mps = d_hat;
+    out.offset_m = offset_m_;
+  }
+
+  bool configured_ = false;
+  TrackControllerConfig config_{};
+  MpcStatus mpc_status_ = MpcStatus::kNotConfigured;
+  MpcType mpc_{};
+  Guidance guidance_{};
+  CurrentEstimator current_{};
+  RiskModel<Np> risk_{};
+  TrackDiagnostics diag_{};
+  Scalar offset_m_ = 0;
+  Scalar last_cmd_rad_ = 0;
+  bool have_plan_ = false;
+  bool arrived_before_ = false;
+  VecNc plan_ = VecNc::Zero();
+  VecNp plan_risk_ = VecNp::Zero();
+  MpcInput<Np> input_{};
+  MpcSolution<Nc> solution_{};
+  RiskRollout<Np> rollout_{};
+};
+
+}  // namespace usv::control
