@@ -11,7 +11,7 @@ gtest_discover_tests(usv_fw_config_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT
 # The real executable refuses a bad file: non-zero exit, the key and range on stderr, and
 # (checked by the script) nothing else started. Only where fwloop's usv-autopilot exists.
 if(TARGET usv-autopilot)
-  foreach(case board_range board_missing mission_range mission_unknown missing_file)
+  foreach(case board_range board_missing mission_range mission_unknown missing_file good_files)
     add_test(NAME fw_config_cli_${case}
              COMMAND ${CMAKE_COMMAND}
                      -DEXE=$<TARGET_FILE:usv-autopilot>
