@@ -269,6 +269,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       }
       fix_x_m_ = p.east_m;
       fix_y_m_ = p.north_m;
+      ++fix_seq_;
       if (policy_ == TimestampPolicy::kTickTime)
         pending_fresh_ |= kPendPosition;
       else
@@ -431,48 +432,46 @@ void Autopilot::update_freshness(std::uint64_t now_us) noexcept {
   set_alarm(Alarm::kRudderFeedbackLost,
             rudder_fb_.ever() && !rudder_fb_.fresh(now_us, b.rudder_feedback_timeout_us), now_us);
 
-  // Position: fix, or dead reckoning on heading and speed for a bounded time in TRACK.
+  // Position estimate: the newest fix, carried forward on heading and speed (from the fix's
+  // receive time to now, then tick by tick). Without a fresh fix in TRACK this is dead
+  // reckoning, allowed for a bounded time before falling back to HEADING_HOLD.
   const double dt_s = have_last_tick_ && now_us > last_tick_us_
                           ? static_cast<double>(now_us - last_tick_us_) * 1e-6
                           : 0.0;
   const double speed = speed_.fresh(now_us, b.speed_timeout_us) ? sog_mps_ : b.nominal_speed_mps;
-  const bool fix_ok = datum_ok_ && position_.fresh(now_us, b.position_timeout_us);
-  if (fix_ok) {
-    est_x_m_ = fix_x_m_;
-    est_y_m_ = fix_y_m_;
-    if (dead_reckoning_) {
-      dead_reckoning_ = false;
-      log_event(log_, now_us, "position fix back after %.1f s dead reckoning",
-                static_cast<double>(now_us - dr_since_us_) * 1e-6);
-    }
-  } else {
-    if (!dead_reckoning_ && modes_.mode() == Mode::kTrack) {
-      dead_reckoning_ = true;
-      dr_since_us_ = now_us;
-      ++diag_.position_dead_reckoning_entries;
-    }
-    if (dead_reckoning_ && heading_ok) {
-      // Course over ground would be better, but it is stale with the fix (same receiver).
-      est_x_m_ += speed * std::sin(heading_rad_) * dt_s;
-      est_y_m_ += speed * std::cos(heading_rad_) * dt_s;
-    }
+  const double ve = speed * std::sin(heading_rad_);
+  const double vn = speed * std::cos(heading_rad_);
+  if (fix_seq_ != used_fix_seq_) {
+    used_fix_seq_ = fix_seq_;
+    const double age_s = now_us > position_.last_us()
+                             ? static_cast<double>(now_us - position_.last_us()) * 1e-6
+                             : 0.0;
+    est_x_m_ = fix_x_m_ + (heading_ok ? ve * age_s : 0.0);
+    est_y_m_ = fix_y_m_ + (heading_ok ? vn * age_s : 0.0);
+  } else if (heading_ok) {
+    est_x_m_ += ve * dt_s;
+    est_y_m_ += vn * dt_s;
   }
-  set_alarm(Alarm::kPositionLost, dead_reckoning_, now_us);
-  if (dead_reckoning_ && modes_.mode() == Mode::kTrack &&
-      now_us - dr_since_us_ > b.dead_reckoning_limit_us) {
+  const bool fix_ok = datum_ok_ && position_.fresh(now_us, b.position_timeout_us);
+  const bool dr = !fix_ok && modes_.mode() == Mode::kTrack;
+  if (dr && !dead_reckoning_) {
+    dr_since_us_ = now_us;
+    ++diag_.position_dead_reckoning_entries;
+  } else if (!dr && dead_reckoning_ && fix_ok) {
+    log_event(log_, now_us, "position fix back after %.1f s dead reckoning",
+              static_cast<double>(now_us - dr_since_us_) * 1e-6);
+  }
+  dead_reckoning_ = dr;
+  if (dead_reckoning_ && now_us - dr_since_us_ > b.dead_reckoning_limit_us) {
     const ModeChange ch = modes_.position_fallback(steer_out_.track_course_rad);
     ++diag_.position_fallbacks;
     set_alarm(Alarm::kPositionFallback, true, now_us);
     report_mode(ch, "dead-reckoning limit", now_us);
     dead_reckoning_ = false;
   }
+  set_alarm(Alarm::kPositionLost, dead_reckoning_, now_us);
   if (alarms_.active(Alarm::kPositionFallback) && fix_ok) {
     set_alarm(Alarm::kPositionFallback, false, now_us);
-  }
-  if (!dead_reckoning_ && modes_.mode() != Mode::kTrack && !fix_ok) {
-    // Not tracking: keep the estimate on the last fix (no drift while in STANDBY).
-    est_x_m_ = fix_x_m_;
-    est_y_m_ = fix_y_m_;
   }
   // Obstacles not refreshed in time are dropped (perception owns their lifetime).
   for (auto& tr : obstacles_) {

@@ -1,6 +1,7 @@
 #include "usv/fw/replay.hpp"
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <string_view>
@@ -21,7 +22,12 @@ class ReplayBus final : public hal::CanBus {
   ReplayBus(const std::vector<hal::CanFrame>& frames, std::FILE* out, const char* iface)
       : frames_(frames), out_(out), iface_(iface) {}
 
-  void set_time(std::uint64_t now_us) noexcept { now_us_ = now_us; }
+  // Frames up to now_us are deliverable; with end_index, only those before that position
+  // in the log (the frames logged before our own command of this tick).
+  void set_time(std::uint64_t now_us, std::size_t end_index = SIZE_MAX) noexcept {
+    now_us_ = now_us;
+    end_index_ = end_index;
+  }
   [[nodiscard]] std::uint64_t sent() const noexcept { return sent_; }
 
   hal::CanStatus send(const hal::CanFrame& frame) noexcept override {
@@ -39,7 +45,7 @@ class ReplayBus final : public hal::CanBus {
   }
 
   hal::CanStatus receive(hal::CanFrame& frame) noexcept override {
-    while (next_ < frames_.size() && frames_[next_].timestamp_us <= now_us_) {
+    while (deliverable()) {
       const hal::CanFrame& f = frames_[next_++];
       if (!passes(f)) continue;
       frame = f;
@@ -50,9 +56,7 @@ class ReplayBus final : public hal::CanBus {
   }
 
   hal::CanStatus wait_readable(std::uint32_t) noexcept override {
-    return next_ < frames_.size() && frames_[next_].timestamp_us <= now_us_
-               ? hal::CanStatus::kOk
-               : hal::CanStatus::kTimeout;
+    return deliverable() ? hal::CanStatus::kOk : hal::CanStatus::kTimeout;
   }
 
   hal::CanStatus set_filters(const hal::CanFilter* filters, std::size_t count) noexcept override {
@@ -68,6 +72,9 @@ class ReplayBus final : public hal::CanBus {
   [[nodiscard]] const hal::CanCounters& counters() const noexcept override { return counters_; }
 
  private:
+  bool deliverable() const noexcept {
+    return next_ < frames_.size() && next_ < end_index_ && frames_[next_].timestamp_us <= now_us_;
+  }
   bool passes(const hal::CanFrame& f) const noexcept {
     if (filter_count_ == 0) return true;
     for (std::size_t i = 0; i < filter_count_; ++i) {
@@ -81,6 +88,7 @@ class ReplayBus final : public hal::CanBus {
   std::FILE* out_;
   const char* iface_;
   std::size_t next_ = 0;
+  std::size_t end_index_ = SIZE_MAX;
   std::uint64_t now_us_ = 0;
   std::uint64_t sent_ = 0;
   hal::CanFilter filters_[hal::kMaxCanFilters] = {};
@@ -100,6 +108,7 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
   }
   std::vector<hal::CanFrame> frames;
   std::vector<std::uint64_t> own_ticks;
+  std::vector<std::size_t> own_index;
   char iface[32] = "can0";
   bool have_iface = false;
   char line[512];
@@ -135,6 +144,7 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
       const n2k::CanId id = n2k::parse_id(rec.frame.id);
       if (id.pgn == n2k::pgn::kRudder && id.source == board.preferred_address) {
         own_ticks.push_back(rec.frame.timestamp_us);
+        own_index.push_back(frames.size() - 1);
       }
     }
   }
@@ -177,10 +187,14 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
   }
   // Start (address claim) just before the first tick, as the real run did.
   const std::uint64_t t0 = frames.front().timestamp_us;
-  bus.set_time(t0);
+  bus.set_time(t0, 0);
   ap.start(t0);
   for (std::size_t i = 0; i < ticks.size(); ++i) {
-    bus.set_time(ticks[i]);
+    if (result.ticks_from_log) {
+      bus.set_time(ticks[i], own_index[i]);
+    } else {
+      bus.set_time(ticks[i]);
+    }
     ap.run_tick(ticks[i]);
     TickStart t;
     t.index = i;

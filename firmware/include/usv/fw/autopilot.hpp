@@ -171,6 +171,7 @@ class Autopilot {
   // Sensor state (values and receive times).
   double heading_rad_ = 0, rate_radps_ = 0, cog_rad_ = 0, sog_mps_ = 0, rudder_fb_rad_ = 0;
   double fix_x_m_ = 0, fix_y_m_ = 0;  // last position fix, local frame
+  std::uint32_t fix_seq_ = 0, used_fix_seq_ = 0;
   Freshness heading_, rate_, position_, speed_, rudder_fb_;
   std::uint32_t pending_fresh_ = 0;  // kTickTime policy: quantities updated since last tick
   std::array<ObstacleTrack, kMaxObstacles> obstacles_{};

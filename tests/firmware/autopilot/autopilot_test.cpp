@@ -1,0 +1,166 @@
+// Modes, trust and the closed loop through the real Autopilot over a loopback bus.
+#include <cmath>
+
+#include "harness.hpp"
+
+namespace usv::fw::test {
+namespace {
+
+using n2k::AutopilotCommandKind;
+
+TEST(Autopilot, StartsInStandbyClaimsAddressAndCentresRudder) {
+  Harness h;
+  EXPECT_EQ(h.claims, 1);
+  EXPECT_EQ(h.heartbeats, 1);
+  h.run(20);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  ASSERT_EQ(h.rudder_orders.size(), 20u);
+  for (const auto& o : h.rudder_orders) EXPECT_EQ(o.rad, 0.0);
+  EXPECT_EQ(h.ap->diagnostics().controller_calls, 0u);
+}
+
+TEST(Autopilot, TrackEngagesFollowsRouteAndPassesObstacle) {
+  Harness h;
+  h.x_m = -6.0;  // about 8.5 m to port of the 045 route through the origin
+  h.y_m = 6.0;
+  h.run(5);
+  h.command(AutopilotCommandKind::kTrack);
+  h.run(1);
+  ASSERT_EQ(h.ap->mode(), Mode::kTrack);
+  EXPECT_TRUE(h.log.contains("mode STANDBY -> TRACK"));
+  const double ox = h.mission->obstacles[0].x_m, oy = h.mission->obstacles[0].y_m;
+  const double a = 0.5 * h.mission->obstacles[0].diameter_m;
+  double min_gap = 1e9;
+  for (int i = 0; i < 500; ++i) {  // 40 s at 2 m/s: past the obstacle at 42 m
+    h.tick();
+    min_gap = std::min(min_gap, std::hypot(h.x_m - ox, h.y_m - oy) - a);
+  }
+  EXPECT_EQ(h.ap->mode(), Mode::kTrack);
+  EXPECT_GT(min_gap, 1.0) << "vessel centre came within 1 m of the obstacle edge";
+  // Progress along the route and back near the path once past the obstacle.
+  const double along = (h.x_m + h.y_m) / std::sqrt(2.0);
+  const double xte = (h.x_m - h.y_m) / std::sqrt(2.0);  // + = starboard of a 045 track
+  EXPECT_GT(along, 60.0);
+  EXPECT_LT(std::fabs(xte), 3.0);
+  // The autopilot's own cross-track figure agrees with the geometry (same sign convention).
+  EXPECT_NEAR(h.ap->last_tick().xte_m, xte, 0.5);
+  EXPECT_GT(h.ap->diagnostics().controller_calls, 400u);
+  EXPECT_EQ(h.ap->diagnostics().solver_fallbacks, 0u);
+}
+
+TEST(Autopilot, HeadingHoldTurnsToAndHoldsTheCommandedHeading) {
+  Harness h;
+  h.run(3);
+  h.command(AutopilotCommandKind::kHeadingHold, control::deg_to_rad(100.0));
+  h.run(1);
+  ASSERT_EQ(h.ap->mode(), Mode::kHeadingHold);
+  h.run(300);  // 24 s
+  EXPECT_NEAR(control::rad_to_deg(control::wrap_pi(h.heading_rad - control::deg_to_rad(100.0))),
+              0.0, 3.0);
+  // Standby: rudder back to centre (through the rate limit) and no more controller calls.
+  h.command(AutopilotCommandKind::kStandby);
+  h.run(15);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  const auto calls = h.ap->diagnostics().controller_calls;
+  h.run(5);
+  EXPECT_EQ(h.ap->diagnostics().controller_calls, calls);
+  EXPECT_EQ(h.rudder_orders.back().rad, 0.0);
+  // Resume: back to HEADING_HOLD on the same heading.
+  h.command(AutopilotCommandKind::kResume);
+  h.run(1);
+  EXPECT_EQ(h.ap->mode(), Mode::kHeadingHold);
+}
+
+TEST(Autopilot, UntrustedSensorFramesAreIgnoredAndCounted) {
+  Harness h;
+  h.run(5);
+  const double true_heading = h.heading_rad;
+  for (int i = 0; i < 10; ++i) {
+    n2k::VesselHeading fake;
+    fake.heading_rad = control::wrap_two_pi(true_heading + 2.0);
+    hal::CanFrame f;
+    ASSERT_EQ(n2k::encode(fake, 99, f), n2k::EncodeStatus::kOk);
+    h.send_frame(f);
+    n2k::RateOfTurn r;
+    r.rate_radps = 1.0;
+    ASSERT_EQ(n2k::encode(r, 98, f), n2k::EncodeStatus::kOk);
+    h.send_frame(f);
+    h.tick();
+  }
+  EXPECT_EQ(h.ap->diagnostics().frames_untrusted, 20u);
+  EXPECT_NEAR(h.ap->last_tick().heading_rad, h.heading_rad, 1e-3);
+  EXPECT_NEAR(h.ap->last_tick().yaw_rate_radps, h.r_radps, 1e-6);
+}
+
+TEST(Autopilot, CommandFromUnauthorisedAddressIsIgnored) {
+  Harness h;
+  h.run(3);
+  h.command(AutopilotCommandKind::kTrack, std::nullopt, 77);
+  h.command(AutopilotCommandKind::kHeadingHold, 1.0, 78);
+  h.run(3);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  EXPECT_EQ(h.ap->diagnostics().commands_unauthorised, 2u);
+  EXPECT_EQ(h.ap->diagnostics().commands_accepted, 0u);
+  EXPECT_TRUE(h.log.contains("command from untrusted address 77 ignored"));
+  // The trusted station still works.
+  h.command(AutopilotCommandKind::kTrack);
+  h.run(1);
+  EXPECT_EQ(h.ap->mode(), Mode::kTrack);
+}
+
+TEST(Autopilot, EngageRefusedWithoutSensorsAndReported) {
+  Harness h;
+  h.send_heading = false;
+  h.run(10);
+  h.command(AutopilotCommandKind::kTrack);
+  h.run(1);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  EXPECT_EQ(h.ap->diagnostics().commands_refused, 1u);
+  EXPECT_TRUE(h.log.contains("refused:no-heading"));
+  h.send_heading = true;
+  h.send_position = false;
+  h.run(40);  // position older than its 2 s timeout
+  h.command(AutopilotCommandKind::kTrack);
+  h.run(1);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  EXPECT_TRUE(h.log.contains("refused:no-position"));
+}
+
+TEST(Autopilot, RepeatedCommandSequenceActsOnce) {
+  Harness h;
+  h.run(3);
+  n2k::AutopilotCommand c;
+  c.command = AutopilotCommandKind::kHeadingHold;
+  c.sequence = 200;
+  c.heading_rad = 1.0;
+  hal::CanFrame f;
+  ASSERT_EQ(n2k::encode(c, h.cfg, h.board->sources.command.address[0], f), n2k::EncodeStatus::kOk);
+  h.send_frame(f);
+  h.send_frame(f);
+  h.send_frame(f);
+  h.run(1);
+  EXPECT_EQ(h.ap->diagnostics().commands_accepted, 1u);
+  EXPECT_EQ(h.ap->diagnostics().commands_repeated, 2u);
+}
+
+TEST(Autopilot, ArrivalHoldsHeadingAsConfigured) {
+  Harness h;
+  // Start near the end of the route, on it.
+  h.x_m = 120.0;
+  h.y_m = 120.0;
+  h.run(3);
+  h.command(AutopilotCommandKind::kTrack);
+  h.run(1);
+  ASSERT_EQ(h.ap->mode(), Mode::kTrack);
+  for (int i = 0; i < 300 && h.ap->mode() == Mode::kTrack; ++i) h.tick();
+  EXPECT_EQ(h.ap->mode(), Mode::kArrived);
+  EXPECT_TRUE(h.log.contains("TRACK -> ARRIVED"));
+  h.run(100);
+  // hold_heading: still steering the last leg's course (045).
+  EXPECT_NEAR(control::rad_to_deg(control::wrap_pi(h.heading_rad - control::deg_to_rad(45.0))), 0.0,
+              5.0);
+  EXPECT_GT(h.ap->last_tick().controller_ran, 0);
+}
+
+}  // namespace
+}  // namespace usv::fw::test

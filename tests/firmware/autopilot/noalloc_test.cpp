@@ -1,0 +1,74 @@
+// Zero heap allocations in the real run_tick over >= 1,000 ticks, covering steering in
+// TRACK and HEADING_HOLD, obstacles from perception, a heading failsafe, mode changes and
+// their log lines, status frames, ISO requests and untrusted traffic.
+#include "alloc_counter.hpp"
+#include "harness.hpp"
+
+namespace usv::fw::test {
+namespace {
+
+using n2k::AutopilotCommandKind;
+
+TEST(NoAlloc, RunTickAllocatesNothingOver1500Ticks) {
+  Harness h;
+  h.rudder_orders.reserve(4000);
+  h.statuses.reserve(4000);
+  h.xtes.reserve(4000);
+  h.heading_track.reserve(4000);
+  h.all_sent.reserve(20000);
+  h.run(3);
+  h.command(AutopilotCommandKind::kTrack);
+  std::uint64_t allocations = 0;
+  std::uint64_t ticks = 0;
+  for (int i = 0; i < 1500; ++i) {
+    if (i % 5 == 0) {  // a perception detection ahead, refreshed at 2.5 Hz
+      n2k::ObstacleDetection o;
+      o.obstacle_id = 7;
+      o.range_m = 25.0;
+      o.bearing_rad = 0.9;
+      o.radius_m = 1.5;
+      hal::CanFrame f;
+      ASSERT_EQ(n2k::encode(o, h.cfg, h.board->sources.perception.address[0], f),
+                n2k::EncodeStatus::kOk);
+      h.send_frame(f);
+      n2k::IsoRequest r;
+      r.requested_pgn = n2k::pgn::kIsoAddressClaim;
+      ASSERT_EQ(n2k::encode(r, 60, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
+      h.send_frame(f);
+      n2k::VesselHeading bad;
+      bad.heading_rad = 1.0;
+      ASSERT_EQ(n2k::encode(bad, 99, f), n2k::EncodeStatus::kOk);
+      h.send_frame(f);
+    }
+    if (i == 400) h.send_heading = false;
+    if (i == 420) h.send_heading = true;
+    if (i == 700) h.command(AutopilotCommandKind::kHeadingHold, 2.0);
+    if (i == 1100) h.command(AutopilotCommandKind::kStandby);
+    if (i == 1150) h.command(AutopilotCommandKind::kResume);
+    h.send_sensors();
+    h.integrate(0.08);
+    h.clock.advance_us(80000);
+    {
+      usv::test::AllocScope scope;
+      h.ap->run_tick(h.clock.now_us());
+      allocations += scope.allocations();
+    }
+    ++ticks;
+    h.read_peer();
+  }
+  EXPECT_EQ(ticks, 1500u);
+  EXPECT_EQ(allocations, 0u);
+  // The run did exercise the paths it claims to.
+  EXPECT_GT(h.ap->diagnostics().controller_calls, 1000u);
+  EXPECT_GE(h.ap->diagnostics().mode_changes, 4u);
+  EXPECT_EQ(h.ap->diagnostics().heading_failsafe_entries, 1u);
+  EXPECT_GT(h.ap->diagnostics().iso_requests_answered, 100u);
+  EXPECT_GT(h.ap->diagnostics().frames_untrusted, 100u);
+  EXPECT_GT(h.log.count(), 5u);
+  if (!usv::test::malloc_is_hooked()) {
+    std::printf("note: sanitizer build: only operator new is counted\n");
+  }
+}
+
+}  // namespace
+}  // namespace usv::fw::test
