@@ -31,5 +31,11 @@ endif()
 # CPack does not mark them by itself, so list them in the control archive.
 set(USV_CONFFILES "${CMAKE_CURRENT_BINARY_DIR}/conffiles")
 file(WRITE "${USV_CONFFILES}" "${USV_ETC_DIR}/board.toml\n${USV_ETC_DIR}/mission.toml\n")
-list(APPEND CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${USV_CONFFILES}")
+# Maintainer scripts: daemon-reload on install/removal, stop on removal, restart a running
+# service on upgrade (the service is never enabled behind the user's back).
+list(APPEND CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${USV_CONFFILES}"
+     "${CMAKE_CURRENT_SOURCE_DIR}/debian/postinst" "${CMAKE_CURRENT_SOURCE_DIR}/debian/prerm"
+     "${CMAKE_CURRENT_SOURCE_DIR}/debian/postrm")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA}" PARENT_SCOPE)
+# 0755 scripts and 0644 conffiles regardless of the checkout's umask.
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE PARENT_SCOPE)
