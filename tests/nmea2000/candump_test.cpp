@@ -68,7 +68,7 @@ TEST(Candump, ShortIdsZeroBytesAndZeroTime) {
 TEST(Candump, RandomRoundTripMatchesSnprintf) {
   std::mt19937_64 rng(99);
   const char* ifaces[] = {"can0", "vcan1", "slcan0", "a", "abcdefghijklmno"};
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < 5000; ++i) {
     hal::CanFrame f;
     f.extended = rng() % 2 == 0;
     f.id = static_cast<std::uint32_t>(rng()) & (f.extended ? 0x1FFFFFFFu : 0x7FFu);

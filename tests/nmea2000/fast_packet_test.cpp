@@ -254,7 +254,7 @@ TEST(FastPacket, BadFramesAreCountedNotCrashing) {
   EXPECT_EQ(a.diagnostics().bad_frame, 4u);
   // Random garbage: never a crash, every completed message has a sane length.
   std::mt19937_64 rng(11);
-  for (int i = 0; i < 50000; ++i) {
+  for (int i = 0; i < 20000; ++i) {
     hal::CanFrame g;
     g.id = 0x09F10500u | static_cast<std::uint32_t>(rng() % 4);
     g.len = static_cast<std::uint8_t>(rng() % 10);

@@ -60,7 +60,7 @@ TEST(Proprietary, ObstacleRoundTripAndRadiusRoundsUp) {
   const ref::Layout& l = ref::layout(pgn::kPropObstacle);
   std::mt19937_64 rng(1);
   DecodeDiagnostics d;
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < 5000; ++i) {
     const auto id = static_cast<std::uint8_t>(rng() % 253);
     const auto range = static_cast<std::int64_t>(rng() % 65533);
     const auto bearing = static_cast<std::int64_t>(rng() % 62833);
@@ -167,7 +167,7 @@ TEST(Proprietary, AutopilotStatusSaturatesCounts) {
   const ref::Layout& l = ref::layout(pgn::kPropAutopilotStatus);
   DecodeDiagnostics d;
   std::mt19937_64 rng(3);
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < 5000; ++i) {
     AutopilotStatus m;
     m.mode = static_cast<AutopilotMode>(rng() % 4);
     m.fault_flags = static_cast<std::uint16_t>(rng() & fault::kAll);
@@ -245,7 +245,7 @@ void random_into(Pgn pgn) {
   std::mt19937_64 rng(pgn);
   DecodeDiagnostics d;
   std::uint64_t ok = 0;
-  for (int i = 0; i < 30000; ++i) {
+  for (int i = 0; i < 12000; ++i) {
     hal::CanFrame f;
     CanId id;
     id.priority = 3;

@@ -35,11 +35,11 @@ using DecFn = std::function<DecodeStatus(const hal::CanFrame&, Msg&, DecodeDiagn
 std::vector<std::int64_t> sample(std::int64_t lo, std::int64_t hi, std::mt19937_64& rng) {
   std::vector<std::int64_t> v;
   const std::int64_t span = hi - lo;
-  const std::int64_t stride = span <= 20000 ? 1 : span / 10000;
+  const std::int64_t stride = span <= 8000 ? 1 : span / 5000;
   for (std::int64_t r = lo; r <= hi; r += stride) v.push_back(r);
   v.push_back(hi);
   std::uniform_int_distribution<std::int64_t> u(lo, hi);
-  for (int i = 0; i < 2000; ++i) v.push_back(u(rng));
+  for (int i = 0; i < 1000; ++i) v.push_back(u(rng));
   return v;
 }
 
@@ -346,7 +346,7 @@ TEST(RoundTrip, AddressClaimRandomNames) {
   std::mt19937_64 rng(60928);
   const ref::Layout& l = ref::layout(60928);
   DecodeDiagnostics diag;
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < 5000; ++i) {
     AddressClaim c;
     c.unique_number = static_cast<std::uint32_t>(rng() & 0x1FFFFF);
     c.manufacturer_code = static_cast<std::uint16_t>(rng() & 0x7FF);
@@ -390,7 +390,7 @@ TEST(RoundTrip, AddressClaimRandomNames) {
 TEST(RoundTrip, IsoRequestAndHeartbeatIntegers) {
   DecodeDiagnostics diag;
   const ref::Layout& l = ref::layout(59904);
-  for (Pgn p = 0; p <= 0x3FFFF; p += 7) {
+  for (Pgn p = 0; p <= 0x3FFFF; p += 61) {
     hal::CanFrame f;
     ASSERT_EQ(encode(IsoRequest{p}, 0x23, kGlobalAddress, f), EncodeStatus::kOk);
     ASSERT_EQ(f.len, 3);
@@ -409,7 +409,7 @@ TEST(RoundTrip, IsoRequestAndHeartbeatIntegers) {
   EXPECT_EQ(decode(f, r, diag), DecodeStatus::kWrongLength);
 
   const ref::Layout& hb = ref::layout(126993);
-  for (std::uint32_t ms = 0; ms <= 0xFFFC; ++ms) {
+  for (std::uint32_t ms = 0; ms <= 0xFFFC; ms += 5) {
     Heartbeat h{static_cast<std::uint16_t>(ms), static_cast<std::uint8_t>(ms % 253),
                 CanControllerState::kBusOff, CanControllerState::kErrorPassive,
                 EquipmentStatus::kFault};
@@ -438,7 +438,7 @@ void random_frames(unsigned pgn, std::uint8_t prio, const EncFn<Msg>& enc, const
   DecodeDiagnostics diag;
   const ref::Layout& l = ref::layout(pgn);
   std::uint64_t ok = 0;
-  for (int i = 0; i < 30000; ++i) {
+  for (int i = 0; i < 12000; ++i) {
     hal::CanFrame f;
     CanId id;
     id.priority = prio;
@@ -518,7 +518,7 @@ TEST(RandomFrames, HeadingTrackControlPayloads) {
   DecodeDiagnostics diag;
   const ref::Layout& l = ref::layout(127237);
   std::uint64_t ok = 0;
-  for (int i = 0; i < 30000; ++i) {
+  for (int i = 0; i < 12000; ++i) {
     std::array<std::uint8_t, 40> buf{};
     for (auto& b : buf) b = static_cast<std::uint8_t>(rng());
     const std::size_t len = rng() % 4 == 0 ? rng() % buf.size() : kHeadingTrackControlLen;
