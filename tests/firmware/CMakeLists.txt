@@ -14,6 +14,12 @@ target_link_libraries(usv_fw_core_test PRIVATE usv_fw_core usv_warnings GTest::g
 gtest_discover_tests(usv_fw_core_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 
-if(USV_FW_AVAILABLE AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/autopilot/CMakeLists.txt")
+if(TARGET usv_firmware)
   add_subdirectory(autopilot)
+  if(TARGET usv-autopilot AND TARGET usv_hal_socketcan AND NOT CMAKE_CROSSCOMPILING)
+    add_subdirectory(vcan)
+  endif()
+  if(USV_BUILD_BENCH AND TARGET benchmark::benchmark AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+    add_subdirectory(bench)
+  endif()
 endif()

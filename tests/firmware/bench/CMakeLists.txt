@@ -1,0 +1,9 @@
+# One whole autopilot tick (label bench: smoke-run in ctest; full run by hand).
+get_filename_component(USV_FW_SRC_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
+add_executable(usv_fw_tick_bench tick_bench.cpp)
+target_link_libraries(usv_fw_tick_bench PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
+                                                benchmark::benchmark)
+target_compile_definitions(usv_fw_tick_bench PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}")
+add_test(NAME firmware.tick.bench
+         COMMAND usv_fw_tick_bench --benchmark_min_time=0.01 --benchmark_repetitions=1)
+set_tests_properties(firmware.tick.bench PROPERTIES LABELS bench TIMEOUT 300)

@@ -1,0 +1,196 @@
+// One whole autopilot tick, as run_tick does it on the boat: drain and decode a typical
+// frame set (heading, rate of turn, position, COG/SOG, rudder feedback, two obstacle
+// detections), trust and freshness, guidance, risk over the horizon with 2 or 16 obstacles,
+// the constrained MPC at the firmware default horizons (60/10) and the paper's 10/10,
+// encode and send 127245 (plus 127237/status/129283 on their ticks).
+//
+// Reported per benchmark: median_us and max_us of run_tick over all iterations (manual
+// timing of run_tick only; frame injection and the peer's reads are outside the timing).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "usv/control/angles.hpp"
+#include "usv/control/geodesy.hpp"
+#include "usv/fw/autopilot.hpp"
+#include "usv/hal/loopback_bus.hpp"
+#include "usv/hal/manual_clock.hpp"
+#include "usv/n2k/messages.hpp"
+#include "usv/n2k/proprietary.hpp"
+
+namespace {
+
+using namespace usv;
+
+struct Rig {
+  Rig(int np, int nc, int obstacles) : net(clock), ap_bus(net, 1024), peer(net, 4096) {
+    fw::ConfigError err;
+    board = std::make_unique<fw::BoardConfig>();
+    mission = std::make_unique<fw::MissionConfig>();
+    if (fw::load_board(USV_SOURCE_DIR "/boards/host-sim/board.toml", *board, err) !=
+            fw::ConfigStatus::kOk ||
+        fw::load_mission(USV_SOURCE_DIR "/boards/host-sim/mission.toml", *mission, err) !=
+            fw::ConfigStatus::kOk) {
+      std::fprintf(stderr, "%s\n", err.message.c_str());
+      std::abort();
+    }
+    mission->controller.Np = np;
+    mission->controller.Nc = nc;
+    // Obstacles staggered along both sides of the route ahead, all inside their influence
+    // distance over the horizon (the expensive case for the risk sequence).
+    // Total = mission obstacles + the 2 detections the perception node sends every tick.
+    const int from_mission = obstacles > 2 ? obstacles - 2 : 0;
+    mission->obstacle_count = static_cast<std::size_t>(from_mission);
+    for (int i = 0; i < from_mission; ++i) {
+      fw::MissionObstacle& o = mission->obstacles[static_cast<std::size_t>(i)];
+      const double along = 14.0 + 3.0 * i, side = (i % 2 ? 1.0 : -1.0) * (6.0 + 0.5 * i);
+      o.x_m = along / std::sqrt(2.0) + side / std::sqrt(2.0);
+      o.y_m = along / std::sqrt(2.0) - side / std::sqrt(2.0);
+      o.diameter_m = 2.0;
+      o.safety_factor = 8.0;
+      o.eta = 10.0;
+      o.xi = 0.001;
+    }
+    cfg.manufacturer_code = board->proprietary_manufacturer_code;
+    (void)control::make_datum(control::deg_to_rad(mission->datum_lat_deg),
+                              control::deg_to_rad(mission->datum_lon_deg), 0.0, datum);
+    ap = std::make_unique<fw::Autopilot>(*board, *mission, ap_bus, log);
+    char why[256];
+    if (ap->init(why, sizeof why) != fw::AutopilotStatus::kOk) {
+      std::fprintf(stderr, "init: %s\n", why);
+      std::abort();
+    }
+    clock.set_us(1000000);
+    ap->start(clock.now_us());
+    inject();
+    n2k::AutopilotCommand c;
+    c.command = n2k::AutopilotCommandKind::kTrack;
+    c.sequence = 1;
+    hal::CanFrame f;
+    (void)n2k::encode(c, cfg, board->sources.command.address[0], f);
+    (void)peer.send(f);
+    step();
+  }
+
+  void inject() {
+    hal::CanFrame f;
+    n2k::VesselHeading h;
+    h.heading_rad = heading;
+    (void)n2k::encode(h, board->sources.heading.address[0], f);
+    (void)peer.send(f);
+    n2k::RateOfTurn r;
+    r.rate_radps = rate;
+    (void)n2k::encode(r, board->sources.rate_of_turn.address[0], f);
+    (void)peer.send(f);
+    control::GeodeticPoint g;
+    (void)control::local_to_geodetic(datum, x, y, g);
+    n2k::PositionRapid p;
+    p.latitude_deg = control::rad_to_deg(g.lat_rad);
+    p.longitude_deg = control::rad_to_deg(g.lon_rad);
+    (void)n2k::encode(p, board->sources.position.address[0], f);
+    (void)peer.send(f);
+    n2k::CogSogRapid cs;
+    cs.cog_rad = heading;
+    cs.sog_mps = 2.0;
+    cs.cog_reference = n2k::DirectionReference::kTrue;
+    (void)n2k::encode(cs, board->sources.cog_sog.address[0], f);
+    (void)peer.send(f);
+    n2k::Rudder rd;
+    rd.instance = 0;
+    rd.direction_order = n2k::RudderDirectionOrder::kNoOrder;
+    rd.position_rad = rudder;
+    (void)n2k::encode(rd, board->sources.rudder.address[0], f);
+    (void)peer.send(f);
+    for (std::uint8_t id = 0; id < 2; ++id) {
+      n2k::ObstacleDetection o;
+      o.obstacle_id = id;
+      o.range_m = 40.0 + 10.0 * id;
+      o.bearing_rad = control::deg_to_rad(id ? 60.0 : 30.0);
+      o.radius_m = 1.0;
+      (void)n2k::encode(o, cfg, board->sources.perception.address[0], f);
+      (void)peer.send(f);
+    }
+  }
+
+  // Vessel motion between ticks (first-order Nomoto) and the autopilot's outputs read.
+  void step() {
+    const double K = board->vessel_K_per_s, T = board->vessel_T_s;
+    for (int i = 0; i < 8; ++i) {
+      rudder += std::clamp(order - rudder, -0.007, 0.007);
+      rate += 0.01 * (K * rudder - rate) / T;
+      heading = control::wrap_two_pi(heading + 0.01 * rate);
+      x += 0.02 * std::sin(heading);
+      y += 0.02 * std::cos(heading);
+    }
+    // Restart from the beginning of the route now and then: keeps the obstacles ahead.
+    if (x + y > 90.0) {
+      x = -3.0;
+      y = 3.0;
+      heading = control::deg_to_rad(45.0);
+    }
+    hal::CanFrame f;
+    n2k::DecodeDiagnostics d;
+    while (peer.receive(f) == hal::CanStatus::kOk) {
+      n2k::Rudder r;
+      if (n2k::parse_id(f.id).pgn == n2k::pgn::kRudder && n2k::decode(f, r, d) == n2k::DecodeStatus::kOk &&
+          r.angle_order_rad) {
+        order = *r.angle_order_rad;
+      }
+    }
+  }
+
+  hal::ManualClock clock;
+  hal::LoopbackNetwork net;
+  hal::LoopbackBus ap_bus;
+  hal::LoopbackBus peer;
+  fw::NullLogger log;
+  std::unique_ptr<fw::BoardConfig> board;
+  std::unique_ptr<fw::MissionConfig> mission;
+  std::unique_ptr<fw::Autopilot> ap;
+  n2k::ProprietaryConfig cfg;
+  control::GeodeticDatum datum;
+  double x = -3.0, y = 3.0, heading = control::deg_to_rad(45.0), rate = 0, rudder = 0, order = 0;
+};
+
+void BM_WholeTick(benchmark::State& state) {
+  Rig rig(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+          static_cast<int>(state.range(2)));
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  for (auto _ : state) {
+    rig.inject();
+    rig.clock.advance_us(80000);
+    const auto t0 = std::chrono::steady_clock::now();
+    rig.ap->run_tick(rig.clock.now_us());
+    const auto t1 = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(t1 - t0).count();
+    state.SetIterationTime(dt);
+    if (us.size() < us.capacity()) us.push_back(dt * 1e6);
+    rig.step();
+  }
+  if (us.empty()) return;
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * static_cast<double>(us.size() - 1))];
+  state.counters["max_us"] = us.back();
+  state.counters["mode_track"] = rig.ap->mode() == fw::Mode::kTrack ? 1 : 0;
+  state.counters["obstacles_in"] = rig.ap->last_tick().obstacles;
+  state.counters["fallbacks"] = static_cast<double>(rig.ap->diagnostics().solver_fallbacks);
+}
+
+BENCHMARK(BM_WholeTick)
+    ->ArgNames({"Np", "Nc", "obst"})
+    ->Args({60, 10, 2})
+    ->Args({60, 10, 16})
+    ->Args({10, 10, 2})
+    ->Args({10, 10, 16})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

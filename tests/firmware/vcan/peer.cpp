@@ -1,0 +1,411 @@
+// Scripted peer for the real usv-autopilot over a real kernel vcan (run through
+// scripts/vcan-run). It spawns the autopilot on vcan0, plays the boat's sensors and the
+// command station from the board's trusted addresses, and checks, phase by phase:
+//   claim     address claim at start-up, answer to an ISO request (59904 -> 60928)
+//   steer     127245 every tick within the limit, 127237 and status reported, HEADING_HOLD
+//   trust     frames from untrusted addresses (sensors, commands) ignored
+//   failsafe  heading frames stop -> heading-stale flag within the timeout, rudder to
+//             centre; heading back -> flag cleared
+//   flood     5,000 junk frames/s plus valid traffic for 4 s -> no missed tick
+//   linkdown  ip link set vcan0 down, then up -> commands resume, process alive
+//   stop      SIGTERM -> rudder centred, exit status 0
+// Timing margins allow for a QEMU guest without KVM (slow CPU): "every tick" is checked
+// as no gap of two periods or more between consecutive commands (a skipped tick).
+//
+// usage: usv-fw-vcan-peer AUTOPILOT BOARD MISSION
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "usv/control/angles.hpp"
+#include "usv/control/geodesy.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/mission_config.hpp"
+#include "usv/hal/posix_clock.hpp"
+#include "usv/hal/socketcan_bus.hpp"
+#include "usv/n2k/can_id.hpp"
+#include "usv/n2k/messages.hpp"
+#include "usv/n2k/proprietary.hpp"
+
+namespace {
+
+using namespace usv;
+
+int g_failures = 0;
+
+#define CHECK(cond, ...)                                   \
+  do {                                                     \
+    if (!(cond)) {                                         \
+      ++g_failures;                                        \
+      std::fprintf(stderr, "peer: FAIL %s: ", #cond);      \
+      std::fprintf(stderr, __VA_ARGS__);                   \
+      std::fprintf(stderr, "\n");                          \
+    }                                                      \
+  } while (0)
+
+struct Observed {
+  std::vector<std::uint64_t> rudder_t_us;
+  std::vector<double> rudder_rad;
+  int claims = 0;
+  int heading_track = 0;
+  int statuses = 0;
+  n2k::AutopilotStatus last_status{};
+  std::uint64_t last_status_us = 0;
+  void clear_rudder() {
+    rudder_t_us.clear();
+    rudder_rad.clear();
+  }
+};
+
+class Peer {
+ public:
+  Peer(const fw::BoardConfig& b, const fw::MissionConfig& m) : board_(b), mission_(m) {
+    cfg_.manufacturer_code = b.proprietary_manufacturer_code;
+    (void)control::make_datum(control::deg_to_rad(m.datum_lat_deg),
+                              control::deg_to_rad(m.datum_lon_deg), 0.0, datum_);
+  }
+
+  bool open(const char* iface) {
+    const hal::SocketCanOpenResult r = bus_.open(iface);
+    if (r.status != hal::CanStatus::kOk) {
+      std::fprintf(stderr, "peer: cannot open %s: %s\n", iface, r.message);
+      return false;
+    }
+    return true;
+  }
+
+  std::uint64_t now() const { return clock_.now_us(); }
+
+  // Runs the peer loop for duration_us: sensors at 10 Hz (those enabled), junk at
+  // junk_per_s, reading everything the autopilot sends.
+  void run_for(std::uint64_t duration_us) {
+    const std::uint64_t end = now() + duration_us;
+    const std::uint64_t start = now();
+    std::uint64_t junk_sent = 0;
+    while (now() < end) {
+      const std::uint64_t t = now();
+      if (t >= next_sensor_us_) {
+        send_sensors();
+        next_sensor_us_ = t + 100000;
+      }
+      if (junk_per_s > 0) {
+        const std::uint64_t due = (t - start) * junk_per_s / 1000000u;
+        while (junk_sent < due) {
+          send_junk();
+          ++junk_sent;
+        }
+      }
+      read_all();
+      if (junk_per_s == 0) (void)bus_.wait_readable(2000);
+    }
+    junk_total += junk_sent;
+  }
+
+  void send_sensors() {
+    // A boat sailing straight at 2 m/s on heading_deg, rudder at the last order.
+    const double h = control::deg_to_rad(heading_deg);
+    hal::CanFrame f;
+    if (send_heading) {
+      n2k::VesselHeading m;
+      m.heading_rad = h;
+      m.reference = n2k::DirectionReference::kTrue;
+      if (n2k::encode(m, board_.sources.heading.address[0], f) == n2k::EncodeStatus::kOk) tx(f);
+    }
+    n2k::RateOfTurn r;
+    r.rate_radps = 0.0;
+    if (n2k::encode(r, board_.sources.rate_of_turn.address[0], f) == n2k::EncodeStatus::kOk) tx(f);
+    control::GeodeticPoint g;
+    x_m += 0.2 * std::sin(h);
+    y_m += 0.2 * std::cos(h);
+    if (control::local_to_geodetic(datum_, x_m, y_m, g) == control::GeodesyStatus::kOk) {
+      n2k::PositionRapid p;
+      p.latitude_deg = control::rad_to_deg(g.lat_rad);
+      p.longitude_deg = control::rad_to_deg(g.lon_rad);
+      if (n2k::encode(p, board_.sources.position.address[0], f) == n2k::EncodeStatus::kOk) tx(f);
+    }
+    n2k::CogSogRapid c;
+    c.cog_reference = n2k::DirectionReference::kTrue;
+    c.cog_rad = h;
+    c.sog_mps = 2.0;
+    if (n2k::encode(c, board_.sources.cog_sog.address[0], f) == n2k::EncodeStatus::kOk) tx(f);
+    n2k::Rudder rd;
+    rd.instance = board_.rudder_instance;
+    rd.direction_order = n2k::RudderDirectionOrder::kNoOrder;
+    rd.position_rad = last_order_rad;
+    if (n2k::encode(rd, board_.sources.rudder.address[0], f) == n2k::EncodeStatus::kOk) tx(f);
+  }
+
+  void send_junk() {
+    hal::CanFrame f;
+    const unsigned kind = rng_() % 4;
+    if (kind == 0) {
+      // Valid heading from an untrusted address (passes the kernel filter).
+      n2k::VesselHeading m;
+      m.heading_rad = 3.0;
+      (void)n2k::encode(m, 99, f);
+    } else if (kind == 1) {
+      // A trusted source with garbage bytes on a filtered-in PGN.
+      n2k::CanId id;
+      id.priority = 2;
+      id.pgn = n2k::pgn::kRateOfTurn;
+      id.source = 98;
+      (void)n2k::compose_id(id, f.id);
+      f.len = static_cast<std::uint8_t>(rng_() % 9);
+      for (auto& b : f.data) b = static_cast<std::uint8_t>(rng_());
+    } else {
+      // Random 29-bit ids (mostly filtered out by the kernel).
+      f.id = static_cast<std::uint32_t>(rng_()) & hal::CanFrame::kExtIdMask;
+      f.len = 8;
+      for (auto& b : f.data) b = static_cast<std::uint8_t>(rng_());
+    }
+    f.extended = true;
+    tx(f);
+  }
+
+  void command(n2k::AutopilotCommandKind k, std::optional<double> heading_rad,
+               std::uint8_t source) {
+    n2k::AutopilotCommand c;
+    c.command = k;
+    c.sequence = seq_++;
+    c.heading_rad = heading_rad;
+    hal::CanFrame f;
+    if (n2k::encode(c, cfg_, source, f) == n2k::EncodeStatus::kOk) tx(f);
+  }
+
+  void iso_request(n2k::Pgn pgn) {
+    n2k::IsoRequest r;
+    r.requested_pgn = pgn;
+    hal::CanFrame f;
+    if (n2k::encode(r, 60, n2k::kGlobalAddress, f) == n2k::EncodeStatus::kOk) tx(f);
+  }
+
+  void tx(const hal::CanFrame& f) {
+    const hal::CanStatus s = bus_.send(f);
+    if (s != hal::CanStatus::kOk) ++tx_failed;
+  }
+
+  void read_all() {
+    hal::CanFrame f;
+    while (bus_.receive(f) == hal::CanStatus::kOk) {
+      const n2k::CanId id = n2k::parse_id(f.id);
+      if (id.source != board_.preferred_address) continue;
+      n2k::DecodeDiagnostics d;
+      const std::uint64_t t = now();
+      if (id.pgn == n2k::pgn::kRudder) {
+        n2k::Rudder r;
+        if (n2k::decode(f, r, d) == n2k::DecodeStatus::kOk && r.angle_order_rad) {
+          obs.rudder_t_us.push_back(t);
+          obs.rudder_rad.push_back(*r.angle_order_rad);
+          last_order_rad = *r.angle_order_rad;
+        }
+      } else if (id.pgn == n2k::pgn::kIsoAddressClaim) {
+        ++obs.claims;
+      } else if (id.pgn == n2k::pgn::kHeadingTrackControl) {
+        ++obs.heading_track;
+      } else if (id.pgn == n2k::pgn::kPropAutopilotStatus) {
+        n2k::AutopilotStatus s;
+        if (n2k::decode(f, cfg_, s, d) == n2k::DecodeStatus::kOk) {
+          ++obs.statuses;
+          obs.last_status = s;
+          obs.last_status_us = t;
+        }
+      }
+    }
+  }
+
+  // Checks of the 127245 stream recorded since clear_rudder().
+  void check_every_tick(const char* phase, std::uint64_t window_us) {
+    const auto& t = obs.rudder_t_us;
+    const double lim = board_.rudder_limit_rad + 1e-4;
+    CHECK(!t.empty(), "%s: no 127245 at all", phase);
+    if (t.empty()) return;
+    std::uint64_t max_gap = 0;
+    for (std::size_t i = 1; i < t.size(); ++i) max_gap = std::max(max_gap, t[i] - t[i - 1]);
+    const double expected = static_cast<double>(window_us) / 80000.0;
+    bool within = true;
+    for (double r : obs.rudder_rad) within = within && std::fabs(r) <= lim;
+    std::fprintf(stderr, "peer: %s: %zu commands in %.2f s (expected %.1f), max gap %.1f ms\n",
+                 phase, t.size(), static_cast<double>(window_us) * 1e-6, expected,
+                 static_cast<double>(max_gap) * 1e-3);
+    CHECK(static_cast<double>(t.size()) >= expected - 2.0, "%s: missed ticks (%zu < %.1f)",
+          phase, t.size(), expected);
+    CHECK(max_gap < 160000, "%s: gap of %.1f ms between commands (a skipped tick)", phase,
+          static_cast<double>(max_gap) * 1e-3);
+    CHECK(within, "%s: a rudder order beyond the limit", phase);
+  }
+
+  Observed obs;
+  double heading_deg = 45.0;
+  double x_m = 0, y_m = 0;
+  double last_order_rad = 0;
+  bool send_heading = true;
+  std::uint64_t junk_per_s = 0;
+  std::uint64_t junk_total = 0;
+  std::uint64_t tx_failed = 0;
+  n2k::ProprietaryConfig cfg_;
+
+ private:
+  const fw::BoardConfig& board_;
+  const fw::MissionConfig& mission_;
+  hal::SocketCanBus bus_;
+  hal::PosixMonotonicClock clock_;
+  control::GeodeticDatum datum_{};
+  std::uint64_t next_sensor_us_ = 0;
+  std::uint8_t seq_ = 1;
+  std::mt19937 rng_{2024};
+};
+
+bool alive(pid_t pid) {
+  int st = 0;
+  return waitpid(pid, &st, WNOHANG) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: %s AUTOPILOT BOARD MISSION\n", argv[0]);
+    return 2;
+  }
+  fw::BoardConfig board;
+  fw::MissionConfig mission;
+  fw::ConfigError err;
+  if (fw::load_board(argv[2], board, err) != fw::ConfigStatus::kOk ||
+      fw::load_mission(argv[3], mission, err) != fw::ConfigStatus::kOk) {
+    std::fprintf(stderr, "peer: %s\n", err.message.c_str());
+    return 2;
+  }
+  Peer peer(board, mission);
+  if (!peer.open("vcan0")) return 2;
+
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(argv[1], argv[1], "--board", argv[2], "--mission", argv[3], "--can", "vcan0",
+          static_cast<char*>(nullptr));
+    std::perror("peer: exec usv-autopilot");
+    _exit(127);
+  }
+  // --- claim -----------------------------------------------------------------------
+  peer.junk_per_s = 0;
+  for (int i = 0; i < 100 && peer.obs.claims == 0; ++i) peer.run_for(100000);
+  CHECK(peer.obs.claims >= 1, "no address claim within 10 s of start");
+  peer.run_for(500000);
+  const int claims = peer.obs.claims;
+  peer.iso_request(n2k::pgn::kIsoAddressClaim);
+  peer.run_for(1000000);
+  CHECK(peer.obs.claims == claims + 1, "ISO request not answered (claims %d -> %d)", claims,
+        peer.obs.claims);
+
+  // --- steer -----------------------------------------------------------------------
+  peer.command(n2k::AutopilotCommandKind::kHeadingHold, control::deg_to_rad(90.0),
+               board.sources.command.address[0]);
+  peer.run_for(1000000);
+  CHECK(peer.obs.last_status.mode == n2k::AutopilotMode::kHeadingHold,
+        "not in HEADING_HOLD after the command (mode %d)",
+        static_cast<int>(peer.obs.last_status.mode));
+  peer.obs.clear_rudder();
+  const int st0 = peer.obs.statuses, ht0 = peer.obs.heading_track;
+  std::uint64_t t0 = peer.now();
+  peer.run_for(5000000);
+  peer.check_every_tick("steer", peer.now() - t0);
+  bool nonzero = false;
+  for (double r : peer.obs.rudder_rad) nonzero = nonzero || std::fabs(r) > 0.01;
+  CHECK(nonzero, "steer: rudder never moved while turning 45 deg");
+  CHECK(peer.obs.statuses - st0 >= 15, "steer: too few status frames (%d)", peer.obs.statuses - st0);
+  CHECK(peer.obs.heading_track - ht0 >= 15, "steer: too few 127237 (%d)",
+        peer.obs.heading_track - ht0);
+
+  // --- trust -----------------------------------------------------------------------
+  peer.command(n2k::AutopilotCommandKind::kStandby, std::nullopt, 77);  // not the station
+  peer.run_for(1000000);
+  CHECK(peer.obs.last_status.mode == n2k::AutopilotMode::kHeadingHold,
+        "trust: a command from address 77 changed the mode");
+
+  // --- failsafe --------------------------------------------------------------------
+  peer.send_heading = false;
+  const std::uint64_t stop_us = peer.now();
+  std::uint64_t flagged_us = 0;
+  while (peer.now() - stop_us < 3000000) {
+    peer.run_for(20000);
+    if (flagged_us == 0 && (peer.obs.last_status.fault_flags & n2k::fault::kHeadingStale) != 0) {
+      flagged_us = peer.obs.last_status_us;
+    }
+  }
+  CHECK(flagged_us != 0, "failsafe: no heading-stale flag after 3 s without heading");
+  const double delay_s = static_cast<double>(flagged_us - stop_us) * 1e-6;
+  std::fprintf(stderr, "peer: failsafe: heading-stale reported %.3f s after the last heading\n",
+               delay_s);
+  // Timeout 0.5 s, plus one tick, plus the status period (240 ms), plus guest slack.
+  CHECK(delay_s <= static_cast<double>(board.heading_timeout_us) * 1e-6 + 0.6,
+        "failsafe: flag too late (%.3f s)", delay_s);
+  CHECK(std::fabs(peer.last_order_rad) < 1e-4, "failsafe: rudder not centred (%.4f rad)",
+        peer.last_order_rad);
+  peer.send_heading = true;
+  const std::uint64_t back_us = peer.now();
+  std::uint64_t cleared_us = 0;
+  while (peer.now() - back_us < 3000000 && cleared_us == 0) {
+    peer.run_for(20000);
+    if ((peer.obs.last_status.fault_flags & n2k::fault::kHeadingStale) == 0 &&
+        peer.obs.last_status_us > back_us) {
+      cleared_us = peer.obs.last_status_us;
+    }
+  }
+  CHECK(cleared_us != 0, "failsafe: heading-stale flag not cleared after heading returned");
+
+  // --- flood -----------------------------------------------------------------------
+  peer.run_for(500000);
+  peer.obs.clear_rudder();
+  peer.junk_per_s = 5000;
+  t0 = peer.now();
+  peer.run_for(4000000);
+  peer.junk_per_s = 0;
+  peer.check_every_tick("flood", peer.now() - t0);
+  std::fprintf(stderr, "peer: flood: %llu junk frames sent (%llu refused by the socket)\n",
+               static_cast<unsigned long long>(peer.junk_total),
+               static_cast<unsigned long long>(peer.tx_failed));
+  CHECK(peer.junk_total >= 19000, "flood: only %llu junk frames sent",
+        static_cast<unsigned long long>(peer.junk_total));
+  CHECK((peer.obs.last_status.fault_flags & n2k::fault::kHeadingStale) == 0,
+        "flood: valid heading lost in the flood");
+  CHECK(peer.obs.last_status.overrun_count == 0, "flood: %u overruns reported",
+        peer.obs.last_status.overrun_count);
+
+  // --- linkdown --------------------------------------------------------------------
+  CHECK(std::system("ip link set vcan0 down") == 0, "linkdown: ip link set down failed");
+  peer.run_for(1500000);
+  CHECK(std::system("ip link set vcan0 up") == 0, "linkdown: ip link set up failed");
+  CHECK(alive(pid), "linkdown: usv-autopilot died while the link was down");
+  peer.run_for(1500000);  // the autopilot's socket recovers by itself
+  peer.obs.clear_rudder();
+  t0 = peer.now();
+  peer.run_for(3000000);
+  peer.check_every_tick("after link up", peer.now() - t0);
+  CHECK((peer.obs.last_status.fault_flags & n2k::fault::kBusError) == 0,
+        "linkdown: bus-error flag still set after recovery");
+
+  // --- stop ------------------------------------------------------------------------
+  kill(pid, SIGTERM);
+  int status = 0;
+  const std::uint64_t kill_us = peer.now();
+  pid_t w = 0;
+  while ((w = waitpid(pid, &status, WNOHANG)) == 0 && peer.now() - kill_us < 5000000) {
+    peer.run_for(20000);
+  }
+  peer.run_for(100000);
+  CHECK(w == pid, "stop: usv-autopilot did not exit within 5 s of SIGTERM");
+  if (w != pid) kill(pid, SIGKILL);
+  CHECK(w == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0,
+        "stop: exit status %d", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  CHECK(std::fabs(peer.last_order_rad) < 1e-4, "stop: last rudder order %.4f rad, not centred",
+        peer.last_order_rad);
+  if (g_failures == 0) std::fprintf(stderr, "peer: all phases passed\n");
+  return g_failures == 0 ? 0 : 1;
+}
