@@ -10,3 +10,52 @@ target_link_libraries(usv_sim_unit_test PRIVATE usv_sim usv_warnings GTest::gtes
 target_compile_definitions(usv_sim_unit_test PRIVATE
   USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+if(NOT TARGET usv-sim OR NOT USV_SIM_HAVE_FIRMWARE)
+  message(STATUS "tests/sim_host: usv-sim with the firmware not available; closed-loop tests skipped")
+  return()
+endif()
+
+# Independent recomputation of the thresholds from a run's output files.
+add_library(usv_sim_run_checks STATIC run_checks.cpp)
+target_include_directories(usv_sim_run_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(usv_sim_run_checks PRIVATE usv_tomlpp usv_warnings)
+add_executable(usv_sim_check_run check_run_main.cpp)
+target_link_libraries(usv_sim_check_run PRIVATE usv_sim_run_checks usv_warnings)
+
+set(USV_SIM_TEST_OUT "${CMAKE_CURRENT_BINARY_DIR}/out")
+add_executable(usv_sim_closedloop_test closedloop_test.cpp)
+target_link_libraries(usv_sim_closedloop_test PRIVATE usv_sim_run_checks usv_warnings GTest::gtest)
+add_dependencies(usv_sim_closedloop_test usv-sim)
+target_compile_definitions(usv_sim_closedloop_test PRIVATE
+  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+  USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
+  USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
+
+# One ctest test per shipped scenario, the -as-published ones aside (recorded in
+# docs/scenarios.md, not asserted).
+file(GLOB USV_SIM_SCENARIOS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/sim_host/scenarios/*.toml")
+foreach(path ${USV_SIM_SCENARIOS})
+  get_filename_component(name "${path}" NAME_WE)
+  if(name MATCHES "-as-published$")
+    continue()
+  endif()
+  add_test(NAME sim_closedloop.${name} COMMAND usv_sim_closedloop_test ${name})
+  set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
+endforeach()
+
+# Host-in-the-loop: usv-autopilot and usv-sim as two processes over a real vcan, the
+# three paper scenarios; trajectory must equal the loopback run's.
+if(NOT CMAKE_CROSSCOMPILING AND TARGET usv-autopilot AND EXISTS "${USV_VCAN_RUN}")
+  foreach(name paper-1-target-point paper-2-single-obstacle paper-3-two-obstacles)
+    set(out "${USV_SIM_TEST_OUT}/hil")
+    file(MAKE_DIRECTORY "${out}")  # --rw needs it to exist before the guest boots
+    add_test(NAME sim_hil_vcan.${name}
+      COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
+              $<TARGET_FILE:usv-sim> $<TARGET_FILE:usv-autopilot> $<TARGET_FILE:usv_sim_check_run>
+              ${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml
+              ${PROJECT_SOURCE_DIR}/sim_host/scenarios/${name}.toml ${out})
+    set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
+                         RESOURCE_LOCK usv_sim_vcan_guest)
+  endforeach()
+endif()

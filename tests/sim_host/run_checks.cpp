@@ -1,0 +1,331 @@
+#include "run_checks.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace usv::sim::test {
+namespace {
+
+constexpr const char* kHeader =
+    "t_s,x_m,y_m,heading_deg,yaw_rate_dps,xte_m,heading_error_deg,rudder_cmd_deg,rudder_deg,mode";
+
+struct Row {
+  double t, x, y, hdg, r, xte, herr, cmd, rud;
+  std::string mode;
+};
+
+struct Obs {
+  double x, y, radius, lambda0, vx, vy;
+};
+
+struct Fault {
+  std::string kind;
+  double start, end;
+};
+
+double num(const toml::node* n, double def) {
+  if (n == nullptr) return def;
+  if (auto v = n->value<double>()) return *v;
+  return def;
+}
+
+// Unsigned distance to the polyline and the along-route distance of the foot point. The
+// first and last segments extend beyond their ends (the vessel starts before the route
+// and runs on past the goal in ARRIVED, holding the last leg's course).
+void polyline(const std::vector<std::pair<double, double>>& w, double x, double y, double& dist,
+              double& along) {
+  dist = 1e18;
+  along = 0;
+  double acc = 0;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    const double ax = w[i].first, ay = w[i].second;
+    const double bx = w[i + 1].first, by = w[i + 1].second;
+    const double L = std::hypot(bx - ax, by - ay);
+    double s = ((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / L;
+    if (i > 0) s = std::max(0.0, s);
+    if (i + 2 < w.size()) s = std::min(L, s);
+    const double fx = ax + (bx - ax) * s / L, fy = ay + (by - ay) * s / L;
+    const double d = std::hypot(x - fx, y - fy);
+    if (d < dist) {
+      dist = d;
+      along = acc + s;
+    }
+    acc += L;
+  }
+}
+
+std::map<std::string, std::string> flat_json(const std::string& path) {
+  std::map<std::string, std::string> kv;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto q1 = line.find('"');
+    if (q1 == std::string::npos) continue;
+    const auto q2 = line.find('"', q1 + 1);
+    const auto colon = line.find(':', q2);
+    if (q2 == std::string::npos || colon == std::string::npos) continue;
+    std::string v = line.substr(colon + 1);
+    while (!v.empty() && (v.back() == ',' || v.back() == ' ')) v.pop_back();
+    while (!v.empty() && v.front() == ' ') v.erase(0, 1);
+    kv[line.substr(q1 + 1, q2 - q1 - 1)] = v;
+  }
+  return kv;
+}
+
+}  // namespace
+
+std::vector<std::string> check_run(const std::string& scenario_path, const std::string& out_dir,
+                                   CheckSummary* summary) {
+  std::vector<std::string> fail;
+  auto F = [&](const std::string& s) { fail.push_back(s); };
+  toml::parse_result pr = toml::parse_file(scenario_path);
+  if (!pr) {
+    F(scenario_path + ": does not parse");
+    return fail;
+  }
+  const toml::table& t = pr.table();
+  std::vector<std::pair<double, double>> wps;
+  if (const toml::array* a = t["route"]["waypoints_m"].as_array()) {
+    for (const auto& p : *a) {
+      const toml::array* q = p.as_array();
+      wps.emplace_back(num(q->get(0), 0), num(q->get(1), 0));
+    }
+  }
+  const double accept = num(t["route"]["acceptance_radius_m"].node(), 3.0);
+  const double limit_deg = num(t["vessel"]["rudder_limit_deg"].node(), 30.0);
+  std::vector<Obs> obs;
+  if (const toml::array* a = t["obstacle"].as_array()) {
+    for (const auto& o : *a) {
+      const toml::table& ot = *o.as_table();
+      obs.push_back({num(ot.get("x_m"), 0), num(ot.get("y_m"), 0),
+                     0.5 * num(ot.get("diameter_m"), 0), num(ot.get("safety_factor"), 0),
+                     num(ot.get("vx_mps"), 0), num(ot.get("vy_mps"), 0)});
+    }
+  }
+  std::vector<Fault> faults;
+  if (const toml::array* a = t["fault"].as_array()) {
+    for (const auto& o : *a) {
+      const toml::table& ft = *o.as_table();
+      faults.push_back({ft.get("kind")->value_or(std::string()), num(ft.get("start_s"), 0),
+                        num(ft.get("end_s"), 0)});
+    }
+  }
+
+  std::ifstream csv(out_dir + "/trajectory.csv");
+  std::string line;
+  if (!std::getline(csv, line) || line != kHeader) {
+    F("trajectory.csv header is not the issue's: " + line);
+    return fail;
+  }
+  std::vector<Row> rows;
+  while (std::getline(csv, line)) {
+    std::stringstream ss(line);
+    Row r{};
+    char c;
+    ss >> r.t >> c >> r.x >> c >> r.y >> c >> r.hdg >> c >> r.r >> c >> r.xte >> c >> r.herr >> c >>
+        r.cmd >> c >> r.rud >> c;
+    std::getline(ss, r.mode);
+    if (!ss && !ss.eof()) {
+      F("bad CSV row: " + line);
+      return fail;
+    }
+    rows.push_back(r);
+  }
+  if (rows.size() < 10) {
+    F("trajectory.csv has only " + std::to_string(rows.size()) + " rows");
+    return fail;
+  }
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (std::fabs(rows[i].t - rows[i - 1].t - 0.08) > 1e-6) {
+      F("rows are not one per 0.08 s tick at t=" + std::to_string(rows[i].t));
+      break;
+    }
+  }
+
+  // Clearance (rows only: 0.16 m of travel between rows at 2 m/s).
+  double min_clear = 1e9;
+  for (const Row& r : rows) {
+    for (const Obs& o : obs) {
+      min_clear = std::min(
+          min_clear, std::hypot(r.x - (o.x + o.vx * r.t), r.y - (o.y + o.vy * r.t)) - o.radius);
+    }
+  }
+  if (!obs.empty() && min_clear < 1.0) {
+    F("minimum clearance " + std::to_string(min_clear) + " m < 1.0 m");
+  }
+  // Back on the path after the last obstacle: once past it (along the route), the vessel
+  // comes within 0.5 m of the path; over the last 10 s its RMS distance is <= 0.5 m and,
+  // without sensor noise or waves, it stays within 0.5 m for the last 5 s.
+  double last_obstacle_along = -1e18;
+  for (const Obs& o : obs) {
+    double d, al;
+    polyline(wps, o.x, o.y, d, al);
+    last_obstacle_along = std::max(last_obstacle_along, al);
+  }
+  const bool noisy = num(t["environment"]["heading_noise_deg"].node(), 0) > 0 ||
+                     num(t["environment"]["position_noise_m"].node(), 0) > 0 ||
+                     num(t["environment"]["wave_yaw_rate_dps"].node(), 0) > 0;
+  const double t_end = rows.back().t;
+  double returned_t = -1.0, sum_sq = 0, worst_last5 = 0;
+  std::size_t n_last10 = 0;
+  for (const Row& r : rows) {
+    double d, al;
+    polyline(wps, r.x, r.y, d, al);
+    if (returned_t < 0 && al > last_obstacle_along && d <= 0.5) returned_t = r.t;
+    if (r.t >= t_end - 10.0) {
+      sum_sq += d * d;
+      ++n_last10;
+    }
+    if (r.t >= t_end - 5.0) worst_last5 = std::max(worst_last5, d);
+  }
+  const double rms_last10 =
+      std::sqrt(sum_sq / static_cast<double>(std::max<std::size_t>(n_last10, 1)));
+  if (returned_t < 0) F("never back within 0.5 m of the path after the last obstacle");
+  if (rms_last10 > 0.5)
+    F("RMS distance to the path over the last 10 s " + std::to_string(rms_last10) + " m > 0.5 m");
+  if (!noisy && worst_last5 > 0.5) {
+    F("distance to the path in the last 5 s up to " + std::to_string(worst_last5) + " m > 0.5 m");
+  }
+  // Goal.
+  double goal_t = -1;
+  for (const Row& r : rows) {
+    if (std::hypot(r.x - wps.back().first, r.y - wps.back().second) <= accept) {
+      goal_t = r.t;
+      break;
+    }
+  }
+  if (goal_t < 0) F("goal not reached");
+  // Rudder limits.
+  double max_rud = 0;
+  for (const Row& r : rows) {
+    max_rud = std::max(max_rud, std::fabs(r.rud));
+    if (std::fabs(r.rud) > limit_deg + 1e-3 || std::fabs(r.cmd) > limit_deg + 0.01) {
+      F("rudder beyond the limit at t=" + std::to_string(r.t));
+      break;
+    }
+    if (!std::isfinite(r.cmd)) {
+      F("non-finite rudder command");
+      break;
+    }
+  }
+  // metrics.json agrees with the recomputation.
+  const auto m = flat_json(out_dir + "/metrics.json");
+  static const char* const kKeys[] = {"collided",           "min_clearance_m",
+                                      "max_abs_xte_m",      "rms_xte_m",
+                                      "final_xte_m",        "goal_reached",
+                                      "time_to_goal_s",     "rudder_saturation_fraction",
+                                      "max_abs_rudder_deg", "rudder_reversals_per_min",
+                                      "qp_iterations_max",  "qp_fallbacks",
+                                      "tick_overruns",      "failsafe_entries",
+                                      "frames_rejected"};
+  for (const char* k : kKeys) {
+    if (m.find(k) == m.end()) F(std::string("metrics.json lacks ") + k);
+  }
+  if (m.count("collided") && m.at("collided") != "false") F("metrics.json says collided");
+  if (m.count("goal_reached") && m.at("goal_reached") != "true")
+    F("metrics.json: goal not reached");
+  if (!obs.empty() && m.count("min_clearance_m")) {
+    const double j = std::atof(m.at("min_clearance_m").c_str());
+    // metrics.json is at integration-step resolution: never larger than the row minimum.
+    if (j > min_clear + 1e-3 || j < min_clear - 0.2) {
+      F("metrics.json min_clearance_m " + m.at("min_clearance_m") + " vs recomputed " +
+        std::to_string(min_clear));
+    }
+  }
+  if (m.count("max_abs_rudder_deg") &&
+      std::fabs(std::atof(m.at("max_abs_rudder_deg").c_str()) - max_rud) > 0.01) {
+    F("metrics.json max_abs_rudder_deg disagrees");
+  }
+  // Fault scenarios.
+  for (const Fault& f : faults) {
+    if (f.kind == "heading_stop") {
+      if (!m.count("failsafe_entries") || std::atoi(m.at("failsafe_entries").c_str()) < 1) {
+        F("heading dropout: no failsafe entry reported");
+      }
+      if (m.count("alarm_flags_seen") &&
+          m.at("alarm_flags_seen").find("heading_stale") == std::string::npos) {
+        F("heading dropout: heading_stale alarm never seen");
+      }
+      // The window really had no heading frames (PGN 127250 = 0x1F112) on the bus.
+      std::ifstream dump(out_dir + "/candump.log");
+      std::string l;
+      std::size_t in_window = 0, total = 0;
+      while (std::getline(dump, l)) {
+        if (l.size() < 30 || l[0] != '(') continue;
+        const double ts = std::atof(l.c_str() + 1);
+        const auto sp = l.find(' ', l.find(')') + 2);
+        const std::string id = l.substr(sp + 1, 8);
+        if (id.substr(2, 4) == "F112") {
+          ++total;
+          if (ts > f.start + 1e-6 && ts < f.end - 1e-6) ++in_window;
+        }
+      }
+      if (total == 0 || in_window != 0) F("candump.log: heading frames inside the dropout window");
+      // Recovery: TRACK again after the window.
+      bool recovered = false;
+      for (const Row& r : rows) {
+        if (r.t > f.end + 1.0 && r.mode == "TRACK") recovered = true;
+      }
+      if (!recovered) F("heading dropout: not back in TRACK after the window");
+    }
+    if (f.kind == "rudder_jam") {
+      if (!m.count("alarm_flags_seen") ||
+          m.at("alarm_flags_seen").find("rudder_jam") == std::string::npos) {
+        F("jammed rudder: no rudder_jam alarm reported");
+      }
+      double held = 1e9;
+      for (const Row& r : rows) {
+        if (r.t > f.start + 0.02 && r.t < f.end - 0.02) {
+          if (held > 1e8) held = r.rud;
+          if (std::fabs(r.rud - held) > 1e-6) {
+            F("jammed rudder moved at t=" + std::to_string(r.t));
+            break;
+          }
+        }
+      }
+    }
+  }
+  if (summary != nullptr) {
+    summary->min_clearance_m = min_clear;
+    summary->return_time_s = returned_t;
+    summary->goal_time_s = goal_t;
+    summary->max_abs_rudder_deg = max_rud;
+    summary->rows = rows.size();
+  }
+  return fail;
+}
+
+std::vector<std::string> compare_trajectories(const std::string& a, const std::string& b) {
+  std::vector<std::string> fail;
+  std::ifstream fa(a), fb(b);
+  if (!fa || !fb) {
+    fail.push_back("cannot open " + (fa ? b : a));
+    return fail;
+  }
+  std::string la, lb;
+  std::size_t n = 0;
+  for (;;) {
+    const bool ga = static_cast<bool>(std::getline(fa, la));
+    const bool gb = static_cast<bool>(std::getline(fb, lb));
+    if (!ga && !gb) break;
+    ++n;
+    if (ga != gb) {
+      fail.push_back("different number of rows (line " + std::to_string(n) + ")");
+      break;
+    }
+    if (la != lb) {
+      fail.push_back("line " + std::to_string(n) + " differs:\n  " + la + "\n  " + lb);
+      break;
+    }
+  }
+  if (n < 10) fail.push_back("trajectories too short to compare");
+  return fail;
+}
+
+}  // namespace usv::sim::test
