@@ -16,12 +16,6 @@ using detail::Reader;
 constexpr double kDegToRad = 0.017453292519943295;
 constexpr std::int64_t kAddrMax = kMaxClaimableAddress;
 
-#define USV_TRY(expr)                                     \
-  do {                                                    \
-    const ConfigStatus usv_try_s = (expr);                \
-    if (usv_try_s != ConfigStatus::kOk) return usv_try_s; \
-  } while (false)
-
 std::uint64_t seconds_to_us(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e6)); }
 
 // 1..kMaxTrustedSources distinct addresses, 0..251 each.

@@ -21,12 +21,6 @@ constexpr double kDegToRad = 0.017453292519943295;
 // The local frame is a tangent plane: geodesy refuses points beyond 50 km of the datum.
 constexpr double kMaxLocal_m = 50000.0;
 
-#define USV_TRY(expr)                                     \
-  do {                                                    \
-    const ConfigStatus usv_try_s = (expr);                \
-    if (usv_try_s != ConfigStatus::kOk) return usv_try_s; \
-  } while (false)
-
 const toml::node* get(const toml::table* t, std::string_view key) {
   return t == nullptr ? nullptr : t->get(key);
 }

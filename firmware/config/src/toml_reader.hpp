@@ -11,6 +11,14 @@
 
 #include "usv/fw/config_error.hpp"
 
+// Returns the status of `expr` from the enclosing function unless it is kOk: the loaders
+// stop at the first problem so the message is about the first thing a reader meets.
+#define USV_TRY(expr)                                     \
+  do {                                                    \
+    const ConfigStatus usv_try_s = (expr);                \
+    if (usv_try_s != ConfigStatus::kOk) return usv_try_s; \
+  } while (false)
+
 namespace usv::fw::detail {
 
 // A closed or half-open interval of accepted numbers and its unit for messages.
