@@ -25,6 +25,10 @@ RunSummary run_realtime(Autopilot& ap, hal::MonotonicClock& clock,
   }
   ap.shutdown(clock.now_us());
   out.stats = sched.stats();
+  out.late_p50_us = sched.lateness().percentile_us(0.5);
+  out.late_p90_us = sched.lateness().percentile_us(0.9);
+  out.late_p99_us = sched.lateness().percentile_us(0.99);
+  out.late_p999_us = sched.lateness().percentile_us(0.999);
   return out;
 }
 

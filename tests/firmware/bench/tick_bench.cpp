@@ -136,8 +136,8 @@ struct Rig {
     n2k::DecodeDiagnostics d;
     while (peer.receive(f) == hal::CanStatus::kOk) {
       n2k::Rudder r;
-      if (n2k::parse_id(f.id).pgn == n2k::pgn::kRudder && n2k::decode(f, r, d) == n2k::DecodeStatus::kOk &&
-          r.angle_order_rad) {
+      if (n2k::parse_id(f.id).pgn == n2k::pgn::kRudder &&
+          n2k::decode(f, r, d) == n2k::DecodeStatus::kOk && r.angle_order_rad) {
         order = *r.angle_order_rad;
       }
     }
@@ -175,7 +175,8 @@ void BM_WholeTick(benchmark::State& state) {
   if (us.empty()) return;
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];
-  state.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * static_cast<double>(us.size() - 1))];
+  state.counters["p99_us"] =
+      us[static_cast<std::size_t>(0.99 * static_cast<double>(us.size() - 1))];
   state.counters["max_us"] = us.back();
   state.counters["mode_track"] = rig.ap->mode() == fw::Mode::kTrack ? 1 : 0;
   state.counters["obstacles_in"] = rig.ap->last_tick().obstacles;

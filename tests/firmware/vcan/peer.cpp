@@ -41,14 +41,14 @@ using namespace usv;
 
 int g_failures = 0;
 
-#define CHECK(cond, ...)                                   \
-  do {                                                     \
-    if (!(cond)) {                                         \
-      ++g_failures;                                        \
-      std::fprintf(stderr, "peer: FAIL %s: ", #cond);      \
-      std::fprintf(stderr, __VA_ARGS__);                   \
-      std::fprintf(stderr, "\n");                          \
-    }                                                      \
+#define CHECK(cond, ...)                              \
+  do {                                                \
+    if (!(cond)) {                                    \
+      ++g_failures;                                   \
+      std::fprintf(stderr, "peer: FAIL %s: ", #cond); \
+      std::fprintf(stderr, __VA_ARGS__);              \
+      std::fprintf(stderr, "\n");                     \
+    }                                                 \
   } while (0)
 
 struct Observed {
@@ -235,8 +235,8 @@ class Peer {
     std::fprintf(stderr, "peer: %s: %zu commands in %.2f s (expected %.1f), max gap %.1f ms\n",
                  phase, t.size(), static_cast<double>(window_us) * 1e-6, expected,
                  static_cast<double>(max_gap) * 1e-3);
-    CHECK(static_cast<double>(t.size()) >= expected - 2.0, "%s: missed ticks (%zu < %.1f)",
-          phase, t.size(), expected);
+    CHECK(static_cast<double>(t.size()) >= expected - 2.0, "%s: missed ticks (%zu < %.1f)", phase,
+          t.size(), expected);
     CHECK(max_gap < 160000, "%s: gap of %.1f ms between commands (a skipped tick)", phase,
           static_cast<double>(max_gap) * 1e-3);
     CHECK(within, "%s: a rudder order beyond the limit", phase);
@@ -319,7 +319,8 @@ int main(int argc, char** argv) {
   bool nonzero = false;
   for (double r : peer.obs.rudder_rad) nonzero = nonzero || std::fabs(r) > 0.01;
   CHECK(nonzero, "steer: rudder never moved while turning 45 deg");
-  CHECK(peer.obs.statuses - st0 >= 15, "steer: too few status frames (%d)", peer.obs.statuses - st0);
+  CHECK(peer.obs.statuses - st0 >= 15, "steer: too few status frames (%d)",
+        peer.obs.statuses - st0);
   CHECK(peer.obs.heading_track - ht0 >= 15, "steer: too few 127237 (%d)",
         peer.obs.heading_track - ht0);
 
@@ -402,8 +403,8 @@ int main(int argc, char** argv) {
   peer.run_for(100000);
   CHECK(w == pid, "stop: usv-autopilot did not exit within 5 s of SIGTERM");
   if (w != pid) kill(pid, SIGKILL);
-  CHECK(w == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0,
-        "stop: exit status %d", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  CHECK(w == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0, "stop: exit status %d",
+        WIFEXITED(status) ? WEXITSTATUS(status) : -1);
   CHECK(std::fabs(peer.last_order_rad) < 1e-4, "stop: last rudder order %.4f rad, not centred",
         peer.last_order_rad);
   if (g_failures == 0) std::fprintf(stderr, "peer: all phases passed\n");

@@ -36,6 +36,8 @@ struct RunLimits {
 
 struct RunSummary {
   TickStats stats{};
+  // Tick-start lateness percentiles (real-time runner; 1 us bins below 2 ms).
+  std::uint64_t late_p50_us = 0, late_p90_us = 0, late_p99_us = 0, late_p999_us = 0;
   bool idle_timeout = false;  // lock-step only
 };
 
