@@ -118,7 +118,7 @@ inline TrackControllerConfig default_config(double speed_mps) {
   c.model.T_s = Scalar(1.0674);
   c.model.speed_mps = static_cast<Scalar>(speed_mps);
   c.model.xi_per_s = Scalar(0.15);
-  c.model.risk_gain = Scalar(6.0);
+  c.model.risk_gain = Scalar(20.0);
   c.model.Ts_s = Scalar(0.08);
   c.model.discretisation = Discretisation::kZeroOrderHold;
   c.weights = MpcWeights{Scalar(1.0), Scalar(10.0), Scalar(1.0), Scalar(5.0), Scalar(1.0)};
@@ -312,6 +312,62 @@ inline Scenario scenario3(double speed) {
   const double len = 65 * std::sqrt(2.0) + 60 + 12 * speed * 8;
   s.route = diagonal_route(len);
   s.obstacles = {ObstacleSpec{30, 30, 3, 5, 10}, ObstacleSpec{50, 50, 6, 5, 15}};
+  s.speed_mps = speed;
+  s.max_time_s = len / speed + 30;
+  return s;
+}
+
+// A cross current on an eastbound route: the current pushes north (to port).
+inline Scenario scenario_cross_current(double speed, double current_mps) {
+  Scenario s;
+  s.name = "cross-current";
+  s.x0 = 0, s.y0 = -3, s.heading0_rad = deg2rad(90);
+  const double len = 120 + 40 * speed;
+  s.route = {Waypoint{0, 0}, Waypoint{static_cast<Scalar>(len), 0}};
+  s.current_north_mps = current_mps;
+  s.speed_mps = speed;
+  s.max_time_s = len / speed;
+  s.stop_on_arrival = true;
+  return s;
+}
+
+// HEADING_HOLD (a virtual line) in the same current.
+inline Scenario scenario_heading_hold_current(double speed, double current_mps) {
+  Scenario s;
+  s.name = "heading-hold-current";
+  s.x0 = 0, s.y0 = 0, s.heading0_rad = deg2rad(30);
+  s.line_heading_rad = deg2rad(30);
+  s.current_east_mps = -current_mps * std::cos(deg2rad(30));  // perpendicular, from starboard
+  s.current_north_mps = current_mps * std::sin(deg2rad(30));
+  s.speed_mps = speed;
+  s.max_time_s = 90;
+  return s;
+}
+
+// An obstacle exactly on the path, approached exactly on the path with zero heading error:
+// the potential-field deadlock (no lateral force at all) that the side rule resolves.
+inline Scenario scenario_on_path(double speed) {
+  Scenario s;
+  s.name = "on-path-deadlock";
+  s.x0 = 0, s.y0 = 0, s.heading0_rad = deg2rad(90);
+  const double len = 60 + 60 + 12 * speed * 8;
+  s.route = {Waypoint{0, 0}, Waypoint{static_cast<Scalar>(len), 0}};
+  s.obstacles = {ObstacleSpec{60, 0, 4, 6, 12}};
+  s.speed_mps = speed;
+  s.max_time_s = len / speed + 30;
+  return s;
+}
+
+// A vessel crossing from starboard (south) on a collision course: it reaches the path at
+// x = 60 m when we do.
+inline Scenario scenario_crossing(double speed) {
+  Scenario s;
+  s.name = "crossing-vessel";
+  s.x0 = 0, s.y0 = 0, s.heading0_rad = deg2rad(90);
+  const double len = 60 + 60 + 12 * speed * 8;
+  s.route = {Waypoint{0, 0}, Waypoint{static_cast<Scalar>(len), 0}};
+  const double t_meet = 60.0 / speed, v_obs = 0.5 * speed;
+  s.obstacles = {ObstacleSpec{60, -v_obs * t_meet, 2, 6, 12, 0, v_obs}};
   s.speed_mps = speed;
   s.max_time_s = len / speed + 30;
   return s;

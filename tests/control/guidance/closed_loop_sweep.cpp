@@ -28,12 +28,21 @@ TrackControllerConfig config_for(double speed) {
 template <int Np, int Nc>
 void sweep(const char* only) {
   for (double v : {1.0, 2.0, 4.0}) {
-    Scenario scs[] = {scenario1(v), scenario2(v), scenario3(v)};
+    Scenario scs[] = {scenario1(v),
+                      scenario2(v),
+                      scenario3(v),
+                      scenario_on_path(v),
+                      scenario_crossing(v),
+                      scenario_cross_current(v, 0.4),
+                      scenario_heading_hold_current(v, 0.3)};
     for (const Scenario& sc : scs) {
       if (only && !std::strstr(sc.name, only)) continue;
       char label[96];
       std::snprintf(label, sizeof label, "Np=%d Nc=%d %s v=%.0f", Np, Nc, sc.name, v);
-      print_metrics(stdout, label, run_closed_loop<Np, Nc>(sc, config_for(v)));
+      std::FILE* tr = nullptr;
+      if (const char* path = std::getenv("TRACE")) tr = std::fopen(path, "w");
+      print_metrics(stdout, label, run_closed_loop<Np, Nc>(sc, config_for(v), tr));
+      if (tr) std::fclose(tr);
     }
   }
 }

@@ -107,6 +107,8 @@ struct RiskSummary {
   Scalar offset_low_m = 0;                   // ... to port (<= 0)
   Scalar min_predicted_gap_m = Scalar(1e9);  // smallest vessel-to-edge gap over the horizon
   Scalar current_gap_m = Scalar(1e9);        // now
+  bool push_starboard = false;  // an engaged obstacle wants the vessel to starboard of it
+  bool push_port = false;       // ... to port
 };
 
 // Inputs describing the predicted motion, all in the SF frame of the active leg.
@@ -203,9 +205,11 @@ class RiskModel {
       if (slot->sigma > 0) {
         const Scalar h = lat_at_min + o.radius_m + params_.clearance_margin_m;
         if (h > hi) hi = h;
+        if (h > Scalar(0)) summary.push_starboard = true;
       } else {
         const Scalar l = lat_at_min - o.radius_m - params_.clearance_margin_m;
         if (l < lo) lo = l;
+        if (l < Scalar(0)) summary.push_port = true;
       }
     }
     sides_.end_tick();

@@ -204,6 +204,7 @@ class TrackController {
     plan_.setZero();
     plan_risk_.setZero();
     last_cmd_rad_ = 0;
+    push_starboard_ = push_port_ = false;
   }
 
   // One control tick. Cost: guidance O(1), risk O(Np * obstacles) (one sqrt each), one
@@ -270,6 +271,11 @@ class TrackController {
       drift_in = d_hat;
     }
 
+    // While obstacles push to one side only, an offset left on the other side (the U_sum
+    // integrator's memory of an earlier transient) would delay the avoidance: drop it.
+    if (push_starboard_ && !push_port_ && offset_m_ < Scalar(0)) offset_m_ = 0;
+    if (push_port_ && !push_starboard_ && offset_m_ > Scalar(0)) offset_m_ = 0;
+
     MpcInput<Np>& mi = input_;
     mi.x0 << in.yaw_rate_radps, wrap_pi(psi_bar - crab), g.frame.xte_m, offset_m_;
     mi.drift_mps = drift_in;
@@ -305,6 +311,8 @@ class TrackController {
         static_cast<int>(risk_.diagnostics().obstacles_rejected - rejected_before);
     diag_.obstacles_rejected += static_cast<std::uint32_t>(out.obstacles_rejected);
     out.obstacles_engaged = rs.obstacles_engaged;
+    push_starboard_ = rs.push_starboard;
+    push_port_ = rs.push_port;
     out.min_obstacle_gap_m = rs.current_gap_m;
 
     MpcSolution<Nc>& sol = solution_;
@@ -403,6 +411,7 @@ class TrackController {
   Scalar last_cmd_rad_ = 0;
   bool have_plan_ = false;
   bool arrived_before_ = false;
+  bool push_starboard_ = false, push_port_ = false;
   VecNc plan_ = VecNc::Zero();
   VecNp plan_risk_ = VecNp::Zero();
   MpcInput<Np> input_{};

@@ -1,0 +1,278 @@
+// TrackController contract: statuses (bad input vs solver fallback), the risk reaching the
+// rudder, speed scheduling, limits always honoured, and no heap in step() over thousands
+// of ticks.
+#include "usv/control/track_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "alloc_counter.hpp"
+#include "closed_loop_harness.hpp"
+
+namespace {
+using namespace usv::control;
+using usv::control::test::default_config;
+using usv::control::test::deg2rad;
+
+using Ctl = TrackController<60, 10>;
+
+Scalar S(double v) { return static_cast<Scalar>(v); }
+double D(Scalar v) { return static_cast<double>(v); }
+
+std::unique_ptr<Ctl> make_controller(const TrackControllerConfig& c) {
+  auto ctl = std::make_unique<Ctl>();
+  EXPECT_EQ(ctl->configure(c), TrackConfigStatus::kOk);
+  return ctl;
+}
+
+// Eastbound route along y = 0.
+void set_east_route(Ctl& ctl) {
+  Waypoint w[2] = {{0, 0}, {S(500), 0}};
+  ASSERT_EQ(ctl.set_route(w, 2), RouteStatus::kOk);
+}
+
+NavInput on_path(double x, double speed = 2.0) {
+  NavInput in{};
+  in.x_m = S(x);
+  in.y_m = 0;
+  in.heading_rad = S(deg2rad(90));
+  in.speed_mps = S(speed);
+  return in;
+}
+
+TEST(TrackController, NotConfiguredNoPathAndBadInputAreDistinctHeldCommands) {
+  Ctl* raw = new Ctl();
+  std::unique_ptr<Ctl> ctl(raw);
+  TrackOutput out;
+  EXPECT_EQ(ctl->step(on_path(0), out), TrackStatus::kNotConfigured);
+  EXPECT_EQ(D(out.rudder_cmd_rad), 0.0);
+  ASSERT_EQ(ctl->configure(default_config(2.0)), TrackConfigStatus::kOk);
+  EXPECT_EQ(ctl->step(on_path(0), out), TrackStatus::kNoPath);
+  EXPECT_FALSE(command_computed(out.status));
+  set_east_route(*ctl);
+  NavInput in = on_path(0);
+  in.y_m = S(5);  // 5 m to port: a real command
+  ASSERT_EQ(ctl->step(in, out), TrackStatus::kOk);
+  const double cmd = D(out.rudder_cmd_rad);
+  EXPECT_GT(cmd, 0.0);  // to port of the track -> steer to starboard
+  for (double bad : {double(NAN), double(INFINITY)}) {
+    NavInput b = in;
+    b.heading_rad = S(bad);
+    EXPECT_EQ(ctl->step(b, out), TrackStatus::kInvalidInput);
+    EXPECT_EQ(D(out.rudder_cmd_rad), cmd);  // held
+    b = in;
+    b.rudder_prev_rad = S(bad);
+    EXPECT_EQ(ctl->step(b, out), TrackStatus::kInvalidInput);
+  }
+  NavInput neg = in;
+  neg.speed_mps = S(-1);
+  EXPECT_EQ(ctl->step(neg, out), TrackStatus::kInvalidInput);
+  EXPECT_FALSE(command_computed(TrackStatus::kInvalidInput));
+  EXPECT_TRUE(command_computed(TrackStatus::kSolverFallback));
+  EXPECT_EQ(ctl->diagnostics().invalid_inputs, 5u);
+  EXPECT_EQ(ctl->diagnostics().no_path_ticks, 1u);
+  EXPECT_EQ(ctl->diagnostics().not_configured_ticks, 1u);
+}
+
+TEST(TrackController, RejectsBadConfigurations) {
+  auto ctl = std::make_unique<Ctl>();
+  TrackControllerConfig c = default_config(2.0);
+  c.model.K = S(-1);
+  EXPECT_EQ(ctl->configure(c), TrackConfigStatus::kMpcRejected);
+  EXPECT_EQ(ctl->mpc_status(), MpcStatus::kModelInvalid);
+  EXPECT_FALSE(ctl->configured());
+  c = default_config(2.0);
+  c.guidance.arrival_radius_m = 0;
+  EXPECT_EQ(ctl->configure(c), TrackConfigStatus::kGuidanceParams);
+  c = default_config(2.0);
+  c.risk.min_gap_m = 0;
+  EXPECT_EQ(ctl->configure(c), TrackConfigStatus::kRiskParams);
+  c = default_config(2.0);
+  c.current.time_constant_s = -1;
+  EXPECT_EQ(ctl->configure(c), TrackConfigStatus::kCurrentParams);
+}
+
+TEST(TrackController, TheImplementedRiskColumnIsNotZero) {
+  // Paper-notes item 1: with the paper's output matrix T = 0 and the risk cannot act. With
+  // the tracked offset e - U_sum the risk reaches the outputs, hence the rudder.
+  TrackControllerConfig c = default_config(2.0);
+  auto ctl = make_controller(c);
+  double t_max = 0;
+  for (int r = 0; r < Ctl::MpcType::kNY; ++r)
+    for (int col = 0; col < 60; ++col)
+      t_max = std::fmax(t_max, std::fabs(D(ctl->mpc().T_entry(r, col))));
+  EXPECT_GT(t_max, 1e-3);
+  EXPECT_GT(std::fabs(D(ctl->mpc().gain_risk().cwiseAbs().maxCoeff())), 0.0);
+  c.output = OutputSelection::kPaperRUpsiE;
+  auto paper = make_controller(c);
+  double p_max = 0;
+  for (int r = 0; r < Ctl::MpcType::kNY; ++r)
+    for (int col = 0; col < 60; ++col)
+      p_max = std::fmax(p_max, std::fabs(D(paper->mpc().T_entry(r, col))));
+  EXPECT_EQ(p_max, 0.0);
+}
+
+TEST(TrackController, AnObstacleAheadChangesTheCommandToStarboard) {
+  auto free_ctl = make_controller(default_config(2.0));
+  auto risk_ctl = make_controller(default_config(2.0));
+  set_east_route(*free_ctl);
+  set_east_route(*risk_ctl);
+  NavInput in = on_path(0);
+  NavInput with = in;
+  with.obstacle_count = 1;
+  with.obstacles[0] = Obstacle{42, S(15), 0, S(2.5), 0, 0, S(8), S(12)};  // on the path
+  TrackOutput a, b;
+  double max_diff = 0;
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(free_ctl->step(in, a), TrackStatus::kOk);
+    ASSERT_EQ(risk_ctl->step(with, b), TrackStatus::kOk);
+    max_diff = std::fmax(max_diff, std::fabs(D(b.rudder_cmd_rad) - D(a.rudder_cmd_rad)));
+  }
+  EXPECT_NEAR(D(a.rudder_cmd_rad), 0.0, 1e-9);   // on the path, nothing to do
+  EXPECT_GT(D(b.rudder_cmd_rad), deg2rad(1.0));  // deadlock resolved: starboard
+  EXPECT_GT(max_diff, deg2rad(1.0));
+  EXPECT_GT(D(b.risk_now), 0.0);
+  EXPECT_GT(D(b.offset_m), 0.0);
+  EXPECT_EQ(b.obstacles_engaged, 1);
+  EXPECT_NEAR(D(b.min_obstacle_gap_m), 12.5, 1e-4);
+  EXPECT_GT(D(risk_ctl->last_input().risk.cwiseAbs().maxCoeff()), 0.0);
+}
+
+TEST(TrackController, InvalidObstacleIsReportedButTheCommandIsComputed) {
+  auto ctl = make_controller(default_config(2.0));
+  set_east_route(*ctl);
+  NavInput in = on_path(0);
+  in.obstacle_count = 2;
+  in.obstacles[0] = Obstacle{1, S(15), 0, S(2.5), 0, 0, S(8), S(12)};
+  in.obstacles[1] = Obstacle{2, S(NAN), 0, S(2.5), 0, 0, S(8), S(12)};
+  TrackOutput out;
+  EXPECT_EQ(ctl->step(in, out), TrackStatus::kObstacleRejected);
+  EXPECT_TRUE(command_computed(out.status));
+  EXPECT_EQ(out.obstacles_rejected, 1);
+  EXPECT_EQ(out.obstacles_engaged, 1);
+  EXPECT_GT(D(out.rudder_cmd_rad), 0.0);
+  in.obstacle_count = 99;  // more than kMaxObstacles: clamped, not a crash
+  EXPECT_TRUE(command_computed(ctl->step(in, out)));
+}
+
+TEST(TrackController, SolverCapIsReportedAsFallbackNotAsBadInput) {
+  TrackControllerConfig c = default_config(2.0);
+  c.mpc_settings.max_iterations = 1;
+  auto ctl = make_controller(c);
+  set_east_route(*ctl);
+  NavInput in = on_path(0);
+  in.y_m = S(40);  // far off: most bounds active, one active-set change is not enough
+  in.heading_rad = S(deg2rad(0));
+  TrackOutput out;
+  const TrackStatus st = ctl->step(in, out);
+  EXPECT_EQ(st, TrackStatus::kSolverFallback);
+  EXPECT_TRUE(out.fallback);
+  EXPECT_TRUE(command_computed(st));
+  EXPECT_TRUE(std::isfinite(D(out.rudder_cmd_rad)));
+  EXPECT_LE(std::fabs(D(out.rudder_cmd_rad)), deg2rad(30) + 1e-6);
+  EXPECT_LE(std::fabs(D(out.rudder_cmd_rad)), deg2rad(40) * 0.08 + 1e-6);  // from u_prev = 0
+  EXPECT_EQ(ctl->diagnostics().solver_fallbacks, 1u);
+}
+
+TEST(TrackController, GainsFollowTheSpeedAndClampingIsReported) {
+  auto ctl = make_controller(default_config(2.0));
+  set_east_route(*ctl);
+  TrackOutput out;
+  ASSERT_EQ(ctl->step(on_path(0, 2.05), out), TrackStatus::kOk);
+  EXPECT_FALSE(out.gain_recomputed);
+  EXPECT_NEAR(D(out.scheduled_speed_mps), 2.0, 1e-6);
+  ASSERT_EQ(ctl->step(on_path(0.2, 3.0), out), TrackStatus::kOk);
+  EXPECT_TRUE(out.gain_recomputed);
+  EXPECT_NEAR(D(out.scheduled_speed_mps), 3.0, 1e-6);
+  ASSERT_EQ(ctl->step(on_path(0.4, 0.0), out), TrackStatus::kOk);  // at rest: clamped, said
+  EXPECT_TRUE(out.speed_clamped);
+  EXPECT_NEAR(D(out.scheduled_speed_mps), 0.3, 1e-6);
+  EXPECT_GE(ctl->diagnostics().gain_recomputes, 2u);
+}
+
+TEST(TrackController, CommandAlwaysWithinAmplitudeAndRateBoundsOnRandomInputs) {
+  auto ctl = make_controller(default_config(2.0));
+  Waypoint w[4] = {{0, 0}, {S(50), 0}, {S(50), S(50)}, {S(-20), S(80)}};
+  ASSERT_EQ(ctl->set_route(w, 4), RouteStatus::kOk);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1, 1);
+  TrackOutput out;
+  const double rate_step = deg2rad(40) * 0.08;
+  for (int k = 0; k < 1500; ++k) {
+    NavInput in{};
+    in.x_m = S(30 + 60 * U(rng));
+    in.y_m = S(30 + 60 * U(rng));
+    in.heading_rad = S(4 * U(rng));
+    in.yaw_rate_radps = S(0.5 * U(rng));
+    in.speed_mps = S(2.6 + 2.4 * std::sin(0.3 * (k / 50)));  // a new speed every 50 ticks
+    in.rudder_prev_rad = S(deg2rad(30) * U(rng));
+    in.obstacle_count = k % 3;
+    for (int i = 0; i < in.obstacle_count; ++i)
+      in.obstacles[static_cast<std::size_t>(i)] = Obstacle{static_cast<std::uint32_t>(i),
+                                                           S(30 + 40 * U(rng)),
+                                                           S(30 + 40 * U(rng)),
+                                                           S(1 + U(rng) * 0.9),
+                                                           S(U(rng)),
+                                                           S(U(rng)),
+                                                           S(6),
+                                                           S(10)};
+    const TrackStatus st = ctl->step(in, out);
+    ASSERT_TRUE(command_computed(st)) << to_string(st);
+    const double cmd = D(out.rudder_cmd_rad);
+    ASSERT_TRUE(std::isfinite(cmd));
+    ASSERT_LE(std::fabs(cmd), deg2rad(30) + 1e-6);
+    ASSERT_LE(std::fabs(cmd - D(in.rudder_prev_rad)), rate_step + 1e-6) << k;
+  }
+  EXPECT_EQ(ctl->diagnostics().solver_fallbacks, 0u);
+}
+
+TEST(TrackController, HeadingHoldOnTheLineNeedsNoRudder) {
+  auto ctl = make_controller(default_config(2.0));
+  ASSERT_EQ(ctl->set_heading_hold(S(10), S(20), S(deg2rad(300))), RouteStatus::kOk);
+  NavInput in{};
+  in.x_m = S(10);
+  in.y_m = S(20);
+  in.heading_rad = S(deg2rad(300));
+  in.speed_mps = S(2);
+  TrackOutput out;
+  ASSERT_EQ(ctl->step(in, out), TrackStatus::kOk);
+  EXPECT_NEAR(D(out.rudder_cmd_rad), 0.0, 1e-9);
+  EXPECT_NEAR(D(out.psi_path_rad), deg2rad(300), 1e-5);
+  EXPECT_FALSE(out.arrived);
+}
+
+TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
+  auto ctl = make_controller(default_config(2.0));
+  test::Scenario sc = test::scenario3(2.0);
+  ASSERT_EQ(ctl->set_route(sc.route.data(), 2), RouteStatus::kOk);
+  test::NomotoPlant plant(test::PlantParams{});
+  plant.state().x = sc.x0;
+  plant.state().y = sc.y0;
+  plant.state().psi = sc.heading0_rad;
+  NavInput in{};
+  TrackOutput out;
+  usv::test::AllocScope scope;
+  for (int k = 0; k < 4000; ++k) {
+    const double speed = k < 2000 ? 2.0 : 2.5 + 0.5 * std::sin(k * 0.01);  // gain rebuilds too
+    plant.set_speed(speed);
+    in.x_m = S(plant.state().x);
+    in.y_m = S(plant.state().y);
+    in.heading_rad = S(wrap_two_pi(plant.state().psi));
+    in.yaw_rate_radps = S(plant.state().r);
+    in.speed_mps = S(speed);
+    in.rudder_prev_rad = S(plant.state().delta);
+    in.obstacle_count = 2;
+    in.obstacles[0] = Obstacle{1, S(30), S(30), S(1.5), 0, 0, S(5), S(10)};
+    in.obstacles[1] = Obstacle{2, S(50), S(50), S(3), 0, 0, S(5), S(15)};
+    if (!command_computed(ctl->step(in, out))) FAIL() << to_string(out.status);
+    plant.advance(D(out.rudder_cmd_rad), 0.08);
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_GT(ctl->diagnostics().gain_recomputes, 5u);
+  EXPECT_GT(ctl->risk_model().side_rule().diagnostics().engagements, 0u);
+}
+
+}  // namespace
