@@ -47,7 +47,7 @@ bool is_gone_errno(int e) noexcept { return e == ENODEV || e == ENXIO; }
 // ifindex of name, or -errno (ENODEV: no such interface). One ioctl.
 int query_ifindex(int fd, const char* name) noexcept {
   ifreq ifr{};
-  std::strncpy(ifr.ifr_name, name, IFNAMSIZ - 1);
+  std::memcpy(ifr.ifr_name, name, strnlen(name, IFNAMSIZ - 1));  // ifr zeroed: terminated
   if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) return -errno;
   return ifr.ifr_ifindex;
 }
@@ -55,7 +55,7 @@ int query_ifindex(int fd, const char* name) noexcept {
 // 1 if administratively up, 0 if down, -errno. One ioctl.
 int query_up(int fd, const char* name) noexcept {
   ifreq ifr{};
-  std::strncpy(ifr.ifr_name, name, IFNAMSIZ - 1);
+  std::memcpy(ifr.ifr_name, name, strnlen(name, IFNAMSIZ - 1));  // ifr zeroed: terminated
   if (ioctl(fd, SIOCGIFFLAGS, &ifr) < 0) return -errno;
   return (ifr.ifr_flags & IFF_UP) != 0 ? 1 : 0;
 }

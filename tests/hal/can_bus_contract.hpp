@@ -10,6 +10,7 @@
 //   void inject_restart_at_rx();      controller reports, as error frames would give
 //   static constexpr std::uint64_t kTimestampSlackUs   allowed stamp error (kernel->mono)
 //   static constexpr bool kRealTime   wait_readable really waits
+//   std::uint64_t system_drops()      drops no socket can see (kernel backlog), 0 if none
 // Expectations come from independent references: a brute-force filter predicate, the
 // sequence numbers written into the frames, the counts of send() results.
 #include <gtest/gtest.h>
@@ -31,7 +32,8 @@ inline CanFrame make_frame(std::uint32_t id, bool extended, std::uint8_t len, st
   f.extended = extended;
   f.len = len;
   for (std::uint8_t i = 0; i < 8; ++i) {
-    f.data[i] = i < len ? static_cast<std::uint8_t>((seq >> (8 * (i % 4))) + i * 0x11u) : 0;
+    f.data[i] =
+        i < len ? static_cast<std::uint8_t>((seq >> (8 * (i % 4))) + i * 0x11u) : std::uint8_t{0};
   }
   if (len >= 4) {
     f.data[0] = static_cast<std::uint8_t>(seq);
@@ -280,6 +282,7 @@ TYPED_TEST_P(CanBusContract, BurstOf10000IsFullyAccountedFor) {
   CanBus& rx = this->b.rx();
   constexpr std::uint32_t kN = 10000;
   std::uint64_t ok = 0, would_block = 0;
+  const std::uint64_t system_drops0 = this->b.system_drops();
   for (std::uint32_t i = 0; i < kN; ++i) {
     const CanStatus s = tx.send(make_frame(0x09F11223u, true, 8, i));
     if (s == CanStatus::kOk) {
@@ -297,8 +300,12 @@ TYPED_TEST_P(CanBusContract, BurstOf10000IsFullyAccountedFor) {
   EXPECT_EQ(t.tx_dropped_full, would_block);
   EXPECT_EQ(r.rx_frames, got.size());
   // Nothing silently lost: every accepted frame was received or counted as dropped.
-  EXPECT_EQ(r.rx_frames + r.rx_dropped_overflow, ok)
-      << "received " << r.rx_frames << ", dropped " << r.rx_dropped_overflow << ", sent " << ok;
+  // (system_drops: frames the kernel dropped before any socket, in its per-CPU input
+  // backlog; counted system-wide in /proc/net/softnet_stat, so added here, not in the bus.)
+  const std::uint64_t system_drops = this->b.system_drops() - system_drops0;
+  EXPECT_EQ(r.rx_frames + r.rx_dropped_overflow + system_drops, ok)
+      << "received " << r.rx_frames << ", dropped " << r.rx_dropped_overflow << " + "
+      << system_drops << " (backlog), sent " << ok;
   // The burst is far larger than any receive queue: overflow must have happened.
   EXPECT_GT(r.rx_dropped_overflow, 0u);
   // What arrived is in order without duplicates.

@@ -19,6 +19,7 @@ struct LoopbackBackend {
   void inject_bus_off_at_rx() { c.inject_bus_off(); }
   void inject_error_passive_at_rx() { c.inject_error_passive(); }
   void inject_restart_at_rx() { c.inject_restart(); }
+  std::uint64_t system_drops() { return 0; }
 
   ManualClock clock{5000000};
   LoopbackNetwork net{clock};

@@ -1,5 +1,6 @@
 // The CanBus contract suite against SocketCAN on a real kernel vcan (label vcan; run
 // through scripts/vcan-run, which provides vcan0 and vcan1 and root).
+#include <cstdio>
 #include <cstdlib>
 
 #include "can_bus_contract.hpp"
@@ -56,6 +57,19 @@ struct SocketCanBackend {
     inject(CanErrorClass::kController, CanErrorClass::kCtrlRxPassive);
   }
   void inject_restart_at_rx() { inject(CanErrorClass::kRestarted, 0); }
+  // Sum over CPUs of the "dropped" column (2nd, hex) of /proc/net/softnet_stat.
+  std::uint64_t system_drops() {
+    std::FILE* f = std::fopen("/proc/net/softnet_stat", "r");
+    if (f == nullptr) return 0;
+    std::uint64_t sum = 0;
+    char line[512];
+    while (std::fgets(line, sizeof line, f) != nullptr) {
+      unsigned long long processed = 0, dropped = 0;
+      if (std::sscanf(line, "%llx %llx", &processed, &dropped) == 2) sum += dropped;
+    }
+    std::fclose(f);
+    return sum;
+  }
 
   PosixMonotonicClock clock;
   SocketCanBus a;
