@@ -17,6 +17,7 @@ struct LoopbackFirmware::Impl {
   fw::NullLogger logger;
   std::unique_ptr<fw::Autopilot> ap;
   std::uint64_t iterations_max = 0;
+  std::uint64_t sim_now_us = 0;
 };
 
 LoopbackFirmware::LoopbackFirmware(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -48,10 +49,14 @@ std::unique_ptr<LoopbackFirmware> LoopbackFirmware::create(const std::string& bo
 }
 
 bool LoopbackFirmware::pump(std::uint64_t now_us) {
+  (void)now_us;  // time comes from the clock frame, as in usv-autopilot --lockstep
   bool ran = false;
   fw::ClockMsg c;
-  while (impl_->ap->poll_for_clock(now_us, c)) {
-    impl_->ap->run_tick(c.time_us);
+  // The same sequence as fw::run_lockstep (firmware/src/runners.cpp): frames before the
+  // clock frame are handled at the previous tick's time, then the tick runs at the clock's.
+  while (impl_->ap->poll_for_clock(impl_->sim_now_us, c)) {
+    if (c.time_us >= impl_->sim_now_us) impl_->sim_now_us = c.time_us;
+    impl_->ap->run_tick(impl_->sim_now_us);
     impl_->iterations_max =
         std::max<std::uint64_t>(impl_->iterations_max, impl_->ap->last_tick().iterations);
     ran = true;
