@@ -1,7 +1,7 @@
 // usv-sim: the vessel simulator on the far side of the bus.
 //
 //   usv-sim run SCENARIO.toml --out DIR [--loopback | --can IFACE [--autopilot PATH]]
-//                [--board FILE] [--seed N] [--realtime] [--progress]
+//                [--board FILE] [--seed N] [--realtime] [--progress] [--no-plot]
 //                [--tick-timeout-ms N] [--startup-timeout-ms N] [--step-us N]
 //   usv-sim sweep SCENARIO.toml --out DIR [--seeds A-B|a,b,c] [--vary KEY=v1,v2,...]
 //                [--jobs N] [--board FILE]
@@ -50,7 +50,7 @@ void usage(std::FILE* out) {
       out,
       "usage:\n"
       "  usv-sim run SCENARIO.toml --out DIR [--loopback | --can IFACE [--autopilot PATH]]\n"
-      "              [--board FILE] [--seed N] [--realtime] [--progress]\n"
+      "              [--board FILE] [--seed N] [--realtime] [--progress] [--no-plot]\n"
       "              [--tick-timeout-ms N] [--startup-timeout-ms N] [--step-us N]\n"
       "  usv-sim sweep SCENARIO.toml --out DIR [--seeds A-B|a,b,c] [--vary KEY=v1,v2,...]\n"
       "              [--jobs N] [--board FILE]\n"
@@ -59,7 +59,7 @@ void usage(std::FILE* out) {
       "--can IFACE: a real SocketCAN interface; usv-autopilot runs as its own process,\n"
       "  started by usv-sim with --autopilot PATH (recommended: it is then listening\n"
       "  before the autopilot claims its address), or by the caller AFTER usv-sim.\n"
-      "Outputs in DIR: trajectory.csv, metrics.json, candump.log (+ autopilot.log).\n");
+      "Outputs in DIR: trajectory.csv, metrics.json, candump.log, plot.png (+ autopilot.log).\n");
 }
 
 bool make_dir(const std::string& d) {
@@ -82,9 +82,31 @@ struct RunArgs {
   std::string autopilot;
   std::string board = kDefaultBoard;
   bool loopback = false;
+  bool plot = true;
   long seed = -1;
   sim::RunOptions opt;
 };
+
+// DIR/plot.png through sim_host/tools/plot_run.py (python3 + matplotlib). A missing
+// python or matplotlib is a warning, not a failed run.
+void plot_run(const std::string& out, const std::string& scenario) {
+  const char* env = std::getenv("USV_SIM_PLOT_SCRIPT");
+  const std::string script = env != nullptr ? env : USV_SOURCE_DIR "/sim_host/tools/plot_run.py";
+  std::fflush(nullptr);  // a forked child must not repeat buffered output
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::FILE* devnull = std::freopen("/dev/null", "w", stdout);
+    (void)devnull;
+    const char* py = "/usr/bin/python3";
+    ::execl(py, py, script.c_str(), out.c_str(), scenario.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int st = 0;
+  if (pid < 0 || ::waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    std::fprintf(stderr,
+                 "usv-sim: warning: no plot.png (needs /usr/bin/python3 with matplotlib)\n");
+  }
+}
 
 int do_run(RunArgs& a) {
   sim::Scenario sc;
@@ -142,6 +164,7 @@ int do_run(RunArgs& a) {
     pid_t child = -1;
     if (!a.autopilot.empty()) {
       const std::string log = a.out + "/autopilot.log";
+      std::fflush(nullptr);
       child = ::fork();
       if (child == 0) {
         std::FILE* lf = std::freopen(log.c_str(), "w", stdout);
@@ -180,6 +203,7 @@ int do_run(RunArgs& a) {
       m.has_obstacles ? std::to_string(m.min_clearance_m).c_str() : "-", m.max_abs_xte_m,
       m.rms_xte_m, m.max_abs_rudder_deg, static_cast<unsigned long long>(m.fw.lockstep_timeouts));
   if (!res.message.empty()) std::fprintf(stderr, "usv-sim: %s\n", res.message.c_str());
+  if (a.plot && res.status != sim::RunStatus::kOutputError) plot_run(a.out, a.scenario);
   switch (res.status) {
     case sim::RunStatus::kOk:
       return 0;
@@ -336,13 +360,14 @@ int do_sweep(const std::string& self, const std::string& scenario, const std::st
   while (next < all.size() || !running.empty()) {
     while (next < all.size() && static_cast<long>(running.size()) < jobs) {
       const Case& c = all[next];
+      std::fflush(nullptr);  // a forked child must not repeat buffered output
       const pid_t pid = ::fork();
       if (pid == 0) {
         const std::string log = c.dir + "/sim.log";
         std::FILE* lf = std::freopen(log.c_str(), "w", stdout);
         if (lf != nullptr) ::dup2(::fileno(stdout), 2);
-        std::vector<std::string> args = {self,  "run",        c.file,    "--out",
-                                         c.dir, "--loopback", "--board", board};
+        std::vector<std::string> args = {self,         "run",     c.file, "--out",    c.dir,
+                                         "--loopback", "--board", board,  "--no-plot"};
         std::vector<char*> argv;
         for (auto& s : args) argv.push_back(s.data());
         argv.push_back(nullptr);
@@ -446,6 +471,7 @@ int main(int argc, char** argv) {
                                  {"tick-timeout-ms", required_argument, nullptr, 't'},
                                  {"startup-timeout-ms", required_argument, nullptr, 'T'},
                                  {"step-us", required_argument, nullptr, 'd'},
+                                 {"no-plot", no_argument, nullptr, 'P'},
                                  {"help", no_argument, nullptr, 'h'},
                                  {nullptr, 0, nullptr, 0}};
   optind = 2;

@@ -19,7 +19,7 @@ TEST(ClosedLoop, ScenarioMeetsThresholds) {
   const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
   const std::string out = std::string(USV_TEST_OUT_DIR) + "/closedloop/" + scenario_arg;
   const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
-                          "' --out '" + out + "' --loopback > '" + out + "/sim.log' 2>&1";
+                          "' --out '" + out + "' --loopback --no-plot > '" + out + "/sim.log' 2>&1";
   const int rc = std::system(cmd.c_str());
   ASSERT_EQ(rc, 0) << "usv-sim failed; see " << out << "/sim.log";
   usv::sim::test::CheckSummary s;
@@ -33,7 +33,7 @@ TEST(ClosedLoop, ScenarioMeetsThresholds) {
   // Determinism: a second run gives the identical trajectory.
   const std::string out2 = out + "-again";
   const std::string cmd2 = "mkdir -p '" + out2 + "' && '" + USV_SIM_EXE + "' run '" + scenario +
-                           "' --out '" + out2 + "' --loopback > /dev/null 2>&1";
+                           "' --out '" + out2 + "' --loopback --no-plot > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd2.c_str()), 0);
   for (const auto& f :
        usv::sim::test::compare_trajectories(out + "/trajectory.csv", out2 + "/trajectory.csv")) {

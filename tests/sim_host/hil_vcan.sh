@@ -11,12 +11,12 @@ mkdir -p "$out/vcan/$name" "$out/loopback/$name"
 echo "hil: $name over vcan0 (usv-autopilot spawned by usv-sim)"
 rc=0
 "$sim" run "$scenario" --out "$out/vcan/$name" --can vcan0 --autopilot "$ap" --board "$board" \
-  --tick-timeout-ms 10000 --startup-timeout-ms 60000 || rc=$?
+  --tick-timeout-ms 10000 --startup-timeout-ms 60000 --no-plot || rc=$?
 if [ "$rc" -ne 0 ]; then
   echo "hil: usv-sim over vcan0 exited $rc; autopilot log:"
   tail -n 30 "$out/vcan/$name/autopilot.log" || true
   exit 1
 fi
 echo "hil: $name over the loopback bus"
-"$sim" run "$scenario" --out "$out/loopback/$name" --loopback --board "$board"
+"$sim" run "$scenario" --out "$out/loopback/$name" --loopback --board "$board" --no-plot
 "$checker" "$scenario" "$out/vcan/$name" --same-as "$out/loopback/$name"
