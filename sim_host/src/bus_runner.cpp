@@ -291,11 +291,13 @@ RunResult Session::run() {
       at_goal = true;
       goal_at_us = world_.now_us();
     }
-    if (opt_.progress && world_.now_us() % 1000000u == 0) {
+    // One whole line every 5 simulated seconds: it survives a serial console (vcan-run's
+    // QEMU guest), where a carriage-return progress bar would not.
+    if (opt_.progress && world_.now_us() % 5000000u == 0) {
       std::fprintf(stderr,
-                   "\rusv-sim: t=%6.1f s  x=%7.2f y=%7.2f  xte=%6.2f m  rudder=%6.1f deg  %s   ",
-                   world_.now_s(), x[kX], x[kY], rows_.back().xte_m, rows_.back().rudder_deg,
-                   rows_.back().mode.c_str());
+                   "usv-sim: t=%5.1f/%.0f s  x=%7.2f y=%7.2f  xte=%6.2f m  rudder=%6.1f deg  %s\n",
+                   world_.now_s(), sc_.duration_s, x[kX], x[kY], rows_.back().xte_m,
+                   rows_.back().rudder_deg, rows_.back().mode.c_str());
     }
     if (world_.now_us() >= end_us) break;
     if (at_goal && world_.now_us() >= goal_at_us + static_cast<std::uint64_t>(std::llround(
@@ -308,7 +310,6 @@ RunResult Session::run() {
     }
     if (opt_.realtime) wall_.sleep_until_us(wall_start + (tick + 1u) * kTickUs);
   }
-  if (opt_.progress) std::fprintf(stderr, "\n");
   if (send_failures_ > 0 && res.status == RunStatus::kOk) {
     std::fprintf(stderr, "usv-sim: %llu frames could not be sent\n",
                  static_cast<unsigned long long>(send_failures_));
