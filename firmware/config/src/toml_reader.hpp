@@ -2,6 +2,14 @@
 // Private: typed, range-checked access to a toml++ tree that turns every problem into one
 // ConfigError naming file, dotted key, line and the accepted range. Start-up only
 // (allocates strings for messages).
+// toml++ 3.3 checks a precondition of parse_key() with an assert that malformed table
+// headers violate ("[\nx]", "[[[1]]]", "[[="; upstream marzer/tomlplusplus PR #301): a
+// Debug build aborts on such a file instead of returning the parse error the library
+// produces next. A config file must never abort the autopilot, so the library's internal
+// asserts are compiled out here, as in every NDEBUG build (tests cover these inputs).
+#ifndef TOML_ASSERT
+#define TOML_ASSERT(expr) static_assert(true)
+#endif
 #include <toml++/toml.h>
 
 #include <cstdint>

@@ -442,7 +442,9 @@ TEST(BoardConfig, KnownTableOfTheWrongType) {
 
 TEST(BoardConfig, TextThatDoesNotParse) {
   for (const char* text : {"[board]\nname = \n", "[board\n", "[board]\nname = \"a\"\n[board]\n",
-                           "x = 1\nx = 2\n", "\"unterminated\n"}) {
+                           "x = 1\nx = 2\n", "\"unterminated\n",
+                           // toml++ 3.3 asserted on these in Debug builds (upstream PR #301)
+                           "[\nboard]\n", "[[[1]]]\n", "[[=\n", "[[[]]\n", "a = 1\n[ \n b]\n"}) {
     BoardConfig b;
     ConfigError e;
     EXPECT_EQ(load_board_from_string(text, "bad.toml", b, e), ConfigStatus::kParseError) << text;

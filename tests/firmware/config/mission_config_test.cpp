@@ -606,3 +606,56 @@ TEST(MissionConfig, BoardFileGivenAsMissionIsNamedAsSuch) {
 
 }  // namespace
 }  // namespace usv::fw
+
+namespace usv::fw {
+namespace {
+
+// Byte-level corruption of valid files (deterministic): the loaders either accept the
+// result or refuse it with a message naming the file; never a crash, never a silent
+// half-filled success with an empty route (run under ASan/UBSan in CI).
+TEST(ConfigRobustness, CorruptedFilesAreAcceptedOrRefusedCleanly) {
+  TomlDoc md = full_mission();
+  const std::string mission = md.render();
+  std::uint32_t rng = 12345u;
+  auto next = [&rng]() {
+    rng = rng * 1664525u + 1013904223u;
+    return rng >> 8;
+  };
+  const char alphabet[] = "=[]{}\"'#.,-+0123456789abcdefinx_ \n\t\\";
+  int refused = 0;
+  for (int it = 0; it < 1000; ++it) {
+    std::string text = mission;
+    const int edits = 1 + static_cast<int>(next() % 4);
+    for (int k = 0; k < edits; ++k) {
+      const std::size_t pos = next() % text.size();
+      switch (next() % 3) {
+        case 0:
+          text.erase(pos, 1 + next() % 3);
+          break;
+        case 1:
+          text.insert(pos, 1, alphabet[next() % (sizeof alphabet - 1)]);
+          break;
+        default:
+          text[pos] = alphabet[next() % (sizeof alphabet - 1)];
+          break;
+      }
+    }
+    MissionConfig m;
+    ConfigError e;
+    const ConfigStatus s = load_mission_from_string(text, "fuzz.toml", m, e);
+    if (s == ConfigStatus::kOk) {
+      EXPECT_GE(m.waypoint_count, 2u);
+      EXPECT_LE(m.waypoint_count, kMaxWaypoints);
+      EXPECT_LE(m.obstacle_count, kMaxObstacles);
+      EXPECT_FALSE(m.name.empty());
+    } else {
+      ++refused;
+      EXPECT_EQ(e.status, s);
+      EXPECT_EQ(e.message.rfind("fuzz.toml", 0), 0u) << e.message;
+    }
+  }
+  EXPECT_GT(refused, 500);  // the corruption does corrupt
+}
+
+}  // namespace
+}  // namespace usv::fw
