@@ -427,6 +427,14 @@ TYPED_TEST_P(CanBusContract, SteadyStateDoesNotAllocate) {
   EXPECT_EQ(received, 200u);
 }
 
+// Test names say the backend through the instantiation prefix; the type adds nothing.
+struct BackendName {
+  template <class T>
+  static std::string GetName(int) {
+    return "backend";
+  }
+};
+
 REGISTER_TYPED_TEST_SUITE_P(CanBusContract, DeliversToOthersNotToSelf,
                             PreservesOrderAcrossInterleavedDrains,
                             FiltersAcceptExactlyTheMatchingFrames,

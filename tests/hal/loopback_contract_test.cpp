@@ -28,7 +28,7 @@ struct LoopbackBackend {
   LoopbackBus c{net, 256};
 };
 
-INSTANTIATE_TYPED_TEST_SUITE_P(Loopback, CanBusContract, LoopbackBackend);
+INSTANTIATE_TYPED_TEST_SUITE_P(Loopback, CanBusContract, LoopbackBackend, BackendName);
 
 }  // namespace
 }  // namespace usv::hal::test

@@ -77,7 +77,7 @@ struct SocketCanBackend {
   bool touched_link = false;
 };
 
-INSTANTIATE_TYPED_TEST_SUITE_P(SocketCan, CanBusContract, SocketCanBackend);
+INSTANTIATE_TYPED_TEST_SUITE_P(SocketCan, CanBusContract, SocketCanBackend, BackendName);
 
 }  // namespace
 }  // namespace usv::hal::test

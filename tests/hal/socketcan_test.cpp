@@ -146,6 +146,40 @@ TEST(SocketCan, ControllerOverflowReportsCountAsDrops) {
   EXPECT_EQ(b.counters().rx_frames, 0u);
 }
 
+TEST(SocketCan, FullTransmitQueueIsWouldBlockCountedAndNeverBlocks) {
+  // A token-bucket qdisc on vcan1 stands in for a slow real bus: its queue fills and
+  // the kernel refuses frames with ENOBUFS.
+  ASSERT_TRUE(sh("tc qdisc replace dev vcan1 root tbf rate 8kbit burst 200 limit 160"));
+  SocketCanBus a, b;
+  ASSERT_EQ(a.open("vcan1").status, CanStatus::kOk);
+  ASSERT_EQ(b.open("vcan1").status, CanStatus::kOk);
+  PosixMonotonicClock clock;
+  std::uint64_t ok = 0, would_block = 0, slowest_us = 0;
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const std::uint64_t t0 = clock.now_us();
+    const CanStatus s = a.send(make_frame(0x321u, false, 8, i));
+    const std::uint64_t dt = clock.now_us() - t0;
+    if (dt > slowest_us) slowest_us = dt;
+    if (s == CanStatus::kOk) {
+      ++ok;
+    } else {
+      ASSERT_EQ(s, CanStatus::kWouldBlock) << to_string(s);
+      ++would_block;
+    }
+  }
+  const bool removed = sh("tc qdisc del dev vcan1 root");
+  EXPECT_GT(would_block, 0u);
+  EXPECT_EQ(a.counters().tx_dropped_full, would_block);
+  EXPECT_EQ(a.counters().tx_frames, ok);
+  EXPECT_EQ(a.counters().tx_errors, 0u);
+  EXPECT_LT(slowest_us, 200000u) << "send() must not wait for the queue";
+  // Refused frames never reach the other sockets; accepted ones all do.
+  RealTimeTag w;
+  EXPECT_EQ(test::drain(w, b, 50000).size(), ok);
+  EXPECT_EQ(a.state(), CanBusState::kErrorActive);
+  ASSERT_TRUE(removed);
+}
+
 TEST(SocketCan, OpeningADownInterfaceReportsDownAndRecoversWhenItComesUp) {
   ASSERT_TRUE(sh("ip link set dev vcan1 down"));
   SocketCanBus a;
