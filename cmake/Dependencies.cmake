@@ -28,6 +28,12 @@ if(USV_TOMLPP_DIR)
   usv_stage_header_dir(toml++ "${USV_TOMLPP_DIR}/toml++")
   target_include_directories(usv_tomlpp SYSTEM INTERFACE "${USV_STAGED_INCLUDE}")
   target_compile_definitions(usv_tomlpp INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
+  # toml++ 3.3 asserts (Debug: abort) or assumes (clang Release: UB) on some malformed
+  # table headers instead of returning a parse error (upstream PR #301). Every TU that
+  # parses TOML gets the same no-op assert, and NDEBUG is lifted there so the header never
+  # turns the precondition into __builtin_assume. Config files must never crash the boat.
+  target_compile_definitions(usv_tomlpp INTERFACE "TOML_ASSERT(expr)=static_assert(true)")
+  target_compile_options(usv_tomlpp INTERFACE -UNDEBUG)
 else()
   message(WARNING "toml++ not found: run scripts/install-deps.sh")
 endif()
