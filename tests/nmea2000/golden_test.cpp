@@ -264,10 +264,8 @@ TEST(Golden, HandMadeFramesAgreeWithReferenceReader) {
 // 127237 over four frames (sequence 0): track control, rudder 0.1745 rad to starboard,
 // heading to steer and track 1.5708 rad, rudder limit 0.5236, off-heading limit 0.3491,
 // radius and rate order not available, off-track limit 10 m, vessel heading 1.5 rad.
-const char* const kHtcFrames[] = {
-    "09F10523#0015"
-    "00053FD1065C",
-    "09F10523#013D5C3D7414A30D", "09F10523#02FF7FFF7F0A0098", "09F10523#033AFFFFFFFFFFFF"};
+const char* const kHtcFrames[] = {"09F10523#001500053FD1065C", "09F10523#013D5C3D7414A30D",
+                                  "09F10523#02FF7FFF7F0A0098", "09F10523#033AFFFFFFFFFFFF"};
 
 HeadingTrackControl htc_values() {
   HeadingTrackControl m;

@@ -7,6 +7,7 @@
 // between the two is evidence, not tautology.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -208,6 +209,13 @@ inline const std::vector<Layout>& layouts() {
         {"period", 48, 16, Kind::kUnsigned, 100e-6}}},
   };
   return all;
+}
+
+// A field that must exist (a typo in a test's field name aborts loudly).
+inline const Field& get(const Layout& l, const std::string& name) {
+  const Field* f = find(l, name);
+  if (f == nullptr) std::abort();
+  return *f;
 }
 
 inline const Layout& layout(unsigned pgn) {

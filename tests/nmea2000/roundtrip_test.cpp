@@ -264,7 +264,7 @@ TEST(RoundTrip, EnumFieldsEveryCode) {
                                      DecodeStatus::kErrorIndicated, DecodeStatus::kOk};
   for (std::uint64_t code = 0; code < 4; ++code) {
     hal::CanFrame f = test::frame_from("09F11223#01AE1EFF7FFF7FFD");
-    ref::put(f.data.data(), *ref::find(ref::layout(127250), "reference"), code);
+    ref::put(f.data.data(), ref::get(ref::layout(127250), "reference"), code);
     VesselHeading m;
     EXPECT_EQ(decode(f, m, diag), expect_ref[code]) << code;
     if (code < 2) {
@@ -280,7 +280,7 @@ TEST(RoundTrip, EnumFieldsEveryCode) {
   // 127245 direction order (3 bits): 0..2 valid, 3..6 reserved, 7 n/a.
   for (std::uint64_t code = 0; code < 8; ++code) {
     hal::CanFrame f = test::frame_from("09F10D23#00F8D1067A06FFFF");
-    ref::put(f.data.data(), *ref::find(ref::layout(127245), "direction"), code);
+    ref::put(f.data.data(), ref::get(ref::layout(127245), "direction"), code);
     Rudder m;
     const DecodeStatus s = decode(f, m, diag);
     if (code <= 2) {
@@ -296,7 +296,7 @@ TEST(RoundTrip, EnumFieldsEveryCode) {
   // 129283 mode (4 bits): 0..4 valid, 5..13 reserved, 14 error, 15 n/a.
   for (std::uint64_t code = 0; code < 16; ++code) {
     hal::CanFrame f = test::frame_from("0DF90323#053002FFFFFFFFFF");
-    ref::put(f.data.data(), *ref::find(ref::layout(129283), "mode"), code);
+    ref::put(f.data.data(), ref::get(ref::layout(129283), "mode"), code);
     CrossTrackError m;
     const DecodeStatus s = decode(f, m, diag);
     const DecodeStatus want = code <= 4 || code == 15 ? DecodeStatus::kOk
@@ -324,14 +324,14 @@ TEST(RoundTrip, EnumFieldsEveryCode) {
   // Heartbeat every controller/equipment code.
   for (std::uint64_t code = 0; code < 4; ++code) {
     hal::CanFrame f = test::frame_from("1DF01123#60EA07C0FFFFFFFF");
-    ref::put(f.data.data(), *ref::find(ref::layout(126993), "can1"), code);
+    ref::put(f.data.data(), ref::get(ref::layout(126993), "can1"), code);
     Heartbeat m;
     EXPECT_EQ(decode(f, m, diag), DecodeStatus::kOk);
     if (code == 3) {
       EXPECT_FALSE(m.can1_state.has_value());
     }
     f = test::frame_from("1DF01123#60EA07C0FFFFFFFF");
-    ref::put(f.data.data(), *ref::find(ref::layout(126993), "equipment"), code);
+    ref::put(f.data.data(), ref::get(ref::layout(126993), "equipment"), code);
     EXPECT_EQ(decode(f, m, diag), code == 2 ? DecodeStatus::kReservedValue : DecodeStatus::kOk);
   }
   // Invalid enum values refused by encoders.
