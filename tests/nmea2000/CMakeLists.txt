@@ -56,9 +56,23 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMENT "Building the NMEA 2000 libFuzzer target with ${USV_CLANGXX}"
       VERBATIM)
     add_custom_target(usv_n2k_fuzz ALL DEPENDS "${_fuzz_bin}")
+    # Seed corpus in the build tree (libFuzzer adds to it): candump lines ('!' = odd first
+    # byte selects the line parser) with the golden frames, so the run starts deep.
+    set(_corpus "${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus")
+    file(MAKE_DIRECTORY "${_corpus}")
+    set(_seed_index 0)
+    foreach(_seed
+        "(1700000000.010000) can0 09F11223#01AE1EFF7FFF7FFD"
+        "(1700000000.020000) can0 09F11323#01006A1800FFFFFF"
+        "(1.000000) vcan0 123#"
+        "(1700000000.030000) can0 09F10523#001500053FD1065C"
+        "(0.000001) slcan0 18EAFF23#00EE00")
+      file(WRITE "${_corpus}/seed${_seed_index}" "!${_seed}")
+      math(EXPR _seed_index "${_seed_index} + 1")
+    endforeach()
     add_test(NAME n2k_fuzz
              COMMAND "${_fuzz_bin}" -max_total_time=15 -seed=1 -rss_limit_mb=2048
-                     -print_final_stats=1)
+                     -print_final_stats=1 "${_corpus}")
     set_tests_properties(n2k_fuzz PROPERTIES LABELS unit TIMEOUT 120)
   else()
     add_test(NAME n2k_fuzz
