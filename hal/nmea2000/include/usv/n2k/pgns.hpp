@@ -21,9 +21,9 @@ inline constexpr Pgn kRateOfTurn = 127251;           // 0x1F113
 inline constexpr Pgn kPositionRapid = 129025;        // 0x1F801
 inline constexpr Pgn kCogSogRapid = 129026;          // 0x1F802
 inline constexpr Pgn kCrossTrackError = 129283;      // 0x1F903
-// Proprietary single frame (ours). Spaced out of the range other vendors crowd at its
-// start (65280-65300: Simrad, B&G, Furuno, ...); the manufacturer code in the payload
-// header, not the number, is what makes a frame ours.
+// Proprietary single frame (ours). Every number in 65280-65535 is shared by all vendors
+// (Simrad, Raymarine, Furuno, ... each define their own meanings): the manufacturer code
+// in the payload header, not the number, is what makes a frame ours.
 inline constexpr Pgn kPropObstacle = 65400;          // 0xFF78 perception -> autopilot
 inline constexpr Pgn kPropObstacleVelocity = 65401;  // 0xFF79 perception -> autopilot
 inline constexpr Pgn kPropAutopilotCommand = 65402;  // 0xFF7A operator -> autopilot
