@@ -3,6 +3,7 @@
 # paper's scenario 2 (one obstacle on the path), in lock-step.
 #
 #   ./scripts/demo.sh [SCENARIO.toml]      outputs in ${USV_DEMO_OUT:-./demo-out}
+#   USV_DEMO_BUILD_DIR=build/x ./scripts/demo.sh   reuse an existing build, skip building
 #
 # Steps: install what is missing (scripts/install-deps.sh), configure and build the
 # host-release preset, bring up vcan0 through scripts/vcan-run (natively when the kernel
@@ -13,7 +14,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 scenario=${1:-$root/sim_host/scenarios/paper-2-single-obstacle.toml}
 out=${USV_DEMO_OUT:-$root/demo-out}
-build=$root/build/host-release
+build=${USV_DEMO_BUILD_DIR:-$root/build/host-release}
 
 step() { printf '\n== %s\n' "$*"; }
 
@@ -21,8 +22,10 @@ step "1/4 dependencies"
 "$root/scripts/install-deps.sh"
 
 step "2/4 build (host-release)"
-cmake --preset host-release >/dev/null
-cmake --build --preset host-release -j"$(nproc)" --target usv-autopilot usv-sim
+if [[ -z ${USV_DEMO_BUILD_DIR:-} ]]; then  # set it to reuse an existing build instead
+  cmake --preset host-release >/dev/null
+  cmake --build --preset host-release -j"$(nproc)"
+fi
 for exe in "$build/firmware/usv-autopilot" "$build/sim_host/usv-sim"; do
   [[ -x $exe ]] || { echo "demo: $exe was not built" >&2; exit 1; }
 done

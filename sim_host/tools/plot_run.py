@@ -9,14 +9,18 @@ yaw rate, heading error, cross-track error, rudder (command and actual).
 """
 import csv
 import math
+import os
 import sys
+import tempfile
 
 try:
     import tomllib
 except ImportError:  # Python < 3.11
     tomllib = None
 
-import matplotlib
+# A writable cache even when HOME is read-only (the vcan-run QEMU guest).
+os.environ.setdefault("MPLCONFIGDIR", os.path.join(tempfile.gettempdir(), "usv-sim-matplotlib"))
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

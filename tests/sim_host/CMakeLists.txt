@@ -1,6 +1,9 @@
 # Tests of sim_host/: plant against closed forms, RK4 order, scenario validation (unit);
 # every shipped scenario in lock-step over the loopback bus (closedloop); the paper
 # scenarios host-in-the-loop over a real vcan (vcan).
+if(NOT TARGET usv_sim)
+  return()  # USV_BUILD_SIM=OFF (cross and float presets)
+endif()
 add_executable(usv_sim_unit_test
   plant_test.cpp
   scenario_test.cpp
