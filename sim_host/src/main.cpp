@@ -520,6 +520,9 @@ int main(int argc, char** argv) {
       case 'd':
         a.opt.step_us = static_cast<std::uint64_t>(std::atol(optarg));
         break;
+      case 'P':
+        a.plot = false;
+        break;
       case 'h':
         usage(stdout);
         return 0;
