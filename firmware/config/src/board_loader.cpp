@@ -5,6 +5,7 @@
 #include <string>
 
 #include "toml_reader.hpp"
+#include "usv/control/model.hpp"
 #include "usv/fw/board_config.hpp"
 
 namespace usv::fw {
@@ -216,7 +217,11 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(rd.check_keys(*t, "vessel", {"K", "T", "speed_mps"}));
   USV_TRY(rd.number(t, "vessel", "K", Range{0.0, 10.0, "1/s", true}, true, b.vessel_K_per_s));
   USV_TRY(rd.number(t, "vessel", "T", Range{0.0, 100.0, "s", true}, true, b.vessel_T_s));
-  USV_TRY(rd.number(t, "vessel", "speed_mps", Range{0.1, 10.0, "m/s"}, false, b.nominal_speed_mps));
+  // The control core's model (and its precomputed gains) covers this speed range only.
+  USV_TRY(rd.number(t, "vessel", "speed_mps",
+                    Range{static_cast<double>(control::kMinSpeed_mps),
+                          static_cast<double>(control::kMaxSpeed_mps), "m/s"},
+                    false, b.nominal_speed_mps));
 
   // [rudder]
   USV_TRY(rd.table(root, "", "rudder", false, t));

@@ -321,7 +321,8 @@ const BadValue kBoardBad[] = {
     {"[vessel]", "K", "\"0.6\"", S::kWrongType, "vessel.K", "expected a number"},
     {"[vessel]", "T", "-1.0", S::kOutOfRange, "vessel.T", "greater than 0 and at most 100 s"},
     {"[vessel]", "T", "-inf", S::kNotFinite, "vessel.T", "not a finite number"},
-    {"[vessel]", "speed_mps", "0.05", S::kOutOfRange, "vessel.speed_mps", "from 0.1 to 10 m/s"},
+    {"[vessel]", "speed_mps", "0.25", S::kOutOfRange, "vessel.speed_mps", "from 0.3 to 5 m/s"},
+    {"[vessel]", "speed_mps", "5.5", S::kOutOfRange, "vessel.speed_mps", "from 0.3 to 5 m/s"},
     {"[vessel]", "speed_mps", "true", S::kWrongType, "vessel.speed_mps", "got a boolean"},
     // [rudder]
     {"[rudder]", "instance", "253", S::kOutOfRange, "rudder.instance", "from 0 to 252"},
