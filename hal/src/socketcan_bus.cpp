@@ -325,9 +325,11 @@ void SocketCanBus::refresh_kernel_drops() noexcept {
 }
 
 void SocketCanBus::refresh_clock_offset(std::uint64_t now_us) noexcept {
-  // The narrowest of three brackets bounds the error of the offset by its width.
+  // The narrowest bracket bounds the error of the offset by half its width. A bracket
+  // is wide only when the thread was preempted between the reads; up to 8 tries, done
+  // at the first one under 2 us.
   std::int64_t best_width = -1;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 8 && (best_width < 0 || best_width > 2000); ++i) {
     const std::int64_t m1 = clock_ns(CLOCK_MONOTONIC);
     const std::int64_t rt = clock_ns(CLOCK_REALTIME);
     const std::int64_t m2 = clock_ns(CLOCK_MONOTONIC);

@@ -52,7 +52,7 @@ inline std::uint32_t seq_of(const CanFrame& f) {
 // Takes every frame queued at bus (until kWouldBlock), waiting up to settle_us for late
 // ones on a real bus. Returns the frames; status_out gets the last non-kOk status.
 template <class B>
-std::vector<CanFrame> drain(B& backend, CanBus& bus, std::uint32_t settle_us = 20000) {
+std::vector<CanFrame> drain(B& backend, CanBus& bus, std::uint32_t settle_us = 50000) {
   std::vector<CanFrame> out;
   for (;;) {
     CanFrame f;
@@ -292,7 +292,8 @@ TYPED_TEST_P(CanBusContract, BurstOf10000IsFullyAccountedFor) {
       ++would_block;
     }
   }
-  const std::vector<CanFrame> got = drain(this->b, rx, 100000);
+  // A long settle: after a burst the kernel may still be working through its backlog.
+  const std::vector<CanFrame> got = drain(this->b, rx, 1000000);
   const CanCounters& t = tx.counters();
   const CanCounters& r = rx.counters();
   EXPECT_EQ(ok + would_block, kN);

@@ -4,6 +4,8 @@
 // returns a status value, faults are counted in CanCounters (which only grow).
 //
 // Context: one thread owns a CanBus; calls are not thread-safe.
+// Backends: LoopbackBus (loopback_bus.hpp, in-process) and SocketCanBus
+// (socketcan_bus.hpp); tests/hal/can_bus_contract.hpp is the executable specification.
 #include <cstddef>
 #include <cstdint>
 
@@ -90,7 +92,9 @@ class CanBus {
   [[nodiscard]] virtual CanStatus receive(CanFrame& frame) noexcept = 0;
 
   // Wait until a frame can be received or timeout_us elapses.
-  // kOk, kTimeout, kDown, kIoError. timeout_us == 0 polls.
+  // kOk, kTimeout, kDown, kIoError. timeout_us == 0 polls. kOk means receive() should be
+  // called; it may still give kWouldBlock when only controller error reports were queued.
+  // In-process backends (loopback) never sleep: they answer at once.
   [[nodiscard]] virtual CanStatus wait_readable(std::uint32_t timeout_us) noexcept = 0;
 
   // Replace the acceptance filters (at most kMaxCanFilters; zero filters = accept all).

@@ -17,8 +17,8 @@
 //   frame, or a down/up of the interface.
 // - Timestamps: the kernel's receive stamp (SO_TIMESTAMPNS, CLOCK_REALTIME) mapped onto
 //   CLOCK_MONOTONIC (the base of PosixMonotonicClock::now_us()) with an offset measured
-//   by bracketing a realtime read between two monotonic reads, refreshed every
-//   Options::clock_offset_refresh_us. Error: the bracket width (typically < 1 us) plus
+//   by bracketing a realtime read between two monotonic reads (narrowest of up to 8), refreshed
+//   every Options::clock_offset_refresh_us. Error: half the bracket width (typically < 1 us) plus
 //   any realtime step or NTP slew since the last refresh (a step is caught at the next
 //   refresh). Results are clamped to [previous timestamp, now], so they never go
 //   backwards and never lie in the future.
