@@ -47,6 +47,12 @@ foreach(path ${USV_SIM_SCENARIOS})
   set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
 endforeach()
 
+# The executable refuses a bad scenario file with exit 2 and a message naming file:line: key.
+add_test(NAME sim_cli.bad_scenario
+  COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_scenario.sh $<TARGET_FILE:usv-sim>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-fault-kind.toml ${USV_SIM_TEST_OUT}/bad-scenario)
+set_tests_properties(sim_cli.bad_scenario PROPERTIES LABELS unit TIMEOUT 60)
+
 # Host-in-the-loop: usv-autopilot and usv-sim as two processes over a real vcan, the
 # three paper scenarios; trajectory must equal the loopback run's.
 if(NOT CMAKE_CROSSCOMPILING AND TARGET usv-autopilot AND EXISTS "${USV_VCAN_RUN}")
