@@ -33,6 +33,8 @@ void LoopbackNetwork::set_down(bool down) noexcept {
 void LoopbackNetwork::broadcast(const LoopbackBus* from, const CanFrame& frame) noexcept {
   CanFrame stamped = frame;
   stamped.timestamp_us = clock_.now_us();
+  // Bytes past len do not exist on the wire (SocketCAN delivers them as zero).
+  for (std::size_t i = stamped.len; i < stamped.data.size(); ++i) stamped.data[i] = 0;
   for (std::size_t i = 0; i < count_; ++i) {
     if (nodes_[i] != from) nodes_[i]->deliver(stamped);
   }
@@ -61,7 +63,9 @@ bool filters_accept(const CanFilter* filters, std::size_t count, const CanFrame&
 }
 }  // namespace
 
-bool LoopbackBus::link_down() const noexcept { return node_down_ || net_.is_down(); }
+// A node off any network (over the node limit, or its network destroyed first) is down;
+// net_ is not touched then.
+bool LoopbackBus::link_down() const noexcept { return !attached_ || node_down_ || net_.is_down(); }
 
 void LoopbackBus::update_link() noexcept {
   const bool down = link_down();

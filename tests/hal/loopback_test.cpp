@@ -126,6 +126,33 @@ TEST(Loopback, NodesBeyondTheLimitStayDetachedAndSaySo) {
   EXPECT_TRUE(late.attached());
 }
 
+TEST(Loopback, OutlivingTheNetworkIsSafeAndReportsDown) {
+  ManualClock clock;
+  auto net = std::make_unique<LoopbackNetwork>(clock);
+  LoopbackBus a(*net, 2);
+  EXPECT_EQ(a.state(), CanBusState::kErrorActive);
+  net.reset();
+  EXPECT_FALSE(a.attached());
+  EXPECT_EQ(a.state(), CanBusState::kDown);
+  CanFrame f;
+  EXPECT_EQ(a.send(make_frame(1, true, 8, 1)), CanStatus::kIoError);
+  EXPECT_EQ(a.receive(f), CanStatus::kIoError);
+}
+
+TEST(Loopback, BytesPastLenArriveAsZero) {
+  ManualClock clock;
+  LoopbackNetwork net(clock);
+  LoopbackBus a(net, 2), b(net, 2);
+  CanFrame f = make_frame(1, true, 8, 0xFFFFFFFFu);
+  f.len = 3;
+  ASSERT_EQ(a.send(f), CanStatus::kOk);
+  CanFrame g;
+  ASSERT_EQ(b.receive(g), CanStatus::kOk);
+  EXPECT_EQ(g.len, 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(g.data[i], f.data[i]);
+  for (std::size_t i = 3; i < 8; ++i) EXPECT_EQ(g.data[i], 0u);
+}
+
 TEST(Loopback, TwoThreadsSerialisedByOneMutex) {
   ManualClock clock;
   LoopbackNetwork net(clock);
