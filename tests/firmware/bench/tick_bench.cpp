@@ -4,13 +4,15 @@
 // the constrained MPC at the firmware default horizons (60/10) and the paper's 10/10,
 // encode and send 127245 (plus 127237/status/129283 on their ticks).
 //
-// Reported per benchmark: median_us and max_us of run_tick over all iterations (manual
-// timing of run_tick only; frame injection and the peer's reads are outside the timing).
+// Reported per benchmark: median_us, p99_us and max_us of run_tick (wall clock, manual
+// timing of run_tick only; frame injection and the peer's reads are outside the timing),
+// and the same for the thread's CPU time (cpu_*), which a loaded host does not inflate.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -159,17 +161,28 @@ struct Rig {
 void BM_WholeTick(benchmark::State& state) {
   Rig rig(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
           static_cast<int>(state.range(2)));
-  std::vector<double> us;
+  std::vector<double> us, cpu_us;
   us.reserve(1 << 20);
+  cpu_us.reserve(1 << 20);
+  const auto thread_cpu_s = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
   for (auto _ : state) {
     rig.inject();
     rig.clock.advance_us(80000);
+    const double c0 = thread_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
     rig.ap->run_tick(rig.clock.now_us());
     const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_s();
     const double dt = std::chrono::duration<double>(t1 - t0).count();
     state.SetIterationTime(dt);
-    if (us.size() < us.capacity()) us.push_back(dt * 1e6);
+    if (us.size() < us.capacity()) {
+      us.push_back(dt * 1e6);
+      cpu_us.push_back((c1 - c0) * 1e6);
+    }
     rig.step();
   }
   if (us.empty()) return;
@@ -178,6 +191,13 @@ void BM_WholeTick(benchmark::State& state) {
   state.counters["p99_us"] =
       us[static_cast<std::size_t>(0.99 * static_cast<double>(us.size() - 1))];
   state.counters["max_us"] = us.back();
+  // Thread CPU time per tick (excludes time the OS gave to other processes; includes the
+  // two clock_gettime calls, ~0.3 us): the worst case of the code itself on a loaded host.
+  std::sort(cpu_us.begin(), cpu_us.end());
+  state.counters["cpu_median_us"] = cpu_us[cpu_us.size() / 2];
+  state.counters["cpu_p99_us"] =
+      cpu_us[static_cast<std::size_t>(0.99 * static_cast<double>(cpu_us.size() - 1))];
+  state.counters["cpu_max_us"] = cpu_us.back();
   state.counters["mode_track"] = rig.ap->mode() == fw::Mode::kTrack ? 1 : 0;
   state.counters["obstacles_in"] = rig.ap->last_tick().obstacles;
   state.counters["fallbacks"] = static_cast<double>(rig.ap->diagnostics().solver_fallbacks);
