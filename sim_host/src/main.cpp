@@ -185,9 +185,17 @@ int do_run(RunArgs& a) {
     }
     res = sim::run_lockstep(sc, addr, bus, wall, nullptr, nullptr, a.opt);
     if (child > 0) {
+      // SIGTERM: the autopilot centres the rudder and exits; SIGKILL if it has not
+      // within 10 s, so a hung child never hangs the simulator.
       ::kill(child, SIGTERM);
       int st = 0;
-      ::waitpid(child, &st, 0);
+      pid_t w = 0;
+      for (int i = 0; i < 1000 && (w = ::waitpid(child, &st, WNOHANG)) == 0; ++i) ::usleep(10000);
+      if (w == 0) {
+        std::fprintf(stderr, "usv-sim: the autopilot ignored SIGTERM; killing it\n");
+        ::kill(child, SIGKILL);
+        ::waitpid(child, &st, 0);
+      }
     }
 #else
     std::fprintf(stderr, "usv-sim: built without usv_hal_socketcan: --can unavailable\n");
