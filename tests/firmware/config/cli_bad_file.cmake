@@ -2,6 +2,9 @@
 # that it refuses to start (plus one control case with the good files): non-zero exit, the file, key and accepted range on stderr, and
 # no attempt to open the CAN interface (so no frame can have been sent).
 #   cmake -DEXE=... [-DEMULATOR=...] -DSRC=<source root> -DWORK=<dir> -DCASE=<name> -P this
+if(NOT EXISTS "${EXE}")
+  message(FATAL_ERROR "${EXE} is not built (build the usv-autopilot target first)")
+endif()
 file(MAKE_DIRECTORY "${WORK}")
 file(READ "${SRC}/boards/host-sim/board.toml" board)
 file(READ "${SRC}/boards/host-sim/mission.toml" mission)
