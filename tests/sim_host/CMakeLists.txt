@@ -10,6 +10,9 @@ add_executable(usv_sim_unit_test
   world_test.cpp
   metrics_test.cpp)
 target_link_libraries(usv_sim_unit_test PRIVATE usv_sim usv_warnings GTest::gtest_main)
+if(USV_SIM_HAVE_BUS)
+  target_sources(usv_sim_unit_test PRIVATE frames_test.cpp)
+endif()
 target_compile_definitions(usv_sim_unit_test PRIVATE
   USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
 gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,123 @@
+// The simulator's frames decoded by the project's NMEA 2000 decoders carry what the world
+// measured: heading, rate, position (through the datum and back), COG/SOG, rudder
+// feedback, obstacle detection; and the autopilot's frames are read back.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "usv/control/angles.hpp"
+#include "usv/control/geodesy.hpp"
+#include "usv/n2k/can_id.hpp"
+#include "usv/n2k/messages.hpp"
+#include "usv/n2k/proprietary.hpp"
+#include "usv/sim/sim_frames.hpp"
+
+namespace usv::sim {
+namespace {
+
+RouteSpec route() {
+  RouteSpec r;
+  r.waypoints = {{0, 0}, {100, 100}};
+  r.datum_lat_deg = 30.25;
+  r.datum_lon_deg = 120.15;
+  return r;
+}
+
+TEST(SimFrames, SensorFramesDecodeToTheMeasurement) {
+  SimAddresses a;
+  SimFrames fr(a, route());
+  ASSERT_TRUE(fr.datum_ok());
+  Measurements m;
+  m.heading_rad = 1.2345;
+  m.yaw_rate_radps = -0.0876;
+  m.x_m = 123.456;
+  m.y_m = -78.9;
+  m.cog_rad = 5.0;
+  m.sog_mps = 2.03;
+  m.rudder_rad = -0.3;
+  n2k::DecodeDiagnostics d;
+  hal::CanFrame f;
+
+  ASSERT_TRUE(fr.heading(m, f));
+  EXPECT_EQ(n2k::parse_id(f.id).source, a.heading);
+  n2k::VesselHeading h;
+  ASSERT_EQ(n2k::decode(f, h, d), n2k::DecodeStatus::kOk);
+  EXPECT_NEAR(*h.heading_rad, m.heading_rad, 0.5e-4);
+
+  ASSERT_TRUE(fr.rate(m, f));
+  n2k::RateOfTurn r;
+  ASSERT_EQ(n2k::decode(f, r, d), n2k::DecodeStatus::kOk);
+  EXPECT_NEAR(*r.rate_radps, m.yaw_rate_radps, 1e-7);
+
+  ASSERT_TRUE(fr.position(m, f));
+  EXPECT_EQ(n2k::parse_id(f.id).source, a.position);
+  n2k::PositionRapid p;
+  ASSERT_EQ(n2k::decode(f, p, d), n2k::DecodeStatus::kOk);
+  control::GeodeticDatum datum;
+  ASSERT_EQ(
+      control::make_datum(control::deg_to_rad(30.25), control::deg_to_rad(120.15), 0.0, datum),
+      control::GeodesyStatus::kOk);
+  control::LocalPoint lp;
+  ASSERT_EQ(control::geodetic_to_local(datum, control::deg_to_rad(*p.latitude_deg),
+                                       control::deg_to_rad(*p.longitude_deg), lp),
+            control::GeodesyStatus::kOk);
+  EXPECT_NEAR(lp.east_m, m.x_m, 0.01);  // 1e-7 deg resolution: ~1 cm
+  EXPECT_NEAR(lp.north_m, m.y_m, 0.01);
+
+  ASSERT_TRUE(fr.cog_sog(m, f));
+  n2k::CogSogRapid c;
+  ASSERT_EQ(n2k::decode(f, c, d), n2k::DecodeStatus::kOk);
+  EXPECT_NEAR(*c.cog_rad, 5.0, 0.5e-4);
+  EXPECT_NEAR(*c.sog_mps, 2.03, 0.005);
+
+  ASSERT_TRUE(fr.rudder_feedback(m, f));
+  n2k::Rudder rd;
+  ASSERT_EQ(n2k::decode(f, rd, d), n2k::DecodeStatus::kOk);
+  EXPECT_FALSE(rd.angle_order_rad.has_value());  // a sensor reports, it does not order
+  EXPECT_NEAR(*rd.position_rad, -0.3, 0.5e-4);
+
+  ASSERT_TRUE(fr.obstacle(3, 25.5, 0.7854, 2.5, f));
+  n2k::ObstacleDetection o;
+  ASSERT_EQ(n2k::decode(f, n2k::ProprietaryConfig{a.manufacturer_code}, o, d),
+            n2k::DecodeStatus::kOk);
+  EXPECT_EQ(o.obstacle_id, 3);
+  EXPECT_NEAR(o.range_m, 25.5, 0.005);
+  EXPECT_NEAR(o.bearing_rad, 0.7854, 0.5e-4);
+  EXPECT_GE(o.radius_m, 2.5);
+
+  ASSERT_TRUE(fr.clock(7, f));
+  n2k::LockstepClock k;
+  ASSERT_EQ(n2k::decode(f, n2k::ProprietaryConfig{a.manufacturer_code}, k, d),
+            n2k::DecodeStatus::kOk);
+  EXPECT_EQ(k.now_us(), 7u * 80000u);
+  EXPECT_EQ(fr.encode_failures, 0u);
+}
+
+TEST(SimFrames, ReadsTheAutopilotsOrderAndIgnoresItsOwnFrames) {
+  SimAddresses a;
+  SimFrames fr(a, route());
+  n2k::Rudder order;
+  order.instance = 0;
+  order.direction_order = n2k::RudderDirectionOrder::kToPort;
+  order.angle_order_rad = -0.2;
+  hal::CanFrame f;
+  ASSERT_EQ(n2k::encode(order, 0x23, f), n2k::EncodeStatus::kOk);
+  SimFrames::Rx rx = fr.decode(f);
+  EXPECT_EQ(rx.kind, SimFrames::Rx::kRudderOrder);
+  EXPECT_NEAR(rx.rudder_order_rad, -0.2, 0.5e-4);
+  // The same frame from the simulator's own rudder sensor address is not an order.
+  ASSERT_EQ(n2k::encode(order, a.rudder, f), n2k::EncodeStatus::kOk);
+  EXPECT_EQ(fr.decode(f).kind, SimFrames::Rx::kOther);
+  n2k::AutopilotStatus st;
+  st.mode = n2k::AutopilotMode::kTrack;
+  st.fault_flags = n2k::fault::kRudderJam;
+  ASSERT_EQ(n2k::encode(st, n2k::ProprietaryConfig{a.manufacturer_code}, 0x23, f),
+            n2k::EncodeStatus::kOk);
+  rx = fr.decode(f);
+  EXPECT_EQ(rx.kind, SimFrames::Rx::kStatus);
+  EXPECT_EQ(rx.mode, 2);
+  EXPECT_EQ(rx.fault_flags, n2k::fault::kRudderJam);
+}
+
+}  // namespace
+}  // namespace usv::sim
