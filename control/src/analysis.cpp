@@ -63,15 +63,37 @@ AnalysisStatus poles_zeros(const ModelParams& params, const Row4& C, PolesZeros&
   if (nmax == 0.0) return AnalysisStatus::kZeroOutput;
   int lead = 0;
   while (lead < kNx && std::abs(num[lead]) <= 1e-12 * nmax) ++lead;
-  const int degree = kNx - 1 - lead;
+  // Zeros at the origin (trailing zero coefficients) cancel the integrators of the
+  // unreduced det(sI - A) = s^3 (s + 1/T): e.g. C = [1 1 1 0] does not see U_sum, so its
+  // minimal transfer function is K/(Ts+1) (s^2 + s + w)/s^2, not .../s^3 with a zero at 0.
+  int trail = kNx - 1;
+  int at_origin = 0;
+  while (trail > lead && std::abs(num[trail]) <= 1e-12 * nmax) {
+    --trail;
+    ++at_origin;
+  }
+  // A is lower triangular (model.hpp), so its eigenvalues are its diagonal, exactly:
+  // -1/T and three integrators.
+  int n_origin_poles = 0;
+  for (int i = 0; i < kNx; ++i)
+    if (A(i, i) == 0.0) ++n_origin_poles;
+  const int cancel = std::min(at_origin, n_origin_poles);
+  const int degree = trail - lead;
   for (int i = 0; i <= degree; ++i) r.num_coeffs[i] = num[lead + i];
   r.gain = r.num_coeffs[0];
-  r.num_zeros = degree;
+  r.num_zeros = degree + (at_origin - cancel);
   if (!poly_roots(r.num_coeffs, degree, r.zeros)) return AnalysisStatus::kEigenFailed;
-  Eigen::EigenSolver<Eigen::Matrix4d> es(A, false);
-  if (es.info() != Eigen::Success) return AnalysisStatus::kEigenFailed;
-  for (int i = 0; i < kNx; ++i) r.poles[i] = es.eigenvalues()(i);
-  r.num_poles = kNx;
+  for (int i = degree; i < r.num_zeros; ++i) r.zeros[i] = 0.0;
+  int np = 0, skipped = 0;
+  for (int i = 0; i < kNx; ++i) {
+    if (A(i, i) == 0.0 && skipped < cancel) {
+      ++skipped;
+      continue;
+    }
+    r.poles[np++] = A(i, i);
+  }
+  r.num_poles = np;
+  r.cancelled = cancel;
   out = r;
   return AnalysisStatus::kOk;
 }

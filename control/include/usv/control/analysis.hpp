@@ -33,9 +33,10 @@ struct PolesZeros {
   int num_poles = 0;
   std::complex<double> zeros[kNx - 1];
   int num_zeros = 0;
-  double gain = 0.0;            // leading numerator coefficient / leading denominator coefficient
-  double num_coeffs[kNx] = {};  // numerator, highest degree first (degree num_zeros)
-  double den_coeffs[kNx + 1] = {};  // det(sI - A), monic, highest degree first
+  int cancelled = 0;            // pole-zero pairs at the origin removed (minimal transfer function)
+  double gain = 0.0;            // leading numerator coefficient (the denominator is monic)
+  double num_coeffs[kNx] = {};  // numerator after cancellation, highest degree first
+  double den_coeffs[kNx + 1] = {};  // det(sI - A) before cancellation, monic, highest first
 };
 
 // Poles and zeros of the rudder -> C x transfer function of the continuous model.

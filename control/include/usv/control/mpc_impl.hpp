@@ -1,6 +1,5 @@
 #pragma once
 // Implementation of Mpc<Np, Nc> (included by mpc.hpp; do not include directly).
-#include <Eigen/Cholesky>
 
 namespace usv::control {
 
@@ -110,17 +109,37 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
     }
   E.diagonal().array() += w.R;
   H_ = Scalar(2) * E;
-  Eigen::LLT<MatNc> llt(H_);
-  if (llt.info() != Eigen::Success) return MpcStatus::kHessianNotPositiveDefinite;
-  const MatNc L = llt.matrixL();
-  for (int i = 0; i < Nc; ++i)
-    if (!(L(i, i) > Scalar(0)) || !std::isfinite(L(i, i)))
-      return MpcStatus::kHessianNotPositiveDefinite;
-  MatNc Linv = MatNc::Identity();
-  L.template triangularView<Eigen::Lower>().solveInPlace(Linv);
+  // Cholesky Hs = L L', L^-1 and Hs^-1 = L^-T L^-1 by plain loops: Eigen's blocked
+  // triangular solve and GEMM take a heap workspace where alloca is missing (bare metal).
+  MatNc L = MatNc::Zero();
+  for (int j = 0; j < Nc; ++j) {
+    Scalar d = H_(j, j);
+    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    if (!(d > Scalar(0)) || !std::isfinite(d)) return MpcStatus::kHessianNotPositiveDefinite;
+    L(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < Nc; ++i) {
+      Scalar v = H_(i, j);
+      for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+      L(i, j) = v / L(j, j);
+    }
+  }
+  MatNc Linv = MatNc::Zero();
+  for (int c = 0; c < Nc; ++c) {
+    Linv(c, c) = Scalar(1) / L(c, c);
+    for (int i = c + 1; i < Nc; ++i) {
+      Scalar v = Scalar(0);
+      for (int k = c; k < i; ++k) v -= L(i, k) * Linv(k, c);
+      Linv(i, c) = v / L(i, i);
+    }
+  }
   J0_ = Linv.transpose();
-  Hinv_.noalias() = J0_ * Linv;
-  Hinv_ = Scalar(0.5) * (Hinv_ + Hinv_.transpose()).eval();
+  for (int a = 0; a < Nc; ++a)
+    for (int b = a; b < Nc; ++b) {
+      Scalar v = Scalar(0);
+      for (int k = std::max(a, b); k < Nc; ++k) v += Linv(k, a) * Linv(k, b);
+      Hinv_(a, b) = v;
+      Hinv_(b, a) = v;
+    }
 
   // Linear-term maps f = 2 Phi'Q (F x0 + T P + g d).
   Sx_.setZero();

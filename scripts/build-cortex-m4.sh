@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Compiles control/ (every control/src/*.cpp plus control/tools/cortex_m4_probe.cpp, which
+# instantiates the default Mpc in float) for a bare-metal Cortex-M4F and prints the object
+# sizes. Links the probe with newlib-nano stubs to prove nothing needs an OS, and fails if
+# the linked image references malloc/free/operator new or exceptions.
+# Usage: scripts/build-cortex-m4.sh [out_dir]   (default build/cortex-m4). Exit 0 on success.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+OUT=${1:-$ROOT/build/cortex-m4}
+CXX=${ARM_CXX:-arm-none-eabi-g++}
+SIZE=${ARM_SIZE:-arm-none-eabi-size}
+NM=${ARM_NM:-arm-none-eabi-nm}
+command -v "$CXX" >/dev/null || { echo "build-cortex-m4: $CXX not found (apt-get install gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib)"; exit 1; }
+EIGEN=${EIGEN_DIR:-/usr/include/eigen3}
+[[ -f $EIGEN/Eigen/Core ]] || { echo "build-cortex-m4: Eigen not found in $EIGEN"; exit 1; }
+mkdir -p "$OUT/include"
+# Only Eigen from the host include tree (never -I/usr/include: host libc headers).
+ln -sfn "$EIGEN/Eigen" "$OUT/include/Eigen"
+FLAGS=(-std=c++17 -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -fno-exceptions
+       -fno-rtti -Os -ffunction-sections -fdata-sections -DUSV_SCALAR_FLOAT=1 -DEIGEN_MPL2_ONLY
+       -DEIGEN_NO_DEBUG -DNDEBUG -Wall -Wextra -Wconversion -Wdouble-promotion -Werror
+       -isystem "$OUT/include" -I"$ROOT/control/include")
+objs=()
+for src in "$ROOT"/control/src/*.cpp "$ROOT/control/tools/cortex_m4_probe.cpp"; do
+  obj="$OUT/$(basename "${src%.cpp}").o"
+  echo "build-cortex-m4: $CXX -c $(realpath --relative-to="$ROOT" "$src")"
+  "$CXX" "${FLAGS[@]}" -c "$src" -o "$obj"
+  objs+=("$obj")
+done
+echo "=== object sizes (arm-none-eabi-size, float, -Os) ==="
+"$SIZE" -t "${objs[@]}"
+# Link with the probe's entry points kept and everything else garbage-collected.
+"$CXX" "${FLAGS[@]}" --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections \
+  -Wl,--undefined=usv_probe_configure -Wl,--undefined=usv_probe_tick -Wl,-e,usv_probe_tick \
+  -nostartfiles "${objs[@]}" -o "$OUT/probe.elf" -lm
+echo "=== linked probe (text includes libm/libgcc pieces it needs) ==="
+"$SIZE" "$OUT/probe.elf"
+if "$NM" "$OUT/probe.elf" | grep -E ' (T|U) (malloc|free|_Znwj|_Znaj|_ZdlPv|__cxa_throw|__cxa_allocate_exception)$'; then
+  echo "build-cortex-m4: the controller pulls in heap or exceptions"; exit 1
+fi
+echo "build-cortex-m4: ok (no heap, no exceptions in the linked controller)"
