@@ -6,7 +6,14 @@ target_include_directories(usv_fw_config_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 # The shipped boards/ and sim_host/scenarios/ files are read from the source tree.
 get_filename_component(USV_FW_CONFIG_SRC_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 target_compile_definitions(usv_fw_config_test PRIVATE USV_SOURCE_DIR="${USV_FW_CONFIG_SRC_ROOT}")
-gtest_discover_tests(usv_fw_config_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+if(CMAKE_CROSSCOMPILING)
+  # Under qemu-user one process start costs ~0.5 s: run the 170 cases as one ctest test
+  # (~7 s) instead of 170 emulator launches (~90 s).
+  add_test(NAME usv_fw_config_test COMMAND usv_fw_config_test)
+  set_tests_properties(usv_fw_config_test PROPERTIES LABELS unit TIMEOUT 300)
+else()
+  gtest_discover_tests(usv_fw_config_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
 
 # The real executable refuses a bad file: non-zero exit, the key and range on stderr, and
 # (checked by the script) nothing else started. Only where fwloop's usv-autopilot exists.
