@@ -32,7 +32,8 @@ if(USV_TOMLPP_DIR)
   # table headers instead of returning a parse error (upstream PR #301). Every TU that
   # parses TOML gets the same no-op assert, and NDEBUG is lifted there so the header never
   # turns the precondition into __builtin_assume. Config files must never crash the boat.
-  target_compile_definitions(usv_tomlpp INTERFACE "TOML_ASSERT(expr)=static_assert(true)")
+  # (function-style macros cannot go through target_compile_definitions)
+  target_compile_options(usv_tomlpp INTERFACE "-DTOML_ASSERT(expr)=static_assert(true)")
   target_compile_options(usv_tomlpp INTERFACE -UNDEBUG)
 else()
   message(WARNING "toml++ not found: run scripts/install-deps.sh")
