@@ -247,7 +247,7 @@ bool set_key(toml::table& root, const std::string& dotted, const std::string& va
       t->insert(parts[i], toml::table{});
       n = t->get(parts[i]);
     }
-    t = n->as_table();
+    t = n != nullptr ? n->as_table() : nullptr;
     if (t == nullptr) {
       err = dotted + ": " + parts[i] + " is not a table";
       return false;
