@@ -1,6 +1,7 @@
 // Prints the closed-loop metrics of the control-level scenarios for the compiled horizon
 // pairs (the evidence behind the firmware's default horizons). Not a test: run by hand,
-//   usv_closed_loop_sweep [q_r q_psi q_e R xi k_r margin] [trace.csv]
+//   [HORIZONS=60,80,20,10] [ONLY=substring] [TRACE=file.csv] [CURRENT_MODE=off|drift]
+//   usv_closed_loop_sweep [q_r q_psi q_e R xi k_r margin]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +22,10 @@ TrackControllerConfig config_for(double speed) {
     c.model.xi_per_s = g_base.model.xi_per_s;
     c.model.risk_gain = g_base.model.risk_gain;
     c.risk.clearance_margin_m = g_base.risk.clearance_margin_m;
+  }
+  if (const char* mode = std::getenv("CURRENT_MODE")) {
+    if (std::strcmp(mode, "off") == 0) c.current_mode = CurrentCompensation::kOff;
+    if (std::strcmp(mode, "drift") == 0) c.current_mode = CurrentCompensation::kDriftInput;
   }
   return c;
 }

@@ -11,6 +11,9 @@ using namespace usv::control;
 
 Scalar S(double v) { return static_cast<Scalar>(v); }
 double D(Scalar v) { return static_cast<double>(v); }
+// Near the obstacle edge rho ~ 1/gap^3 amplifies the float rounding of the predicted
+// positions (accumulated along the horizon): 1e-3 relative in float, 1e-5 in double.
+const double kRelTol = kScalarIsFloat ? 1e-3 : 1e-5;
 
 // The potentials in long double, independently of the code under test.
 long double u_rep_ref(long double eta, long double a, long double d0, long double d) {
@@ -192,7 +195,7 @@ TEST(RiskSequence, OnPathObstacleIsPassedToStarboardAndMatchesDirectEvaluation) 
     const double d = std::hypot(x - 12, 0.2);
     const double behind = x - 12 > 2.5;
     const double expect = behind ? 0.0 : D(repulsive_force_magnitude(o[0], S(d)));
-    EXPECT_NEAR(D(risk(k)), expect, 1e-5 * (1 + expect)) << k;  // sigma = +1 (starboard)
+    EXPECT_NEAR(D(risk(k)), expect, kRelTol * (1 + expect)) << k;  // sigma = +1 (starboard)
     EXPECT_GE(D(risk(k)), 0.0);
   }
   EXPECT_GT(D(risk(0)), 0.0);
@@ -222,7 +225,7 @@ TEST(RiskSequence, MovingObstacleIsEvaluatedAtItsPredictedPositions) {
     const double t = Ts * k, x = w * t, oy = 4 - t;
     const double d = std::hypot(x - 8, oy);
     const double expect = (x - 8 > 1) ? 0.0 : D(repulsive_force_magnitude(o[0], S(d)));
-    EXPECT_NEAR(D(risk(k)), expect, 1e-5 * (1 + expect)) << k;
+    EXPECT_NEAR(D(risk(k)), expect, kRelTol * (1 + expect)) << k;
     nonzero += std::fabs(D(risk(k)));
   }
   EXPECT_GT(nonzero, 0.0);
