@@ -3,7 +3,7 @@
 //
 // A one-state disturbance observer on the cross-track error: each tick it predicts the
 // next e from the kinematics (midpoint heading error over the tick) and its estimate d_hat,
-// and corrects d_hat by the prediction error: d_hat += (Ts / tau) * innovation / Ts. With e
+// and corrects d_hat by the prediction error: d_hat += (Ts / tau) * (innovation / Ts). With e
 // measured, a constant d gives a first-order error decay (1 - Ts/tau)^k, stable for
 // 0 < Ts/tau < 2 (the gain is capped at 1). d_hat is bounded by max_drift_mps and by
 // max_speed_fraction * w (a current faster than the boat cannot be compensated by heading).
@@ -54,9 +54,9 @@ class CurrentEstimator {
     have_prediction_ = false;
   }
 
-  // Forgets only the pending prediction (the path changed: e is measured on a new leg) but
-  // keeps d_hat, which belongs to the water, not to the leg... projected on the old leg's
-  // normal, so a corner changes it; it re-converges within ~tau.
+  // Forgets only the pending prediction (the path changed, so e is now measured on another
+  // leg). d_hat is kept: it is the current's component across the old leg, a fair start on
+  // the new one; it re-converges within ~tau after a corner.
   void path_changed() noexcept { have_prediction_ = false; }
 
   // One tick with the measured e (m), heading error psi_bar (rad), yaw rate (rad/s) and
