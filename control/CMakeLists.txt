@@ -16,3 +16,8 @@ if(USV_SCALAR_FLOAT)
     target_compile_definitions(usv_control INTERFACE USV_SCALAR_FLOAT=1)
   endif()
 endif()
+
+# Host/board tools (usv-mpc); the Cortex-M4 probe is built by scripts/build-cortex-m4.sh.
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_subdirectory(tools)
+endif()

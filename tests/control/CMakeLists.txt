@@ -1,4 +1,42 @@
 # Tests of control/ (labels unit;control: the float preset runs label control).
+function(usv_control_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE usv_control GTest::gtest_main usv_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(USV_SCALAR_FLOAT)
+    # The references are long double: float -> long double promotions are intended there.
+    target_compile_options(${name} PRIVATE -Wno-double-promotion)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit;control")
+endfunction()
+
+usv_control_test(test_control_model test_model.cpp)
+usv_control_test(test_control_prediction test_prediction.cpp)
+usv_control_test(test_control_solver test_solver.cpp)
+usv_control_test(test_control_analysis test_analysis.cpp)
+usv_control_test(test_control_no_alloc test_no_alloc.cpp)
+target_link_libraries(test_control_no_alloc PRIVATE usv_test_alloc_counter)
+
+# usv-mpc (control/tools): a certified solve, --help, and bad input rejected.
+if(TARGET usv-mpc)
+  add_test(NAME usv_mpc_solve
+           COMMAND usv-mpc --Np 60 --Nc 10 --speed 2 --state 0,0.3,8,0 --rate-limit-degps 30
+                   --u-prev-deg 5 --risk 0.5)
+  set_tests_properties(usv_mpc_solve PROPERTIES LABELS "unit;control"
+                       PASS_REGULAR_EXPRESSION "\"certified\": true")
+  add_test(NAME usv_mpc_help COMMAND usv-mpc --help)
+  set_tests_properties(usv_mpc_help PROPERTIES LABELS "unit;control" PASS_REGULAR_EXPRESSION "--rate-limit-degps")
+  # Bad input: exit status exactly 2 with a message on stderr.
+  foreach(bad "--Np|7|--Nc|3|--state|0,0,0,0" "--state|0,0,1" "--speed|fast|--state|0,0,0,0"
+              "--K|-1|--state|0,0,0,0" "--bogus" "--state|0,0,0,0|--risk|1,2,x")
+    string(MAKE_C_IDENTIFIER "${bad}" id)
+    add_test(NAME usv_mpc_bad_${id}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:usv-mpc> "-DEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                     "-DARGS=${bad}" -DCODE=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+    set_tests_properties(usv_mpc_bad_${id} PROPERTIES LABELS "unit;control")
+  endforeach()
+endif()
+
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/guidance/CMakeLists.txt")
   add_subdirectory(guidance)
 endif()

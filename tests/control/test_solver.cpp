@@ -1,0 +1,278 @@
+// The constrained QP solver against independent references: the KKT conditions of a QP
+// rebuilt from simulated costs (long double), exhaustive active-set enumeration for a
+// small Nc, plain Hildreth, cold vs warm starts, the iteration cap and its fallback.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+
+#include "mpc_reference.hpp"
+#include "mpc_test_config.hpp"
+#include "usv/control/horizons.hpp"
+
+namespace usv::control {
+namespace {
+
+using testref::LD;
+using testref::MatL;
+using testref::VecL;
+
+template <int A, int B>
+struct Pair {
+  static constexpr int np = A, nc = B;
+};
+template <typename P>
+class Solver : public ::testing::Test {};
+using Pairs = ::testing::Types<Pair<10, 10>, Pair<20, 20>, Pair<60, 10>, Pair<80, 10>>;
+TYPED_TEST_SUITE(Solver, Pairs);
+
+// Float: the KKT point is reproduced to ~cond(H) * eps_float in the multipliers; the
+// stationarity residual relative to |f| stays below 1e-3 (see docs/control.md).
+const double kStatTol = testref::tol(1e-9, 2e-3);
+const double kPrimalTol = testref::tol(1e-10, 2e-5);
+
+TYPED_TEST(Solver, RandomStatesSatisfyIndependentKKT) {
+  constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
+  using M = Mpc<Np, Nc>;
+  auto mpc = std::make_unique<M>();
+  for (bool rate : {true, false}) {
+    const ModelParams mp = testcfg::model();
+    const MpcLimits lim = testcfg::limits(rate);
+    ASSERT_EQ(mpc->configure(mp, testcfg::weights(), lim), MpcStatus::kOk);
+    const testref::Problem pr =
+        testref::make_problem(mpc->discrete_model(), testcfg::weights(), lim,
+                              OutputSelection::kTrackOffset, mp.Ts_s, Np, Nc);
+    const MatL H = testref::hessian_from_costs(pr);
+    testref::StateSampler s(rate ? 21 : 22);
+    const int n_states = rate ? 500 : 150;  // x 4 pairs: 2600 states
+    int max_iter = 0, max_active = 0, many_active = 0, uncertified = 0;
+    long sum_iter = 0;
+    for (int t = 0; t < n_states; ++t) {
+      const double spread = (t % 4 == 0) ? 0.05 : 1.0;  // a quarter near the path
+      const MpcInput<Np> in = s.template sample<Np>(spread, lim.rudder_limit_rad, t % 2 == 0);
+      MpcSolution<Nc> sol;
+      ASSERT_EQ(mpc->solve(in, sol), SolveStatus::kOptimal) << "state " << t;
+      const VecL f = testref::linear_from_costs(pr, H, in.x0.template cast<LD>(),
+                                                in.risk.template cast<LD>(), in.drift_mps);
+      const testref::Constraints c = testref::constraints(pr, in.u_prev_rad);
+      const testref::KKT k =
+          testref::kkt(H, f, c, sol.U.template cast<LD>(),
+                       sol.multipliers.head(c.b.size()).template cast<LD>(), pr.umax);
+      EXPECT_LE(static_cast<double>(k.stationarity), kStatTol) << "state " << t;
+      EXPECT_LE(static_cast<double>(k.primal), kPrimalTol) << "state " << t;
+      EXPECT_LE(static_cast<double>(k.dual), 0.0) << "state " << t;
+      EXPECT_LE(static_cast<double>(k.complementarity), kStatTol) << "state " << t;
+      // The first move never leaves the amplitude bound nor the rate bound.
+      EXPECT_LE(std::abs(sol.u0_rad), lim.rudder_limit_rad);
+      if (rate) {
+        const Scalar up = std::clamp(in.u_prev_rad, -lim.rudder_limit_rad, lim.rudder_limit_rad);
+        EXPECT_LE(std::abs(sol.u0_rad - up),
+                  lim.rudder_rate_limit_radps * mp.Ts_s * Scalar(1 + 1e-6));
+      }
+      EXPECT_LE(sol.iterations, mpc->iteration_cap());
+      if (!sol.certified) ++uncertified;
+      max_iter = std::max(max_iter, sol.iterations);
+      sum_iter += sol.iterations;
+      max_active = std::max(max_active, sol.active_count);
+      if (sol.active_count >= Nc - 1) ++many_active;
+    }
+    if (!kScalarIsFloat) {
+      EXPECT_EQ(uncertified, 0);
+    }
+    EXPECT_GT(many_active, n_states / 10) << "the sample must exercise many active bounds";
+    std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << (rate ? " amp+rate" : " amp only")
+              << ": states " << n_states << ", iterations mean "
+              << static_cast<double>(sum_iter) / n_states << " max " << max_iter << " (cap "
+              << mpc->iteration_cap() << "), max active " << max_active << ", >= Nc-1 active in "
+              << many_active << ", uncertified " << uncertified << "\n";
+  }
+}
+
+TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
+  constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
+  using M = Mpc<Np, Nc>;
+  auto warm = std::make_unique<M>();
+  auto cold = std::make_unique<M>();
+  MpcSettings cs;
+  cs.warm_start = false;
+  ASSERT_EQ(warm->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true)),
+            MpcStatus::kOk);
+  ASSERT_EQ(cold->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true),
+                            OutputSelection::kTrackOffset, cs),
+            MpcStatus::kOk);
+  const auto seq = testcfg::closed_loop_inputs(*warm, 400);
+  warm->reset_warm_start();
+  long it_w = 0, it_c = 0;
+  int max_w = 0;
+  for (const auto& in : seq) {
+    MpcSolution<Nc> a, b;
+    ASSERT_EQ(warm->solve(in, a), SolveStatus::kOptimal);
+    ASSERT_EQ(cold->solve(in, b), SolveStatus::kOptimal);
+    EXPECT_LE((a.U - b.U).cwiseAbs().maxCoeff(), testref::tol(1e-9, 2e-5));
+    it_w += a.iterations;
+    it_c += b.iterations;
+    max_w = std::max(max_w, a.iterations);
+  }
+  EXPECT_LE(it_w, it_c);
+  std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << " closed loop 400 ticks: iterations warm "
+            << static_cast<double>(it_w) / 400 << " (max " << max_w << ") cold "
+            << static_cast<double>(it_c) / 400 << "\n";
+}
+
+// Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.
+TEST(SolverExhaustive, MatchesEnumerationForSmallNc) {
+  constexpr int Np = 16, Nc = 4;
+  auto mpc = std::make_unique<Mpc<Np, Nc>>();
+  const ModelParams mp = testcfg::model();
+  MpcLimits lim = testcfg::limits(true);
+  lim.rudder_rate_limit_radps = deg_to_rad(Scalar(60));
+  ASSERT_EQ(mpc->configure(mp, testcfg::weights(), lim), MpcStatus::kOk);
+  const testref::Problem pr = testref::make_problem(mpc->discrete_model(), testcfg::weights(), lim,
+                                                    OutputSelection::kTrackOffset, mp.Ts_s, Np, Nc);
+  const MatL H = testref::hessian_from_costs(pr);
+  testref::StateSampler s(31);
+  int with_active = 0;
+  for (int t = 0; t < 60; ++t) {
+    const MpcInput<Np> in = s.sample<Np>(t % 3 == 0 ? 0.1 : 1.0, lim.rudder_limit_rad, true);
+    MpcSolution<Nc> sol;
+    ASSERT_EQ(mpc->solve(in, sol), SolveStatus::kOptimal);
+    const VecL f =
+        testref::linear_from_costs(pr, H, in.x0.cast<LD>(), in.risk.cast<LD>(), in.drift_mps);
+    VecL Uref;
+    ASSERT_TRUE(testref::enumerate_qp(H, f, testref::constraints(pr, in.u_prev_rad), Uref));
+    EXPECT_LE(static_cast<double>((sol.U.cast<LD>() - Uref).cwiseAbs().maxCoeff()),
+              testref::tol(1e-9, 1e-4))
+        << "state " << t;
+    if (sol.active_count > 0) ++with_active;
+  }
+  EXPECT_GT(with_active, 30);
+}
+
+TEST(SolverFallback, CapHitGivesAFeasibleReportedCommand) {
+  auto mpc = std::make_unique<Mpc<60, 10>>();
+  MpcSettings st;
+  st.max_iterations = 2;
+  st.warm_start = false;
+  const MpcLimits lim = testcfg::limits(true);
+  ASSERT_EQ(
+      mpc->configure(testcfg::model(), testcfg::weights(), lim, OutputSelection::kTrackOffset, st),
+      MpcStatus::kOk);
+  testref::StateSampler s(41);
+  int fallbacks = 0;
+  for (int t = 0; t < 200; ++t) {
+    const MpcInput<60> in = s.sample<60>(1.0, lim.rudder_limit_rad, true);
+    MpcSolution<10> sol;
+    const SolveStatus ss = mpc->solve(in, sol);
+    EXPECT_TRUE(std::isfinite(sol.u0_rad));
+    EXPECT_LE(std::abs(sol.u0_rad), lim.rudder_limit_rad);
+    EXPECT_LE(std::abs(sol.u0_rad - in.u_prev_rad),
+              lim.rudder_rate_limit_radps * Scalar(0.08) * Scalar(1 + 1e-6));
+    EXPECT_LE(sol.primal_violation, Scalar(1e-6));
+    if (ss == SolveStatus::kIterationCapFallback) {
+      ++fallbacks;
+      EXPECT_TRUE(sol.fallback);
+      EXPECT_FALSE(sol.certified);
+      EXPECT_EQ(sol.iterations, 2);
+    } else {
+      EXPECT_EQ(ss, SolveStatus::kOptimal);
+    }
+  }
+  EXPECT_GT(fallbacks, 100);
+  EXPECT_EQ(mpc->diagnostics().cap_fallbacks, static_cast<std::uint32_t>(fallbacks));
+}
+
+TEST(SolverInput, NonFiniteInputHoldsThePreviousRudder) {
+  auto mpc = std::make_unique<Mpc<10, 10>>();
+  const MpcLimits lim = testcfg::limits(true);
+  ASSERT_EQ(mpc->configure(testcfg::model(), testcfg::weights(), lim), MpcStatus::kOk);
+  MpcInput<10> in;
+  in.x0(2) = std::numeric_limits<Scalar>::quiet_NaN();
+  in.u_prev_rad = Scalar(0.9);  // beyond the bound: held value is clamped
+  MpcSolution<10> sol;
+  EXPECT_EQ(mpc->solve(in, sol), SolveStatus::kInvalidInput);
+  EXPECT_TRUE(sol.fallback);
+  EXPECT_EQ(sol.u0_rad, lim.rudder_limit_rad);
+  in.x0(2) = 0;
+  in.risk(3) = std::numeric_limits<Scalar>::infinity();
+  EXPECT_EQ(mpc->solve(in, sol), SolveStatus::kInvalidInput);
+  in.risk(3) = 0;
+  in.u_prev_rad = std::numeric_limits<Scalar>::quiet_NaN();
+  EXPECT_EQ(mpc->solve(in, sol), SolveStatus::kInvalidInput);
+  EXPECT_EQ(sol.u0_rad, 0);
+  EXPECT_EQ(mpc->diagnostics().invalid_inputs, 3u);
+  // u_prev outside the bound with valid states: clamped, reported, still optimal.
+  in.u_prev_rad = Scalar(1.0);
+  in.x0 << 0, 0, -10, 0;
+  EXPECT_EQ(mpc->solve(in, sol), SolveStatus::kOptimal);
+  EXPECT_TRUE(sol.u_prev_clamped);
+  EXPECT_LE(std::abs(sol.u0_rad), lim.rudder_limit_rad);
+}
+
+// Plain Hildreth, the paper's method: converges on the well-conditioned amplitude-only
+// problem but needs many sweeps, and does not converge in the cap on the long-horizon
+// problem with rate bounds; then it reports a fallback instead of hiding it.
+TEST(SolverHildreth, ReferenceMethodAgreesWhereItConvergesAndReportsWhereItDoesNot) {
+  auto das = std::make_unique<Mpc<10, 10>>();
+  auto hil = std::make_unique<Mpc<10, 10>>();
+  MpcSettings hs;
+  hs.method = SolverMethod::kHildreth;
+  hs.hildreth_max_sweeps = 20000;
+  hs.warm_start = false;
+  const MpcLimits lim = testcfg::limits(false);
+  ASSERT_EQ(das->configure(testcfg::model(), testcfg::weights(), lim), MpcStatus::kOk);
+  ASSERT_EQ(
+      hil->configure(testcfg::model(), testcfg::weights(), lim, OutputSelection::kTrackOffset, hs),
+      MpcStatus::kOk);
+  testref::StateSampler s(51);
+  int converged = 0, max_sweeps = 0, max_das = 0;
+  long sum_sweeps = 0;
+  for (int t = 0; t < 20; ++t) {
+    const MpcInput<10> in = s.sample<10>(1.0, lim.rudder_limit_rad, false);
+    MpcSolution<10> a, b;
+    ASSERT_EQ(das->solve(in, a), SolveStatus::kOptimal);
+    const SolveStatus sb = hil->solve(in, b);
+    max_das = std::max(max_das, a.iterations);
+    if (sb == SolveStatus::kOptimal) {
+      ++converged;
+      sum_sweeps += b.iterations;
+      max_sweeps = std::max(max_sweeps, b.iterations);
+      EXPECT_LE((a.U - b.U).cwiseAbs().maxCoeff(), testref::tol(1e-6, 1e-3));
+    } else {
+      EXPECT_TRUE(b.fallback);
+    }
+  }
+  EXPECT_GT(converged, 0);
+  std::cout << "[ figures ] Hildreth Np=Nc=10 amplitude only: converged " << converged
+            << "/20, sweeps mean " << (converged ? sum_sweeps / converged : 0) << " max "
+            << max_sweeps << "; dual active set max " << max_das << " changes\n";
+
+  auto das60 = std::make_unique<Mpc<60, 10>>();
+  auto hil60 = std::make_unique<Mpc<60, 10>>();
+  hs.hildreth_max_sweeps = 2000;
+  ASSERT_EQ(das60->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true)),
+            MpcStatus::kOk);
+  ASSERT_EQ(hil60->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true),
+                             OutputSelection::kTrackOffset, hs),
+            MpcStatus::kOk);
+  int hil_fail = 0;
+  for (int t = 0; t < 8; ++t) {
+    const MpcInput<60> in = s.sample<60>(1.0, testcfg::limits(true).rudder_limit_rad, true);
+    MpcSolution<10> a, b;
+    ASSERT_EQ(das60->solve(in, a), SolveStatus::kOptimal);
+    EXPECT_TRUE(a.certified || kScalarIsFloat);
+    if (hil60->solve(in, b) != SolveStatus::kOptimal) {
+      ++hil_fail;
+      EXPECT_TRUE(b.fallback);
+      EXPECT_LE(std::abs(b.u0_rad), testcfg::limits(true).rudder_limit_rad);
+    } else if (!b.certified) {
+      ++hil_fail;  // stalled: "converged" by step size but not a KKT point
+    }
+  }
+  std::cout << "[ figures ] Hildreth Np=60 Nc=10 amp+rate, 2000 sweeps: not certified on "
+            << hil_fail << "/8 states\n";
+  EXPECT_GT(hil_fail, 4);
+}
+
+}  // namespace
+}  // namespace usv::control
