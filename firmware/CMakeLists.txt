@@ -28,7 +28,6 @@ endforeach()
 if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/autopilot.cpp")
   set(USV_FW_DEPS_OK OFF)
 endif()
-set(USV_FW_AVAILABLE ${USV_FW_DEPS_OK} CACHE INTERNAL "usv_firmware target exists")
 
 if(USV_FW_DEPS_OK)
   file(GLOB USV_FIRMWARE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
