@@ -16,7 +16,7 @@ OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 for pair in "10 10" "20 20" "60 10" "80 10"; do
   set -- $pair
-  valgrind --tool=callgrind --callgrind-out-file="$OUT/cg.$1.$2" --toggle-collect='*Mpc*solve*' \
+  valgrind --tool=callgrind --callgrind-out-file="$OUT/cg.$1.$2" --toggle-collect='usv::control::Mpc<*>::solve(*' \
     "$EXE" --Np "$1" --Nc "$2" --state 0.2,0.8,12,1 --rate-limit-degps 30 --u-prev-deg 10 \
     --risk 0.5 >/dev/null 2>"$OUT/log.$1.$2" || { cat "$OUT/log.$1.$2"; exit 1; }
   ir=$(callgrind_annotate "$OUT/cg.$1.$2" 2>/dev/null | awk '/PROGRAM TOTALS/{gsub(",","",$1); print $1}')
