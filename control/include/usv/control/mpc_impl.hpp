@@ -161,9 +161,17 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
     for (int a = 0; a < Nc; ++a) s += Hinv_(0, a) * Phi_(r, a);
     gain_row_(r) = Scalar(2) * s * qdiag_(r);
   }
-  gain_x_.noalias() = Hinv_.row(0) * Sx_;
-  gain_p_.noalias() = Hinv_.row(0) * Sp_;
-  gain_d_ = Hinv_.row(0).dot(Sd_);
+  // Plain loops: Eigen's row-vector GEMV trips a GCC 12 -Waggressive-loop-optimizations
+  // false positive in float Release builds.
+  gain_x_.setZero();
+  gain_p_.setZero();
+  gain_d_ = Scalar(0);
+  for (int a = 0; a < Nc; ++a) {
+    const Scalar h = Hinv_(0, a);
+    for (int c = 0; c < kNx; ++c) gain_x_(c) += h * Sx_(a, c);
+    for (int c = 0; c < Np; ++c) gain_p_(c) += h * Sp_(a, c);
+    gain_d_ += h * Sd_(a);
+  }
 
   // Hildreth's dual matrix over all constraints.
   for (int i = 0; i < kM; ++i) {
