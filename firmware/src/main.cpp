@@ -18,6 +18,7 @@
 #include "usv/fw/platform.hpp"
 #include "usv/fw/replay.hpp"
 #include "usv/fw/runners.hpp"
+#include "usv/hal/loopback_bus.hpp"
 #include "usv/hal/posix_clock.hpp"
 #include "usv/hal/socketcan_bus.hpp"
 
@@ -79,6 +80,25 @@ int run(int argc, char** argv) {
                  rr.ticks_from_log ? "times of the logged 127245" : "80 ms grid",
                  static_cast<unsigned long long>(rr.frames_sent), opts.out_dir,
                  static_cast<unsigned long long>(rr.bad_lines));
+    return 0;
+  }
+
+  if (opts.mode == fw::RunMode::kCheck) {
+    // Same construction and start-up check as a real run, on an in-process bus that no
+    // other node listens to: nothing reaches a real CAN interface.
+    hal::PosixMonotonicClock check_clock;
+    hal::LoopbackNetwork net(check_clock);
+    hal::LoopbackBus check_bus(net, 16);
+    fw::Autopilot check_ap(*board, *mission, check_bus, log, fw::TimestampPolicy::kReceiveTime);
+    char check_why[256] = {};
+    if (check_ap.init(check_why, sizeof check_why) != fw::AutopilotStatus::kOk) {
+      std::fprintf(stderr, "usv-autopilot: check failed: %s\n", check_why);
+      return 1;
+    }
+    std::fprintf(stderr,
+                 "usv-autopilot: check passed: %s and %s are valid, controller built, "
+                 "closed loop stable\n",
+                 opts.board_path, opts.mission_path);
     return 0;
   }
 

@@ -30,6 +30,8 @@ const char* cli_usage() noexcept {
          "  --out DIR         (with --replay) write DIR/commands.log (candump -L of every\n"
          "                    frame the autopilot would have sent) and DIR/ticks.csv\n"
          "  --csv FILE        per-tick CSV for tuning (real-time and lock-step runs)\n"
+         "  --check           validate both files, build the controller and run the\n"
+         "                    start-up stability check, then exit; opens no CAN interface\n"
          "  --help            this text\n"
          "  --version         print the version\n"
          "\n"
@@ -44,17 +46,24 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
   opts = CliOptions{};
   if (error != nullptr && error_len > 0) error[0] = '\0';
   static const option kLong[] = {
-      {"board", required_argument, nullptr, 'b'},  {"mission", required_argument, nullptr, 'm'},
-      {"can", required_argument, nullptr, 'c'},    {"lockstep", no_argument, nullptr, 'l'},
-      {"replay", required_argument, nullptr, 'r'}, {"out", required_argument, nullptr, 'o'},
-      {"csv", required_argument, nullptr, 'x'},    {"help", no_argument, nullptr, 'h'},
-      {"version", no_argument, nullptr, 'V'},      {nullptr, 0, nullptr, 0},
+      {"board", required_argument, nullptr, 'b'},
+      {"mission", required_argument, nullptr, 'm'},
+      {"can", required_argument, nullptr, 'c'},
+      {"lockstep", no_argument, nullptr, 'l'},
+      {"replay", required_argument, nullptr, 'r'},
+      {"out", required_argument, nullptr, 'o'},
+      {"csv", required_argument, nullptr, 'x'},
+      {"help", no_argument, nullptr, 'h'},
+      {"version", no_argument, nullptr, 'V'},
+      {"check", no_argument, nullptr, 'k'},
+      {nullptr, 0, nullptr, 0},
   };
   optind = 0;  // full re-initialisation of getopt (glibc): parse_cli may be called again
   opterr = 0;  // we print our own messages
   bool help = false;
   bool version = false;
   bool lockstep = false;
+  bool check = false;
   for (;;) {
     int index = 0;
     const int c = getopt_long(argc, argv, ":", kLong, &index);
@@ -86,6 +95,9 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
         break;
       case 'V':
         version = true;
+        break;
+      case 'k':
+        check = true;
         break;
       case ':':
         set_error(error, error_len, "option %s needs a value", argv[optind - 1]);
@@ -121,7 +133,13 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
     set_error(error, error_len, "%s", "--out is only used with --replay");
     return CliStatus::kError;
   }
-  if (opts.replay_path != nullptr) {
+  if (check && (lockstep || opts.replay_path != nullptr)) {
+    set_error(error, error_len, "%s", "--check excludes --lockstep and --replay");
+    return CliStatus::kError;
+  }
+  if (check) {
+    opts.mode = RunMode::kCheck;
+  } else if (opts.replay_path != nullptr) {
     opts.mode = RunMode::kReplay;
   } else if (lockstep) {
     opts.mode = RunMode::kLockstep;

@@ -69,6 +69,16 @@ TEST(Cli, AllOptions) {
   EXPECT_EQ(o.can_iface, nullptr);  // not carried over from the previous parse
 }
 
+TEST(Cli, CheckModeExcludesRunModes) {
+  CliOptions o;
+  std::string err;
+  ASSERT_EQ(parse({"--board", "b", "--mission", "m", "--check"}, o, err), CliStatus::kRun);
+  EXPECT_EQ(o.mode, RunMode::kCheck);
+  EXPECT_EQ(parse({"--board", "b", "--mission", "m", "--check", "--lockstep"}, o, err),
+            CliStatus::kError);
+  EXPECT_NE(err.find("--check"), std::string::npos);
+}
+
 TEST(Cli, HelpAndVersion) {
   CliOptions o;
   std::string err;

@@ -9,7 +9,7 @@
 
 namespace usv::fw {
 
-enum class RunMode : std::uint8_t { kRealTime, kLockstep, kReplay };
+enum class RunMode : std::uint8_t { kRealTime, kLockstep, kReplay, kCheck };
 
 struct CliOptions {
   const char* board_path = nullptr;    // required
