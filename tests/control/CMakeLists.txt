@@ -3,9 +3,13 @@ function(usv_control_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE usv_control GTest::gtest_main usv_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # GCC 12 -O2 reports Eigen-internal null dereferences in the dynamic-size long double
+  # references (false positives inside Eigen's packet math); control/ itself keeps them.
+  set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -Wno-null-dereference)
   if(USV_SCALAR_FLOAT)
     # The references are long double: float -> long double promotions are intended there.
-    target_compile_options(${name} PRIVATE -Wno-double-promotion)
+    # (a source property: it comes after usv_warnings' -Wdouble-promotion on the line)
+    set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -Wno-double-promotion)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit;control")
 endfunction()
