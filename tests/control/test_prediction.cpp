@@ -156,11 +156,12 @@ TYPED_TEST(Prediction, ExplicitGainZeroesTheCostGradient) {
       const LD Jm = testref::cost(pr, x0, dn, P, in.drift_mps);
       gmax = std::max(gmax, std::abs((Jp - Jm) / (2 * h)));
       gscale = std::max(gscale, (Jp - J0) / (h * h));  // curvature scale ~ H_ii / 2
-      EXPECT_GT(Jp, J0 - 1e-9L * std::abs(J0));
-      EXPECT_GT(Jm, J0 - 1e-9L * std::abs(J0));
+      EXPECT_GT(Jp, J0 - static_cast<LD>(testref::tol(1e-9, 1e-5)) * std::abs(J0));
+      EXPECT_GT(Jm, J0 - static_cast<LD>(testref::tol(1e-9, 1e-5)) * std::abs(J0));
     }
     // |grad| relative to the curvature times a typical move (0.1 rad).
-    EXPECT_LE(static_cast<double>(gmax / (gscale * 0.1L + 1)), testref::tol(1e-9, 2e-3));
+    // Float: the optimum itself is only float-accurate (cond(H) ~ 1e5).
+    EXPECT_LE(static_cast<double>(gmax / (gscale * 0.1L + 1)), testref::tol(1e-9, 2e-2));
   }
 }
 
