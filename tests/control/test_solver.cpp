@@ -33,7 +33,7 @@ TYPED_TEST_SUITE(Solver, Pairs);
 // (60-step float products): stationarity against the exact QP is only ~0.15 relative there.
 // This is where float is not enough (docs/control.md).
 const double kStatTol = testref::tol(1e-9, 2e-3);
-constexpr double stat_tol(int np) { return kScalarIsFloat && np > 20 ? 0.3 : kStatTol; }
+double stat_tol(int np) { return kScalarIsFloat && np > 20 ? 0.3 : kStatTol; }
 const double kPrimalTol = testref::tol(1e-10, 2e-5);
 
 TYPED_TEST(Solver, RandomStatesSatisfyIndependentKKT) {
