@@ -1,5 +1,6 @@
 // Model validation and discretisation (see model.hpp).
 #include "usv/control/model.hpp"
+#include "usv/control/tuning_defaults.hpp"
 
 #include <cmath>
 
@@ -122,9 +123,9 @@ ModelParams sl20y_default_model() noexcept {
   p.K = Scalar(0.6463);
   p.T_s = Scalar(1.0674);
   p.speed_mps = Scalar(2.0);
-  p.xi_per_s = Scalar(0.1);
-  p.risk_gain = Scalar(5.0);
-  p.Ts_s = Scalar(0.08);
+  p.xi_per_s = Scalar(tuning::kXi_per_s);
+  p.risk_gain = Scalar(tuning::kRiskGain);
+  p.Ts_s = Scalar(tuning::kTs_s);
   p.discretisation = Discretisation::kZeroOrderHold;
   return p;
 }

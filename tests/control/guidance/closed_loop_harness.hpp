@@ -9,6 +9,7 @@
 
 #include "usv/control/angles.hpp"
 #include "usv/control/track_controller.hpp"
+#include "usv/control/tuning_defaults.hpp"
 
 namespace usv::control::test {
 
@@ -117,11 +118,12 @@ inline TrackControllerConfig default_config(double speed_mps) {
   c.model.K = Scalar(0.6463);
   c.model.T_s = Scalar(1.0674);
   c.model.speed_mps = static_cast<Scalar>(speed_mps);
-  c.model.xi_per_s = Scalar(0.15);
-  c.model.risk_gain = Scalar(20.0);
+  c.model.xi_per_s = Scalar(tuning::kXi_per_s);
+  c.model.risk_gain = Scalar(tuning::kRiskGain);
   c.model.Ts_s = Scalar(0.08);
   c.model.discretisation = Discretisation::kZeroOrderHold;
-  c.weights = MpcWeights{Scalar(1.0), Scalar(10.0), Scalar(1.0), Scalar(5.0), Scalar(1.0)};
+  c.weights = MpcWeights{Scalar(tuning::kQr), Scalar(tuning::kQpsi), Scalar(tuning::kQe),
+                         Scalar(tuning::kR), Scalar(tuning::kH)};
   c.limits = MpcLimits{static_cast<Scalar>(deg2rad(30.0)), static_cast<Scalar>(deg2rad(40.0))};
   c.risk.clearance_margin_m = Scalar(3.0);
   return c;

@@ -91,15 +91,16 @@ TEST(MissionConfig, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(c.Np, 60);
   EXPECT_EQ(c.Nc, 10);
   EXPECT_EQ(c.Ts_s, 0.08);
-  EXPECT_EQ(c.q_r, 200.0);
-  EXPECT_EQ(c.q_psi, 200.0);
-  EXPECT_EQ(c.q_e, 200.0);
-  EXPECT_EQ(c.R, 1.0);
+  // The tuned defaults the closed-loop evidence was measured with (tuning_defaults.hpp).
+  EXPECT_EQ(c.q_r, 1.0);
+  EXPECT_EQ(c.q_psi, 10.0);
+  EXPECT_EQ(c.q_e, 1.0);
+  EXPECT_EQ(c.R, 5.0);
   EXPECT_EQ(c.H, 1.0);
+  EXPECT_EQ(c.risk_gain, 20.0);
+  EXPECT_EQ(c.xi_per_s, 0.15);
   EXPECT_FALSE(c.K_per_s.has_value());  // = the board's vessel K
   EXPECT_FALSE(c.T_s.has_value());
-  EXPECT_EQ(c.risk_gain, 5.0);
-  EXPECT_EQ(c.xi_per_s, 0.1);
   EXPECT_EQ(c.discretisation, Discretisation::kZoh);
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "usv/control/tuning_defaults.hpp"
 #include "usv/fw/config_error.hpp"
 #include "usv/fw/fixed_string.hpp"
 
@@ -52,17 +53,18 @@ enum class Discretisation : std::uint8_t {
 struct ControllerConfig {
   int Np = 60;         // prediction horizon (steps); (Np, Nc) must be a compiled pair
   int Nc = 10;         // control horizon (steps), Nc <= Np
-  double Ts_s = 0.08;  // must equal the firmware tick
-  double q_r = 200.0;  // Q = [q_r, q_psi, q_e]: weights on r, psi_bar, e - U_sum
-  double q_psi = 200.0;
-  double q_e = 200.0;
-  double R = 1.0;  // rudder move weight
-  double H = 1.0;  // risk weight (changes J, never the optimal U: paper-notes)
+  double Ts_s = control::tuning::kTs_s;  // must equal the firmware tick
+  // Q = [q_r, q_psi, q_e]: weights on r, psi_bar, e - U_sum (control/.../tuning_defaults.hpp)
+  double q_r = control::tuning::kQr;
+  double q_psi = control::tuning::kQpsi;
+  double q_e = control::tuning::kQe;
+  double R = control::tuning::kR;  // rudder move weight
+  double H = control::tuning::kH;  // risk weight (changes J, never the optimal U: paper-notes)
   // The model the controller believes; unset = the board's vessel K and T.
   std::optional<double> K_per_s;
   std::optional<double> T_s;
-  double risk_gain = 5.0;  // k_r: lateral repulsion -> U_sum rate
-  double xi_per_s = 0.1;   // decay rate of the risk state U_sum back to the path
+  double risk_gain = 20.0;  // k_r: lateral repulsion -> U_sum rate
+  double xi_per_s = 0.15;  // decay rate of the risk state U_sum back to the path
   Discretisation discretisation = Discretisation::kZoh;
 };
 

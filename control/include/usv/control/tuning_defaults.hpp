@@ -1,0 +1,21 @@
+#pragma once
+// The controller's default tuning: ONE definition, used by the firmware's mission defaults
+// (firmware/config), the control-level closed-loop tests (tests/control/guidance) and the
+// simulator's scenarios that leave [controller] out. These are the values the closed-loop
+// evidence in docs/guidance-and-risk.md (section 6) was measured with: scenarios 1-3 at 1, 2
+// and 4 m/s, on-path obstacle, crossing vessel and cross current all pass at Np/Nc = 60/10
+// with at most 16 % rudder saturation and a few rudder reversals a minute. The paper's own
+// weights (Q = 100 or 200 I, R = 0.05 or 1) saturate the rudder 86-98 % of the time at
+// short horizons; see docs/scenarios.md for the as-published runs.
+namespace usv::control::tuning {
+
+inline constexpr double kQr = 1.0;            // weight on yaw rate r, per step
+inline constexpr double kQpsi = 10.0;         // weight on heading error psi_bar, per step
+inline constexpr double kQe = 1.0;            // weight on e - U_sum (m), per step
+inline constexpr double kR = 5.0;             // weight on each rudder move (rad^2)
+inline constexpr double kH = 1.0;             // risk weight: changes J, never the optimal U
+inline constexpr double kRiskGain = 20.0;     // k_r: lateral repulsion -> U_sum rate
+inline constexpr double kXi_per_s = 0.15;     // decay of U_sum back to the path
+inline constexpr double kTs_s = 0.08;         // the firmware tick
+
+}  // namespace usv::control::tuning
