@@ -283,7 +283,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
         return reject(), false;
       }
       sog_mps_ = *m.sog_mps;
-      if (m.cog_rad) cog_rad_ = *m.cog_rad;
+      cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
       if (policy_ == TimestampPolicy::kTickTime)
         pending_fresh_ |= kPendSpeed;
       else
@@ -438,9 +438,14 @@ void Autopilot::update_freshness(std::uint64_t now_us) noexcept {
   const double dt_s = have_last_tick_ && now_us > last_tick_us_
                           ? static_cast<double>(now_us - last_tick_us_) * 1e-6
                           : 0.0;
-  const double speed = speed_.fresh(now_us, b.speed_timeout_us) ? sog_mps_ : b.nominal_speed_mps;
-  const double ve = speed * std::sin(heading_rad_);
-  const double vn = speed * std::cos(heading_rad_);
+  const bool sog_ok = speed_.fresh(now_us, b.speed_timeout_us);
+  const double speed = sog_ok ? sog_mps_ : b.nominal_speed_mps;
+  // SOG is over the ground: carried along the COG (the crab angle of a cross current
+  // included), the heading only when no usable COG is at hand.
+  const double course =
+      sog_ok && std::isfinite(cog_rad_) && sog_mps_ >= 0.5 ? cog_rad_ : heading_rad_;
+  const double ve = speed * std::sin(course);
+  const double vn = speed * std::cos(course);
   if (fix_seq_ != used_fix_seq_) {
     used_fix_seq_ = fix_seq_;
     const double age_s = now_us > position_.last_us()
@@ -526,8 +531,16 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     SteerInput& in = steer_in_;
     in.x_m = est_x_m_;
     in.y_m = est_y_m_;
-    in.heading_rad = heading_rad_;
-    in.yaw_rate_radps = rate_radps_;
+    // Heading and yaw rate carried forward from their receive time to now, as the position
+    // is (sampled at 10 Hz against the 12.5 Hz tick they are 0-100 ms old): the heading on
+    // the yaw rate, the yaw rate on the Nomoto model with the last command.
+    const double heading_age_s =
+        now_us > heading_.last_us() ? static_cast<double>(now_us - heading_.last_us()) * 1e-6 : 0.0;
+    const double rate_age_s =
+        now_us > rate_.last_us() ? static_cast<double>(now_us - rate_.last_us()) * 1e-6 : 0.0;
+    in.heading_rad = control::wrap_two_pi(heading_rad_ + rate_radps_ * heading_age_s);
+    in.yaw_rate_radps =
+        rate_radps_ + (b.vessel_K_per_s * last_cmd_rad_ - rate_radps_) / b.vessel_T_s * rate_age_s;
     double v = rec_.speed_mps;
     if (v < kMinControlSpeed_mps) v = kMinControlSpeed_mps;
     if (v > kMaxControlSpeed_mps) v = kMaxControlSpeed_mps;

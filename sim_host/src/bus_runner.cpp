@@ -29,8 +29,13 @@ namespace {
 
 constexpr std::uint64_t kTickUs = 80000;
 // Sensor rates (docs/scenarios.md): what a small boat's AHRS, GNSS and rudder sensor send.
-constexpr std::uint64_t kHeadingPeriodUs = 100000;   // 127250 + 127251, 10 Hz
-constexpr std::uint64_t kPositionPeriodUs = 100000;  // 129025, 10 Hz
+// Heading, rate and position are aligned with the 80 ms tick: the lock-step firmware stamps
+// frames with the tick's time (simulated time is not the kernel's), so a sample that is
+// older than its stamp would be an unmodelled delay of 0-100 ms that beats against the tick
+// and shakes the rudder. On the boat the firmware carries each sample forward by its real
+// age from the receive timestamp instead (firmware/src/autopilot.cpp).
+constexpr std::uint64_t kHeadingPeriodUs = 40000;    // 127250 + 127251, 25 Hz
+constexpr std::uint64_t kPositionPeriodUs = 80000;   // 129025, 12.5 Hz
 constexpr std::uint64_t kCogSogPeriodUs = 250000;    // 129026, 4 Hz
 constexpr std::uint64_t kRudderPeriodUs = 100000;    // 127245 feedback, 10 Hz
 constexpr std::uint64_t kObstaclePeriodUs = 200000;  // 65400 (+65401), 5 Hz

@@ -42,6 +42,12 @@ struct Rig {
     }
     mission->controller.Np = np;
     mission->controller.Nc = nc;
+    if (np == 10) {
+      // The paper's horizons with the paper's scenario-2 weights: the project's default
+      // tuning is not closed-loop stable at 10/10 above ~4 m/s, and start-up refuses it.
+      mission->controller.q_r = mission->controller.q_psi = mission->controller.q_e = 200.0;
+      mission->controller.R = 1.0;
+    }
     // Obstacles staggered along both sides of the route ahead, all inside their influence
     // distance over the horizon (the expensive case for the risk sequence).
     // Total = mission obstacles + the 2 detections the perception node sends every tick.

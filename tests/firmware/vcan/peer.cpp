@@ -374,6 +374,9 @@ int main(int argc, char** argv) {
   // --- flood -----------------------------------------------------------------------
   peer.run_for(500000);
   peer.obs.clear_rudder();
+  // Overruns before the flood (e.g. the gain rebuild when steering engages, slow under
+  // QEMU's software CPU) are reported too, but are not what this phase tests.
+  const unsigned overruns_before_flood = peer.obs.last_status.overrun_count;
   peer.junk_per_s = 5000;
   t0 = peer.now();
   peer.run_for(4000000);
@@ -386,8 +389,9 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(peer.junk_total));
   CHECK((peer.obs.last_status.fault_flags & n2k::fault::kHeadingStale) == 0,
         "flood: valid heading lost in the flood");
-  CHECK(peer.obs.last_status.overrun_count == 0, "flood: %u overruns reported",
-        peer.obs.last_status.overrun_count);
+  CHECK(peer.obs.last_status.overrun_count == overruns_before_flood,
+        "flood: %u overruns during the flood",
+        peer.obs.last_status.overrun_count - overruns_before_flood);
 
   // --- linkdown --------------------------------------------------------------------
   CHECK(std::system("ip link set vcan0 down") == 0, "linkdown: ip link set down failed");
