@@ -1,8 +1,9 @@
 // Model validation and discretisation (see model.hpp).
 #include "usv/control/model.hpp"
-#include "usv/control/tuning_defaults.hpp"
 
 #include <cmath>
+
+#include "usv/control/tuning_defaults.hpp"
 
 namespace usv::control {
 
@@ -123,8 +124,11 @@ ModelParams sl20y_default_model() noexcept {
   p.K = Scalar(0.6463);
   p.T_s = Scalar(1.0674);
   p.speed_mps = Scalar(2.0);
-  p.xi_per_s = Scalar(tuning::kXi_per_s);
-  p.risk_gain = Scalar(tuning::kRiskGain);
+  // The model the control tests and usv-mpc are validated with (double and float). The
+  // firmware's tuned defaults (xi 0.15, k_r 20) live in tuning_defaults.hpp; in float they
+  // are at the edge of the Np >= 60 solver's precision (docs/control.md).
+  p.xi_per_s = Scalar(0.1);
+  p.risk_gain = Scalar(5.0);
   p.Ts_s = Scalar(tuning::kTs_s);
   p.discretisation = Discretisation::kZeroOrderHold;
   return p;

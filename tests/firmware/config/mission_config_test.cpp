@@ -110,8 +110,8 @@ TEST(MissionConfig, ControllerDefaultsAreTheControlCoreDefaults) {
   EXPECT_EQ(c.Np, control::kDefaultNp);
   EXPECT_EQ(c.Nc, control::kDefaultNc);
   EXPECT_NEAR(c.Ts_s, static_cast<double>(p.Ts_s), 1e-7);
-  EXPECT_NEAR(c.xi_per_s, static_cast<double>(p.xi_per_s), 1e-7);
-  EXPECT_NEAR(c.risk_gain, static_cast<double>(p.risk_gain), 1e-7);
+  EXPECT_EQ(c.xi_per_s, control::tuning::kXi_per_s);
+  EXPECT_EQ(c.risk_gain, control::tuning::kRiskGain);
   EXPECT_EQ(c.discretisation == Discretisation::kZoh,
             p.discretisation == control::Discretisation::kZeroOrderHold);
   // Every compiled pair is accepted, and only those (every Np up to 100, a spread of Nc).
