@@ -5,7 +5,8 @@ add_executable(usv_hal_unit_tests
   clock_test.cpp
   loopback_test.cpp
   loopback_contract_test.cpp
-  socketcan_open_test.cpp)
+  socketcan_open_test.cpp
+  can_bitrate_test.cpp)
 target_link_libraries(usv_hal_unit_tests PRIVATE
   usv_hal usv_hal_socketcan usv_test_alloc_counter GTest::gtest_main Threads::Threads
   usv_warnings)
@@ -14,7 +15,8 @@ gtest_discover_tests(usv_hal_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT
 # The real-vcan suite needs a kernel with vcan (natively or in the QEMU guest that
 # scripts/vcan-run boots); the cross build cannot run x86 QEMU guests of its binaries.
 if(NOT CMAKE_CROSSCOMPILING)
-  add_executable(usv_hal_vcan_tests socketcan_contract_test.cpp socketcan_test.cpp)
+  add_executable(usv_hal_vcan_tests socketcan_contract_test.cpp socketcan_test.cpp
+    can_bitrate_vcan_test.cpp)
   target_link_libraries(usv_hal_vcan_tests PRIVATE
     usv_hal usv_hal_socketcan usv_test_alloc_counter GTest::gtest_main usv_warnings)
   add_test(NAME hal.socketcan.vcan COMMAND ${USV_VCAN_RUN} -- $<TARGET_FILE:usv_hal_vcan_tests>)
