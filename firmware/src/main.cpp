@@ -4,7 +4,9 @@
 //
 // Exit status: 0 after SIGINT/SIGTERM (rudder centred, last status sent) or a finished
 // replay; 1 for an invalid board/mission file, a controller that fails its start-up
-// stability check, or a CAN interface that cannot be opened; 2 for a bad command line.
+// stability check, a CAN interface whose bit rate differs from the board file's
+// can.bitrate or that is not a CAN interface, or one that cannot be opened; 2 for a bad
+// command line.
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -29,6 +31,65 @@
 namespace {
 
 using namespace usv;
+
+// The board file's can.bitrate against the kernel's bit timing of iface, before the
+// socket is opened (so before any frame is sent). A real controller at another bit rate
+// would disturb every node on the bus: refuse. A virtual bus has no bit rate, and a query
+// that fails (or a driver that reports none) is no reason to leave the boat unsteered:
+// one warning, go on. A missing interface is left to SocketCanBus::open, which reports
+// it as before; a down one is checked (its bit rate is set while down) and then handled
+// by the loop as before (keep ticking, alarm, recover when it comes up).
+bool bitrate_allows_start(const char* iface, std::uint32_t expected_bps, const char* board_path,
+                          fw::Logger& log) {
+  const hal::CanBitrateResult r = hal::query_can_bitrate(iface);
+  char line[fw::kLogLineMax];
+  const char* state = r.up ? "up" : "down";
+  switch (hal::judge_can_bitrate(r, expected_bps)) {
+    case hal::CanBitrateVerdict::kMatch:
+      std::snprintf(line, sizeof line, "%s: bitrate %u bit/s (%s), as can.bitrate in %s", iface,
+                    static_cast<unsigned>(r.bitrate_bps), state, board_path);
+      log.line(line);
+      return true;
+    case hal::CanBitrateVerdict::kMismatch:
+      std::fprintf(stderr,
+                   "usv-autopilot: refusing to start: %s runs at %u bit/s (%s), but can.bitrate "
+                   "in %s is %u (set it: ip link set %s down; ip link set %s type can bitrate "
+                   "%u; ip link set %s up)\n",
+                   iface, static_cast<unsigned>(r.bitrate_bps), state, board_path,
+                   static_cast<unsigned>(expected_bps), iface, iface,
+                   static_cast<unsigned>(expected_bps), iface);
+      return false;
+    case hal::CanBitrateVerdict::kNotCan:
+      std::fprintf(stderr,
+                   "usv-autopilot: refusing to start: %s is not a CAN interface (link type %d, "
+                   "kind \"%s\")\n",
+                   iface, r.ifi_type, r.kind);
+      return false;
+    case hal::CanBitrateVerdict::kNoDevice:
+      return true;  // SocketCanBus::open says what is missing
+    case hal::CanBitrateVerdict::kUnchecked:
+      break;
+  }
+  if (r.status == hal::CanBitrateStatus::kVirtual) {
+    std::snprintf(line, sizeof line,
+                  "warning: bitrate not available on %s (virtual): can.bitrate %u not checked",
+                  iface, static_cast<unsigned>(expected_bps));
+  } else if (r.status == hal::CanBitrateStatus::kNotSet) {
+    std::snprintf(line, sizeof line,
+                  "warning: %s (%s, kind \"%s\") reports no bit timing: can.bitrate %u not "
+                  "checked (set it: ip link set %s type can bitrate %u)",
+                  iface, state, r.kind, static_cast<unsigned>(expected_bps), iface,
+                  static_cast<unsigned>(expected_bps));
+  } else {
+    std::snprintf(line, sizeof line,
+                  "warning: bitrate of %s not checked (%s: %s%s%s): can.bitrate %u assumed", iface,
+                  hal::to_string(r.status), r.detail, r.error_number != 0 ? ": " : "",
+                  r.error_number != 0 ? std::strerror(r.error_number) : "",
+                  static_cast<unsigned>(expected_bps));
+  }
+  log.line(line);
+  return true;
+}
 
 int run(int argc, char** argv) {
   fw::CliOptions opts;
@@ -103,6 +164,7 @@ int run(int argc, char** argv) {
   }
 
   const char* iface = opts.can_iface != nullptr ? opts.can_iface : board->can_interface.c_str();
+  if (!bitrate_allows_start(iface, board->can_bitrate, opts.board_path, log)) return 1;
   hal::PosixMonotonicClock clock;
   auto bus = std::make_unique<hal::SocketCanBus>();
   fw::Autopilot ap(*board, *mission, *bus, log,

@@ -24,3 +24,20 @@ if(NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(hal.socketcan.vcan PROPERTIES
     LABELS vcan TIMEOUT 600 ENVIRONMENT "USV_VCAN_TIMEOUT_S=540")
 endif()
+
+# The start-up bit-rate check of the real usv-autopilot (can.bitrate against the kernel's
+# bit timing): on this kernel (label unit: a non-CAN and a missing interface) and on a
+# real kernel vcan (label vcan). The script runs the binary directly, so not in cross builds.
+if(TARGET usv-autopilot AND NOT CMAKE_CROSSCOMPILING)
+  set(USV_BITRATE_TEST ${CMAKE_CURRENT_SOURCE_DIR}/bitrate_startup_test.sh)
+  set(USV_BITRATE_FILES ${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml
+                        ${PROJECT_SOURCE_DIR}/boards/host-sim/mission.toml)
+  add_test(NAME hal.bitrate.startup
+           COMMAND ${USV_BITRATE_TEST} host $<TARGET_FILE:usv-autopilot> ${USV_BITRATE_FILES})
+  set_tests_properties(hal.bitrate.startup PROPERTIES LABELS unit TIMEOUT 60)
+  add_test(NAME hal.bitrate.startup.vcan
+           COMMAND ${USV_VCAN_RUN} -- ${USV_BITRATE_TEST} vcan $<TARGET_FILE:usv-autopilot>
+                   ${USV_BITRATE_FILES})
+  set_tests_properties(hal.bitrate.startup.vcan PROPERTIES
+    LABELS vcan TIMEOUT 600 ENVIRONMENT "USV_VCAN_TIMEOUT_S=540")
+endif()

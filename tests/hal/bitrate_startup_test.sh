@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# The start-up bit-rate check of the real usv-autopilot (firmware/src/main.cpp) against
+# a real kernel: the board file's can.bitrate versus the interface's bit timing.
+#
+# usage: bitrate_startup_test.sh host|vcan AUTOPILOT BOARD MISSION
+#   host  this machine's kernel (no CAN needed): a non-CAN interface (lo) is refused with
+#         exit 1; a missing interface keeps the behaviour it had before the check
+#   vcan  inside scripts/vcan-run: vcan0 gives exactly one "bitrate not available on
+#         vcan0 (virtual)" warning and the autopilot runs; a down vcan1 the same, and it
+#         keeps running (the loop's existing down handling)
+# No real CAN controller exists on these machines: the refusal of a wrong bit rate on a
+# real controller is not exercised here (see tests/hal/can_bitrate_test.cpp).
+set -u
+mode=$1 ap=$2 board=$3 mission=$4
+fails=0
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+fail() { echo "FAIL: $*"; sed 's/^/  | /' "$out"; fails=$((fails + 1)); }
+has() { grep -qF -- "$1" "$out"; }
+count() { grep -cF -- "$1" "$out"; }
+
+# Runs the autopilot on $1 for $2 seconds, then SIGTERM; status in $rc, stderr in $out.
+run_for() {
+  "$ap" --board "$board" --mission "$mission" --can "$1" 2>"$out" &
+  local pid=$!
+  sleep "$2"
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -TERM "$pid"
+    wait "$pid"
+    rc=$?
+    alive=1
+  else
+    wait "$pid"
+    rc=$?
+    alive=0
+  fi
+}
+
+case $mode in
+  host)
+    "$ap" --board "$board" --mission "$mission" --can lo 2>"$out"
+    rc=$?
+    [[ $rc == 1 ]] || fail "lo: exit $rc, expected 1"
+    has "refusing to start: lo is not a CAN interface (link type 772" || fail "lo: message"
+    "$ap" --board "$board" --mission "$mission" --can usvnosuch0 2>"$out"
+    rc=$?
+    [[ $rc == 1 ]] || fail "usvnosuch0: exit $rc, expected 1"
+    has "cannot open CAN interface usvnosuch0" || fail "usvnosuch0: open's message"
+    has "bitrate" && fail "usvnosuch0: the bit-rate check must leave a missing interface to open"
+    ;;
+  vcan)
+    run_for vcan0 3
+    ((alive)) || fail "vcan0: autopilot exited early (status $rc)"
+    [[ $rc == 0 ]] || fail "vcan0: exit $rc after SIGTERM, expected 0"
+    n=$(count "warning: bitrate not available on vcan0 (virtual)")
+    [[ $n == 1 ]] || fail "vcan0: $n virtual-bitrate warnings, expected 1"
+    has "running on vcan0" || fail "vcan0: not running"
+    ip link set dev vcan1 down
+    run_for vcan1 3
+    ip link set dev vcan1 up
+    ((alive)) || fail "vcan1 down: autopilot exited (status $rc), expected it to keep ticking"
+    has "warning: bitrate not available on vcan1 (virtual)" || fail "vcan1 down: warning"
+    has "running on vcan1" || fail "vcan1 down: not running"
+    ;;
+  *) echo "usage: $0 host|vcan AUTOPILOT BOARD MISSION"; exit 2 ;;
+esac
+((fails == 0)) && echo "bitrate start-up ($mode): all checks passed"
+exit $((fails != 0))
