@@ -1,21 +1,33 @@
 // One whole autopilot tick, as run_tick does it on the boat: drain and decode a typical
 // frame set (heading, rate of turn, position, COG/SOG, rudder feedback, two obstacle
 // detections), trust and freshness, guidance, risk over the horizon with 2 or 16 obstacles,
-// the constrained MPC at the firmware default horizons (60/10) and the paper's 10/10,
-// encode and send 127245 (plus 127237/status/129283 on their ticks).
+// the constrained MPC at the firmware default horizons (fw::ControllerConfig's defaults,
+// 60/10 today) and the paper's 10/10, encode and send 127245 (plus 127237/status/129283
+// on their ticks).
 //
 // Reported per benchmark: median_us, p99_us and max_us of run_tick (wall clock, manual
 // timing of run_tick only; frame injection and the peer's reads are outside the timing),
-// and the same for the thread's CPU time (cpu_*), which a loaded host does not inflate.
+// the same for the thread's CPU time (cpu_*), which a loaded host does not inflate, and
+// the heap allocations inside run_tick (allocs_per_tick, allocs_max_tick: both must be 0),
+// the index of the worst tick (max_at_tick) and the worst after the first 10 ticks
+// (max_us_after_10, cpu_max_us_after_10: without the engage and the first gain build).
+//
+// `usv_fw_tick_bench --ticks=N --np=NP --nc=NC --obst=K` runs N ticks of the same rig
+// without Google Benchmark and prints the allocation count: scripts/callgrind-tick.sh runs
+// it under callgrind (--toggle-collect on run_tick) for the instruction count of a tick.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "usv/control/angles.hpp"
 #include "usv/control/geodesy.hpp"
 #include "usv/fw/autopilot.hpp"
@@ -175,14 +187,20 @@ void BM_WholeTick(benchmark::State& state) {
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   };
+  std::uint64_t allocs = 0, allocs_max = 0, ticks = 0;
   for (auto _ : state) {
     rig.inject();
     rig.clock.advance_us(80000);
     const double c0 = thread_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
+    const test::AllocScope heap;
     rig.ap->run_tick(rig.clock.now_us());
+    const std::uint64_t a = heap.allocations();
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = thread_cpu_s();
+    allocs += a;
+    allocs_max = std::max(allocs_max, a);
+    ++ticks;
     const double dt = std::chrono::duration<double>(t1 - t0).count();
     state.SetIterationTime(dt);
     if (us.size() < us.capacity()) {
@@ -192,6 +210,16 @@ void BM_WholeTick(benchmark::State& state) {
     rig.step();
   }
   if (us.empty()) return;
+  // Where the worst tick fell: the first ticks include the engage (TRACK command) and the
+  // gain build for the measured speed, which run inside the tick (issue 4, note e).
+  const auto worst = std::max_element(us.begin(), us.end());
+  state.counters["max_at_tick"] = static_cast<double>(worst - us.begin());
+  constexpr std::size_t kWarmup = 10;
+  if (us.size() > kWarmup) {
+    state.counters["max_us_after_10"] = *std::max_element(us.begin() + kWarmup, us.end());
+    state.counters["cpu_max_us_after_10"] =
+        *std::max_element(cpu_us.begin() + kWarmup, cpu_us.end());
+  }
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];
   state.counters["p99_us"] =
@@ -204,20 +232,76 @@ void BM_WholeTick(benchmark::State& state) {
   state.counters["cpu_p99_us"] =
       cpu_us[static_cast<std::size_t>(0.99 * static_cast<double>(cpu_us.size() - 1))];
   state.counters["cpu_max_us"] = cpu_us.back();
+  state.counters["allocs_per_tick"] = static_cast<double>(allocs) / static_cast<double>(ticks);
+  state.counters["allocs_max_tick"] = static_cast<double>(allocs_max);
   state.counters["mode_track"] = rig.ap->mode() == fw::Mode::kTrack ? 1 : 0;
   state.counters["obstacles_in"] = rig.ap->last_tick().obstacles;
   state.counters["fallbacks"] = static_cast<double>(rig.ap->diagnostics().solver_fallbacks);
 }
 
+// The firmware's default horizons, from the same member initialisers the mission loader
+// uses, so the bench follows a change of the default.
+const int kDefaultNp = fw::ControllerConfig{}.Np;
+const int kDefaultNc = fw::ControllerConfig{}.Nc;
+
 BENCHMARK(BM_WholeTick)
     ->ArgNames({"Np", "Nc", "obst"})
-    ->Args({60, 10, 2})
-    ->Args({60, 10, 16})
+    ->Args({kDefaultNp, kDefaultNc, 2})
+    ->Args({kDefaultNp, kDefaultNc, 16})
     ->Args({10, 10, 2})
     ->Args({10, 10, 16})
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 
+// --ticks mode (for callgrind): N whole ticks, nothing else timed or printed per tick.
+int run_ticks(int n, int np, int nc, int obstacles) {
+  Rig rig(np, nc, obstacles);
+  std::uint64_t allocs = 0;
+  for (int i = 0; i < n; ++i) {
+    rig.inject();
+    rig.clock.advance_us(80000);
+    const test::AllocScope heap;
+    rig.ap->run_tick(rig.clock.now_us());
+    allocs += heap.allocations();
+    rig.step();
+  }
+  std::printf("ticks=%d Np=%d Nc=%d obstacles=%u mode_track=%d allocs=%llu fallbacks=%llu\n", n, np,
+              nc, static_cast<unsigned>(rig.ap->last_tick().obstacles),
+              rig.ap->mode() == fw::Mode::kTrack ? 1 : 0, static_cast<unsigned long long>(allocs),
+              static_cast<unsigned long long>(rig.ap->diagnostics().solver_fallbacks));
+  return allocs == 0 ? 0 : 1;
+}
+
+bool int_flag(const char* arg, const char* name, int& out) {
+  const std::string a(arg), prefix = std::string("--") + name + "=";
+  if (a.compare(0, prefix.size(), prefix) != 0) return false;
+  out = std::atoi(a.c_str() + prefix.size());
+  return true;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  int ticks = 0, np = kDefaultNp, nc = kDefaultNc, obst = 16;
+  for (int i = 1; i < argc; ++i) {
+    (void)(int_flag(argv[i], "ticks", ticks) || int_flag(argv[i], "np", np) ||
+           int_flag(argv[i], "nc", nc) || int_flag(argv[i], "obst", obst));
+  }
+  {
+    // The counter must see this allocation, or a zero below would prove nothing.
+    const test::AllocScope probe;
+    auto* p = new int(1);
+    benchmark::DoNotOptimize(p);
+    delete p;
+    if (probe.allocations() == 0) {
+      std::fprintf(stderr, "usv_fw_tick_bench: the allocation counter is not active\n");
+      return 1;
+    }
+  }
+  if (ticks > 0) return run_ticks(ticks, np, nc, obst);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

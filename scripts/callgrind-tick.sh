@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Instruction count of one whole autopilot tick (valgrind --tool=callgrind), host build:
+# Autopilot::run_tick inclusive (drain and decode the frame set, trust and freshness,
+# guidance, risk, MPC, encode and send), averaged over N ticks of the tick bench's rig
+# (usv_fw_tick_bench --ticks), at the firmware default horizons and at Np = Nc = 10, with
+# 2 and 16 obstacles. Then the size of the aarch64 usv-autopilot if that build exists
+# (valgrind does not run the aarch64 binary under qemu-user, so its count is not taken).
+#
+# Usage: scripts/callgrind-tick.sh [build_dir] [ticks]
+#   build_dir  default build/host-release; must hold usv_fw_tick_bench (Release)
+#   ticks      default 200 (the first ticks, cold caches and the engage, are included)
+#   AARCH64_BUILD=build/aarch64 (default) for the size.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build/host-release}
+TICKS=${2:-200}
+AARCH64_BUILD=${AARCH64_BUILD:-build/aarch64}
+command -v valgrind >/dev/null || { echo "callgrind-tick: valgrind not installed"; exit 1; }
+command -v callgrind_annotate >/dev/null || { echo "callgrind-tick: callgrind_annotate missing"; exit 1; }
+EXE=$(find "$BUILD" -name usv_fw_tick_bench -type f -perm -u+x 2>/dev/null | head -1 || true)
+[[ -x ${EXE:-} ]] || { echo "callgrind-tick: usv_fw_tick_bench not found under $BUILD (build that target)"; exit 1; }
+OUT=$(mktemp -d)
+trap 'rm -rf "$OUT"' EXIT
+echo "callgrind-tick: $EXE, $TICKS ticks per case, load $(cut -d' ' -f1-3 /proc/loadavg)"
+# "default": no --np/--nc, so the bench uses fw::ControllerConfig's default horizons.
+for c in "default 2" "default 16" "10 2" "10 16"; do
+  set -- $c
+  args=(--ticks="$TICKS" --obst="$2")
+  [[ $1 == default ]] || args+=(--np="$1" --nc="$1")
+  f=$OUT/cg.$1.$2
+  # --toggle-collect: only instructions executed inside run_tick (and what it calls).
+  valgrind --tool=callgrind --callgrind-out-file="$f" \
+    --toggle-collect='usv::fw::Autopilot::run_tick(*' "$EXE" "${args[@]}" >"$OUT/out" 2>"$OUT/log" ||
+    { cat "$OUT/out" "$OUT/log"; exit 1; }
+  ir=$(callgrind_annotate "$f" 2>/dev/null | awk '/PROGRAM TOTALS/{gsub(",","",$1); print $1}')
+  info=$(cat "$OUT/out")
+  label=$(sed -E 's/.*(Np=[0-9]+ Nc=[0-9]+ obstacles=[0-9]+).*/\1/' "$OUT/out")
+  if [[ -n $ir ]]; then
+    echo "$label: $((ir / TICKS)) instructions per tick (Ir mean over $TICKS ticks; $info)"
+  else
+    echo "$label: no count ($info)"
+  fi
+done
+AP=$AARCH64_BUILD/firmware/usv-autopilot
+if [[ -x $AP ]] && command -v aarch64-linux-gnu-size >/dev/null; then
+  echo "aarch64 usv-autopilot ($AP), aarch64-linux-gnu-size:"
+  aarch64-linux-gnu-size "$AP"
+else
+  echo "aarch64 usv-autopilot: $AP not built (cmake --preset aarch64), size not reported"
+fi
