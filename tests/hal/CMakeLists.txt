@@ -25,6 +25,10 @@ if(NOT CMAKE_CROSSCOMPILING)
     LABELS vcan TIMEOUT 600 ENVIRONMENT "USV_VCAN_TIMEOUT_S=540")
 endif()
 
+# What the kernel reports for an interface's bit rate (by hand, or on a real controller).
+add_executable(usv-can-bitrate-probe can_bitrate_probe.cpp)
+target_link_libraries(usv-can-bitrate-probe PRIVATE usv_hal_socketcan usv_warnings)
+
 # The start-up bit-rate check of the real usv-autopilot (can.bitrate against the kernel's
 # bit timing): on this kernel (label unit: a non-CAN and a missing interface) and on a
 # real kernel vcan (label vcan). The script runs the binary directly, so not in cross builds.
