@@ -2,14 +2,17 @@
 # The start-up bit-rate check of the real usv-autopilot (firmware/src/main.cpp) against
 # a real kernel: the board file's can.bitrate versus the interface's bit timing.
 #
-# usage: bitrate_startup_test.sh host|vcan AUTOPILOT BOARD MISSION
+# usage: bitrate_startup_test.sh host|vcan|realcan AUTOPILOT BOARD MISSION
 #   host  this machine's kernel (no CAN needed): a non-CAN interface (lo) is refused with
 #         exit 1; a missing interface keeps the behaviour it had before the check
 #   vcan  inside scripts/vcan-run: vcan0 gives exactly one "bitrate not available on
 #         vcan0 (virtual)" warning and the autopilot runs; a down vcan1 the same, and it
 #         keeps running (the loop's existing down handling)
-# No real CAN controller exists on these machines: the refusal of a wrong bit rate on a
-# real controller is not exercised here (see tests/hal/can_bitrate_test.cpp).
+#   realcan  a guest with a real CAN controller as can0 (QEMU's emulated Kvaser PCI board,
+#         kvaser_pci/sja1000 driver; scripts/vcan-run does not attach one yet): no bit
+#         rate set -> warning and runs; 500000 against can.bitrate 250000 -> refused with
+#         exit 1 before anything is sent; 250000 -> confirmed and runs
+# CI runs host and vcan; realcan was run by hand with a runner that attaches the board.
 set -u
 mode=$1 ap=$2 board=$3 mission=$4
 fails=0
@@ -62,7 +65,30 @@ case $mode in
     has "warning: bitrate not available on vcan1 (virtual)" || fail "vcan1 down: warning"
     has "running on vcan1" || fail "vcan1 down: not running"
     ;;
-  *) echo "usage: $0 host|vcan AUTOPILOT BOARD MISSION"; exit 2 ;;
+  realcan)
+    ip link set dev can0 down 2>/dev/null
+    if ! ip link show dev can0 >/dev/null 2>&1; then
+      echo "FAIL: no can0 (a real CAN controller is needed for this mode)"
+      exit 1
+    fi
+    run_for can0 3
+    ((alive)) || fail "can0 without bit rate: autopilot exited (status $rc)"
+    has 'warning: can0 (down, kind "can") reports no bit timing' || fail "can0 not set: warning"
+    ip link set dev can0 type can bitrate 500000 && ip link set dev can0 up
+    "$ap" --board "$board" --mission "$mission" --can can0 2>"$out"
+    rc=$?
+    [[ $rc == 1 ]] || fail "can0 at 500000: exit $rc, expected 1"
+    has "refusing to start: can0 runs at 500000 bit/s (up), but can.bitrate in $board is 250000" ||
+      fail "can0 at 500000: message"
+    has "running on" && fail "can0 at 500000: must not run"
+    ip link set dev can0 down && ip link set dev can0 type can bitrate 250000 &&
+      ip link set dev can0 up
+    run_for can0 3
+    ((alive)) || fail "can0 at 250000: autopilot exited (status $rc)"
+    has "can0: bitrate 250000 bit/s (up), as can.bitrate in $board" || fail "can0 at 250000: line"
+    has "running on can0" || fail "can0 at 250000: not running"
+    ;;
+  *) echo "usage: $0 host|vcan|realcan AUTOPILOT BOARD MISSION"; exit 2 ;;
 esac
 ((fails == 0)) && echo "bitrate start-up ($mode): all checks passed"
 exit $((fails != 0))
