@@ -22,6 +22,8 @@ constexpr double kMaxControlSpeed_mps = 5.0;
 constexpr double kDetectedLambda0 = 5.0;  // risk parameters of detected obstacles
 constexpr double kDetectedEta = 10.0;
 
+static_assert(kMaxClaimable == kMaxClaimableAddress, "one claimable range");
+
 enum PendingBit : std::uint32_t {
   kPendHeading = 1u << 0,
   kPendRate = 1u << 1,
@@ -45,7 +47,7 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       bus_(bus),
       log_(logger),
       policy_(policy),
-      address_(board.preferred_address),
+      claimer_(0, board.preferred_address),
       jam_(board.rudder_jam_error_rad, board.rudder_jam_time_us),
       off_track_(board.off_track_alarm_m),
       off_heading_(board.off_heading_alarm_rad) {}
@@ -97,7 +99,7 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
     set_why(why, why_len, "bus refused the acceptance filters");
     return AutopilotStatus::kFilterRejected;
   }
-  n2k::AddressClaim c;
+  n2k::AddressClaim& c = claim_msg_;
   c.unique_number = board_.iso_name.unique_number;
   c.manufacturer_code = board_.iso_name.manufacturer_code;
   c.device_instance_lower = board_.iso_name.device_instance_lower;
@@ -107,7 +109,7 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
   c.system_instance = board_.iso_name.system_instance;
   c.industry_group = board_.iso_name.industry_group;
   c.arbitrary_address_capable = board_.iso_name.arbitrary_address_capable;
-  name_ = n2k::name_of(c);
+  claimer_ = AddressClaimer(n2k::name_of(c), board_.preferred_address);
   initialised_ = true;
   log_event(log_, 0, "init controller Np=%d Nc=%d board=%s mission=%s datum=%s", steering_->np(),
             steering_->nc(), board_.name.c_str(), mission_.name.c_str(),
@@ -119,9 +121,9 @@ void Autopilot::start(std::uint64_t now_us) noexcept {
   started_ = true;
   start_us_ = now_us;
   last_tick_us_ = now_us;
-  send_claim(now_us);
-  send_heartbeat(now_us);
-  log_event(log_, now_us, "start address=%u mode=%s", address_, to_string(modes_.mode()));
+  send_claim(claimer_.start(now_us), now_us);
+  heartbeat_due_ = true;  // after the claim hold-off
+  log_event(log_, now_us, "start address=%u mode=%s", claimer_.address(), to_string(modes_.mode()));
 }
 
 std::uint64_t Autopilot::stamp(const hal::CanFrame& f, std::uint64_t now_us) const noexcept {
@@ -185,24 +187,33 @@ void Autopilot::handle_address_claim(const hal::CanFrame& f, std::uint64_t now_u
     ++diag_.frames_rejected;
     return;
   }
-  if (n2k::parse_id(f.id).source != address_) return;
+  const std::uint8_t old = claimer_.address();
   const std::uint64_t their = n2k::name_of(other);
-  if (their == name_) return;  // our own claim echoed back
-  ++diag_.address_conflicts;
-  if (name_ < their) {
-    // We win arbitration (lower NAME): defend the address.
-    log_event(log_, now_us, "address %u contested by NAME %016llx: defended", address_,
-              static_cast<unsigned long long>(their));
-    send_claim(now_us);
-    return;
+  const ClaimTx tx = claimer_.on_claim(n2k::parse_id(f.id).source, their, now_us);
+  const auto name = static_cast<unsigned long long>(their);
+  switch (tx.event) {
+    case ClaimEvent::kDefended:
+      ++diag_.address_conflicts;
+      ++diag_.address_defended;
+      log_event(log_, now_us, "address %u contested by NAME %016llx: defended", old, name);
+      break;
+    case ClaimEvent::kMoved:
+      ++diag_.address_conflicts;
+      ++diag_.address_changes;
+      log_event(log_, now_us, "address %u lost to NAME %016llx: claiming %u", old, name, tx.source);
+      break;
+    case ClaimEvent::kCannotClaim:
+      ++diag_.address_conflicts;
+      ++diag_.address_cannot_claim;
+      log_event(log_, now_us, "address %u lost to NAME %016llx: cannot claim (%s), not sending",
+                old, name,
+                name_arbitrary_capable(claimer_.name()) ? "no free address" : "fixed address");
+      set_alarm(Alarm::kAddressLost, true, now_us);
+      break;
+    default:
+      break;
   }
-  // We lose: move to the next address (simple upward search, documented), re-claim.
-  const std::uint8_t old = address_;
-  address_ = static_cast<std::uint8_t>(address_ >= kMaxClaimableAddress ? 128 : address_ + 1);
-  ++diag_.address_changes;
-  log_event(log_, now_us, "address %u lost to NAME %016llx: claiming %u", old,
-            static_cast<unsigned long long>(their), address_);
-  send_claim(now_us);
+  send_claim(tx, now_us);
 }
 
 bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
@@ -223,7 +234,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
     handle_address_claim(f, now_us);
     return false;
   }
-  if (sa == address_) {
+  if (sa == claimer_.address()) {
     ++diag_.frames_own_address;  // our own frames (TX echo, a replayed log)
     return false;
   }
@@ -307,11 +318,17 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
     case n2k::pgn::kIsoRequest: {
       n2k::IsoRequest r;
       if (n2k::decode(f, r, diag_.decode) != n2k::DecodeStatus::kOk) return reject(), false;
-      if (id.destination != address_ && id.destination != n2k::kGlobalAddress) return false;
       if (r.requested_pgn == n2k::pgn::kIsoAddressClaim) {
-        ++diag_.iso_requests_answered;
-        send_claim(now_us);
-      } else if (r.requested_pgn == n2k::pgn::kHeartbeat) {
+        // Answered in every state (from 254 in "cannot claim").
+        const ClaimTx tx = claimer_.on_request(id.destination);
+        if (tx.event == ClaimEvent::kRequestAnswered) ++diag_.iso_requests_answered;
+        send_claim(tx, now_us);
+        return false;
+      }
+      if (id.destination != claimer_.address() && id.destination != n2k::kGlobalAddress) {
+        return false;
+      }
+      if (r.requested_pgn == n2k::pgn::kHeartbeat) {
         ++diag_.iso_requests_answered;
         send_heartbeat(now_us);
       } else {
@@ -672,6 +689,14 @@ void Autopilot::bus_result(hal::CanStatus s, std::uint64_t now_us) noexcept {
 }
 
 void Autopilot::send(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
+  if (!claimer_.may_transmit(now_us)) {
+    ++diag_.tx_held_back;  // ISO 11783-5: only the claim until the address is ours
+    return;
+  }
+  transmit(f, now_us);
+}
+
+void Autopilot::transmit(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
   const hal::CanStatus s = bus_.send(f);
   if (s == hal::CanStatus::kOk) {
     ++diag_.tx_frames;
@@ -681,24 +706,15 @@ void Autopilot::send(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
   if (s != hal::CanStatus::kWouldBlock) bus_result(s, now_us);
 }
 
-void Autopilot::send_claim(std::uint64_t now_us) noexcept {
-  n2k::AddressClaim c;
-  c.unique_number = board_.iso_name.unique_number;
-  c.manufacturer_code = board_.iso_name.manufacturer_code;
-  c.device_instance_lower = board_.iso_name.device_instance_lower;
-  c.device_instance_upper = board_.iso_name.device_instance_upper;
-  c.device_function = board_.iso_name.device_function;
-  c.device_class = board_.iso_name.device_class;
-  c.system_instance = board_.iso_name.system_instance;
-  c.industry_group = board_.iso_name.industry_group;
-  c.arbitrary_address_capable = board_.iso_name.arbitrary_address_capable;
+void Autopilot::send_claim(const ClaimTx& tx, std::uint64_t now_us) noexcept {
+  if (!tx.send) return;
   hal::CanFrame f;
-  if (n2k::encode(c, address_, n2k::kGlobalAddress, f) != n2k::EncodeStatus::kOk) {
+  if (n2k::encode(claim_msg_, tx.source, n2k::kGlobalAddress, f) != n2k::EncodeStatus::kOk) {
     ++diag_.encode_failed;
     return;
   }
   ++diag_.address_claims_sent;
-  send(f, now_us);
+  transmit(f, now_us);
 }
 
 void Autopilot::send_rudder(double cmd_rad, std::uint64_t now_us) noexcept {
@@ -708,8 +724,9 @@ void Autopilot::send_rudder(double cmd_rad, std::uint64_t now_us) noexcept {
                       : cmd_rad < 0.0 ? n2k::RudderDirectionOrder::kToPort
                                       : n2k::RudderDirectionOrder::kNoOrder;
   r.angle_order_rad = cmd_rad;
+  if (!claimer_.may_transmit(now_us)) ++diag_.rudder_commands_held;
   hal::CanFrame f;
-  if (n2k::encode(r, address_, f) != n2k::EncodeStatus::kOk) {
+  if (n2k::encode(r, claimer_.address(), f) != n2k::EncodeStatus::kOk) {
     ++diag_.encode_failed;
     return;
   }
@@ -723,7 +740,7 @@ void Autopilot::send_status(std::uint64_t now_us) noexcept {
   m.overruns = timing_.overruns;
   m.worst_compute_us = timing_.max_compute_us;
   hal::CanFrame f;
-  if (encode_status(m, board_.proprietary_manufacturer_code, address_, f) !=
+  if (encode_status(m, board_.proprietary_manufacturer_code, claimer_.address(), f) !=
       n2k::EncodeStatus::kOk) {
     ++diag_.encode_failed;
     return;
@@ -748,7 +765,8 @@ void Autopilot::send_heading_track(std::uint64_t now_us) noexcept {
   m.vessel_heading_rad = heading_.ever() ? heading_rad_ : std::nan("");
   hal::CanFrame frames[4];
   std::size_t n = 0;
-  if (encode_heading_track(m, address_, fast_packet_seq_, frames, 4, n) != n2k::EncodeStatus::kOk) {
+  if (encode_heading_track(m, claimer_.address(), fast_packet_seq_, frames, 4, n) !=
+      n2k::EncodeStatus::kOk) {
     ++diag_.encode_failed;
     return;
   }
@@ -765,7 +783,7 @@ void Autopilot::send_xte(std::uint64_t now_us) noexcept {
   x.navigation_terminated = false;
   x.xte_m = steer_out_.xte_m;
   hal::CanFrame f;
-  if (n2k::encode(x, address_, f) != n2k::EncodeStatus::kOk) {
+  if (n2k::encode(x, claimer_.address(), f) != n2k::EncodeStatus::kOk) {
     ++diag_.encode_failed;
     return;
   }
@@ -794,7 +812,7 @@ void Autopilot::send_heartbeat(std::uint64_t now_us) noexcept {
   h.equipment_status = (alarms_.bits() & serious) != 0 ? n2k::EquipmentStatus::kFault
                                                        : n2k::EquipmentStatus::kOperational;
   hal::CanFrame f;
-  if (n2k::encode(h, address_, f) != n2k::EncodeStatus::kOk) {
+  if (n2k::encode(h, claimer_.address(), f) != n2k::EncodeStatus::kOk) {
     ++diag_.encode_failed;
     return;
   }
@@ -803,18 +821,23 @@ void Autopilot::send_heartbeat(std::uint64_t now_us) noexcept {
 }
 
 void Autopilot::publish(std::uint64_t now_us) noexcept {
-  send_rudder(last_cmd_rad_, now_us);
   if (claim_pending_) {
     claim_pending_ = false;
-    send_claim(now_us);
+    send_claim(claimer_.reclaim(now_us), now_us);
   }
+  claimer_.update(now_us);
+  send_rudder(last_cmd_rad_, now_us);
   if (tick_count_ % kStatusPeriodTicks == 0 || status_due_) {
     send_heading_track(now_us);
     send_status(now_us);
     status_due_ = false;
   }
   if (tick_count_ % kXtePeriodTicks == 0) send_xte(now_us);
-  if (now_us - last_heartbeat_us_ >= kHeartbeatPeriodUs) send_heartbeat(now_us);
+  if (claimer_.may_transmit(now_us) &&
+      (heartbeat_due_ || now_us - last_heartbeat_us_ >= kHeartbeatPeriodUs)) {
+    heartbeat_due_ = false;
+    send_heartbeat(now_us);
+  }
 }
 
 void Autopilot::run_tick(std::uint64_t now_us) noexcept {

@@ -11,10 +11,14 @@ using n2k::AutopilotCommandKind;
 TEST(Autopilot, StartsInStandbyClaimsAddressAndCentresRudder) {
   Harness h;
   EXPECT_EQ(h.claims, 1);
-  EXPECT_EQ(h.heartbeats, 1);
+  EXPECT_EQ(h.heartbeats, 0);  // nothing but the claim during the hold-off
+  const std::uint64_t claim_us = h.clock.now_us();
   h.run(20);
+  EXPECT_EQ(h.heartbeats, 1);
   EXPECT_EQ(h.ap->mode(), Mode::kStandby);
-  ASSERT_EQ(h.rudder_orders.size(), 20u);
+  ASSERT_EQ(h.rudder_orders.size(), 20u - Harness::kHoldOffTicks);
+  EXPECT_GE(h.rudder_orders.front().t_us, claim_us + 250000);
+  EXPECT_EQ(h.ap->diagnostics().rudder_commands_held, 3u);
   for (const auto& o : h.rudder_orders) EXPECT_EQ(o.rad, 0.0);
   EXPECT_EQ(h.ap->diagnostics().controller_calls, 0u);
 }

@@ -206,7 +206,7 @@ TEST(Failsafe, GarbageAndExtremeInputsNeverReachTheRudder) {
   }
   const double lim = h.board->rudder_limit_rad + 1e-4;  // 127245 resolution
   const double step = h.board->rudder_rate_limit_radps * 0.08 + 2e-4;
-  ASSERT_EQ(h.rudder_orders.size(), static_cast<std::size_t>(h.ticks));
+  ASSERT_EQ(h.rudder_orders.size(), static_cast<std::size_t>(h.ticks - Harness::kHoldOffTicks));
   for (std::size_t i = 0; i < h.rudder_orders.size(); ++i) {
     ASSERT_TRUE(std::isfinite(h.rudder_orders[i].rad));
     ASSERT_LE(std::fabs(h.rudder_orders[i].rad), lim);
@@ -232,14 +232,17 @@ TEST(Failsafe, BusDownKeepsTickingAlarmsAndRecovers) {
   EXPECT_GT(h.ap->diagnostics().tx_failed, 15u);
   h.net.set_down(false);
   h.send_heading = h.send_rate = h.send_position = h.send_speed = h.send_rudder = true;
+  const std::size_t at_return = h.rudder_orders.size();
   h.run(3);
   EXPECT_FALSE(h.ap->alarms().active(Alarm::kBusFault));
   EXPECT_EQ(h.ap->diagnostics().bus_recoveries, 1u);
   EXPECT_GT(h.claims, claims);  // re-claims after the bus returns
   EXPECT_FALSE(h.ap->alarms().active(Alarm::kHeadingLost));
-  const std::size_t before = h.rudder_orders.size();
+  // Others may have taken the address while we were off the bus: the re-claim has its
+  // 250 ms hold-off (ticks at +0, +80, +160, +240 ms of the return send nothing else).
+  EXPECT_EQ(h.rudder_orders.size(), at_return);
   h.run(10);
-  EXPECT_EQ(h.rudder_orders.size(), before + 10);
+  EXPECT_EQ(h.rudder_orders.size(), at_return + 9);
 }
 
 }  // namespace

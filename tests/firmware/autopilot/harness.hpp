@@ -67,6 +67,10 @@ struct SentFrame {
 
 class Harness {
  public:
+  // Ticks after start() that send nothing but the claim: the 250 ms ISO 11783-5 hold-off
+  // covers the ticks at +80, +160 and +240 ms.
+  static constexpr int kHoldOffTicks = 3;
+
   explicit Harness(bool init_now = true) : net(clock), ap_bus(net, 1024), peer(net, 8192) {
     board = std::make_unique<BoardConfig>();
     mission = std::make_unique<MissionConfig>();
@@ -189,6 +193,7 @@ class Harness {
     hal::CanFrame f;
     while (peer.receive(f) == hal::CanStatus::kOk) {
       const n2k::CanId id = n2k::parse_id(f.id);
+      everything.push_back({f, clock.now_us()});
       if (id.source != ap->address()) continue;
       all_sent.push_back({f, clock.now_us()});
       n2k::DecodeDiagnostics d;
@@ -240,7 +245,8 @@ class Harness {
   std::vector<n2k::AutopilotStatus> statuses;
   std::vector<n2k::CrossTrackError> xtes;
   std::vector<n2k::HeadingTrackControl> heading_track;
-  std::vector<SentFrame> all_sent;
+  std::vector<SentFrame> all_sent;    // from the autopilot's current address
+  std::vector<SentFrame> everything;  // every frame the peer received, any source
   int claims = 0, heartbeats = 0, ticks = 0;
 
  private:

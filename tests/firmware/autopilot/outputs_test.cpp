@@ -13,7 +13,7 @@ TEST(Outputs, RudderOrderEveryTickOnTheGridWithinLimits) {
   h.run(3);
   h.command(AutopilotCommandKind::kTrack);
   h.run(250);
-  ASSERT_EQ(h.rudder_orders.size(), 253u);
+  ASSERT_EQ(h.rudder_orders.size(), 253u - Harness::kHoldOffTicks);
   const double lim = h.board->rudder_limit_rad + 0.5e-4;
   for (std::size_t i = 0; i < h.rudder_orders.size(); ++i) {
     EXPECT_LE(std::fabs(h.rudder_orders[i].rad), lim);
@@ -104,31 +104,77 @@ n2k::AddressClaim other_device(std::uint32_t unique) {
   return c;
 }
 
-TEST(Outputs, AddressContention) {
-  // A device with a lower NAME claims our address: we move to the next one.
-  Harness h;
-  h.run(2);
-  const std::uint8_t ours = h.ap->address();
+// A fixed-address NAME with every field 0 but the unique number: lower than ours.
+n2k::AddressClaim lowest_device() {
   n2k::AddressClaim low = other_device(1);
   low.manufacturer_code = 0;
   low.device_function = 0;
   low.device_class = 0;
   low.industry_group = 0;
   low.arbitrary_address_capable = false;
+  return low;
+}
+
+struct Seen {
+  int claims = 0, others = 0;
+};
+// Frames in h.everything from `source` at or after t_us: claims and everything else.
+Seen seen_from(const Harness& h, std::uint8_t source, std::uint64_t from_us, std::uint64_t to_us) {
+  Seen s;
+  for (const auto& e : h.everything) {
+    const n2k::CanId id = n2k::parse_id(e.f.id);
+    if (id.source != source || e.t_us < from_us || e.t_us > to_us) continue;
+    if (id.pgn == n2k::pgn::kIsoAddressClaim) {
+      ++s.claims;
+    } else {
+      ++s.others;
+    }
+  }
+  return s;
+}
+
+TEST(Outputs, AddressContentionLowerNameWinsWeMoveAndHoldOff) {
+  Harness h;
+  h.run(6);
+  const std::uint8_t ours = h.ap->address();
+  ASSERT_EQ(h.ap->claim_state(), ClaimState::kClaimed);
   hal::CanFrame f;
-  ASSERT_EQ(n2k::encode(low, ours, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
+  ASSERT_EQ(n2k::encode(lowest_device(), ours, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
   h.send_frame(f);
+  const std::uint64_t t_lost = h.clock.now_us() + 80000;  // the tick that reads it
+  const std::uint64_t held_before = h.ap->diagnostics().rudder_commands_held;
   h.tick();
   EXPECT_EQ(h.ap->address(), ours + 1);
+  EXPECT_EQ(h.ap->claim_state(), ClaimState::kClaiming);
   EXPECT_EQ(h.ap->diagnostics().address_changes, 1u);
   EXPECT_TRUE(h.log.contains("claiming 36"));
-  h.run(2);
-  EXPECT_EQ(n2k::parse_id(h.all_sent.back().f.id).source, ours + 1);  // sends from the new one
+  h.run(8);
+  // Nothing at all from the old address after the loss; from the new one the claim, then
+  // 250 ms of silence, then the normal traffic.
+  EXPECT_EQ(seen_from(h, ours, t_lost, h.clock.now_us()).claims, 0);
+  EXPECT_EQ(seen_from(h, ours, t_lost, h.clock.now_us()).others, 0);
+  const Seen quiet = seen_from(h, ours + 1, t_lost, t_lost + 249999);
+  EXPECT_EQ(quiet.claims, 1);
+  EXPECT_EQ(quiet.others, 0);
+  EXPECT_GT(seen_from(h, ours + 1, t_lost + 250000, h.clock.now_us()).others, 0);
+  EXPECT_EQ(h.ap->diagnostics().rudder_commands_held - held_before,
+            static_cast<std::uint64_t>(Harness::kHoldOffTicks + 1));
+  EXPECT_EQ(n2k::parse_id(h.all_sent.back().f.id).source, ours + 1);
+  EXPECT_FALSE(h.ap->alarms().active(Alarm::kAddressLost));
+  // The winner's address is remembered: a second device (another NAME) contests 36,
+  // we skip 35 and go to 37.
+  n2k::AddressClaim low2 = lowest_device();
+  low2.unique_number = 2;
+  ASSERT_EQ(n2k::encode(low2, ours + 1, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
+  h.send_frame(f);
+  h.tick();
+  EXPECT_EQ(h.ap->address(), ours + 2);
 
-  // A device with a higher NAME: we defend (re-claim) and keep the address.
+  // A device with a higher NAME: we defend (re-claim), keep the address, keep sending.
   Harness g;
-  g.run(2);
+  g.run(6);
   const int claims = g.claims;
+  const std::size_t orders = g.rudder_orders.size();
   n2k::AddressClaim high = other_device(0x1FFFFF);
   high.manufacturer_code = 2047;
   high.industry_group = 7;
@@ -139,7 +185,62 @@ TEST(Outputs, AddressContention) {
   g.tick();
   EXPECT_EQ(g.ap->address(), ours);
   EXPECT_EQ(g.claims, claims + 1);
+  EXPECT_EQ(g.rudder_orders.size(), orders + 1);  // no hold-off for a defence
   EXPECT_EQ(g.ap->diagnostics().address_conflicts, 1u);
+  EXPECT_EQ(g.ap->diagnostics().address_defended, 1u);
+}
+
+TEST(Outputs, FixedAddressLoserCannotClaimSendsNothingElseAndAnswersFrom254) {
+  Harness h(false);
+  h.board->iso_name.arbitrary_address_capable = false;
+  h.init();
+  h.run(3);
+  h.command(AutopilotCommandKind::kHeadingHold, control::deg_to_rad(100.0));
+  h.run(5);
+  const std::uint8_t ours = h.ap->address();
+  hal::CanFrame f;
+  ASSERT_EQ(n2k::encode(lowest_device(), ours, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
+  h.send_frame(f);
+  const std::uint64_t t_lost = h.clock.now_us() + 80000;
+  h.tick();
+  EXPECT_EQ(h.ap->claim_state(), ClaimState::kCannotClaim);
+  EXPECT_EQ(h.ap->address(), kNullAddress);
+  EXPECT_TRUE(h.ap->alarms().active(Alarm::kAddressLost));
+  EXPECT_TRUE(h.log.contains("cannot claim (fixed address)"));
+  EXPECT_EQ(h.ap->diagnostics().address_cannot_claim, 1u);
+  h.run(20);
+  // Exactly one cannot-claim from 254 and nothing else from anywhere we could use.
+  const Seen null = seen_from(h, kNullAddress, t_lost, h.clock.now_us());
+  EXPECT_EQ(null.claims, 1);
+  EXPECT_EQ(null.others, 0);
+  const Seen old = seen_from(h, ours, t_lost, h.clock.now_us());
+  EXPECT_EQ(old.claims + old.others, 0);
+  EXPECT_GE(h.ap->diagnostics().rudder_commands_held, 21u);
+  // The cannot-claim claim carries our NAME.
+  for (const auto& e : h.everything) {
+    const n2k::CanId id = n2k::parse_id(e.f.id);
+    if (id.source == kNullAddress && id.pgn == n2k::pgn::kIsoAddressClaim) {
+      n2k::AddressClaim c;
+      n2k::DecodeDiagnostics d;
+      ASSERT_EQ(n2k::decode(e.f, c, d), n2k::DecodeStatus::kOk);
+      EXPECT_EQ(c.unique_number, h.board->iso_name.unique_number);
+      EXPECT_FALSE(c.arbitrary_address_capable);
+    }
+  }
+  // A global request is answered with the cannot-claim; one to the old address is not.
+  n2k::IsoRequest r;
+  r.requested_pgn = n2k::pgn::kIsoAddressClaim;
+  ASSERT_EQ(n2k::encode(r, 60, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
+  h.send_frame(f);
+  ASSERT_EQ(n2k::encode(r, 60, ours, f), n2k::EncodeStatus::kOk);
+  h.send_frame(f);
+  h.tick();
+  EXPECT_EQ(seen_from(h, kNullAddress, t_lost, h.clock.now_us()).claims, 2);
+  // Shutdown sends nothing either (we hold no address).
+  const std::size_t n = h.everything.size();
+  h.ap->shutdown(h.clock.now_us());
+  h.read_peer();
+  EXPECT_EQ(h.everything.size(), n);
 }
 
 TEST(Outputs, ShutdownCentresRudderAndSendsLastStatus) {

@@ -78,7 +78,10 @@ TEST(Replay, RecordedLogReproducesTheCommands) {
       0)
       << err;
   EXPECT_TRUE(rr.ticks_from_log);
-  EXPECT_EQ(rr.ticks, 253u);
+  // Ticks at the logged 127245 frames: the claim hold-off's ticks sent none, so they are
+  // not replayed as ticks of their own (their frames are taken by the first one).
+  const std::size_t sent_ticks = 253u - Harness::kHoldOffTicks;
+  EXPECT_EQ(rr.ticks, sent_ticks);
   EXPECT_EQ(rr.skipped_lines, 1u);
   EXPECT_EQ(rr.bad_lines, 0u);
   std::vector<std::string> replayed;
@@ -88,7 +91,7 @@ TEST(Replay, RecordedLogReproducesTheCommands) {
   }
   const auto live = data_of_rudder_frames(rec.lines, h.ap->address());
   const auto again = data_of_rudder_frames(replayed, h.ap->address());
-  ASSERT_EQ(live.size(), 253u);
+  ASSERT_EQ(live.size(), sent_ticks);
   ASSERT_EQ(again.size(), live.size());
   std::size_t nonzero = 0;
   for (std::size_t i = 0; i < live.size(); ++i) {
@@ -100,7 +103,7 @@ TEST(Replay, RecordedLogReproducesTheCommands) {
   std::ifstream csv(dir + "/ticks.csv");
   std::size_t rows = 0;
   for (std::string l; std::getline(csv, l);) ++rows;
-  EXPECT_EQ(rows, 254u);
+  EXPECT_EQ(rows, sent_ticks + 1);
   // A changed configuration gives different commands (the comparison can fail).
   h.board->rudder_limit_rad = control::deg_to_rad(10.0);
   ASSERT_EQ(

@@ -1,13 +1,18 @@
 // Scripted peer for the real usv-autopilot over a real kernel vcan (run through
 // scripts/vcan-run). It spawns the autopilot on vcan0, plays the boat's sensors and the
 // command station from the board's trusted addresses, and checks, phase by phase:
-//   claim     address claim at start-up, answer to an ISO request (59904 -> 60928)
+//   claim     address claim at start-up, nothing else for 250 ms after it, answer to an
+//             ISO request (59904 -> 60928); the peer then claims its own addresses
 //   steer     127245 every tick within the limit, 127237 and status reported, HEADING_HOLD
 //   trust     frames from untrusted addresses (sensors, commands) ignored
 //   failsafe  heading frames stop -> heading-stale flag within the timeout, rudder to
 //             centre; heading back -> flag cleared
 //   flood     5,000 junk frames/s plus valid traffic for 4 s -> no missed tick, no overrun
 //   linkdown  ip link set vcan0 down, then up -> commands resume, process alive
+//   contend   a device with a lower NAME claims the autopilot's address (the next one is
+//             claimed by another device too) -> the autopilot claims the first free
+//             address, sends nothing from the old one, waits 250 ms, then steers from
+//             the new one
 //   stop      SIGTERM -> rudder centred, exit status 0
 // Timing margins allow for a QEMU guest without KVM (slow CPU, shared host): "every tick"
 // is checked as at least (window / 80 ms - 2) commands, no gap of 3 periods (2 with
@@ -55,7 +60,11 @@ int g_failures = 0;
 struct Observed {
   std::vector<std::uint64_t> rudder_t_us;
   std::vector<double> rudder_rad;
-  int claims = 0;
+  int claims = 0;                    // claims carrying the autopilot's NAME, any source
+  std::uint8_t claim_source = 0;     // source of the last of them
+  std::uint64_t claim_us = 0;        // its kernel timestamp
+  std::uint64_t first_other_us = 0;  // first non-claim frame from claim_source after it
+  int from_old = 0;                  // frames from old_addr (when watched)
   int heading_track = 0;
   int statuses = 0;
   n2k::AutopilotStatus last_status{};
@@ -68,7 +77,11 @@ struct Observed {
 
 class Peer {
  public:
-  Peer(const fw::BoardConfig& b, const fw::MissionConfig& m) : board_(b), mission_(m) {
+  Peer(const fw::BoardConfig& b, const fw::MissionConfig& m)
+      : ap_addr(b.preferred_address),
+        ap_name(fw::pack_iso_name(b.iso_name)),
+        board_(b),
+        mission_(m) {
     cfg_.manufacturer_code = b.proprietary_manufacturer_code;
     (void)control::make_datum(control::deg_to_rad(m.datum_lat_deg),
                               control::deg_to_rad(m.datum_lon_deg), 0.0, datum_);
@@ -190,6 +203,23 @@ class Peer {
     if (n2k::encode(r, 60, n2k::kGlobalAddress, f) == n2k::EncodeStatus::kOk) tx(f);
   }
 
+  // A claim for `source` with a NAME built from `unique` (fixed-address, all other fields
+  // 0 when `lowest`, else an arbitrary-capable display device of another maker).
+  static n2k::AddressClaim device(std::uint32_t unique, bool lowest) {
+    n2k::AddressClaim c;
+    c.unique_number = unique;
+    c.manufacturer_code = lowest ? 0 : 137;
+    c.device_function = lowest ? 0 : 130;
+    c.device_class = lowest ? 0 : 120;
+    c.industry_group = lowest ? 0 : 4;
+    c.arbitrary_address_capable = !lowest;
+    return c;
+  }
+  void claim(const n2k::AddressClaim& c, std::uint8_t source) {
+    hal::CanFrame f;
+    if (n2k::encode(c, source, n2k::kGlobalAddress, f) == n2k::EncodeStatus::kOk) tx(f);
+  }
+
   void tx(const hal::CanFrame& f) {
     const hal::CanStatus s = bus_.send(f);
     if (s != hal::CanStatus::kOk) ++tx_failed;
@@ -199,11 +229,26 @@ class Peer {
     hal::CanFrame f;
     while (bus_.receive(f) == hal::CanStatus::kOk) {
       const n2k::CanId id = n2k::parse_id(f.id);
-      if (id.source != board_.preferred_address) continue;
       n2k::DecodeDiagnostics d;
       // The kernel's receive stamp (on vcan: the moment the autopilot sent it), so the
       // peer's own scheduling delays do not count as gaps.
       const std::uint64_t t = f.timestamp_us != 0 ? f.timestamp_us : now();
+      if (id.pgn == n2k::pgn::kIsoAddressClaim) {
+        n2k::AddressClaim c;
+        if (n2k::decode(f, c, d) == n2k::DecodeStatus::kOk && n2k::name_of(c) == ap_name) {
+          ++obs.claims;
+          obs.claim_source = id.source;
+          obs.claim_us = t;
+          obs.first_other_us = 0;
+        }
+        continue;
+      }
+      if (watch_old && id.source == old_addr) ++obs.from_old;
+      if (obs.claims > 0 && id.source == obs.claim_source && obs.first_other_us == 0 &&
+          t >= obs.claim_us) {
+        obs.first_other_us = t;
+      }
+      if (id.source != ap_addr) continue;
       if (id.pgn == n2k::pgn::kRudder) {
         n2k::Rudder r;
         if (n2k::decode(f, r, d) == n2k::DecodeStatus::kOk && r.angle_order_rad) {
@@ -211,8 +256,6 @@ class Peer {
           obs.rudder_rad.push_back(*r.angle_order_rad);
           last_order_rad = *r.angle_order_rad;
         }
-      } else if (id.pgn == n2k::pgn::kIsoAddressClaim) {
-        ++obs.claims;
       } else if (id.pgn == n2k::pgn::kHeadingTrackControl) {
         ++obs.heading_track;
       } else if (id.pgn == n2k::pgn::kPropAutopilotStatus) {
@@ -253,6 +296,10 @@ class Peer {
   }
 
   Observed obs;
+  std::uint8_t ap_addr;   // where the autopilot's traffic is expected from
+  std::uint64_t ap_name;  // its NAME, packed independently from the board file
+  bool watch_old = false;
+  std::uint8_t old_addr = 0;
   double heading_deg = 45.0;
   double x_m = 0, y_m = 0;
   double last_order_rad = 0;
@@ -307,7 +354,22 @@ int main(int argc, char** argv) {
   peer.junk_per_s = 0;
   for (int i = 0; i < 100 && peer.obs.claims == 0; ++i) peer.run_for(100000);
   CHECK(peer.obs.claims >= 1, "no address claim within 10 s of start");
+  CHECK(peer.obs.claim_source == board.preferred_address, "claimed %u, not the preferred %u",
+        peer.obs.claim_source, board.preferred_address);
+  // The devices the peer plays claim their addresses too (as real ones would have).
+  const std::uint8_t peer_addrs[] = {
+      board.sources.heading.address[0], board.sources.position.address[0],
+      board.sources.rudder.address[0], board.sources.command.address[0], 60};
+  for (std::uint32_t i = 0; i < sizeof peer_addrs; ++i) {
+    peer.claim(Peer::device(1000 + i, false), peer_addrs[i]);
+  }
   peer.run_for(500000);
+  CHECK(peer.obs.first_other_us != 0, "claim: nothing but the claim within 0.5 s");
+  if (peer.obs.first_other_us != 0) {
+    const double quiet_ms = static_cast<double>(peer.obs.first_other_us - peer.obs.claim_us) * 1e-3;
+    std::fprintf(stderr, "peer: claim: first other frame %.1f ms after the claim\n", quiet_ms);
+    CHECK(quiet_ms >= 250.0, "claim: traffic %.1f ms after the claim (hold-off 250 ms)", quiet_ms);
+  }
   const int claims = peer.obs.claims;
   peer.iso_request(n2k::pgn::kIsoAddressClaim);
   peer.run_for(1000000);
@@ -405,6 +467,53 @@ int main(int argc, char** argv) {
   peer.check_every_tick("after link up", peer.now() - t0);
   CHECK((peer.obs.last_status.fault_flags & n2k::fault::kBusError) == 0,
         "linkdown: bus-error flag still set after recovery");
+
+  // --- contend ---------------------------------------------------------------------
+  {
+    const std::uint8_t old = peer.ap_addr;
+    const std::uint8_t next = static_cast<std::uint8_t>(old + 1);
+    const n2k::AddressClaim low = Peer::device(1, true);
+    CHECK(n2k::name_of(low) < peer.ap_name, "contend: the peer's NAME is not the lower one");
+    peer.claim(Peer::device(2000, false), next);  // the next address is someone else's
+    peer.run_for(300000);
+    peer.old_addr = old;
+    peer.watch_old = true;
+    peer.obs.from_old = 0;
+    const int claims_before = peer.obs.claims;
+    const std::uint64_t t_contest = peer.now();
+    peer.claim(low, old);
+    while (peer.obs.claims == claims_before && peer.now() - t_contest < 2000000) {
+      peer.run_for(20000);
+    }
+    CHECK(peer.obs.claims > claims_before, "contend: no new claim within 2 s");
+    const std::uint8_t moved = peer.obs.claim_source;
+    std::fprintf(stderr, "peer: contend: address %u lost, autopilot claims %u\n", old, moved);
+    CHECK(moved != old && moved != next && moved <= 251, "contend: claimed %u (old %u, taken %u)",
+          moved, old, next);
+    for (const std::uint8_t a : peer_addrs) CHECK(moved != a, "contend: moved onto %u", a);
+    peer.ap_addr = moved;
+    peer.run_for(1000000);
+    CHECK(peer.obs.first_other_us != 0, "contend: nothing from %u after its claim", moved);
+    if (peer.obs.first_other_us != 0) {
+      const double quiet_ms =
+          static_cast<double>(peer.obs.first_other_us - peer.obs.claim_us) * 1e-3;
+      std::fprintf(stderr, "peer: contend: first frame from %u %.1f ms after its claim\n", moved,
+                   quiet_ms);
+      CHECK(quiet_ms >= 250.0, "contend: traffic %.1f ms after the claim", quiet_ms);
+    }
+    // Frames still queued from before the loss may show; none after the new claim.
+    peer.obs.from_old = 0;
+    peer.obs.clear_rudder();
+    t0 = peer.now();
+    peer.run_for(3000000);
+    CHECK(peer.obs.from_old == 0, "contend: %d frames from the lost address %u", peer.obs.from_old,
+          old);
+    peer.check_every_tick("after the move", peer.now() - t0);
+    CHECK(peer.obs.last_status.mode == n2k::AutopilotMode::kHeadingHold,
+          "contend: not steering after the move (mode %d)",
+          static_cast<int>(peer.obs.last_status.mode));
+    peer.watch_old = false;
+  }
 
   // --- stop ------------------------------------------------------------------------
   kill(pid, SIGTERM);

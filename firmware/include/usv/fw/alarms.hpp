@@ -22,7 +22,8 @@ enum class Alarm : std::uint8_t {
   kSolverFallback = 10,  // MPC solve not certified: feasible fallback command used
   kControlFault = 11,    // controller rejected its input / non-finite output blocked
   kOverrun = 12,         // a tick finished after the next tick's deadline (latched 5 s)
-  kCount = 13,
+  kAddressLost = 13,     // ISO address claim lost with no address left: nothing is sent
+  kCount = 14,
 };
 
 inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCount);
@@ -55,6 +56,8 @@ inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCoun
       return "control-fault";
     case Alarm::kOverrun:
       return "overrun";
+    case Alarm::kAddressLost:
+      return "address-cannot-claim";
     case Alarm::kCount:
       break;
   }

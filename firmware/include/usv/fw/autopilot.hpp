@@ -22,6 +22,7 @@
 #include <memory>
 
 #include "usv/control/geodesy.hpp"
+#include "usv/fw/address_claim.hpp"
 #include "usv/fw/alarms.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/bus_codec.hpp"
@@ -32,6 +33,7 @@
 #include "usv/fw/steering.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_bus.hpp"
+#include "usv/n2k/messages.hpp"
 
 namespace usv::fw {
 
@@ -86,7 +88,8 @@ class Autopilot {
   // one-line reason into why (NUL-terminated); the Autopilot must not be started then.
   [[nodiscard]] AutopilotStatus init(char* why, std::size_t why_len);
 
-  // Claims the address (60928) and sends the first heartbeat. No heap. Cannot fail
+  // Claims the address (60928). Nothing else is sent until the 250 ms claim hold-off is
+  // over (the first heartbeat goes out with the first tick after it). No heap. Cannot fail
   // (send errors are counted; the claim is repeated when the bus comes back).
   void start(std::uint64_t now_us) noexcept;
 
@@ -112,7 +115,9 @@ class Autopilot {
   [[nodiscard]] const TickRecord& last_tick() const noexcept { return rec_; }
   [[nodiscard]] Mode mode() const noexcept { return modes_.mode(); }
   [[nodiscard]] const AlarmSet& alarms() const noexcept { return alarms_; }
-  [[nodiscard]] std::uint8_t address() const noexcept { return address_; }
+  // The address we hold or are claiming (254 = cannot claim: nothing but that is sent).
+  [[nodiscard]] std::uint8_t address() const noexcept { return claimer_.address(); }
+  [[nodiscard]] ClaimState claim_state() const noexcept { return claimer_.state(); }
   [[nodiscard]] double last_rudder_command_rad() const noexcept { return last_cmd_rad_; }
 
  private:
@@ -134,8 +139,11 @@ class Autopilot {
   double sanitise(double cmd_rad) noexcept;
   void update_alarms(std::uint64_t now_us) noexcept;
   void publish(std::uint64_t now_us) noexcept;
+  // send(): every frame but the claim; held back (and counted) while the address is not
+  // ours. transmit(): the bus itself.
   void send(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
-  void send_claim(std::uint64_t now_us) noexcept;
+  void transmit(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
+  void send_claim(const ClaimTx& tx, std::uint64_t now_us) noexcept;
   void send_rudder(double cmd_rad, std::uint64_t now_us) noexcept;
   void send_status(std::uint64_t now_us) noexcept;
   void send_heading_track(std::uint64_t now_us) noexcept;
@@ -155,8 +163,8 @@ class Autopilot {
   control::GeodeticDatum datum_{};
   bool datum_ok_ = false;
 
-  std::uint8_t address_ = 0;
-  std::uint64_t name_ = 0;
+  AddressClaimer claimer_;
+  n2k::AddressClaim claim_msg_{};  // our NAME's fields, as 60928 carries them
   bool initialised_ = false;
   bool started_ = false;
   std::uint64_t start_us_ = 0;
@@ -201,7 +209,8 @@ class Autopilot {
   std::uint8_t xte_sid_ = 0;
   std::uint8_t last_command_seq_ = 0;
   bool have_command_seq_ = false;
-  bool claim_pending_ = false;
+  bool claim_pending_ = false;  // re-claim with the next publish (bus came back)
+  bool heartbeat_due_ = false;
   bool status_due_ = false;
 };
 

@@ -27,8 +27,10 @@ struct FirmwareDiagnostics {
   std::uint64_t lockstep_clock_frames = 0;
   // Transmit path
   std::uint64_t tx_frames = 0;
-  std::uint64_t tx_failed = 0;      // send returned an error (down, bus-off, full)
-  std::uint64_t encode_failed = 0;  // encoder refused a value (never sent)
+  std::uint64_t tx_failed = 0;             // send returned an error (down, bus-off, full)
+  std::uint64_t encode_failed = 0;         // encoder refused a value (never sent)
+  std::uint64_t tx_held_back = 0;          // not sent: address claim hold-off or cannot claim
+  std::uint64_t rudder_commands_held = 0;  // of which 127245 rudder commands
   // Bus health
   std::uint64_t bus_fault_entries = 0;  // bus went down/bus-off/TX failing
   std::uint64_t bus_recoveries = 0;
@@ -49,8 +51,10 @@ struct FirmwareDiagnostics {
   std::uint64_t mode_changes = 0;
   // Network management
   std::uint64_t address_claims_sent = 0;
-  std::uint64_t address_conflicts = 0;  // another NAME claimed our address
-  std::uint64_t address_changes = 0;    // we moved to another address (lost arbitration)
+  std::uint64_t address_conflicts = 0;     // another NAME claimed our address
+  std::uint64_t address_changes = 0;       // we moved to another address (lost arbitration)
+  std::uint64_t address_defended = 0;      // contested by a higher NAME: claimed again
+  std::uint64_t address_cannot_claim = 0;  // lost with no address left (or not capable)
   std::uint64_t iso_requests_answered = 0;
   std::uint64_t iso_requests_unsupported = 0;
   // Timing (filled by the runner through note_tick_timing)

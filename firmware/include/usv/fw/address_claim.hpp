@@ -1,0 +1,133 @@
+#pragma once
+// ISO 11783-5 / NMEA 2000 address claim (PGN 60928) as a pure state machine: events in
+// (start, a claim seen on the bus, an ISO request for 60928, time passing), the claim to
+// send and the state out. No I/O, no heap, no clock: the caller encodes and sends the
+// claim it is told to send and asks may_transmit() before any other frame.
+//
+//   AddressClaimer ac(pack_iso_name(board.iso_name), board.preferred_address);
+//   send(ac.start(now));                             // claim from the preferred address
+//   send(ac.on_claim(sa, their_name, now));          // every 60928 received
+//   send(ac.on_request(destination, now));           // every 59904 asking for 60928
+//   ac.update(now);                                  // once per tick
+//   if (ac.may_transmit(now)) send_everything_else();
+//
+// Rules implemented (ISO 11783-5 section 4.4, as NMEA 2000 uses them):
+// - After every claim that takes an address (start-up, a move to another address, a
+//   re-claim after the bus came back) nothing else is sent for kClaimHoldOffUs (250 ms):
+//   a device with a lower NAME that already holds the address has that long to contest.
+//   Answers to requests and defending claims repeat an address we hold and do not
+//   restart the hold-off.
+// - A claim for our address from another NAME: the numerically lower 64-bit NAME wins.
+//   Winner: claim again (defend). Loser: if our NAME is arbitrary-address capable, claim
+//   the next address not seen claimed by another NAME (upwards from ours, wrapping, over
+//   0..kMaxClaimable); otherwise, or when every address is taken, "cannot claim": one
+//   claim from the null address 254 and nothing else is sent.
+// - Claims from other NAMEs for other addresses are remembered (one NAME per address;
+//   a NAME seen at a new address frees its old one) so a move picks a free address.
+// - A request for 60928 to the global address or to ours is answered with our claim (or,
+//   in "cannot claim", with the cannot-claim frame from 254; requests addressed to a
+//   specific address are not ours then).
+// Not implemented: the pseudo-random 0..153 ms delay before a cannot-claim answer (one
+// device per bus here; documented in docs/can-interface.md), commanded address (PGN 65240).
+#include <array>
+#include <cstdint>
+
+namespace usv::fw {
+
+inline constexpr std::uint64_t kClaimHoldOffUs = 250000;
+inline constexpr std::uint8_t kNullAddress = 254;
+inline constexpr std::uint8_t kGlobalDestination = 255;
+// Source addresses 0..251 can be claimed.
+inline constexpr std::uint8_t kMaxClaimable = 251;
+
+enum class ClaimState : std::uint8_t {
+  kIdle,         // not started
+  kClaiming,     // claim sent, hold-off running: nothing else may be sent
+  kClaimed,      // address ours
+  kCannotClaim,  // lost arbitration with no address left (or not arbitrary-capable)
+};
+
+[[nodiscard]] const char* to_string(ClaimState s) noexcept;
+
+// What happened to our address on an event (for counters and the log).
+enum class ClaimEvent : std::uint8_t {
+  kNone,         // nothing for us (echo of our own claim, another address, not started)
+  kNoted,        // another NAME's claim for another address: remembered
+  kDefended,     // our address contested by a higher NAME: we claimed it again
+  kMoved,        // contested by a lower NAME: we claim another address now
+  kCannotClaim,  // contested by a lower NAME and nowhere to go: cannot claim
+  kRequestAnswered,
+  kRequestNotOurs,  // a request addressed to another device
+};
+
+[[nodiscard]] const char* to_string(ClaimEvent e) noexcept;
+
+// The claim to send (if send): the 60928 frame with our NAME from source `source`.
+struct ClaimTx {
+  bool send = false;
+  std::uint8_t source = 0;
+  ClaimEvent event = ClaimEvent::kNone;
+};
+
+// The 64-bit NAME's arbitrary-address-capable bit (bit 63).
+[[nodiscard]] constexpr bool name_arbitrary_capable(std::uint64_t name) noexcept {
+  return (name >> 63) != 0;
+}
+
+class AddressClaimer {
+ public:
+  // name: our 64-bit NAME as sent in 60928; preferred: the address to claim first
+  // (clamped to 0..kMaxClaimable). O(1).
+  AddressClaimer(std::uint64_t name, std::uint8_t preferred) noexcept;
+
+  // Start-up claim from the preferred address (always: a holder with a higher NAME has to
+  // move, one with a lower NAME contests and we move then). Starts the hold-off. O(1).
+  [[nodiscard]] ClaimTx start(std::uint64_t now_us) noexcept;
+
+  // A 60928 seen on the bus from source `source` carrying `their_name`. O(addresses)
+  // (only when we have to move). Claims from the null address are ignored.
+  [[nodiscard]] ClaimTx on_claim(std::uint8_t source, std::uint64_t their_name,
+                                 std::uint64_t now_us) noexcept;
+
+  // A 59904 asking for 60928, addressed to `destination`. O(1).
+  [[nodiscard]] ClaimTx on_request(std::uint8_t destination) const noexcept;
+
+  // Claim the current address again and restart the hold-off (after the bus came back:
+  // others may have taken it meanwhile). Nothing in "cannot claim" or before start. O(1).
+  [[nodiscard]] ClaimTx reclaim(std::uint64_t now_us) noexcept;
+
+  // Ends the hold-off when its time has come. O(1).
+  void update(std::uint64_t now_us) noexcept;
+
+  // True when frames other than the claim may be sent from address(): claimed and the
+  // hold-off over. O(1).
+  [[nodiscard]] bool may_transmit(std::uint64_t now_us) const noexcept;
+
+  [[nodiscard]] ClaimState state() const noexcept { return state_; }
+  // The address we hold or are claiming; kNullAddress in "cannot claim".
+  [[nodiscard]] std::uint8_t address() const noexcept {
+    return state_ == ClaimState::kCannotClaim ? kNullAddress : address_;
+  }
+  [[nodiscard]] std::uint64_t name() const noexcept { return name_; }
+  // True when another NAME was last seen claiming `addr`. O(1).
+  [[nodiscard]] bool taken_by_other(std::uint8_t addr) const noexcept {
+    return addr <= kMaxClaimable && taken_[addr];
+  }
+
+ private:
+  void claim(std::uint8_t addr, std::uint64_t now_us) noexcept;
+  void note(std::uint8_t addr, std::uint64_t their_name) noexcept;
+  // Next address not taken by another NAME, upwards from after `from`, wrapping;
+  // returns false when none is free.
+  [[nodiscard]] bool next_free(std::uint8_t from, std::uint8_t& out) const noexcept;
+
+  std::uint64_t name_;
+  std::uint8_t preferred_;
+  std::uint8_t address_;
+  ClaimState state_ = ClaimState::kIdle;
+  std::uint64_t hold_off_end_us_ = 0;
+  std::array<bool, kMaxClaimable + 1> taken_{};
+  std::array<std::uint64_t, kMaxClaimable + 1> owner_{};
+};
+
+}  // namespace usv::fw

@@ -1,0 +1,125 @@
+#include "usv/fw/address_claim.hpp"
+
+namespace usv::fw {
+
+const char* to_string(ClaimState s) noexcept {
+  switch (s) {
+    case ClaimState::kIdle:
+      return "idle";
+    case ClaimState::kClaiming:
+      return "claiming";
+    case ClaimState::kClaimed:
+      return "claimed";
+    case ClaimState::kCannotClaim:
+      return "cannot-claim";
+  }
+  return "?";
+}
+
+const char* to_string(ClaimEvent e) noexcept {
+  switch (e) {
+    case ClaimEvent::kNone:
+      return "none";
+    case ClaimEvent::kNoted:
+      return "noted";
+    case ClaimEvent::kDefended:
+      return "defended";
+    case ClaimEvent::kMoved:
+      return "moved";
+    case ClaimEvent::kCannotClaim:
+      return "cannot-claim";
+    case ClaimEvent::kRequestAnswered:
+      return "request-answered";
+    case ClaimEvent::kRequestNotOurs:
+      return "request-not-ours";
+  }
+  return "?";
+}
+
+AddressClaimer::AddressClaimer(std::uint64_t name, std::uint8_t preferred) noexcept
+    : name_(name),
+      preferred_(preferred > kMaxClaimable ? kMaxClaimable : preferred),
+      address_(preferred_) {}
+
+void AddressClaimer::claim(std::uint8_t addr, std::uint64_t now_us) noexcept {
+  address_ = addr;
+  state_ = ClaimState::kClaiming;
+  hold_off_end_us_ = now_us + kClaimHoldOffUs;
+}
+
+void AddressClaimer::note(std::uint8_t addr, std::uint64_t their_name) noexcept {
+  // One address per NAME: a device that moved leaves its old address free.
+  for (std::size_t a = 0; a < taken_.size(); ++a) {
+    if (taken_[a] && owner_[a] == their_name) taken_[a] = false;
+  }
+  taken_[addr] = true;
+  owner_[addr] = their_name;
+}
+
+bool AddressClaimer::next_free(std::uint8_t from, std::uint8_t& out) const noexcept {
+  for (unsigned i = 1; i <= kMaxClaimable + 1u; ++i) {
+    const auto a = static_cast<std::uint8_t>((from + i) % (kMaxClaimable + 1u));
+    if (!taken_[a]) {
+      out = a;
+      return true;
+    }
+  }
+  return false;
+}
+
+ClaimTx AddressClaimer::start(std::uint64_t now_us) noexcept {
+  claim(preferred_, now_us);
+  return ClaimTx{true, address_, ClaimEvent::kNone};
+}
+
+ClaimTx AddressClaimer::on_claim(std::uint8_t source, std::uint64_t their_name,
+                                 std::uint64_t now_us) noexcept {
+  // Our own claim looped back (TX echo, a replayed log of this device), or another
+  // device's cannot-claim (it holds no address).
+  if (their_name == name_ || source > kMaxClaimable) return ClaimTx{};
+  note(source, their_name);
+  const bool holding = state_ == ClaimState::kClaiming || state_ == ClaimState::kClaimed;
+  if (!holding || source != address_) return ClaimTx{false, 0, ClaimEvent::kNoted};
+  if (name_ < their_name) return ClaimTx{true, address_, ClaimEvent::kDefended};
+  std::uint8_t next = 0;
+  if (name_arbitrary_capable(name_) && next_free(address_, next)) {
+    claim(next, now_us);
+    return ClaimTx{true, address_, ClaimEvent::kMoved};
+  }
+  state_ = ClaimState::kCannotClaim;
+  return ClaimTx{true, kNullAddress, ClaimEvent::kCannotClaim};
+}
+
+ClaimTx AddressClaimer::on_request(std::uint8_t destination) const noexcept {
+  switch (state_) {
+    case ClaimState::kIdle:
+      return ClaimTx{};
+    case ClaimState::kClaiming:
+    case ClaimState::kClaimed:
+      if (destination != kGlobalDestination && destination != address_) {
+        return ClaimTx{false, 0, ClaimEvent::kRequestNotOurs};
+      }
+      return ClaimTx{true, address_, ClaimEvent::kRequestAnswered};
+    case ClaimState::kCannotClaim:
+      if (destination != kGlobalDestination) return ClaimTx{false, 0, ClaimEvent::kRequestNotOurs};
+      return ClaimTx{true, kNullAddress, ClaimEvent::kRequestAnswered};
+  }
+  return ClaimTx{};
+}
+
+ClaimTx AddressClaimer::reclaim(std::uint64_t now_us) noexcept {
+  if (state_ != ClaimState::kClaiming && state_ != ClaimState::kClaimed) return ClaimTx{};
+  claim(address_, now_us);
+  return ClaimTx{true, address_, ClaimEvent::kNone};
+}
+
+void AddressClaimer::update(std::uint64_t now_us) noexcept {
+  if (state_ == ClaimState::kClaiming && now_us >= hold_off_end_us_) state_ = ClaimState::kClaimed;
+}
+
+bool AddressClaimer::may_transmit(std::uint64_t now_us) const noexcept {
+  return state_ == ClaimState::kClaimed ||
+         (state_ == ClaimState::kClaiming && now_us >= hold_off_end_us_);
+}
+
+}  // namespace usv::fw

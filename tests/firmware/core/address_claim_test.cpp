@@ -1,0 +1,239 @@
+// The ISO 11783-5 address-claim state machine, table-driven. NAMEs are written out as
+// 64-bit literals here (bit 63 = arbitrary address capable, the top bit, so it dominates
+// the comparison), independent of the n2k layer's NAME packing.
+#include "usv/fw/address_claim.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cstdint>
+#include <string>
+
+namespace usv::fw {
+namespace {
+
+constexpr std::uint64_t kAac = 1ull << 63;
+constexpr std::uint64_t kT0 = 1000000;
+
+struct ContestCase {
+  const char* what;
+  std::uint64_t ours, theirs;
+  std::uint8_t their_source;
+  ClaimEvent event;
+  bool send;
+  std::uint8_t tx_source;
+  ClaimState state;
+  std::uint8_t address_after;
+};
+
+class Contest : public ::testing::TestWithParam<ContestCase> {};
+
+TEST_P(Contest, LowerNameWins) {
+  const ContestCase& c = GetParam();
+  AddressClaimer ac(c.ours, 35);
+  const ClaimTx s = ac.start(kT0);
+  ASSERT_TRUE(s.send);
+  ASSERT_EQ(s.source, 35);
+  ac.update(kT0 + kClaimHoldOffUs);
+  ASSERT_EQ(ac.state(), ClaimState::kClaimed);
+  const ClaimTx tx = ac.on_claim(c.their_source, c.theirs, kT0 + 400000);
+  EXPECT_EQ(tx.event, c.event) << to_string(tx.event);
+  EXPECT_EQ(tx.send, c.send);
+  if (c.send) {
+    EXPECT_EQ(tx.source, c.tx_source);
+  }
+  EXPECT_EQ(ac.state(), c.state) << to_string(ac.state());
+  EXPECT_EQ(ac.address(), c.address_after);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AddressClaim, Contest,
+    ::testing::Values(
+        // Same fields, the unique number's lowest bit decides: both directions.
+        ContestCase{"ours lower by bit 0", kAac | 0x10, kAac | 0x11, 35, ClaimEvent::kDefended,
+                    true, 35, ClaimState::kClaimed, 35},
+        ContestCase{"ours higher by bit 0", kAac | 0x11, kAac | 0x10, 35, ClaimEvent::kMoved, true,
+                    36, ClaimState::kClaiming, 36},
+        // The capable bit is the top bit: a fixed-address NAME beats any capable one.
+        ContestCase{"they are fixed-address (lower)", kAac | 0x01, 0xFFFFFFFFFFFFFFFFull >> 1, 35,
+                    ClaimEvent::kMoved, true, 36, ClaimState::kClaiming, 36},
+        ContestCase{"we are fixed-address (lower)", 0x7FFFFFFFFFFFFFFFull, kAac, 35,
+                    ClaimEvent::kDefended, true, 35, ClaimState::kClaimed, 35},
+        // Lost and not arbitrary-address capable: cannot claim, one claim from 254.
+        ContestCase{"fixed-address loser", 0x20, 0x10, 35, ClaimEvent::kCannotClaim, true,
+                    kNullAddress, ClaimState::kCannotClaim, kNullAddress},
+        // Our own claim echoed back; another address; a cannot-claim from 254.
+        ContestCase{"own echo", kAac | 0x10, kAac | 0x10, 35, ClaimEvent::kNone, false, 0,
+                    ClaimState::kClaimed, 35},
+        ContestCase{"other address", kAac | 0x11, kAac | 0x10, 40, ClaimEvent::kNoted, false, 0,
+                    ClaimState::kClaimed, 35},
+        ContestCase{"null source", kAac | 0x11, kAac | 0x10, kNullAddress, ClaimEvent::kNone, false,
+                    0, ClaimState::kClaimed, 35}),
+    [](const ::testing::TestParamInfo<ContestCase>& i) {
+      std::string n = i.param.what;
+      for (auto& ch : n) {
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      }
+      return n;
+    });
+
+struct HoldOffCase {
+  std::uint64_t after_us;
+  bool may_transmit;
+};
+
+TEST(AddressClaim, HoldOffAfterStartUp) {
+  const HoldOffCase cases[] = {{0, false},      {1, false},      {80000, false},
+                               {240000, false}, {249999, false}, {250000, true},
+                               {250001, true},  {320000, true},  {10000000, true}};
+  for (const auto& c : cases) {
+    AddressClaimer ac(kAac | 5, 35);
+    EXPECT_FALSE(ac.may_transmit(kT0 + c.after_us)) << "before start";
+    (void)ac.start(kT0);
+    EXPECT_EQ(ac.may_transmit(kT0 + c.after_us), c.may_transmit) << c.after_us;
+    ac.update(kT0 + c.after_us);
+    EXPECT_EQ(ac.state(), c.may_transmit ? ClaimState::kClaimed : ClaimState::kClaiming)
+        << c.after_us;
+  }
+}
+
+TEST(AddressClaim, HoldOffRestartsOnMoveAndReclaimButNotOnDefenceOrRequest) {
+  AddressClaimer ac(kAac | 0x50, 35);
+  (void)ac.start(kT0);
+  ac.update(kT0 + 300000);
+  ASSERT_TRUE(ac.may_transmit(kT0 + 300000));
+  // Defending and answering a request keep the address usable.
+  EXPECT_EQ(ac.on_claim(35, kAac | 0x60, kT0 + 400000).event, ClaimEvent::kDefended);
+  EXPECT_TRUE(ac.may_transmit(kT0 + 400000));
+  EXPECT_EQ(ac.on_request(kGlobalDestination).event, ClaimEvent::kRequestAnswered);
+  EXPECT_TRUE(ac.may_transmit(kT0 + 400000));
+  // Losing: silent for 250 ms from the move, then the new address.
+  const std::uint64_t t_move = kT0 + 500000;
+  const ClaimTx m = ac.on_claim(35, kAac | 0x40, t_move);
+  ASSERT_EQ(m.event, ClaimEvent::kMoved);
+  EXPECT_FALSE(ac.may_transmit(t_move));
+  EXPECT_FALSE(ac.may_transmit(t_move + kClaimHoldOffUs - 1));
+  EXPECT_TRUE(ac.may_transmit(t_move + kClaimHoldOffUs));
+  ac.update(t_move + kClaimHoldOffUs);
+  EXPECT_EQ(ac.state(), ClaimState::kClaimed);
+  // Bus came back: claim the same address again, hold-off again.
+  const std::uint64_t t_back = kT0 + 2000000;
+  const ClaimTx r = ac.reclaim(t_back);
+  EXPECT_TRUE(r.send);
+  EXPECT_EQ(r.source, 36);
+  EXPECT_FALSE(ac.may_transmit(t_back + 100000));
+  EXPECT_TRUE(ac.may_transmit(t_back + kClaimHoldOffUs));
+}
+
+TEST(AddressClaim, ContestDuringHoldOffMovesAgain) {
+  AddressClaimer ac(kAac | 0x50, 35);
+  (void)ac.start(kT0);
+  const ClaimTx m = ac.on_claim(35, 0x01, kT0 + 100000);  // still in the hold-off
+  ASSERT_EQ(m.event, ClaimEvent::kMoved);
+  EXPECT_EQ(m.source, 36);
+  EXPECT_FALSE(ac.may_transmit(kT0 + 300000));  // hold-off counted from the move
+  EXPECT_TRUE(ac.may_transmit(kT0 + 350000));
+}
+
+TEST(AddressClaim, MoveSkipsAddressesClaimedByOthersAndWraps) {
+  AddressClaimer ac(kAac | 0x50, 35);
+  (void)ac.on_claim(36, kAac | 0x60, kT0);  // seen before start: remembered
+  (void)ac.on_claim(37, kAac | 0x61, kT0);
+  (void)ac.start(kT0);
+  EXPECT_TRUE(ac.taken_by_other(36));
+  EXPECT_FALSE(ac.taken_by_other(38));
+  const ClaimTx m = ac.on_claim(35, 0x02, kT0 + 10);
+  EXPECT_EQ(m.source, 38);
+  EXPECT_EQ(ac.address(), 38);
+
+  // From the top of the range the search wraps to 0.
+  AddressClaimer top(kAac | 0x50, kMaxClaimable);
+  (void)top.start(kT0);
+  EXPECT_EQ(top.on_claim(kMaxClaimable, 0x02, kT0 + 10).source, 0);
+  // A NAME seen at a new address frees its old one.
+  AddressClaimer fr(kAac | 0x50, 10);
+  (void)fr.on_claim(11, kAac | 0x60, kT0);
+  (void)fr.on_claim(12, kAac | 0x60, kT0);
+  EXPECT_FALSE(fr.taken_by_other(11));
+  EXPECT_TRUE(fr.taken_by_other(12));
+  (void)fr.start(kT0);
+  EXPECT_EQ(fr.on_claim(10, 0x03, kT0 + 10).source, 11);
+}
+
+TEST(AddressClaim, ExhaustionGoesToCannotClaim) {
+  AddressClaimer ac(kAac | 0xFFFF, 35);
+  // Every other claimable address is held by a lower NAME.
+  for (unsigned a = 0; a <= kMaxClaimable; ++a) {
+    if (a != 35) (void)ac.on_claim(static_cast<std::uint8_t>(a), 0x1000 + a, kT0);
+  }
+  (void)ac.start(kT0);
+  const ClaimTx t = ac.on_claim(35, 0x01, kT0 + 300000);
+  EXPECT_EQ(t.event, ClaimEvent::kCannotClaim);
+  EXPECT_TRUE(t.send);
+  EXPECT_EQ(t.source, kNullAddress);
+  EXPECT_EQ(ac.state(), ClaimState::kCannotClaim);
+  EXPECT_EQ(ac.address(), kNullAddress);
+  for (std::uint64_t dt : {0ull, 250000ull, 10000000ull}) {
+    ac.update(kT0 + 300000 + dt);
+    EXPECT_FALSE(ac.may_transmit(kT0 + 300000 + dt));
+  }
+  // No way back by itself: a re-claim after a bus outage does nothing.
+  EXPECT_FALSE(ac.reclaim(kT0 + 20000000).send);
+  // One address short of exhaustion: the only free one is taken.
+  AddressClaimer one(kAac | 0xFFFF, 35);
+  for (unsigned a = 0; a <= kMaxClaimable; ++a) {
+    if (a != 35 && a != 200) (void)one.on_claim(static_cast<std::uint8_t>(a), 0x1000 + a, kT0);
+  }
+  (void)one.start(kT0);
+  EXPECT_EQ(one.on_claim(35, 0x01, kT0 + 10).source, 200);
+}
+
+struct RequestCase {
+  const char* state;
+  std::uint8_t destination;
+  ClaimEvent event;
+  bool send;
+  std::uint8_t source;
+};
+
+TEST(AddressClaim, RequestAnsweredInEachState) {
+  const auto make = [](const char* st, AddressClaimer& ac) {
+    const std::string s = st;
+    if (s == "idle") return;
+    (void)ac.start(kT0);
+    if (s == "claiming") return;
+    ac.update(kT0 + kClaimHoldOffUs);
+    if (s == "claimed") return;
+    (void)ac.on_claim(35, 0x01, kT0 + 300000);  // "cannot": fixed-address NAME loses
+  };
+  const RequestCase cases[] = {
+      {"idle", kGlobalDestination, ClaimEvent::kNone, false, 0},
+      {"claiming", kGlobalDestination, ClaimEvent::kRequestAnswered, true, 35},
+      {"claiming", 35, ClaimEvent::kRequestAnswered, true, 35},
+      {"claiming", 36, ClaimEvent::kRequestNotOurs, false, 0},
+      {"claimed", kGlobalDestination, ClaimEvent::kRequestAnswered, true, 35},
+      {"claimed", 35, ClaimEvent::kRequestAnswered, true, 35},
+      {"claimed", 34, ClaimEvent::kRequestNotOurs, false, 0},
+      {"cannot", kGlobalDestination, ClaimEvent::kRequestAnswered, true, kNullAddress},
+      {"cannot", 35, ClaimEvent::kRequestNotOurs, false, 0},
+      {"cannot", kNullAddress, ClaimEvent::kRequestNotOurs, false, 0},
+  };
+  for (const auto& c : cases) {
+    AddressClaimer ac(0x7000, 35);  // not arbitrary-address capable
+    make(c.state, ac);
+    const ClaimTx t = ac.on_request(c.destination);
+    EXPECT_EQ(t.event, c.event) << c.state << " dst " << int{c.destination};
+    EXPECT_EQ(t.send, c.send) << c.state << " dst " << int{c.destination};
+    if (c.send) {
+      EXPECT_EQ(t.source, c.source) << c.state;
+    }
+  }
+}
+
+TEST(AddressClaim, PreferredAboveRangeIsClamped) {
+  AddressClaimer ac(kAac, 253);
+  EXPECT_EQ(ac.start(kT0).source, kMaxClaimable);
+}
+
+}  // namespace
+}  // namespace usv::fw
