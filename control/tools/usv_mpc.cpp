@@ -51,7 +51,9 @@ const char* kHelp =
     "                                (missing steps are 0; omitted: no risk)\n"
     "  --drift <m/s>                 drift estimate d (default 0)\n"
     "Solver:\n"
-    "  --method das|hildreth         dual active set (default) or plain Hildreth\n"
+    "  --method das|das-qr|hildreth  dual active set, range-space form (default in double),\n"
+    "                                the same in null-space QR form (default in float), or\n"
+    "                                plain Hildreth (the paper's reference, slow)\n"
     "  --max-iterations <n>          active-set change cap (default 8 Nc + 16)\n"
     "  --help                        this text\n"
     "\n"
@@ -70,7 +72,7 @@ struct Options {
   bool have_state = false;
   std::vector<double> state, risk;
   double drift = 0;
-  SolverMethod method = SolverMethod::kDualActiveSet;
+  SolverMethod method = MpcSettings{}.method;
   int max_iterations = 0;
 };
 
@@ -356,10 +358,12 @@ int main(int argc, char** argv) {
       case kMethod:
         if (!std::strcmp(a, "das"))
           o.method = SolverMethod::kDualActiveSet;
+        else if (!std::strcmp(a, "das-qr"))
+          o.method = SolverMethod::kDualActiveSetQR;
         else if (!std::strcmp(a, "hildreth"))
           o.method = SolverMethod::kHildreth;
         else
-          bad(std::string("--method: expected das or hildreth, got '") + a + "'");
+          bad(std::string("--method: expected das, das-qr or hildreth, got '") + a + "'");
         break;
       case kMaxIt:
         o.max_iterations = parse_int("max-iterations", a);

@@ -11,7 +11,8 @@ function(usv_control_test name)
     # (a source property: it comes after usv_warnings' -Wdouble-promotion on the line)
     set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -Wno-double-promotion)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit;control")
+  # A list value must reach the generated script escaped, or only "unit" is applied.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit\\;control")
 endfunction()
 
 usv_control_test(test_control_model test_model.cpp)

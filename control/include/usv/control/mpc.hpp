@@ -49,12 +49,20 @@ struct MpcLimits {
 };
 
 enum class SolverMethod : std::uint8_t {
-  kDualActiveSet,  // Goldfarb-Idnani dual active set (default)
-  kHildreth,       // plain Hildreth coordinate ascent on the dual (reference, slow)
+  // Goldfarb-Idnani dual active set in range-space form (default): the dual matrix
+  // n_i' Hs^-1 n_j of every bound is precomputed per speed, the active part is held as a
+  // Cholesky factor updated per change, so a change costs O(q^2 + Nc q) with no rotation.
+  kDualActiveSet,
+  // The same method in null-space form (J = L^-T, QR of J' N by Givens rotations):
+  // O(Nc^2) per change, more robust to near-dependent bounds; kept as a cross-check.
+  kDualActiveSetQR,
+  kHildreth,  // plain Hildreth coordinate ascent on the dual (the paper's reference, slow)
 };
 
 struct MpcSettings {
-  SolverMethod method = SolverMethod::kDualActiveSet;
+  // float keeps the null-space form: the range-space pivots lose cond(S) * eps_float.
+  SolverMethod method =
+      kScalarIsFloat ? SolverMethod::kDualActiveSetQR : SolverMethod::kDualActiveSet;
   // Active-set changes (adds + drops) before the fallback; <= 0 selects the default
   // kDefaultIterationCap(Nc) (see docs/control.md for why it is never reached in tests).
   int max_iterations = 0;
@@ -305,7 +313,13 @@ class Mpc {
   Scalar primal_violation(const VecNc& U) const noexcept;
   void make_feasible(VecNc& U) const noexcept;
 
-  bool solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
+  bool solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& iterations, const int* guess,
+                             int guess_count) noexcept;
+  bool solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations, const int* guess,
+                        int guess_count) noexcept;
+  // Appends constraint p to the range-space factor (l = Lc^-1 P(A, p), delta its pivot^2).
+  void range_append(int p, const Scalar* l, Scalar delta) noexcept;
+  void range_drop(int i) noexcept;
   bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
   void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry
   void drop_constraint(int l) noexcept;
@@ -341,6 +355,9 @@ class Mpc {
   MatSp Sp_ = MatSp::Zero();
   VecNc Sd_ = VecNc::Zero();
   MatM P_ = MatM::Zero();  // Hildreth dual matrix n_i' Hs^-1 n_j
+  Eigen::Matrix<Scalar, Nc, kM> HN_ = Eigen::Matrix<Scalar, Nc, kM>::Zero();  // Hs^-1 n_j
+  // Range-space factor: P(A, A) = Lc Lc' for the active set (first q_ rows / columns).
+  MatNc Lc_ = MatNc::Zero();
   Scalar h_scale_ = Scalar(1);
 
   // --- per-solve state ---

@@ -47,7 +47,8 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
     return MpcStatus::kSettingsInvalid;
   if (!(settings.speed_step_mps > Scalar(0)) || !(settings.kkt_tol > Scalar(0)) ||
       !(settings.primal_tol_rad > Scalar(0)) || settings.hildreth_max_sweeps <= 0 ||
-      (settings.method != SolverMethod::kDualActiveSet &&
+      (settings.method != SolverMethod::kDualActiveSetQR &&
+       settings.method != SolverMethod::kDualActiveSet &&
        settings.method != SolverMethod::kHildreth))
     return MpcStatus::kSettingsInvalid;
 
@@ -173,11 +174,12 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
     gain_d_ += h * Sd_(a);
   }
 
-  // Hildreth's dual matrix over all constraints.
+  // The dual matrix over all constraints, P(i, j) = n_i' Hs^-1 n_j, and Hs^-1 n_j.
   for (int i = 0; i < kM; ++i) {
     VecNc ni = VecNc::Zero(), hn;
     caxpy(i, Scalar(1), ni);
     hn.noalias() = Hinv_ * ni;
+    HN_.col(i) = hn;
     for (int j = 0; j < kM; ++j) P_(i, j) = cdot(j, hn);
   }
   h_scale_ = H_.cwiseAbs().maxCoeff();
@@ -359,7 +361,8 @@ void Mpc<Np, Nc>::shifted_guess(int& count, int* ids) const noexcept {
 }
 
 template <int Np, int Nc>
-bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& iterations) noexcept {
+bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& iterations,
+                                        const int* guess, int guess_count) noexcept {
   const Scalar eps = std::numeric_limits<Scalar>::epsilon();
   const Scalar feas_tol = kScalarIsFloat ? Scalar(1e-6) : Scalar(1e-12);
   const int m = num_constraints();
@@ -367,22 +370,19 @@ bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& itera
   R_.setZero();
   q_ = 0;
   x = u_unc;
-  iterations = 0;
+  const int cap = iterations + cap_;  // iterations may already count a PDAS phase
   VecNc d, z;
   Scalar r[kNcU] = {};
 
-  if (settings_.warm_start && prev_q_ > 0) {
-    int ids[kNcU] = {};
-    int count = 0;
-    shifted_guess(count, ids);
-    for (int t = 0; t < count; ++t) {
+  if (guess_count > 0) {
+    for (int t = 0; t < guess_count; ++t) {
       if (q_ >= Nc) break;
-      jtn(ids[t], J_, d);
+      jtn(guess[t], J_, d);
       const Scalar dn = d.squaredNorm();
       Scalar tail = Scalar(0);
       for (int i = q_; i < Nc; ++i) tail += d(i) * d(i);
       if (tail <= Scalar(64) * eps * dn) continue;  // dependent on the ones already in
-      add_constraint(ids[t], d);
+      add_constraint(guess[t], d);
     }
     // Equality-constrained optimum on the guess; drop guesses with negative multipliers
     // until the pair (x, u) is dual feasible, which is where Goldfarb-Idnani may start.
@@ -430,7 +430,7 @@ bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& itera
     Scalar up = Scalar(0);
     // Step 2: move until p is active, dropping blocking constraints on the way.
     for (;;) {
-      if (iterations >= cap_) return false;
+      if (iterations >= cap) return false;
       ++iterations;
       jtn(p, J_, d);
       z.setZero();
@@ -481,6 +481,211 @@ bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& itera
       }
       u_[l] = Scalar(0);
       drop_constraint(l);
+      sp = cdot(p, x) - cb(p);
+    }
+  }
+}
+
+template <int Np, int Nc>
+void Mpc<Np, Nc>::range_append(int p, const Scalar* l, Scalar delta) noexcept {
+  for (int i = 0; i < q_; ++i) Lc_(q_, i) = l[i];
+  Lc_(q_, q_) = std::sqrt(delta);
+  active_[q_] = p;
+  ++q_;
+}
+
+// Removes active constraint i: the rows below move up one, and the trailing block takes
+// back the removed column by a rank-one Cholesky update (O((q - i)^2), no square root of
+// a difference, so it cannot lose positive definiteness).
+template <int Np, int Nc>
+void Mpc<Np, Nc>::range_drop(int i) noexcept {
+  const int t = q_ - 1 - i;
+  Scalar w[kNcU] = {};
+  for (int a = 0; a < t; ++a) w[a] = Lc_(i + 1 + a, i);
+  for (int r = i; r < q_ - 1; ++r) {
+    for (int c = 0; c < i; ++c) Lc_(r, c) = Lc_(r + 1, c);
+    for (int c = i; c <= r; ++c) Lc_(r, c) = Lc_(r + 1, c + 1);
+    active_[r] = active_[r + 1];
+    u_[r] = u_[r + 1];
+  }
+  for (int a = 0; a < t; ++a) {
+    const int k = i + a;
+    const Scalar lkk = Lc_(k, k);
+    const Scalar rr = std::sqrt(lkk * lkk + w[a] * w[a]);
+    const Scalar c = rr / lkk, s = w[a] / lkk;
+    Lc_(k, k) = rr;
+    for (int b = a + 1; b < t; ++b) {
+      const Scalar v = (Lc_(i + b, k) + s * w[b]) / c;
+      Lc_(i + b, k) = v;
+      w[b] = c * w[b] - s * v;
+    }
+  }
+  --q_;
+  for (int c = 0; c <= q_; ++c) Lc_(q_, c) = Scalar(0);
+}
+
+// Goldfarb-Idnani in range-space form. The active constraints' dual matrix
+// S = N_A' Hs^-1 N_A = Lc Lc' is read from P_ and factored incrementally; adding p costs
+// two triangular solves with P(A, p) (which give both the new factor row and the
+// multiplier direction r = S^-1 N_A' Hs^-1 n_p) and the primal direction
+// z = Hs^-1 n_p - Hs^-1 N_A r from the precomputed columns HN_.
+template <int Np, int Nc>
+bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations, const int* guess,
+                                   int guess_count) noexcept {
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  const Scalar feas_tol = kScalarIsFloat ? Scalar(1e-6) : Scalar(1e-12);
+  const Scalar dep_tol = Scalar(64) * eps;
+  const int m = num_constraints();
+  const int cap = iterations + cap_;
+  q_ = 0;
+  x = u_unc;
+  Scalar l[kNcU] = {}, r[kNcU] = {};
+  auto solve_l = [&](int p) {  // l = Lc^-1 P(A, p), returns P(p, p) - l'l
+    Scalar ll = Scalar(0);
+    for (int i = 0; i < q_; ++i) {
+      Scalar s = P_(active_[i], p);
+      for (int k = 0; k < i; ++k) s -= Lc_(i, k) * l[k];
+      l[i] = s / Lc_(i, i);
+      ll += l[i] * l[i];
+    }
+    return P_(p, p) - ll;
+  };
+
+  if (guess_count > 0) {
+    for (int t = 0; t < guess_count && q_ < Nc; ++t) {
+      const int g = guess[t];
+      const Scalar delta = solve_l(g);
+      if (delta <= dep_tol * P_(g, g)) continue;  // dependent on the ones already in
+      range_append(g, l, delta);
+    }
+    // Equality-constrained optimum on the guess; drop the most negative multiplier until
+    // dual feasible, which is where Goldfarb-Idnani may start.
+    while (q_ > 0) {
+      for (int i = 0; i < q_; ++i) {  // Lc v = b_A - N_A' u_unc
+        Scalar s = cb(active_[i]) - cdot(active_[i], u_unc);
+        for (int k = 0; k < i; ++k) s -= Lc_(i, k) * l[k];
+        l[i] = s / Lc_(i, i);
+      }
+      int worst = -1;
+      Scalar worst_val = Scalar(0);
+      for (int i = q_ - 1; i >= 0; --i) {  // Lc' lambda = v
+        Scalar s = l[i];
+        for (int k = i + 1; k < q_; ++k) s -= Lc_(k, i) * u_[k];
+        u_[i] = s / Lc_(i, i);
+        if (u_[i] < worst_val) {
+          worst_val = u_[i];
+          worst = i;
+        }
+      }
+      if (worst < 0) break;
+      range_drop(worst);
+      ++iterations;
+    }
+    for (int i = 0; i < q_; ++i) x += u_[i] * HN_.col(active_[i]);
+  }
+
+  for (;;) {
+    // Step 1: the most violated inactive constraint (slacks straight from x). Active ones
+    // are skipped: x accumulates steps, so they hold only to rounding (the QR form keeps
+    // its steps orthogonal to them; this form does not).
+    bool on[kMU] = {};
+    for (int i = 0; i < q_; ++i) on[active_[i]] = true;
+    int p = -1;
+    Scalar sp = -feas_tol;
+    for (int k = 0; k < Nc; ++k) {
+      const Scalar lo = (k == 0) ? lb0_ : -umax_, hi = (k == 0) ? ub0_ : umax_;
+      const Scalar s_lo = x(k) - lo, s_hi = hi - x(k);
+      if (s_lo < sp && !on[2 * k]) {
+        sp = s_lo;
+        p = 2 * k;
+      }
+      if (s_hi < sp && !on[2 * k + 1]) {
+        sp = s_hi;
+        p = 2 * k + 1;
+      }
+    }
+    if (m > 2 * Nc) {
+      for (int k = 1; k < Nc; ++k) {
+        const Scalar dx = x(k) - x(k - 1);
+        const Scalar s_lo = dx + dmax_, s_hi = dmax_ - dx;
+        const int j = 2 * Nc + 2 * (k - 1);
+        if (s_lo < sp && !on[j]) {
+          sp = s_lo;
+          p = j;
+        }
+        if (s_hi < sp && !on[j + 1]) {
+          sp = s_hi;
+          p = j + 1;
+        }
+      }
+    }
+    if (p < 0) {
+      // The optimum from its multipliers, then one step of iterative refinement on the
+      // active bounds (S dl = b_A - N_A' x): large multipliers at cond(Hs) ~ 1e5 leave
+      // ~1e-10 rad otherwise. Cost O(q^2 + Nc q).
+      x = u_unc;
+      for (int i = 0; i < q_; ++i) x += u_[i] * HN_.col(active_[i]);
+      for (int i = 0; i < q_; ++i) {
+        Scalar s = cb(active_[i]) - cdot(active_[i], x);
+        for (int k = 0; k < i; ++k) s -= Lc_(i, k) * l[k];
+        l[i] = s / Lc_(i, i);
+      }
+      for (int i = q_ - 1; i >= 0; --i) {
+        Scalar s = l[i];
+        for (int k = i + 1; k < q_; ++k) s -= Lc_(k, i) * r[k];
+        r[i] = s / Lc_(i, i);
+      }
+      for (int i = 0; i < q_; ++i) {
+        x += r[i] * HN_.col(active_[i]);
+        u_[i] = std::max(Scalar(0), u_[i] + r[i]);
+      }
+      return true;
+    }
+    Scalar up = Scalar(0);
+    // Step 2: move until p is active, dropping blocking constraints on the way.
+    for (;;) {
+      if (iterations >= cap) return false;
+      ++iterations;
+      const Scalar delta = solve_l(p);
+      for (int i = q_ - 1; i >= 0; --i) {  // r = Lc^-T l
+        Scalar s = l[i];
+        for (int k = i + 1; k < q_; ++k) s -= Lc_(k, i) * r[k];
+        r[i] = s / Lc_(i, i);
+      }
+      Scalar t1 = std::numeric_limits<Scalar>::infinity();
+      int lidx = -1;
+      for (int i = 0; i < q_; ++i) {
+        if (r[i] > Scalar(0)) {
+          const Scalar ratio = u_[i] / r[i];
+          if (ratio < t1) {
+            t1 = ratio;
+            lidx = i;
+          }
+        }
+      }
+      const bool dependent = delta <= dep_tol * P_(p, p);
+      if (dependent && lidx < 0) {
+        ++diag_.infeasible_detected;
+        return false;
+      }
+      // max(0, .): rounding may leave p barely satisfied after a partial step.
+      const Scalar t2 =
+          dependent ? std::numeric_limits<Scalar>::infinity() : std::max(Scalar(0), -sp / delta);
+      const Scalar t = std::min(t1, t2);
+      if (!dependent) {
+        VecNc z = HN_.col(p);
+        for (int i = 0; i < q_; ++i) z -= r[i] * HN_.col(active_[i]);
+        x += t * z;
+      }
+      for (int i = 0; i < q_; ++i) u_[i] -= t * r[i];
+      up += t;
+      if (!dependent && t2 <= t1) {
+        u_[q_] = up;
+        range_append(p, l, delta);
+        break;
+      }
+      u_[lidx] = Scalar(0);
+      range_drop(lidx);
       sp = cdot(p, x) - cb(p);
     }
   }
@@ -581,7 +786,15 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
   if (settings_.method == SolverMethod::kHildreth) {
     ok = solve_hildreth(u_unc, x, iters);
   } else {
-    ok = solve_dual_active_set(u_unc, x, iters);
+    int guess[kNcU] = {};
+    int count = 0;
+    if (settings_.warm_start && prev_q_ > 0) shifted_guess(count, guess);
+    ok = false;
+    if (settings_.method == SolverMethod::kDualActiveSet) {
+      ok = solve_dual_range(u_unc, x, iters, guess, count);
+    } else {
+      ok = solve_dual_active_set(u_unc, x, iters, guess, count);
+    }
     lambda_.setZero();
     for (int i = 0; i < q_; ++i) lambda_(active_[i]) = u_[i];
   }
