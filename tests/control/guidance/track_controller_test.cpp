@@ -1,6 +1,7 @@
 // TrackController contract: statuses (bad input vs solver fallback), the risk reaching the
-// rudder, speed scheduling, limits always honoured, and no heap in step() over thousands
-// of ticks.
+// rudder, speed scheduling (the precomputed table: entries equal fresh configurations,
+// hysteresis, clamping, capacity, stability over every entry), limits always honoured, and no heap
+// in step() over thousands of ticks.
 #include "usv/control/track_controller.hpp"
 
 #include <gtest/gtest.h>
@@ -180,17 +181,170 @@ TEST(TrackController, SolverCapIsReportedAsFallbackNotAsBadInput) {
 TEST(TrackController, GainsFollowTheSpeedAndClampingIsReported) {
   auto ctl = make_controller(default_config(2.0));
   set_east_route(*ctl);
+  ASSERT_EQ(ctl->speed_entries(), 48);
+  EXPECT_NEAR(D(ctl->speed_spacing_mps()), 0.1, 1e-9);
   TrackOutput out;
   ASSERT_EQ(ctl->step(on_path(0, 2.05), out), TrackStatus::kOk);
-  EXPECT_FALSE(out.gain_recomputed);
+  EXPECT_FALSE(out.gain_switched);
   EXPECT_NEAR(D(out.scheduled_speed_mps), 2.0, 1e-6);
   ASSERT_EQ(ctl->step(on_path(0.2, 3.0), out), TrackStatus::kOk);
-  EXPECT_TRUE(out.gain_recomputed);
+  EXPECT_TRUE(out.gain_switched);
   EXPECT_NEAR(D(out.scheduled_speed_mps), 3.0, 1e-6);
+  EXPECT_EQ(D(out.scheduled_speed_mps), D(ctl->mpc().configured_speed_mps()));
   ASSERT_EQ(ctl->step(on_path(0.4, 0.0), out), TrackStatus::kOk);  // at rest: clamped, said
   EXPECT_TRUE(out.speed_clamped);
-  EXPECT_NEAR(D(out.scheduled_speed_mps), 0.3, 1e-6);
-  EXPECT_GE(ctl->diagnostics().gain_recomputes, 2u);
+  EXPECT_TRUE(out.gain_switched);
+  EXPECT_EQ(out.speed_entry, 0);
+  EXPECT_EQ(D(out.scheduled_speed_mps), D(kMinSpeed_mps));
+  ASSERT_EQ(ctl->step(on_path(0.6, 9.0), out), TrackStatus::kOk);
+  EXPECT_TRUE(out.speed_clamped);
+  EXPECT_EQ(out.speed_entry, 47);
+  EXPECT_EQ(D(out.scheduled_speed_mps), D(kMaxSpeed_mps));
+  // Just inside the bound: no longer clamped, the bound's entry is still within the band.
+  ASSERT_EQ(ctl->step(on_path(0.8, 4.97), out), TrackStatus::kOk);
+  EXPECT_FALSE(out.speed_clamped);
+  EXPECT_FALSE(out.gain_switched);
+  EXPECT_EQ(ctl->diagnostics().gain_switches, 3u);
+  EXPECT_EQ(ctl->diagnostics().speed_clamped_ticks, 2u);
+  // Nothing was rebuilt: no entry ever ran Mpc::update_speed / a reconfiguration.
+  for (int i = 0; i < ctl->speed_entries(); ++i)
+    EXPECT_EQ(ctl->speed_table(i).diagnostics().speed_recomputes, 0u);
+}
+
+TEST(TrackController, SpeedSelectionHasHysteresis) {
+  auto ctl = make_controller(default_config(2.0));
+  set_east_route(*ctl);
+  TrackOutput out;
+  double x = 0;
+  auto at = [&](double v) {
+    x += 0.1;
+    EXPECT_TRUE(command_computed(ctl->step(on_path(x, v), out)));
+    return D(out.scheduled_speed_mps);
+  };
+  // Spacing 0.1 m/s, hysteresis 0.25 spacing: keep the entry until |v - entry| > 0.075.
+  EXPECT_NEAR(at(2.0), 2.0, 1e-9);
+  EXPECT_NEAR(at(2.05), 2.0, 1e-9);  // the midpoint: no switch yet
+  EXPECT_NEAR(at(2.07), 2.0, 1e-9);
+  EXPECT_NEAR(at(2.08), 2.1, 1e-9);  // beyond the band: the nearest entry
+  EXPECT_NEAR(at(2.05), 2.1, 1e-9);  // back at the midpoint: kept
+  EXPECT_NEAR(at(2.03), 2.1, 1e-9);
+  EXPECT_NEAR(at(2.02), 2.0, 1e-9);
+  const std::uint32_t before = ctl->diagnostics().gain_switches;
+  EXPECT_EQ(before, 2u);
+  // A speed wandering around the midpoint (log noise of +-0.02 m/s) never flaps.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> n(-0.02, 0.02);
+  for (int k = 0; k < 500; ++k) {
+    const double g = at(2.05 + n(rng));
+    ASSERT_TRUE(std::fabs(g - 2.0) < 1e-9 || std::fabs(g - 2.1) < 1e-9) << g;
+  }
+  EXPECT_EQ(ctl->diagnostics().gain_switches, before);
+  // A jump selects the nearest entry directly (one switch, not a walk through the table).
+  EXPECT_NEAR(at(4.44), 4.4, 1e-9);
+  EXPECT_EQ(ctl->diagnostics().gain_switches, before + 1);
+  // The gain in use is never further than 0.75 spacing from the speed, over a slow ramp.
+  for (int k = 0; k <= 470; ++k) {
+    const double v = 5.0 - 0.01 * k;
+    ASSERT_LE(std::fabs(at(v) - v), 0.075 + 1e-9) << v;
+  }
+}
+
+TEST(TrackController, EachTableEntryEqualsAFreshlyConfiguredMpc) {
+  const TrackControllerConfig c = default_config(2.0);
+  auto ctl = make_controller(c);
+  set_east_route(*ctl);
+  // A state far off the track, turning: most bounds of the horizon active.
+  MpcInput<60> hard{};
+  hard.x0 << S(0.2), S(0.9), S(-25), S(1.5);
+  hard.u_prev_rad = S(deg2rad(-20));
+  for (int k = 0; k < 60; ++k) hard.risk(k) = S(0.05 * std::sin(0.2 * k));
+  MpcInput<60> soft{};
+  soft.x0 << S(0.01), S(0.02), S(0.3), 0;
+  TrackOutput out;
+  double x = 0;
+  for (double v : {0.3, 0.34, 1.37, 2.0, 2.46, 3.14159, 4.9, 4.99, 5.0}) {
+    x += 0.1;
+    ASSERT_TRUE(command_computed(ctl->step(on_path(x, v), out)));
+    const double w = D(out.scheduled_speed_mps);
+    ASSERT_LE(std::fabs(w - v), 0.075 + 1e-9);
+    const Ctl::MpcType& e = ctl->speed_table(out.speed_entry);
+    ASSERT_EQ(D(e.configured_speed_mps()), w);
+    auto fresh = std::make_unique<Ctl::MpcType>();
+    ModelParams p = c.model;
+    p.speed_mps = S(w);
+    ASSERT_EQ(fresh->configure(p, c.weights, c.limits, c.output, c.mpc_settings), MpcStatus::kOk);
+    // Same inputs, same arithmetic: the cached gain is the fresh one (to rounding).
+    const double gscale = D(fresh->gain_row().cwiseAbs().maxCoeff());
+    EXPECT_LE(D((e.gain_row() - fresh->gain_row()).cwiseAbs().maxCoeff()), 1e-12 * gscale) << v;
+    EXPECT_LE(D((e.discrete_model().A - fresh->discrete_model().A).cwiseAbs().maxCoeff()), 1e-12);
+    // And a constrained solve (the entry copied: its warm start is the table's own).
+    auto copy = std::make_unique<Ctl::MpcType>(e);
+    for (const MpcInput<60>* in : {&hard, &soft}) {
+      MpcSolution<10> a, b;
+      ASSERT_EQ(copy->solve(*in, a), SolveStatus::kOptimal);
+      ASSERT_EQ(fresh->solve(*in, b), SolveStatus::kOptimal);
+      ASSERT_TRUE(a.certified && b.certified);
+      EXPECT_LE(D((a.U - b.U).cwiseAbs().maxCoeff()), kScalarIsFloat ? 1e-4 : 1e-9) << v;
+      EXPECT_EQ(a.active_count, b.active_count) << v;
+    }
+  }
+  // And the gains do differ between speeds (the test would see a table of one entry).
+  EXPECT_GT(D((ctl->speed_table(0).gain_x() - ctl->speed_table(47).gain_x()).norm()), 1e-3);
+}
+
+TEST(TrackController, SpeedTableCapacityAndStepAreChecked) {
+  using Small = TrackController<60, 10, 10>;
+  auto small = std::make_unique<Small>();
+  TrackControllerConfig c = default_config(2.0);
+  EXPECT_EQ(small->configure(c), TrackConfigStatus::kSpeedTableTooSmall);  // 48 > 10
+  EXPECT_FALSE(small->configured());
+  c.mpc_settings.speed_step_mps = S(0.5);  // ceil(4.7 / 0.5) + 1 = 11 > 10
+  EXPECT_EQ(small->configure(c), TrackConfigStatus::kSpeedTableTooSmall);
+  c.mpc_settings.speed_step_mps = S(0.6);  // 9 entries, spacing 4.7 / 8
+  ASSERT_EQ(small->configure(c), TrackConfigStatus::kOk);
+  EXPECT_EQ(small->speed_entries(), 9);
+  EXPECT_NEAR(D(small->speed_spacing_mps()), 4.7 / 8, 1e-6);
+  EXPECT_EQ(D(small->speed_table(8).configured_speed_mps()), D(kMaxSpeed_mps));
+  EXPECT_EQ(D(small->speed_table(0).configured_speed_mps()), D(kMinSpeed_mps));
+  c.mpc_settings.speed_step_mps = S(0);
+  EXPECT_EQ(small->configure(c), TrackConfigStatus::kMpcRejected);
+  EXPECT_EQ(speed_grid_entries(S(0.1)), 48);
+  EXPECT_EQ(speed_grid_entries(S(0.25)), 20);
+  EXPECT_EQ(speed_grid_entries(S(10)), 2);
+  EXPECT_EQ(speed_grid_entries(S(NAN)), 0);
+  // The given speed itself is validated too.
+  c = default_config(2.0);
+  c.model.speed_mps = S(7);
+  EXPECT_EQ(small->configure(c), TrackConfigStatus::kMpcRejected);
+  EXPECT_EQ(small->mpc_status(), MpcStatus::kModelInvalid);
+}
+
+TEST(TrackController, StabilityCheckCoversEveryTableEntryAndNamesTheSpeed) {
+  // The default tuning at the firmware's horizons is stable over the whole table.
+  auto ctl = make_controller(default_config(2.0));
+  ClosedLoopReport rep;
+  Scalar at = 0;
+  EXPECT_EQ(check_speed_table_stable(*ctl, rep, at), AnalysisStatus::kOk);
+  EXPECT_LT(rep.spectral_radius, 1.0);
+  // At Np = Nc = 10 the same tuning is unstable above ~4 m/s (docs/control.md): the check
+  // must fail and name the first unstable entry.
+  auto ten = std::make_unique<TrackController<10, 10>>();
+  ASSERT_EQ(ten->configure(default_config(2.0)), TrackConfigStatus::kOk);
+  ASSERT_EQ(check_speed_table_stable(*ten, rep, at), AnalysisStatus::kUnstable);
+  EXPECT_GT(rep.spectral_radius, 1.0 - 1e-9);
+  // Independently: a fresh Mpc at that speed is unstable, one spacing below it is stable.
+  const TrackControllerConfig c = default_config(2.0);
+  auto m = std::make_unique<Mpc<10, 10>>();
+  ModelParams p = c.model;
+  p.speed_mps = at;
+  ASSERT_EQ(m->configure(p, c.weights, c.limits, c.output), MpcStatus::kOk);
+  ClosedLoopReport r2;
+  EXPECT_EQ(check_closed_loop_stable(*m, r2), AnalysisStatus::kUnstable);
+  p.speed_mps = at - ten->speed_spacing_mps();
+  ASSERT_EQ(m->configure(p, c.weights, c.limits, c.output), MpcStatus::kOk);
+  EXPECT_EQ(check_closed_loop_stable(*m, r2), AnalysisStatus::kOk) << D(at);
+  EXPECT_GT(D(at), 3.0);
+  EXPECT_LT(D(at), 5.0 + 1e-9);
 }
 
 TEST(TrackController, CommandAlwaysWithinAmplitudeAndRateBoundsOnRandomInputs) {
@@ -256,7 +410,7 @@ TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
   TrackOutput out;
   usv::test::AllocScope scope;
   for (int k = 0; k < 4000; ++k) {
-    const double speed = k < 2000 ? 2.0 : 2.5 + 0.5 * std::sin(k * 0.01);  // gain rebuilds too
+    const double speed = k < 2000 ? 2.0 : 2.5 + 0.5 * std::sin(k * 0.01);  // entry switches too
     plant.set_speed(speed);
     in.x_m = S(plant.state().x);
     in.y_m = S(plant.state().y);
@@ -271,7 +425,7 @@ TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
     plant.advance(D(out.rudder_cmd_rad), 0.08);
   }
   EXPECT_EQ(scope.allocations(), 0u);
-  EXPECT_GT(ctl->diagnostics().gain_recomputes, 5u);
+  EXPECT_GT(ctl->diagnostics().gain_switches, 5u);
   EXPECT_GT(ctl->risk_model().side_rule().diagnostics().engagements, 0u);
 }
 

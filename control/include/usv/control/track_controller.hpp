@@ -5,12 +5,22 @@
 // risk state U_sum (the lateral offset of the tracked path). Allocation-free after
 // configure(); no I/O; no exceptions. docs/guidance-and-risk.md explains the formulation.
 //
-// Storage: the Mpc (about 45 KB for <80,10> in double) plus ~12 KB; keep the object static
-// or a member of a long-lived object, not on a small stack.
+// Gain scheduling: the speed sits in the model's A, so the controller holds a table of
+// fully configured Mpc objects, one per speed of a uniform grid over [0.3, 5] m/s with a
+// spacing of at most MpcSettings::speed_step_mps (default 0.1 m/s: 48 entries), all built
+// in configure(). A tick only selects an entry (O(1), with hysteresis), never rebuilds one:
+// rebuilding inside the tick once took 108 ms under QEMU at engage (issue 4 note (e)).
+//
+// Storage: NSpeeds * sizeof(Mpc<Np, Nc>) plus ~12 KB. With the default 48 entries, double:
+// <10,10> 1.1 MB, <20,20> 4.1 MB, <60,10> 2.3 MB, <80,10> 2.8 MB (sizeof(Mpc) 22.6, 84.5,
+// 48.6, 59.0 KB). Allocate the object once at start-up (heap or static), never on a stack;
+// on a small target choose NSpeeds and speed_step_mps to fit (e.g. 0.25 m/s: 20 entries).
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
+#include "usv/control/analysis.hpp"
 #include "usv/control/angles.hpp"
 #include "usv/control/current_estimator.hpp"
 #include "usv/control/guidance.hpp"
@@ -116,9 +126,10 @@ struct TrackOutput {
   Scalar kkt_residual = 0;
   bool certified = false;
   bool fallback = false;
-  bool gain_recomputed = false;    // the MPC cache was rebuilt for a new speed this tick
+  bool gain_switched = false;      // another entry of the speed table was selected this tick
   bool speed_clamped = false;      // speed outside [0.3, 5] m/s: gains for the nearest bound
-  Scalar scheduled_speed_mps = 0;  // the speed the gains in use belong to
+  Scalar scheduled_speed_mps = 0;  // the speed the gains in use belong to (a table entry)
+  int speed_entry = 0;             // index of that entry in the speed table
 };
 
 // Counters only grow.
@@ -130,7 +141,7 @@ struct TrackDiagnostics {
   std::uint32_t solver_fallbacks = 0;
   std::uint32_t uncertified_solves = 0;
   std::uint32_t obstacles_rejected = 0;
-  std::uint32_t gain_recomputes = 0;
+  std::uint32_t gain_switches = 0;  // speed-table entry changes (each resets the warm start)
   std::uint32_t speed_clamped_ticks = 0;
   std::uint32_t internal_errors = 0;
   std::uint32_t leg_switches = 0;
@@ -144,19 +155,44 @@ enum class TrackConfigStatus : std::uint8_t {
   kRiskParams,
   kCurrentParams,
   kBadCurrentMode,
+  kSpeedTableTooSmall,  // speed_step_mps needs more entries than NSpeeds (mpc_status() kOk)
 };
 
-template <int Np, int Nc>
+// Default capacity of the speed table: (5 - 0.3) / 0.1 + 1 entries for the default step.
+inline constexpr int kDefaultSpeedEntries = 48;
+
+// Entries of a uniform grid over [kMinSpeed_mps, kMaxSpeed_mps] whose spacing is at most
+// step_mps (both ends included). Cost O(1). step_mps <= 0 or non-finite gives 0.
+[[nodiscard]] inline int speed_grid_entries(Scalar step_mps) noexcept {
+  if (!(step_mps > Scalar(0)) || !std::isfinite(step_mps)) return 0;
+  const double span = static_cast<double>(kMaxSpeed_mps - kMinSpeed_mps);
+  // The tolerance keeps 4.7 / 0.1 = 47.000000000000004 from asking for a 49th entry.
+  const double cells = std::ceil(span / static_cast<double>(step_mps) - 1e-6);
+  if (cells > 1e6) return 1000001;
+  return (cells < 1.0 ? 1 : static_cast<int>(cells)) + 1;
+}
+
+template <int Np, int Nc, int NSpeeds = kDefaultSpeedEntries>
 class TrackController {
+  static_assert(NSpeeds >= 2, "the speed table needs both ends of the range");
+
  public:
   using MpcType = Mpc<Np, Nc>;
+  static constexpr int kSpeedCapacity = NSpeeds;
+  // Hysteresis of the entry selection, as a fraction of the grid spacing: the entry in use
+  // is kept until the speed is more than (1/2 + this) spacings away from it, so a speed
+  // hovering at a midpoint does not flap; the gain's speed error stays <= 0.75 spacing.
+  static constexpr double kSpeedHysteresis = 0.25;
   using VecNp = Eigen::Matrix<Scalar, Np, 1>;
   using VecNc = Eigen::Matrix<Scalar, Nc, 1>;
 
-  // Configures every part (MPC cache for config.model.speed_mps, guidance, risk, current).
-  // Cost: one Mpc::configure (well under a millisecond). On failure nothing changes except
-  // that a partially applied configuration leaves the controller not configured.
-  // The route is kept; the controller state (U_sum, drift, side memory, warm start) resets.
+  // Configures every part: the speed table (one Mpc per grid speed, see the top comment),
+  // guidance, risk, current; the entry nearest config.model.speed_mps is selected.
+  // Cost: speed_grid_entries(step) Mpc::configure calls (48 by default, a few ms on the
+  // host: start-up only). On failure the controller is left not configured; a model,
+  // weight or limit the Mpc refuses at any grid speed gives kMpcRejected (mpc_status(),
+  // rejected_speed_mps()). The route is kept; the controller state (U_sum, drift, side
+  // memory, warm start) resets.
   [[nodiscard]] TrackConfigStatus configure(const TrackControllerConfig& c) noexcept {
     configured_ = false;
     if (c.current_mode != CurrentCompensation::kCrabAngle &&
@@ -168,8 +204,36 @@ class TrackController {
     if (risk_.configure(c.risk) != RiskStatus::kOk) return TrackConfigStatus::kRiskParams;
     if (current_.configure(c.current, c.model.Ts_s) != CurrentStatus::kOk)
       return TrackConfigStatus::kCurrentParams;
-    mpc_status_ = mpc_.configure(c.model, c.weights, c.limits, c.output, c.mpc_settings);
-    if (mpc_status_ != MpcStatus::kOk) return TrackConfigStatus::kMpcRejected;
+    // The given speed must be valid too (it selects the first entry), not only the grid's.
+    rejected_speed_mps_ = c.model.speed_mps;
+    if (validate(c.model) != ModelStatus::kOk) {
+      mpc_status_ = MpcStatus::kModelInvalid;
+      return TrackConfigStatus::kMpcRejected;
+    }
+    const int n = speed_grid_entries(c.mpc_settings.speed_step_mps);
+    if (n <= 0) {
+      mpc_status_ = MpcStatus::kSettingsInvalid;
+      return TrackConfigStatus::kMpcRejected;
+    }
+    if (n > NSpeeds) {
+      mpc_status_ = MpcStatus::kOk;
+      return TrackConfigStatus::kSpeedTableTooSmall;
+    }
+    const Scalar spacing = (kMaxSpeed_mps - kMinSpeed_mps) / static_cast<Scalar>(n - 1);
+    for (int i = 0; i < n; ++i) {
+      ModelParams p = c.model;
+      // The last entry is exactly the upper bound (no rounding past it).
+      p.speed_mps = i == n - 1 ? kMaxSpeed_mps : kMinSpeed_mps + spacing * static_cast<Scalar>(i);
+      mpc_status_ = table_[static_cast<std::size_t>(i)].configure(p, c.weights, c.limits, c.output,
+                                                                  c.mpc_settings);
+      if (mpc_status_ != MpcStatus::kOk) {
+        rejected_speed_mps_ = p.speed_mps;
+        return TrackConfigStatus::kMpcRejected;
+      }
+    }
+    n_speeds_ = n;
+    spacing_mps_ = spacing;
+    active_ = nearest_entry(c.model.speed_mps);
     config_ = c;
     configured_ = true;
     reset();
@@ -199,7 +263,7 @@ class TrackController {
     offset_m_ = 0;
     current_.reset();
     risk_.reset();
-    mpc_.reset_warm_start();
+    entry().reset_warm_start();
     have_plan_ = false;
     plan_.setZero();
     plan_risk_.setZero();
@@ -207,11 +271,11 @@ class TrackController {
     push_starboard_ = push_port_ = false;
   }
 
-  // One control tick. Cost: guidance O(1), risk O(Np * obstacles) (one sqrt each), one
-  // Mpc::predict (O(16 Np)) and one Mpc::solve; plus a full MPC rebuild (configure cost) on
-  // the ticks where the speed moved by more than the speed step (gain_recomputed). Never
-  // allocates. The command is always finite and within the amplitude limit; a held command
-  // (invalid input, no path, internal error) is the previous command. Returns out.status.
+  // One control tick. Cost: the speed-table selection O(1), guidance O(1), risk
+  // O(Np * obstacles) (one sqrt each), one Mpc::predict (O(16 Np)) and one Mpc::solve.
+  // Nothing is rebuilt in a tick. Never allocates. The command is always finite and within the
+  // amplitude limit; a held command (invalid input, no path, internal error) is the previous
+  // command. Returns out.status.
   [[nodiscard]] TrackStatus step(const NavInput& in, TrackOutput& out) noexcept {
     out = TrackOutput{};
     ++diag_.ticks;
@@ -244,19 +308,15 @@ class TrackController {
     if (g.arrived && !arrived_before_) ++diag_.arrivals;
     arrived_before_ = g.arrived;
 
-    // Gains for this speed (never another speed silently: clamping is reported).
-    bool recomputed = false;
-    const MpcStatus ss = mpc_.update_speed(in.speed_mps, recomputed);
-    if (ss != MpcStatus::kOk && ss != MpcStatus::kSpeedClamped) {
-      ++diag_.internal_errors;
-      return out.status = TrackStatus::kInternalError;
-    }
-    out.speed_clamped = ss == MpcStatus::kSpeedClamped;
+    // Gains for this speed: a table entry (never another speed silently: the entry's speed
+    // is reported, clamping too).
+    out.speed_clamped = select_speed(in.speed_mps, out.gain_switched);
     if (out.speed_clamped) ++diag_.speed_clamped_ticks;
-    out.gain_recomputed = recomputed;
-    if (recomputed) ++diag_.gain_recomputes;
-    const Scalar w = mpc_.configured_speed_mps();
+    if (out.gain_switched) ++diag_.gain_switches;
+    MpcType& solver = entry();
+    const Scalar w = solver.configured_speed_mps();
     out.scheduled_speed_mps = w;
+    out.speed_entry = active_;
 
     // Drift estimate and how it reaches the model.
     const Scalar psi_bar = g.frame.heading_error_rad;
@@ -298,8 +358,8 @@ class TrackController {
     ro.Ts_s = config_.model.Ts_s;
     ro.x0 = mi.x0;
     ro.risk_used = plan_risk_;
-    ro.risk_to_offset = mpc_.discrete_model().D_risk(3);
-    mpc_.predict(mi.x0, plan_, plan_risk_, drift_in, ro.x_pred);
+    ro.risk_to_offset = solver.discrete_model().D_risk(3);
+    solver.predict(mi.x0, plan_, plan_risk_, drift_in, ro.x_pred);
 
     RiskSummary rs{};
     const int n_obs = in.obstacle_count < 0
@@ -316,7 +376,7 @@ class TrackController {
     out.min_obstacle_gap_m = rs.current_gap_m;
 
     MpcSolution<Nc>& sol = solution_;
-    const SolveStatus sst = mpc_.solve(mi, sol);
+    const SolveStatus sst = solver.solve(mi, sol);
     out.solve_status = sst;
     out.solver_iterations = sol.iterations;
     out.kkt_residual = sol.kkt_residual;
@@ -333,7 +393,7 @@ class TrackController {
 
     // Advance the risk state with the model's own U_sum row (exact for the discretisation in
     // use), bounded.
-    const DiscreteModel& dm = mpc_.discrete_model();
+    const DiscreteModel& dm = solver.discrete_model();
     Scalar next = dm.A.row(3).dot(mi.x0) + dm.B(3) * cmd + dm.D_risk(3) * mi.risk(0) +
                   dm.G_drift(3) * drift_in;
     const Scalar lim = config_.risk.max_offset_m;
@@ -361,7 +421,20 @@ class TrackController {
 
   [[nodiscard]] bool configured() const noexcept { return configured_; }
   [[nodiscard]] MpcStatus mpc_status() const noexcept { return mpc_status_; }
-  [[nodiscard]] const MpcType& mpc() const noexcept { return mpc_; }
+  // The Mpc of the speed-table entry in use.
+  [[nodiscard]] const MpcType& mpc() const noexcept {
+    return table_[static_cast<std::size_t>(active_)];
+  }
+  // The speed table: entries 0..speed_entries()-1, entry i configured for speed
+  // speed_table(i).configured_speed_mps(). Grid spacing (<= speed_step_mps) in m/s.
+  [[nodiscard]] int speed_entries() const noexcept { return n_speeds_; }
+  [[nodiscard]] int active_speed_entry() const noexcept { return active_; }
+  [[nodiscard]] Scalar speed_spacing_mps() const noexcept { return spacing_mps_; }
+  [[nodiscard]] const MpcType& speed_table(int i) const noexcept {
+    return table_[static_cast<std::size_t>(i < 0 ? 0 : (i >= n_speeds_ ? n_speeds_ - 1 : i))];
+  }
+  // The grid speed whose configuration the Mpc refused (kMpcRejected), or the given speed.
+  [[nodiscard]] Scalar rejected_speed_mps() const noexcept { return rejected_speed_mps_; }
   [[nodiscard]] const Guidance& guidance() const noexcept { return guidance_; }
   [[nodiscard]] const CurrentEstimator& current_estimator() const noexcept { return current_; }
   [[nodiscard]] const RiskModel<Np>& risk_model() const noexcept { return risk_; }
@@ -374,6 +447,35 @@ class TrackController {
   [[nodiscard]] const RiskRollout<Np>& last_rollout() const noexcept { return rollout_; }
 
  private:
+  MpcType& entry() noexcept { return table_[static_cast<std::size_t>(active_)]; }
+  int nearest_entry(Scalar v) const noexcept {
+    const Scalar c = v < kMinSpeed_mps ? kMinSpeed_mps : (v > kMaxSpeed_mps ? kMaxSpeed_mps : v);
+    const long i = std::lround(static_cast<double>((c - kMinSpeed_mps) / spacing_mps_));
+    return i < 0 ? 0 : (i >= n_speeds_ ? n_speeds_ - 1 : static_cast<int>(i));
+  }
+  // Selects the entry for speed v (finite, >= 0: nav_valid). Returns true when v is outside
+  // the range; then the bound's entry is taken at once (gains for the nearest bound, not
+  // for a speed inside). Inside, the entry in use is kept while within the hysteresis
+  // band. A switch forgets the new entry's warm start: its active set is from whenever it
+  // was last used, so starting cold is the honest choice (the cold solve is exact, only a
+  // few active-set changes slower).
+  bool select_speed(Scalar v, bool& switched) noexcept {
+    const bool clamped = v < kMinSpeed_mps || v > kMaxSpeed_mps;
+    int next = active_;
+    if (clamped) {
+      next = v < kMinSpeed_mps ? 0 : n_speeds_ - 1;
+    } else {
+      const Scalar in_use = table_[static_cast<std::size_t>(active_)].configured_speed_mps();
+      const Scalar band = spacing_mps_ * static_cast<Scalar>(0.5 + kSpeedHysteresis);
+      if (std::abs(v - in_use) > band) next = nearest_entry(v);
+    }
+    switched = next != active_;
+    if (switched) {
+      active_ = next;
+      entry().reset_warm_start();
+    }
+    return clamped;
+  }
   static bool nav_valid(const NavInput& in) noexcept {
     return std::isfinite(in.x_m) && std::isfinite(in.y_m) && std::isfinite(in.heading_rad) &&
            std::isfinite(in.yaw_rate_radps) && std::isfinite(in.speed_mps) &&
@@ -402,7 +504,11 @@ class TrackController {
   bool configured_ = false;
   TrackControllerConfig config_{};
   MpcStatus mpc_status_ = MpcStatus::kNotConfigured;
-  MpcType mpc_{};
+  std::array<MpcType, static_cast<std::size_t>(NSpeeds)> table_{};
+  int n_speeds_ = 1;
+  int active_ = 0;
+  Scalar spacing_mps_ = Scalar(1);
+  Scalar rejected_speed_mps_ = Scalar(0);
   Guidance guidance_{};
   CurrentEstimator current_{};
   RiskModel<Np> risk_{};
@@ -418,5 +524,37 @@ class TrackController {
   MpcSolution<Nc> solution_{};
   RiskRollout<Np> rollout_{};
 };
+
+// Closed-loop check of the unconstrained law at every entry of the speed table (every gain
+// a tick can select). Cost: one 4x4 eigenvalue problem per entry (start-up only). Returns
+// the first failure with `speed_mps` the entry's speed; on success `report` and
+// `speed_mps` describe the entry with the largest spectral radius.
+template <int Np, int Nc, int NSpeeds>
+[[nodiscard]] AnalysisStatus check_speed_table_stable(const TrackController<Np, Nc, NSpeeds>& ctl,
+                                                      ClosedLoopReport& report, Scalar& speed_mps,
+                                                      double max_radius = 1.0 - 1e-9) noexcept {
+  speed_mps = Scalar(0);
+  if (!ctl.configured()) {
+    report.reason = "controller not configured";
+    return AnalysisStatus::kNotConfigured;
+  }
+  double worst = -1.0;
+  for (int i = 0; i < ctl.speed_entries(); ++i) {
+    ClosedLoopReport r;
+    const auto& m = ctl.speed_table(i);
+    const AnalysisStatus s = check_closed_loop_stable(m, r, max_radius);
+    if (s != AnalysisStatus::kOk) {
+      report = r;
+      speed_mps = m.configured_speed_mps();
+      return s;
+    }
+    if (r.spectral_radius > worst) {
+      worst = r.spectral_radius;
+      report = r;
+      speed_mps = m.configured_speed_mps();
+    }
+  }
+  return AnalysisStatus::kOk;
+}
 
 }  // namespace usv::control
