@@ -1,4 +1,8 @@
 # Tests of control/ (labels unit;control: the float preset runs label control).
+# The directory property labels every test here and below with "control", including the
+# ones gtest_discover_tests adds (its PROPERTIES cannot carry a list: only the first item
+# of "unit;control" reached the tests).
+set_property(DIRECTORY APPEND PROPERTY LABELS control)
 function(usv_control_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE usv_control GTest::gtest_main usv_warnings)
@@ -11,8 +15,7 @@ function(usv_control_test name)
     # (a source property: it comes after usv_warnings' -Wdouble-promotion on the line)
     set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -Wno-double-promotion)
   endif()
-  # A list value must reach the generated script escaped, or only "unit" is applied.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "unit\\;control")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 endfunction()
 
 usv_control_test(test_control_model test_model.cpp)
