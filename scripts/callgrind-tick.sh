@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
 # Instruction count of one whole autopilot tick (valgrind --tool=callgrind), host build:
 # Autopilot::run_tick inclusive (drain and decode the frame set, trust and freshness,
-# guidance, risk, MPC, encode and send), averaged over N ticks of the tick bench's rig
+# guidance, risk, MPC, encode and send): the first tick, and the mean of the next N - 1
+# ticks of the tick bench's rig
 # (usv_fw_tick_bench --ticks), at the firmware default horizons and at Np = Nc = 10, with
 # 2 and 16 obstacles. Then the size of the aarch64 usv-autopilot if that build exists
 # (valgrind does not run the aarch64 binary under qemu-user, so its count is not taken).
 #
 # Usage: scripts/callgrind-tick.sh [build_dir] [ticks]
 #   build_dir  default build/host-release; must hold usv_fw_tick_bench (Release)
-#   ticks      default 200 (the first ticks, cold caches and the engage, are included)
+#   ticks      default 200 (>= 2)
 #   AARCH64_BUILD=build/aarch64 (default) for the size.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build/host-release}
 TICKS=${2:-200}
+((TICKS >= 2)) || { echo "callgrind-tick: ticks must be >= 2"; exit 2; }
 AARCH64_BUILD=${AARCH64_BUILD:-build/aarch64}
 command -v valgrind >/dev/null || { echo "callgrind-tick: valgrind not installed"; exit 1; }
 command -v callgrind_annotate >/dev/null || { echo "callgrind-tick: callgrind_annotate missing"; exit 1; }
@@ -22,21 +24,30 @@ EXE=$(find "$BUILD" -name usv_fw_tick_bench -type f -perm -u+x 2>/dev/null | hea
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 echo "callgrind-tick: $EXE, $TICKS ticks per case, load $(cut -d' ' -f1-3 /proc/loadavg)"
-# "default": no --np/--nc, so the bench uses fw::ControllerConfig's default horizons.
-for c in "default 2" "default 16" "10 2" "10 16"; do
-  set -- $c
-  args=(--ticks="$TICKS" --obst="$2")
-  [[ $1 == default ]] || args+=(--np="$1" --nc="$1")
-  f=$OUT/cg.$1.$2
+# Ir inside run_tick over the first $1 ticks; arguments after it go to the bench.
+count_ir() {
+  local n=$1
+  shift
+  local f=$OUT/cg.$n.$RANDOM
   # --toggle-collect: only instructions executed inside run_tick (and what it calls).
   valgrind --tool=callgrind --callgrind-out-file="$f" \
-    --toggle-collect='usv::fw::Autopilot::run_tick(*' "$EXE" "${args[@]}" >"$OUT/out" 2>"$OUT/log" ||
-    { cat "$OUT/out" "$OUT/log"; exit 1; }
-  ir=$(callgrind_annotate "$f" 2>/dev/null | awk '/PROGRAM TOTALS/{gsub(",","",$1); print $1}')
+    --toggle-collect='usv::fw::Autopilot::run_tick(*' "$EXE" --ticks="$n" "$@" >"$OUT/out" \
+    2>"$OUT/log" || { cat "$OUT/out" "$OUT/log" >&2; return 1; }
+  callgrind_annotate "$f" 2>/dev/null | awk '/PROGRAM TOTALS/{gsub(",","",$1); print $1}'
+}
+# "default": no --np/--nc, so the bench uses fw::ControllerConfig's default horizons.
+# The first tick (engage to TRACK, first solve cold) is counted apart from the steady
+# mean over the following ticks: (Ir(N ticks) - Ir(1 tick)) / (N - 1).
+for c in "default 2" "default 16" "10 2" "10 16"; do
+  set -- $c
+  args=(--obst="$2")
+  [[ $1 == default ]] || args+=(--np="$1" --nc="$1")
+  ir1=$(count_ir 1 "${args[@]}")
+  irn=$(count_ir "$TICKS" "${args[@]}")
   info=$(cat "$OUT/out")
   label=$(sed -E 's/.*(Np=[0-9]+ Nc=[0-9]+ obstacles=[0-9]+).*/\1/' "$OUT/out")
-  if [[ -n $ir ]]; then
-    echo "$label: $((ir / TICKS)) instructions per tick (Ir mean over $TICKS ticks; $info)"
+  if [[ -n $ir1 && -n $irn ]]; then
+    echo "$label: $(((irn - ir1) / (TICKS - 1))) instructions per tick (Ir, mean of ticks 2..$TICKS), first tick $ir1 ($info)"
   else
     echo "$label: no count ($info)"
   fi
