@@ -216,6 +216,37 @@ void Autopilot::handle_address_claim(const hal::CanFrame& f, std::uint64_t now_u
   send_claim(tx, now_us);
 }
 
+template <typename Msg, typename Apply>
+void Autopilot::take_sensor(const hal::CanFrame& f, const SourceList& trusted, std::uint8_t source,
+                            std::uint64_t rx_us, std::uint32_t pending_bit, Freshness& fresh,
+                            Apply&& apply) noexcept {
+  if (!trusted.contains(source)) {
+    ++diag_.frames_untrusted;
+    return;
+  }
+  Msg m;
+  if (n2k::decode(f, m, diag_.decode) != n2k::DecodeStatus::kOk) {
+    ++diag_.frames_rejected;
+    return;
+  }
+  switch (apply(static_cast<const Msg&>(m))) {
+    case SensorTake::kRejected:
+      ++diag_.frames_rejected;
+      return;
+    case SensorTake::kIgnored:
+      return;
+    case SensorTake::kFresh:
+      break;
+  }
+  // Lock-step: the simulator's frames belong to the tick that takes them, not to the
+  // host's receive clock.
+  if (policy_ == TimestampPolicy::kTickTime) {
+    pending_fresh_ |= pending_bit;
+  } else {
+    fresh.accept(rx_us);
+  }
+}
+
 bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
                              ClockMsg* clock) noexcept {
   ++diag_.frames_received;
@@ -239,82 +270,60 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
     return false;
   }
   switch (id.pgn) {
-    case n2k::pgn::kVesselHeading: {
-      if (!b.sources.heading.contains(sa)) return untrusted(), false;
-      n2k::VesselHeading m;
-      if (n2k::decode(f, m, diag_.decode) != n2k::DecodeStatus::kOk || !m.heading_rad) {
-        return reject(), false;
-      }
-      heading_rad_ = *m.heading_rad;
-      if (policy_ == TimestampPolicy::kTickTime)
-        pending_fresh_ |= kPendHeading;
-      else
-        heading_.accept(t);
+    case n2k::pgn::kVesselHeading:
+      take_sensor<n2k::VesselHeading>(f, b.sources.heading, sa, t, kPendHeading, heading_,
+                                      [this](const n2k::VesselHeading& m) {
+                                        if (!m.heading_rad) return SensorTake::kRejected;
+                                        heading_rad_ = *m.heading_rad;
+                                        return SensorTake::kFresh;
+                                      });
       return false;
-    }
-    case n2k::pgn::kRateOfTurn: {
-      if (!b.sources.rate_of_turn.contains(sa)) return untrusted(), false;
-      n2k::RateOfTurn m;
-      if (n2k::decode(f, m, diag_.decode) != n2k::DecodeStatus::kOk || !m.rate_radps) {
-        return reject(), false;
-      }
-      rate_radps_ = *m.rate_radps;
-      if (policy_ == TimestampPolicy::kTickTime)
-        pending_fresh_ |= kPendRate;
-      else
-        rate_.accept(t);
+    case n2k::pgn::kRateOfTurn:
+      take_sensor<n2k::RateOfTurn>(f, b.sources.rate_of_turn, sa, t, kPendRate, rate_,
+                                   [this](const n2k::RateOfTurn& m) {
+                                     if (!m.rate_radps) return SensorTake::kRejected;
+                                     rate_radps_ = *m.rate_radps;
+                                     return SensorTake::kFresh;
+                                   });
       return false;
-    }
-    case n2k::pgn::kPositionRapid: {
-      if (!b.sources.position.contains(sa)) return untrusted(), false;
-      n2k::PositionRapid m;
-      if (n2k::decode(f, m, diag_.decode) != n2k::DecodeStatus::kOk || !m.latitude_deg ||
-          !m.longitude_deg) {
-        return reject(), false;
-      }
-      control::LocalPoint p;
-      if (!datum_ok_ || control::geodetic_to_local(datum_, control::deg_to_rad(*m.latitude_deg),
-                                                   control::deg_to_rad(*m.longitude_deg),
-                                                   p) != control::GeodesyStatus::kOk) {
-        return reject(), false;
-      }
-      fix_x_m_ = p.east_m;
-      fix_y_m_ = p.north_m;
-      ++fix_seq_;
-      if (policy_ == TimestampPolicy::kTickTime)
-        pending_fresh_ |= kPendPosition;
-      else
-        position_.accept(t);
+    case n2k::pgn::kPositionRapid:
+      take_sensor<n2k::PositionRapid>(
+          f, b.sources.position, sa, t, kPendPosition, position_,
+          [this](const n2k::PositionRapid& m) {
+            if (!m.latitude_deg || !m.longitude_deg) return SensorTake::kRejected;
+            control::LocalPoint p;
+            if (!datum_ok_ ||
+                control::geodetic_to_local(datum_, control::deg_to_rad(*m.latitude_deg),
+                                           control::deg_to_rad(*m.longitude_deg),
+                                           p) != control::GeodesyStatus::kOk) {
+              return SensorTake::kRejected;
+            }
+            fix_x_m_ = p.east_m;
+            fix_y_m_ = p.north_m;
+            ++fix_seq_;
+            return SensorTake::kFresh;
+          });
       return false;
-    }
-    case n2k::pgn::kCogSogRapid: {
-      if (!b.sources.cog_sog.contains(sa)) return untrusted(), false;
-      n2k::CogSogRapid m;
-      if (n2k::decode(f, m, diag_.decode) != n2k::DecodeStatus::kOk || !m.sog_mps) {
-        return reject(), false;
-      }
-      sog_mps_ = *m.sog_mps;
-      cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
-      if (policy_ == TimestampPolicy::kTickTime)
-        pending_fresh_ |= kPendSpeed;
-      else
-        speed_.accept(t);
+    case n2k::pgn::kCogSogRapid:
+      take_sensor<n2k::CogSogRapid>(f, b.sources.cog_sog, sa, t, kPendSpeed, speed_,
+                                    [this](const n2k::CogSogRapid& m) {
+                                      if (!m.sog_mps) return SensorTake::kRejected;
+                                      sog_mps_ = *m.sog_mps;
+                                      cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
+                                      return SensorTake::kFresh;
+                                    });
       return false;
-    }
-    case n2k::pgn::kRudder: {
-      if (!b.sources.rudder.contains(sa)) return untrusted(), false;
-      n2k::Rudder m;
-      if (n2k::decode(f, m, diag_.decode) != n2k::DecodeStatus::kOk || !m.position_rad) {
-        return reject(), false;
-      }
-      if (m.instance && *m.instance != b.rudder_instance) return false;
-      rudder_fb_rad_ = *m.position_rad;
-      if (policy_ == TimestampPolicy::kTickTime)
-        pending_fresh_ |= kPendRudder;
-      else
-        rudder_fb_.accept(t);
+    case n2k::pgn::kRudder:
+      take_sensor<n2k::Rudder>(f, b.sources.rudder, sa, t, kPendRudder, rudder_fb_,
+                               [this](const n2k::Rudder& m) {
+                                 if (!m.position_rad) return SensorTake::kRejected;
+                                 if (m.instance && *m.instance != board_.rudder_instance) {
+                                   return SensorTake::kIgnored;
+                                 }
+                                 rudder_fb_rad_ = *m.position_rad;
+                                 return SensorTake::kFresh;
+                               });
       return false;
-    }
     case n2k::pgn::kIsoRequest: {
       n2k::IsoRequest r;
       if (n2k::decode(f, r, diag_.decode) != n2k::DecodeStatus::kOk) return reject(), false;

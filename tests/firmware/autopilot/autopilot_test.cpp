@@ -166,5 +166,124 @@ TEST(Autopilot, ArrivalHoldsHeadingAsConfigured) {
   EXPECT_GT(h.ap->last_tick().controller_ran, 0);
 }
 
+// The one sensor path (trust, decode, store, fresh by policy), PGN by PGN: a frame from an
+// untrusted address is counted and not used, one without the needed field is rejected, a
+// valid one is stored; a rudder frame of another instance is neither.
+struct SensorCase {
+  const char* what;
+  // Builds the frame: value given (or n/a), from source sa.
+  void (*make)(std::optional<double> value, std::uint8_t sa, hal::CanFrame& f);
+  std::uint8_t (*trusted)(const BoardConfig& b);
+  double value;
+  double (*seen)(const TickRecord& r);  // where the stored value shows
+};
+
+const SensorCase kSensorCases[] = {
+    {"heading",
+     [](std::optional<double> v, std::uint8_t sa, hal::CanFrame& f) {
+       n2k::VesselHeading m;
+       m.heading_rad = v;
+       ASSERT_EQ(n2k::encode(m, sa, f), n2k::EncodeStatus::kOk);
+     },
+     [](const BoardConfig& b) { return b.sources.heading.address[0]; }, 1.25,
+     [](const TickRecord& r) { return r.heading_rad; }},
+    {"rate of turn",
+     [](std::optional<double> v, std::uint8_t sa, hal::CanFrame& f) {
+       n2k::RateOfTurn m;
+       m.rate_radps = v;
+       ASSERT_EQ(n2k::encode(m, sa, f), n2k::EncodeStatus::kOk);
+     },
+     [](const BoardConfig& b) { return b.sources.rate_of_turn.address[0]; }, 0.0625,
+     [](const TickRecord& r) { return r.yaw_rate_radps; }},
+    {"cog/sog",
+     [](std::optional<double> v, std::uint8_t sa, hal::CanFrame& f) {
+       n2k::CogSogRapid m;
+       m.cog_rad = 0.5;
+       m.sog_mps = v;
+       ASSERT_EQ(n2k::encode(m, sa, f), n2k::EncodeStatus::kOk);
+     },
+     [](const BoardConfig& b) { return b.sources.cog_sog.address[0]; }, 3.25,
+     [](const TickRecord& r) { return r.speed_mps; }},
+    {"rudder feedback",
+     [](std::optional<double> v, std::uint8_t sa, hal::CanFrame& f) {
+       n2k::Rudder m;
+       m.instance = 0;
+       m.direction_order = n2k::RudderDirectionOrder::kNoOrder;
+       m.position_rad = v;
+       ASSERT_EQ(n2k::encode(m, sa, f), n2k::EncodeStatus::kOk);
+     },
+     [](const BoardConfig& b) { return b.sources.rudder.address[0]; }, -0.125,
+     [](const TickRecord& r) { return r.rudder_feedback_rad; }},
+};
+
+TEST(Autopilot, SensorFramesUntrustedRejectedOrStored) {
+  for (const SensorCase& c : kSensorCases) {
+    SCOPED_TRACE(c.what);
+    Harness h;
+    h.send_heading = h.send_rate = h.send_position = h.send_speed = h.send_rudder = false;
+    h.run(1);
+    const double before = c.seen(h.ap->last_tick());
+    const std::uint8_t ok = c.trusted(*h.board);
+    hal::CanFrame f;
+    const auto d0 = h.ap->diagnostics();
+    c.make(c.value, 99, f);  // untrusted
+    h.send_frame(f);
+    h.tick();
+    EXPECT_EQ(h.ap->diagnostics().frames_untrusted, d0.frames_untrusted + 1);
+    EXPECT_EQ(c.seen(h.ap->last_tick()), before);
+    c.make(std::nullopt, ok, f);  // the field not available
+    h.send_frame(f);
+    h.tick();
+    EXPECT_EQ(h.ap->diagnostics().frames_rejected, d0.frames_rejected + 1);
+    EXPECT_EQ(c.seen(h.ap->last_tick()), before);
+    c.make(c.value, ok, f);
+    h.send_frame(f);
+    h.tick();
+    EXPECT_EQ(h.ap->diagnostics().frames_untrusted, d0.frames_untrusted + 1);
+    EXPECT_EQ(h.ap->diagnostics().frames_rejected, d0.frames_rejected + 1);
+    EXPECT_NEAR(c.seen(h.ap->last_tick()), c.value, 1e-4);
+  }
+  // Another rudder instance: not counted, not stored, not fresh.
+  Harness h;
+  h.send_rudder = false;
+  h.run(1);
+  n2k::Rudder m;
+  m.instance = static_cast<std::uint8_t>(h.board->rudder_instance + 1);
+  m.position_rad = 0.2;
+  hal::CanFrame f;
+  ASSERT_EQ(n2k::encode(m, h.board->sources.rudder.address[0], f), n2k::EncodeStatus::kOk);
+  const auto d0 = h.ap->diagnostics();
+  h.send_frame(f);
+  h.tick();
+  EXPECT_EQ(h.ap->diagnostics().frames_rejected, d0.frames_rejected);
+  EXPECT_EQ(h.ap->last_tick().rudder_feedback_rad, 0.0);
+}
+
+TEST(Autopilot, FreshnessByTimestampPolicy) {
+  // A heading and rate frame received 1 s before the tick that takes it (timeout 0.5 s):
+  // stale by its receive time, fresh by tick time (lock-step: the simulator's frames
+  // belong to the tick that takes them).
+  for (const TimestampPolicy p : {TimestampPolicy::kReceiveTime, TimestampPolicy::kTickTime}) {
+    Harness h(false);
+    h.init(p);
+    h.send_heading = h.send_rate = h.send_position = h.send_speed = h.send_rudder = false;
+    h.run(1);
+    hal::CanFrame f;
+    n2k::VesselHeading hd;
+    hd.heading_rad = 1.0;
+    ASSERT_EQ(n2k::encode(hd, h.board->sources.heading.address[0], f), n2k::EncodeStatus::kOk);
+    h.send_frame(f);
+    n2k::RateOfTurn rt;
+    rt.rate_radps = 0.0;
+    ASSERT_EQ(n2k::encode(rt, h.board->sources.rate_of_turn.address[0], f), n2k::EncodeStatus::kOk);
+    h.send_frame(f);
+    h.clock.advance_us(1000000);
+    h.tick();
+    const bool tick_time = p == TimestampPolicy::kTickTime;
+    EXPECT_EQ(h.ap->alarms().active(Alarm::kHeadingLost), !tick_time);
+    EXPECT_EQ(h.ap->alarms().active(Alarm::kRateLost), !tick_time);
+  }
+}
+
 }  // namespace
 }  // namespace usv::fw::test

@@ -132,6 +132,19 @@ class Autopilot {
   std::uint64_t stamp(const hal::CanFrame& f, std::uint64_t now_us) const noexcept;
   // Returns true when the frame was a lock-step clock frame (filled into clock).
   bool handle_frame(const hal::CanFrame& f, std::uint64_t now_us, ClockMsg* clock) noexcept;
+  // What a sensor frame's apply step made of the decoded message.
+  enum class SensorTake : std::uint8_t {
+    kFresh,     // stored: the quantity is fresh from this frame's time
+    kRejected,  // a field it needs is missing or unusable: counted as rejected
+    kIgnored,   // not for us (another rudder instance): not counted, not fresh
+  };
+  // The one path of every sensor PGN: trust by source address, decode, apply (store the
+  // values), then mark fresh by the timestamp policy (receive time now, or tick time at
+  // the next tick through pending_bit). Defined in autopilot.cpp. O(1), no heap.
+  template <typename Msg, typename Apply>
+  void take_sensor(const hal::CanFrame& f, const SourceList& trusted, std::uint8_t source,
+                   std::uint64_t rx_us, std::uint32_t pending_bit, Freshness& fresh,
+                   Apply&& apply) noexcept;
   void handle_command(const CommandMsg& c, std::uint64_t now_us) noexcept;
   void handle_address_claim(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
   void update_freshness(std::uint64_t now_us) noexcept;
