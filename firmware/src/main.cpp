@@ -172,7 +172,11 @@ int run(int argc, char** argv) {
                                                        : fw::TimestampPolicy::kReceiveTime);
   // The socket is opened first (init() installs its filters) but nothing is sent until
   // init() has built the controller and passed the closed-loop check.
-  const hal::SocketCanOpenResult o = bus->open(iface);
+  // The bit rate is checked again whenever the interface returns to service: it may have
+  // been reconfigured while down (or was not set yet at start-up).
+  hal::SocketCanOptions bus_opts;
+  bus_opts.expected_bitrate_bps = board->can_bitrate;
+  const hal::SocketCanOpenResult o = bus->open(iface, bus_opts);
   if (o.status != hal::CanStatus::kOk) {
     std::fprintf(stderr, "usv-autopilot: cannot open CAN interface %s: %s\n", iface, o.message);
     return 1;
@@ -196,8 +200,10 @@ int run(int argc, char** argv) {
     fw::platform::enter_realtime(board->realtime_priority, log);
   fw::platform::SdNotify notify;
   fw::platform::WatchdogObserver watchdog(notify, clock);
-  fw::ObserverPair observers(csv_path != nullptr ? &csv : nullptr,
-                             board->watchdog ? &watchdog : nullptr);
+  fw::ObserverPair csv_and_watchdog(csv_path != nullptr ? &csv : nullptr,
+                                    board->watchdog ? &watchdog : nullptr);
+  fw::platform::BitrateRefusalObserver bitrate_watch(*bus, board->can_bitrate, log);
+  fw::ObserverPair observers(&csv_and_watchdog, &bitrate_watch);
   char line[fw::kLogLineMax];
   std::snprintf(line, sizeof line, "running on %s (%s), tick 80 ms", iface,
                 opts.mode == fw::RunMode::kLockstep ? "lock-step" : "real-time");
@@ -213,7 +219,8 @@ int run(int argc, char** argv) {
   const fw::FirmwareDiagnostics& d = ap.diagnostics();
   std::snprintf(line, sizeof line,
                 "stopped: ticks=%llu overruns=%llu skipped=%llu worst_compute_us=%llu "
-                "max_late_us=%llu rx=%llu untrusted=%llu rejected=%llu tx_failed=%llu",
+                "max_late_us=%llu rx=%llu untrusted=%llu rejected=%llu tx_failed=%llu "
+                "bitrate_refusals=%llu",
                 static_cast<unsigned long long>(s.stats.ticks),
                 static_cast<unsigned long long>(s.stats.overruns),
                 static_cast<unsigned long long>(s.stats.skipped_ticks),
@@ -222,7 +229,8 @@ int run(int argc, char** argv) {
                 static_cast<unsigned long long>(d.frames_received),
                 static_cast<unsigned long long>(d.frames_untrusted),
                 static_cast<unsigned long long>(d.frames_rejected),
-                static_cast<unsigned long long>(d.tx_failed));
+                static_cast<unsigned long long>(d.tx_failed),
+                static_cast<unsigned long long>(bus->bitrate_refusals()));
   log.line(line);
   return 0;
 }

@@ -88,6 +88,19 @@ void WatchdogObserver::after_tick(const Autopilot&, const TickStart&) noexcept {
   }
 }
 
+void BitrateRefusalObserver::after_tick(const Autopilot&, const TickStart&) noexcept {
+  if (bus_.bitrate_refusals() == 0 || bus_.refused_bitrate_bps() == logged_bps_) return;
+  logged_bps_ = bus_.refused_bitrate_bps();
+  char msg[kLogLineMax];
+  std::snprintf(msg, sizeof msg,
+                "%s came back at %u bit/s but can.bitrate is %u: kept down, nothing sent "
+                "(ip link set %s type can bitrate %u)",
+                bus_.ifname(), static_cast<unsigned>(logged_bps_),
+                static_cast<unsigned>(expected_bps_), bus_.ifname(),
+                static_cast<unsigned>(expected_bps_));
+  log_.line(msg);
+}
+
 void StderrLogger::line(const char* text) noexcept {
   std::fprintf(stderr, "usv-autopilot: %s\n", text);
 }

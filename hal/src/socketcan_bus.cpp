@@ -223,6 +223,15 @@ bool SocketCanBus::try_recover() noexcept {
   const int idx = query_ifindex(fd_, ifname_);
   if (idx < 0) return false;  // still gone
   if (query_up(fd_, ifname_) != 1) return false;
+  if (opts_.expected_bitrate_bps != 0) {
+    // Up again, possibly reconfigured while down: the start-up check no longer holds.
+    const CanBitrateResult b = query_can_bitrate(ifname_);
+    if (judge_can_bitrate(b, opts_.expected_bitrate_bps) == CanBitrateVerdict::kMismatch) {
+      ++bitrate_refusals_;
+      refused_bitrate_bps_ = b.bitrate_bps;
+      return false;
+    }
+  }
   if (gone_ || idx != ifindex_) {
     // Re-created interface: the old socket is unbound, and its filters were dropped.
     const int fd = open_socket(idx);

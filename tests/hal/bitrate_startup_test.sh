@@ -10,8 +10,10 @@
 #         keeps running (the loop's existing down handling)
 #   realcan  a guest with a real CAN controller as can0 (QEMU's emulated Kvaser PCI board,
 #         kvaser_pci/sja1000 driver; scripts/vcan-run does not attach one yet): no bit
-#         rate set -> warning and runs; 500000 against can.bitrate 250000 -> refused with
-#         exit 1 before anything is sent; 250000 -> confirmed and runs
+#         rate set -> warning and runs; brought up at 500000 while running -> kept down,
+#         nothing transmitted, one log line; back at 250000 -> transmits; started at
+#         500000 against can.bitrate 250000 -> refused with exit 1 before anything is
+#         sent; 250000 -> confirmed and runs
 # CI runs host and vcan; realcan was run by hand with a runner that attaches the board.
 set -u
 mode=$1 ap=$2 board=$3 mission=$4
@@ -71,10 +73,35 @@ case $mode in
       echo "FAIL: no can0 (a real CAN controller is needed for this mode)"
       exit 1
     fi
-    run_for can0 3
-    ((alive)) || fail "can0 without bit rate: autopilot exited (status $rc)"
-    has 'warning: can0 (down, kind "can") reports no bit timing' || fail "can0 not set: warning"
+    # Started on a down can0 with no bit rate: warning, runs. Brought up at 500000 while
+    # running: the bus must stay down (nothing transmitted), said once on the log; then
+    # at 250000: traffic resumes.
+    tx() { cat /sys/class/net/can0/statistics/tx_packets; }
+    "$ap" --board "$board" --mission "$mission" --can can0 2>"$out" &
+    pid=$!
+    sleep 3
     ip link set dev can0 type can bitrate 500000 && ip link set dev can0 up
+    tx0=$(tx)
+    sleep 3
+    tx1=$(tx)
+    kill -0 "$pid" 2>/dev/null || fail "can0 up at 500000: autopilot exited"
+    [[ $tx1 == "$tx0" ]] || fail "can0 up at 500000: $((tx1 - tx0)) frames transmitted, expected 0"
+    ip link set dev can0 down && ip link set dev can0 type can bitrate 250000 &&
+      ip link set dev can0 up
+    sleep 3
+    tx2=$(tx)
+    ((tx2 > tx1 + 10)) || fail "can0 back at 250000: only $((tx2 - tx1)) frames transmitted"
+    kill -TERM "$pid"
+    wait "$pid"
+    rc=$?
+    [[ $rc == 0 ]] || fail "can0 run: exit $rc after SIGTERM"
+    has 'warning: can0 (down, kind "can") reports no bit timing' || fail "can0 not set: warning"
+    n=$(count "can0 came back at 500000 bit/s but can.bitrate is 250000: kept down")
+    [[ $n == 1 ]] || fail "can0 up at 500000: $n refusal lines, expected 1"
+    grep -qE "bitrate_refusals=[1-9]" "$out" || fail "can0 run: no bitrate_refusals in the stop line"
+    echo "realcan: tx at 500000: $((tx1 - tx0)) frames; at 250000: $((tx2 - tx1)) frames"
+    ip link set dev can0 down && ip link set dev can0 type can bitrate 500000 &&
+      ip link set dev can0 up
     "$ap" --board "$board" --mission "$mission" --can can0 2>"$out"
     rc=$?
     [[ $rc == 1 ]] || fail "can0 at 500000: exit $rc, expected 1"

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "usv/hal/posix_clock.hpp"
 #include "usv/hal/socketcan_bus.hpp"
 
 namespace usv::hal {
@@ -42,6 +43,32 @@ TEST(CanBitrateVcan, MissingInterfaceIsNoSuchInterface) {
   const CanBitrateResult r = query_can_bitrate("vcan9");
   EXPECT_EQ(r.status, CanBitrateStatus::kNoSuchInterface) << r.detail;
   EXPECT_EQ(judge_can_bitrate(r, 250000u), CanBitrateVerdict::kNoDevice);
+}
+
+TEST(CanBitrateVcan, ExpectedBitrateDoesNotHoldBackAVirtualBus) {
+  // The recovery probe asks the kernel for the bit rate; a vcan has none and must come
+  // back as before. (A real controller at another bit rate stays down: run by hand on
+  // QEMU's Kvaser PCI board, tests/hal/bitrate_startup_test.sh realcan.)
+  SocketCanOptions o;
+  o.recovery_retry_interval_us = 10000;
+  o.expected_bitrate_bps = 250000;
+  SocketCanBus a;
+  ASSERT_EQ(a.open("vcan1", o).status, CanStatus::kOk);
+  ASSERT_TRUE(sh("ip link set dev vcan1 down"));
+  CanFrame f;
+  f.id = 0x100u;
+  f.len = 1;
+  EXPECT_EQ(a.send(f), CanStatus::kDown);
+  ASSERT_TRUE(sh("ip link set dev vcan1 up"));
+  PosixMonotonicClock clock;
+  bool sent = false;
+  for (int i = 0; i < 100 && !sent; ++i) {
+    sent = a.send(f) == CanStatus::kOk;
+    if (!sent) clock.sleep_until_us(clock.now_us() + 10000);
+  }
+  EXPECT_TRUE(sent);
+  EXPECT_EQ(a.bitrate_refusals(), 0u);
+  EXPECT_GE(a.counters().recoveries, 1u);
 }
 
 TEST(CanBitrateVcan, RawReplyParsesLikeTheQuery) {

@@ -7,6 +7,7 @@
 
 #include "usv/fw/runners.hpp"
 #include "usv/fw/telemetry.hpp"
+#include "usv/hal/socketcan_bus.hpp"
 
 namespace usv::fw::platform {
 
@@ -51,6 +52,23 @@ class WatchdogObserver final : public TickObserver {
   SdNotify& n_;
   const hal::MonotonicClock& clock_;
   std::uint64_t last_us_ = 0;
+};
+
+// Says on the log when the bus stayed down because the interface came back at a bit rate
+// other than the board file's can.bitrate (SocketCanOptions::expected_bitrate_bps): once
+// per refused bit rate, not per probe. Tick observer; cost: two loads per tick.
+class BitrateRefusalObserver final : public TickObserver {
+ public:
+  BitrateRefusalObserver(const hal::SocketCanBus& bus, std::uint32_t expected_bps,
+                         Logger& log) noexcept
+      : bus_(bus), expected_bps_(expected_bps), log_(log) {}
+  void after_tick(const Autopilot& ap, const TickStart& t) noexcept override;
+
+ private:
+  const hal::SocketCanBus& bus_;
+  std::uint32_t expected_bps_;
+  Logger& log_;
+  std::uint32_t logged_bps_ = 0;
 };
 
 // Writes each line to stderr with a "usv-autopilot: " prefix (journald adds the time).

@@ -31,7 +31,9 @@
 //   down_events. From every later send/receive/wait call, at most once per
 //   Options::recovery_retry_interval_us, the interface is probed: same ifindex and up ->
 //   traffic resumes; same name with a new ifindex (re-created) -> the socket is re-opened
-//   and the filters re-applied. Each return to service counts in recoveries.
+//   and the filters re-applied. Each return to service counts in recoveries. With
+//   Options::expected_bitrate_bps set, a real controller that comes back at another bit
+//   rate stays down (bitrate_refusals()).
 //
 // Context: one thread owns the object (calls are not thread-safe). No heap at all.
 #include <cstddef>
@@ -46,6 +48,12 @@ struct SocketCanOptions {
   std::uint32_t clock_offset_refresh_us = 1000000;    // realtime->monotonic re-measure
   int rcvbuf_bytes = 0;  // SO_RCVBUF (0: kernel default, about 200 frames on 64-bit)
   int sndbuf_bytes = 0;  // SO_SNDBUF (0: kernel default)
+  // Bit rate the interface must have when it returns to service (0: not checked). While
+  // the kernel reports a real controller at another bit rate, a recovery probe leaves the
+  // bus down (counted in SocketCanBus::bitrate_refusals()): a node at the wrong bit rate
+  // would disturb every frame on the bus. Virtual interfaces and controllers that report
+  // no bit timing are not held back. Costs one rtnetlink query per probe while down.
+  std::uint32_t expected_bitrate_bps = 0;
 };
 
 struct SocketCanOpenResult {
@@ -82,6 +90,10 @@ class SocketCanBus final : public CanBus {
   void close() noexcept;
   [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
   [[nodiscard]] const char* ifname() const noexcept { return ifname_; }
+  // Recovery probes that found a real controller at a bit rate other than
+  // SocketCanOptions::expected_bitrate_bps (only grows), and the last such bit rate.
+  [[nodiscard]] std::uint64_t bitrate_refusals() const noexcept { return bitrate_refusals_; }
+  [[nodiscard]] std::uint32_t refused_bitrate_bps() const noexcept { return refused_bitrate_bps_; }
 
   // CanBus (see can_bus.hpp). send: one send(2). receive: one recvmsg(2) per frame
   // (error frames consumed in the same call, at most 64 per call). wait_readable: one
@@ -132,6 +144,8 @@ class SocketCanBus final : public CanBus {
   std::uint64_t offset_measured_us_ = 0;
   bool offset_valid_ = false;
   std::uint64_t last_timestamp_us_ = 0;
+  std::uint64_t bitrate_refusals_ = 0;
+  std::uint32_t refused_bitrate_bps_ = 0;
 };
 
 // ---------------------------------------------------------------------------------------
