@@ -1,6 +1,5 @@
-// The control core behind the firmware's Steering interface:
-// TrackController<Np, Nc> for the mission's horizons, configured and
-// stability-checked once at start-up.
+// The control core behind the firmware's Steering interface: TrackController<Np, Nc> for
+// the mission's horizons, configured and stability-checked once at start-up.
 #include "usv/fw/steering.hpp"
 
 #include <cmath>
@@ -8,6 +7,7 @@
 #include <new>
 
 #include "usv/control/analysis.hpp"
+#include "usv/control/heading_filter.hpp"
 #include "usv/control/horizons.hpp"
 #include "usv/control/track_controller.hpp"
 
@@ -16,20 +16,25 @@ namespace {
 
 using control::Scalar;
 
-template <int Np, int Nc> class TrackSteering final : public Steering {
-public:
-  SteeringInitStatus configure(const BoardConfig &board,
-                               const MissionConfig &mission, char *why,
+// With the position filter the cross-track error is smooth, but the drift estimate is an
+// integral of its one-tick prediction errors, and with the default 3 s time constant its
+// jitter still moves the crab angle: 10 s took sensor-noise from 190 to 158 reversals/min
+// (usv-sim, seed 1, before the final filter tuning); a steady current is still removed
+// (cross-current: RMS xte 0.21 m instead of 0.16 m).
+constexpr double kDriftTimeConstantS = 10.0;
+
+template <int Np, int Nc>
+class TrackSteering final : public Steering {
+ public:
+  SteeringInitStatus configure(const BoardConfig& board, const MissionConfig& mission, char* why,
                                std::size_t why_len) {
-    const ControllerConfig &cc = mission.controller;
+    const ControllerConfig& cc = mission.controller;
     control::TrackControllerConfig c;
     c.model.K = static_cast<Scalar>(cc.K_per_s.value_or(board.vessel_K_per_s));
     c.model.T_s = static_cast<Scalar>(cc.T_s.value_or(board.vessel_T_s));
     double v0 = board.nominal_speed_mps;
-    if (v0 < control::kMinSpeed_mps)
-      v0 = control::kMinSpeed_mps;
-    if (v0 > control::kMaxSpeed_mps)
-      v0 = control::kMaxSpeed_mps;
+    if (v0 < control::kMinSpeed_mps) v0 = control::kMinSpeed_mps;
+    if (v0 > control::kMaxSpeed_mps) v0 = control::kMaxSpeed_mps;
     c.model.speed_mps = static_cast<Scalar>(v0);
     c.model.xi_per_s = static_cast<Scalar>(cc.xi_per_s);
     c.model.risk_gain = static_cast<Scalar>(cc.risk_gain);
@@ -43,33 +48,26 @@ public:
     c.weights.R = static_cast<Scalar>(cc.R);
     c.weights.H = static_cast<Scalar>(cc.H);
     c.limits.rudder_limit_rad = static_cast<Scalar>(board.rudder_limit_rad);
-    c.limits.rudder_rate_limit_radps =
-        static_cast<Scalar>(board.rudder_rate_limit_radps);
-    c.guidance.acceptance_radius_m =
-        static_cast<Scalar>(mission.acceptance_radius_m);
-    c.guidance.arrival_radius_m =
-        static_cast<Scalar>(mission.acceptance_radius_m);
+    c.limits.rudder_rate_limit_radps = static_cast<Scalar>(board.rudder_rate_limit_radps);
+    c.guidance.acceptance_radius_m = static_cast<Scalar>(mission.acceptance_radius_m);
+    c.guidance.arrival_radius_m = static_cast<Scalar>(mission.acceptance_radius_m);
+    c.current.time_constant_s = static_cast<Scalar>(kDriftTimeConstantS);
     const control::TrackConfigStatus s = ctrl_.configure(c);
     if (s != control::TrackConfigStatus::kOk) {
       if (s == control::TrackConfigStatus::kMpcRejected)
-        std::snprintf(
-            why, why_len,
-            "TrackController refused the configuration (%s at %.2f m/s)",
-            control::to_string(ctrl_.mpc_status()),
-            static_cast<double>(ctrl_.rejected_speed_mps()));
+        std::snprintf(why, why_len, "TrackController refused the configuration (%s at %.2f m/s)",
+                      control::to_string(ctrl_.mpc_status()),
+                      static_cast<double>(ctrl_.rejected_speed_mps()));
       else if (s == control::TrackConfigStatus::kSpeedTableTooSmall)
-        std::snprintf(
-            why, why_len,
-            "speed step %.3f m/s needs %d gain-table entries, at most %d "
-            "compiled",
-            static_cast<double>(c.mpc_settings.speed_step_mps),
-            control::speed_grid_entries(c.mpc_settings.speed_step_mps),
-            control::TrackController<Np, Nc>::kSpeedCapacity);
+        std::snprintf(why, why_len,
+                      "speed step %.3f m/s needs %d gain-table entries, at most %d compiled",
+                      static_cast<double>(c.mpc_settings.speed_step_mps),
+                      control::speed_grid_entries(c.mpc_settings.speed_step_mps),
+                      control::TrackController<Np, Nc>::kSpeedCapacity);
       else
-        std::snprintf(
-            why, why_len,
-            "TrackController refused the configuration (guidance/risk/current "
-            "parameters)");
+        std::snprintf(why, why_len,
+                      "TrackController refused the configuration (guidance/risk/current "
+                      "parameters)");
       return SteeringInitStatus::kModelRejected;
     }
     std::array<control::Waypoint, kMaxWaypoints> wps{};
@@ -80,36 +78,44 @@ public:
     }
     route_ = wps;
     route_count_ = static_cast<int>(n);
-    const control::RouteStatus rs =
-        ctrl_.set_route(route_.data(), route_count_);
+    const control::RouteStatus rs = ctrl_.set_route(route_.data(), route_count_);
     if (rs != control::RouteStatus::kOk) {
       std::snprintf(why, why_len, "route rejected: %s", control::to_string(rs));
       return SteeringInitStatus::kRouteRejected;
     }
     path_ = Path::kRoute;
-    // Closed-loop check of the unconstrained receding-horizon law at every
-    // entry of the speed table, i.e. every gain a tick can select (paper-notes
-    // item 3).
+    const control::HeadingFilterParams hp =
+        control::default_heading_filter_params(c.model.K, c.model.T_s, c.model.Ts_s);
+    if (filter_.configure(hp) != control::HeadingFilterConfigStatus::kOk) {
+      std::snprintf(why, why_len, "heading filter refused K=%g T=%g Ts=%g",
+                    static_cast<double>(hp.K_per_s), static_cast<double>(hp.T_s),
+                    static_cast<double>(hp.Ts_s));
+      return SteeringInitStatus::kModelRejected;
+    }
+    const control::PositionFilterParams pp = control::default_position_filter_params(c.model.Ts_s);
+    if (!pfilter_.configure(pp)) {
+      std::snprintf(why, why_len, "position filter refused Ts=%g", static_cast<double>(pp.Ts_s));
+      return SteeringInitStatus::kModelRejected;
+    }
+    // Closed-loop check of the unconstrained receding-horizon law at every entry of the
+    // speed table, i.e. every gain a tick can select (paper-notes item 3).
     control::ClosedLoopReport rep;
     Scalar at_speed = 0;
-    const control::AnalysisStatus as =
-        control::check_speed_table_stable(ctrl_, rep, at_speed);
+    const control::AnalysisStatus as = control::check_speed_table_stable(ctrl_, rep, at_speed);
     if (as != control::AnalysisStatus::kOk) {
-      std::snprintf(
-          why, why_len,
-          "closed loop not stable at %.2f m/s (gain-table entry): %s (spectral "
-          "radius %.6f)",
-          static_cast<double>(at_speed), rep.reason, rep.spectral_radius);
+      std::snprintf(why, why_len,
+                    "closed loop not stable at %.2f m/s (gain-table entry): %s (spectral "
+                    "radius %.6f)",
+                    static_cast<double>(at_speed), rep.reason, rep.spectral_radius);
       return SteeringInitStatus::kUnstable;
     }
     spectral_radius_ = rep.spectral_radius;
     return SteeringInitStatus::kOk;
   }
 
-  void step_track(const SteerInput &in, SteerOutput &out) noexcept override {
+  void step_track(const SteerInput& in, SteerOutput& out) noexcept override {
     if (path_ != Path::kRoute) {
-      if (ctrl_.set_route(route_.data(), route_count_) !=
-          control::RouteStatus::kOk) {
+      if (ctrl_.set_route(route_.data(), route_count_) != control::RouteStatus::kOk) {
         out = SteerOutput{};
         out.status = SteerStatus::kInvalidInput;
         return;
@@ -119,12 +125,11 @@ public:
     run(in, out);
   }
 
-  void step_heading_hold(const SteerInput &in, double heading_rad,
-                         SteerOutput &out) noexcept override {
+  void step_heading_hold(const SteerInput& in, double heading_rad,
+                         SteerOutput& out) noexcept override {
     if (path_ != Path::kLine || heading_rad != line_heading_rad_) {
-      if (ctrl_.set_heading_hold(
-              static_cast<Scalar>(in.x_m), static_cast<Scalar>(in.y_m),
-              static_cast<Scalar>(heading_rad)) != control::RouteStatus::kOk) {
+      if (ctrl_.set_heading_hold(static_cast<Scalar>(in.x_m), static_cast<Scalar>(in.y_m),
+                                 static_cast<Scalar>(heading_rad)) != control::RouteStatus::kOk) {
         out = SteerOutput{};
         out.status = SteerStatus::kInvalidInput;
         return;
@@ -137,32 +142,31 @@ public:
 
   void reset() noexcept override {
     ctrl_.reset();
-    // A held heading is re-anchored at the vessel's position on the next
-    // HEADING_HOLD tick.
-    if (path_ == Path::kLine)
-      path_ = Path::kNone;
+    filter_.reset();  // after a gap (STANDBY, failsafe) start again from the next sample
+    pfilter_.reset();
+    // A held heading is re-anchored at the vessel's position on the next HEADING_HOLD tick.
+    if (path_ == Path::kLine) path_ = Path::kNone;
   }
   [[nodiscard]] int np() const noexcept override { return Np; }
   [[nodiscard]] int nc() const noexcept override { return Nc; }
 
-private:
+ private:
   enum class Path : std::uint8_t { kNone, kRoute, kLine };
 
-  void run(const SteerInput &in, SteerOutput &out) noexcept {
-    control::NavInput &n = nav_;
+  void run(const SteerInput& in, SteerOutput& out) noexcept {
+    control::NavInput& n = nav_;
     n.x_m = static_cast<Scalar>(in.x_m);
     n.y_m = static_cast<Scalar>(in.y_m);
     n.heading_rad = static_cast<Scalar>(in.heading_rad);
     n.yaw_rate_radps = static_cast<Scalar>(in.yaw_rate_radps);
     n.speed_mps = static_cast<Scalar>(in.speed_mps);
     n.rudder_prev_rad = static_cast<Scalar>(in.rudder_prev_rad);
-    const std::size_t k =
-        in.obstacle_count < static_cast<std::size_t>(control::kMaxObstacles)
-            ? in.obstacle_count
-            : static_cast<std::size_t>(control::kMaxObstacles);
+    const std::size_t k = in.obstacle_count < static_cast<std::size_t>(control::kMaxObstacles)
+                              ? in.obstacle_count
+                              : static_cast<std::size_t>(control::kMaxObstacles);
     for (std::size_t i = 0; i < k; ++i) {
-      const SteerObstacle &s = in.obstacles[i];
-      control::Obstacle &o = n.obstacles[i];
+      const SteerObstacle& s = in.obstacles[i];
+      control::Obstacle& o = n.obstacles[i];
       o.id = s.id;
       o.x_m = static_cast<Scalar>(s.x_m);
       o.y_m = static_cast<Scalar>(s.y_m);
@@ -173,39 +177,66 @@ private:
       o.eta = static_cast<Scalar>(s.eta);
     }
     n.obstacle_count = static_cast<int>(k);
+    // Heading and yaw rate through the Nomoto-model filter, driven by the rudder commanded
+    // over the last tick. A rejected (non-finite) sample is passed on raw, so the controller
+    // refuses it and holds the command, exactly as without the filter.
+    const control::HeadingFilterStatus fs =
+        filter_.step(n.rudder_prev_rad, n.heading_rad, n.yaw_rate_radps, hest_);
+    const bool use_filter = hest_.valid && (fs == control::HeadingFilterStatus::kOk ||
+                                            fs == control::HeadingFilterStatus::kInitialised ||
+                                            fs == control::HeadingFilterStatus::kReinitialised);
+    if (use_filter) {
+      n.heading_rad = hest_.heading_rad;
+      n.yaw_rate_radps = hest_.yaw_rate_radps;
+    }
+    // Position along the filtered heading (or the raw one when the filter is not usable).
+    const control::PositionFilterStatus ps =
+        pfilter_.step(n.x_m, n.y_m, n.heading_rad, n.speed_mps, pest_);
+    if (pest_.valid && ps != control::PositionFilterStatus::kInputRejected &&
+        ps != control::PositionFilterStatus::kNotConfigured) {
+      n.x_m = pest_.x_m;
+      n.y_m = pest_.y_m;
+    }
+    out.heading_filtered = use_filter;
+    out.heading_filter_restarted = fs == control::HeadingFilterStatus::kReinitialised;
+    out.filtered_heading_rad = static_cast<double>(hest_.heading_rad);
+    out.filtered_yaw_rate_radps = static_cast<double>(hest_.yaw_rate_radps);
     const control::TrackStatus st = ctrl_.step(n, tout_);
     out.rudder_rad = static_cast<double>(tout_.rudder_cmd_rad);
     out.xte_m = static_cast<double>(tout_.xte_m);
     out.heading_error_rad = static_cast<double>(tout_.heading_error_rad);
     out.heading_to_steer_rad = static_cast<double>(tout_.psi_path_rad);
     out.track_course_rad = static_cast<double>(tout_.path_angle_rad);
-    out.leg =
-        static_cast<std::uint32_t>(tout_.leg_index < 0 ? 0 : tout_.leg_index);
+    out.leg = static_cast<std::uint32_t>(tout_.leg_index < 0 ? 0 : tout_.leg_index);
     out.arrived = tout_.arrived && path_ == Path::kRoute;
     out.gain_recomputed = tout_.gain_switched;
     out.scheduled_speed_mps = static_cast<double>(tout_.scheduled_speed_mps);
     out.iterations = static_cast<std::uint32_t>(tout_.solver_iterations);
     out.kkt_residual = static_cast<double>(tout_.kkt_residual);
     switch (st) {
-    case control::TrackStatus::kOk:
-    case control::TrackStatus::kObstacleRejected:
-      out.status = tout_.certified ? SteerStatus::kOk : SteerStatus::kFallback;
-      break;
-    case control::TrackStatus::kSolverFallback:
-      out.status = SteerStatus::kFallback;
-      break;
-    case control::TrackStatus::kNotConfigured:
-      out.status = SteerStatus::kNotReady;
-      break;
-    case control::TrackStatus::kInvalidInput:
-    case control::TrackStatus::kNoPath:
-    case control::TrackStatus::kInternalError:
-      out.status = SteerStatus::kInvalidInput;
-      break;
+      case control::TrackStatus::kOk:
+      case control::TrackStatus::kObstacleRejected:
+        out.status = tout_.certified ? SteerStatus::kOk : SteerStatus::kFallback;
+        break;
+      case control::TrackStatus::kSolverFallback:
+        out.status = SteerStatus::kFallback;
+        break;
+      case control::TrackStatus::kNotConfigured:
+        out.status = SteerStatus::kNotReady;
+        break;
+      case control::TrackStatus::kInvalidInput:
+      case control::TrackStatus::kNoPath:
+      case control::TrackStatus::kInternalError:
+        out.status = SteerStatus::kInvalidInput;
+        break;
     }
   }
 
   control::TrackController<Np, Nc> ctrl_{};
+  control::HeadingFilter filter_{};
+  control::HeadingEstimate hest_{};
+  control::PositionFilter pfilter_{};
+  control::PositionEstimate pest_{};
   control::NavInput nav_{};
   control::TrackOutput tout_{};
   std::array<control::Waypoint, kMaxWaypoints> route_{};
@@ -216,57 +247,46 @@ private:
 };
 
 template <int Np, int Nc>
-SteeringInitStatus build(const BoardConfig &b, const MissionConfig &m,
-                         std::unique_ptr<Steering> &out, char *why,
-                         std::size_t why_len) {
+SteeringInitStatus build(const BoardConfig& b, const MissionConfig& m,
+                         std::unique_ptr<Steering>& out, char* why, std::size_t why_len) {
   auto s = std::make_unique<TrackSteering<Np, Nc>>();
   const SteeringInitStatus st = s->configure(b, m, why, why_len);
-  if (st == SteeringInitStatus::kOk)
-    out = std::move(s);
+  if (st == SteeringInitStatus::kOk) out = std::move(s);
   return st;
 }
 
-} // namespace
+}  // namespace
 
-const char *to_string(SteeringInitStatus s) noexcept {
+const char* to_string(SteeringInitStatus s) noexcept {
   switch (s) {
-  case SteeringInitStatus::kOk:
-    return "ok";
-  case SteeringInitStatus::kHorizonNotCompiled:
-    return "horizon pair not compiled";
-  case SteeringInitStatus::kModelRejected:
-    return "model/weights/limits rejected";
-  case SteeringInitStatus::kRouteRejected:
-    return "route rejected";
-  case SteeringInitStatus::kUnstable:
-    return "unstable closed loop";
-  case SteeringInitStatus::kObstacleRejected:
-    return "obstacle rejected";
+    case SteeringInitStatus::kOk:
+      return "ok";
+    case SteeringInitStatus::kHorizonNotCompiled:
+      return "horizon pair not compiled";
+    case SteeringInitStatus::kModelRejected:
+      return "model/weights/limits rejected";
+    case SteeringInitStatus::kRouteRejected:
+      return "route rejected";
+    case SteeringInitStatus::kUnstable:
+      return "unstable closed loop";
+    case SteeringInitStatus::kObstacleRejected:
+      return "obstacle rejected";
   }
   return "?";
 }
 
-SteeringInitStatus make_steering(const BoardConfig &board,
-                                 const MissionConfig &mission,
-                                 std::unique_ptr<Steering> &out, char *why,
-                                 std::size_t why_len) {
-  if (why != nullptr && why_len > 0)
-    why[0] = '\0';
+SteeringInitStatus make_steering(const BoardConfig& board, const MissionConfig& mission,
+                                 std::unique_ptr<Steering>& out, char* why, std::size_t why_len) {
+  if (why != nullptr && why_len > 0) why[0] = '\0';
   const int np = mission.controller.Np;
   const int nc = mission.controller.Nc;
-  if (np == 10 && nc == 10)
-    return build<10, 10>(board, mission, out, why, why_len);
-  if (np == 20 && nc == 20)
-    return build<20, 20>(board, mission, out, why, why_len);
-  if (np == 60 && nc == 10)
-    return build<60, 10>(board, mission, out, why, why_len);
-  if (np == 80 && nc == 10)
-    return build<80, 10>(board, mission, out, why, why_len);
-  std::snprintf(
-      why, why_len,
-      "Np=%d Nc=%d is not a compiled pair (10/10, 20/20, 60/10, 80/10)", np,
-      nc);
+  if (np == 10 && nc == 10) return build<10, 10>(board, mission, out, why, why_len);
+  if (np == 20 && nc == 20) return build<20, 20>(board, mission, out, why, why_len);
+  if (np == 60 && nc == 10) return build<60, 10>(board, mission, out, why, why_len);
+  if (np == 80 && nc == 10) return build<80, 10>(board, mission, out, why, why_len);
+  std::snprintf(why, why_len, "Np=%d Nc=%d is not a compiled pair (10/10, 20/20, 60/10, 80/10)", np,
+                nc);
   return SteeringInitStatus::kHorizonNotCompiled;
 }
 
-} // namespace usv::fw
+}  // namespace usv::fw

@@ -2,6 +2,9 @@
 #   usv_guidance_test      unit;control       geometry, fields, side rule, observer, geodesy
 #   usv_track_ctrl_test    unit;control       TrackController contract: statuses, no heap,
 #                                              risk reaching the rudder
+#   usv_heading_filter_test unit;control      HeadingFilter: discretisation, recursion and
+#                                              Riccati vs references, NaN, gates, no heap,
+#                                              noisy closed loop
 #   usv_closed_loop_test   closedloop;control paper scenarios 1-3 and the extra cases on an
 #                                              RK4 Nomoto plant at 1, 2 and 4 m/s
 include(GoogleTest)
@@ -17,6 +20,12 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp"
   target_link_libraries(usv_track_ctrl_test PRIVATE usv_control usv_warnings
                         usv_test_alloc_counter GTest::gtest_main)
   gtest_discover_tests(usv_track_ctrl_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
+
+  add_executable(usv_heading_filter_test heading_filter_test.cpp)
+  target_link_libraries(usv_heading_filter_test PRIVATE usv_control usv_warnings
+                        usv_test_alloc_counter GTest::gtest_main)
+  gtest_discover_tests(usv_heading_filter_test PROPERTIES LABELS "unit;control"
+                       DISCOVERY_TIMEOUT 120)
 
   add_executable(usv_closed_loop_test closed_loop_test.cpp)
   target_link_libraries(usv_closed_loop_test PRIVATE usv_control usv_warnings GTest::gtest_main)
