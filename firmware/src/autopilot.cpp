@@ -19,8 +19,6 @@ constexpr std::uint64_t kHeartbeatPeriodUs = 60000000;
 constexpr std::uint32_t kMaxFallbackHoldTicks = 5;  // then ramp to centre
 constexpr double kMinControlSpeed_mps = 0.3;        // the MPC's speed range
 constexpr double kMaxControlSpeed_mps = 5.0;
-constexpr double kDetectedLambda0 = 5.0;  // risk parameters of detected obstacles
-constexpr double kDetectedEta = 10.0;
 
 static_assert(kMaxClaimable == kMaxClaimableAddress, "one claimable range");
 
@@ -596,8 +594,8 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
       so.radius_m = tr.radius_m;
       so.vx_mps = tr.vx_mps;
       so.vy_mps = tr.vy_mps;
-      so.lambda0 = kDetectedLambda0;
-      so.eta = kDetectedEta;
+      so.lambda0 = board_.perception_safety_factor;
+      so.eta = board_.perception_eta;
       so.id = static_cast<std::uint16_t>(256u + tr.id);
     }
     in.obstacle_count = n;

@@ -113,7 +113,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   }
   USV_TRY(rd.check_keys(root, "",
                         {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts",
-                         "alarms", "actions", "loop"}));
+                         "perception", "alarms", "actions", "loop"}));
 
   // [board]
   const toml::table* t = nullptr;
@@ -258,6 +258,13 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(seconds(rd, t, "timeouts", "obstacle_s", slow, b.obstacle_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "dead_reckoning_limit_s", Range{0.0, 120.0, "s"},
                   b.dead_reckoning_limit_us));
+
+  // [perception]: the ranges of the mission's [[obstacle]] keys (mission_loader.cpp).
+  USV_TRY(rd.table(root, "", "perception", false, t));
+  if (t != nullptr) USV_TRY(rd.check_keys(*t, "perception", {"safety_factor", "eta"}));
+  USV_TRY(rd.number(t, "perception", "safety_factor", Range{1.0, 50.0, ""}, false,
+                    b.perception_safety_factor));
+  USV_TRY(rd.number(t, "perception", "eta", Range{0.0, 1e6, ""}, false, b.perception_eta));
 
   // [alarms]
   USV_TRY(rd.table(root, "", "alarms", false, t));

@@ -285,5 +285,49 @@ TEST(Autopilot, FreshnessByTimestampPolicy) {
   }
 }
 
+// Runs TRACK for 20 s with a detected obstacle (perception frames, 2 m radius) on the
+// route 20 m ahead; returns the smallest distance to its edge and the rudder orders.
+struct DetectedRun {
+  double min_gap_m = 1e9;
+  std::vector<double> orders;
+};
+DetectedRun run_past_detected_obstacle(double safety_factor, double eta) {
+  DetectedRun out;
+  Harness h(false);
+  h.board->perception_safety_factor = safety_factor;
+  h.board->perception_eta = eta;
+  h.init();
+  h.run(3);
+  h.command(AutopilotCommandKind::kTrack);
+  const double ox = 14.0, oy = 14.0, a = 2.0;  // on the 045 route through the origin
+  for (int i = 0; i < 250; ++i) {
+    n2k::ObstacleDetection o;
+    o.obstacle_id = 3;
+    o.range_m = std::hypot(ox - h.x_m, oy - h.y_m);
+    o.bearing_rad = control::wrap_two_pi(std::atan2(ox - h.x_m, oy - h.y_m));
+    o.radius_m = a;
+    hal::CanFrame f;
+    EXPECT_EQ(n2k::encode(o, h.cfg, h.board->sources.perception.address[0], f),
+              n2k::EncodeStatus::kOk);
+    h.send_frame(f);
+    h.tick();
+    out.min_gap_m = std::min(out.min_gap_m, std::hypot(h.x_m - ox, h.y_m - oy) - a);
+  }
+  for (const auto& r : h.rudder_orders) out.orders.push_back(r.rad);
+  return out;
+}
+
+TEST(Autopilot, DetectedObstacleRiskParametersComeFromTheBoard) {
+  const DetectedRun defaults = run_past_detected_obstacle(5.0, 10.0);  // the documented default
+  const DetectedRun no_repulsion = run_past_detected_obstacle(5.0, 0.0);
+  const DetectedRun narrow = run_past_detected_obstacle(1.0, 10.0);
+  // With the default parameters the boat keeps clear; without repulsion it runs (nearly)
+  // over the obstacle; a smaller influence zone changes the commands too.
+  EXPECT_GT(defaults.min_gap_m, 1.0);
+  EXPECT_LT(no_repulsion.min_gap_m, 0.5);
+  EXPECT_NE(narrow.orders, defaults.orders);
+  EXPECT_NE(no_repulsion.orders, defaults.orders);
+}
+
 }  // namespace
 }  // namespace usv::fw::test

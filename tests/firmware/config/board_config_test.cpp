@@ -67,6 +67,7 @@ TomlDoc full_board() {
       .kv("rudder_feedback_s", "0.75")
       .kv("obstacle_s", "2.0")
       .kv("dead_reckoning_limit_s", "0");
+  d.section("[perception]").kv("safety_factor", "7.5").kv("eta", "250");
   d.section("[alarms]")
       .kv("off_track_m", "12.5")
       .kv("off_heading_deg", "45")
@@ -122,6 +123,9 @@ TEST(BoardConfig, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(b.rudder_feedback_timeout_us, 1000000u);
   EXPECT_EQ(b.obstacle_timeout_us, 1000000u);
   EXPECT_EQ(b.dead_reckoning_limit_us, 10000000u);
+  // Detected obstacles: the values the firmware used before these keys existed.
+  EXPECT_EQ(b.perception_safety_factor, 5.0);
+  EXPECT_EQ(b.perception_eta, 10.0);
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 10.0);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(30), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(5), 1e-15);
@@ -164,6 +168,8 @@ TEST(BoardConfig, FullFileValuesAreConvertedToCodeUnits) {
   EXPECT_EQ(b.rudder_feedback_timeout_us, 750000u);
   EXPECT_EQ(b.obstacle_timeout_us, 2000000u);
   EXPECT_EQ(b.dead_reckoning_limit_us, 0u);
+  EXPECT_DOUBLE_EQ(b.perception_safety_factor, 7.5);
+  EXPECT_DOUBLE_EQ(b.perception_eta, 250.0);
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 12.5);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(45), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(7), 1e-15);
@@ -344,6 +350,20 @@ const BadValue kBoardBad[] = {
      "timeouts.dead_reckoning_limit_s", "from 0 to 120 s"},
     {"[timeouts]", "dead_reckoning_limit_s", "121", S::kOutOfRange,
      "timeouts.dead_reckoning_limit_s", "from 0 to 120 s"},
+    // [perception]
+    {"[perception]", "safety_factor", "0.99", S::kOutOfRange, "perception.safety_factor",
+     "from 1 to 50"},
+    {"[perception]", "safety_factor", "50.5", S::kOutOfRange, "perception.safety_factor",
+     "from 1 to 50"},
+    {"[perception]", "safety_factor", "inf", S::kNotFinite, "perception.safety_factor",
+     "from 1 to 50"},
+    {"[perception]", "safety_factor", "\"5\"", S::kWrongType, "perception.safety_factor",
+     "got a string"},
+    {"[perception]", "eta", "-0.5", S::kOutOfRange, "perception.eta", "from 0 to 1000000"},
+    {"[perception]", "eta", "2e6", S::kOutOfRange, "perception.eta", "from 0 to 1000000"},
+    {"[perception]", "eta", "true", S::kWrongType, "perception.eta", "got a boolean"},
+    {"[perception]", "lambda0", "5", S::kUnknownKey, "perception.lambda0",
+     "accepted here: safety_factor, eta"},
     // [alarms]
     {"[alarms]", "off_track_m", "0.1", S::kOutOfRange, "alarms.off_track_m", "from 0.5 to 1000 m"},
     {"[alarms]", "off_heading_deg", "181", S::kOutOfRange, "alarms.off_heading_deg",

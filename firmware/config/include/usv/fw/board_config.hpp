@@ -121,6 +121,11 @@ struct BoardConfig {
   std::uint64_t obstacle_timeout_us = 1000000;       // a detection not refreshed is dropped
   std::uint64_t dead_reckoning_limit_us = 10000000;  // then TRACK falls back to HEADING_HOLD
 
+  // [perception]: risk parameters of every obstacle the perception node reports (the
+  // mission's own obstacles carry theirs); same meaning and range as [[obstacle]] keys.
+  double perception_safety_factor = 5.0;  // lambda0: repulsion within lambda0 * a of the edge
+  double perception_eta = 10.0;           // repulsive potential gain
+
   // [alarms]
   double off_track_alarm_m = 10.0;
   double off_heading_alarm_rad = 0.5235987755982988;  // 30 deg
