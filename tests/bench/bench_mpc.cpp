@@ -1,9 +1,13 @@
 // Explicit path and constrained solve at Np = Nc = 10, 20 and the default horizons, on
 // fixed state sets: "saturated" (nearly all bounds active), "mix" (random states, a
 // quarter near the path) and "closedloop" (the inputs of a closed-loop run, replayed in
-// order, warm-started). Each benchmark iteration is one solve, timed individually, so the
-// counters give the median and maximum per solve, the iteration counts, the worst KKT
-// residual and the heap allocations per solve.
+// order, warm-started). The random states are independent of each other, so each of them
+// is solved cold (warm start forgotten before the solve: a shifted active set of an
+// unrelated state is no guess at all). Each benchmark iteration is one solve, timed
+// individually, so the counters give the median and maximum per solve, the iteration
+// counts, the worst KKT residual and the heap allocations per solve.
+// Methods: 0 = dual active set, range-space form (default), 1 = the same in QR form,
+// 2 = plain Hildreth.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -63,8 +67,10 @@ template <int Np, int Nc>
 void BM_Solve(benchmark::State& state) {
   const int set = static_cast<int>(state.range(0));
   const bool rate = state.range(1) != 0;
-  const SolverMethod method =
-      state.range(2) ? SolverMethod::kHildreth : SolverMethod::kDualActiveSet;
+  const SolverMethod method = state.range(2) == 2   ? SolverMethod::kHildreth
+                              : state.range(2) == 1 ? SolverMethod::kDualActiveSetQR
+                                                    : SolverMethod::kDualActiveSet;
+  const bool cold = set != kClosedLoop;
   Fixture<Np, Nc> fx(set, rate, method);
   std::vector<double> t_us;
   t_us.reserve(1 << 20);
@@ -78,6 +84,7 @@ void BM_Solve(benchmark::State& state) {
       i = 0;
       fx.mpc->reset_warm_start();
     }
+    if (cold) fx.mpc->reset_warm_start();
     const auto t0 = std::chrono::steady_clock::now();
     const SolveStatus st = fx.mpc->solve(fx.inputs[i], sol);
     const auto t1 = std::chrono::steady_clock::now();
@@ -111,10 +118,12 @@ void BM_Explicit(benchmark::State& state) {
 }
 
 void solve_args(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"set", "rate", "hildreth"});
-  for (int set : {kSaturated, kMix, kClosedLoop}) b->Args({set, 1, 0});
-  b->Args({kSaturated, 0, 0});
-  b->Args({kMix, 0, 0});
+  b->ArgNames({"set", "rate", "method"});
+  for (int method : {0, 1}) {
+    for (int set : {kSaturated, kMix, kClosedLoop}) b->Args({set, 1, method});
+    b->Args({kSaturated, 0, method});
+    b->Args({kMix, 0, method});
+  }
 }
 
 BENCHMARK_TEMPLATE(BM_Explicit, 10, 10);
@@ -127,12 +136,12 @@ BENCHMARK_TEMPLATE(BM_Solve, 60, 10)->Apply(solve_args);
 BENCHMARK_TEMPLATE(BM_Solve, 80, 10)->Apply(solve_args);
 // The paper's method, for comparison (capped at the default 2000 sweeps: reported, not hidden).
 BENCHMARK_TEMPLATE(BM_Solve, 20, 20)
-    ->ArgNames({"set", "rate", "hildreth"})
-    ->Args({kSaturated, 0, 1})
+    ->ArgNames({"set", "rate", "method"})
+    ->Args({kSaturated, 0, 2})
     ->Iterations(200);
 BENCHMARK_TEMPLATE(BM_Solve, 60, 10)
-    ->ArgNames({"set", "rate", "hildreth"})
-    ->Args({kMix, 1, 1})
+    ->ArgNames({"set", "rate", "method"})
+    ->Args({kMix, 1, 2})
     ->Iterations(50);
 
 }  // namespace

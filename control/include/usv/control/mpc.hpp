@@ -320,6 +320,8 @@ class Mpc {
   // Appends constraint p to the range-space factor (l = Lc^-1 P(A, p), delta its pivot^2).
   void range_append(int p, const Scalar* l, Scalar delta) noexcept;
   void range_drop(int i) noexcept;
+  void range_forward(Scalar* v) const noexcept;
+  void range_backward(Scalar* v) const noexcept;
   bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
   void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry
   void drop_constraint(int l) noexcept;
@@ -357,7 +359,9 @@ class Mpc {
   MatM P_ = MatM::Zero();  // Hildreth dual matrix n_i' Hs^-1 n_j
   Eigen::Matrix<Scalar, Nc, kM> HN_ = Eigen::Matrix<Scalar, Nc, kM>::Zero();  // Hs^-1 n_j
   // Range-space factor: P(A, A) = Lc Lc' for the active set (first q_ rows / columns).
-  MatNc Lc_ = MatNc::Zero();
+  // Row-major: both triangular solves then walk contiguous rows.
+  Eigen::Matrix<Scalar, Nc, Nc, (Nc > 1 ? Eigen::RowMajor : Eigen::ColMajor)> Lc_ =
+      Eigen::Matrix<Scalar, Nc, Nc, (Nc > 1 ? Eigen::RowMajor : Eigen::ColMajor)>::Zero();
   Scalar h_scale_ = Scalar(1);
 
   // --- per-solve state ---

@@ -4,6 +4,20 @@
 namespace usv::control {
 
 namespace detail {
+// Dot product with four partial sums: breaks the add latency chain of the triangular
+// solves (the order of the sums changes rounding only).
+inline Scalar dot_n(const Scalar* a, const Scalar* b, int n) noexcept {
+  Scalar s0 = Scalar(0), s1 = Scalar(0), s2 = Scalar(0), s3 = Scalar(0);
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    s0 += a[k] * b[k];
+    s1 += a[k + 1] * b[k + 1];
+    s2 += a[k + 2] * b[k + 2];
+    s3 += a[k + 3] * b[k + 3];
+  }
+  for (; k < n; ++k) s0 += a[k] * b[k];
+  return (s0 + s1) + (s2 + s3);
+}
 template <typename Derived>
 inline bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
   for (Eigen::Index i = 0; i < m.size(); ++i)
@@ -486,6 +500,24 @@ bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& itera
   }
 }
 
+// v <- Lc^-1 v (dot form over the factor's contiguous rows).
+template <int Np, int Nc>
+void Mpc<Np, Nc>::range_forward(Scalar* v) const noexcept {
+  for (int i = 0; i < q_; ++i) v[i] = (v[i] - detail::dot_n(&Lc_(i, 0), v, i)) / Lc_(i, i);
+}
+
+// v <- Lc^-T v (axpy form: row i of Lc updates v[0..i) once v[i] is known).
+template <int Np, int Nc>
+void Mpc<Np, Nc>::range_backward(Scalar* v) const noexcept {
+  Scalar* __restrict out = v;  // the factor and v never overlap
+  for (int i = q_ - 1; i >= 0; --i) {
+    const Scalar vi = out[i] / Lc_(i, i);
+    out[i] = vi;
+    const Scalar* __restrict row = &Lc_(i, 0);
+    for (int k = 0; k < i; ++k) out[k] -= vi * row[k];
+  }
+}
+
 template <int Np, int Nc>
 void Mpc<Np, Nc>::range_append(int p, const Scalar* l, Scalar delta) noexcept {
   for (int i = 0; i < q_; ++i) Lc_(q_, i) = l[i];
@@ -541,14 +573,9 @@ bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations
   x = u_unc;
   Scalar l[kNcU] = {}, r[kNcU] = {};
   auto solve_l = [&](int p) {  // l = Lc^-1 P(A, p), returns P(p, p) - l'l
-    Scalar ll = Scalar(0);
-    for (int i = 0; i < q_; ++i) {
-      Scalar s = P_(active_[i], p);
-      for (int k = 0; k < i; ++k) s -= Lc_(i, k) * l[k];
-      l[i] = s / Lc_(i, i);
-      ll += l[i] * l[i];
-    }
-    return P_(p, p) - ll;
+    for (int i = 0; i < q_; ++i) l[i] = P_(active_[i], p);
+    range_forward(l);
+    return P_(p, p) - detail::dot_n(l, l, q_);
   };
 
   if (guess_count > 0) {
@@ -561,17 +588,12 @@ bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations
     // Equality-constrained optimum on the guess; drop the most negative multiplier until
     // dual feasible, which is where Goldfarb-Idnani may start.
     while (q_ > 0) {
-      for (int i = 0; i < q_; ++i) {  // Lc v = b_A - N_A' u_unc
-        Scalar s = cb(active_[i]) - cdot(active_[i], u_unc);
-        for (int k = 0; k < i; ++k) s -= Lc_(i, k) * l[k];
-        l[i] = s / Lc_(i, i);
-      }
+      for (int i = 0; i < q_; ++i) u_[i] = cb(active_[i]) - cdot(active_[i], u_unc);
+      range_forward(u_);  // S lambda = b_A - N_A' u_unc
+      range_backward(u_);
       int worst = -1;
       Scalar worst_val = Scalar(0);
-      for (int i = q_ - 1; i >= 0; --i) {  // Lc' lambda = v
-        Scalar s = l[i];
-        for (int k = i + 1; k < q_; ++k) s -= Lc_(k, i) * u_[k];
-        u_[i] = s / Lc_(i, i);
+      for (int i = 0; i < q_; ++i) {
         if (u_[i] < worst_val) {
           worst_val = u_[i];
           worst = i;
@@ -625,16 +647,9 @@ bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations
       // ~1e-10 rad otherwise. Cost O(q^2 + Nc q).
       x = u_unc;
       for (int i = 0; i < q_; ++i) x += u_[i] * HN_.col(active_[i]);
-      for (int i = 0; i < q_; ++i) {
-        Scalar s = cb(active_[i]) - cdot(active_[i], x);
-        for (int k = 0; k < i; ++k) s -= Lc_(i, k) * l[k];
-        l[i] = s / Lc_(i, i);
-      }
-      for (int i = q_ - 1; i >= 0; --i) {
-        Scalar s = l[i];
-        for (int k = i + 1; k < q_; ++k) s -= Lc_(k, i) * r[k];
-        r[i] = s / Lc_(i, i);
-      }
+      for (int i = 0; i < q_; ++i) r[i] = cb(active_[i]) - cdot(active_[i], x);
+      range_forward(r);
+      range_backward(r);
       for (int i = 0; i < q_; ++i) {
         x += r[i] * HN_.col(active_[i]);
         u_[i] = std::max(Scalar(0), u_[i] + r[i]);
@@ -647,11 +662,8 @@ bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations
       if (iterations >= cap) return false;
       ++iterations;
       const Scalar delta = solve_l(p);
-      for (int i = q_ - 1; i >= 0; --i) {  // r = Lc^-T l
-        Scalar s = l[i];
-        for (int k = i + 1; k < q_; ++k) s -= Lc_(k, i) * r[k];
-        r[i] = s / Lc_(i, i);
-      }
+      for (int i = 0; i < q_; ++i) r[i] = l[i];
+      range_backward(r);  // r = Lc^-T l
       Scalar t1 = std::numeric_limits<Scalar>::infinity();
       int lidx = -1;
       for (int i = 0; i < q_; ++i) {
