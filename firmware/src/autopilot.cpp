@@ -337,7 +337,11 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       }
       if (r.requested_pgn == n2k::pgn::kHeartbeat) {
         ++diag_.iso_requests_answered;
-        send_heartbeat(now_us);
+        if (claimer_.may_transmit(now_us)) {
+          send_heartbeat(now_us);
+        } else {
+          heartbeat_due_ = true;  // answered when the claim hold-off is over
+        }
       } else {
         ++diag_.iso_requests_unsupported;
       }

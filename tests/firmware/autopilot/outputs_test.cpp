@@ -148,7 +148,16 @@ TEST(Outputs, AddressContentionLowerNameWinsWeMoveAndHoldOff) {
   EXPECT_EQ(h.ap->claim_state(), ClaimState::kClaiming);
   EXPECT_EQ(h.ap->diagnostics().address_changes, 1u);
   EXPECT_TRUE(h.log.contains("claiming 36"));
-  h.run(8);
+  // A heartbeat request during the hold-off is answered once it is over.
+  const int heartbeats = h.heartbeats;
+  n2k::IsoRequest hb;
+  hb.requested_pgn = n2k::pgn::kHeartbeat;
+  ASSERT_EQ(n2k::encode(hb, 60, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
+  h.send_frame(f);
+  h.run(2);  // +80, +160 ms
+  EXPECT_EQ(h.heartbeats, heartbeats);
+  h.run(6);
+  EXPECT_EQ(h.heartbeats, heartbeats + 1);
   // Nothing at all from the old address after the loss; from the new one the claim, then
   // 250 ms of silence, then the normal traffic.
   EXPECT_EQ(seen_from(h, ours, t_lost, h.clock.now_us()).claims, 0);
