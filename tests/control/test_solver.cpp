@@ -132,6 +132,49 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
             << static_cast<double>(it_c) / 400 << "\n";
 }
 
+// The range-space and the null-space (QR) forms run the same Goldfarb-Idnani iteration:
+// on random states, cold and warm, they return the same optimum, and the same number of
+// active-set changes except where rounding breaks a near-tie differently.
+TYPED_TEST(Solver, RangeSpaceAndQrFormsAgree) {
+  constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
+  if (kScalarIsFloat && Np > 20) {
+    GTEST_SKIP() << "float at Np >= 60: exactness is a double-only claim (docs/control.md)";
+  }
+  using M = Mpc<Np, Nc>;
+  auto range = std::make_unique<M>();
+  auto qr = std::make_unique<M>();
+  MpcSettings rs, qs;
+  rs.method = SolverMethod::kDualActiveSet;
+  qs.method = SolverMethod::kDualActiveSetQR;
+  const MpcLimits lim = testcfg::limits(true);
+  ASSERT_EQ(range->configure(testcfg::model(), testcfg::weights(), lim,
+                             OutputSelection::kTrackOffset, rs),
+            MpcStatus::kOk);
+  ASSERT_EQ(
+      qr->configure(testcfg::model(), testcfg::weights(), lim, OutputSelection::kTrackOffset, qs),
+      MpcStatus::kOk);
+  testref::StateSampler s(23);
+  const int n_states = 300;
+  int same_iters = 0;
+  for (int t = 0; t < n_states; ++t) {
+    const MpcInput<Np> in =
+        s.template sample<Np>(t % 4 == 0 ? 0.05 : 1.0, lim.rudder_limit_rad, t % 2 == 0);
+    if (t % 3 != 0) {  // two thirds cold, a third warm from the previous (unrelated) state
+      range->reset_warm_start();
+      qr->reset_warm_start();
+    }
+    MpcSolution<Nc> a, b;
+    ASSERT_EQ(range->solve(in, a), SolveStatus::kOptimal) << "state " << t;
+    ASSERT_EQ(qr->solve(in, b), SolveStatus::kOptimal) << "state " << t;
+    EXPECT_LE((a.U - b.U).cwiseAbs().maxCoeff(), testref::tol(1e-9, 2e-3)) << "state " << t;
+    EXPECT_TRUE(a.certified) << "state " << t;
+    if (a.iterations == b.iterations) ++same_iters;
+  }
+  EXPECT_GE(same_iters, n_states * 9 / 10);
+  std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << ": range-space and QR forms, "
+            << same_iters << " of " << n_states << " states with identical change counts\n";
+}
+
 // Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.
 TEST(SolverExhaustive, MatchesEnumerationForSmallNc) {
   constexpr int Np = 16, Nc = 4;
