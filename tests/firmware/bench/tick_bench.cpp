@@ -210,8 +210,8 @@ void BM_WholeTick(benchmark::State& state) {
     rig.step();
   }
   if (us.empty()) return;
-  // Where the worst tick fell: the first ticks include the engage (TRACK command) and the
-  // gain build for the measured speed, which run inside the tick (issue 4, note e).
+  // Where the worst tick fell: the first ticks include the engage (TRACK command) and a
+  // cold solve; later maxima on a shared host are mostly preemption (compare cpu_*).
   const auto worst = std::max_element(us.begin(), us.end());
   state.counters["max_at_tick"] = static_cast<double>(worst - us.begin());
   constexpr std::size_t kWarmup = 10;
