@@ -22,6 +22,8 @@ using LD = long double;
 
 Scalar S(double v) { return static_cast<Scalar>(v); }
 double D(Scalar v) { return static_cast<double>(v); }
+// "Taken as measured": exact up to the Scalar's rounding of the wrap.
+constexpr double kExact = kScalarIsFloat ? 1e-6 : 1e-12;
 
 PositionFilterParams position_params() { return default_position_filter_params(S(0.08)); }
 
@@ -367,7 +369,7 @@ TEST(HeadingFilter, NonFiniteInputIsRejectedAndNeverPropagates) {
   EXPECT_FALSE(e.valid);
   EXPECT_EQ(f.diagnostics().expired, 1u);
   EXPECT_EQ(f.step(0, S(2.0), 0, e), HeadingFilterStatus::kInitialised);
-  EXPECT_NEAR(D(e.heading_rad), 2.0, 1e-12);
+  EXPECT_NEAR(D(e.heading_rad), 2.0, kExact);
 }
 
 TEST(HeadingFilter, AJumpBeyondTheGateRestartsFromTheMeasurement) {
@@ -376,9 +378,9 @@ TEST(HeadingFilter, AJumpBeyondTheGateRestartsFromTheMeasurement) {
   HeadingEstimate e;
   for (int k = 0; k < 50; ++k) (void)f.step(0, S(0.5), 0, e);
   EXPECT_EQ(f.step(0, S(0.5 + deg2rad(90)), 0, e), HeadingFilterStatus::kReinitialised);
-  EXPECT_NEAR(D(e.heading_rad), 0.5 + deg2rad(90), 1e-12);
+  EXPECT_NEAR(D(e.heading_rad), 0.5 + deg2rad(90), kExact);
   EXPECT_EQ(f.step(0, S(0.5 + deg2rad(90)), S(0.6), e), HeadingFilterStatus::kReinitialised);
-  EXPECT_NEAR(D(e.yaw_rate_radps), 0.6, 1e-12);
+  EXPECT_NEAR(D(e.yaw_rate_radps), 0.6, kExact);
   EXPECT_EQ(f.diagnostics().reinitialisations, 2u);
   // Within the gate a step is filtered, not taken at once.
   HeadingFilter g;

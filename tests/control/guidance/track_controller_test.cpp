@@ -22,6 +22,8 @@ using Ctl = TrackController<60, 10>;
 
 Scalar S(double v) { return static_cast<Scalar>(v); }
 double D(Scalar v) { return static_cast<double>(v); }
+// Grid speeds are computed in Scalar: compare them to decimal speeds within its rounding.
+constexpr double kSpeedTol = kScalarIsFloat ? 1e-6 : 1e-9;
 
 std::unique_ptr<Ctl> make_controller(const TrackControllerConfig& c) {
   auto ctl = std::make_unique<Ctl>();
@@ -182,7 +184,7 @@ TEST(TrackController, GainsFollowTheSpeedAndClampingIsReported) {
   auto ctl = make_controller(default_config(2.0));
   set_east_route(*ctl);
   ASSERT_EQ(ctl->speed_entries(), 48);
-  EXPECT_NEAR(D(ctl->speed_spacing_mps()), 0.1, 1e-9);
+  EXPECT_NEAR(D(ctl->speed_spacing_mps()), 0.1, kSpeedTol);
   TrackOutput out;
   ASSERT_EQ(ctl->step(on_path(0, 2.05), out), TrackStatus::kOk);
   EXPECT_FALSE(out.gain_switched);
@@ -222,13 +224,13 @@ TEST(TrackController, SpeedSelectionHasHysteresis) {
     return D(out.scheduled_speed_mps);
   };
   // Spacing 0.1 m/s, hysteresis 0.25 spacing: keep the entry until |v - entry| > 0.075.
-  EXPECT_NEAR(at(2.0), 2.0, 1e-9);
-  EXPECT_NEAR(at(2.05), 2.0, 1e-9);  // the midpoint: no switch yet
-  EXPECT_NEAR(at(2.07), 2.0, 1e-9);
-  EXPECT_NEAR(at(2.08), 2.1, 1e-9);  // beyond the band: the nearest entry
-  EXPECT_NEAR(at(2.05), 2.1, 1e-9);  // back at the midpoint: kept
-  EXPECT_NEAR(at(2.03), 2.1, 1e-9);
-  EXPECT_NEAR(at(2.02), 2.0, 1e-9);
+  EXPECT_NEAR(at(2.0), 2.0, kSpeedTol);
+  EXPECT_NEAR(at(2.05), 2.0, kSpeedTol);  // the midpoint: no switch yet
+  EXPECT_NEAR(at(2.07), 2.0, kSpeedTol);
+  EXPECT_NEAR(at(2.08), 2.1, kSpeedTol);  // beyond the band: the nearest entry
+  EXPECT_NEAR(at(2.05), 2.1, kSpeedTol);  // back at the midpoint: kept
+  EXPECT_NEAR(at(2.03), 2.1, kSpeedTol);
+  EXPECT_NEAR(at(2.02), 2.0, kSpeedTol);
   const std::uint32_t before = ctl->diagnostics().gain_switches;
   EXPECT_EQ(before, 2u);
   // A speed wandering around the midpoint (log noise of +-0.02 m/s) never flaps.
@@ -236,16 +238,16 @@ TEST(TrackController, SpeedSelectionHasHysteresis) {
   std::uniform_real_distribution<double> n(-0.02, 0.02);
   for (int k = 0; k < 500; ++k) {
     const double g = at(2.05 + n(rng));
-    ASSERT_TRUE(std::fabs(g - 2.0) < 1e-9 || std::fabs(g - 2.1) < 1e-9) << g;
+    ASSERT_TRUE(std::fabs(g - 2.0) < kSpeedTol || std::fabs(g - 2.1) < kSpeedTol) << g;
   }
   EXPECT_EQ(ctl->diagnostics().gain_switches, before);
   // A jump selects the nearest entry directly (one switch, not a walk through the table).
-  EXPECT_NEAR(at(4.44), 4.4, 1e-9);
+  EXPECT_NEAR(at(4.44), 4.4, kSpeedTol);
   EXPECT_EQ(ctl->diagnostics().gain_switches, before + 1);
   // The gain in use is never further than 0.75 spacing from the speed, over a slow ramp.
   for (int k = 0; k <= 470; ++k) {
     const double v = 5.0 - 0.01 * k;
-    ASSERT_LE(std::fabs(at(v) - v), 0.075 + 1e-9) << v;
+    ASSERT_LE(std::fabs(at(v) - v), 0.075 + kSpeedTol) << v;
   }
 }
 
@@ -266,7 +268,7 @@ TEST(TrackController, EachTableEntryEqualsAFreshlyConfiguredMpc) {
     x += 0.1;
     ASSERT_TRUE(command_computed(ctl->step(on_path(x, v), out)));
     const double w = D(out.scheduled_speed_mps);
-    ASSERT_LE(std::fabs(w - v), 0.075 + 1e-9);
+    ASSERT_LE(std::fabs(w - v), 0.075 + kSpeedTol);
     const Ctl::MpcType& e = ctl->speed_table(out.speed_entry);
     ASSERT_EQ(D(e.configured_speed_mps()), w);
     auto fresh = std::make_unique<Ctl::MpcType>();
@@ -284,7 +286,7 @@ TEST(TrackController, EachTableEntryEqualsAFreshlyConfiguredMpc) {
       ASSERT_EQ(copy->solve(*in, a), SolveStatus::kOptimal);
       ASSERT_EQ(fresh->solve(*in, b), SolveStatus::kOptimal);
       ASSERT_TRUE(a.certified && b.certified);
-      EXPECT_LE(D((a.U - b.U).cwiseAbs().maxCoeff()), kScalarIsFloat ? 1e-4 : 1e-9) << v;
+      EXPECT_LE(D((a.U - b.U).cwiseAbs().maxCoeff()), kScalarIsFloat ? 1e-4 : kSpeedTol) << v;
       EXPECT_EQ(a.active_count, b.active_count) << v;
     }
   }
