@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -28,6 +29,7 @@ const char* to_string(RunStatus s) noexcept {
 namespace {
 
 constexpr std::uint64_t kTickUs = 80000;
+constexpr std::uint64_t kIsoClaimHoldOffUs = 250000;  // ISO 11783-5 claim hold-off
 // Sensor rates (docs/scenarios.md): what a small boat's AHRS, GNSS and rudder sensor send.
 // Heading, rate and position are aligned with the 80 ms tick: the lock-step firmware stamps
 // frames with the tick's time (simulated time is not the kernel's), so a sample that is
@@ -276,8 +278,15 @@ RunResult Session::run() {
     }
     if (frames_.clock(tick, f)) send(f);
     if (peer_ != nullptr) (void)peer_->pump(world_.now_us());
-    const std::uint32_t timeout = tick == 0 ? opt_.startup_timeout_ms : opt_.tick_timeout_ms;
-    if (drain(true, timeout)) {
+    // ISO 11783-5: after its address claim a device sends nothing else for 250 ms, so the
+    // ticks inside that window bring no rudder order. Wait a little for one anyway (an
+    // external autopilot then has the tick's frames before the next clock frame) and do
+    // not count its absence.
+    const bool claim_hold_off = world_.now_us() < kIsoClaimHoldOffUs;
+    const std::uint32_t timeout = claim_hold_off ? std::min(opt_.tick_timeout_ms, 300u)
+                                  : tick == 0    ? opt_.startup_timeout_ms
+                                                 : opt_.tick_timeout_ms;
+    if (drain(true, timeout) || claim_hold_off) {
       consecutive_timeouts = 0;
     } else {
       ++fig_.lockstep_timeouts;
