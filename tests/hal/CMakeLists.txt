@@ -44,4 +44,12 @@ if(TARGET usv-autopilot AND NOT CMAKE_CROSSCOMPILING)
                    ${USV_BITRATE_FILES})
   set_tests_properties(hal.bitrate.startup.vcan PROPERTIES
     LABELS vcan TIMEOUT 600 ENVIRONMENT "USV_VCAN_TIMEOUT_S=540")
+  # A real controller as can0 (QEMU's emulated Kvaser PCI board): wrong bit rate refused at
+  # start-up and kept down on return to service. Native vcan mode has no such board: 77.
+  add_test(NAME hal.bitrate.startup.realcan
+           COMMAND ${USV_VCAN_RUN} -- ${USV_BITRATE_TEST} realcan $<TARGET_FILE:usv-autopilot>
+                   ${USV_BITRATE_FILES})
+  set_tests_properties(hal.bitrate.startup.realcan PROPERTIES
+    LABELS vcan TIMEOUT 600 SKIP_RETURN_CODE 77
+    ENVIRONMENT "USV_VCAN_TIMEOUT_S=540;USV_VCAN_CAN_BOARD=kvaser_pci")
 endif()

@@ -9,12 +9,11 @@
 #         vcan0 (virtual)" warning and the autopilot runs; a down vcan1 the same, and it
 #         keeps running (the loop's existing down handling)
 #   realcan  a guest with a real CAN controller as can0 (QEMU's emulated Kvaser PCI board,
-#         kvaser_pci/sja1000 driver; scripts/vcan-run does not attach one yet): no bit
+#         kvaser_pci/sja1000 driver; USV_VCAN_CAN_BOARD=kvaser_pci scripts/vcan-run): no bit
 #         rate set -> warning and runs; brought up at 500000 while running -> kept down,
 #         nothing transmitted, one log line; back at 250000 -> transmits; started at
 #         500000 against can.bitrate 250000 -> refused with exit 1 before anything is
 #         sent; 250000 -> confirmed and runs
-# CI runs host and vcan; realcan was run by hand with a runner that attaches the board.
 set -u
 mode=$1 ap=$2 board=$3 mission=$4
 fails=0
