@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Instruction count of one whole autopilot tick (valgrind --tool=callgrind), host build:
 # Autopilot::run_tick inclusive (drain and decode the frame set, trust and freshness,
-# guidance, risk, MPC, encode and send): the first tick, and the mean of the next N - 1
-# ticks of the tick bench's rig
+# guidance, risk, MPC, encode and send): the first tick, and the mean and maximum of the
+# next N - 1 ticks of the tick bench's rig
 # (usv_fw_tick_bench --ticks), at the firmware default horizons and at Np = Nc = 10, with
 # 2 and 16 obstacles. Then the size of the aarch64 usv-autopilot if that build exists
 # (valgrind does not run the aarch64 binary under qemu-user, so its count is not taken).
@@ -24,32 +24,32 @@ EXE=$(find "$BUILD" -name usv_fw_tick_bench -type f -perm -u+x 2>/dev/null | hea
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 echo "callgrind-tick: $EXE, $TICKS ticks per case, load $(cut -d' ' -f1-3 /proc/loadavg)"
-# Ir inside run_tick over the first $1 ticks; arguments after it go to the bench.
-count_ir() {
-  local n=$1
-  shift
-  local f=$OUT/cg.$n.$RANDOM
-  # --toggle-collect: only instructions executed inside run_tick (and what it calls).
-  valgrind --tool=callgrind --callgrind-out-file="$f" \
-    --toggle-collect='usv::fw::Autopilot::run_tick(*' "$EXE" --ticks="$n" "$@" >"$OUT/out" \
-    2>"$OUT/log" || { cat "$OUT/out" "$OUT/log" >&2; return 1; }
-  callgrind_annotate "$f" 2>/dev/null | awk '/PROGRAM TOTALS/{gsub(",","",$1); print $1}'
-}
 # "default": no --np/--nc, so the bench uses fw::ControllerConfig's default horizons.
-# The first tick (engage to TRACK, first solve cold) is counted apart from the steady
-# mean over the following ticks: (Ir(N ticks) - Ir(1 tick)) / (N - 1).
+# --toggle-collect counts only instructions executed inside run_tick (and what it calls);
+# the bench dumps a profile after every tick (--dump-per-tick=1, a callgrind client
+# request), so dump k holds tick k alone. The first tick (engage to TRACK, cold solve) is
+# reported apart from the mean and maximum of ticks 2..N.
 for c in "default 2" "default 16" "10 2" "10 16"; do
   set -- $c
-  args=(--obst="$2")
+  args=(--ticks="$TICKS" --obst="$2" --dump-per-tick=1)
   [[ $1 == default ]] || args+=(--np="$1" --nc="$1")
-  ir1=$(count_ir 1 "${args[@]}")
-  irn=$(count_ir "$TICKS" "${args[@]}")
+  d=$OUT/case.$1.$2
+  mkdir -p "$d"
+  valgrind --tool=callgrind --callgrind-out-file="$d/cg" \
+    --toggle-collect='usv::fw::Autopilot::run_tick*' "$EXE" "${args[@]}" >"$OUT/out" \
+    2>"$OUT/log" || { cat "$OUT/out" "$OUT/log"; exit 1; }
   info=$(cat "$OUT/out")
   label=$(sed -E 's/.*(Np=[0-9]+ Nc=[0-9]+ obstacles=[0-9]+).*/\1/' "$OUT/out")
-  if [[ -n $ir1 && -n $irn ]]; then
-    echo "$label: $(((irn - ir1) / (TICKS - 1))) instructions per tick (Ir, mean of ticks 2..$TICKS), first tick $ir1 ($info)"
+  stats=$(for ((k = 1; k <= TICKS; k++)); do
+      awk '/^totals:/{print $2; exit}' "$d/cg.$k" 2>/dev/null || true
+    done | awk 'NR == 1 { first = $1; next }
+                { sum += $1; n++; if ($1 > max) max = $1 }
+                END { if (n > 0) printf "%d %d %d %d", first, sum / n, max, n + 1 }')
+  if [[ -n $stats ]]; then
+    read -r first mean max counted <<<"$stats"
+    echo "$label: $mean instructions per tick (Ir, mean of ticks 2..$counted), max $max, first tick $first ($info)"
   else
-    echo "$label: no count ($info)"
+    echo "$label: no count (no per-tick dumps: was usv_fw_tick_bench built with <valgrind/callgrind.h>?) ($info)"
   fi
 done
 AP=$AARCH64_BUILD/firmware/usv-autopilot

@@ -12,9 +12,10 @@
 // the index of the worst tick (max_at_tick) and the worst after the first 10 ticks
 // (max_us_after_10, cpu_max_us_after_10: without the engage and the first gain build).
 //
-// `usv_fw_tick_bench --ticks=N --np=NP --nc=NC --obst=K` runs N ticks of the same rig
-// without Google Benchmark and prints the allocation count: scripts/callgrind-tick.sh runs
-// it under callgrind (--toggle-collect on run_tick) for the instruction count of a tick.
+// `usv_fw_tick_bench --ticks=N --np=NP --nc=NC --obst=K [--dump-per-tick=1]` runs N ticks
+// of the same rig without Google Benchmark and prints the allocation count:
+// scripts/callgrind-tick.sh runs it under callgrind (--toggle-collect on run_tick; with
+// --dump-per-tick=1 a profile dump after every tick) for the instruction count of a tick.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -26,6 +27,13 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>  // client requests: a few no-op instructions natively
+#define USV_TICK_DUMP() CALLGRIND_DUMP_STATS
+#else
+#define USV_TICK_DUMP() ((void)0)
+#endif
 
 #include "alloc_counter.hpp"
 #include "usv/control/angles.hpp"
@@ -254,7 +262,7 @@ BENCHMARK(BM_WholeTick)
     ->Unit(benchmark::kMicrosecond);
 
 // --ticks mode (for callgrind): N whole ticks, nothing else timed or printed per tick.
-int run_ticks(int n, int np, int nc, int obstacles) {
+int run_ticks(int n, int np, int nc, int obstacles, bool per_tick_dumps) {
   Rig rig(np, nc, obstacles);
   std::uint64_t allocs = 0;
   for (int i = 0; i < n; ++i) {
@@ -263,6 +271,9 @@ int run_ticks(int n, int np, int nc, int obstacles) {
     const test::AllocScope heap;
     rig.ap->run_tick(rig.clock.now_us());
     allocs += heap.allocations();
+    // Under callgrind: one profile dump per tick, so each tick's own count is known
+    // (scripts/callgrind-tick.sh takes the maximum).
+    if (per_tick_dumps) USV_TICK_DUMP();
     rig.step();
   }
   std::printf("ticks=%d Np=%d Nc=%d obstacles=%u mode_track=%d allocs=%llu fallbacks=%llu\n", n, np,
@@ -282,10 +293,11 @@ bool int_flag(const char* arg, const char* name, int& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int ticks = 0, np = kDefaultNp, nc = kDefaultNc, obst = 16;
+  int ticks = 0, np = kDefaultNp, nc = kDefaultNc, obst = 16, dumps = 0;
   for (int i = 1; i < argc; ++i) {
     (void)(int_flag(argv[i], "ticks", ticks) || int_flag(argv[i], "np", np) ||
-           int_flag(argv[i], "nc", nc) || int_flag(argv[i], "obst", obst));
+           int_flag(argv[i], "nc", nc) || int_flag(argv[i], "obst", obst) ||
+           int_flag(argv[i], "dump-per-tick", dumps));
   }
   {
     // The counter must see this allocation, or a zero below would prove nothing.
@@ -298,7 +310,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (ticks > 0) return run_ticks(ticks, np, nc, obst);
+  if (ticks > 0) return run_ticks(ticks, np, nc, obst, dumps != 0);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
