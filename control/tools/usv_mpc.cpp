@@ -51,9 +51,11 @@ const char* kHelp =
     "                                (missing steps are 0; omitted: no risk)\n"
     "  --drift <m/s>                 drift estimate d (default 0)\n"
     "Solver:\n"
-    "  --method das|das-qr|hildreth  dual active set, range-space form (default in double),\n"
-    "                                the same in null-space QR form (default in float), or\n"
-    "                                plain Hildreth (the paper's reference, slow)\n"
+    "  --method auto|das|das-qr|hildreth\n"
+    "                                auto (default): the faster dual active-set form for Nc\n"
+    "                                (range space from Nc >= 16 in double, else QR); das:\n"
+    "                                range-space form; das-qr: null-space QR form;\n"
+    "                                hildreth: plain Hildreth (the paper's reference, slow)\n"
     "  --max-iterations <n>          active-set change cap (default 8 Nc + 16)\n"
     "  --help                        this text\n"
     "\n"
@@ -356,14 +358,16 @@ int main(int argc, char** argv) {
         o.drift = parse_num("drift", a);
         break;
       case kMethod:
-        if (!std::strcmp(a, "das"))
+        if (!std::strcmp(a, "auto"))
+          o.method = SolverMethod::kAuto;
+        else if (!std::strcmp(a, "das"))
           o.method = SolverMethod::kDualActiveSet;
         else if (!std::strcmp(a, "das-qr"))
           o.method = SolverMethod::kDualActiveSetQR;
         else if (!std::strcmp(a, "hildreth"))
           o.method = SolverMethod::kHildreth;
         else
-          bad(std::string("--method: expected das, das-qr or hildreth, got '") + a + "'");
+          bad(std::string("--method: expected auto, das, das-qr or hildreth, got '") + a + "'");
         break;
       case kMaxIt:
         o.max_iterations = parse_int("max-iterations", a);

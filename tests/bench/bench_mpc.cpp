@@ -6,8 +6,8 @@
 // unrelated state is no guess at all). Each benchmark iteration is one solve, timed
 // individually, so the counters give the median and maximum per solve, the iteration
 // counts, the worst KKT residual and the heap allocations per solve.
-// Methods: 0 = dual active set, range-space form (default), 1 = the same in QR form,
-// 2 = plain Hildreth.
+// Methods: 0 = dual active set, range-space form, 1 = the same in QR form, 2 = plain
+// Hildreth (kAuto, the default, is 0 from Nc >= 16 and 1 below).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -67,7 +67,8 @@ template <int Np, int Nc>
 void BM_Solve(benchmark::State& state) {
   const int set = static_cast<int>(state.range(0));
   const bool rate = state.range(1) != 0;
-  const SolverMethod method = state.range(2) == 2   ? SolverMethod::kHildreth
+  const SolverMethod method = state.range(2) == 3   ? SolverMethod::kAuto
+                              : state.range(2) == 2 ? SolverMethod::kHildreth
                               : state.range(2) == 1 ? SolverMethod::kDualActiveSetQR
                                                     : SolverMethod::kDualActiveSet;
   const bool cold = set != kClosedLoop;

@@ -49,7 +49,10 @@ struct MpcLimits {
 };
 
 enum class SolverMethod : std::uint8_t {
-  // Goldfarb-Idnani dual active set in range-space form (default): the dual matrix
+  // The faster of the two Goldfarb-Idnani forms below for the horizon (measured,
+  // docs/control.md): range space from Nc >= kRangeSpaceMinNc in double, else QR.
+  kAuto,
+  // Goldfarb-Idnani dual active set in range-space form: the dual matrix
   // n_i' Hs^-1 n_j of every bound is precomputed per speed, the active part is held as a
   // Cholesky factor updated per change, so a change costs O(q^2 + Nc q) with no rotation.
   kDualActiveSet,
@@ -59,10 +62,13 @@ enum class SolverMethod : std::uint8_t {
   kHildreth,  // plain Hildreth coordinate ascent on the dual (the paper's reference, slow)
 };
 
+// At Nc = 10 the QR form's O(Nc^2) rotations are as cheap as the range form's triangular
+// solves plus its refinement; from Nc = 20 the range form is ~25 % faster (bench_mpc).
+inline constexpr int kRangeSpaceMinNc = 16;
+
 struct MpcSettings {
-  // float keeps the null-space form: the range-space pivots lose cond(S) * eps_float.
-  SolverMethod method =
-      kScalarIsFloat ? SolverMethod::kDualActiveSetQR : SolverMethod::kDualActiveSet;
+  // kAuto: float keeps the null-space form (the range-space pivots lose cond(S) eps_float).
+  SolverMethod method = SolverMethod::kAuto;
   // Active-set changes (adds + drops) before the fallback; <= 0 selects the default
   // kDefaultIterationCap(Nc) (see docs/control.md for why it is never reached in tests).
   int max_iterations = 0;

@@ -62,7 +62,7 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
   if (!(settings.speed_step_mps > Scalar(0)) || !(settings.kkt_tol > Scalar(0)) ||
       !(settings.primal_tol_rad > Scalar(0)) || settings.hildreth_max_sweeps <= 0 ||
       (settings.method != SolverMethod::kDualActiveSetQR &&
-       settings.method != SolverMethod::kDualActiveSet &&
+       settings.method != SolverMethod::kDualActiveSet && settings.method != SolverMethod::kAuto &&
        settings.method != SolverMethod::kHildreth))
     return MpcStatus::kSettingsInvalid;
 
@@ -802,7 +802,10 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
     int count = 0;
     if (settings_.warm_start && prev_q_ > 0) shifted_guess(count, guess);
     ok = false;
-    if (settings_.method == SolverMethod::kDualActiveSet) {
+    const bool range =
+        settings_.method == SolverMethod::kDualActiveSet ||
+        (settings_.method == SolverMethod::kAuto && !kScalarIsFloat && Nc >= kRangeSpaceMinNc);
+    if (range) {
       ok = solve_dual_range(u_unc, x, iters, guess, count);
     } else {
       ok = solve_dual_active_set(u_unc, x, iters, guess, count);
