@@ -7,7 +7,7 @@
 // individually, so the counters give the median and maximum per solve, the iteration
 // counts, the worst KKT residual and the heap allocations per solve.
 // Methods: 0 = dual active set, range-space form, 1 = the same in QR form, 2 = plain
-// Hildreth (kAuto, the default, is 0 from Nc >= 16 and 1 below).
+// Hildreth (kAuto, the default, is 0 in double).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -49,8 +49,9 @@ struct MpcLimits {
 };
 
 enum class SolverMethod : std::uint8_t {
-  // The faster of the two Goldfarb-Idnani forms below for the horizon (measured,
-  // docs/control.md): range space from Nc >= kRangeSpaceMinNc in double, else QR.
+  // The range-space form in double (a third fewer instructions than QR at every compiled
+  // pair, docs/control.md), the QR form in float (the range-space pivots lose
+  // cond(S) eps_float).
   kAuto,
   // Goldfarb-Idnani dual active set in range-space form: the dual matrix
   // n_i' Hs^-1 n_j of every bound is precomputed per speed, the active part is held as a
@@ -62,12 +63,7 @@ enum class SolverMethod : std::uint8_t {
   kHildreth,  // plain Hildreth coordinate ascent on the dual (the paper's reference, slow)
 };
 
-// At Nc = 10 the QR form's O(Nc^2) rotations are as cheap as the range form's triangular
-// solves plus its refinement; from Nc = 20 the range form is ~25 % faster (bench_mpc).
-inline constexpr int kRangeSpaceMinNc = 16;
-
 struct MpcSettings {
-  // kAuto: float keeps the null-space form (the range-space pivots lose cond(S) eps_float).
   SolverMethod method = SolverMethod::kAuto;
   // Active-set changes (adds + drops) before the fallback; <= 0 selects the default
   // kDefaultIterationCap(Nc) (see docs/control.md for why it is never reached in tests).

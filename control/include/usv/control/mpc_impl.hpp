@@ -802,9 +802,8 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
     int count = 0;
     if (settings_.warm_start && prev_q_ > 0) shifted_guess(count, guess);
     ok = false;
-    const bool range =
-        settings_.method == SolverMethod::kDualActiveSet ||
-        (settings_.method == SolverMethod::kAuto && !kScalarIsFloat && Nc >= kRangeSpaceMinNc);
+    const bool range = settings_.method == SolverMethod::kDualActiveSet ||
+                       (settings_.method == SolverMethod::kAuto && !kScalarIsFloat);
     if (range) {
       ok = solve_dual_range(u_unc, x, iters, guess, count);
     } else {
