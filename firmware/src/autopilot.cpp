@@ -611,7 +611,7 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
       steering_->step_heading_hold(in, modes_.held_heading_rad(), steer_out_);
     }
     rec_.controller_ran = true;
-    if (steer_out_.gain_recomputed) ++diag_.gain_recomputes;
+    if (steer_out_.gain_switched) ++diag_.gain_switches;
     switch (steer_out_.status) {
       case SteerStatus::kOk:
         cmd = steer_out_.rudder_rad;

@@ -84,15 +84,18 @@ class TrackSteering final : public Steering {
       return SteeringInitStatus::kRouteRejected;
     }
     path_ = Path::kRoute;
-    const control::HeadingFilterParams hp =
+    control::HeadingFilterParams hp =
         control::default_heading_filter_params(c.model.K, c.model.T_s, c.model.Ts_s);
+    hp.heading_sigma_rad = control::deg_to_rad(static_cast<Scalar>(board.heading_noise_deg));
+    hp.rate_sigma_radps = control::deg_to_rad(static_cast<Scalar>(board.rate_noise_degps));
     if (filter_.configure(hp) != control::HeadingFilterConfigStatus::kOk) {
       std::snprintf(why, why_len, "heading filter refused K=%g T=%g Ts=%g",
                     static_cast<double>(hp.K_per_s), static_cast<double>(hp.T_s),
                     static_cast<double>(hp.Ts_s));
       return SteeringInitStatus::kModelRejected;
     }
-    const control::PositionFilterParams pp = control::default_position_filter_params(c.model.Ts_s);
+    control::PositionFilterParams pp = control::default_position_filter_params(c.model.Ts_s);
+    pp.position_sigma_m = static_cast<Scalar>(board.position_noise_m);
     if (!pfilter_.configure(pp)) {
       std::snprintf(why, why_len, "position filter refused Ts=%g", static_cast<double>(pp.Ts_s));
       return SteeringInitStatus::kModelRejected;
@@ -209,7 +212,7 @@ class TrackSteering final : public Steering {
     out.track_course_rad = static_cast<double>(tout_.path_angle_rad);
     out.leg = static_cast<std::uint32_t>(tout_.leg_index < 0 ? 0 : tout_.leg_index);
     out.arrived = tout_.arrived && path_ == Path::kRoute;
-    out.gain_recomputed = tout_.gain_switched;
+    out.gain_switched = tout_.gain_switched;
     out.scheduled_speed_mps = static_cast<double>(tout_.scheduled_speed_mps);
     out.iterations = static_cast<std::uint32_t>(tout_.solver_iterations);
     out.kkt_residual = static_cast<double>(tout_.kkt_residual);

@@ -113,7 +113,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   }
   USV_TRY(rd.check_keys(root, "",
                         {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts",
-                         "perception", "alarms", "actions", "loop"}));
+                         "perception", "sensor_noise", "alarms", "actions", "loop"}));
 
   // [board]
   const toml::table* t = nullptr;
@@ -265,6 +265,18 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(rd.number(t, "perception", "safety_factor", Range{1.0, 50.0, ""}, false,
                     b.perception_safety_factor));
   USV_TRY(rd.number(t, "perception", "eta", Range{0.0, 1e6, ""}, false, b.perception_eta));
+
+  // [sensor_noise]: what the filters trust the samples by. A zero would make a filter
+  // follow the raw samples exactly (no filtering) or divide by zero: not accepted.
+  USV_TRY(rd.table(root, "", "sensor_noise", false, t));
+  if (t != nullptr)
+    USV_TRY(rd.check_keys(*t, "sensor_noise", {"heading_deg", "rate_degps", "position_m"}));
+  USV_TRY(rd.number(t, "sensor_noise", "heading_deg", Range{0.05, 20.0, "deg"}, false,
+                    b.heading_noise_deg));
+  USV_TRY(rd.number(t, "sensor_noise", "rate_degps", Range{0.02, 20.0, "deg/s"}, false,
+                    b.rate_noise_degps));
+  USV_TRY(rd.number(t, "sensor_noise", "position_m", Range{0.01, 20.0, "m"}, false,
+                    b.position_noise_m));
 
   // [alarms]
   USV_TRY(rd.table(root, "", "alarms", false, t));

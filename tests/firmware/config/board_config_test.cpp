@@ -68,6 +68,10 @@ TomlDoc full_board() {
       .kv("obstacle_s", "2.0")
       .kv("dead_reckoning_limit_s", "0");
   d.section("[perception]").kv("safety_factor", "7.5").kv("eta", "250");
+  d.section("[sensor_noise]")
+      .kv("heading_deg", "2.5")
+      .kv("rate_degps", "0.8")
+      .kv("position_m", "1.5");
   d.section("[alarms]")
       .kv("off_track_m", "12.5")
       .kv("off_heading_deg", "45")
@@ -126,6 +130,9 @@ TEST(BoardConfig, MinimalFileGetsTheDocumentedDefaults) {
   // Detected obstacles: the values the firmware used before these keys existed.
   EXPECT_EQ(b.perception_safety_factor, 5.0);
   EXPECT_EQ(b.perception_eta, 10.0);
+  EXPECT_EQ(b.heading_noise_deg, 1.0);
+  EXPECT_EQ(b.rate_noise_degps, 0.5);
+  EXPECT_EQ(b.position_noise_m, 0.2);
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 10.0);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(30), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(5), 1e-15);
@@ -170,6 +177,9 @@ TEST(BoardConfig, FullFileValuesAreConvertedToCodeUnits) {
   EXPECT_EQ(b.dead_reckoning_limit_us, 0u);
   EXPECT_DOUBLE_EQ(b.perception_safety_factor, 7.5);
   EXPECT_DOUBLE_EQ(b.perception_eta, 250.0);
+  EXPECT_DOUBLE_EQ(b.heading_noise_deg, 2.5);
+  EXPECT_DOUBLE_EQ(b.rate_noise_degps, 0.8);
+  EXPECT_DOUBLE_EQ(b.position_noise_m, 1.5);
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 12.5);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(45), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(7), 1e-15);
@@ -364,6 +374,17 @@ const BadValue kBoardBad[] = {
     {"[perception]", "eta", "true", S::kWrongType, "perception.eta", "got a boolean"},
     {"[perception]", "lambda0", "5", S::kUnknownKey, "perception.lambda0",
      "accepted here: safety_factor, eta"},
+    // [sensor_noise]
+    {"[sensor_noise]", "heading_deg", "0", S::kOutOfRange, "sensor_noise.heading_deg",
+     "from 0.05 to 20 deg"},
+    {"[sensor_noise]", "heading_deg", "nan", S::kNotFinite, "sensor_noise.heading_deg",
+     "from 0.05 to 20 deg"},
+    {"[sensor_noise]", "rate_degps", "25", S::kOutOfRange, "sensor_noise.rate_degps",
+     "from 0.02 to 20 deg/s"},
+    {"[sensor_noise]", "position_m", "\"0.2\"", S::kWrongType, "sensor_noise.position_m",
+     "got a string"},
+    {"[sensor_noise]", "gnss_m", "0.2", S::kUnknownKey, "sensor_noise.gnss_m",
+     "accepted here: heading_deg, rate_degps, position_m"},
     // [alarms]
     {"[alarms]", "off_track_m", "0.1", S::kOutOfRange, "alarms.off_track_m", "from 0.5 to 1000 m"},
     {"[alarms]", "off_heading_deg", "181", S::kOutOfRange, "alarms.off_heading_deg",

@@ -40,7 +40,7 @@ struct FirmwareDiagnostics {
   std::uint64_t controller_rejects = 0;  // the controller refused its input
   std::uint64_t nonfinite_blocked = 0;   // a non-finite command stopped at the last check
   std::uint64_t command_clamped = 0;     // command pulled into the amplitude/rate limits
-  std::uint64_t gain_recomputes = 0;     // MPC re-configured for a new speed
+  std::uint64_t gain_switches = 0;       // speed-table entry switched (gains of another speed)
   // Failsafes
   std::uint64_t heading_failsafe_entries = 0;
   std::uint64_t position_dead_reckoning_entries = 0;

@@ -54,7 +54,7 @@ struct SteerOutput {
   bool arrived = false;
   // Another entry of the precomputed speed table was selected this tick (nothing is
   // rebuilt in a tick; the name is kept for the Autopilot's counter).
-  bool gain_recomputed = false;
+  bool gain_switched = false;      // the speed-table entry changed this tick
   double scheduled_speed_mps = 0;  // the speed the gains in use belong to
   // Heading filter (control/heading_filter.hpp): whether its estimate was given to the
   // controller this tick, whether it restarted (a jump beyond its gate), and the estimate.

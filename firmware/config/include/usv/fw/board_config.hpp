@@ -126,6 +126,13 @@ struct BoardConfig {
   double perception_safety_factor = 5.0;  // lambda0: repulsion within lambda0 * a of the edge
   double perception_eta = 10.0;           // repulsive potential gain
 
+  // [sensor_noise]: 1-sigma noise of the trusted sensors, for the heading / yaw-rate and
+  // position Kalman filters in front of the controller (defaults: a small-boat AHRS and
+  // GNSS, the simulator's sensor-noise figures).
+  double heading_noise_deg = 1.0;
+  double rate_noise_degps = 0.5;
+  double position_noise_m = 0.2;
+
   // [alarms]
   double off_track_alarm_m = 10.0;
   double off_heading_alarm_rad = 0.5235987755982988;  // 30 deg

@@ -1,0 +1,72 @@
+// The board's [sensor_noise] figures reach the filters in front of the controller: the same
+// noisy heading samples, filtered under a board that trusts its compass (0.05 deg) and
+// under one that does not (20 deg), leave a filtered heading that follows the raw noise in
+// the first case and scatters far less in the second.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "harness.hpp"
+#include "usv/fw/steering.hpp"
+
+namespace usv::fw::test {
+namespace {
+
+double filtered_heading_rms_deg(const BoardConfig& board, const MissionConfig& mission,
+                                double heading_noise_deg, bool& all_filtered) {
+  BoardConfig b = board;
+  b.heading_noise_deg = heading_noise_deg;
+  std::unique_ptr<Steering> s;
+  char why[200] = {};
+  EXPECT_EQ(make_steering(b, mission, s, why, sizeof why), SteeringInitStatus::kOk) << why;
+  if (!s) return 0.0;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, control::deg_to_rad(2.0));
+  const double course = std::atan2(1.0, 1.0);  // compass course of the route's leg (NE)
+  const double speed = 1.5, dt = 0.08;
+  double sum2 = 0.0;
+  int n = 0;
+  all_filtered = true;
+  for (int k = 0; k < 400; ++k) {
+    SteerInput in;
+    const double along = speed * dt * k;
+    in.x_m = along * std::sin(course);
+    in.y_m = along * std::cos(course);
+    in.heading_rad = course + noise(rng);
+    in.yaw_rate_radps = 0.0;
+    in.speed_mps = speed;
+    in.rudder_prev_rad = 0.0;
+    SteerOutput out;
+    s->step_track(in, out);
+    all_filtered = all_filtered && out.heading_filtered;
+    if (k < 50) continue;  // the filter's start-up transient
+    const double e = std::remainder(out.filtered_heading_rad - course, 2.0 * M_PI);
+    sum2 += e * e;
+    ++n;
+  }
+  return control::rad_to_deg(std::sqrt(sum2 / n));
+}
+
+TEST(SensorNoise, BoardFiguresSetTheHeadingFilter) {
+  BoardConfig b;
+  MissionConfig m;
+  load_configs(b, m);
+  bool f1 = false, f2 = false;
+  const double trusting = filtered_heading_rms_deg(b, m, 0.05, f1);
+  const double doubting = filtered_heading_rms_deg(b, m, 20.0, f2);
+  EXPECT_TRUE(f1);
+  EXPECT_TRUE(f2);
+  // Trusting the compass, the estimate follows much of the 2 deg raw noise (the exact rate
+  // samples, trusted at their default 0.5 deg/s, hold back the rest: about 1 deg here).
+  EXPECT_GT(trusting, 0.7);
+  EXPECT_LT(doubting, 0.5 * trusting);
+  std::printf(
+      "[ figures ] filtered heading scatter, 2 deg raw noise: %.2f deg with "
+      "heading_deg = 0.05, %.2f deg with heading_deg = 20\n",
+      trusting, doubting);
+}
+
+}  // namespace
+}  // namespace usv::fw::test
