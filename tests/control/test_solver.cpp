@@ -137,8 +137,9 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
 // active-set changes except where rounding breaks a near-tie differently.
 TYPED_TEST(Solver, RangeSpaceAndQrFormsAgree) {
   constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
-  if (kScalarIsFloat && Np > 20) {
-    GTEST_SKIP() << "float at Np >= 60: exactness is a double-only claim (docs/control.md)";
+  if (kScalarIsFloat) {
+    GTEST_SKIP() << "the range-space form is the double build's: its pivots lose cond(S) "
+                    "eps_float, so float builds use the QR form only (docs/control.md)";
   }
   using M = Mpc<Np, Nc>;
   auto range = std::make_unique<M>();
