@@ -19,6 +19,11 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp"
   add_executable(usv_track_ctrl_test track_controller_test.cpp)
   target_link_libraries(usv_track_ctrl_test PRIVATE usv_control usv_warnings
                         usv_test_alloc_counter GTest::gtest_main)
+  # GCC 12 for aarch64 reports a negative subscript into the speed table through an inlined
+  # accessor (-Warray-bounds) on a path where the index is clamped: a false positive in
+  # this test's code only; the controller's own headers keep the warning.
+  set_property(SOURCE track_controller_test.cpp APPEND PROPERTY COMPILE_OPTIONS
+               -Wno-array-bounds)
   gtest_discover_tests(usv_track_ctrl_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
 
   add_executable(usv_heading_filter_test heading_filter_test.cpp)
