@@ -229,7 +229,9 @@ TEST(SolverFallback, CapHitGivesAFeasibleReportedCommand) {
       ++fallbacks;
       EXPECT_TRUE(sol.fallback);
       EXPECT_FALSE(sol.certified);
-      EXPECT_EQ(sol.iterations, 2);
+      // kAuto: the range form's 2 changes, then the QR form's rescue with its own 2.
+      EXPECT_GE(sol.iterations, 2);
+      EXPECT_LE(sol.iterations, 4);
     } else {
       EXPECT_EQ(ss, SolveStatus::kOptimal);
     }

@@ -133,6 +133,7 @@ struct MpcSolution {
 struct MpcDiagnostics {
   std::uint32_t solves = 0;
   std::uint32_t cap_fallbacks = 0;
+  std::uint32_t range_rescues = 0;  // kAuto: the range form hit the cap, the QR form solved
   std::uint32_t invalid_inputs = 0;
   std::uint32_t not_configured_solves = 0;
   std::uint32_t uncertified = 0;

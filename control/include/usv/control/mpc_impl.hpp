@@ -806,6 +806,13 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
                        (settings_.method == SolverMethod::kAuto && !kScalarIsFloat);
     if (range) {
       ok = solve_dual_range(u_unc, x, iters, guess, count);
+      if (!ok && settings_.method == SolverMethod::kAuto) {
+        // The range form accumulates its steps; where rounding makes it cycle (seen once
+        // on aarch64, whose compiler fuses multiply-adds, at 80/10 warm-started) the QR
+        // form, whose steps stay orthogonal to the active set, solves cold with a fresh cap.
+        ++diag_.range_rescues;
+        ok = solve_dual_active_set(u_unc, x, iters, nullptr, 0);
+      }
     } else {
       ok = solve_dual_active_set(u_unc, x, iters, guess, count);
     }
