@@ -32,8 +32,8 @@ double filtered_heading_rms_deg(const BoardConfig& board, const MissionConfig& m
   for (int k = 0; k < 400; ++k) {
     SteerInput in;
     const double along = speed * dt * k;
-    in.x_m = along * std::sin(course);
-    in.y_m = along * std::cos(course);
+    in.x_m = along * control::east_component(course);
+    in.y_m = along * control::north_component(course);
     in.heading_rad = course + noise(rng);
     in.yaw_rate_radps = 0.0;
     in.speed_mps = speed;
@@ -42,7 +42,7 @@ double filtered_heading_rms_deg(const BoardConfig& board, const MissionConfig& m
     s->step_track(in, out);
     all_filtered = all_filtered && out.heading_filtered;
     if (k < 50) continue;  // the filter's start-up transient
-    const double e = std::remainder(out.filtered_heading_rad - course, 2.0 * M_PI);
+    const double e = control::wrap_pi(out.filtered_heading_rad - course);
     sum2 += e * e;
     ++n;
   }
