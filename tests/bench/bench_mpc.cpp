@@ -67,7 +67,8 @@ template <int Np, int Nc>
 void BM_Solve(benchmark::State& state) {
   const int set = static_cast<int>(state.range(0));
   const bool rate = state.range(1) != 0;
-  const SolverMethod method = state.range(2) == 3   ? SolverMethod::kAuto
+  const SolverMethod method = state.range(2) == 4   ? SolverMethod::kPrimalActiveSet
+                              : state.range(2) == 3 ? SolverMethod::kAuto
                               : state.range(2) == 2 ? SolverMethod::kHildreth
                               : state.range(2) == 1 ? SolverMethod::kDualActiveSetQR
                                                     : SolverMethod::kDualActiveSet;
@@ -120,7 +121,7 @@ void BM_Explicit(benchmark::State& state) {
 
 void solve_args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"set", "rate", "method"});
-  for (int method : {0, 1}) {
+  for (int method : {0, 1, 4}) {
     for (int set : {kSaturated, kMix, kClosedLoop}) b->Args({set, 1, method});
     b->Args({kSaturated, 0, method});
     b->Args({kMix, 0, method});

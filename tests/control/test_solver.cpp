@@ -221,38 +221,47 @@ TEST(SolverExhaustive, MatchesEnumerationForSmallNc) {
 }
 
 TEST(SolverFallback, CapHitGivesAFeasibleReportedCommand) {
-  auto mpc = std::make_unique<Mpc<60, 10>>();
-  MpcSettings st;
-  st.max_iterations = 2;
-  st.warm_start = false;
-  const MpcLimits lim = testcfg::limits(true);
-  ASSERT_EQ(
-      mpc->configure(testcfg::model(), testcfg::weights(), lim, OutputSelection::kTrackOffset, st),
-      MpcStatus::kOk);
-  testref::StateSampler s(41);
-  int fallbacks = 0;
-  for (int t = 0; t < 200; ++t) {
-    const MpcInput<60> in = s.sample<60>(1.0, lim.rudder_limit_rad, true);
-    MpcSolution<10> sol;
-    const SolveStatus ss = mpc->solve(in, sol);
-    EXPECT_TRUE(std::isfinite(sol.u0_rad));
-    EXPECT_LE(std::abs(sol.u0_rad), lim.rudder_limit_rad);
-    EXPECT_LE(std::abs(sol.u0_rad - in.u_prev_rad),
-              lim.rudder_rate_limit_radps * Scalar(0.08) * Scalar(1 + 1e-6));
-    EXPECT_LE(sol.primal_violation, Scalar(1e-6));
-    if (ss == SolveStatus::kIterationCapFallback) {
-      ++fallbacks;
-      EXPECT_TRUE(sol.fallback);
-      EXPECT_FALSE(sol.certified);
-      // kAuto: the range form's 2 changes, then the QR form's rescue with its own 2.
-      EXPECT_GE(sol.iterations, 2);
-      EXPECT_LE(sol.iterations, 4);
-    } else {
-      EXPECT_EQ(ss, SolveStatus::kOptimal);
+  // A cap of 1 change binds on most random states for every method; kAuto's worst case is
+  // the chosen method's cap plus the QR form's rescue with its own.
+  for (SolverMethod method : {SolverMethod::kAuto, SolverMethod::kPrimalActiveSet,
+                              SolverMethod::kDualActiveSet, SolverMethod::kDualActiveSetQR}) {
+    auto mpc = std::make_unique<Mpc<60, 10>>();
+    MpcSettings st;
+    st.max_iterations = 1;
+    st.warm_start = false;
+    st.method = method;
+    const MpcLimits lim = testcfg::limits(true);
+    ASSERT_EQ(mpc->configure(testcfg::model(), testcfg::weights(), lim,
+                             OutputSelection::kTrackOffset, st),
+              MpcStatus::kOk);
+    testref::StateSampler s(41);
+    int fallbacks = 0;
+    for (int t = 0; t < 200; ++t) {
+      const MpcInput<60> in = s.sample<60>(1.0, lim.rudder_limit_rad, true);
+      MpcSolution<10> sol;
+      const SolveStatus ss = mpc->solve(in, sol);
+      EXPECT_TRUE(std::isfinite(sol.u0_rad));
+      EXPECT_LE(std::abs(sol.u0_rad), lim.rudder_limit_rad);
+      EXPECT_LE(std::abs(sol.u0_rad - in.u_prev_rad),
+                lim.rudder_rate_limit_radps * Scalar(0.08) * Scalar(1 + 1e-6));
+      EXPECT_LE(sol.primal_violation, Scalar(1e-6));
+      if (ss == SolveStatus::kIterationCapFallback) {
+        ++fallbacks;
+        EXPECT_TRUE(sol.fallback);
+        EXPECT_FALSE(sol.certified);
+        EXPECT_GE(sol.iterations, 1);
+        EXPECT_LE(sol.iterations, method == SolverMethod::kAuto ? 2 : 1);
+      } else {
+        EXPECT_EQ(ss, SolveStatus::kOptimal);
+        EXPECT_TRUE(sol.certified);
+      }
+    }
+    EXPECT_GT(fallbacks, 20) << "method " << static_cast<int>(method);
+    EXPECT_EQ(mpc->diagnostics().cap_fallbacks, static_cast<std::uint32_t>(fallbacks));
+    if (method == SolverMethod::kAuto) {
+      EXPECT_EQ(mpc->diagnostics().rescues, static_cast<std::uint32_t>(fallbacks));
     }
   }
-  EXPECT_GT(fallbacks, 100);
-  EXPECT_EQ(mpc->diagnostics().cap_fallbacks, static_cast<std::uint32_t>(fallbacks));
 }
 
 TEST(SolverInput, NonFiniteInputHoldsThePreviousRudder) {

@@ -164,6 +164,9 @@ TEST(TrackController, InvalidObstacleIsReportedButTheCommandIsComputed) {
 TEST(TrackController, SolverCapIsReportedAsFallbackNotAsBadInput) {
   TrackControllerConfig c = default_config(2.0);
   c.mpc_settings.max_iterations = 1;
+  // The dual QR form: it starts from the unconstrained optimum and needs one change per
+  // active bound here; kAuto's primal start already lands on this state's optimum.
+  c.mpc_settings.method = usv::control::SolverMethod::kDualActiveSetQR;
   auto ctl = make_controller(c);
   set_east_route(*ctl);
   NavInput in = on_path(0);

@@ -60,6 +60,9 @@ enum class SolverMethod : std::uint8_t {
   // The same method in null-space form (J = L^-T, QR of J' N by Givens rotations):
   // O(Nc^2) per change, more robust to near-dependent bounds; kept as a cross-check.
   kDualActiveSetQR,
+  // Primal active set on chains of rate-linked moves: the reduced Hessian has one row per
+  // free chain, so saturated solutions (few free chains) cost O(Nc^2) per change.
+  kPrimalActiveSet,
   kHildreth,  // plain Hildreth coordinate ascent on the dual (the paper's reference, slow)
 };
 
@@ -133,7 +136,8 @@ struct MpcSolution {
 struct MpcDiagnostics {
   std::uint32_t solves = 0;
   std::uint32_t cap_fallbacks = 0;
-  std::uint32_t range_rescues = 0;  // kAuto: the range form hit the cap, the QR form solved
+  std::uint32_t primal_solves = 0;  // solves by the primal chain method (kAuto's choice or set)
+  std::uint32_t rescues = 0;        // kAuto: the chosen method hit the cap, the QR form solved cold
   std::uint32_t invalid_inputs = 0;
   std::uint32_t not_configured_solves = 0;
   std::uint32_t uncertified = 0;
@@ -215,7 +219,10 @@ class Mpc {
                StatePred& x_pred) const noexcept;
 
   // Forgets the warm-start active set (e.g. after a mode change).
-  void reset_warm_start() noexcept { prev_q_ = 0; }
+  void reset_warm_start() noexcept {
+    prev_q_ = 0;
+    prev_u_valid_ = false;
+  }
 
   [[nodiscard]] bool configured() const noexcept { return configured_; }
   [[nodiscard]] Scalar configured_speed_mps() const noexcept { return params_.speed_mps; }
@@ -326,6 +333,11 @@ class Mpc {
   void range_forward(Scalar* v) const noexcept;
   void range_backward(Scalar* v) const noexcept;
   bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
+  void primal_start(const VecNc& target, VecNc& x) noexcept;
+  void primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                         const VecNc* shifted) noexcept;
+  bool primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept;
+  bool solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept;
   void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry
   void drop_constraint(int l) noexcept;
   void shifted_guess(int& count, int* ids) const noexcept;
@@ -380,6 +392,12 @@ class Mpc {
   int prev_q_ = 0;
   int prev_active_[kNcU] = {};
   VecM prev_lambda_ = VecM::Zero();
+  VecNc prev_U_ = VecNc::Zero();
+  bool prev_u_valid_ = false;
+  // primal chains: working set per move (-1 lower, +1 upper, 0 off) and Hs Z by column
+  std::int8_t amp_[kNcU] = {};
+  std::int8_t rt_[kNcU] = {};
+  MatNc HZ_ = MatNc::Zero();
 };
 
 }  // namespace usv::control

@@ -62,6 +62,7 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
   if (!(settings.speed_step_mps > Scalar(0)) || !(settings.kkt_tol > Scalar(0)) ||
       !(settings.primal_tol_rad > Scalar(0)) || settings.hildreth_max_sweeps <= 0 ||
       (settings.method != SolverMethod::kDualActiveSetQR &&
+       settings.method != SolverMethod::kPrimalActiveSet &&
        settings.method != SolverMethod::kDualActiveSet && settings.method != SolverMethod::kAuto &&
        settings.method != SolverMethod::kHildreth))
     return MpcStatus::kSettingsInvalid;
@@ -209,6 +210,7 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
   C_ = C;
   configured_ = true;
   prev_q_ = 0;
+  prev_u_valid_ = false;
   return MpcStatus::kOk;
 }
 
@@ -703,6 +705,317 @@ bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations
   }
 }
 
+// Primal active set on chains of rate-linked moves (docs/control.md). The working set
+// holds at most one amplitude bound per chain of moves joined by active rate bounds, so
+// its null space is spanned by one indicator vector per unpinned chain: the reduced
+// Hessian is a sum of blocks of Hs (no factor to update, m^3/6 to factor with m the
+// number of free chains) and the multipliers follow by a running sum along each chain.
+// Saturated solutions leave few free chains, which is where the dual method is slowest.
+// Sets x, active_, u_, q_; returns false at the cap (x then feasible, not optimal).
+template <int Np, int Nc>
+void Mpc<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
+  // Sequential clamping of target; what clamps a move enters the working set (an
+  // amplitude bound pins the move, a rate bound links it to the previous one).
+  const Scalar snap = kScalarIsFloat ? Scalar(1e-6) : Scalar(1e-10);
+  for (int k = 0; k < Nc; ++k) {
+    const Scalar alo = (k == 0) ? lb0_ : -umax_, ahi = (k == 0) ? ub0_ : umax_;
+    Scalar lo = alo, hi = ahi;
+    bool lo_rate = false, hi_rate = false;
+    if (rate_on_ && k > 0) {
+      if (x(k - 1) - dmax_ > lo) {
+        lo = x(k - 1) - dmax_;
+        lo_rate = true;
+      }
+      if (x(k - 1) + dmax_ < hi) {
+        hi = x(k - 1) + dmax_;
+        hi_rate = true;
+      }
+    }
+    const Scalar v = std::isfinite(target(k)) ? target(k) : Scalar(0);
+    amp_[k] = 0;
+    rt_[k] = 0;
+    if (v <= lo + snap) {
+      x(k) = lo;
+      (lo_rate ? rt_[k] : amp_[k]) = -1;
+    } else if (v >= hi - snap) {
+      x(k) = hi;
+      (hi_rate ? rt_[k] : amp_[k]) = 1;
+    } else {
+      x(k) = v;
+    }
+  }
+}
+
+// Start point for the primal method. The unconstrained optimum of a saturated problem is
+// a large pulse and counter-pulse (|u| >> umax), so clamping it pins most moves on the
+// wrong side; the saturated optimum instead holds the first move's side and switches at
+// most near the end of the horizon. Candidates, each made feasible by sequential clamping,
+// the cheapest by the QP cost wins: the clamped optimum, the first move's side held
+// throughout, that side until the last sign change of the unconstrained optimum, and (warm
+// start) the previous plan shifted one move ahead. Cost 4 (Nc^2 + Nc).
+template <int Np, int Nc>
+void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                                    const VecNc* shifted) noexcept {
+  primal_start(u_unc, x);
+  auto cost_of = [&](const VecNc& v) {
+    VecNc hv;
+    hv.noalias() = H_ * v;
+    return Scalar(0.5) * v.dot(hv) + f.dot(v);
+  };
+  Scalar best = cost_of(x);
+  const Scalar big = Scalar(4) * umax_;
+  const Scalar s0 = u_unc(0) >= Scalar(0) ? big : -big;
+  int last_change = Nc;
+  for (int k = Nc - 1; k >= 1; --k) {
+    if ((u_unc(k) >= Scalar(0)) != (u_unc(k - 1) >= Scalar(0))) {
+      last_change = k;
+      break;
+    }
+  }
+  VecNc t, cand;
+  std::int8_t amp_best[kNcU], rt_best[kNcU];
+  for (int variant = 0; variant < 3; ++variant) {
+    if (variant == 0) {
+      t.setConstant(s0);
+    } else if (variant == 1) {
+      if (last_change == Nc || last_change <= 1) continue;
+      for (int k = 0; k < Nc; ++k) t(k) = k < last_change ? s0 : -s0;
+    } else {
+      if (shifted == nullptr) continue;
+      t = *shifted;
+    }
+    for (int k = 0; k < Nc; ++k) {
+      amp_best[k] = amp_[k];
+      rt_best[k] = rt_[k];
+    }
+    primal_start(t, cand);
+    const Scalar c = cost_of(cand);
+    if (c < best) {
+      best = c;
+      x = cand;
+    } else {
+      for (int k = 0; k < Nc; ++k) {
+        amp_[k] = amp_best[k];
+        rt_[k] = rt_best[k];
+      }
+    }
+  }
+}
+
+// kAuto's choice between the primal and the dual method, and the primal start point.
+// The primal method refactors its reduced Hessian (one row per free chain) per change, so
+// it wins where most moves end on a bound; the dual method starts from the unconstrained
+// optimum and wins where few do. The predictor is the share of moves that sequential
+// clamping of the unconstrained optimum (cold) or the previous plan (warm) puts on a
+// bound: 60 % or more selects the primal method (measured split, docs/control.md).
+template <int Np, int Nc>
+bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept {
+  const bool warm = settings_.warm_start && prev_u_valid_;
+  VecNc shifted;
+  if (warm) {
+    for (int k = 0; k + 1 < Nc; ++k) shifted(k) = prev_U_(k + 1);
+    shifted(Nc - 1) = prev_U_(Nc - 1);
+  }
+  if (settings_.method == SolverMethod::kAuto) {
+    primal_start(warm ? shifted : u_unc, x);
+    int on_bound = 0;
+    for (int k = 0; k < Nc; ++k)
+      if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
+    if (5 * on_bound < 3 * Nc) return false;
+  }
+  primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
+  return true;
+}
+
+template <int Np, int Nc>
+bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept {
+  const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + h_scale_ * umax_;
+  const Scalar drop_tol = (kScalarIsFloat ? Scalar(1e-5) : Scalar(1e-12)) * scale;
+  const int cap = iterations + cap_;
+  VecNc g;
+  g.noalias() = H_ * x;
+  g += f;
+  int start[kNcU + 1] = {}, pin[kNcU] = {};
+  int free_of[kNcU] = {};  // chain -> index among free chains, or -1
+  Scalar dt[kNcU] = {}, gr[kNcU] = {}, nu[kNcU + 1] = {};
+  Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
+  bool stationary = false, refining = false;
+  for (;;) {
+    // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1.
+    int nch = 0, m = 0;
+    for (int k = 0; k < Nc; ++k) {
+      if (k == 0 || rt_[k] == 0) {
+        start[nch] = k;
+        pin[nch] = -1;
+        ++nch;
+      }
+      if (amp_[k] != 0) pin[nch - 1] = k;
+    }
+    start[nch] = Nc;
+    for (int c = 0; c < nch; ++c) free_of[c] = pin[c] < 0 ? m++ : -1;
+
+    if (!stationary && m > 0) {
+      // Newton step on the free chains' levels: Hr dt = -Z' g, Hr = Z' Hs Z.
+      int fc = 0;
+      for (int c = 0; c < nch; ++c) {
+        if (pin[c] >= 0) continue;
+        auto hz = HZ_.col(fc);
+        hz = H_.col(start[c]);
+        Scalar s = g(start[c]);
+        for (int k = start[c] + 1; k < start[c + 1]; ++k) {
+          hz += H_.col(k);
+          s += g(k);
+        }
+        gr[fc] = -s;
+        ++fc;
+      }
+      fc = 0;
+      for (int c = 0; c < nch; ++c) {
+        if (pin[c] >= 0) continue;
+        for (int c2 = 0, f2 = 0; c2 < nch && f2 <= fc; ++c2) {
+          if (pin[c2] >= 0) continue;
+          Scalar s = Scalar(0);
+          for (int k = start[c2]; k < start[c2 + 1]; ++k) s += HZ_(k, fc);
+          L[fc * Nc + f2] = s;  // lower triangle, row fc
+          ++f2;
+        }
+        ++fc;
+      }
+      // Cholesky in place (row-major lower triangle), then the two triangular solves.
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j <= i; ++j) {
+          Scalar s = L[i * Nc + j] - detail::dot_n(&L[i * Nc], &L[j * Nc], j);
+          if (i == j) {
+            if (!(s > Scalar(0))) return false;  // cannot happen: Hs is positive definite
+            L[i * Nc + i] = std::sqrt(s);
+          } else {
+            L[i * Nc + j] = s / L[j * Nc + j];
+          }
+        }
+      }
+      for (int i = 0; i < m; ++i)
+        dt[i] = (gr[i] - detail::dot_n(&L[i * Nc], dt, i)) / L[i * Nc + i];
+      for (int i = m - 1; i >= 0; --i) {
+        Scalar s = dt[i];
+        for (int j = i + 1; j < m; ++j) s -= L[j * Nc + i] * dt[j];
+        dt[i] = s / L[i * Nc + i];
+      }
+      // Ratio test over the bounds the step can reach: amplitude bounds of moving moves,
+      // rate bounds across chain boundaries.
+      Scalar alpha = Scalar(1);
+      int block = -1, block_side = 0;  // block: move k (amplitude) or Nc + k (rate k)
+      for (int c = 0; c < nch && !refining; ++c) {
+        const int fi = free_of[c];
+        if (fi < 0) continue;
+        const Scalar d = dt[fi];
+        if (d == Scalar(0)) continue;
+        for (int k = start[c]; k < start[c + 1]; ++k) {
+          const Scalar lo = (k == 0) ? lb0_ : -umax_, hi = (k == 0) ? ub0_ : umax_;
+          const Scalar ratio = d > Scalar(0) ? (hi - x(k)) / d : (lo - x(k)) / d;
+          if (ratio < alpha) {
+            alpha = std::max(Scalar(0), ratio);
+            block = k;
+            block_side = d > Scalar(0) ? 1 : -1;
+          }
+        }
+      }
+      if (rate_on_ && !refining) {
+        for (int c = 1; c < nch; ++c) {
+          const int k = start[c];
+          const Scalar dk = free_of[c] >= 0 ? dt[free_of[c]] : Scalar(0);
+          const Scalar dkm = free_of[c - 1] >= 0 ? dt[free_of[c - 1]] : Scalar(0);
+          const Scalar dd = dk - dkm;
+          if (dd == Scalar(0)) continue;
+          const Scalar dx = x(k) - x(k - 1);
+          const Scalar ratio = dd > Scalar(0) ? (dmax_ - dx) / dd : (-dmax_ - dx) / dd;
+          if (ratio < alpha) {
+            alpha = std::max(Scalar(0), ratio);
+            block = Nc + k;
+            block_side = dd > Scalar(0) ? 1 : -1;
+          }
+        }
+      }
+      for (int c = 0; c < nch; ++c) {
+        const int fi = free_of[c];
+        if (fi < 0) continue;
+        const Scalar s = alpha * dt[fi];
+        for (int k = start[c]; k < start[c + 1]; ++k) x(k) += s;
+        g += s * HZ_.col(fi);
+      }
+      if (refining) return true;
+      if (block >= 0) {
+        if (iterations >= cap) return false;
+        ++iterations;
+        if (block < Nc) {
+          // Snap the pinned move onto its bound (its chain moves rigidly with it).
+          const int k = block;
+          const Scalar b = block_side > 0 ? ((k == 0) ? ub0_ : umax_) : ((k == 0) ? lb0_ : -umax_);
+          int c = 0;
+          while (start[c + 1] <= k) ++c;
+          const Scalar corr = b - x(k);
+          for (int i = start[c]; i < start[c + 1]; ++i) x(i) += corr;
+          amp_[k] = static_cast<std::int8_t>(block_side);
+        } else {
+          rt_[block - Nc] = static_cast<std::int8_t>(block_side);
+        }
+        continue;
+      }
+      stationary = true;
+      continue;
+    }
+
+    // Stationary on the working set: multipliers by running sums along each chain from a
+    // fresh gradient, then drop the most negative one.
+    g.noalias() = H_ * x;
+    g += f;
+    Scalar worst = -drop_tol;
+    int worst_k = -1;  // move k (amplitude) or Nc + k (rate k)
+    q_ = 0;
+    for (int c = 0; c < nch; ++c) {
+      const int a = start[c], b = start[c + 1] - 1, p = pin[c];
+      nu[a] = Scalar(0);
+      const int left_end = p >= 0 ? p : b;
+      for (int k = a; k < left_end; ++k) nu[k + 1] = nu[k] - g(k);
+      if (p >= 0) {
+        nu[b + 1] = Scalar(0);
+        for (int k = b; k > p; --k) nu[k] = g(k) + nu[k + 1];
+        const Scalar alpha_p = g(p) - nu[p] + nu[p + 1];
+        const Scalar lam = amp_[p] < 0 ? alpha_p : -alpha_p;
+        if (lam < worst) {
+          worst = lam;
+          worst_k = p;
+        }
+        active_[q_] = 2 * p + (amp_[p] > 0 ? 1 : 0);
+        u_[q_++] = std::max(Scalar(0), lam);
+      }
+      for (int k = a + 1; k <= b; ++k) {
+        const Scalar lam = rt_[k] < 0 ? nu[k] : -nu[k];
+        if (lam < worst) {
+          worst = lam;
+          worst_k = Nc + k;
+        }
+        active_[q_] = 2 * Nc + 2 * (k - 1) + (rt_[k] > 0 ? 1 : 0);
+        u_[q_++] = std::max(Scalar(0), lam);
+      }
+    }
+    if (worst_k < 0) {
+      // Optimal. One more Newton step from the fresh gradient (iterative refinement):
+      // the accumulated steps leave ~cond(Hs) eps in the free levels otherwise.
+      if (m == 0) return true;
+      refining = true;
+      stationary = false;
+      continue;
+    }
+    if (iterations >= cap) return false;
+    ++iterations;
+    if (worst_k < Nc)
+      amp_[worst_k] = 0;
+    else
+      rt_[worst_k - Nc] = 0;
+    stationary = false;
+  }
+}
+
 template <int Np, int Nc>
 bool Mpc<Np, Nc>::solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept {
   const int m = num_constraints();
@@ -774,6 +1087,7 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
     out.fallback = true;
     out.status = SolveStatus::kInvalidInput;
     prev_q_ = 0;
+    prev_u_valid_ = false;
     return out.status;
   }
   lb0_ = -umax_;
@@ -797,6 +1111,20 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
   bool ok;
   if (settings_.method == SolverMethod::kHildreth) {
     ok = solve_hildreth(u_unc, x, iters);
+  } else if ((settings_.method == SolverMethod::kPrimalActiveSet ||
+              (settings_.method == SolverMethod::kAuto && !kScalarIsFloat)) &&
+             primal_pick(f, u_unc, x)) {
+    ++diag_.primal_solves;
+    ok = solve_primal_chains(f, x, iters);
+    if (!ok && settings_.method == SolverMethod::kAuto) {
+      // Never seen in the tests; degenerate ties could make the primal method cycle. The
+      // dual QR form, whose steps stay orthogonal to its active set, solves cold with a
+      // fresh cap before the fallback.
+      ++diag_.rescues;
+      ok = solve_dual_active_set(u_unc, x, iters, nullptr, 0);
+    }
+    lambda_.setZero();
+    for (int i = 0; i < q_; ++i) lambda_(active_[i]) = u_[i];
   } else {
     int guess[kNcU] = {};
     int count = 0;
@@ -810,7 +1138,7 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
         // The range form accumulates its steps; where rounding makes it cycle (seen once
         // on aarch64, whose compiler fuses multiply-adds, at 80/10 warm-started) the QR
         // form, whose steps stay orthogonal to the active set, solves cold with a fresh cap.
-        ++diag_.range_rescues;
+        ++diag_.rescues;
         ok = solve_dual_active_set(u_unc, x, iters, nullptr, 0);
       }
     } else {
@@ -832,6 +1160,7 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
     out.fallback = true;
     out.status = SolveStatus::kIterationCapFallback;
     prev_q_ = 0;
+    prev_u_valid_ = false;
     prev_lambda_.setZero();
     ++diag_.uncertified;
     return out.status;
@@ -885,6 +1214,8 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
     prev_q_ = q_;
     for (int i = 0; i < q_; ++i) prev_active_[i] = active_[i];
   }
+  prev_U_ = x;
+  prev_u_valid_ = true;
   return out.status;
 }
 
