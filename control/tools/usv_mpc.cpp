@@ -51,10 +51,12 @@ const char* kHelp =
     "                                (missing steps are 0; omitted: no risk)\n"
     "  --drift <m/s>                 drift estimate d (default 0)\n"
     "Solver:\n"
-    "  --method auto|das|das-qr|hildreth\n"
-    "                                auto (default): dual active set, range-space form in\n"
-    "                                double, QR form in float; das: range-space form;\n"
-    "                                das-qr: null-space QR form;\n"
+    "  --method auto|primal|das|das-qr|hildreth\n"
+    "                                auto (default, double): primal chain method when\n"
+    "                                60 % or more of the moves start on a bound, else\n"
+    "                                the dual range-space form (float: dual QR form);\n"
+    "                                primal: primal active set on chains of moves;\n"
+    "                                das: dual, range-space form; das-qr: dual, QR form;\n"
     "                                hildreth: plain Hildreth (the paper's reference, slow)\n"
     "  --max-iterations <n>          active-set change cap (default 8 Nc + 16)\n"
     "  --help                        this text\n"
@@ -360,6 +362,8 @@ int main(int argc, char** argv) {
       case kMethod:
         if (!std::strcmp(a, "auto"))
           o.method = SolverMethod::kAuto;
+        else if (!std::strcmp(a, "primal"))
+          o.method = SolverMethod::kPrimalActiveSet;
         else if (!std::strcmp(a, "das"))
           o.method = SolverMethod::kDualActiveSet;
         else if (!std::strcmp(a, "das-qr"))
@@ -367,7 +371,8 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(a, "hildreth"))
           o.method = SolverMethod::kHildreth;
         else
-          bad(std::string("--method: expected auto, das, das-qr or hildreth, got '") + a + "'");
+          bad(std::string("--method: expected auto, primal, das, das-qr or hildreth, got '") + a +
+              "'");
         break;
       case kMaxIt:
         o.max_iterations = parse_int("max-iterations", a);

@@ -32,11 +32,18 @@ if(TARGET usv-mpc)
                    --u-prev-deg 5 --risk 0.5)
   set_tests_properties(usv_mpc_solve PROPERTIES LABELS "unit;control"
                        PASS_REGULAR_EXPRESSION "\"certified\": true")
+  foreach(m primal das das-qr)
+    add_test(NAME usv_mpc_solve_${m}
+             COMMAND usv-mpc --Np 20 --Nc 20 --state 0.3,1,10,0 --rate-limit-degps 30 --method ${m})
+    set_tests_properties(usv_mpc_solve_${m} PROPERTIES LABELS "unit;control"
+                         PASS_REGULAR_EXPRESSION "\"certified\": true")
+  endforeach()
   add_test(NAME usv_mpc_help COMMAND usv-mpc --help)
   set_tests_properties(usv_mpc_help PROPERTIES LABELS "unit;control" PASS_REGULAR_EXPRESSION "--rate-limit-degps")
   # Bad input: exit status exactly 2 with a message on stderr.
   foreach(bad "--Np|7|--Nc|3|--state|0,0,0,0" "--state|0,0,1" "--speed|fast|--state|0,0,0,0"
-              "--K|-1|--state|0,0,0,0" "--bogus" "--state|0,0,0,0|--risk|1,2,x")
+              "--K|-1|--state|0,0,0,0" "--bogus" "--state|0,0,0,0|--risk|1,2,x"
+              "--state|0,0,0,0|--method|fast")
     string(MAKE_C_IDENTIFIER "${bad}" id)
     add_test(NAME usv_mpc_bad_${id}
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:usv-mpc> "-DEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"

@@ -191,6 +191,70 @@ TYPED_TEST(Solver, RangeSpaceAndQrFormsAgree) {
             << same_iters << " of " << n_states << " states with identical change counts\n";
 }
 
+// The primal chain method against the dual QR form (an independent algorithm: dual steps,
+// Givens rotations), cold and warm, with and without the rate bound: the same optimum.
+// Also checks that kAuto used both of its methods on this sample.
+TYPED_TEST(Solver, PrimalChainsAndDualFormsAgree) {
+  constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
+  if (kScalarIsFloat && Np > 20) {
+    GTEST_SKIP() << "float at Np >= 60: exactness is a double-only claim (docs/control.md)";
+  }
+  using M = Mpc<Np, Nc>;
+  auto primal = std::make_unique<M>();
+  auto qr = std::make_unique<M>();
+  auto autom = std::make_unique<M>();
+  MpcSettings ps, qs;
+  ps.method = SolverMethod::kPrimalActiveSet;
+  qs.method = SolverMethod::kDualActiveSetQR;
+  int max_changes = 0;
+  long sum_changes = 0;
+  for (bool rate : {true, false}) {
+    const MpcLimits lim = testcfg::limits(rate);
+    ASSERT_EQ(primal->configure(testcfg::model(), testcfg::weights(), lim,
+                                OutputSelection::kTrackOffset, ps),
+              MpcStatus::kOk);
+    ASSERT_EQ(
+        qr->configure(testcfg::model(), testcfg::weights(), lim, OutputSelection::kTrackOffset, qs),
+        MpcStatus::kOk);
+    ASSERT_EQ(autom->configure(testcfg::model(), testcfg::weights(), lim), MpcStatus::kOk);
+    testref::StateSampler s(rate ? 24 : 25);
+    const int n_states = 300;
+    for (int t = 0; t < n_states; ++t) {
+      const double spread = t % 4 == 0 ? 0.05 : (t % 4 == 1 ? 3.0 : 1.0);
+      const MpcInput<Np> in = s.template sample<Np>(spread, lim.rudder_limit_rad, t % 2 == 0);
+      if (t % 3 != 0) {  // two thirds cold, a third warm from the previous (unrelated) plan
+        primal->reset_warm_start();
+        qr->reset_warm_start();
+        autom->reset_warm_start();
+      }
+      MpcSolution<Nc> a, b, c;
+      ASSERT_EQ(primal->solve(in, a), SolveStatus::kOptimal) << "state " << t;
+      ASSERT_EQ(qr->solve(in, b), SolveStatus::kOptimal) << "state " << t;
+      ASSERT_EQ(autom->solve(in, c), SolveStatus::kOptimal) << "state " << t;
+      EXPECT_LE((a.U - b.U).cwiseAbs().maxCoeff(), testref::tol(1e-9, 2e-3)) << "state " << t;
+      EXPECT_LE((c.U - b.U).cwiseAbs().maxCoeff(), testref::tol(1e-9, 2e-3)) << "state " << t;
+      if (!kScalarIsFloat) {
+        EXPECT_TRUE(a.certified) << "state " << t;
+      }
+      EXPECT_EQ(a.active_count, b.active_count) << "state " << t;
+      max_changes = std::max(max_changes, a.iterations);
+      sum_changes += a.iterations;
+    }
+  }
+  EXPECT_EQ(primal->diagnostics().rescues, 0u);
+  EXPECT_EQ(autom->diagnostics().rescues, 0u);
+  if (!kScalarIsFloat) {
+    // kAuto chose the primal method on the saturated states and the dual on some others.
+    EXPECT_GT(autom->diagnostics().primal_solves, 0u);
+    EXPECT_LT(autom->diagnostics().primal_solves, autom->diagnostics().solves);
+  }
+  std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc
+            << ": primal chains, 600 states, changes mean "
+            << static_cast<double>(sum_changes) / 600 << " max " << max_changes
+            << "; kAuto chose it " << autom->diagnostics().primal_solves << " of "
+            << autom->diagnostics().solves << "\n";
+}
+
 // Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.
 TEST(SolverExhaustive, MatchesEnumerationForSmallNc) {
   constexpr int Np = 16, Nc = 4;
