@@ -117,13 +117,9 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
   warm->reset_warm_start();
   long it_w = 0, it_c = 0;
   int max_w = 0;
-  // Known and reported, not hidden: on aarch64 (fused multiply-adds) at Np = 80 a few ticks
-  // of this sequence end in the cap's feasible fallback (issue 3 note); elsewhere none.
-#if defined(__aarch64__)
-  const int allowed_fallbacks = Np >= 80 ? 4 : 0;
-#else
+  // Before the primal chain method, the dual range-space form cycled on one tick of this
+  // sequence at 80/10 on aarch64 (fused multiply-adds); now no tick may fall back anywhere.
   const int allowed_fallbacks = 0;
-#endif
   int fallbacks = 0;
   for (const auto& in : seq) {
     MpcSolution<Nc> a, b;
@@ -144,7 +140,7 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
   EXPECT_LE(it_w, it_c);
   std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << " closed loop 400 ticks: iterations warm "
             << static_cast<double>(it_w) / 400 << " (max " << max_w << ") cold "
-            << static_cast<double>(it_c) / 400 << "\n";
+            << static_cast<double>(it_c) / 400 << ", fallbacks " << fallbacks << "\n";
 }
 
 // The range-space and the null-space (QR) forms run the same Goldfarb-Idnani iteration:

@@ -9,10 +9,13 @@
 //   -umax <= u_k <= umax                                  (rudder amplitude)
 //   -rate Ts <= u_k - u_(k-1) <= rate Ts, u_(-1) = u_prev  (rudder rate; optional)
 //
-// The QP is solved by a dual active-set method (Goldfarb-Idnani) on the paper's dual
-// (multipliers >= 0, eqs. 24-26) with the Cholesky factor of Hs precomputed per speed:
-// finite termination, exact to rounding, warm-started from the previous tick's shifted
-// active set. Plain Hildreth (the paper's reference [40]) is kept as a selectable
+// The QP is solved exactly by one of two active-set methods on the same KKT system, both
+// with every speed-dependent matrix precomputed: a primal active set on chains of
+// rate-linked moves (the working set's null space is one indicator vector per free chain,
+// so a mostly saturated plan leaves a tiny reduced problem), and Goldfarb-Idnani's dual
+// active set (multipliers >= 0, the paper's eqs. 24-26) from the unconstrained optimum.
+// kAuto picks per solve; both are finite, capped, certified, warm-started from the
+// previous tick. Plain Hildreth (the paper's reference [40]) is kept as a selectable
 // reference method. Everything that does not change between ticks is computed in
 // configure(). solve(), predict() and explicit_control() never allocate.
 //
@@ -49,9 +52,10 @@ struct MpcLimits {
 };
 
 enum class SolverMethod : std::uint8_t {
-  // The range-space form in double (a third fewer instructions than QR at every compiled
-  // pair, docs/control.md), the QR form in float (the range-space pivots lose
-  // cond(S) eps_float).
+  // Double: the primal chain method when sequential clamping of the unconstrained optimum
+  // (or of the previous plan, warm) puts 60 % or more of the moves on a bound, else the
+  // dual range-space form; a capped solve is handed to the dual QR form, cold, with a fresh
+  // cap. Float: the dual QR form (the range-space pivots lose cond(S) eps_float).
   kAuto,
   // Goldfarb-Idnani dual active set in range-space form: the dual matrix
   // n_i' Hs^-1 n_j of every bound is precomputed per speed, the active part is held as a
@@ -203,10 +207,12 @@ class Mpc {
   // the one for configured_speed_mps(); never another speed silently.
   [[nodiscard]] MpcStatus update_speed(Scalar speed_mps, bool& recomputed) noexcept;
 
-  // Solves the constrained QP. Cost (dual active set): O(Nc (Np + Nc)) for the linear
-  // term plus O(Nc^2) per active-set change; at most max_iterations changes. Never
-  // allocates. Failure modes: see SolveStatus; u0_rad is always finite and within both
-  // bounds. Not reentrant (the warm-start memory lives in the object).
+  // Solves the constrained QP. Cost: O(Nc (Np + Nc)) for the linear term, O(Nc^2) for the
+  // start point, then per active-set change O(Nc^2 + m^3/6) (primal, m free chains) or
+  // O(q^2 + Nc q) (dual range-space form, q active bounds); at most max_iterations changes
+  // in the chosen method and as many again in the QR rescue (kAuto). Never allocates.
+  // Failure modes: see SolveStatus; u0_rad is always finite and within both bounds. Not
+  // reentrant (the warm-start memory lives in the object).
   [[nodiscard]] SolveStatus solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noexcept;
 
   // The unconstrained first move (eq. 20, first row): one dot product of length Np + 5.
@@ -334,8 +340,8 @@ class Mpc {
   void range_backward(Scalar* v) const noexcept;
   bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
   void primal_start(const VecNc& target, VecNc& x) noexcept;
-  void primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                         const VecNc* shifted) noexcept;
+  int primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                        const VecNc* shifted) noexcept;
   bool primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept;
   bool solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept;
   void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry

@@ -754,8 +754,8 @@ void Mpc<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
 // throughout, that side until the last sign change of the unconstrained optimum, and (warm
 // start) the previous plan shifted one move ahead. Cost 4 (Nc^2 + Nc).
 template <int Np, int Nc>
-void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                                    const VecNc* shifted) noexcept {
+int Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                                   const VecNc* shifted) noexcept {
   primal_start(u_unc, x);
   auto cost_of = [&](const VecNc& v) {
     VecNc hv;
@@ -774,6 +774,7 @@ void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x
   }
   VecNc t, cand;
   std::int8_t amp_best[kNcU], rt_best[kNcU];
+  int winner = 0;
   for (int variant = 0; variant < 3; ++variant) {
     if (variant == 0) {
       t.setConstant(s0);
@@ -793,6 +794,7 @@ void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x
     if (c < best) {
       best = c;
       x = cand;
+      winner = variant + 1;
     } else {
       for (int k = 0; k < Nc; ++k) {
         amp_[k] = amp_best[k];
@@ -800,6 +802,7 @@ void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x
       }
     }
   }
+  return winner;
 }
 
 // kAuto's choice between the primal and the dual method, and the primal start point.
@@ -816,14 +819,16 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
     for (int k = 0; k + 1 < Nc; ++k) shifted(k) = prev_U_(k + 1);
     shifted(Nc - 1) = prev_U_(Nc - 1);
   }
-  if (settings_.method == SolverMethod::kAuto) {
-    primal_start(warm ? shifted : u_unc, x);
-    int on_bound = 0;
-    for (int k = 0; k < Nc; ++k)
-      if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
-    if (5 * on_bound < 3 * Nc) return false;
+  if (settings_.method != SolverMethod::kAuto) {
+    (void)primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
+    return true;
   }
-  primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
+  primal_start(warm ? shifted : u_unc, x);
+  int on_bound = 0;
+  for (int k = 0; k < Nc; ++k)
+    if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
+  if (5 * on_bound < 3 * Nc) return false;
+  (void)primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
   return true;
 }
 
