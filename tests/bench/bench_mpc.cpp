@@ -7,7 +7,8 @@
 // individually, so the counters give the median and maximum per solve, the iteration
 // counts, the worst KKT residual and the heap allocations per solve.
 // Methods: 0 = dual active set, range-space form, 1 = the same in QR form, 2 = plain
-// Hildreth (kAuto, the default, is 0 in double).
+// Hildreth, 3 = kAuto (the default: 4 or 0 per solve in double), 4 = primal active set on
+// chains of moves.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -121,7 +122,7 @@ void BM_Explicit(benchmark::State& state) {
 
 void solve_args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"set", "rate", "method"});
-  for (int method : {0, 1, 4}) {
+  for (int method : {3, 4, 0, 1}) {
     for (int set : {kSaturated, kMix, kClosedLoop}) b->Args({set, 1, method});
     b->Args({kSaturated, 0, method});
     b->Args({kMix, 0, method});
