@@ -107,6 +107,40 @@ void BM_Solve(benchmark::State& state) {
   report(state, t_us, iters_sum, iters_max, kkt_max, active_sum, allocs, solves, uncertified);
 }
 
+// Worst case per state without the machine's preemption: each of the 1000 states is solved
+// cold 15 times and its fastest time kept (a state's own cost); the counters give the
+// median and the maximum of these over the set, and which state is the worst.
+template <int Np, int Nc>
+void BM_WorstState(benchmark::State& state) {
+  const int set = static_cast<int>(state.range(0));
+  const bool rate = state.range(1) != 0;
+  const SolverMethod method =
+      state.range(2) == 4
+          ? SolverMethod::kPrimalActiveSet
+          : (state.range(2) == 0 ? SolverMethod::kDualActiveSet : SolverMethod::kAuto);
+  Fixture<Np, Nc> fx(set, rate, method);
+  std::vector<double> best(fx.inputs.size(), 1e30);
+  MpcSolution<Nc> sol;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < fx.inputs.size(); ++i) {
+      for (int r = 0; r < 15; ++r) {
+        fx.mpc->reset_warm_start();
+        const auto t0 = std::chrono::steady_clock::now();
+        const SolveStatus st = fx.mpc->solve(fx.inputs[i], sol);
+        const auto t1 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(st);
+        best[i] = std::min(best[i], std::chrono::duration<double, std::micro>(t1 - t0).count());
+      }
+    }
+  }
+  const auto worst = std::max_element(best.begin(), best.end());
+  state.counters["worst_state"] = static_cast<double>(worst - best.begin());
+  state.counters["worst_us"] = *worst;
+  std::sort(best.begin(), best.end());
+  state.counters["median_us"] = best[best.size() / 2];
+  state.counters["p99_us"] = best[(best.size() * 99) / 100];
+}
+
 template <int Np, int Nc>
 void BM_Explicit(benchmark::State& state) {
   Fixture<Np, Nc> fx(kMix, true, SolverMethod::kDualActiveSet);
@@ -137,6 +171,28 @@ BENCHMARK_TEMPLATE(BM_Solve, 10, 10)->Apply(solve_args);
 BENCHMARK_TEMPLATE(BM_Solve, 20, 20)->Apply(solve_args);
 BENCHMARK_TEMPLATE(BM_Solve, 60, 10)->Apply(solve_args);
 BENCHMARK_TEMPLATE(BM_Solve, 80, 10)->Apply(solve_args);
+// Per-state worst case (kAuto, then the dual range-space form): the mixed random sets.
+BENCHMARK_TEMPLATE(BM_WorstState, 10, 10)
+    ->ArgNames({"set", "rate", "method"})
+    ->Args({kMix, 1, 3})
+    ->Iterations(1);
+BENCHMARK_TEMPLATE(BM_WorstState, 20, 20)
+    ->ArgNames({"set", "rate", "method"})
+    ->Args({kMix, 1, 3})
+    ->Args({kMix, 0, 3})
+    ->Args({kSaturated, 0, 3})
+    ->Args({kMix, 1, 0})
+    ->Iterations(1);
+BENCHMARK_TEMPLATE(BM_WorstState, 60, 10)
+    ->ArgNames({"set", "rate", "method"})
+    ->Args({kMix, 1, 3})
+    ->Args({kSaturated, 1, 3})
+    ->Args({kMix, 1, 0})
+    ->Iterations(1);
+BENCHMARK_TEMPLATE(BM_WorstState, 80, 10)
+    ->ArgNames({"set", "rate", "method"})
+    ->Args({kMix, 1, 3})
+    ->Iterations(1);
 // The paper's method, for comparison (capped at the default 2000 sweeps: reported, not hidden).
 BENCHMARK_TEMPLATE(BM_Solve, 20, 20)
     ->ArgNames({"set", "rate", "method"})
