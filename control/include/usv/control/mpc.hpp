@@ -326,6 +326,9 @@ class Mpc {
       d = (J.row(k) - J.row(k - 1)).transpose();
   }
   int num_constraints() const noexcept { return rate_on_ ? kM : 2 * Nc; }
+  // Amplitude box of move k; the first move's also holds its rate bound around u_prev.
+  Scalar amp_lo(int k) const noexcept { return k == 0 ? lb0_ : -umax_; }
+  Scalar amp_hi(int k) const noexcept { return k == 0 ? ub0_ : umax_; }
   Scalar primal_violation(const VecNc& U) const noexcept;
   void make_feasible(VecNc& U) const noexcept;
 
@@ -340,8 +343,8 @@ class Mpc {
   void range_backward(Scalar* v) const noexcept;
   bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
   void primal_start(const VecNc& target, VecNc& x) noexcept;
-  int primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                        const VecNc* shifted) noexcept;
+  void primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                         const VecNc* shifted) noexcept;
   bool primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept;
   bool solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept;
   void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry

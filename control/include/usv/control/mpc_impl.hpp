@@ -284,8 +284,8 @@ Scalar Mpc<Np, Nc>::primal_violation(const VecNc& U) const noexcept {
 template <int Np, int Nc>
 void Mpc<Np, Nc>::make_feasible(VecNc& U) const noexcept {
   for (int k = 0; k < Nc; ++k) {
-    Scalar lo = (k == 0) ? lb0_ : -umax_;
-    Scalar hi = (k == 0) ? ub0_ : umax_;
+    Scalar lo = amp_lo(k);
+    Scalar hi = amp_hi(k);
     if (rate_on_ && k > 0) {
       lo = std::max(lo, U(k - 1) - dmax_);
       hi = std::min(hi, U(k - 1) + dmax_);
@@ -617,7 +617,7 @@ bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations
     int p = -1;
     Scalar sp = -feas_tol;
     for (int k = 0; k < Nc; ++k) {
-      const Scalar lo = (k == 0) ? lb0_ : -umax_, hi = (k == 0) ? ub0_ : umax_;
+      const Scalar lo = amp_lo(k), hi = amp_hi(k);
       const Scalar s_lo = x(k) - lo, s_hi = hi - x(k);
       if (s_lo < sp && !on[2 * k]) {
         sp = s_lo;
@@ -705,21 +705,13 @@ bool Mpc<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations
   }
 }
 
-// Primal active set on chains of rate-linked moves (docs/control.md). The working set
-// holds at most one amplitude bound per chain of moves joined by active rate bounds, so
-// its null space is spanned by one indicator vector per unpinned chain: the reduced
-// Hessian is a sum of blocks of Hs (no factor to update, m^3/6 to factor with m the
-// number of free chains) and the multipliers follow by a running sum along each chain.
-// Saturated solutions leave few free chains, which is where the dual method is slowest.
-// Sets x, active_, u_, q_; returns false at the cap (x then feasible, not optimal).
 template <int Np, int Nc>
 void Mpc<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
   // Sequential clamping of target; what clamps a move enters the working set (an
   // amplitude bound pins the move, a rate bound links it to the previous one).
   const Scalar snap = kScalarIsFloat ? Scalar(1e-6) : Scalar(1e-10);
   for (int k = 0; k < Nc; ++k) {
-    const Scalar alo = (k == 0) ? lb0_ : -umax_, ahi = (k == 0) ? ub0_ : umax_;
-    Scalar lo = alo, hi = ahi;
+    Scalar lo = amp_lo(k), hi = amp_hi(k);
     bool lo_rate = false, hi_rate = false;
     if (rate_on_ && k > 0) {
       if (x(k - 1) - dmax_ > lo) {
@@ -754,8 +746,8 @@ void Mpc<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
 // throughout, that side until the last sign change of the unconstrained optimum, and (warm
 // start) the previous plan shifted one move ahead. Cost 4 (Nc^2 + Nc).
 template <int Np, int Nc>
-int Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                                   const VecNc* shifted) noexcept {
+void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                                    const VecNc* shifted) noexcept {
   primal_start(u_unc, x);
   auto cost_of = [&](const VecNc& v) {
     VecNc hv;
@@ -774,7 +766,6 @@ int Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
   }
   VecNc t, cand;
   std::int8_t amp_best[kNcU], rt_best[kNcU];
-  int winner = 0;
   for (int variant = 0; variant < 3; ++variant) {
     if (variant == 0) {
       t.setConstant(s0);
@@ -794,7 +785,6 @@ int Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
     if (c < best) {
       best = c;
       x = cand;
-      winner = variant + 1;
     } else {
       for (int k = 0; k < Nc; ++k) {
         amp_[k] = amp_best[k];
@@ -802,7 +792,6 @@ int Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
       }
     }
   }
-  return winner;
 }
 
 // kAuto's choice between the primal and the dual method, and the primal start point.
@@ -820,7 +809,7 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
     shifted(Nc - 1) = prev_U_(Nc - 1);
   }
   if (settings_.method != SolverMethod::kAuto) {
-    (void)primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
+    primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
     return true;
   }
   primal_start(warm ? shifted : u_unc, x);
@@ -828,10 +817,17 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
   for (int k = 0; k < Nc; ++k)
     if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
   if (5 * on_bound < 3 * Nc) return false;
-  (void)primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
+  primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
   return true;
 }
 
+// Primal active set on chains of rate-linked moves (docs/control.md). The working set
+// holds at most one amplitude bound per chain of moves joined by active rate bounds, so
+// its null space is spanned by one indicator vector per unpinned chain: the reduced
+// Hessian is a sum of blocks of Hs (no factor to update, m^3/6 to factor with m the
+// number of free chains) and the multipliers follow by a running sum along each chain.
+// Saturated solutions leave few free chains, which is where the dual method is slowest.
+// Sets x, active_, u_, q_; returns false at the cap (x then feasible, not optimal).
 template <int Np, int Nc>
 bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept {
   const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + h_scale_ * umax_;
@@ -915,7 +911,7 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
         const Scalar d = dt[fi];
         if (d == Scalar(0)) continue;
         for (int k = start[c]; k < start[c + 1]; ++k) {
-          const Scalar lo = (k == 0) ? lb0_ : -umax_, hi = (k == 0) ? ub0_ : umax_;
+          const Scalar lo = amp_lo(k), hi = amp_hi(k);
           const Scalar ratio = d > Scalar(0) ? (hi - x(k)) / d : (lo - x(k)) / d;
           if (ratio < alpha) {
             alpha = std::max(Scalar(0), ratio);
@@ -954,7 +950,7 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
         if (block < Nc) {
           // Snap the pinned move onto its bound (its chain moves rigidly with it).
           const int k = block;
-          const Scalar b = block_side > 0 ? ((k == 0) ? ub0_ : umax_) : ((k == 0) ? lb0_ : -umax_);
+          const Scalar b = block_side > 0 ? amp_hi(k) : amp_lo(k);
           int c = 0;
           while (start[c + 1] <= k) ++c;
           const Scalar corr = b - x(k);
@@ -1128,8 +1124,6 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
       ++diag_.rescues;
       ok = solve_dual_active_set(u_unc, x, iters, nullptr, 0);
     }
-    lambda_.setZero();
-    for (int i = 0; i < q_; ++i) lambda_(active_[i]) = u_[i];
   } else {
     int guess[kNcU] = {};
     int count = 0;
@@ -1149,6 +1143,8 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
     } else {
       ok = solve_dual_active_set(u_unc, x, iters, guess, count);
     }
+  }
+  if (settings_.method != SolverMethod::kHildreth) {  // Hildreth keeps lambda_ itself
     lambda_.setZero();
     for (int i = 0; i < q_; ++i) lambda_(active_[i]) = u_[i];
   }
