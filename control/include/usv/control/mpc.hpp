@@ -407,6 +407,9 @@ class Mpc {
   std::int8_t amp_[kNcU] = {};
   std::int8_t rt_[kNcU] = {};
   MatNc HZ_ = MatNc::Zero();
+  // Column prefix sums of Hs (column j+1 = sum of columns 0..j): a chain's Hs Z column in
+  // one subtraction.
+  Eigen::Matrix<Scalar, Nc, Nc + 1> Hcum_ = Eigen::Matrix<Scalar, Nc, Nc + 1>::Zero();
 };
 
 }  // namespace usv::control

@@ -198,6 +198,8 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
     for (int j = 0; j < kM; ++j) P_(i, j) = cdot(j, hn);
   }
   h_scale_ = H_.cwiseAbs().maxCoeff();
+  Hcum_.col(0).setZero();
+  for (int j = 0; j < Nc; ++j) Hcum_.col(j + 1) = Hcum_.col(j) + H_.col(j);
 
   params_ = params;
   model_status_ = ModelStatus::kOk;
@@ -837,10 +839,13 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
   g.noalias() = H_ * x;
   g += f;
   int start[kNcU + 1] = {}, pin[kNcU] = {};
-  int free_of[kNcU] = {};  // chain -> index among free chains, or -1
+  int free_of[kNcU] = {};       // chain -> index among free chains, or -1
+  int fa[kNcU] = {}, fe[kNcU] = {};  // free chain i: moves fa[i] .. fe[i] - 1
   Scalar dt[kNcU] = {}, gr[kNcU] = {}, nu[kNcU + 1] = {};
   Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
-  bool stationary = false, refining = false;
+  // g is updated along every step; it is recomputed from x only to confirm optimality,
+  // so that the certificate and the refinement step see no accumulated rounding.
+  bool stationary = false, refining = false, fresh = false;
   for (;;) {
     // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1.
     int nch = 0, m = 0;
@@ -853,34 +858,33 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
       if (amp_[k] != 0) pin[nch - 1] = k;
     }
     start[nch] = Nc;
-    for (int c = 0; c < nch; ++c) free_of[c] = pin[c] < 0 ? m++ : -1;
+    for (int c = 0; c < nch; ++c) {
+      if (pin[c] >= 0) {
+        free_of[c] = -1;
+        continue;
+      }
+      free_of[c] = m;
+      fa[m] = start[c];
+      fe[m] = start[c + 1];
+      ++m;
+    }
 
     if (!stationary && m > 0) {
-      // Newton step on the free chains' levels: Hr dt = -Z' g, Hr = Z' Hs Z.
-      int fc = 0;
-      for (int c = 0; c < nch; ++c) {
-        if (pin[c] >= 0) continue;
-        auto hz = HZ_.col(fc);
-        hz = H_.col(start[c]);
-        Scalar s = g(start[c]);
-        for (int k = start[c] + 1; k < start[c + 1]; ++k) {
-          hz += H_.col(k);
-          s += g(k);
-        }
-        gr[fc] = -s;
-        ++fc;
+      // Newton step on the free chains' levels: Hr dt = -Z' g, Hr = Z' Hs Z. A chain's
+      // column of Hs Z is a difference of two column prefix sums of Hs.
+      for (int i = 0; i < m; ++i) {
+        HZ_.col(i) = Hcum_.col(fe[i]) - Hcum_.col(fa[i]);
+        Scalar sg = g(fa[i]);
+        for (int k = fa[i] + 1; k < fe[i]; ++k) sg += g(k);
+        gr[i] = -sg;
       }
-      fc = 0;
-      for (int c = 0; c < nch; ++c) {
-        if (pin[c] >= 0) continue;
-        for (int c2 = 0, f2 = 0; c2 < nch && f2 <= fc; ++c2) {
-          if (pin[c2] >= 0) continue;
-          Scalar s = Scalar(0);
-          for (int k = start[c2]; k < start[c2 + 1]; ++k) s += HZ_(k, fc);
-          L[fc * Nc + f2] = s;  // lower triangle, row fc
-          ++f2;
+      for (int i = 0; i < m; ++i) {
+        const Scalar* hz = &HZ_(0, i);
+        for (int j = 0; j <= i; ++j) {
+          Scalar sh = hz[fa[j]];
+          for (int k = fa[j] + 1; k < fe[j]; ++k) sh += hz[k];
+          L[i * Nc + j] = sh;  // lower triangle, row i
         }
-        ++fc;
       }
       // Cholesky in place (row-major lower triangle), then the two triangular solves.
       for (int i = 0; i < m; ++i) {
@@ -905,14 +909,11 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
       // rate bounds across chain boundaries.
       Scalar alpha = Scalar(1);
       int block = -1, block_side = 0;  // block: move k (amplitude) or Nc + k (rate k)
-      for (int c = 0; c < nch && !refining; ++c) {
-        const int fi = free_of[c];
-        if (fi < 0) continue;
-        const Scalar d = dt[fi];
+      for (int i = 0; i < m && !refining; ++i) {
+        const Scalar d = dt[i];
         if (d == Scalar(0)) continue;
-        for (int k = start[c]; k < start[c + 1]; ++k) {
-          const Scalar lo = amp_lo(k), hi = amp_hi(k);
-          const Scalar ratio = d > Scalar(0) ? (hi - x(k)) / d : (lo - x(k)) / d;
+        for (int k = fa[i]; k < fe[i]; ++k) {
+          const Scalar ratio = d > Scalar(0) ? (amp_hi(k) - x(k)) / d : (amp_lo(k) - x(k)) / d;
           if (ratio < alpha) {
             alpha = std::max(Scalar(0), ratio);
             block = k;
@@ -936,14 +937,13 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
           }
         }
       }
-      for (int c = 0; c < nch; ++c) {
-        const int fi = free_of[c];
-        if (fi < 0) continue;
-        const Scalar s = alpha * dt[fi];
-        for (int k = start[c]; k < start[c + 1]; ++k) x(k) += s;
-        g += s * HZ_.col(fi);
+      for (int i = 0; i < m; ++i) {
+        const Scalar s = alpha * dt[i];
+        for (int k = fa[i]; k < fe[i]; ++k) x(k) += s;
+        g += s * HZ_.col(i);
       }
       if (refining) return true;
+      fresh = false;
       if (block >= 0) {
         if (iterations >= cap) return false;
         ++iterations;
@@ -965,10 +965,8 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
       continue;
     }
 
-    // Stationary on the working set: multipliers by running sums along each chain from a
-    // fresh gradient, then drop the most negative one.
-    g.noalias() = H_ * x;
-    g += f;
+    // Stationary on the working set: multipliers by running sums along each chain, then
+    // drop the most negative one.
     Scalar worst = -drop_tol;
     int worst_k = -1;  // move k (amplitude) or Nc + k (rate k)
     q_ = 0;
@@ -1000,6 +998,13 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
       }
     }
     if (worst_k < 0) {
+      if (!fresh) {
+        // Confirm on the gradient recomputed from x (then nothing has drifted).
+        g.noalias() = H_ * x;
+        g += f;
+        fresh = true;
+        continue;
+      }
       // Optimal. One more Newton step from the fresh gradient (iterative refinement):
       // the accumulated steps leave ~cond(Hs) eps in the free levels otherwise.
       if (m == 0) return true;
