@@ -343,8 +343,9 @@ class Mpc {
   void range_backward(Scalar* v) const noexcept;
   bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
   void primal_start(const VecNc& target, VecNc& x) noexcept;
-  void primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                         const VecNc* shifted) noexcept;
+  // x_clamped: x and the working set already hold primal_start(u_unc).
+  void primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x, const VecNc* shifted,
+                         bool x_clamped) noexcept;
   bool primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept;
   bool solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept;
   void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry

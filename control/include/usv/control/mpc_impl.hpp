@@ -749,8 +749,8 @@ void Mpc<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
 // start) the previous plan shifted one move ahead. Cost 4 (Nc^2 + Nc).
 template <int Np, int Nc>
 void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                                    const VecNc* shifted) noexcept {
-  primal_start(u_unc, x);
+                                    const VecNc* shifted, bool x_clamped) noexcept {
+  if (!x_clamped) primal_start(u_unc, x);
   auto cost_of = [&](const VecNc& v) {
     VecNc hv;
     hv.noalias() = H_ * v;
@@ -811,7 +811,7 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
     shifted(Nc - 1) = prev_U_(Nc - 1);
   }
   if (settings_.method != SolverMethod::kAuto) {
-    primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
+    primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, false);
     return true;
   }
   primal_start(warm ? shifted : u_unc, x);
@@ -819,7 +819,7 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
   for (int k = 0; k < Nc; ++k)
     if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
   if (5 * on_bound < 3 * Nc) return false;
-  primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr);
+  primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, !warm);
   return true;
 }
 
@@ -839,34 +839,39 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
   g.noalias() = H_ * x;
   g += f;
   int start[kNcU + 1] = {}, pin[kNcU] = {};
-  int free_of[kNcU] = {};       // chain -> index among free chains, or -1
+  int free_of[kNcU] = {};            // chain -> index among free chains, or -1
   int fa[kNcU] = {}, fe[kNcU] = {};  // free chain i: moves fa[i] .. fe[i] - 1
-  Scalar dt[kNcU] = {}, gr[kNcU] = {}, nu[kNcU + 1] = {};
+  Scalar dt[kNcU] = {}, gr[kNcU] = {}, nu[kNcU + 1] = {}, dinv[kNcU] = {};
   Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
   // g is updated along every step; it is recomputed from x only to confirm optimality,
   // so that the certificate and the refinement step see no accumulated rounding.
   bool stationary = false, refining = false, fresh = false;
-  for (;;) {
-    // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1.
-    int nch = 0, m = 0;
-    for (int k = 0; k < Nc; ++k) {
-      if (k == 0 || rt_[k] == 0) {
-        start[nch] = k;
-        pin[nch] = -1;
-        ++nch;
+  int nch = 0, m = 0;
+  for (bool changed = true;; changed = !stationary) {
+    // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1. A pass that finds
+    // a stationary point changes no bound: the next pass keeps the chains.
+    if (changed) {
+      nch = 0;
+      m = 0;
+      for (int k = 0; k < Nc; ++k) {
+        if (k == 0 || rt_[k] == 0) {
+          start[nch] = k;
+          pin[nch] = -1;
+          ++nch;
+        }
+        if (amp_[k] != 0) pin[nch - 1] = k;
       }
-      if (amp_[k] != 0) pin[nch - 1] = k;
-    }
-    start[nch] = Nc;
-    for (int c = 0; c < nch; ++c) {
-      if (pin[c] >= 0) {
-        free_of[c] = -1;
-        continue;
+      start[nch] = Nc;
+      for (int c = 0; c < nch; ++c) {
+        if (pin[c] >= 0) {
+          free_of[c] = -1;
+          continue;
+        }
+        free_of[c] = m;
+        fa[m] = start[c];
+        fe[m] = start[c + 1];
+        ++m;
       }
-      free_of[c] = m;
-      fa[m] = start[c];
-      fe[m] = start[c + 1];
-      ++m;
     }
 
     if (!stationary && m > 0) {
@@ -887,23 +892,20 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
         }
       }
       // Cholesky in place (row-major lower triangle), then the two triangular solves.
+      // (The reciprocal pivots replace the divisions of the inner loops: their latency,
+      // not the flops, bounds a small factorisation.)
       for (int i = 0; i < m; ++i) {
-        for (int j = 0; j <= i; ++j) {
-          Scalar s = L[i * Nc + j] - detail::dot_n(&L[i * Nc], &L[j * Nc], j);
-          if (i == j) {
-            if (!(s > Scalar(0))) return false;  // cannot happen: Hs is positive definite
-            L[i * Nc + i] = std::sqrt(s);
-          } else {
-            L[i * Nc + j] = s / L[j * Nc + j];
-          }
-        }
+        for (int j = 0; j < i; ++j)
+          L[i * Nc + j] = (L[i * Nc + j] - detail::dot_n(&L[i * Nc], &L[j * Nc], j)) * dinv[j];
+        const Scalar s = L[i * Nc + i] - detail::dot_n(&L[i * Nc], &L[i * Nc], i);
+        if (!(s > Scalar(0))) return false;  // cannot happen: Hs is positive definite
+        dinv[i] = Scalar(1) / std::sqrt(s);
       }
-      for (int i = 0; i < m; ++i)
-        dt[i] = (gr[i] - detail::dot_n(&L[i * Nc], dt, i)) / L[i * Nc + i];
+      for (int i = 0; i < m; ++i) dt[i] = (gr[i] - detail::dot_n(&L[i * Nc], dt, i)) * dinv[i];
       for (int i = m - 1; i >= 0; --i) {
         Scalar s = dt[i];
         for (int j = i + 1; j < m; ++j) s -= L[j * Nc + i] * dt[j];
-        dt[i] = s / L[i * Nc + i];
+        dt[i] = s * dinv[i];
       }
       // Ratio test over the bounds the step can reach: amplitude bounds of moving moves,
       // rate bounds across chain boundaries.
@@ -912,10 +914,12 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
       for (int i = 0; i < m && !refining; ++i) {
         const Scalar d = dt[i];
         if (d == Scalar(0)) continue;
+        // room < alpha d, i.e. room / d < alpha, divides only for a new minimum.
+        const Scalar ad = std::abs(d);
         for (int k = fa[i]; k < fe[i]; ++k) {
-          const Scalar ratio = d > Scalar(0) ? (amp_hi(k) - x(k)) / d : (amp_lo(k) - x(k)) / d;
-          if (ratio < alpha) {
-            alpha = std::max(Scalar(0), ratio);
+          const Scalar room = d > Scalar(0) ? amp_hi(k) - x(k) : x(k) - amp_lo(k);
+          if (room < alpha * ad) {
+            alpha = std::max(Scalar(0), room / ad);
             block = k;
             block_side = d > Scalar(0) ? 1 : -1;
           }
@@ -929,9 +933,10 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
           const Scalar dd = dk - dkm;
           if (dd == Scalar(0)) continue;
           const Scalar dx = x(k) - x(k - 1);
-          const Scalar ratio = dd > Scalar(0) ? (dmax_ - dx) / dd : (-dmax_ - dx) / dd;
-          if (ratio < alpha) {
-            alpha = std::max(Scalar(0), ratio);
+          const Scalar room = dd > Scalar(0) ? dmax_ - dx : dmax_ + dx;
+          const Scalar add = std::abs(dd);
+          if (room < alpha * add) {
+            alpha = std::max(Scalar(0), room / add);
             block = Nc + k;
             block_side = dd > Scalar(0) ? 1 : -1;
           }
