@@ -411,9 +411,6 @@ class Mpc {
   // Column prefix sums of Hs (column j+1 = sum of columns 0..j): a chain's Hs Z column in
   // one subtraction.
   Eigen::Matrix<Scalar, Nc, Nc + 1> Hcum_ = Eigen::Matrix<Scalar, Nc, Nc + 1>::Zero();
-  // 2-D prefix sums (entry (i, j): the sum of Hs over rows < i, columns < j), column-major
-  // so that a column is contiguous: a block sum of Hs in four reads.
-  Eigen::Matrix<Scalar, Nc + 1, Nc + 1> Hcum2_ = Eigen::Matrix<Scalar, Nc + 1, Nc + 1>::Zero();
 };
 
 }  // namespace usv::control

@@ -200,9 +200,6 @@ MpcStatus Mpc<Np, Nc>::build(const ModelParams& params, const MpcWeights& w,
   h_scale_ = H_.cwiseAbs().maxCoeff();
   Hcum_.col(0).setZero();
   for (int j = 0; j < Nc; ++j) Hcum_.col(j + 1) = Hcum_.col(j) + H_.col(j);
-  Hcum2_.setZero();
-  for (int i = 0; i < Nc; ++i)
-    for (int j = 0; j <= Nc; ++j) Hcum2_(i + 1, j) = Hcum2_(i, j) + Hcum_(i, j);
 
   params_ = params;
   model_status_ = ModelStatus::kOk;
@@ -886,12 +883,13 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
         for (int k = fa[i] + 1; k < fe[i]; ++k) sg += g(k);
         gr[i] = -sg;
       }
-      // Hr(i, j), the sum of Hs over the block of chains i and j, from the 2-D prefix sum.
       for (int i = 0; i < m; ++i) {
-        const Scalar* se = &Hcum2_(0, fe[i]);
-        const Scalar* sa = &Hcum2_(0, fa[i]);
-        for (int j = 0; j <= i; ++j)
-          L[i * Nc + j] = (se[fe[j]] - sa[fe[j]]) - (se[fa[j]] - sa[fa[j]]);  // row i
+        const Scalar* hz = &HZ_(0, i);
+        for (int j = 0; j <= i; ++j) {
+          Scalar sh = hz[fa[j]];
+          for (int k = fa[j] + 1; k < fe[j]; ++k) sh += hz[k];
+          L[i * Nc + j] = sh;  // lower triangle, row i
+        }
       }
       // Cholesky in place (row-major lower triangle), then the two triangular solves.
       // (The reciprocal pivots replace the divisions of the inner loops: their latency,
