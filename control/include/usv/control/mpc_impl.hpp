@@ -934,9 +934,9 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
           if (dd == Scalar(0)) continue;
           const Scalar dx = x(k) - x(k - 1);
           const Scalar room = dd > Scalar(0) ? dmax_ - dx : dmax_ + dx;
-          const Scalar add = std::abs(dd);
-          if (room < alpha * add) {
-            alpha = std::max(Scalar(0), room / add);
+          const Scalar abs_dd = std::abs(dd);
+          if (room < alpha * abs_dd) {
+            alpha = std::max(Scalar(0), room / abs_dd);
             block = Nc + k;
             block_side = dd > Scalar(0) ? 1 : -1;
           }
