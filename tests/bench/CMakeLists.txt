@@ -8,3 +8,17 @@ target_link_libraries(bench_mpc PRIVATE usv_control benchmark::benchmark usv_tes
 target_include_directories(bench_mpc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../control)
 add_test(NAME bench_mpc_smoke COMMAND bench_mpc --benchmark_min_time=0.002)
 set_tests_properties(bench_mpc_smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+
+# Per-state instruction counts (scripts/callgrind-states.sh). Needs valgrind's client
+# request header, which the valgrind package installs.
+include(CheckIncludeFileCXX)
+check_include_file_cxx(valgrind/callgrind.h USV_HAVE_CALLGRIND_H)
+if(USV_HAVE_CALLGRIND_H)
+  add_executable(solve_states solve_states.cpp)
+  target_link_libraries(solve_states PRIVATE usv_control usv_warnings)
+  target_include_directories(solve_states PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../control)
+  # Outside valgrind the client requests are no-ops: the smoke run checks the tool works
+  # and every state is certified (exit status 3 otherwise).
+  add_test(NAME solve_states_smoke COMMAND solve_states 1 1 auto 20/20)
+  set_tests_properties(solve_states_smoke PROPERTIES LABELS "bench" TIMEOUT 120)
+endif()
