@@ -205,6 +205,7 @@ TYPED_TEST(Solver, PrimalChainsAndDualFormsAgree) {
   qs.method = SolverMethod::kDualActiveSetQR;
   int max_changes = 0;
   long sum_changes = 0;
+  std::uint32_t primal_with_rate = 0;
   for (bool rate : {true, false}) {
     const MpcLimits lim = testcfg::limits(rate);
     ASSERT_EQ(primal->configure(testcfg::model(), testcfg::weights(), lim,
@@ -237,19 +238,118 @@ TYPED_TEST(Solver, PrimalChainsAndDualFormsAgree) {
       max_changes = std::max(max_changes, a.iterations);
       sum_changes += a.iterations;
     }
+    if (!rate && !kScalarIsFloat) {
+      // Amplitude bounds only, kAuto always takes the primal method (block iterations).
+      EXPECT_EQ(autom->diagnostics().primal_solves - primal_with_rate,
+                static_cast<std::uint32_t>(n_states));
+    }
+    primal_with_rate = autom->diagnostics().primal_solves;
   }
   EXPECT_EQ(primal->diagnostics().rescues, 0u);
   EXPECT_EQ(autom->diagnostics().rescues, 0u);
   if (!kScalarIsFloat) {
-    // kAuto chose the primal method on the saturated states and the dual on some others.
-    EXPECT_GT(autom->diagnostics().primal_solves, 0u);
-    EXPECT_LT(autom->diagnostics().primal_solves, autom->diagnostics().solves);
+    EXPECT_GT(autom->diagnostics().primal_solves, 0u);  // (kAuto's dual side: SolverBlock)
   }
   std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc
             << ": primal chains, 600 states, changes mean "
             << static_cast<double>(sum_changes) / 600 << " max " << max_changes
             << "; kAuto chose it " << autom->diagnostics().primal_solves << " of "
             << autom->diagnostics().solves << "\n";
+}
+
+// Amplitude bounds only: the block (primal-dual active-set) iterations that precede the
+// one-at-a-time primal method. Against the dual QR form, on saturated and mixed states:
+// the default settles nearly every state within its iterations and needs far fewer changes
+// than the one-at-a-time method alone; capped at one block iteration it hands off on most
+// states, and the hand-off still ends at the same optimum, certified.
+TEST(SolverBlock, BlockIterationsAgreeWithTheDualAndHandOffWhenCapped) {
+  if (kScalarIsFloat) GTEST_SKIP() << "the primal method is the double build's";
+  constexpr int Np = 20, Nc = 20;
+  using M = Mpc<Np, Nc>;
+  const MpcLimits lim = testcfg::limits(false);
+  auto make = [&](SolverMethod method, int block) {
+    auto mpc = std::make_unique<M>();
+    MpcSettings st;
+    st.method = method;
+    st.block_iterations = block;
+    st.warm_start = false;
+    EXPECT_EQ(mpc->configure(testcfg::model(), testcfg::weights(), lim,
+                             OutputSelection::kTrackOffset, st),
+              MpcStatus::kOk);
+    return mpc;
+  };
+  auto dflt = make(SolverMethod::kPrimalActiveSet, -1);
+  auto off = make(SolverMethod::kPrimalActiveSet, 0);
+  auto one = make(SolverMethod::kPrimalActiveSet, 1);
+  auto qr = make(SolverMethod::kDualActiveSetQR, -1);
+  testref::StateSampler s(77);
+  const int n_states = 600;
+  long changes_dflt = 0, changes_off = 0;
+  int max_dflt = 0;
+  for (int t = 0; t < n_states; ++t) {
+    const double spread = t % 3 == 0 ? 3.0 : (t % 4 == 0 ? 0.05 : 1.0);
+    const MpcInput<Np> in = s.sample<Np>(spread, lim.rudder_limit_rad, true);
+    MpcSolution<Nc> a, b, c, r;
+    ASSERT_EQ(dflt->solve(in, a), SolveStatus::kOptimal) << "state " << t;
+    ASSERT_EQ(off->solve(in, b), SolveStatus::kOptimal) << "state " << t;
+    ASSERT_EQ(one->solve(in, c), SolveStatus::kOptimal) << "state " << t;
+    ASSERT_EQ(qr->solve(in, r), SolveStatus::kOptimal) << "state " << t;
+    for (const MpcSolution<Nc>* p : {&a, &b, &c}) {
+      EXPECT_LE((p->U - r.U).cwiseAbs().maxCoeff(), 1e-9) << "state " << t;
+      EXPECT_TRUE(p->certified) << "state " << t;
+      EXPECT_EQ(p->active_count, r.active_count) << "state " << t;
+    }
+    changes_dflt += a.iterations;
+    changes_off += b.iterations;
+    max_dflt = std::max(max_dflt, a.iterations);
+  }
+  const auto& dd = dflt->diagnostics();
+  EXPECT_LE(dd.block_handoffs, static_cast<std::uint32_t>(n_states / 100));
+  EXPECT_EQ(off->diagnostics().block_handoffs, 0u);  // off: never tried
+  EXPECT_GT(one->diagnostics().block_handoffs, static_cast<std::uint32_t>(n_states / 2));
+  EXPECT_LT(2 * changes_dflt, changes_off);
+  EXPECT_LE(max_dflt, dflt->iteration_cap());
+  std::cout << "[ figures ] 20/20 amplitude only, " << n_states << " states: changes mean "
+            << static_cast<double>(changes_dflt) / n_states << " max " << max_dflt
+            << " with block iterations (" << dd.block_handoffs << " hand-offs), mean "
+            << static_cast<double>(changes_off) / n_states
+            << " without; capped at one: " << one->diagnostics().block_handoffs << " hand-offs\n";
+}
+
+// kAuto with the rate bound takes the dual method where few moves start on a bound. With
+// the SL-20Y's rate limit (2.4 deg a tick) sequential clamping puts most moves on a rate
+// bound and kAuto nearly always takes the primal method (2 of the 1000 mixed bench states
+// at 20/20); with a fast actuator (300 deg/s) and states near the path few moves do. Both
+// sides agree with the QR form.
+TEST(SolverBlock, AutoTakesTheDualWhereFewMovesStartOnABound) {
+  if (kScalarIsFloat) GTEST_SKIP() << "kAuto is the QR form alone in float";
+  constexpr int Np = 20, Nc = 20;
+  MpcLimits lim = testcfg::limits(true);
+  lim.rudder_rate_limit_radps = deg_to_rad(Scalar(300));
+  auto autom = std::make_unique<Mpc<Np, Nc>>();
+  auto qr = std::make_unique<Mpc<Np, Nc>>();
+  MpcSettings qs;
+  qs.method = SolverMethod::kDualActiveSetQR;
+  ASSERT_EQ(autom->configure(testcfg::model(), testcfg::weights(), lim), MpcStatus::kOk);
+  ASSERT_EQ(
+      qr->configure(testcfg::model(), testcfg::weights(), lim, OutputSelection::kTrackOffset, qs),
+      MpcStatus::kOk);
+  testref::StateSampler s(78);
+  const int n_states = 400;
+  for (int t = 0; t < n_states; ++t) {
+    const MpcInput<Np> in = s.sample<Np>(t % 2 == 0 ? 0.05 : 1.0, lim.rudder_limit_rad, true);
+    autom->reset_warm_start();
+    qr->reset_warm_start();
+    MpcSolution<Nc> a, r;
+    ASSERT_EQ(autom->solve(in, a), SolveStatus::kOptimal) << "state " << t;
+    ASSERT_EQ(qr->solve(in, r), SolveStatus::kOptimal) << "state " << t;
+    EXPECT_LE((a.U - r.U).cwiseAbs().maxCoeff(), 1e-9) << "state " << t;
+  }
+  const std::uint32_t primal = autom->diagnostics().primal_solves;
+  EXPECT_GT(primal, 0u);
+  EXPECT_LT(primal, static_cast<std::uint32_t>(n_states));
+  std::cout << "[ figures ] 20/20, rate bound 300 deg/s: kAuto took the primal method on " << primal
+            << " of " << n_states << " states\n";
 }
 
 // Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.

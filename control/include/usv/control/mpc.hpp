@@ -52,10 +52,11 @@ struct MpcLimits {
 };
 
 enum class SolverMethod : std::uint8_t {
-  // Double: the primal chain method when sequential clamping of the unconstrained optimum
-  // (or of the previous plan, warm) puts 60 % or more of the moves on a bound, else the
-  // dual range-space form; a capped solve is handed to the dual QR form, cold, with a fresh
-  // cap. Float: the dual QR form (the range-space pivots lose cond(S) eps_float).
+  // Double: with amplitude bounds only, the primal method (block iterations first); with
+  // the rate bound, the primal chain method when sequential clamping of the unconstrained
+  // optimum (or of the previous plan, warm) puts 60 % or more of the moves on a bound, else
+  // the dual range-space form. A capped solve is handed to the dual QR form, cold, with a
+  // fresh cap. Float: the dual QR form (the range-space pivots lose cond(S) eps_float).
   kAuto,
   // Goldfarb-Idnani dual active set in range-space form: the dual matrix
   // n_i' Hs^-1 n_j of every bound is precomputed per speed, the active part is held as a
@@ -65,7 +66,9 @@ enum class SolverMethod : std::uint8_t {
   // O(Nc^2) per change, more robust to near-dependent bounds; kept as a cross-check.
   kDualActiveSetQR,
   // Primal active set on chains of rate-linked moves: the reduced Hessian has one row per
-  // free chain, so saturated solutions (few free chains) cost O(Nc^2) per change.
+  // free chain, so saturated solutions (few free chains) cost O(Nc^2) per change. With
+  // amplitude bounds only it is preceded by block (primal-dual active-set) iterations,
+  // which correct every wrong bound at once (MpcSettings::block_iterations).
   kPrimalActiveSet,
   kHildreth,  // plain Hildreth coordinate ascent on the dual (the paper's reference, slow)
 };
@@ -76,6 +79,10 @@ struct MpcSettings {
   // kDefaultIterationCap(Nc) (see docs/control.md for why it is never reached in tests).
   int max_iterations = 0;
   int hildreth_max_sweeps = 2000;
+  // Primal method, amplitude bounds only: block iterations before the one-at-a-time
+  // changes take over; < 0 selects the default Nc / 2 + 2, 0 turns them off. Each counts
+  // as one change towards max_iterations.
+  int block_iterations = -1;
   bool warm_start = true;
   Scalar speed_step_mps = Scalar(0.1);  // update_speed() recomputes beyond this change
   Scalar kkt_tol = kScalarIsFloat ? Scalar(2e-4) : Scalar(1e-9);         // certificate
@@ -142,6 +149,7 @@ struct MpcDiagnostics {
   std::uint32_t cap_fallbacks = 0;
   std::uint32_t primal_solves = 0;  // solves by the primal chain method (kAuto's choice or set)
   std::uint32_t rescues = 0;        // kAuto: the chosen method hit the cap, the QR form solved cold
+  std::uint32_t block_handoffs = 0;  // block iterations did not settle; one-at-a-time finished
   std::uint32_t invalid_inputs = 0;
   std::uint32_t not_configured_solves = 0;
   std::uint32_t uncertified = 0;
@@ -347,6 +355,11 @@ class Mpc {
   void primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x, const VecNc* shifted,
                          bool x_clamped) noexcept;
   bool primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept;
+  // Amplitude bounds only: block active-set iterations from the primal start. True: x is
+  // optimal and active_, u_, q_ are set; false: x is feasible on the working set, for
+  // solve_primal_chains to finish.
+  bool primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int& iterations,
+                    int max_iterations) noexcept;
   bool solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept;
   void add_constraint(int j, VecNc& d) noexcept;  // d = J' n_j on entry
   void drop_constraint(int l) noexcept;

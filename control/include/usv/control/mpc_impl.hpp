@@ -18,6 +18,33 @@ inline Scalar dot_n(const Scalar* a, const Scalar* b, int n) noexcept {
   for (; k < n; ++k) s0 += a[k] * b[k];
   return (s0 + s1) + (s2 + s3);
 }
+// Small dense Cholesky for the primal methods: the m x m matrix's lower triangle is stored
+// row-major in L with row stride ld (entry (i, j) at L[i * ld + j], j <= i) and is
+// overwritten by the factor; dinv gets the reciprocal pivots (multiplications replace the
+// divisions, whose latency, not the flops, bounds a factorisation this small). Cost
+// m^3/6 multiply-adds. False if a pivot is not positive (not positive definite).
+inline bool chol_rows(Scalar* L, int ld, int m, Scalar* dinv) noexcept {
+  for (int i = 0; i < m; ++i) {
+    Scalar* li = L + i * ld;
+    for (int j = 0; j < i; ++j) li[j] = (li[j] - dot_n(li, L + j * ld, j)) * dinv[j];
+    const Scalar s = li[i] - dot_n(li, li, i);
+    if (!(s > Scalar(0))) return false;
+    dinv[i] = Scalar(1) / std::sqrt(s);
+  }
+  return true;
+}
+// Solves L L' y = b in place for a factor from chol_rows. Both substitutions read L along
+// rows (the backward one as column updates), so the loads are contiguous. Cost m^2.
+inline void chol_solve_rows(const Scalar* L, int ld, int m, const Scalar* dinv,
+                            Scalar* b) noexcept {
+  for (int i = 0; i < m; ++i) b[i] = (b[i] - dot_n(L + i * ld, b, i)) * dinv[i];
+  for (int i = m - 1; i >= 0; --i) {
+    const Scalar bi = b[i] * dinv[i];
+    b[i] = bi;
+    const Scalar* li = L + i * ld;
+    for (int j = 0; j < i; ++j) b[j] -= li[j] * bi;
+  }
+}
 template <typename Derived>
 inline bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
   for (Eigen::Index i = 0; i < m.size(); ++i)
@@ -388,7 +415,7 @@ bool Mpc<Np, Nc>::solve_dual_active_set(const VecNc& u_unc, VecNc& x, int& itera
   R_.setZero();
   q_ = 0;
   x = u_unc;
-  const int cap = iterations + cap_;  // iterations may already count a PDAS phase
+  const int cap = iterations + cap_;  // kAuto's rescue: a fresh cap after the primal method
   VecNc d, z;
   Scalar r[kNcU] = {};
 
@@ -810,7 +837,9 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
     for (int k = 0; k + 1 < Nc; ++k) shifted(k) = prev_U_(k + 1);
     shifted(Nc - 1) = prev_U_(Nc - 1);
   }
-  if (settings_.method != SolverMethod::kAuto) {
+  if (settings_.method != SolverMethod::kAuto || !rate_on_) {
+    // Amplitude bounds only, the block iterations make the primal method the cheaper one
+    // on every measured set and horizon (docs/control.md).
     primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, false);
     return true;
   }
@@ -821,6 +850,106 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
   if (5 * on_bound < 3 * Nc) return false;
   primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, !warm);
   return true;
+}
+
+// Amplitude bounds only, where every move is its own chain: primal-dual active-set
+// iterations (Hintermueller, Ito and Kunisch 2003; semismooth Newton on the box) from the
+// primal start; "block" because they change many bounds at once. Each solves the QP with the
+// working set as equalities (a Cholesky of Hs on the free moves) and then corrects at once every
+// bound whose status is wrong: a free move beyond its bound enters, a pinned move whose multiplier
+// is negative leaves. On saturated 20/20 states that takes 2-8 iterations where the
+// one-bound-at-a-time primal method needs 15-25 changes (docs/control.md). It is not monotone and
+// can cycle where Hs is not an M-matrix, so it stops after max_iterations; the iterate, clamped
+// into the box, and its working set then start solve_primal_chains, which finishes exactly (and
+// proves it). Each iteration counts as one change. Cost per iteration Nc^2 + m^3/6 + m^2 + Nc m
+// flops, m the free moves. Needs rt_ all zero (no rate bound).
+template <int Np, int Nc>
+bool Mpc<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int& iterations,
+                               int max_iterations) noexcept {
+  const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + h_scale_ * umax_;
+  const Scalar drop_tol = (kScalarIsFloat ? Scalar(1e-5) : Scalar(1e-12)) * scale;
+  int fr[kNcU] = {}, ac[kNcU] = {};
+  Scalar y[kNcU] = {}, dinv[kNcU] = {};
+  Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
+  VecNc g;                // only its pinned entries are used
+  for (int it = 0;; ++it) {
+    int m = 0, a = 0;
+    for (int k = 0; k < Nc; ++k) {
+      if (amp_[k] == 0) {
+        fr[m++] = k;
+      } else {
+        ac[a++] = k;
+        x(k) = amp_[k] > 0 ? amp_hi(k) : amp_lo(k);
+      }
+    }
+    // The QP with the pinned moves fixed, in whichever form is smaller.
+    if (a < m) {
+      // Range space: Hs^-1 restricted to the pins, (Hs^-1)_AA nu = x_A - u_unc_A; then
+      // x = u_unc + (Hs^-1)_:A nu and the gradient on the pins is nu.
+      for (int i = 0; i < a; ++i) {
+        for (int j = 0; j <= i; ++j) L[i * Nc + j] = Hinv_(ac[j], ac[i]);
+        y[i] = x(ac[i]) - u_unc(ac[i]);
+      }
+      if (!detail::chol_rows(L, Nc, a, dinv)) return false;  // cannot happen: Hs^-1 > 0
+      detail::chol_solve_rows(L, Nc, a, dinv, y);
+      for (int i = 0; i < m; ++i) {
+        const int k = fr[i];
+        Scalar v = u_unc(k);
+        for (int j = 0; j < a; ++j) v += Hinv_(k, ac[j]) * y[j];
+        x(k) = v;
+      }
+      for (int i = 0; i < a; ++i) g(ac[i]) = y[i];
+    } else {
+      // Null space: Hs_FF x_F = -(f_F + Hs_FA x_A); then the gradient on the pins.
+      for (int i = 0; i < m; ++i) {
+        const int k = fr[i];
+        for (int j = 0; j <= i; ++j) L[i * Nc + j] = H_(fr[j], k);
+        Scalar r = -f(k);
+        for (int j = 0; j < a; ++j) r -= H_(ac[j], k) * x(ac[j]);
+        y[i] = r;
+      }
+      if (!detail::chol_rows(L, Nc, m, dinv)) return false;  // cannot happen: Hs > 0
+      detail::chol_solve_rows(L, Nc, m, dinv, y);
+      for (int i = 0; i < m; ++i) x(fr[i]) = y[i];
+      for (int i = 0; i < a; ++i) g(ac[i]) = H_.col(ac[i]).dot(x) + f(ac[i]);
+    }
+    // Every wrong status at once, judged at this point.
+    bool changed = false;
+    for (int i = 0; i < m; ++i) {
+      const int k = fr[i];
+      if (x(k) > amp_hi(k)) {
+        amp_[k] = 1;
+        changed = true;
+      } else if (x(k) < amp_lo(k)) {
+        amp_[k] = -1;
+        changed = true;
+      }
+    }
+    for (int i = 0; i < a; ++i) {
+      const int k = ac[i];
+      if ((amp_[k] > 0 ? -g(k) : g(k)) < -drop_tol) {
+        amp_[k] = 0;
+        changed = true;
+      }
+    }
+    if (!changed) {
+      q_ = 0;
+      for (int i = 0; i < a; ++i) {
+        const int k = ac[i];
+        active_[q_] = 2 * k + (amp_[k] > 0 ? 1 : 0);
+        u_[q_++] = std::max(Scalar(0), amp_[k] > 0 ? -g(k) : g(k));
+      }
+      return true;
+    }
+    ++iterations;
+    if (it + 1 >= max_iterations) break;
+  }
+  // Not settled: hand a feasible point on a consistent working set to the one-at-a-time
+  // method. Pinned moves go onto their bounds; a released move keeps its bound value.
+  for (int k = 0; k < Nc; ++k) {
+    if (amp_[k] != 0) x(k) = amp_[k] > 0 ? amp_hi(k) : amp_lo(k);
+  }
+  return false;
 }
 
 // Primal active set on chains of rate-linked moves (docs/control.md). The working set
@@ -834,7 +963,7 @@ template <int Np, int Nc>
 bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept {
   const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + h_scale_ * umax_;
   const Scalar drop_tol = (kScalarIsFloat ? Scalar(1e-5) : Scalar(1e-12)) * scale;
-  const int cap = iterations + cap_;
+  const int cap = cap_;  // shared with primal_block's iterations
   VecNc g;
   g.noalias() = H_ * x;
   g += f;
@@ -891,22 +1020,9 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
           L[i * Nc + j] = sh;  // lower triangle, row i
         }
       }
-      // Cholesky in place (row-major lower triangle), then the two triangular solves.
-      // (The reciprocal pivots replace the divisions of the inner loops: their latency,
-      // not the flops, bounds a small factorisation.)
-      for (int i = 0; i < m; ++i) {
-        for (int j = 0; j < i; ++j)
-          L[i * Nc + j] = (L[i * Nc + j] - detail::dot_n(&L[i * Nc], &L[j * Nc], j)) * dinv[j];
-        const Scalar s = L[i * Nc + i] - detail::dot_n(&L[i * Nc], &L[i * Nc], i);
-        if (!(s > Scalar(0))) return false;  // cannot happen: Hs is positive definite
-        dinv[i] = Scalar(1) / std::sqrt(s);
-      }
-      for (int i = 0; i < m; ++i) dt[i] = (gr[i] - detail::dot_n(&L[i * Nc], dt, i)) * dinv[i];
-      for (int i = m - 1; i >= 0; --i) {
-        Scalar s = dt[i];
-        for (int j = i + 1; j < m; ++j) s -= L[j * Nc + i] * dt[j];
-        dt[i] = s * dinv[i];
-      }
+      if (!detail::chol_rows(L, Nc, m, dinv)) return false;  // cannot happen: Hs > 0
+      for (int i = 0; i < m; ++i) dt[i] = gr[i];
+      detail::chol_solve_rows(L, Nc, m, dinv, dt);
       // Ratio test over the bounds the step can reach: amplitude bounds of moving moves,
       // rate bounds across chain boundaries.
       Scalar alpha = Scalar(1);
@@ -1131,7 +1247,13 @@ SolveStatus Mpc<Np, Nc>::solve(const MpcInput<Np>& in, MpcSolution<Nc>& out) noe
               (settings_.method == SolverMethod::kAuto && !kScalarIsFloat)) &&
              primal_pick(f, u_unc, x)) {
     ++diag_.primal_solves;
-    ok = solve_primal_chains(f, x, iters);
+    const int block =
+        std::min(settings_.block_iterations < 0 ? Nc / 2 + 2 : settings_.block_iterations, cap_);
+    ok = !rate_on_ && block > 0 && primal_block(f, u_unc, x, iters, block);
+    if (!ok) {
+      if (!rate_on_ && block > 0) ++diag_.block_handoffs;
+      ok = solve_primal_chains(f, x, iters);
+    }
     if (!ok && settings_.method == SolverMethod::kAuto) {
       // Never seen in the tests; degenerate ties could make the primal method cycle. The
       // dual QR form, whose steps stay orthogonal to its active set, solves cold with a
