@@ -19,6 +19,10 @@ option(USV_SCALAR_FLOAT "Build control/ with float instead of double" OFF)
 option(USV_ONLY_CONTROL "Configure only control/ and its tests (float and bare-metal checks)" OFF)
 option(USV_WERROR "Treat warnings as errors" ON)
 option(USV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Off in presets whose ctest filter drops label vcan anyway (host-asan): skips building
+# binaries only the vcan tests run, and the by-hand tools under tests/ (no test runs them).
+option(USV_BUILD_VCAN_TESTS "Build and register the real-vcan tests (label vcan)" ON)
+option(USV_BUILD_DEV_TOOLS "Build the by-hand tools under tests/ (closed-loop sweep, bit-rate probe)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Warnings)

@@ -3,7 +3,9 @@
 # Installs missing Debian packages, then for each build it configures, builds and runs:
 #   host-release  every test, including the real-vcan ones (label vcan, through
 #                 scripts/vcan-run: native vcan or a QEMU guest) and the bench smoke runs
-#   host-asan     unit and closed-loop tests under AddressSanitizer + UBSan
+#   host-asan     unit and closed-loop tests under AddressSanitizer + UBSan, built -O1 -g1
+#                 (the level the ASan manual suggests; reports keep function and line),
+#                 without the binaries only vcan tests or nobody (by-hand tools) run
 #   host-float    control/ tests with float as the scalar type
 #   aarch64       the SL-20Y cross build; its unit tests under qemu-aarch64-static
 #   cortex-m4     control/ compiled for a bare-metal Cortex-M4F (size reported)

@@ -16,7 +16,8 @@ endif()
 
 if(TARGET usv_firmware)
   add_subdirectory(autopilot)
-  if(TARGET usv-autopilot AND TARGET usv_hal_socketcan AND NOT CMAKE_CROSSCOMPILING)
+  if(TARGET usv-autopilot AND TARGET usv_hal_socketcan AND NOT CMAKE_CROSSCOMPILING
+     AND USV_BUILD_VCAN_TESTS)
     add_subdirectory(vcan)
   endif()
   if(USV_BUILD_BENCH AND TARGET benchmark::benchmark AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")

@@ -14,7 +14,7 @@ gtest_discover_tests(usv_hal_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT
 
 # The real-vcan suite needs a kernel with vcan (natively or in the QEMU guest that
 # scripts/vcan-run boots); the cross build cannot run x86 QEMU guests of its binaries.
-if(NOT CMAKE_CROSSCOMPILING)
+if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS)
   add_executable(usv_hal_vcan_tests socketcan_contract_test.cpp socketcan_test.cpp
     can_bitrate_vcan_test.cpp)
   target_link_libraries(usv_hal_vcan_tests PRIVATE
@@ -26,8 +26,10 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # What the kernel reports for an interface's bit rate (by hand, or on a real controller).
-add_executable(usv-can-bitrate-probe can_bitrate_probe.cpp)
-target_link_libraries(usv-can-bitrate-probe PRIVATE usv_hal_socketcan usv_warnings)
+if(USV_BUILD_DEV_TOOLS)
+  add_executable(usv-can-bitrate-probe can_bitrate_probe.cpp)
+  target_link_libraries(usv-can-bitrate-probe PRIVATE usv_hal_socketcan usv_warnings)
+endif()
 
 # The start-up bit-rate check of the real usv-autopilot (can.bitrate against the kernel's
 # bit timing): on this kernel (label unit: a non-CAN and a missing interface) and on a
@@ -39,6 +41,7 @@ if(TARGET usv-autopilot AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME hal.bitrate.startup
            COMMAND ${USV_BITRATE_TEST} host $<TARGET_FILE:usv-autopilot> ${USV_BITRATE_FILES})
   set_tests_properties(hal.bitrate.startup PROPERTIES LABELS unit TIMEOUT 60)
+  if(USV_BUILD_VCAN_TESTS)
   add_test(NAME hal.bitrate.startup.vcan
            COMMAND ${USV_VCAN_RUN} -- ${USV_BITRATE_TEST} vcan $<TARGET_FILE:usv-autopilot>
                    ${USV_BITRATE_FILES})
@@ -52,4 +55,5 @@ if(TARGET usv-autopilot AND NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(hal.bitrate.startup.realcan PROPERTIES
     LABELS vcan TIMEOUT 600 SKIP_RETURN_CODE 77
     ENVIRONMENT "USV_VCAN_TIMEOUT_S=540;USV_VCAN_CAN_BOARD=kvaser_pci")
+  endif()  # USV_BUILD_VCAN_TESTS
 endif()

@@ -58,7 +58,8 @@ set_tests_properties(sim_cli.bad_scenario PROPERTIES LABELS unit TIMEOUT 60)
 
 # Host-in-the-loop: usv-autopilot and usv-sim as two processes over a real vcan, the
 # three paper scenarios; trajectory must equal the loopback run's.
-if(NOT CMAKE_CROSSCOMPILING AND TARGET usv-autopilot AND EXISTS "${USV_VCAN_RUN}")
+if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
+   AND EXISTS "${USV_VCAN_RUN}")
   foreach(name paper-1-target-point paper-2-single-obstacle paper-3-two-obstacles)
     set(out "${USV_SIM_TEST_OUT}/hil")
     file(MAKE_DIRECTORY "${out}")  # --rw needs it to exist before the guest boots

@@ -39,7 +39,7 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp"
 endif()
 
 # The metrics sweep behind the default horizons (run by hand; not a test).
-if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp")
+if(USV_BUILD_DEV_TOOLS AND EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp")
   add_executable(usv_closed_loop_sweep closed_loop_sweep.cpp)
   target_link_libraries(usv_closed_loop_sweep PRIVATE usv_control usv_warnings)
 endif()
