@@ -108,8 +108,9 @@ void BM_Solve(benchmark::State& state) {
 }
 
 // Worst case per state without the machine's preemption: each of the 1000 states is solved
-// cold 15 times and its fastest time kept (a state's own cost); the counters give the
-// median and the maximum of these over the set, and which state is the worst.
+// cold once per round for 15 rounds and its fastest time kept (a state's own cost); the
+// counters give the median and the maximum of these over the set, and which state is the
+// worst.
 template <int Np, int Nc>
 void BM_WorstState(benchmark::State& state) {
   const int set = static_cast<int>(state.range(0));
@@ -122,8 +123,11 @@ void BM_WorstState(benchmark::State& state) {
   std::vector<double> best(fx.inputs.size(), 1e30);
   MpcSolution<Nc> sol;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < fx.inputs.size(); ++i) {
-      for (int r = 0; r < 15; ++r) {
+    // Round robin: each round solves every state once, so a state's branches meet a
+    // predictor trained on the others, as on the boat (15 solves of one state in a row
+    // measured up to 45 % less, on the slowest rate-limited states).
+    for (int r = 0; r < 15; ++r) {
+      for (std::size_t i = 0; i < fx.inputs.size(); ++i) {
         fx.mpc->reset_warm_start();
         const auto t0 = std::chrono::steady_clock::now();
         const SolveStatus st = fx.mpc->solve(fx.inputs[i], sol);
