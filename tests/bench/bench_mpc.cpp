@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "bench_sets.hpp"
 #include "mpc_reference.hpp"
 #include "mpc_test_config.hpp"
 #include "usv/control/horizons.hpp"
@@ -24,7 +25,7 @@
 namespace {
 using namespace usv::control;
 
-enum Set { kSaturated = 0, kMix = 1, kClosedLoop = 2 };
+using namespace usv::control::benchsets;
 
 template <int Np, int Nc>
 struct Fixture {
@@ -35,15 +36,12 @@ struct Fixture {
     st.method = method;
     (void)mpc->configure(testcfg::model(), testcfg::weights(), testcfg::limits(rate),
                          OutputSelection::kTrackOffset, st);
-    testref::StateSampler s(1000 + static_cast<unsigned>(set));
     const double umax = static_cast<double>(testcfg::limits(rate).rudder_limit_rad);
     if (set == kClosedLoop) {
       inputs = testcfg::closed_loop_inputs(*mpc, 1000);
       mpc->reset_warm_start();
     } else {
-      for (int i = 0; i < 1000; ++i)
-        inputs.push_back(
-            s.template sample<Np>(set == kSaturated ? 3.0 : (i % 4 == 0 ? 0.05 : 1.0), umax, true));
+      inputs = benchsets::random_set<Np>(set, umax);
     }
   }
 };

@@ -18,12 +18,11 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "mpc_reference.hpp"
+#include "bench_sets.hpp"
 #include "mpc_test_config.hpp"
 
 namespace {
@@ -46,12 +45,8 @@ int run(int set, bool rate, SolverMethod method, int only) {
     std::fprintf(stderr, "solve_states: configure failed\n");
     return 1;
   }
-  testref::StateSampler sampler(1000 + static_cast<unsigned>(set));
-  const double umax = static_cast<double>(testcfg::limits(rate).rudder_limit_rad);
-  std::vector<MpcInput<Np>> inputs;
-  for (int i = 0; i < 1000; ++i)
-    inputs.push_back(
-        sampler.template sample<Np>(set == 0 ? 3.0 : (i % 4 == 0 ? 0.05 : 1.0), umax, true));
+  const std::vector<MpcInput<Np>> inputs =
+      benchsets::random_set<Np>(set, static_cast<double>(testcfg::limits(rate).rudder_limit_rad));
   MpcSolution<Nc> sol;
   int uncertified = 0;
   for (int i = 0; i < 1000; ++i) {

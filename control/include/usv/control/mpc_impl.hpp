@@ -854,15 +854,17 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
 
 // Amplitude bounds only, where every move is its own chain: primal-dual active-set
 // iterations (Hintermueller, Ito and Kunisch 2003; semismooth Newton on the box) from the
-// primal start; "block" because they change many bounds at once. Each solves the QP with the
-// working set as equalities (a Cholesky of Hs on the free moves) and then corrects at once every
-// bound whose status is wrong: a free move beyond its bound enters, a pinned move whose multiplier
-// is negative leaves. On saturated 20/20 states that takes 2-8 iterations where the
-// one-bound-at-a-time primal method needs 15-25 changes (docs/control.md). It is not monotone and
-// can cycle where Hs is not an M-matrix, so it stops after max_iterations; the iterate, clamped
-// into the box, and its working set then start solve_primal_chains, which finishes exactly (and
-// proves it). Each iteration counts as one change. Cost per iteration Nc^2 + m^3/6 + m^2 + Nc m
-// flops, m the free moves. Needs rt_ all zero (no rate bound).
+// primal start; "block" because they change many bounds at once. Each solves the QP with
+// the working set as equalities, in whichever form is smaller (Hs on the free moves, or
+// the precomputed Hs^-1 on the pinned ones), and then corrects at once every bound whose
+// status is wrong: a free move beyond its bound enters, a pinned move whose multiplier is
+// negative leaves. On the 20/20 bench states that takes 2-9 iterations where the
+// one-bound-at-a-time primal method needs 15-25 changes (docs/control.md). It is not
+// monotone and can cycle where Hs is not an M-matrix, so it stops after max_iterations;
+// the pinned moves then go onto their bounds, which leaves a feasible point on a
+// consistent working set for solve_primal_chains to finish exactly (and prove). Each
+// iteration counts as one change. Cost per iteration min(m, Nc-m)^3/6 + Nc m flops, m the
+// free moves. Needs rt_ all zero (no rate bound).
 template <int Np, int Nc>
 bool Mpc<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int& iterations,
                                int max_iterations) noexcept {
@@ -945,7 +947,8 @@ bool Mpc<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int
     if (it + 1 >= max_iterations) break;
   }
   // Not settled: hand a feasible point on a consistent working set to the one-at-a-time
-  // method. Pinned moves go onto their bounds; a released move keeps its bound value.
+  // method. Pinned moves (those just pinned included) go onto their bounds; a released
+  // move keeps its bound value; the other free moves were inside the box.
   for (int k = 0; k < Nc; ++k) {
     if (amp_[k] != 0) x(k) = amp_[k] > 0 ? amp_hi(k) : amp_lo(k);
   }
