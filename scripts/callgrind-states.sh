@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Instruction counts per state (valgrind --tool=callgrind): each of the 1000 states of a
-# bench_mpc set solved cold, one callgrind dump per solve, summarised as median / p99 /
-# max, plus the slowest states (index, instructions, active-set changes, method).
+# bench_mpc set solved cold (the closed-loop sequence: tick by tick, warm-started), one
+# callgrind dump per solve, summarised as median / p99 / max, plus the slowest states
+# (index, instructions, active-set changes, method).
 # Usage: scripts/callgrind-states.sh [build_dir] [PAIR] [METHOD]
 #   defaults: build/host-release, 20/20, auto; sets: mix with rate bound, mix amplitude
-#   only, saturated amplitude only (bench_mpc's sets 1/1, 1/0, 0/0).
+#   only, saturated amplitude only, closed-loop sequence with rate bound (bench_mpc's sets
+#   1/1, 1/0, 0/0, 2/1).
 # Takes about a minute per set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,7 +18,8 @@ EXE=$(find "$BUILD" -name solve_states -type f -perm -u+x | head -1)
 [[ -x ${EXE:-} ]] || { echo "callgrind-states: solve_states not found under $BUILD (build the solve_states target)"; exit 1; }
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
-for sr in "1 1 mix, rate bound" "1 0 mix, amplitude only" "0 0 saturated, amplitude only"; do
+for sr in "1 1 mix, rate bound" "1 0 mix, amplitude only" "0 0 saturated, amplitude only" \
+  "2 1 closed-loop sequence (warm), rate bound"; do
   read -r set rate label <<<"$sr"
   D=$OUT/$set$rate
   mkdir -p "$D"

@@ -21,4 +21,9 @@ if(USV_HAVE_CALLGRIND_H)
   # and every state is certified (exit status 3 otherwise).
   add_test(NAME solve_states_smoke COMMAND solve_states 1 1 auto 20/20)
   set_tests_properties(solve_states_smoke PROPERTIES LABELS "bench" TIMEOUT 120)
+  # The closed-loop sequence (warm-started replay), and one tick of it alone.
+  add_test(NAME solve_states_sequence_smoke COMMAND solve_states 2 1 auto 60/10)
+  add_test(NAME solve_states_sequence_one_tick COMMAND solve_states 2 1 auto 20/20 742)
+  set_tests_properties(solve_states_sequence_smoke solve_states_sequence_one_tick
+                       PROPERTIES LABELS "bench" TIMEOUT 120)
 endif()

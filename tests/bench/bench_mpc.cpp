@@ -108,7 +108,9 @@ void BM_Solve(benchmark::State& state) {
 // Worst case per state without the machine's preemption: each of the 1000 states is solved
 // cold once per round for 15 rounds and its fastest time kept (a state's own cost); the
 // counters give the median and the maximum of these over the set, and which state is the
-// worst.
+// worst. On the closed-loop set a round replays the whole sequence in order, warm-started
+// as on the boat (the warm start is forgotten only at the start of a round), so the figure
+// is the slowest tick of the run.
 template <int Np, int Nc>
 void BM_WorstState(benchmark::State& state) {
   const int set = static_cast<int>(state.range(0));
@@ -124,9 +126,11 @@ void BM_WorstState(benchmark::State& state) {
     // Round robin: each round solves every state once, so a state's branches meet a
     // predictor trained on the others, as on the boat (15 solves of one state in a row
     // measured up to 45 % less, on the slowest rate-limited states).
+    const bool cold = set != kClosedLoop;
     for (int r = 0; r < 15; ++r) {
+      fx.mpc->reset_warm_start();
       for (std::size_t i = 0; i < fx.inputs.size(); ++i) {
-        fx.mpc->reset_warm_start();
+        if (cold) fx.mpc->reset_warm_start();
         const auto t0 = std::chrono::steady_clock::now();
         const SolveStatus st = fx.mpc->solve(fx.inputs[i], sol);
         const auto t1 = std::chrono::steady_clock::now();
@@ -173,14 +177,17 @@ BENCHMARK_TEMPLATE(BM_Solve, 10, 10)->Apply(solve_args);
 BENCHMARK_TEMPLATE(BM_Solve, 20, 20)->Apply(solve_args);
 BENCHMARK_TEMPLATE(BM_Solve, 60, 10)->Apply(solve_args);
 BENCHMARK_TEMPLATE(BM_Solve, 80, 10)->Apply(solve_args);
-// Per-state worst case (kAuto, then the dual range-space form): the mixed random sets.
+// Per-state worst case (kAuto, then the dual range-space form): the mixed random sets and
+// the closed-loop sequence.
 BENCHMARK_TEMPLATE(BM_WorstState, 10, 10)
     ->ArgNames({"set", "rate", "method"})
     ->Args({kMix, 1, 3})
+    ->Args({kClosedLoop, 1, 3})
     ->Iterations(1);
 BENCHMARK_TEMPLATE(BM_WorstState, 20, 20)
     ->ArgNames({"set", "rate", "method"})
     ->Args({kMix, 1, 3})
+    ->Args({kClosedLoop, 1, 3})
     ->Args({kMix, 0, 3})
     ->Args({kSaturated, 0, 3})
     ->Args({kMix, 1, 0})
@@ -188,12 +195,14 @@ BENCHMARK_TEMPLATE(BM_WorstState, 20, 20)
 BENCHMARK_TEMPLATE(BM_WorstState, 60, 10)
     ->ArgNames({"set", "rate", "method"})
     ->Args({kMix, 1, 3})
+    ->Args({kClosedLoop, 1, 3})
     ->Args({kSaturated, 1, 3})
     ->Args({kMix, 1, 0})
     ->Iterations(1);
 BENCHMARK_TEMPLATE(BM_WorstState, 80, 10)
     ->ArgNames({"set", "rate", "method"})
     ->Args({kMix, 1, 3})
+    ->Args({kClosedLoop, 1, 3})
     ->Iterations(1);
 // The paper's method, for comparison (capped at the default 2000 sweeps: reported, not hidden).
 BENCHMARK_TEMPLATE(BM_Solve, 20, 20)

@@ -80,10 +80,7 @@ struct Observed {
 class Peer {
  public:
   Peer(const fw::BoardConfig& b, const fw::MissionConfig& m)
-      : ap_addr(b.preferred_address),
-        ap_name(fw::pack_iso_name(b.iso_name)),
-        board_(b),
-        mission_(m) {
+      : ap_addr(b.preferred_address), ap_name(fw::pack_iso_name(b.iso_name)), board_(b) {
     cfg_.manufacturer_code = b.proprietary_manufacturer_code;
     (void)control::make_datum(control::deg_to_rad(m.datum_lat_deg),
                               control::deg_to_rad(m.datum_lon_deg), 0.0, datum_);
@@ -313,7 +310,6 @@ class Peer {
 
  private:
   const fw::BoardConfig& board_;
-  const fw::MissionConfig& mission_;
   hal::SocketCanBus bus_;
   hal::PosixMonotonicClock clock_;
   control::GeodeticDatum datum_{};
