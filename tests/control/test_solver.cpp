@@ -309,6 +309,10 @@ TEST(SolverBlock, BlockIterationsAgreeWithTheDualAndHandOffWhenCapped) {
   EXPECT_GT(one->diagnostics().block_handoffs, static_cast<std::uint32_t>(n_states / 2));
   EXPECT_LT(2 * changes_dflt, changes_off);
   EXPECT_LE(max_dflt, dflt->iteration_cap());
+  // The start point: from the cheapest of the saturated shapes the one-at-a-time method
+  // alone needs 3.8 changes a state here. A shape costed wrongly (the O(Nc) shortcut of the
+  // two one-switch shapes with its sign flipped, a mutation this caught) gives 7.3.
+  EXPECT_LT(changes_off, 5L * n_states);
   std::cout << "[ figures ] 20/20 amplitude only, " << n_states << " states: changes mean "
             << static_cast<double>(changes_dflt) / n_states << " max " << max_dflt
             << " with block iterations (" << dd.block_handoffs << " hand-offs), mean "

@@ -773,7 +773,8 @@ void Mpc<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
 // most near the end of the horizon. Candidates, each made feasible by sequential clamping,
 // the cheapest by the QP cost wins: the clamped optimum, the first move's side held
 // throughout, that side until the last sign change of the unconstrained optimum, and (warm
-// start) the previous plan shifted one move ahead. Cost 4 (Nc^2 + Nc).
+// start) the previous plan shifted one move ahead. Cost 4 (Nc^2 + Nc); with amplitude bounds
+// only, two of the four costs take O(Nc).
 template <int Np, int Nc>
 void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
                                     const VecNc* shifted, bool x_clamped) noexcept {
@@ -810,7 +811,17 @@ void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x
       rt_best[k] = rt_[k];
     }
     primal_start(t, cand);
-    const Scalar c = cost_of(cand);
+    Scalar c;
+    if (!rate_on_ && variant < 2) {
+      // Amplitude bounds only: the clamped shape is +-umax on each side of one switch, so
+      // Hs cand is a combination of two column prefix sums of Hs (no product).
+      const int k1 = variant == 0 ? Nc : last_change;
+      const Scalar su = s0 > Scalar(0) ? umax_ : -umax_;
+      VecNc hv = su * (Scalar(2) * Hcum_.col(k1) - Hcum_.col(Nc));
+      c = Scalar(0.5) * cand.dot(hv) + f.dot(cand);
+    } else {
+      c = cost_of(cand);
+    }
     if (c < best) {
       best = c;
       x = cand;
@@ -863,7 +874,7 @@ bool Mpc<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noex
 // monotone and can cycle where Hs is not an M-matrix, so it stops after max_iterations;
 // the pinned moves then go onto their bounds, which leaves a feasible point on a
 // consistent working set for solve_primal_chains to finish exactly (and prove). Each
-// iteration counts as one change. Cost per iteration min(m, Nc-m)^3/6 + Nc m flops, m the
+// iteration counts as one change. Cost per iteration min(m, Nc-m)^3/6 + Nc^2 flops, m the
 // free moves. Needs rt_ all zero (no rate bound).
 template <int Np, int Nc>
 bool Mpc<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int& iterations,
@@ -894,26 +905,29 @@ bool Mpc<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int
       }
       if (!detail::chol_rows(L, Nc, a, dinv)) return false;  // cannot happen: Hs^-1 > 0
       detail::chol_solve_rows(L, Nc, a, dinv, y);
-      for (int i = 0; i < m; ++i) {
-        const int k = fr[i];
-        Scalar v = u_unc(k);
-        for (int j = 0; j < a; ++j) v += Hinv_(k, ac[j]) * y[j];
-        x(k) = v;
-      }
+      // Whole-column updates: contiguous and vectorised, cheaper at these sizes than
+      // gathering the free rows of Hs^-1 (the same for Hs below).
+      VecNc xs = u_unc;
+      for (int j = 0; j < a; ++j) xs.noalias() += y[j] * Hinv_.col(ac[j]);
+      for (int i = 0; i < m; ++i) x(fr[i]) = xs(fr[i]);
       for (int i = 0; i < a; ++i) g(ac[i]) = y[i];
     } else {
-      // Null space: Hs_FF x_F = -(f_F + Hs_FA x_A); then the gradient on the pins.
+      // Null space: Hs_FF x_F = -(f_F + Hs_FA x_A); then the gradient on the pins, from
+      // hA = f + Hs x built up column by column.
+      VecNc hA = f;
+      for (int j = 0; j < a; ++j) hA.noalias() += x(ac[j]) * H_.col(ac[j]);
       for (int i = 0; i < m; ++i) {
         const int k = fr[i];
         for (int j = 0; j <= i; ++j) L[i * Nc + j] = H_(fr[j], k);
-        Scalar r = -f(k);
-        for (int j = 0; j < a; ++j) r -= H_(ac[j], k) * x(ac[j]);
-        y[i] = r;
+        y[i] = -hA(k);
       }
       if (!detail::chol_rows(L, Nc, m, dinv)) return false;  // cannot happen: Hs > 0
       detail::chol_solve_rows(L, Nc, m, dinv, y);
-      for (int i = 0; i < m; ++i) x(fr[i]) = y[i];
-      for (int i = 0; i < a; ++i) g(ac[i]) = H_.col(ac[i]).dot(x) + f(ac[i]);
+      for (int i = 0; i < m; ++i) {
+        x(fr[i]) = y[i];
+        hA.noalias() += y[i] * H_.col(fr[i]);
+      }
+      for (int i = 0; i < a; ++i) g(ac[i]) = hA(ac[i]);
     }
     // Every wrong status at once, judged at this point.
     bool changed = false;
