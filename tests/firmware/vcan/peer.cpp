@@ -77,6 +77,13 @@ struct Observed {
   }
 };
 
+// USV_VCAN_STRICT=1: a real board or a KVM guest, where the emulator's timing allowances
+// (gap bound, one overrun in the flood) do not apply.
+bool strict_timing() {
+  const char* strict = std::getenv("USV_VCAN_STRICT");
+  return strict != nullptr && strict[0] == '1';
+}
+
 class Peer {
  public:
   Peer(const fw::BoardConfig& b, const fw::MissionConfig& m)
@@ -287,8 +294,7 @@ class Peer {
     // A skipped tick is a gap of 2 periods (160 ms). A TCG guest on a loaded host can
     // delay one wake-up by most of a period, so by default the bound is 3 periods (no two
     // ticks lost in a row) plus the count check above; USV_VCAN_STRICT=1 asks for 160 ms.
-    const char* strict = std::getenv("USV_VCAN_STRICT");
-    const std::uint64_t bound = strict != nullptr && strict[0] == '1' ? 160000 : 240000;
+    const std::uint64_t bound = strict_timing() ? 160000 : 240000;
     CHECK(max_gap < bound, "%s: gap of %.1f ms between commands (skipped ticks)", phase,
           static_cast<double>(max_gap) * 1e-3);
     CHECK(within, "%s: a rudder order beyond the limit", phase);
@@ -454,8 +460,7 @@ int main(int argc, char** argv) {
   // 85.7 ms while the host compiled on both cores), so it is allowed, and reported, unless
   // USV_VCAN_STRICT=1 (a real board or a KVM guest), where none is.
   {
-    const char* strict = std::getenv("USV_VCAN_STRICT");
-    const unsigned allowed = strict != nullptr && strict[0] == '1' ? 0U : 1U;
+    const unsigned allowed = strict_timing() ? 0U : 1U;
     const unsigned during = peer.obs.last_status.overrun_count - overruns_before_flood;
     if (during > 0)
       std::fprintf(stderr, "peer: flood: %u overrun(s) during the flood (allowed %u)\n", during,

@@ -217,7 +217,7 @@ class Mpc {
 
   // Solves the constrained QP. Cost: O(Nc (Np + Nc)) for the linear term, O(Nc^2) for the
   // start point, then per active-set change O(Nc^2 + m^3/6) (primal, m free chains; a
-  // block iteration, amplitude bounds only, O(Nc m + min(m, Nc-m)^3/6)) or
+  // block iteration, amplitude bounds only, O(Nc^2 + min(m, Nc-m)^3/6)) or
   // O(q^2 + Nc q) (dual range-space form, q active bounds); at most max_iterations changes
   // in the chosen method and as many again in the QR rescue (kAuto). Never allocates.
   // Failure modes: see SolveStatus; u0_rad is always finite and within both bounds. Not
