@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <random>
 
 #include "mpc_reference.hpp"
 #include "mpc_test_config.hpp"
@@ -357,6 +359,55 @@ TEST(SolverBlock, AutoTakesTheDualWhereFewMovesStartOnABound) {
 }
 
 // Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.
+// The primal methods' small factor-and-solve (detail::chol_and_solve) at every size it is
+// called with, unrolled kernels and loop kernels alike, against a long double LLT of the
+// same matrix; and a matrix that is not positive definite refused at every size.
+template <int Ld>
+void check_small_factors() {
+  constexpr auto kLdU = static_cast<std::size_t>(Ld);
+  std::mt19937 rng(7u + static_cast<unsigned>(Ld));
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int m = 1; m <= Ld; ++m) {
+    for (int trial = 0; trial < 20; ++trial) {
+      MatL a(m, m);
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) a(i, j) = static_cast<LD>(uni(rng));
+      MatL spd = a * a.transpose();
+      // Condition numbers up to ~1e4, like the reduced Hessians (trial-dependent shift).
+      spd += MatL::Identity(m, m) * static_cast<LD>(std::pow(10.0, -(trial % 5)));
+      VecL rhs(m);
+      for (int i = 0; i < m; ++i) rhs(i) = static_cast<LD>(uni(rng));
+      Scalar L[kLdU * kLdU], dinv[kLdU], b[kLdU];
+      for (int i = 0; i < Ld * Ld; ++i) L[i] = Scalar(1e30);  // unused entries: never read
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j <= i; ++j) L[i * Ld + j] = static_cast<Scalar>(spd(i, j));
+        b[i] = static_cast<Scalar>(rhs(i));
+      }
+      ASSERT_TRUE(detail::chol_and_solve<Ld>(L, m, dinv, b)) << "m " << m;
+      const VecL ref = spd.llt().solve(rhs);
+      const LD cond_scale = static_cast<LD>(std::pow(10.0, trial % 5));
+      for (int i = 0; i < m; ++i)
+        EXPECT_NEAR(static_cast<double>(b[i]), static_cast<double>(ref(i)),
+                    testref::tol(1e-12, 1e-4) * static_cast<double>(cond_scale) *
+                        (1.0 + static_cast<double>(ref.cwiseAbs().maxCoeff())))
+            << "Ld " << Ld << " m " << m << " trial " << trial << " entry " << i;
+    }
+    // Not positive definite: a negative last pivot.
+    Scalar L[kLdU * kLdU], dinv[kLdU], b[kLdU];
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < i; ++j) L[i * Ld + j] = Scalar(0);
+      L[i * Ld + i] = i + 1 == m ? Scalar(-1) : Scalar(2);
+      b[i] = Scalar(1);
+    }
+    EXPECT_FALSE(detail::chol_and_solve<Ld>(L, m, dinv, b)) << "Ld " << Ld << " m " << m;
+  }
+}
+
+TEST(SolverKernels, SmallFactorsAgreeWithLongDoubleAtEverySize) {
+  check_small_factors<10>();
+  check_small_factors<20>();
+}
+
 TEST(SolverExhaustive, MatchesEnumerationForSmallNc) {
   constexpr int Np = 16, Nc = 4;
   auto mpc = std::make_unique<Mpc<Np, Nc>>();

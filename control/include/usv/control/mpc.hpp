@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 #include "usv/control/model.hpp"
 #include "usv/control/scalar.hpp"

@@ -45,6 +45,76 @@ inline void chol_solve_rows(const Scalar* L, int ld, int m, const Scalar* dinv,
     for (int j = 0; j < i; ++j) b[j] -= li[j] * bi;
   }
 }
+// chol_rows then chol_solve_rows for a size N known at compile time, fully unrolled:
+// same operations, same order. At the primal methods' sizes (the block iterations' at
+// most Nc/2, the chain method's one row per free chain, mostly under 6) the loop control
+// of the general kernels costs more than the multiply-adds (docs/control.md, "Small
+// factors"). Cost N^3/6 + N^2 multiply-adds; false if a pivot is not positive.
+template <int N, int Ld>
+inline bool chol_solve_fixed(Scalar* L, Scalar* dinv, Scalar* b) noexcept {
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {
+    Scalar* li = L + i * Ld;
+#pragma GCC unroll 16
+    for (int j = 0; j < i; ++j) {
+      const Scalar* lj = L + j * Ld;
+      Scalar s = li[j];
+#pragma GCC unroll 16
+      for (int c = 0; c < j; ++c) s -= li[c] * lj[c];
+      li[j] = s * dinv[j];
+    }
+    Scalar s = li[i];
+#pragma GCC unroll 16
+    for (int c = 0; c < i; ++c) s -= li[c] * li[c];
+    if (!(s > Scalar(0))) return false;
+    dinv[i] = Scalar(1) / std::sqrt(s);
+  }
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {
+    const Scalar* li = L + i * Ld;
+    Scalar s = b[i];
+#pragma GCC unroll 16
+    for (int c = 0; c < i; ++c) s -= li[c] * b[c];
+    b[i] = s * dinv[i];
+  }
+#pragma GCC unroll 16
+  for (int i = N - 1; i >= 0; --i) {
+    const Scalar bi = b[i] * dinv[i];
+    b[i] = bi;
+    const Scalar* li = L + i * Ld;
+#pragma GCC unroll 16
+    for (int j = 0; j < i; ++j) b[j] -= li[j] * bi;
+  }
+  return true;
+}
+template <int Ld, std::size_t... I>
+inline bool chol_solve_table(int m, Scalar* L, Scalar* dinv, Scalar* b,
+                             std::index_sequence<I...> /*sizes*/) noexcept {
+  using Fn = bool (*)(Scalar*, Scalar*, Scalar*) noexcept;
+  static constexpr Fn kTable[] = {&chol_solve_fixed<static_cast<int>(I) + 1, Ld>...};
+  return kTable[m - 1](L, dinv, b);
+}
+// Largest size with an unrolled kernel: covers the block iterations at Nc = 20 (at most
+// 10) and nearly every chain system. The kernels take code: 22.6 kB for the sizes of row
+// stride 10, 40.5 kB for those of 20 (x86-64, -O3), of which one solve touches a few.
+// Float builds, whose kAuto does not use the primal methods, keep the loops only.
+constexpr int kUnrolledMax = kScalarIsFloat ? 0 : 12;
+// Factors the m x m matrix in L (lower triangle, row stride Ld, as chol_rows) and solves
+// L L' y = b in place: the unrolled kernel for m <= kUnrolledMax, else chol_rows and
+// chol_solve_rows. Cost m^3/6 + m^2 multiply-adds; false if not positive definite.
+template <int Ld>
+inline bool chol_and_solve(Scalar* L, int m, Scalar* dinv, Scalar* b) noexcept {
+  constexpr int kTop = kUnrolledMax < Ld ? kUnrolledMax : Ld;
+  if (m <= 0) return true;
+  if constexpr (kTop > 0) {
+    if (m <= kTop)
+      return chol_solve_table<Ld>(m, L, dinv, b,
+                                  std::make_index_sequence<static_cast<std::size_t>(kTop)>{});
+  }
+  if (!chol_rows(L, Ld, m, dinv)) return false;
+  chol_solve_rows(L, Ld, m, dinv, b);
+  return true;
+}
 template <typename Derived>
 inline bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
   for (Eigen::Index i = 0; i < m.size(); ++i)
@@ -903,8 +973,7 @@ bool Mpc<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int
         for (int j = 0; j <= i; ++j) L[i * Nc + j] = Hinv_(ac[j], ac[i]);
         y[i] = x(ac[i]) - u_unc(ac[i]);
       }
-      if (!detail::chol_rows(L, Nc, a, dinv)) return false;  // cannot happen: Hs^-1 > 0
-      detail::chol_solve_rows(L, Nc, a, dinv, y);
+      if (!detail::chol_and_solve<Nc>(L, a, dinv, y)) return false;  // cannot: Hs^-1 > 0
       // Whole-column updates: contiguous and vectorised, cheaper at these sizes than
       // gathering the free rows of Hs^-1 (the same for Hs below).
       VecNc xs = u_unc;
@@ -921,8 +990,7 @@ bool Mpc<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x, int
         for (int j = 0; j <= i; ++j) L[i * Nc + j] = H_(fr[j], k);
         y[i] = -hA(k);
       }
-      if (!detail::chol_rows(L, Nc, m, dinv)) return false;  // cannot happen: Hs > 0
-      detail::chol_solve_rows(L, Nc, m, dinv, y);
+      if (!detail::chol_and_solve<Nc>(L, m, dinv, y)) return false;  // cannot happen: Hs > 0
       for (int i = 0; i < m; ++i) {
         x(fr[i]) = y[i];
         hA.noalias() += y[i] * H_.col(fr[i]);
@@ -1037,9 +1105,8 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
           L[i * Nc + j] = sh;  // lower triangle, row i
         }
       }
-      if (!detail::chol_rows(L, Nc, m, dinv)) return false;  // cannot happen: Hs > 0
       for (int i = 0; i < m; ++i) dt[i] = gr[i];
-      detail::chol_solve_rows(L, Nc, m, dinv, dt);
+      if (!detail::chol_and_solve<Nc>(L, m, dinv, dt)) return false;  // cannot happen: Hs > 0
       // Ratio test over the bounds the step can reach: amplitude bounds of moving moves,
       // rate bounds across chain boundaries.
       Scalar alpha = Scalar(1);
