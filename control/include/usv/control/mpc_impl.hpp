@@ -46,10 +46,13 @@ inline void chol_solve_rows(const Scalar* L, int ld, int m, const Scalar* dinv,
   }
 }
 // chol_rows then chol_solve_rows for a size N known at compile time, fully unrolled:
-// same operations, same order. At the primal methods' sizes (the block iterations' at
-// most Nc/2, the chain method's one row per free chain, mostly under 6) the loop control
-// of the general kernels costs more than the multiply-adds (docs/control.md, "Small
-// factors"). Cost N^3/6 + N^2 multiply-adds; false if a pivot is not positive.
+// the same multiply-adds, each dot product summed in one chain instead of four partial
+// sums (so the rounding differs in the last bits, well inside every test's tolerance;
+// the change counts on the bench sets are identical). At the primal methods' sizes (the
+// block iterations' at most Nc/2, the chain method's one row per free chain, mostly under
+// 6) the loop control of the general kernels costs more than the multiply-adds
+// (docs/control.md, "Small factors"). Cost N^3/6 + N^2 multiply-adds; false if a pivot is
+// not positive.
 template <int N, int Ld>
 inline bool chol_solve_fixed(Scalar* L, Scalar* dinv, Scalar* b) noexcept {
 #pragma GCC unroll 16
