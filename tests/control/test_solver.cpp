@@ -358,7 +358,6 @@ TEST(SolverBlock, AutoTakesTheDualWhereFewMovesStartOnABound) {
             << " of " << n_states << " states\n";
 }
 
-// Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.
 // The primal methods' small factor-and-solve (detail::chol_and_solve) at every size it is
 // called with, unrolled kernels and loop kernels alike, against a long double LLT of the
 // same matrix; and a matrix that is not positive definite refused at every size.
@@ -373,7 +372,8 @@ void check_small_factors() {
       for (int i = 0; i < m; ++i)
         for (int j = 0; j < m; ++j) a(i, j) = static_cast<LD>(uni(rng));
       MatL spd = a * a.transpose();
-      // Condition numbers up to ~1e4, like the reduced Hessians (trial-dependent shift).
+      // Shifted by 1 down to 1e-4, so ill-conditioned like the reduced Hessians; the
+      // tolerance below scales with the inverse shift.
       spd += MatL::Identity(m, m) * static_cast<LD>(std::pow(10.0, -(trial % 5)));
       VecL rhs(m);
       for (int i = 0; i < m; ++i) rhs(i) = static_cast<LD>(uni(rng));
@@ -408,6 +408,7 @@ TEST(SolverKernels, SmallFactorsAgreeWithLongDoubleAtEverySize) {
   check_small_factors<20>();
 }
 
+// Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.
 TEST(SolverExhaustive, MatchesEnumerationForSmallNc) {
   constexpr int Np = 16, Nc = 4;
   auto mpc = std::make_unique<Mpc<Np, Nc>>();
