@@ -119,6 +119,10 @@ void Autopilot::start(std::uint64_t now_us) noexcept {
   started_ = true;
   start_us_ = now_us;
   last_tick_us_ = now_us;
+  // Every device answers a global request for 60928 with its claim: that fills the table
+  // of who holds which address, which a move after a contention and the sources trusted
+  // by NAME need (devices already on the bus do not claim again by themselves).
+  send_claim_request(now_us);
   send_claim(claimer_.start(now_us), now_us);
   heartbeat_due_ = true;  // after the claim hold-off
   log_event(log_, now_us, "start address=%u mode=%s", claimer_.address(), to_string(modes_.mode()));
@@ -179,6 +183,82 @@ void Autopilot::handle_command(const CommandMsg& c, std::uint64_t now_us) noexce
   report_mode(ch, cause, now_us);
 }
 
+namespace {
+
+// The first role of `s` that lists this address / this NAME, or nullptr. O(roles).
+const char* role_of_address(const TrustedSources& s, std::uint8_t sa) noexcept {
+  for (const auto& [role, list] : trusted_roles(s)) {
+    if (list->contains(sa)) return role;
+  }
+  return nullptr;
+}
+
+const char* role_of_name(const TrustedSources& s, std::uint64_t name) noexcept {
+  for (const auto& [role, list] : trusted_roles(s)) {
+    if (list->has_name(name)) return role;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool Autopilot::trusts(const SourceList& list, std::uint8_t sa) const noexcept {
+  if (list.contains(sa)) return true;
+  std::uint64_t name = 0;
+  return list.name_count != 0 && claimer_.name_at(sa, name) && list.has_name(name);
+}
+
+void Autopilot::note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_owner,
+                                   std::uint64_t previous, bool had_address,
+                                   std::uint8_t previous_address, std::uint64_t now_us) noexcept {
+  const auto name = static_cast<unsigned long long>(their);
+  if (had_owner && previous != their) {
+    if (const char* role = role_of_name(board_.sources, previous); role != nullptr) {
+      ++diag_.trusted_name_moves;
+      log_event(log_, now_us, "trusted NAME %016llx (%s) lost address %u to NAME %016llx",
+                static_cast<unsigned long long>(previous), role, sa, name);
+    }
+  }
+  if (const char* role = role_of_name(board_.sources, their); role != nullptr) {
+    if (sa > kMaxClaimableAddress) {
+      ++diag_.trusted_name_moves;
+      log_event(log_, now_us, "trusted NAME %016llx (%s) cannot claim: its frames are not used",
+                name, role);
+    } else if (!had_address) {
+      log_event(log_, now_us, "trusted NAME %016llx (%s) at address %u", name, role, sa);
+    } else if (previous_address != sa) {
+      ++diag_.trusted_name_moves;
+      log_event(log_, now_us, "trusted NAME %016llx (%s) moved from address %u to %u", name, role,
+                previous_address, sa);
+    }
+  }
+  if (sa > kMaxClaimableAddress) return;
+  if (const char* role = role_of_address(board_.sources, sa); role != nullptr) {
+    if (had_owner && previous != their) {
+      // Trusted by address: whoever holds it now is believed. Say so loudly.
+      ++diag_.trusted_address_owner_changes;
+      log_event(log_, now_us,
+                "WARNING trusted address %u (%s) now claimed by NAME %016llx, was %016llx: "
+                "its frames are trusted (list the NAME in [sources] to follow the device)",
+                sa, role, name, static_cast<unsigned long long>(previous));
+    } else if (!had_owner) {
+      log_event(log_, now_us, "trusted address %u (%s) held by NAME %016llx", sa, role, name);
+    }
+  }
+}
+
+void Autopilot::send_claim_request(std::uint64_t now_us) noexcept {
+  n2k::IsoRequest r;
+  r.requested_pgn = n2k::pgn::kIsoAddressClaim;
+  hal::CanFrame f;
+  if (n2k::encode(r, kNullAddress, n2k::kGlobalAddress, f) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  ++diag_.iso_requests_sent;
+  transmit(f, now_us);
+}
+
 void Autopilot::handle_address_claim(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
   n2k::AddressClaim other;
   if (n2k::decode(f, other, diag_.decode) != n2k::DecodeStatus::kOk) {
@@ -187,7 +267,23 @@ void Autopilot::handle_address_claim(const hal::CanFrame& f, std::uint64_t now_u
   }
   const std::uint8_t old = claimer_.address();
   const std::uint64_t their = n2k::name_of(other);
-  const ClaimTx tx = claimer_.on_claim(n2k::parse_id(f.id).source, their, now_us);
+  const std::uint8_t sa = n2k::parse_id(f.id).source;
+  // Who held this address, and where this NAME was, before the claim is taken in.
+  std::uint64_t previous = 0;
+  const bool had_owner = claimer_.name_at(sa, previous);
+  bool had_address = false;
+  std::uint8_t previous_address = 0;
+  for (unsigned a = 0; a <= kMaxClaimableAddress && !had_address; ++a) {
+    std::uint64_t n = 0;
+    if (claimer_.name_at(static_cast<std::uint8_t>(a), n) && n == their) {
+      had_address = true;
+      previous_address = static_cast<std::uint8_t>(a);
+    }
+  }
+  const ClaimTx tx = claimer_.on_claim(sa, their, now_us);
+  if (their != claimer_.name()) {
+    note_trusted_claim(sa, their, had_owner, previous, had_address, previous_address, now_us);
+  }
   const auto name = static_cast<unsigned long long>(their);
   switch (tx.event) {
     case ClaimEvent::kDefended:
@@ -218,7 +314,7 @@ template <typename Msg, typename Apply>
 void Autopilot::take_sensor(const hal::CanFrame& f, const SourceList& trusted, std::uint8_t source,
                             std::uint64_t rx_us, std::uint32_t pending_bit, Freshness& fresh,
                             Apply&& apply) noexcept {
-  if (!trusted.contains(source)) {
+  if (!trusts(trusted, source)) {
     ++diag_.frames_untrusted;
     return;
   }
@@ -352,7 +448,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       const n2k::DecodeStatus s =
           decode_command(f, b.proprietary_manufacturer_code, c, diag_.decode);
       if (s == n2k::DecodeStatus::kNotOurs) return ++diag_.frames_not_ours, false;
-      if (!b.sources.command.contains(sa)) {
+      if (!trusts(b.sources.command, sa)) {
         ++diag_.commands_unauthorised;
         log_event(log_, now_us, "command from untrusted address %u ignored", sa);
         return false;
@@ -366,7 +462,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       const n2k::DecodeStatus s =
           decode_obstacle(f, b.proprietary_manufacturer_code, o, diag_.decode);
       if (s == n2k::DecodeStatus::kNotOurs) return ++diag_.frames_not_ours, false;
-      if (!b.sources.perception.contains(sa)) return untrusted(), false;
+      if (!trusts(b.sources.perception, sa)) return untrusted(), false;
       if (s != n2k::DecodeStatus::kOk) return reject(), false;
       // Placed in the local frame from our own position estimate at reception.
       ObstacleTrack* slot = nullptr;
@@ -393,7 +489,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       const n2k::DecodeStatus s =
           decode_obstacle_velocity(f, b.proprietary_manufacturer_code, v, diag_.decode);
       if (s == n2k::DecodeStatus::kNotOurs) return ++diag_.frames_not_ours, false;
-      if (!b.sources.perception.contains(sa)) return untrusted(), false;
+      if (!trusts(b.sources.perception, sa)) return untrusted(), false;
       if (s != n2k::DecodeStatus::kOk) return reject(), false;
       for (auto& tr : obstacles_) {
         if (tr.used && tr.id == v.id) {

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -84,6 +85,7 @@ class Session {
   // timeout passes. Returns true when the order arrived.
   bool drain(bool want_order, std::uint32_t timeout_ms);
   bool wait_for_claim(std::uint32_t timeout_ms);
+  void send_device_claims();
   void publish_due();
   void record_row();
 
@@ -161,6 +163,9 @@ bool Session::drain(bool want_order, std::uint32_t timeout_ms) {
         case SimFrames::Rx::kAddressClaim:
           if (rx.device_function == 150) claimed_ = true;
           break;
+        case SimFrames::Rx::kClaimRequest:
+          send_device_claims();
+          break;
         case SimFrames::Rx::kRejected:
           ++fig_.frames_rejected;
           break;
@@ -175,6 +180,12 @@ bool Session::drain(bool want_order, std::uint32_t timeout_ms) {
     const std::uint64_t left = deadline - now;
     (void)bus_.wait_readable(static_cast<std::uint32_t>(left < 100000u ? left : 100000u));
   }
+}
+
+void Session::send_device_claims() {
+  std::array<hal::CanFrame, kMaxSimDevices> claims{};
+  const std::size_t n = frames_.device_claims(claims);
+  for (std::size_t i = 0; i < n; ++i) send(claims[i]);
 }
 
 bool Session::wait_for_claim(std::uint32_t timeout_ms) {
@@ -258,6 +269,9 @@ RunResult Session::run() {
     res.message = "route datum unusable for 129025";
     return res;
   }
+  // The devices claim their addresses as they power up (an autopilot already running
+  // learns their NAMEs from these; one that starts later asks, and is answered in drain).
+  send_device_claims();
   if (!wait_for_claim(opt_.startup_timeout_ms) && (peer_ == nullptr || !peer_->in_process())) {
     std::fprintf(stderr, "usv-sim: no address claim from the autopilot within %u ms; going on\n",
                  opt_.startup_timeout_ms);

@@ -1,6 +1,7 @@
 #include "usv/sim/sim_frames.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "usv/control/angles.hpp"
 #include "usv/n2k/can_id.hpp"
@@ -24,6 +25,16 @@ bool load_sim_addresses(const std::string& board_path, SimAddresses& out, std::s
   const auto first = [](const fw::SourceList& l, std::uint8_t def) {
     return l.count > 0 ? l.address[0] : def;
   };
+  const auto first_name = [](const fw::SourceList& l) -> std::uint64_t {
+    return l.name_count > 0 ? l.name[0] : 0;
+  };
+  out.heading_name = first_name(b.sources.heading);
+  out.rate_name = first_name(b.sources.rate_of_turn);
+  out.position_name = first_name(b.sources.position);
+  out.cog_sog_name = first_name(b.sources.cog_sog);
+  out.rudder_name = first_name(b.sources.rudder);
+  out.perception_name = first_name(b.sources.perception);
+  out.command_name = first_name(b.sources.command);
   out.heading = first(b.sources.heading, out.heading);
   out.rate = first(b.sources.rate_of_turn, out.rate);
   out.position = first(b.sources.position, out.position);
@@ -34,6 +45,21 @@ bool load_sim_addresses(const std::string& board_path, SimAddresses& out, std::s
   out.clock = out.command;
   out.manufacturer_code = b.proprietary_manufacturer_code;
   out.rudder_instance = b.rudder_instance;
+  // One device per address: two roles there cannot claim with two NAMEs.
+  const std::pair<std::uint8_t, std::uint64_t> dev[] = {
+      {out.heading, out.heading_name},   {out.rate, out.rate_name},
+      {out.position, out.position_name}, {out.cog_sog, out.cog_sog_name},
+      {out.rudder, out.rudder_name},     {out.perception, out.perception_name},
+      {out.command, out.command_name}};
+  for (const auto& [sa, name] : dev) {
+    for (const auto& [sb, other] : dev) {
+      if (sa == sb && name != 0 && other != 0 && name != other) {
+        error = board_path + ": [sources] gives two NAMEs to the device at address " +
+                std::to_string(sa) + "; the simulator models one device per address";
+        return false;
+      }
+    }
+  }
   return true;
 #else
   (void)out;
@@ -149,6 +175,47 @@ bool SimFrames::request_address_claim(hal::CanFrame& f) noexcept {
   USV_SIM_ENCODE(n2k::encode(r, a_.command, n2k::kGlobalAddress, f));
 }
 
+std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr) noexcept {
+  n2k::AddressClaim c;
+  c.unique_number = 0x5100u + address;
+  c.manufacturer_code = mfr;
+  c.device_function = 130;
+  c.device_class = 60;
+  c.industry_group = 4;
+  c.arbitrary_address_capable = false;
+  return n2k::name_of(c);
+}
+
+std::size_t SimFrames::device_claims(std::array<hal::CanFrame, kMaxSimDevices>& out) noexcept {
+  const std::pair<std::uint8_t, std::uint64_t> dev[kMaxSimDevices] = {
+      {a_.heading, a_.heading_name},   {a_.rate, a_.rate_name},
+      {a_.position, a_.position_name}, {a_.cog_sog, a_.cog_sog_name},
+      {a_.rudder, a_.rudder_name},     {a_.perception, a_.perception_name},
+      {a_.command, a_.command_name}};
+  std::array<std::uint8_t, kMaxSimDevices> done{};
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < kMaxSimDevices; ++i) {
+    const std::uint8_t sa = dev[i].first;
+    bool seen = false;
+    for (std::size_t j = 0; j < n; ++j) seen = seen || done[j] == sa;
+    if (seen) continue;
+    // The NAME any role at this address gives, else the made-up one.
+    std::uint64_t name = 0;
+    for (const auto& [sb, nb] : dev) {
+      if (sb == sa && name == 0) name = nb;
+    }
+    if (name == 0) name = sim_device_name(sa, a_.manufacturer_code);
+    if (n2k::encode(n2k::address_claim_of(name), sa, n2k::kGlobalAddress, out[n]) !=
+        n2k::EncodeStatus::kOk) {
+      ++encode_failures;
+      continue;
+    }
+    done[n] = sa;
+    ++n;
+  }
+  return n;
+}
+
 #undef USV_SIM_ENCODE
 
 bool SimFrames::own_address(std::uint8_t sa) const noexcept {
@@ -184,6 +251,16 @@ SimFrames::Rx SimFrames::decode(const hal::CanFrame& f) noexcept {
         rx.overruns = s.overrun_count;
       } else if (st != n2k::DecodeStatus::kNotOurs) {
         rx.kind = Rx::kRejected;
+      }
+      return rx;
+    }
+    case n2k::pgn::kIsoRequest: {
+      n2k::IsoRequest r;
+      if (n2k::decode(f, r, decode_diag) != n2k::DecodeStatus::kOk) {
+        rx.kind = Rx::kRejected;
+      } else if (r.requested_pgn == n2k::pgn::kIsoAddressClaim &&
+                 (id.destination == n2k::kGlobalAddress || own_address(id.destination))) {
+        rx.kind = Rx::kClaimRequest;
       }
       return rx;
     }

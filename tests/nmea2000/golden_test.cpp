@@ -196,6 +196,20 @@ const std::vector<Golden>& goldens() {
          hal::CanFrame f;
          return must(encode(IsoRequest{60928}, 0x23, kGlobalAddress, f), f);
        }},
+      // 59904 to global from the null address (a device that holds no address yet asks
+      // who holds which): request for 60928.
+      {"18EAFFFE#00EE00",
+       [](const hal::CanFrame& f) {
+         IsoRequest m;
+         DecodeDiagnostics d;
+         ASSERT_EQ(decode(f, m, d), DecodeStatus::kOk);
+         EXPECT_EQ(m.requested_pgn, 60928u);
+         EXPECT_EQ(parse_id(f.id).source, kNullAddress);
+       },
+       [] {
+         hal::CanFrame f;
+         return must(encode(IsoRequest{60928}, kNullAddress, kGlobalAddress, f), f);
+       }},
       // 59904 addressed to 0x10: request for 126993.
       {"18EA1023#11F001",
        [](const hal::CanFrame& f) {

@@ -377,7 +377,20 @@ TEST(RoundTrip, AddressClaimRandomNames) {
     AddressClaim back;
     ASSERT_EQ(decode(f, back, diag), DecodeStatus::kOk);
     ASSERT_EQ(name_of(back), name);
+    // And back from the number: every field, checked against the reference layout's.
+    const AddressClaim unpacked = address_claim_of(name);
+    ASSERT_EQ(unpacked.unique_number, c.unique_number);
+    ASSERT_EQ(unpacked.manufacturer_code, c.manufacturer_code);
+    ASSERT_EQ(unpacked.device_instance_lower, c.device_instance_lower);
+    ASSERT_EQ(unpacked.device_instance_upper, c.device_instance_upper);
+    ASSERT_EQ(unpacked.device_function, c.device_function);
+    ASSERT_EQ(unpacked.device_class, c.device_class);
+    ASSERT_EQ(unpacked.system_instance, c.system_instance);
+    ASSERT_EQ(unpacked.industry_group, c.industry_group);
+    ASSERT_EQ(unpacked.arbitrary_address_capable, c.arbitrary_address_capable);
   }
+  // The spare bit 48 does not survive (it is not a field).
+  EXPECT_EQ(name_of(address_claim_of(~0ull)), ~0ull & ~(1ull << 48));
   AddressClaim bad;
   bad.unique_number = 1u << 21;
   hal::CanFrame f;
@@ -401,6 +414,12 @@ TEST(RoundTrip, IsoRequestAndHeartbeatIntegers) {
   }
   hal::CanFrame f;
   EXPECT_EQ(encode(IsoRequest{0x40000}, 0x23, kGlobalAddress, f), EncodeStatus::kOutOfRange);
+  // From the null address only the request for the address claims may be sent.
+  EXPECT_EQ(encode(IsoRequest{60928}, kNullAddress, kGlobalAddress, f), EncodeStatus::kOk);
+  EXPECT_EQ(encode(IsoRequest{126993}, kNullAddress, kGlobalAddress, f),
+            EncodeStatus::kInvalidAddress);
+  EXPECT_EQ(encode(IsoRequest{60928}, 253, kGlobalAddress, f), EncodeStatus::kOk);
+  EXPECT_EQ(encode(IsoRequest{60928}, 255, kGlobalAddress, f), EncodeStatus::kInvalidAddress);
   // Padded to 8 bytes is accepted; 2 bytes is not.
   f = test::frame_from("18EAFF23#00EE00FFFFFFFFFF");
   IsoRequest r;

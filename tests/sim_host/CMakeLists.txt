@@ -50,6 +50,31 @@ foreach(path ${USV_SIM_SCENARIOS})
   set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
 endforeach()
 
+# The host-sim board with the AHRS (heading and rate of turn) trusted by its ISO NAME
+# instead of by address 10. usv-sim's AHRS claims address 10 with the NAME the board gives
+# (at its start and in answer to the autopilot's request), so a run with this board only
+# steers if the claims reach the autopilot and its trust follows the NAME. Generated from
+# the shipped board so the two cannot drift apart.
+set(USV_BOARD_BY_NAME "${CMAKE_CURRENT_BINARY_DIR}/board-ahrs-by-name.toml")
+file(READ "${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml" _usv_board)
+set(_usv_ahrs_name "\"0xC0788C00FFC01234\"")
+string(REPLACE "heading = [10] " "heading = [${_usv_ahrs_name}] " _usv_by_name "${_usv_board}")
+string(REPLACE "rate_of_turn = [10] " "rate_of_turn = [${_usv_ahrs_name}] " _usv_by_name
+               "${_usv_by_name}")
+string(REGEX MATCHALL "C0788C00FFC01234" _usv_hits "${_usv_by_name}")
+list(LENGTH _usv_hits _usv_nhits)
+if(NOT _usv_nhits EQUAL 2)
+  message(FATAL_ERROR "boards/host-sim/board.toml: expected 'heading = [10] ' and "
+                      "'rate_of_turn = [10] ' to make the by-NAME test board")
+endif()
+file(WRITE "${USV_BOARD_BY_NAME}" "${_usv_by_name}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             "${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml")
+add_test(NAME sim_closedloop_by_name.paper-2-single-obstacle
+         COMMAND usv_sim_closedloop_test paper-2-single-obstacle ${USV_BOARD_BY_NAME})
+set_tests_properties(sim_closedloop_by_name.paper-2-single-obstacle PROPERTIES
+                     LABELS closedloop TIMEOUT 300)
+
 # The executable refuses a bad scenario file with exit 2 and a message naming file:line: key.
 add_test(NAME sim_cli.bad_scenario
   COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_scenario.sh $<TARGET_FILE:usv-sim>
@@ -60,14 +85,20 @@ set_tests_properties(sim_cli.bad_scenario PROPERTIES LABELS unit TIMEOUT 60)
 # three paper scenarios; trajectory must equal the loopback run's.
 if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
    AND EXISTS "${USV_VCAN_RUN}")
+  # paper-2 runs with the AHRS trusted by NAME: the claims cross the real vcan between
+  # two processes (the simulator's start-up claims, and its answer to the request the
+  # autopilot sends from the null address as it starts).
   foreach(name paper-1-target-point paper-2-single-obstacle paper-3-two-obstacles)
     set(out "${USV_SIM_TEST_OUT}/hil")
     file(MAKE_DIRECTORY "${out}")  # --rw needs it to exist before the guest boots
+    set(board "${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml")
+    if(name STREQUAL "paper-2-single-obstacle")
+      set(board "${USV_BOARD_BY_NAME}")
+    endif()
     add_test(NAME sim_hil_vcan.${name}
       COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
               $<TARGET_FILE:usv-sim> $<TARGET_FILE:usv-autopilot> $<TARGET_FILE:usv_sim_check_run>
-              ${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml
-              ${PROJECT_SOURCE_DIR}/sim_host/scenarios/${name}.toml ${out})
+              ${board} ${PROJECT_SOURCE_DIR}/sim_host/scenarios/${name}.toml ${out})
     set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
                          RESOURCE_LOCK usv_sim_vcan_guest)
   endforeach()

@@ -3,7 +3,9 @@
 // feedback, obstacle detection; and the autopilot's frames are read back.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "usv/control/angles.hpp"
 #include "usv/control/geodesy.hpp"
@@ -117,6 +119,50 @@ TEST(SimFrames, ReadsTheAutopilotsOrderAndIgnoresItsOwnFrames) {
   EXPECT_EQ(rx.kind, SimFrames::Rx::kStatus);
   EXPECT_EQ(rx.mode, 2);
   EXPECT_EQ(rx.fault_flags, n2k::fault::kRudderJam);
+}
+
+// Each simulated device claims its address once (roles sharing an address are one
+// device), with the board's NAME for the role when given, and the simulator answers a
+// request for 60928 that is global or addressed to one of its devices.
+TEST(SimFrames, DevicesClaimTheirAddressesAndAnswerRequests) {
+  SimAddresses a;  // heading and rate at 10, position and COG/SOG at 20, 30, 40, 50
+  a.heading_name = (0xA0962800ull << 32) | 0x0F203E8Cull;
+  SimFrames fr(a, route());
+  std::array<hal::CanFrame, kMaxSimDevices> claims{};
+  const std::size_t n = fr.device_claims(claims);
+  ASSERT_EQ(n, 5u);
+  const std::uint8_t expected_sa[] = {10, 20, 30, 40, 50};
+  for (std::size_t i = 0; i < n; ++i) {
+    const n2k::CanId id = n2k::parse_id(claims[i].id);
+    EXPECT_EQ(id.pgn, n2k::pgn::kIsoAddressClaim);
+    EXPECT_EQ(id.source, expected_sa[i]);
+    EXPECT_EQ(id.destination, n2k::kGlobalAddress);
+    n2k::AddressClaim c;
+    n2k::DecodeDiagnostics d;
+    ASSERT_EQ(n2k::decode(claims[i], c, d), n2k::DecodeStatus::kOk);
+    // The NAME as the payload's little-endian number, not through name_of.
+    std::uint64_t name = 0;
+    for (int b = 7; b >= 0; --b) name = (name << 8) | claims[i].data[static_cast<std::size_t>(b)];
+    EXPECT_EQ(name, i == 0 ? a.heading_name : sim_device_name(expected_sa[i], a.manufacturer_code));
+    if (i > 0) {
+      EXPECT_EQ(c.unique_number, 0x5100u + expected_sa[i]);
+      EXPECT_FALSE(c.arbitrary_address_capable);
+    }
+  }
+  hal::CanFrame f;
+  ASSERT_EQ(n2k::encode(n2k::IsoRequest{n2k::pgn::kIsoAddressClaim}, n2k::kNullAddress,
+                        n2k::kGlobalAddress, f),
+            n2k::EncodeStatus::kOk);
+  EXPECT_EQ(fr.decode(f).kind, SimFrames::Rx::kClaimRequest);
+  ASSERT_EQ(n2k::encode(n2k::IsoRequest{n2k::pgn::kIsoAddressClaim}, 0x23, 20, f),
+            n2k::EncodeStatus::kOk);
+  EXPECT_EQ(fr.decode(f).kind, SimFrames::Rx::kClaimRequest);
+  ASSERT_EQ(n2k::encode(n2k::IsoRequest{n2k::pgn::kIsoAddressClaim}, 0x23, 77, f),
+            n2k::EncodeStatus::kOk);
+  EXPECT_EQ(fr.decode(f).kind, SimFrames::Rx::kOther);  // for someone else
+  ASSERT_EQ(n2k::encode(n2k::IsoRequest{126993}, 0x23, n2k::kGlobalAddress, f),
+            n2k::EncodeStatus::kOk);
+  EXPECT_EQ(fr.decode(f).kind, SimFrames::Rx::kOther);  // not a claim request
 }
 
 }  // namespace

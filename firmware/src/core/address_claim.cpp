@@ -47,11 +47,15 @@ void AddressClaimer::claim(std::uint8_t addr, std::uint64_t now_us) noexcept {
   hold_off_end_us_ = now_us + kClaimHoldOffUs;
 }
 
-void AddressClaimer::note(std::uint8_t addr, std::uint64_t their_name) noexcept {
-  // One address per NAME: a device that moved leaves its old address free.
+void AddressClaimer::forget(std::uint64_t their_name) noexcept {
   for (std::size_t a = 0; a < taken_.size(); ++a) {
     if (taken_[a] && owner_[a] == their_name) taken_[a] = false;
   }
+}
+
+void AddressClaimer::note(std::uint8_t addr, std::uint64_t their_name) noexcept {
+  // One address per NAME: a device that moved leaves its old address free.
+  forget(their_name);
   taken_[addr] = true;
   owner_[addr] = their_name;
 }
@@ -74,9 +78,13 @@ ClaimTx AddressClaimer::start(std::uint64_t now_us) noexcept {
 
 ClaimTx AddressClaimer::on_claim(std::uint8_t source, std::uint64_t their_name,
                                  std::uint64_t now_us) noexcept {
-  // Our own claim looped back (TX echo, a replayed log of this device), or another
-  // device's cannot-claim (it holds no address).
-  if (their_name == name_ || source > kMaxClaimable) return ClaimTx{};
+  // Our own claim looped back (TX echo, a replayed log of this device).
+  if (their_name == name_) return ClaimTx{};
+  // Another device's cannot-claim: it holds no address now.
+  if (source > kMaxClaimable) {
+    forget(their_name);
+    return ClaimTx{};
+  }
   note(source, their_name);
   const bool holding = state_ == ClaimState::kClaiming || state_ == ClaimState::kClaimed;
   if (!holding || source != address_) return ClaimTx{false, 0, ClaimEvent::kNoted};

@@ -250,6 +250,23 @@ std::uint64_t name_of(const AddressClaim& c) noexcept {
   return n;
 }
 
+AddressClaim address_claim_of(std::uint64_t name) noexcept {
+  const auto field = [name](unsigned lsb, unsigned width) {
+    return (name >> lsb) & detail::all_ones(width);
+  };
+  AddressClaim c;
+  c.unique_number = static_cast<std::uint32_t>(field(0, 21));
+  c.manufacturer_code = static_cast<std::uint16_t>(field(21, 11));
+  c.device_instance_lower = static_cast<std::uint8_t>(field(32, 3));
+  c.device_instance_upper = static_cast<std::uint8_t>(field(35, 5));
+  c.device_function = static_cast<std::uint8_t>(field(40, 8));
+  c.device_class = static_cast<std::uint8_t>(field(49, 7));
+  c.system_instance = static_cast<std::uint8_t>(field(56, 4));
+  c.industry_group = static_cast<std::uint8_t>(field(60, 3));
+  c.arbitrary_address_capable = field(63, 1) != 0;
+  return c;
+}
+
 EncodeStatus encode(const AddressClaim& m, std::uint8_t source, std::uint8_t destination,
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
   if (m.unique_number > detail::all_ones(21) || m.manufacturer_code > detail::all_ones(11) ||
@@ -286,7 +303,11 @@ EncodeStatus encode(const IsoRequest& m, std::uint8_t source, std::uint8_t desti
   const std::array<std::uint8_t, 3> p{static_cast<std::uint8_t>(m.requested_pgn),
                                       static_cast<std::uint8_t>(m.requested_pgn >> 8),
                                       static_cast<std::uint8_t>(m.requested_pgn >> 16)};
-  return detail::finish_frame(pgn::kIsoRequest, prio, source, destination, p.data(), 3, false, out);
+  // ISO 11783-5 lets a device that holds no address yet ask for the address claims from
+  // the null address; no other request may come from there.
+  const bool from_null_ok = m.requested_pgn == pgn::kIsoAddressClaim;
+  return detail::finish_frame(pgn::kIsoRequest, prio, source, destination, p.data(), 3,
+                              from_null_ok, out);
 }
 
 DecodeStatus decode(const hal::CanFrame& f, IsoRequest& out, DecodeDiagnostics& diag) noexcept {

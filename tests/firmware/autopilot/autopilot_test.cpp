@@ -96,6 +96,99 @@ TEST(Autopilot, UntrustedSensorFramesAreIgnoredAndCounted) {
   EXPECT_NEAR(h.ap->last_tick().yaw_rate_radps, h.r_radps, 1e-6);
 }
 
+// Start-up: a global request for 60928 from the null address, then our claim, so every
+// device already on the bus tells which address it holds (ISO 11783-5).
+TEST(Autopilot, StartAsksEveryDeviceForItsClaimFromTheNullAddress) {
+  Harness h;
+  ASSERT_GE(h.everything.size(), 2u);
+  const hal::CanFrame& req = h.everything[0].f;
+  const n2k::CanId id = n2k::parse_id(req.id);
+  EXPECT_EQ(id.pgn, n2k::pgn::kIsoRequest);
+  EXPECT_EQ(id.source, n2k::kNullAddress);
+  EXPECT_EQ(id.destination, n2k::kGlobalAddress);
+  ASSERT_EQ(req.len, 3);  // the requested PGN, little-endian: 60928 = 0x00EE00
+  EXPECT_EQ(req.data[0], 0x00);
+  EXPECT_EQ(req.data[1], 0xEE);
+  EXPECT_EQ(req.data[2], 0x00);
+  EXPECT_EQ(n2k::parse_id(h.everything[1].f.id).pgn, n2k::pgn::kIsoAddressClaim);
+  EXPECT_EQ(n2k::parse_id(h.everything[1].f.id).source, h.ap->address());
+  EXPECT_EQ(h.ap->diagnostics().iso_requests_sent, 1u);
+}
+
+// The compass trusted by its NAME only: its frames count from the address its NAME
+// claimed, not before, not from the address it lost, not after it could not claim. The
+// AHRS's rate of turn, trusted by address 10, stays trusted when another NAME takes 10,
+// with a warning.
+TEST(Autopilot, SensorTrustedByNameFollowsItsAddressClaims) {
+  n2k::AddressClaim compass;
+  compass.unique_number = 12345;
+  compass.manufacturer_code = 1857;
+  compass.device_function = 140;
+  compass.device_class = 60;
+  compass.arbitrary_address_capable = true;
+  n2k::AddressClaim intruder = compass;
+  intruder.unique_number = 100;  // lower NAME: wins address 10
+  const std::uint64_t compass_name = n2k::name_of(compass);
+  ASSERT_LT(n2k::name_of(intruder), compass_name);
+
+  Harness h(false);
+  SourceList& heading = h.board->sources.heading;
+  heading = SourceList{};
+  heading.name[0] = compass_name;
+  heading.name_count = 1;
+  h.init();
+  h.send_heading = false;
+  const auto claim_from = [&](std::uint8_t sa, const n2k::AddressClaim& c) {
+    hal::CanFrame f;
+    ASSERT_EQ(n2k::encode(c, sa, n2k::kGlobalAddress, f), n2k::EncodeStatus::kOk);
+    h.send_frame(f);
+  };
+  // One heading frame from `sa` and a tick; returns how many of it were untrusted.
+  const auto heading_from = [&](std::uint8_t sa) {
+    const std::uint64_t before = h.ap->diagnostics().frames_untrusted;
+    n2k::VesselHeading m;
+    m.heading_rad = h.heading_rad;
+    m.reference = n2k::DirectionReference::kTrue;
+    hal::CanFrame f;
+    EXPECT_EQ(n2k::encode(m, sa, f), n2k::EncodeStatus::kOk);
+    h.send_frame(f);
+    h.tick();
+    return h.ap->diagnostics().frames_untrusted - before;
+  };
+
+  EXPECT_EQ(heading_from(10), 1u);  // no claim seen: nobody holds the NAME
+  claim_from(10, compass);
+  EXPECT_EQ(heading_from(10), 0u);
+  EXPECT_TRUE(h.log.contains("(heading) at address 10"));
+  EXPECT_TRUE(h.log.contains("trusted address 10 (rate_of_turn) held by NAME"));
+  EXPECT_EQ(heading_from(11), 1u);
+
+  // The intruder takes 10; the compass moves to 11.
+  claim_from(10, intruder);
+  EXPECT_EQ(heading_from(10), 1u);
+  EXPECT_EQ(h.ap->diagnostics().trusted_address_owner_changes, 1u);
+  EXPECT_TRUE(h.log.contains("WARNING trusted address 10 (rate_of_turn) now claimed by NAME"));
+  EXPECT_EQ(h.ap->diagnostics().trusted_name_moves, 1u);
+  EXPECT_TRUE(h.log.contains("(heading) lost address 10 to NAME"));
+  claim_from(11, compass);
+  EXPECT_EQ(heading_from(11), 0u);
+  EXPECT_EQ(heading_from(10), 1u);
+  EXPECT_TRUE(h.log.contains("(heading) at address 11"));
+  // A move straight from one address to another (no one displaced it) is counted too.
+  claim_from(12, compass);
+  EXPECT_EQ(heading_from(12), 0u);
+  EXPECT_EQ(heading_from(11), 1u);
+  EXPECT_EQ(h.ap->diagnostics().trusted_name_moves, 2u);
+  EXPECT_TRUE(h.log.contains("(heading) moved from address 11 to 12"));
+
+  // The compass cannot claim: it holds no address, nothing of it is trusted.
+  claim_from(n2k::kNullAddress, compass);
+  EXPECT_EQ(heading_from(12), 1u);
+  EXPECT_EQ(h.ap->diagnostics().trusted_name_moves, 3u);
+  EXPECT_TRUE(h.log.contains("(heading) cannot claim"));
+  EXPECT_EQ(h.ap->diagnostics().frames_rejected, 0u);
+}
+
 TEST(Autopilot, CommandFromUnauthorisedAddressIsIgnored) {
   Harness h;
   h.run(3);

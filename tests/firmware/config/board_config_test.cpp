@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <set>
 #include <string>
 #include <vector>
@@ -319,14 +320,27 @@ const BadValue kBoardBad[] = {
     // [sources]
     {"[sources]", "heading", "[]", S::kOutOfRange, "sources.heading", "empty list"},
     {"[sources]", "heading", "[1, 2, 3, 4, 5]", S::kTooMany, "sources.heading",
-     "an array of 1 to 4 distinct source addresses"},
+     "an array of 1 to 4 distinct entries"},
+    {"[sources]", "heading", "[1, \"0xA09628000F203E8C\", 3, 4, 5, 6]", S::kTooMany,
+     "sources.heading", "6 entries"},
     {"[sources]", "heading", "10", S::kWrongType, "sources.heading", "expected an array of 1 to 4"},
     {"[sources]", "rudder", "[30, 30]", S::kDuplicate, "sources.rudder[1]",
      "duplicate source address 30"},
     {"[sources]", "position", "[20, 252]", S::kOutOfRange, "sources.position[1]",
      "a source address from 0 to 251"},
-    {"[sources]", "cog_sog", "[\"gps\"]", S::kWrongType, "sources.cog_sog[0]",
-     "expected an integer from 0 to 251"},
+    {"[sources]", "cog_sog", "[\"gps\"]", S::kOutOfRange, "sources.cog_sog[0]",
+     "not an ISO NAME: \"gps\""},
+    {"[sources]", "cog_sog", "[true]", S::kWrongType, "sources.cog_sog[0]",
+     "expected a source address (an integer from 0 to 251) or an ISO NAME"},
+    // 15 digits (one lost in copying) and 17 digits are not NAMEs.
+    {"[sources]", "heading", "[\"0xA09628000F203E8\"]", S::kOutOfRange, "sources.heading[0]",
+     "16 hex digits"},
+    {"[sources]", "heading", "[\"A09628000F203E8C0\"]", S::kOutOfRange, "sources.heading[0]",
+     "16 hex digits"},
+    {"[sources]", "heading", "[\"0xA09628000F203E8G\"]", S::kOutOfRange, "sources.heading[0]",
+     "not an ISO NAME"},
+    {"[sources]", "heading", "[\"0xA09628000F203E8C\", 10, \"a09628000f203e8c\"]", S::kDuplicate,
+     "sources.heading[2]", "duplicate NAME a09628000f203e8c"},
     {"[sources]", "command", "[40]", S::kInconsistent, "sources.command", "own address 40"},
     {"[sources]", "perception", "[1, 1]", S::kDuplicate, "sources.perception[1]", "duplicate"},
     // [vessel]
@@ -428,6 +442,45 @@ TEST(BoardConfig, EveryBadValueHasItsOwnMessage) {
     ASSERT_NE(load(d, b, e), ConfigStatus::kOk);
     EXPECT_TRUE(seen.insert(e.message).second) << "repeated message: " << e.message;
   }
+}
+
+// Entries of [sources] are addresses or NAMEs, mixed; a NAME is read as the 64-bit value
+// the autopilot logs (checked against a value assembled digit by digit here).
+TEST(BoardConfig, SourcesTakeAddressesAndIsoNames) {
+  TomlDoc d = full_board();
+  d.set("[sources]", "heading", "[\"0xA09628000F203E8C\", 10, \"00000000000000ff\"]");
+  d.set("[sources]", "rudder", "[\"0X0123456789abcdef\"]");
+  BoardConfig b;
+  ConfigError e;
+  ASSERT_EQ(load(d, b, e), ConfigStatus::kOk) << e.message;
+  const SourceList& h = b.sources.heading;
+  ASSERT_EQ(h.count, 1u);
+  EXPECT_EQ(h.address[0], 10u);
+  ASSERT_EQ(h.name_count, 2u);
+  const std::uint64_t a09 = (0xA0962800ull << 32) | 0x0F203E8Cull;
+  EXPECT_EQ(h.name[0], a09);
+  EXPECT_EQ(h.name[1], 0xFFull);
+  EXPECT_TRUE(h.has_name(a09));
+  EXPECT_FALSE(h.has_name(a09 ^ 1u));
+  EXPECT_TRUE(h.contains(10));
+  EXPECT_FALSE(h.contains(0xFF));  // a NAME is not an address
+  EXPECT_EQ(b.sources.rudder.count, 0u);
+  ASSERT_EQ(b.sources.rudder.name_count, 1u);
+  EXPECT_EQ(b.sources.rudder.name[0], (0x01234567ull << 32) | 0x89ABCDEFull);
+}
+
+TEST(BoardConfig, SourcesMustNotListTheAutopilotsOwnName) {
+  TomlDoc d = full_board();
+  BoardConfig b;
+  ConfigError e;
+  ASSERT_EQ(load(d, b, e), ConfigStatus::kOk) << e.message;
+  char own[24];
+  std::snprintf(own, sizeof own, "\"%016llx\"",
+                static_cast<unsigned long long>(pack_iso_name(b.iso_name)));
+  d.set("[sources]", "command", std::string("[") + own + "]");
+  EXPECT_EQ(load(d, b, e), ConfigStatus::kInconsistent);
+  EXPECT_EQ(e.key, "sources.command");
+  EXPECT_NE(e.message.find("own NAME"), std::string::npos) << e.message;
 }
 
 TEST(BoardConfig, DeadbandMustBeBelowTheLimit) {

@@ -230,6 +230,40 @@ TEST(AddressClaim, RequestAnsweredInEachState) {
   }
 }
 
+// The table the firmware trusts NAMEs by: one address per NAME, the newest claim wins,
+// a cannot-claim (from 254) frees the address, our own NAME is never in it.
+TEST(AddressClaim, NameAtFollowsTheClaimsSeen) {
+  AddressClaimer ac(kAac | 0x50, 35);
+  (void)ac.start(kT0);
+  std::uint64_t n = 0;
+  EXPECT_FALSE(ac.name_at(10, n));
+  const std::uint64_t compass = kAac | 0x200, other = kAac | 0x100;
+  EXPECT_EQ(ac.on_claim(10, compass, kT0).event, ClaimEvent::kNoted);
+  ASSERT_TRUE(ac.name_at(10, n));
+  EXPECT_EQ(n, compass);
+  // Another NAME takes address 10 (it wins there); the compass moves to 11.
+  (void)ac.on_claim(10, other, kT0 + 1);
+  ASSERT_TRUE(ac.name_at(10, n));
+  EXPECT_EQ(n, other);
+  (void)ac.on_claim(11, compass, kT0 + 2);
+  ASSERT_TRUE(ac.name_at(11, n));
+  EXPECT_EQ(n, compass);
+  // Moving again frees 11.
+  (void)ac.on_claim(12, compass, kT0 + 3);
+  EXPECT_FALSE(ac.name_at(11, n));
+  ASSERT_TRUE(ac.name_at(12, n));
+  EXPECT_EQ(n, compass);
+  // Cannot claim: it holds no address any more.
+  EXPECT_EQ(ac.on_claim(kNullAddress, compass, kT0 + 4).event, ClaimEvent::kNone);
+  EXPECT_FALSE(ac.name_at(12, n));
+  ASSERT_TRUE(ac.name_at(10, n));
+  EXPECT_EQ(n, other);
+  // Our own claim echoed back is not another device's; out-of-range addresses hold none.
+  (void)ac.on_claim(35, ac.name(), kT0 + 5);
+  EXPECT_FALSE(ac.name_at(35, n));
+  EXPECT_FALSE(ac.name_at(kNullAddress, n));
+}
+
 TEST(AddressClaim, PreferredAboveRangeIsClamped) {
   AddressClaimer ac(kAac, 253);
   EXPECT_EQ(ac.start(kT0).source, kMaxClaimable);

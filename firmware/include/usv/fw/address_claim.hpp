@@ -23,10 +23,14 @@
 //   0..kMaxClaimable); otherwise, or when every address is taken, "cannot claim": one
 //   claim from the null address 254 and nothing else is sent.
 // - Claims from other NAMEs for other addresses are remembered (one NAME per address;
-//   a NAME seen at a new address frees its old one) so a move picks a free address.
+//   a NAME seen at a new address frees its old one) so a move picks a free address, and
+//   so the firmware can trust a sensor by its NAME (name_at). A cannot-claim from the
+//   null address frees the address that NAME held.
 // - A request for 60928 to the global address or to ours is answered with our claim (or,
 //   in "cannot claim", with the cannot-claim frame from 254; requests addressed to a
 //   specific address are not ours then).
+// The request for address claimed that the firmware sends at start-up (from the null
+// address, so every device answers with its claim) is the caller's: it is not a claim.
 // Not implemented: the pseudo-random 0..153 ms delay before a cannot-claim answer (one
 // device per bus here; documented in docs/can-interface.md), commanded address (PGN 65240).
 #include <array>
@@ -84,8 +88,9 @@ class AddressClaimer {
   // move, one with a lower NAME contests and we move then). Starts the hold-off. O(1).
   [[nodiscard]] ClaimTx start(std::uint64_t now_us) noexcept;
 
-  // A 60928 seen on the bus from source `source` carrying `their_name`. O(addresses)
-  // (only when we have to move). Claims from the null address are ignored.
+  // A 60928 seen on the bus from source `source` carrying `their_name`. O(addresses).
+  // A claim from the null address (another device's cannot-claim) only frees the address
+  // that NAME held.
   [[nodiscard]] ClaimTx on_claim(std::uint8_t source, std::uint64_t their_name,
                                  std::uint64_t now_us) noexcept;
 
@@ -113,10 +118,18 @@ class AddressClaimer {
   [[nodiscard]] bool taken_by_other(std::uint8_t addr) const noexcept {
     return addr <= kMaxClaimable && taken_[addr];
   }
+  // The NAME last seen claiming `addr` (another device's), into `out`; false when none
+  // holds it as far as the claims seen tell. O(1).
+  [[nodiscard]] bool name_at(std::uint8_t addr, std::uint64_t& out) const noexcept {
+    if (!taken_by_other(addr)) return false;
+    out = owner_[addr];
+    return true;
+  }
 
  private:
   void claim(std::uint8_t addr, std::uint64_t now_us) noexcept;
   void note(std::uint8_t addr, std::uint64_t their_name) noexcept;
+  void forget(std::uint64_t their_name) noexcept;
   // Next address not taken by another NAME, upwards from after `from`, wrapping;
   // returns false when none is free.
   [[nodiscard]] bool next_free(std::uint8_t from, std::uint8_t& out) const noexcept;

@@ -138,7 +138,7 @@ class Autopilot {
     kRejected,  // a field it needs is missing or unusable: counted as rejected
     kIgnored,   // not for us (another rudder instance): not counted, not fresh
   };
-  // The one path of every sensor PGN: trust by source address, decode, apply (store the
+  // The one path of every sensor PGN: trust (by source address or NAME), decode, apply (store the
   // values), then mark fresh by the timestamp policy (receive time now, or tick time at
   // the next tick through pending_bit). Defined in autopilot.cpp. O(1), no heap.
   template <typename Msg, typename Apply>
@@ -147,6 +147,16 @@ class Autopilot {
                    Apply&& apply) noexcept;
   void handle_command(const CommandMsg& c, std::uint64_t now_us) noexcept;
   void handle_address_claim(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
+  // A role's list trusts `sa`: listed by address, or held by a listed NAME as far as the
+  // address claims seen tell. O(entries), no heap.
+  [[nodiscard]] bool trusts(const SourceList& list, std::uint8_t sa) const noexcept;
+  // Logs and counts what a claim did to the trusted sources: a trusted NAME seen, moved,
+  // displaced or gone; a trusted address taken by another NAME. O(roles).
+  void note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_owner,
+                          std::uint64_t previous, bool had_address, std::uint8_t previous_address,
+                          std::uint64_t now_us) noexcept;
+  // The global request for 60928 (from the null address) sent at start.
+  void send_claim_request(std::uint64_t now_us) noexcept;
   void update_freshness(std::uint64_t now_us) noexcept;
   void steer(std::uint64_t now_us) noexcept;
   double sanitise(double cmd_rad) noexcept;

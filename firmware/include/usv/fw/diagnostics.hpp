@@ -13,7 +13,7 @@ struct FirmwareDiagnostics {
   std::uint64_t frames_deferred_ticks = 0;  // ticks that hit the per-tick drain cap
   std::uint64_t frames_not_extended = 0;    // 11-bit frames (not NMEA 2000)
   std::uint64_t frames_unhandled_pgn = 0;   // PGNs the autopilot does not use
-  std::uint64_t frames_untrusted = 0;       // sensor frame from an address not in the board file
+  std::uint64_t frames_untrusted = 0;       // sensor frame from a sender not in the board file
   std::uint64_t frames_own_address = 0;     // our own source address seen (echo/replay/conflict)
   std::uint64_t frames_rejected = 0;        // decode failed (per reason: decode below)
   std::uint64_t frames_not_ours = 0;        // proprietary frame of another manufacturer
@@ -57,6 +57,10 @@ struct FirmwareDiagnostics {
   std::uint64_t address_cannot_claim = 0;  // lost with no address left (or not capable)
   std::uint64_t iso_requests_answered = 0;
   std::uint64_t iso_requests_unsupported = 0;
+  std::uint64_t iso_requests_sent = 0;  // requests for 60928 (at start)
+  // A trusted address claimed by another NAME than the one seen there before.
+  std::uint64_t trusted_address_owner_changes = 0;
+  std::uint64_t trusted_name_moves = 0;  // a trusted NAME lost or moved its address
   // Timing (filled by the runner through note_tick_timing)
   std::uint64_t overruns = 0;
   std::uint64_t skipped_ticks = 0;

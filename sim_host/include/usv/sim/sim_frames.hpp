@@ -1,9 +1,12 @@
 #pragma once
 // The simulator's side of the NMEA 2000 bus: its sensor frames (127250, 127251, 129025,
 // 129026, 127245 feedback), obstacle detections (proprietary 65400/65401), the operator
-// command that engages TRACK (65402), the lock-step clock (65404) and the ISO request that
-// finds the autopilot (59904); and the decoding of what the autopilot sends (127245
-// angle order, status 65403, address claim 60928). Encoding only through usv_nmea2000.
+// command that engages TRACK (65402), the lock-step clock (65404), the ISO request that
+// finds the autopilot (59904) and each simulated device's address claim (60928, at start
+// and in answer to a request, as real devices do); and the decoding of what the autopilot sends
+// (127245 angle order, status 65403, address claim 60928). Encoding only through usv_nmea2000.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -27,11 +30,26 @@ struct SimAddresses {
   std::uint8_t clock = 50;  // the clock frame is not trust-checked; sent by the "station"
   std::uint16_t manufacturer_code = 2046;
   std::uint8_t rudder_instance = 0;
+  // The NAME each device claims its address with: the board's NAME for the role when its
+  // [sources] list gives one (so trust by NAME works against the simulator), else 0 = one
+  // made up from the address (sim_device_name).
+  std::uint64_t heading_name = 0, rate_name = 0, position_name = 0, cog_sog_name = 0,
+                rudder_name = 0, perception_name = 0, command_name = 0;
 };
 
-// The first address of each role and the proprietary manufacturer code from a board
-// file (usv_fw_config's loader). Allocates; false with a message when the file is bad or
-// the simulator was built without usv_fw_config (then the defaults above stay).
+// The made-up NAME of the simulated device at `address`: manufacturer `mfr`, unique
+// number 0x5100 + address, function 130, class 60 (navigation), marine, fixed address
+// (not arbitrary-address capable). O(1), cannot fail.
+[[nodiscard]] std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr) noexcept;
+
+// Up to one claim per distinct device address of SimAddresses.
+inline constexpr std::size_t kMaxSimDevices = 7;
+
+// The first address of each role, the first NAME of each role and the proprietary
+// manufacturer code from a board file (usv_fw_config's loader); a role listed by NAME
+// only keeps the default address above. Allocates; false with a message when the file is
+// bad, when two roles at one address name different NAMEs (one device per address here),
+// or when the simulator was built without usv_fw_config (then the defaults above stay).
 [[nodiscard]] bool load_sim_addresses(const std::string& board_path, SimAddresses& out,
                                       std::string& error);
 
@@ -55,6 +73,9 @@ class SimFrames {
   bool command_track(std::uint8_t sequence, hal::CanFrame& f) noexcept;
   bool clock(std::uint32_t tick, hal::CanFrame& f) noexcept;
   bool request_address_claim(hal::CanFrame& f) noexcept;
+  // The address claims of the simulated devices, one per distinct address, into out[0..n);
+  // returns n. O(devices), no heap.
+  std::size_t device_claims(std::array<hal::CanFrame, kMaxSimDevices>& out) noexcept;
 
   // What a received frame was.
   struct Rx {
@@ -63,6 +84,7 @@ class SimFrames {
       kRudderOrder,
       kStatus,
       kAddressClaim,
+      kClaimRequest,  // a request for 60928, global or to one of our devices: answer it
       kRejected
     } kind = kOther;
     std::uint8_t source = 0;

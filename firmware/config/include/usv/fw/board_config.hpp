@@ -42,11 +42,17 @@ struct IsoName {
 // cannot fail.
 [[nodiscard]] std::uint64_t pack_iso_name(const IsoName& name) noexcept;
 
-// 1..kMaxTrustedSources distinct source addresses (count == 0 means "nobody": every frame
-// of that role is rejected; only allowed for the optional perception role).
+// 1..kMaxTrustedSources entries in all, each a source address or a 64-bit ISO NAME (the
+// NAME a device sends in its address claim, PGN 60928). An address trusts whatever device
+// holds it; a NAME trusts the address that NAME was last seen claiming, so the trust
+// follows the device when an address contention moves it and is not handed to the
+// device that takes its old address. count == 0 and name_count == 0 means "nobody":
+// every frame of that role is rejected (only allowed for the optional perception role).
 struct SourceList {
   std::array<std::uint8_t, kMaxTrustedSources> address{};
   std::uint8_t count = 0;
+  std::array<std::uint64_t, kMaxTrustedSources> name{};
+  std::uint8_t name_count = 0;
 
   // O(count), cannot fail.
   [[nodiscard]] bool contains(std::uint8_t source_address) const noexcept {
@@ -55,9 +61,16 @@ struct SourceList {
     }
     return false;
   }
+  // O(name_count), cannot fail.
+  [[nodiscard]] bool has_name(std::uint64_t iso_name) const noexcept {
+    for (std::uint8_t i = 0; i < name_count; ++i) {
+      if (name[i] == iso_name) return true;
+    }
+    return false;
+  }
 };
 
-// Who may send what. A sensor frame or command from any other address is ignored and
+// Who may send what. A sensor frame or command from any other sender is ignored and
 // counted by the firmware.
 struct TrustedSources {
   SourceList heading;       // 127250 vessel heading
@@ -68,6 +81,24 @@ struct TrustedSources {
   SourceList perception;    // proprietary obstacle detection / velocity (optional)
   SourceList command;       // proprietary autopilot command (command station)
 };
+
+// A role's key in [sources] and its list.
+struct TrustedRole {
+  const char* key;
+  const SourceList* list;
+};
+
+// Every role, in the file's order (for checks and log lines that name the role). O(1),
+// cannot fail; the pointers are into `s`.
+[[nodiscard]] inline std::array<TrustedRole, 7> trusted_roles(const TrustedSources& s) noexcept {
+  return {{{"heading", &s.heading},
+           {"rate_of_turn", &s.rate_of_turn},
+           {"position", &s.position},
+           {"cog_sog", &s.cog_sog},
+           {"rudder", &s.rudder},
+           {"perception", &s.perception},
+           {"command", &s.command}}};
+}
 
 // What the rudder does while heading or rate of turn is stale.
 enum class HeadingLossAction : std::uint8_t {

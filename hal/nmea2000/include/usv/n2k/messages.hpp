@@ -118,6 +118,9 @@ struct AddressClaim {
 // The NAME as the 64-bit number compared in address arbitration (lower value wins).
 // Cost: O(1). Fields wider than their width are masked.
 [[nodiscard]] std::uint64_t name_of(const AddressClaim& c) noexcept;
+// The fields of a 64-bit NAME (the inverse of name_of; the spare bit 48 is dropped).
+// Cost: O(1); cannot fail.
+[[nodiscard]] AddressClaim address_claim_of(std::uint64_t name) noexcept;
 
 // PGN 59904 ISO Request (3 bytes).
 struct IsoRequest {
@@ -126,10 +129,10 @@ struct IsoRequest {
 
 // --- encoders -------------------------------------------------------------------------
 // Each fills `out` (extended id, len 8, or 3 for IsoRequest; timestamp 0) from `m`, with
-// source address `source` (0..253, 254 allowed only for AddressClaim) and `prio`
-// (0..7). PDU1 PGNs (60928, 59904) take a destination (255 = global).
-// Fails with kNonFinite / kOutOfRange / kInvalidEnum / kInvalidAddress; `out` is
-// untouched then.
+// source address `source` (0..253; 254, the null address, only for AddressClaim and for
+// an IsoRequest of 60928) and `prio` (0..7). PDU1 PGNs (60928, 59904) take a destination (255 =
+// global). Fails with kNonFinite / kOutOfRange / kInvalidEnum / kInvalidAddress; `out` is untouched
+// then.
 [[nodiscard]] EncodeStatus encode(const VesselHeading& m, std::uint8_t source, hal::CanFrame& out,
                                   std::uint8_t prio = priority::kVesselHeading) noexcept;
 [[nodiscard]] EncodeStatus encode(const RateOfTurn& m, std::uint8_t source, hal::CanFrame& out,
