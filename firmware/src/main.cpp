@@ -15,6 +15,7 @@
 
 #include "usv/fw/autopilot.hpp"
 #include "usv/fw/board_config.hpp"
+#include "usv/fw/bus_scan.hpp"
 #include "usv/fw/cli.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/platform.hpp"
@@ -91,6 +92,35 @@ bool bitrate_allows_start(const char* iface, std::uint32_t expected_bps, const c
   return true;
 }
 
+// --scan: who is on the bus (fw/bus_scan.hpp). The report goes to stdout, one line a
+// device; exit 0 when the scan ran (even if trusted sources were not seen: the report says
+// which), 1 when the interface cannot be used.
+int scan_bus(const fw::CliOptions& opts, const fw::BoardConfig& board, fw::Logger& log) {
+  const char* iface = opts.can_iface != nullptr ? opts.can_iface : board.can_interface.c_str();
+  if (!bitrate_allows_start(iface, board.can_bitrate, opts.board_path, log)) return 1;
+  hal::SocketCanBus bus;
+  hal::SocketCanOptions bus_opts;
+  bus_opts.expected_bitrate_bps = board.can_bitrate;
+  const hal::SocketCanOpenResult o = bus.open(iface, bus_opts);
+  if (o.status != hal::CanStatus::kOk) {
+    std::fprintf(stderr, "usv-autopilot: cannot open CAN interface %s: %s\n", iface, o.message);
+    return 1;
+  }
+  hal::PosixMonotonicClock clock;
+  auto scan = std::make_unique<fw::BusScan>();
+  constexpr std::uint64_t kListenUs = 2000000;  // ISO 11783 answers come within 1.25 s
+  const hal::CanStatus sent = fw::run_scan(bus, clock, kListenUs, *scan);
+  if (sent != hal::CanStatus::kOk) {
+    std::fprintf(stderr, "usv-autopilot: scan: the request could not be sent on %s (%s)\n", iface,
+                 hal::to_string(sent));
+    return 1;
+  }
+  scan->sort();
+  fw::platform::StdoutLogger out;
+  (void)fw::report_scan(*scan, board, out);
+  return 0;
+}
+
 int run(int argc, char** argv) {
   fw::CliOptions opts;
   char cli_error[256];
@@ -118,6 +148,7 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "usv-autopilot: invalid board file: %s\n", err.message.c_str());
     return 1;
   }
+  if (opts.mode == fw::RunMode::kScan) return scan_bus(opts, *board, log);
   if (fw::load_mission(opts.mission_path, *mission, err) != fw::ConfigStatus::kOk) {
     std::fprintf(stderr, "usv-autopilot: invalid mission file: %s\n", err.message.c_str());
     return 1;

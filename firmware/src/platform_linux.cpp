@@ -105,4 +105,6 @@ void StderrLogger::line(const char* text) noexcept {
   std::fprintf(stderr, "usv-autopilot: %s\n", text);
 }
 
+void StdoutLogger::line(const char* text) noexcept { std::printf("%s\n", text); }
+
 }  // namespace usv::fw::platform

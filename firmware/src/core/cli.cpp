@@ -32,6 +32,11 @@ const char* cli_usage() noexcept {
          "  --csv FILE        per-tick CSV for tuning (real-time and lock-step runs)\n"
          "  --check           validate both files, build the controller and run the\n"
          "                    start-up stability check, then exit; opens no CAN interface\n"
+         "  --scan            list the devices on the bus and exit: ask every device for\n"
+         "                    its address claim (from the null address; nothing else is\n"
+         "                    sent, no address is claimed), listen 2 s, print address,\n"
+         "                    ISO NAME and which [sources] role trusts each; --mission\n"
+         "                    is not needed\n"
          "  --help            this text\n"
          "  --version         print the version\n"
          "\n"
@@ -46,17 +51,12 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
   opts = CliOptions{};
   if (error != nullptr && error_len > 0) error[0] = '\0';
   static const option kLong[] = {
-      {"board", required_argument, nullptr, 'b'},
-      {"mission", required_argument, nullptr, 'm'},
-      {"can", required_argument, nullptr, 'c'},
-      {"lockstep", no_argument, nullptr, 'l'},
-      {"replay", required_argument, nullptr, 'r'},
-      {"out", required_argument, nullptr, 'o'},
-      {"csv", required_argument, nullptr, 'x'},
-      {"help", no_argument, nullptr, 'h'},
-      {"version", no_argument, nullptr, 'V'},
-      {"check", no_argument, nullptr, 'k'},
-      {nullptr, 0, nullptr, 0},
+      {"board", required_argument, nullptr, 'b'},  {"mission", required_argument, nullptr, 'm'},
+      {"can", required_argument, nullptr, 'c'},    {"lockstep", no_argument, nullptr, 'l'},
+      {"replay", required_argument, nullptr, 'r'}, {"out", required_argument, nullptr, 'o'},
+      {"csv", required_argument, nullptr, 'x'},    {"help", no_argument, nullptr, 'h'},
+      {"version", no_argument, nullptr, 'V'},      {"check", no_argument, nullptr, 'k'},
+      {"scan", no_argument, nullptr, 's'},         {nullptr, 0, nullptr, 0},
   };
   optind = 0;  // full re-initialisation of getopt (glibc): parse_cli may be called again
   opterr = 0;  // we print our own messages
@@ -64,6 +64,7 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
   bool version = false;
   bool lockstep = false;
   bool check = false;
+  bool scan = false;
   for (;;) {
     int index = 0;
     const int c = getopt_long(argc, argv, ":", kLong, &index);
@@ -99,6 +100,9 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
       case 'k':
         check = true;
         break;
+      case 's':
+        scan = true;
+        break;
       case ':':
         set_error(error, error_len, "option %s needs a value", argv[optind - 1]);
         return CliStatus::kError;
@@ -116,6 +120,17 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
   if (opts.board_path == nullptr) {
     set_error(error, error_len, "%s", "--board FILE is required");
     return CliStatus::kError;
+  }
+  if (scan) {
+    if (lockstep || check || opts.replay_path != nullptr || opts.out_dir != nullptr ||
+        opts.csv_path != nullptr) {
+      set_error(error, error_len, "%s",
+                "--scan takes only --board and --can (not --lockstep, --replay, --out, --csv "
+                "or --check)");
+      return CliStatus::kError;
+    }
+    opts.mode = RunMode::kScan;
+    return CliStatus::kRun;
   }
   if (opts.mission_path == nullptr) {
     set_error(error, error_len, "%s", "--mission FILE is required");

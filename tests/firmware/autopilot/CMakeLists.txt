@@ -4,6 +4,7 @@ get_filename_component(USV_FW_SRC_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." AB
 
 add_executable(usv_autopilot_test
   autopilot_test.cpp
+  bus_scan_test.cpp
   failsafe_test.cpp
   outputs_test.cpp
   replay_test.cpp

@@ -79,12 +79,41 @@ TEST(Cli, CheckModeExcludesRunModes) {
   EXPECT_NE(err.find("--check"), std::string::npos);
 }
 
+TEST(Cli, ScanNeedsOnlyTheBoard) {
+  CliOptions o;
+  std::string err;
+  ASSERT_EQ(parse({"--board", "b", "--scan"}, o, err), CliStatus::kRun) << err;
+  EXPECT_EQ(o.mode, RunMode::kScan);
+  EXPECT_EQ(o.mission_path, nullptr);
+  {
+    // The options alias argv: keep it alive while they are read.
+    Argv v({"x", "--scan", "--board", "b", "--can", "vcan0", "--mission", "m"});
+    std::array<char, 128> buf{};
+    ASSERT_EQ(usv::fw::parse_cli(v.argc(), v.ptrs.data(), o, buf.data(), buf.size()),
+              CliStatus::kRun);
+    EXPECT_EQ(o.mode, RunMode::kScan);
+    EXPECT_STREQ(o.can_iface, "vcan0");
+  }
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--lockstep"},
+                                                {"--check"},
+                                                {"--csv", "c"},
+                                                {"--replay", "r", "--out", "d"}}) {
+    std::vector<std::string> a = {"--board", "b", "--scan"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    EXPECT_EQ(parse(a, o, err), CliStatus::kError) << extra[0];
+    EXPECT_NE(err.find("--scan takes only --board and --can"), std::string::npos) << err;
+  }
+  EXPECT_EQ(parse({"--scan"}, o, err), CliStatus::kError);
+  EXPECT_NE(err.find("--board FILE is required"), std::string::npos) << err;
+}
+
 TEST(Cli, HelpAndVersion) {
   CliOptions o;
   std::string err;
   EXPECT_EQ(parse({"--help"}, o, err), CliStatus::kHelp);
   EXPECT_EQ(parse({"--version"}, o, err), CliStatus::kVersion);
   EXPECT_NE(std::string(usv::fw::cli_usage()).find("--replay"), std::string::npos);
+  EXPECT_NE(std::string(usv::fw::cli_usage()).find("--scan"), std::string::npos);
 }
 
 struct BadCase {

@@ -15,6 +15,9 @@
 //             address, sends nothing from the old one, waits 250 ms, then steers from
 //             the new one
 //   stop      SIGTERM -> rudder centred, exit status 0
+//   scan      usv-autopilot --scan: its request (from 254) answered by the peer's devices
+//             -> one report line per device with address, NAME and the role trusting it,
+//             the trusted address nobody claimed reported, exit status 0
 // Timing margins allow for a QEMU guest without KVM (slow CPU, shared host): "every tick"
 // is checked as at least (window / 80 ms - 2) commands, no gap of 3 periods (2 with
 // USV_VCAN_STRICT=1), and zero overruns reported by the autopilot's status frame (one is
@@ -31,6 +34,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "usv/control/angles.hpp"
@@ -62,7 +67,9 @@ int g_failures = 0;
 struct Observed {
   std::vector<std::uint64_t> rudder_t_us;
   std::vector<double> rudder_rad;
-  int claims = 0;                    // claims carrying the autopilot's NAME, any source
+  int claims = 0;          // claims carrying the autopilot's NAME, any source
+  int claim_requests = 0;  // requests for 60928 answered (answer_claim_requests)
+  std::uint8_t claim_request_source = 0;
   std::uint8_t claim_source = 0;     // source of the last of them
   std::uint64_t claim_us = 0;        // its kernel timestamp
   std::uint64_t first_other_us = 0;  // first non-claim frame from claim_source after it
@@ -239,6 +246,17 @@ class Peer {
       // The kernel's receive stamp (on vcan: the moment the autopilot sent it), so the
       // peer's own scheduling delays do not count as gaps.
       const std::uint64_t t = f.timestamp_us != 0 ? f.timestamp_us : now();
+      if (id.pgn == n2k::pgn::kIsoRequest && answer_claim_requests) {
+        n2k::IsoRequest r;
+        if (n2k::decode(f, r, d) == n2k::DecodeStatus::kOk &&
+            r.requested_pgn == n2k::pgn::kIsoAddressClaim) {
+          ++obs.claim_requests;
+          obs.claim_request_source = id.source;
+          for (std::size_t i = 0; i < devices.size(); ++i)
+            claim(devices[i].first, devices[i].second);
+        }
+        continue;
+      }
       if (id.pgn == n2k::pgn::kIsoAddressClaim) {
         n2k::AddressClaim c;
         if (n2k::decode(f, c, d) == n2k::DecodeStatus::kOk && n2k::name_of(c) == ap_name) {
@@ -301,6 +319,10 @@ class Peer {
   }
 
   Observed obs;
+  // The devices the peer plays (claim, address), claimed in answer to a request for 60928
+  // when answer_claim_requests is set.
+  std::vector<std::pair<n2k::AddressClaim, std::uint8_t>> devices;
+  bool answer_claim_requests = false;
   std::uint8_t ap_addr;   // where the autopilot's traffic is expected from
   std::uint64_t ap_name;  // its NAME, packed independently from the board file
   bool watch_old = false;
@@ -365,6 +387,7 @@ int main(int argc, char** argv) {
       board.sources.heading.address[0], board.sources.position.address[0],
       board.sources.rudder.address[0], board.sources.command.address[0], 60};
   for (std::uint32_t i = 0; i < sizeof peer_addrs; ++i) {
+    peer.devices.emplace_back(Peer::device(1000 + i, false), peer_addrs[i]);
     peer.claim(Peer::device(1000 + i, false), peer_addrs[i]);
   }
   peer.run_for(500000);
@@ -543,6 +566,54 @@ int main(int argc, char** argv) {
         WIFEXITED(status) ? WEXITSTATUS(status) : -1);
   CHECK(std::fabs(peer.last_order_rad) < 1e-4, "stop: last rudder order %.4f rad, not centred",
         peer.last_order_rad);
+  // --- scan ------------------------------------------------------------------------
+  {
+    int out[2] = {-1, -1};
+    CHECK(pipe(out) == 0, "scan: pipe failed");
+    peer.answer_claim_requests = true;
+    const pid_t spid = fork();
+    if (spid == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      execl(argv[1], argv[1], "--board", argv[2], "--scan", "--can", "vcan0",
+            static_cast<char*>(nullptr));
+      std::perror("peer: exec usv-autopilot --scan");
+      _exit(127);
+    }
+    close(out[1]);
+    int sst = 0;
+    pid_t sw = 0;
+    const std::uint64_t scan_t0 = peer.now();
+    while ((sw = waitpid(spid, &sst, WNOHANG)) == 0 && peer.now() - scan_t0 < 20000000) {
+      peer.run_for(20000);
+    }
+    if (sw != spid) kill(spid, SIGKILL);
+    std::string report;
+    char buf[4096];
+    for (ssize_t n = 0; (n = read(out[0], buf, sizeof buf)) > 0;) {
+      report.append(buf, static_cast<std::size_t>(n));
+    }
+    close(out[0]);
+    std::fprintf(stderr, "peer: scan report:\n%s", report.c_str());
+    CHECK(sw == spid && WIFEXITED(sst) && WEXITSTATUS(sst) == 0, "scan: exit status %d",
+          WIFEXITED(sst) ? WEXITSTATUS(sst) : -1);
+    CHECK(peer.obs.claim_requests == 1 && peer.obs.claim_request_source == n2k::kNullAddress,
+          "scan: %d requests for 60928, last from %u (want 1, from 254)", peer.obs.claim_requests,
+          peer.obs.claim_request_source);
+    for (const auto& [c, sa] : peer.devices) {
+      char want[64];
+      std::snprintf(want, sizeof want, "\n%-8u %016llx", sa,
+                    static_cast<unsigned long long>(n2k::name_of(c)));
+      CHECK(report.find(want) != std::string::npos, "scan: no line for address %u", sa);
+    }
+    CHECK(report.find("heading (address), rate_of_turn (address)") != std::string::npos,
+          "scan: the AHRS's roles not reported");
+    CHECK(report.find("not seen: sources.perception address 40") != std::string::npos,
+          "scan: the unclaimed perception address not reported");
+    CHECK(report.find("5 device(s) answered; 1 trusted source(s) not seen") != std::string::npos,
+          "scan: wrong summary");
+  }
+
   if (g_failures == 0) std::fprintf(stderr, "peer: all phases passed\n");
   return g_failures == 0 ? 0 : 1;
 }

@@ -3,17 +3,18 @@
 // tested without starting anything.
 //
 //   usv-autopilot --board FILE --mission FILE [--can IFACE] [--lockstep]
-//                 [--replay FILE.log --out DIR] [--csv FILE] [--help] [--version]
+//                 [--replay FILE.log --out DIR] [--csv FILE] [--check] [--help] [--version]
+//   usv-autopilot --board FILE --scan [--can IFACE]
 #include <cstddef>
 #include <cstdint>
 
 namespace usv::fw {
 
-enum class RunMode : std::uint8_t { kRealTime, kLockstep, kReplay, kCheck };
+enum class RunMode : std::uint8_t { kRealTime, kLockstep, kReplay, kCheck, kScan };
 
 struct CliOptions {
   const char* board_path = nullptr;    // required
-  const char* mission_path = nullptr;  // required
+  const char* mission_path = nullptr;  // required, except with --scan
   const char* can_iface = nullptr;     // nullptr: the board file's interface
   const char* replay_path = nullptr;   // --replay: candump -L log to run offline
   const char* out_dir = nullptr;       // --out: where replay writes commands.log, ticks.csv
@@ -32,7 +33,7 @@ enum class CliStatus : std::uint8_t {
 // Cost: O(argc). Failure: kError with a one-line message (naming the option) written to
 // error (always NUL-terminated when error_len > 0). Resets getopt's global state, so it can
 // be called more than once in one process (tests). --lockstep and --replay exclude each
-// other; --replay needs --out.
+// other; --replay needs --out; --scan needs no --mission and excludes the run modes.
 [[nodiscard]] CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
                                   std::size_t error_len) noexcept;
 

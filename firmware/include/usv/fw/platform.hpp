@@ -77,4 +77,10 @@ class StderrLogger final : public Logger {
   void line(const char* text) noexcept override;
 };
 
+// Writes each line to stdout as it is (reports meant for a reader or a pipe: --scan).
+class StdoutLogger final : public Logger {
+ public:
+  void line(const char* text) noexcept override;
+};
+
 }  // namespace usv::fw::platform

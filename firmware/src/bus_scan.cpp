@@ -1,0 +1,143 @@
+#include "usv/fw/bus_scan.hpp"
+
+#include <cstdio>
+
+#include "usv/n2k/can_id.hpp"
+#include "usv/n2k/messages.hpp"
+#include "usv/n2k/pgns.hpp"
+
+namespace usv::fw {
+
+bool BusScan::feed(const hal::CanFrame& f) noexcept {
+  ++frames_;
+  if (!f.extended) return false;
+  const n2k::CanId id = n2k::parse_id(f.id);
+  if (id.pgn != n2k::pgn::kIsoAddressClaim) return false;
+  n2k::AddressClaim c;
+  n2k::DecodeDiagnostics d;
+  if (n2k::decode(f, c, d) != n2k::DecodeStatus::kOk) {
+    ++rejected_;
+    return false;
+  }
+  const std::uint64_t name = n2k::name_of(c);
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (dev_[i].name == name) {
+      dev_[i].address = id.source;
+      return true;
+    }
+  }
+  if (n_ < dev_.size()) dev_[n_++] = ScannedDevice{name, id.source};
+  return true;
+}
+
+void BusScan::sort() noexcept {
+  for (std::size_t i = 1; i < n_; ++i) {
+    const ScannedDevice v = dev_[i];
+    std::size_t j = i;
+    for (; j > 0 && dev_[j - 1].address > v.address; --j) dev_[j] = dev_[j - 1];
+    dev_[j] = v;
+  }
+}
+
+hal::CanStatus run_scan(hal::CanBus& bus, hal::MonotonicClock& clock, std::uint64_t listen_us,
+                        BusScan& out) noexcept {
+  n2k::IsoRequest r;
+  r.requested_pgn = n2k::pgn::kIsoAddressClaim;
+  hal::CanFrame req;
+  hal::CanStatus sent = hal::CanStatus::kInvalidArgument;
+  if (n2k::encode(r, n2k::kNullAddress, n2k::kGlobalAddress, req) == n2k::EncodeStatus::kOk) {
+    sent = bus.send(req);
+  }
+  const std::uint64_t deadline = clock.now_us() + listen_us;
+  for (;;) {
+    hal::CanFrame f;
+    while (bus.receive(f) == hal::CanStatus::kOk) (void)out.feed(f);
+    const std::uint64_t now = clock.now_us();
+    if (now >= deadline) break;
+    const std::uint64_t left = deadline - now;
+    const auto wait = static_cast<std::uint32_t>(left < 50000u ? left : 50000u);
+    // An in-process bus answers at once: sleep instead of spinning.
+    if (bus.wait_readable(wait) != hal::CanStatus::kOk) clock.sleep_until_us(now + wait);
+  }
+  return sent;
+}
+
+namespace {
+
+// "heading (address), rate_of_turn (NAME)" for the roles that trust this device.
+void roles_trusting(const BoardConfig& board, const ScannedDevice& d, char* buf,
+                    std::size_t len) noexcept {
+  std::size_t used = 0;
+  buf[0] = '\0';
+  for (const auto& [role, list] : trusted_roles(board.sources)) {
+    const bool by_name = list->has_name(d.name);
+    const bool by_address = d.address <= kMaxClaimableAddress && list->contains(d.address);
+    if (!by_name && !by_address) continue;
+    const int w = std::snprintf(buf + used, len - used, "%s%s (%s)", used > 0 ? ", " : "", role,
+                                by_name ? "NAME" : "address");
+    if (w < 0 || static_cast<std::size_t>(w) >= len - used) break;
+    used += static_cast<std::size_t>(w);
+  }
+  if (used == 0) std::snprintf(buf, len, "-");
+}
+
+}  // namespace
+
+std::size_t report_scan(const BusScan& scan, const BoardConfig& board, Logger& log) noexcept {
+  char line[kLogLineMax];
+  log.line(
+      "address  NAME              mfr   unique   function class instance system aac  trusted as");
+  for (std::size_t i = 0; i < scan.count(); ++i) {
+    const ScannedDevice& d = scan.device(i);
+    const n2k::AddressClaim c = n2k::address_claim_of(d.name);
+    char roles[96];
+    roles_trusting(board, d, roles, sizeof roles);
+    char addr[8];
+    if (d.address == n2k::kNullAddress) {
+      std::snprintf(addr, sizeof addr, "none");
+    } else {
+      std::snprintf(addr, sizeof addr, "%u", d.address);
+    }
+    std::snprintf(line, sizeof line, "%-8s %016llx  %-5u %-8lu %-8u %-5u %u/%-6u %-6u %-4s %s",
+                  addr, static_cast<unsigned long long>(d.name), c.manufacturer_code,
+                  static_cast<unsigned long>(c.unique_number), c.device_function, c.device_class,
+                  c.device_instance_lower, c.device_instance_upper, c.system_instance,
+                  c.arbitrary_address_capable ? "yes" : "no", roles);
+    log.line(line);
+  }
+  // Trusted entries that no claim matched: the device is absent, silent, or elsewhere.
+  std::size_t missing = 0;
+  for (const auto& [role, list] : trusted_roles(board.sources)) {
+    for (std::uint8_t k = 0; k < list->count; ++k) {
+      bool seen = false;
+      for (std::size_t i = 0; i < scan.count() && !seen; ++i) {
+        seen = scan.device(i).address == list->address[k];
+      }
+      if (seen) continue;
+      ++missing;
+      std::snprintf(line, sizeof line, "not seen: sources.%s address %u (no device claims it)",
+                    role, list->address[k]);
+      log.line(line);
+    }
+    for (std::uint8_t k = 0; k < list->name_count; ++k) {
+      bool seen = false;
+      for (std::size_t i = 0; i < scan.count() && !seen; ++i) {
+        seen =
+            scan.device(i).name == list->name[k] && scan.device(i).address <= kMaxClaimableAddress;
+      }
+      if (seen) continue;
+      ++missing;
+      std::snprintf(line, sizeof line,
+                    "not seen: sources.%s NAME %016llx (no claim with it, or it cannot claim)",
+                    role, static_cast<unsigned long long>(list->name[k]));
+      log.line(line);
+    }
+  }
+  std::snprintf(line, sizeof line,
+                "%zu device(s) answered; %zu trusted source(s) not seen; %llu malformed claim(s)",
+                scan.count(), missing, static_cast<unsigned long long>(scan.rejected()));
+  log.line(line);
+  return missing;
+}
+
+}  // namespace usv::fw
