@@ -202,10 +202,18 @@ const char* role_of_name(const TrustedSources& s, std::uint64_t name) noexcept {
 
 }  // namespace
 
-bool Autopilot::trusts(const SourceList& list, std::uint8_t sa) const noexcept {
-  if (list.contains(sa)) return true;
+int Autopilot::trust_rank(const SourceList& list, std::uint8_t sa) const noexcept {
+  int rank = -1;
+  for (std::uint8_t i = 0; i < list.count; ++i) {
+    if (list.address[i] == sa) rank = list.address_rank[i];
+  }
   std::uint64_t name = 0;
-  return list.name_count != 0 && claimer_.name_at(sa, name) && list.has_name(name);
+  if (list.name_count != 0 && claimer_.name_at(sa, name)) {
+    for (std::uint8_t i = 0; i < list.name_count; ++i) {
+      if (list.name[i] == name && (rank < 0 || list.name_rank[i] < rank)) rank = list.name_rank[i];
+    }
+  }
+  return rank;
 }
 
 void Autopilot::note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_owner,
@@ -311,11 +319,17 @@ void Autopilot::handle_address_claim(const hal::CanFrame& f, std::uint64_t now_u
 }
 
 template <typename Msg, typename Apply>
-void Autopilot::take_sensor(const hal::CanFrame& f, const SourceList& trusted, std::uint8_t source,
+void Autopilot::take_sensor(const hal::CanFrame& f, const SensorRole& role, std::uint8_t source,
                             std::uint64_t rx_us, std::uint32_t pending_bit, Freshness& fresh,
                             Apply&& apply) noexcept {
-  if (!trusts(trusted, source)) {
+  const int rank = trust_rank(role.trusted, source);
+  if (rank < 0) {
     ++diag_.frames_untrusted;
+    return;
+  }
+  const auto r = static_cast<std::size_t>(rank);
+  if (!role.priority.admit(r, rx_us, role.failover_us)) {
+    ++diag_.frames_standby_source;  // an earlier source of the role is delivering
     return;
   }
   Msg m;
@@ -331,6 +345,18 @@ void Autopilot::take_sensor(const hal::CanFrame& f, const SourceList& trusted, s
       return;
     case SensorTake::kFresh:
       break;
+  }
+  const int was = role.priority.active();
+  if (role.priority.used(r, rx_us)) {
+    ++diag_.source_switches;
+    if (rank > was) {
+      log_event(log_, rx_us,
+                "%s: failover to source %d of sources.%s (address %u): source %d silent", role.name,
+                rank + 1, role.name, source, was + 1);
+    } else {
+      log_event(log_, rx_us, "%s: back to source %d of sources.%s (address %u), from source %d",
+                role.name, rank + 1, role.name, source, was + 1);
+    }
   }
   // Lock-step: the simulator's frames belong to the tick that takes them, not to the
   // host's receive clock.
@@ -365,25 +391,27 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
   }
   switch (id.pgn) {
     case n2k::pgn::kVesselHeading:
-      take_sensor<n2k::VesselHeading>(f, b.sources.heading, sa, t, kPendHeading, heading_,
-                                      [this](const n2k::VesselHeading& m) {
-                                        if (!m.heading_rad) return SensorTake::kRejected;
-                                        heading_rad_ = *m.heading_rad;
-                                        return SensorTake::kFresh;
-                                      });
+      take_sensor<n2k::VesselHeading>(
+          f, {b.sources.heading, heading_src_, b.heading_timeout_us / 2, "heading"}, sa, t,
+          kPendHeading, heading_, [this](const n2k::VesselHeading& m) {
+            if (!m.heading_rad) return SensorTake::kRejected;
+            heading_rad_ = *m.heading_rad;
+            return SensorTake::kFresh;
+          });
       return false;
     case n2k::pgn::kRateOfTurn:
-      take_sensor<n2k::RateOfTurn>(f, b.sources.rate_of_turn, sa, t, kPendRate, rate_,
-                                   [this](const n2k::RateOfTurn& m) {
-                                     if (!m.rate_radps) return SensorTake::kRejected;
-                                     rate_radps_ = *m.rate_radps;
-                                     return SensorTake::kFresh;
-                                   });
+      take_sensor<n2k::RateOfTurn>(
+          f, {b.sources.rate_of_turn, rate_src_, b.rate_timeout_us / 2, "rate_of_turn"}, sa, t,
+          kPendRate, rate_, [this](const n2k::RateOfTurn& m) {
+            if (!m.rate_radps) return SensorTake::kRejected;
+            rate_radps_ = *m.rate_radps;
+            return SensorTake::kFresh;
+          });
       return false;
     case n2k::pgn::kPositionRapid:
       take_sensor<n2k::PositionRapid>(
-          f, b.sources.position, sa, t, kPendPosition, position_,
-          [this](const n2k::PositionRapid& m) {
+          f, {b.sources.position, position_src_, b.position_timeout_us / 2, "position"}, sa, t,
+          kPendPosition, position_, [this](const n2k::PositionRapid& m) {
             if (!m.latitude_deg || !m.longitude_deg) return SensorTake::kRejected;
             control::LocalPoint p;
             if (!datum_ok_ ||
@@ -399,8 +427,9 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
           });
       return false;
     case n2k::pgn::kCogSogRapid:
-      take_sensor<n2k::CogSogRapid>(f, b.sources.cog_sog, sa, t, kPendSpeed, speed_,
-                                    [this](const n2k::CogSogRapid& m) {
+      take_sensor<n2k::CogSogRapid>(f,
+                                    {b.sources.cog_sog, speed_src_, b.speed_timeout_us / 2, "cog_sog"},
+                                    sa, t, kPendSpeed, speed_, [this](const n2k::CogSogRapid& m) {
                                       if (!m.sog_mps) return SensorTake::kRejected;
                                       sog_mps_ = *m.sog_mps;
                                       cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
@@ -408,15 +437,16 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
                                     });
       return false;
     case n2k::pgn::kRudder:
-      take_sensor<n2k::Rudder>(f, b.sources.rudder, sa, t, kPendRudder, rudder_fb_,
-                               [this](const n2k::Rudder& m) {
-                                 if (!m.position_rad) return SensorTake::kRejected;
-                                 if (m.instance && *m.instance != board_.rudder_instance) {
-                                   return SensorTake::kIgnored;
-                                 }
-                                 rudder_fb_rad_ = *m.position_rad;
-                                 return SensorTake::kFresh;
-                               });
+      take_sensor<n2k::Rudder>(
+          f, {b.sources.rudder, rudder_src_, b.rudder_feedback_timeout_us / 2, "rudder"}, sa, t,
+          kPendRudder, rudder_fb_, [this](const n2k::Rudder& m) {
+            if (!m.position_rad) return SensorTake::kRejected;
+            if (m.instance && *m.instance != board_.rudder_instance) {
+              return SensorTake::kIgnored;
+            }
+            rudder_fb_rad_ = *m.position_rad;
+            return SensorTake::kFresh;
+          });
       return false;
     case n2k::pgn::kIsoRequest: {
       n2k::IsoRequest r;

@@ -90,6 +90,7 @@ ConfigStatus read_sources(Reader& rd, const toml::table* t, std::string_view key
             "duplicate NAME " + std::string(str->get()) + " (accepted: " + accepted + ")");
       }
       out.name[out.name_count] = name;
+      out.name_rank[out.name_count] = static_cast<std::uint8_t>(i);
       ++out.name_count;
       continue;
     }
@@ -113,6 +114,7 @@ ConfigStatus read_sources(Reader& rd, const toml::table* t, std::string_view key
           "duplicate source address " + std::to_string(sa) + " (accepted: " + accepted + ")");
     }
     out.address[out.count] = sa;
+    out.address_rank[out.count] = static_cast<std::uint8_t>(i);
     ++out.count;
   }
   return ConfigStatus::kOk;

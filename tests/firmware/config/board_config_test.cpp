@@ -464,6 +464,10 @@ TEST(BoardConfig, SourcesTakeAddressesAndIsoNames) {
   EXPECT_FALSE(h.has_name(a09 ^ 1u));
   EXPECT_TRUE(h.contains(10));
   EXPECT_FALSE(h.contains(0xFF));  // a NAME is not an address
+  // Ranks are the places in the file's list (failover order).
+  EXPECT_EQ(h.name_rank[0], 0u);
+  EXPECT_EQ(h.address_rank[0], 1u);
+  EXPECT_EQ(h.name_rank[1], 2u);
   EXPECT_EQ(b.sources.rudder.count, 0u);
   ASSERT_EQ(b.sources.rudder.name_count, 1u);
   EXPECT_EQ(b.sources.rudder.name[0], (0x01234567ull << 32) | 0x89ABCDEFull);

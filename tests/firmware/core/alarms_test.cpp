@@ -35,6 +35,28 @@ TEST(Freshness, TimeoutBoundary) {
   EXPECT_EQ(f.age_us(5600), 600u);
 }
 
+// Three sources, timeout 100: the first one that delivered within 100 wins; a later one is
+// used only while every earlier one is silent; the earlier one takes over again at once.
+TEST(SourcePriority, FirstDeliveringSourceWinsAndFailsOver) {
+  SourcePriority<3> p;
+  EXPECT_EQ(p.active(), -1);
+  EXPECT_TRUE(p.admit(2, 0, 100));  // nobody delivered yet: anyone may
+  EXPECT_FALSE(p.used(2, 0));       // the first use is not a switch
+  EXPECT_EQ(p.active(), 2);
+  EXPECT_TRUE(p.admit(0, 10, 100));
+  EXPECT_TRUE(p.used(0, 10));  // the first source takes over at once
+  EXPECT_FALSE(p.admit(1, 50, 100));
+  EXPECT_FALSE(p.admit(2, 110, 100));  // source 0 is 100 old: still fresh (boundary)
+  EXPECT_TRUE(p.admit(2, 111, 100));
+  EXPECT_TRUE(p.admit(1, 111, 100));
+  EXPECT_TRUE(p.used(1, 111));
+  EXPECT_FALSE(p.admit(2, 150, 100));  // source 1 now delivers
+  EXPECT_TRUE(p.admit(0, 150, 100));   // the first is always admitted
+  EXPECT_FALSE(p.admit(3, 150, 100));  // beyond the list
+  EXPECT_FALSE(p.used(3, 150));
+  EXPECT_EQ(p.active(), 1);
+}
+
 TEST(JamDetector, NeedsPersistentError) {
   JamDetector j(0.1, 2000000);
   EXPECT_FALSE(j.update(0, 0.3, 0.0, true));

@@ -3,6 +3,7 @@
 // limit detectors with hysteresis. No I/O; the Autopilot owns one of each and logs
 // every alarm transition.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace usv::fw {
@@ -121,6 +122,40 @@ class Freshness {
  private:
   std::uint64_t last_us_ = 0;
   bool ever_ = false;
+};
+
+// Which of a role's N trusted sources is used (ranks 0..N-1: the board file's order). A
+// frame from a source is used unless an earlier one delivered within the timeout, so the
+// first source steers, a later one takes over only while every earlier one is silent
+// (failover), and the earlier one takes over again with its next frame. Two sensors that
+// both deliver are never mixed: their biases would alternate into the filter as noise.
+template <std::size_t N>
+class SourcePriority {
+ public:
+  // May a frame from `rank` at rx_us be used? O(rank), cannot fail (rank >= N: no).
+  [[nodiscard]] bool admit(std::size_t rank, std::uint64_t rx_us,
+                           std::uint64_t timeout_us) const noexcept {
+    if (rank >= N) return false;
+    for (std::size_t r = 0; r < rank; ++r) {
+      if (fresh_[r].fresh(rx_us, timeout_us)) return false;
+    }
+    return true;
+  }
+  // A frame from `rank` was used (decoded, valid). Returns true when the source in use
+  // changed from another one (not on the first use). O(1).
+  bool used(std::size_t rank, std::uint64_t rx_us) noexcept {
+    if (rank >= N) return false;
+    fresh_[rank].accept(rx_us);
+    const bool changed = active_ >= 0 && static_cast<std::size_t>(active_) != rank;
+    active_ = static_cast<int>(rank);
+    return changed;
+  }
+  // The rank in use, -1 before the first frame. O(1).
+  [[nodiscard]] int active() const noexcept { return active_; }
+
+ private:
+  std::array<Freshness, N> fresh_{};
+  int active_ = -1;
 };
 
 // Rudder jam: feedback further than error_rad from the command for longer than

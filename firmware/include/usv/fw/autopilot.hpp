@@ -141,15 +141,28 @@ class Autopilot {
   // The one path of every sensor PGN: trust (by source address or NAME), decode, apply (store the
   // values), then mark fresh by the timestamp policy (receive time now, or tick time at
   // the next tick through pending_bit). Defined in autopilot.cpp. O(1), no heap.
+  // A role's sources, their priority, the silence of an earlier source after which a
+  // later one is used (half the role's timeout, so a role with a second source that
+  // delivers never goes stale on a failover) and the role's name (for the log).
+  struct SensorRole {
+    const SourceList& trusted;
+    SourcePriority<kMaxTrustedSources>& priority;
+    std::uint64_t failover_us;
+    const char* name;
+  };
   template <typename Msg, typename Apply>
-  void take_sensor(const hal::CanFrame& f, const SourceList& trusted, std::uint8_t source,
+  void take_sensor(const hal::CanFrame& f, const SensorRole& role, std::uint8_t source,
                    std::uint64_t rx_us, std::uint32_t pending_bit, Freshness& fresh,
                    Apply&& apply) noexcept;
   void handle_command(const CommandMsg& c, std::uint64_t now_us) noexcept;
   void handle_address_claim(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
   // A role's list trusts `sa`: listed by address, or held by a listed NAME as far as the
   // address claims seen tell. O(entries), no heap.
-  [[nodiscard]] bool trusts(const SourceList& list, std::uint8_t sa) const noexcept;
+  [[nodiscard]] bool trusts(const SourceList& list, std::uint8_t sa) const noexcept {
+    return trust_rank(list, sa) >= 0;
+  }
+  // The rank (file order) of the first entry of `list` that trusts `sa`, or -1. O(entries).
+  [[nodiscard]] int trust_rank(const SourceList& list, std::uint8_t sa) const noexcept;
   // Logs and counts what a claim did to the trusted sources: a trusted NAME seen, moved,
   // displaced or gone; a trusted address taken by another NAME. O(roles).
   void note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_owner,
@@ -204,6 +217,10 @@ class Autopilot {
   double fix_x_m_ = 0, fix_y_m_ = 0;  // last position fix, local frame
   std::uint32_t fix_seq_ = 0, used_fix_seq_ = 0;
   Freshness heading_, rate_, position_, speed_, rudder_fb_;
+  // Which trusted source of each sensor role is in use (first in the board file's order
+  // that delivers; later ones only while the earlier are silent).
+  SourcePriority<kMaxTrustedSources> heading_src_, rate_src_, position_src_, speed_src_,
+      rudder_src_;
   std::uint32_t pending_fresh_ = 0;  // kTickTime policy: quantities updated since last tick
   std::array<ObstacleTrack, kMaxObstacles> obstacles_{};
 

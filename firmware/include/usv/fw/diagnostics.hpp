@@ -14,6 +14,8 @@ struct FirmwareDiagnostics {
   std::uint64_t frames_not_extended = 0;    // 11-bit frames (not NMEA 2000)
   std::uint64_t frames_unhandled_pgn = 0;   // PGNs the autopilot does not use
   std::uint64_t frames_untrusted = 0;       // sensor frame from a sender not in the board file
+  std::uint64_t frames_standby_source = 0;  // trusted, but an earlier source of the role delivers
+  std::uint64_t source_switches = 0;        // a sensor role changed the source it uses
   std::uint64_t frames_own_address = 0;     // our own source address seen (echo/replay/conflict)
   std::uint64_t frames_rejected = 0;        // decode failed (per reason: decode below)
   std::uint64_t frames_not_ours = 0;        // proprietary frame of another manufacturer

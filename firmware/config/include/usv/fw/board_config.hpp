@@ -48,10 +48,15 @@ struct IsoName {
 // follows the device when an address contention moves it and is not handed to the
 // device that takes its old address. count == 0 and name_count == 0 means "nobody":
 // every frame of that role is rejected (only allowed for the optional perception role).
+// The rank of an entry is its place in the file's list (0 first): for the sensor roles the
+// firmware uses the first entry that delivers and fails over to the next (fw::
+// SourcePriority).
 struct SourceList {
   std::array<std::uint8_t, kMaxTrustedSources> address{};
+  std::array<std::uint8_t, kMaxTrustedSources> address_rank{};
   std::uint8_t count = 0;
   std::array<std::uint64_t, kMaxTrustedSources> name{};
+  std::array<std::uint8_t, kMaxTrustedSources> name_rank{};
   std::uint8_t name_count = 0;
 
   // O(count), cannot fail.
