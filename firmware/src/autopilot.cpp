@@ -427,14 +427,14 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
           });
       return false;
     case n2k::pgn::kCogSogRapid:
-      take_sensor<n2k::CogSogRapid>(f,
-                                    {b.sources.cog_sog, speed_src_, b.speed_timeout_us / 2, "cog_sog"},
-                                    sa, t, kPendSpeed, speed_, [this](const n2k::CogSogRapid& m) {
-                                      if (!m.sog_mps) return SensorTake::kRejected;
-                                      sog_mps_ = *m.sog_mps;
-                                      cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
-                                      return SensorTake::kFresh;
-                                    });
+      take_sensor<n2k::CogSogRapid>(
+          f, {b.sources.cog_sog, speed_src_, b.speed_timeout_us / 2, "cog_sog"}, sa, t, kPendSpeed,
+          speed_, [this](const n2k::CogSogRapid& m) {
+            if (!m.sog_mps) return SensorTake::kRejected;
+            sog_mps_ = *m.sog_mps;
+            cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
+            return SensorTake::kFresh;
+          });
       return false;
     case n2k::pgn::kRudder:
       take_sensor<n2k::Rudder>(
@@ -453,8 +453,10 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       if (n2k::decode(f, r, diag_.decode) != n2k::DecodeStatus::kOk) return reject(), false;
       if (r.requested_pgn == n2k::pgn::kIsoAddressClaim) {
         // Answered in every state (from 254 in "cannot claim").
-        const ClaimTx tx = claimer_.on_request(id.destination);
-        if (tx.event == ClaimEvent::kRequestAnswered) ++diag_.iso_requests_answered;
+        const ClaimTx tx = claimer_.on_request(id.destination, now_us);
+        if (tx.event == ClaimEvent::kRequestAnswered || tx.event == ClaimEvent::kRequestDeferred) {
+          ++diag_.iso_requests_answered;
+        }
         send_claim(tx, now_us);
         return false;
       }
@@ -963,6 +965,7 @@ void Autopilot::publish(std::uint64_t now_us) noexcept {
     send_claim(claimer_.reclaim(now_us), now_us);
   }
   claimer_.update(now_us);
+  send_claim(claimer_.due(now_us), now_us);  // a deferred cannot-claim answer
   send_rudder(last_cmd_rad_, now_us);
   if (tick_count_ % kStatusPeriodTicks == 0 || status_due_) {
     send_heading_track(now_us);

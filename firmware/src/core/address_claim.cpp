@@ -30,6 +30,8 @@ const char* to_string(ClaimEvent e) noexcept {
       return "cannot-claim";
     case ClaimEvent::kRequestAnswered:
       return "request-answered";
+    case ClaimEvent::kRequestDeferred:
+      return "request-deferred";
     case ClaimEvent::kRequestNotOurs:
       return "request-not-ours";
   }
@@ -39,7 +41,15 @@ const char* to_string(ClaimEvent e) noexcept {
 AddressClaimer::AddressClaimer(std::uint64_t name, std::uint8_t preferred) noexcept
     : name_(name),
       preferred_(preferred > kMaxClaimable ? kMaxClaimable : preferred),
-      address_(preferred_) {}
+      address_(preferred_),
+      rng_(static_cast<std::uint32_t>(name ^ (name >> 32)) | 1u) {}
+
+std::uint64_t AddressClaimer::next_answer_delay_us() noexcept {
+  rng_ ^= rng_ << 13;
+  rng_ ^= rng_ >> 17;
+  rng_ ^= rng_ << 5;
+  return 600u * (rng_ >> 24);  // ISO 11783-5: 0.6 ms x (0..255)
+}
 
 void AddressClaimer::claim(std::uint8_t addr, std::uint64_t now_us) noexcept {
   address_ = addr;
@@ -98,7 +108,7 @@ ClaimTx AddressClaimer::on_claim(std::uint8_t source, std::uint64_t their_name,
   return ClaimTx{true, kNullAddress, ClaimEvent::kCannotClaim};
 }
 
-ClaimTx AddressClaimer::on_request(std::uint8_t destination) const noexcept {
+ClaimTx AddressClaimer::on_request(std::uint8_t destination, std::uint64_t now_us) noexcept {
   switch (state_) {
     case ClaimState::kIdle:
       return ClaimTx{};
@@ -110,9 +120,20 @@ ClaimTx AddressClaimer::on_request(std::uint8_t destination) const noexcept {
       return ClaimTx{true, address_, ClaimEvent::kRequestAnswered};
     case ClaimState::kCannotClaim:
       if (destination != kGlobalDestination) return ClaimTx{false, 0, ClaimEvent::kRequestNotOurs};
-      return ClaimTx{true, kNullAddress, ClaimEvent::kRequestAnswered};
+      if (!answer_pending_) {
+        answer_pending_ = true;
+        answer_at_us_ = now_us + next_answer_delay_us();
+      }
+      return ClaimTx{false, kNullAddress, ClaimEvent::kRequestDeferred};
   }
   return ClaimTx{};
+}
+
+ClaimTx AddressClaimer::due(std::uint64_t now_us) noexcept {
+  if (!answer_pending_ || now_us < answer_at_us_) return ClaimTx{};
+  answer_pending_ = false;
+  if (state_ != ClaimState::kCannotClaim) return ClaimTx{};
+  return ClaimTx{true, kNullAddress, ClaimEvent::kRequestAnswered};
 }
 
 ClaimTx AddressClaimer::reclaim(std::uint64_t now_us) noexcept {

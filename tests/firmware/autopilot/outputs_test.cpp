@@ -243,7 +243,11 @@ TEST(Outputs, FixedAddressLoserCannotClaimSendsNothingElseAndAnswersFrom254) {
   h.send_frame(f);
   ASSERT_EQ(n2k::encode(r, 60, ours, f), n2k::EncodeStatus::kOk);
   h.send_frame(f);
-  h.tick();
+  // Answered after the pseudo-random 0-153 ms (rounded up to the tick): within 3 ticks,
+  // once.
+  h.run(3);
+  EXPECT_EQ(seen_from(h, kNullAddress, t_lost, h.clock.now_us()).claims, 2);
+  h.run(5);
   EXPECT_EQ(seen_from(h, kNullAddress, t_lost, h.clock.now_us()).claims, 2);
   // Shutdown sends nothing either (we hold no address).
   const std::size_t n = h.everything.size();

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdint>
 #include <string>
@@ -105,7 +107,7 @@ TEST(AddressClaim, HoldOffRestartsOnMoveAndReclaimButNotOnDefenceOrRequest) {
   // Defending and answering a request keep the address usable.
   EXPECT_EQ(ac.on_claim(35, kAac | 0x60, kT0 + 400000).event, ClaimEvent::kDefended);
   EXPECT_TRUE(ac.may_transmit(kT0 + 400000));
-  EXPECT_EQ(ac.on_request(kGlobalDestination).event, ClaimEvent::kRequestAnswered);
+  EXPECT_EQ(ac.on_request(kGlobalDestination, kT0).event, ClaimEvent::kRequestAnswered);
   EXPECT_TRUE(ac.may_transmit(kT0 + 400000));
   // Losing: silent for 250 ms from the move, then the new address.
   const std::uint64_t t_move = kT0 + 500000;
@@ -214,20 +216,69 @@ TEST(AddressClaim, RequestAnsweredInEachState) {
       {"claimed", kGlobalDestination, ClaimEvent::kRequestAnswered, true, 35},
       {"claimed", 35, ClaimEvent::kRequestAnswered, true, 35},
       {"claimed", 34, ClaimEvent::kRequestNotOurs, false, 0},
-      {"cannot", kGlobalDestination, ClaimEvent::kRequestAnswered, true, kNullAddress},
+      {"cannot", kGlobalDestination, ClaimEvent::kRequestDeferred, false, 0},
       {"cannot", 35, ClaimEvent::kRequestNotOurs, false, 0},
       {"cannot", kNullAddress, ClaimEvent::kRequestNotOurs, false, 0},
   };
   for (const auto& c : cases) {
     AddressClaimer ac(0x7000, 35);  // not arbitrary-address capable
     make(c.state, ac);
-    const ClaimTx t = ac.on_request(c.destination);
+    const ClaimTx t = ac.on_request(c.destination, kT0 + 400000);
     EXPECT_EQ(t.event, c.event) << c.state << " dst " << int{c.destination};
     EXPECT_EQ(t.send, c.send) << c.state << " dst " << int{c.destination};
     if (c.send) {
       EXPECT_EQ(t.source, c.source) << c.state;
     }
   }
+}
+
+// In "cannot claim" a global request is answered from 254 after 0.6 ms x a pseudo-random
+// byte: never before, once at its time, one answer for requests that come meanwhile.
+TEST(AddressClaim, CannotClaimAnswersAfterThePseudoRandomDelay) {
+  AddressClaimer ac(0x7000, 35);  // not arbitrary-address capable
+  (void)ac.start(kT0);
+  (void)ac.on_claim(35, 0x01, kT0 + 300000);  // loses: cannot claim
+  ASSERT_EQ(ac.state(), ClaimState::kCannotClaim);
+  const std::uint64_t t_req = kT0 + 400000;
+  AddressClaimer twin(0x7000, 35);  // the same NAME draws the same delay
+  const std::uint64_t delay = twin.next_answer_delay_us();
+  ASSERT_LE(delay, 153000u);
+  EXPECT_EQ(delay % 600u, 0u);
+  EXPECT_EQ(ac.on_request(kGlobalDestination, t_req).event, ClaimEvent::kRequestDeferred);
+  EXPECT_EQ(ac.on_request(kGlobalDestination, t_req + 1).event, ClaimEvent::kRequestDeferred);
+  if (delay > 0) {
+    EXPECT_FALSE(ac.due(t_req + delay - 1).send);
+  }
+  const ClaimTx tx = ac.due(t_req + delay);
+  EXPECT_TRUE(tx.send);
+  EXPECT_EQ(tx.source, kNullAddress);
+  EXPECT_FALSE(ac.due(t_req + delay + 200000).send);  // one answer for both requests
+  EXPECT_FALSE(ac.due(t_req + 1000000).send);
+}
+
+// The delays spread: 200 devices' first delays cover the range 0-153 ms, and one device's
+// successive delays differ.
+TEST(AddressClaim, AnswerDelaysArePseudoRandomPerName) {
+  std::uint64_t lo = UINT64_MAX, hi = 0;
+  int distinct = 0;
+  std::array<bool, 256> seen{};
+  for (std::uint64_t n = 0; n < 200; ++n) {
+    AddressClaimer ac(0x10000 + n * 7919u, 35);
+    const std::uint64_t d = ac.next_answer_delay_us();
+    ASSERT_LE(d, 153000u);
+    ASSERT_EQ(d % 600u, 0u);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+    if (!seen[d / 600u]) ++distinct;
+    seen[d / 600u] = true;
+  }
+  EXPECT_LT(lo, 20000u);
+  EXPECT_GT(hi, 130000u);
+  EXPECT_GT(distinct, 80);
+  AddressClaimer one(0x12345, 35);
+  const std::uint64_t a = one.next_answer_delay_us(), b = one.next_answer_delay_us(),
+                      c = one.next_answer_delay_us();
+  EXPECT_FALSE(a == b && b == c);
 }
 
 // The table the firmware trusts NAMEs by: one address per NAME, the newest claim wins,

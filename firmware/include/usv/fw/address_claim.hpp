@@ -27,12 +27,12 @@
 //   so the firmware can trust a sensor by its NAME (name_at). A cannot-claim from the
 //   null address frees the address that NAME held.
 // - A request for 60928 to the global address or to ours is answered with our claim (or,
-//   in "cannot claim", with the cannot-claim frame from 254; requests addressed to a
-//   specific address are not ours then).
+//   in "cannot claim", with the cannot-claim frame from 254 after a pseudo-random delay of
+//   0 to 153 ms, so several devices that cannot claim do not answer at the same instant
+//   with the same identifier; requests addressed to a specific address are not ours then).
 // The request for address claimed that the firmware sends at start-up (from the null
 // address, so every device answers with its claim) is the caller's: it is not a claim.
-// Not implemented: the pseudo-random 0..153 ms delay before a cannot-claim answer (one
-// device per bus here; documented in docs/can-interface.md), commanded address (PGN 65240).
+// Not implemented: commanded address (PGN 65240; it comes over the transport protocol).
 #include <array>
 #include <cstdint>
 
@@ -61,7 +61,8 @@ enum class ClaimEvent : std::uint8_t {
   kMoved,        // contested by a lower NAME: we claim another address now
   kCannotClaim,  // contested by a lower NAME and nowhere to go: cannot claim
   kRequestAnswered,
-  kRequestNotOurs,  // a request addressed to another device
+  kRequestDeferred,  // in "cannot claim": answered after the pseudo-random delay (due())
+  kRequestNotOurs,   // a request addressed to another device
 };
 
 [[nodiscard]] const char* to_string(ClaimEvent e) noexcept;
@@ -94,8 +95,18 @@ class AddressClaimer {
   [[nodiscard]] ClaimTx on_claim(std::uint8_t source, std::uint64_t their_name,
                                  std::uint64_t now_us) noexcept;
 
-  // A 59904 asking for 60928, addressed to `destination`. O(1).
-  [[nodiscard]] ClaimTx on_request(std::uint8_t destination) const noexcept;
+  // A 59904 asking for 60928, addressed to `destination`, at now_us. O(1). In "cannot
+  // claim" the answer is not sent now but by due() after the pseudo-random delay (one
+  // answer pending at a time: requests meanwhile share it).
+  [[nodiscard]] ClaimTx on_request(std::uint8_t destination, std::uint64_t now_us) noexcept;
+
+  // The deferred cannot-claim answer once its time has come (send = true once), else
+  // nothing. Call every tick: the delay is then rounded up to the tick. O(1).
+  [[nodiscard]] ClaimTx due(std::uint64_t now_us) noexcept;
+
+  // The delay of the next deferred answer: 0.6 ms x a pseudo-random byte (0 to 153 ms),
+  // from a generator seeded by our NAME, so two devices draw different sequences. O(1).
+  [[nodiscard]] std::uint64_t next_answer_delay_us() noexcept;
 
   // Claim the current address again and restart the hold-off (after the bus came back:
   // others may have taken it meanwhile). Nothing in "cannot claim" or before start. O(1).
@@ -139,6 +150,9 @@ class AddressClaimer {
   std::uint8_t address_;
   ClaimState state_ = ClaimState::kIdle;
   std::uint64_t hold_off_end_us_ = 0;
+  bool answer_pending_ = false;
+  std::uint64_t answer_at_us_ = 0;
+  std::uint32_t rng_ = 1;  // xorshift32 state, never 0
   std::array<bool, kMaxClaimable + 1> taken_{};
   std::array<std::uint64_t, kMaxClaimable + 1> owner_{};
 };
