@@ -118,7 +118,7 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
   const auto seq = testcfg::closed_loop_inputs(*warm, 400);
   warm->reset_warm_start();
   long it_w = 0, it_c = 0;
-  int max_w = 0;
+  int max_w = 0, max_c = 0;
   // Before the primal chain method, the dual range-space form cycled on one tick of this
   // sequence at 80/10 on aarch64 (fused multiply-adds); now no tick may fall back anywhere.
   const int allowed_fallbacks = 0;
@@ -137,12 +137,18 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
     it_w += a.iterations;
     it_c += b.iterations;
     max_w = std::max(max_w, a.iterations);
+    max_c = std::max(max_c, b.iterations);
   }
   EXPECT_LE(fallbacks, allowed_fallbacks);
-  EXPECT_LE(it_w, it_c);
+  // The warm start tries the shifted plan only (the cold start's two saturated shapes cost
+  // more to evaluate than the changes they save from one tick to the next: docs/control.md,
+  // "Warm ticks"), so its total of changes may exceed the cold start's; its slowest tick
+  // must not need more changes than the cold start's slowest.
+  EXPECT_LE(max_w, max_c);
   std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << " closed loop 400 ticks: iterations warm "
             << static_cast<double>(it_w) / 400 << " (max " << max_w << ") cold "
-            << static_cast<double>(it_c) / 400 << ", fallbacks " << fallbacks << "\n";
+            << static_cast<double>(it_c) / 400 << " (max " << max_c << "), fallbacks " << fallbacks
+            << "\n";
 }
 
 // The range-space and the null-space (QR) forms run the same Goldfarb-Idnani iteration:

@@ -280,10 +280,12 @@ class Mpc {
   [[nodiscard]] const MatSx& linear_x() const noexcept { return Sx_; }
   [[nodiscard]] const MatSp& linear_risk() const noexcept { return Sp_; }
   [[nodiscard]] const VecNc& linear_drift() const noexcept { return Sd_; }
-  // Linear term f and the unconstrained optimum for an input. Cost O(Nc (Np + Nc)).
+  // Linear term f and the unconstrained optimum for an input. Cost O(Nc (Np + Nc)); the
+  // risk product (Nc x Np, the largest part at long horizons) is skipped when the risk
+  // sequence is zero, as it is with no obstacle in range.
   void linear_term(const MpcInput<Np>& in, VecNc& f) const noexcept {
     f.noalias() = Sx_ * in.x0;
-    f.noalias() += Sp_ * in.risk;
+    if ((in.risk.array() != Scalar(0)).any()) f.noalias() += Sp_ * in.risk;
     f += Sd_ * in.drift_mps;
   }
   // Cost J (without the constant P'HP term) of moves U for an input. Cost O(Np (Nc + 4)).

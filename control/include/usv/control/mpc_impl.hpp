@@ -845,9 +845,11 @@ void Mpc<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
 // wrong side; the saturated optimum instead holds the first move's side and switches at
 // most near the end of the horizon. Candidates, each made feasible by sequential clamping,
 // the cheapest by the QP cost wins: the clamped optimum, the first move's side held
-// throughout, that side until the last sign change of the unconstrained optimum, and (warm
-// start) the previous plan shifted one move ahead. Cost 4 (Nc^2 + Nc); with amplitude bounds
-// only, two of the four costs take O(Nc).
+// throughout and that side until the last sign change of the unconstrained optimum (cold),
+// or the previous plan shifted one move ahead (warm: from one tick to the next it is
+// nearly always the best, and the two saturated shapes cost more to evaluate than the
+// changes they would save; measured in docs/control.md). Cost 3 (Nc^2 + Nc) cold, 2 warm;
+// with amplitude bounds only, two of the cold costs take O(Nc).
 template <int Np, int Nc>
 void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
                                     const VecNc* shifted, bool x_clamped) noexcept {
@@ -869,7 +871,7 @@ void Mpc<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x
   }
   VecNc t, cand;
   std::int8_t amp_best[kNcU], rt_best[kNcU];
-  for (int variant = 0; variant < 3; ++variant) {
+  for (int variant = shifted != nullptr ? 2 : 0; variant < 3; ++variant) {
     if (variant == 0) {
       t.setConstant(s0);
     } else if (variant == 1) {
@@ -1061,8 +1063,10 @@ bool Mpc<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations)
   Scalar dt[kNcU] = {}, gr[kNcU] = {}, nu[kNcU + 1] = {}, dinv[kNcU] = {};
   Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
   // g is updated along every step; it is recomputed from x only to confirm optimality,
-  // so that the certificate and the refinement step see no accumulated rounding.
-  bool stationary = false, refining = false, fresh = false;
+  // so that the certificate and the refinement step see no accumulated rounding. At the
+  // start it has just been computed from x, so a start point that is already optimal is
+  // confirmed without a second product.
+  bool stationary = false, refining = false, fresh = true;
   int nch = 0, m = 0;
   for (bool changed = true;; changed = !stationary) {
     // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1. A pass that finds
