@@ -328,7 +328,7 @@ void Autopilot::take_sensor(const hal::CanFrame& f, const SensorRole& role, std:
     return;
   }
   const auto r = static_cast<std::size_t>(rank);
-  if (!role.priority.admit(r, rx_us, role.failover_us)) {
+  if (!role.priority.admit(r, rx_us, role.timeout_us)) {
     ++diag_.frames_standby_source;  // an earlier source of the role is delivering
     return;
   }
@@ -392,7 +392,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
   switch (id.pgn) {
     case n2k::pgn::kVesselHeading:
       take_sensor<n2k::VesselHeading>(
-          f, {b.sources.heading, heading_src_, b.heading_timeout_us / 2, "heading"}, sa, t,
+          f, {b.sources.heading, heading_src_, b.heading_timeout_us, "heading"}, sa, t,
           kPendHeading, heading_, [this](const n2k::VesselHeading& m) {
             if (!m.heading_rad) return SensorTake::kRejected;
             heading_rad_ = *m.heading_rad;
@@ -401,7 +401,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       return false;
     case n2k::pgn::kRateOfTurn:
       take_sensor<n2k::RateOfTurn>(
-          f, {b.sources.rate_of_turn, rate_src_, b.rate_timeout_us / 2, "rate_of_turn"}, sa, t,
+          f, {b.sources.rate_of_turn, rate_src_, b.rate_timeout_us, "rate_of_turn"}, sa, t,
           kPendRate, rate_, [this](const n2k::RateOfTurn& m) {
             if (!m.rate_radps) return SensorTake::kRejected;
             rate_radps_ = *m.rate_radps;
@@ -410,7 +410,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       return false;
     case n2k::pgn::kPositionRapid:
       take_sensor<n2k::PositionRapid>(
-          f, {b.sources.position, position_src_, b.position_timeout_us / 2, "position"}, sa, t,
+          f, {b.sources.position, position_src_, b.position_timeout_us, "position"}, sa, t,
           kPendPosition, position_, [this](const n2k::PositionRapid& m) {
             if (!m.latitude_deg || !m.longitude_deg) return SensorTake::kRejected;
             control::LocalPoint p;
@@ -427,18 +427,18 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
           });
       return false;
     case n2k::pgn::kCogSogRapid:
-      take_sensor<n2k::CogSogRapid>(
-          f, {b.sources.cog_sog, speed_src_, b.speed_timeout_us / 2, "cog_sog"}, sa, t, kPendSpeed,
-          speed_, [this](const n2k::CogSogRapid& m) {
-            if (!m.sog_mps) return SensorTake::kRejected;
-            sog_mps_ = *m.sog_mps;
-            cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
-            return SensorTake::kFresh;
-          });
+      take_sensor<n2k::CogSogRapid>(f,
+                                    {b.sources.cog_sog, speed_src_, b.speed_timeout_us, "cog_sog"},
+                                    sa, t, kPendSpeed, speed_, [this](const n2k::CogSogRapid& m) {
+                                      if (!m.sog_mps) return SensorTake::kRejected;
+                                      sog_mps_ = *m.sog_mps;
+                                      cog_rad_ = m.cog_rad ? *m.cog_rad : std::nan("");
+                                      return SensorTake::kFresh;
+                                    });
       return false;
     case n2k::pgn::kRudder:
       take_sensor<n2k::Rudder>(
-          f, {b.sources.rudder, rudder_src_, b.rudder_feedback_timeout_us / 2, "rudder"}, sa, t,
+          f, {b.sources.rudder, rudder_src_, b.rudder_feedback_timeout_us, "rudder"}, sa, t,
           kPendRudder, rudder_fb_, [this](const n2k::Rudder& m) {
             if (!m.position_rad) return SensorTake::kRejected;
             if (m.instance && *m.instance != board_.rudder_instance) {
@@ -454,9 +454,7 @@ bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
       if (r.requested_pgn == n2k::pgn::kIsoAddressClaim) {
         // Answered in every state (from 254 in "cannot claim").
         const ClaimTx tx = claimer_.on_request(id.destination, now_us);
-        if (tx.event == ClaimEvent::kRequestAnswered || tx.event == ClaimEvent::kRequestDeferred) {
-          ++diag_.iso_requests_answered;
-        }
+        if (tx.event == ClaimEvent::kRequestAnswered) ++diag_.iso_requests_answered;
         send_claim(tx, now_us);
         return false;
       }
@@ -961,11 +959,16 @@ void Autopilot::send_heartbeat(std::uint64_t now_us) noexcept {
 
 void Autopilot::publish(std::uint64_t now_us) noexcept {
   if (claim_pending_) {
+    // Back from a bus fault: claims made meanwhile (a trusted device that moved, another
+    // that took its address) were missed, so ask for everyone's again, then claim.
     claim_pending_ = false;
+    send_claim_request(now_us);
     send_claim(claimer_.reclaim(now_us), now_us);
   }
   claimer_.update(now_us);
-  send_claim(claimer_.due(now_us), now_us);  // a deferred cannot-claim answer
+  const ClaimTx deferred = claimer_.due(now_us);  // a cannot-claim answer, after its delay
+  if (deferred.send) ++diag_.iso_requests_answered;
+  send_claim(deferred, now_us);
   send_rudder(last_cmd_rad_, now_us);
   if (tick_count_ % kStatusPeriodTicks == 0 || status_due_) {
     send_heading_track(now_us);

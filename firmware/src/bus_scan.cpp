@@ -90,7 +90,7 @@ std::size_t report_scan(const BusScan& scan, const BoardConfig& board, Logger& l
   for (std::size_t i = 0; i < scan.count(); ++i) {
     const ScannedDevice& d = scan.device(i);
     const n2k::AddressClaim c = n2k::address_claim_of(d.name);
-    char roles[96];
+    char roles[160];  // every role, by address: 125 characters
     roles_trusting(board, d, roles, sizeof roles);
     char addr[8];
     if (d.address == n2k::kNullAddress) {
@@ -132,6 +132,11 @@ std::size_t report_scan(const BusScan& scan, const BoardConfig& board, Logger& l
                     role, static_cast<unsigned long long>(list->name[k]));
       log.line(line);
     }
+  }
+  if (scan.count() == 0) {
+    log.line(
+        "no device answered: is the interface connected to the bus, the bus powered "
+        "and terminated? (on a real controller a frame nobody acknowledges is retried)");
   }
   std::snprintf(line, sizeof line,
                 "%zu device(s) answered; %zu trusted source(s) not seen; %llu malformed claim(s)",

@@ -1,6 +1,8 @@
 #include "usv/sim/sim_frames.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <utility>
 
 #include "usv/control/angles.hpp"
@@ -45,6 +47,31 @@ bool load_sim_addresses(const std::string& board_path, SimAddresses& out, std::s
   out.clock = out.command;
   out.manufacturer_code = b.proprietary_manufacturer_code;
   out.rudder_instance = b.rudder_instance;
+  // One NAME is one device: a role listed by NAME only sends from the address of the
+  // first role that names the same device (a satellite compass giving heading, rate and
+  // position), not from its own default.
+  struct Role {
+    const fw::SourceList& list;
+    std::uint8_t& address;
+    std::uint64_t name;
+  };
+  Role roles[] = {{b.sources.heading, out.heading, out.heading_name},
+                  {b.sources.rate_of_turn, out.rate, out.rate_name},
+                  {b.sources.position, out.position, out.position_name},
+                  {b.sources.cog_sog, out.cog_sog, out.cog_sog_name},
+                  {b.sources.rudder, out.rudder, out.rudder_name},
+                  {b.sources.perception, out.perception, out.perception_name},
+                  {b.sources.command, out.command, out.command_name}};
+  for (std::size_t i = 0; i < std::size(roles); ++i) {
+    if (roles[i].name == 0 || roles[i].list.count > 0) continue;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (roles[j].name == roles[i].name) {
+        roles[i].address = roles[j].address;
+        break;
+      }
+    }
+  }
+  out.clock = out.command;
   // One device per address: two roles there cannot claim with two NAMEs.
   const std::pair<std::uint8_t, std::uint64_t> dev[] = {
       {out.heading, out.heading_name},   {out.rate, out.rate_name},

@@ -6,6 +6,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include "usv/control/angles.hpp"
 #include "usv/control/geodesy.hpp"
@@ -163,6 +166,48 @@ TEST(SimFrames, DevicesClaimTheirAddressesAndAnswerRequests) {
   ASSERT_EQ(n2k::encode(n2k::IsoRequest{126993}, 0x23, n2k::kGlobalAddress, f),
             n2k::EncodeStatus::kOk);
   EXPECT_EQ(fr.decode(f).kind, SimFrames::Rx::kOther);  // not a claim request
+}
+
+// A board that lists one device (a satellite compass) by the same NAME for heading, rate,
+// position and COG/SOG: the simulator plays it as one device at one address, so the
+// autopilot, which keeps one address per NAME, trusts all four streams.
+TEST(SimFrames, OneNameForSeveralRolesIsOneDevice) {
+  std::ifstream in(std::string(USV_SCENARIO_DIR) + "/../../boards/host-sim/board.toml");
+  ASSERT_TRUE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string board = text.str();
+  const std::string name = "[\"0xC0788C00FFC01234\"]";
+  for (const char* key :
+       {"heading = [10]", "rate_of_turn = [10]", "position = [20]", "cog_sog = [20]"}) {
+    const std::string k(key);
+    const std::size_t at = board.find(k);
+    ASSERT_NE(at, std::string::npos) << key;
+    board.replace(at, k.size(), k.substr(0, k.find('=') + 2) + name);
+  }
+  const std::string path = ::testing::TempDir() + "/board-one-compass.toml";
+  std::ofstream(path) << board;
+  SimAddresses a;
+  std::string err;
+  ASSERT_TRUE(load_sim_addresses(path, a, err)) << err;
+  EXPECT_EQ(a.heading, 10);
+  EXPECT_EQ(a.rate, 10);
+  EXPECT_EQ(a.position, 10);  // not its default 20: the same device as the heading
+  EXPECT_EQ(a.cog_sog, 10);
+  EXPECT_EQ(a.position_name, a.heading_name);
+  SimFrames fr(a, route());
+  std::array<hal::CanFrame, kMaxSimDevices> claims{};
+  const std::size_t n = fr.device_claims(claims);
+  int with_name = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t v = 0;
+    for (int b = 7; b >= 0; --b) v = (v << 8) | claims[i].data[static_cast<std::size_t>(b)];
+    if (v == a.heading_name) {
+      ++with_name;
+      EXPECT_EQ(n2k::parse_id(claims[i].id).source, 10);
+    }
+  }
+  EXPECT_EQ(with_name, 1);
 }
 
 }  // namespace

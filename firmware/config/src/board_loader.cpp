@@ -84,6 +84,12 @@ ConfigStatus read_sources(Reader& rd, const toml::table* t, std::string_view key
                            "\" (accepted: 16 hex digits, optionally after 0x, as the "
                            "autopilot logs a device's address claim)");
       }
+      if ((name >> 48) & 1u) {
+        // Bit 48 is the NAME's spare bit, 0 in every claim: such a NAME could never match.
+        return rd.fail(ConfigStatus::kOutOfRange, ek, &e,
+                       "not an ISO NAME: \"" + std::string(str->get()) +
+                           "\" has the reserved bit 48 set (digit 4 from the left must be even)");
+      }
       if (out.has_name(name)) {
         return rd.fail(
             ConfigStatus::kDuplicate, ek, &e,

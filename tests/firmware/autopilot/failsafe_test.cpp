@@ -237,6 +237,14 @@ TEST(Failsafe, BusDownKeepsTickingAlarmsAndRecovers) {
   EXPECT_FALSE(h.ap->alarms().active(Alarm::kBusFault));
   EXPECT_EQ(h.ap->diagnostics().bus_recoveries, 1u);
   EXPECT_GT(h.claims, claims);  // re-claims after the bus returns
+  // ... after asking everyone for their claims again (missed while off the bus).
+  int requests_from_null = 0;
+  for (const auto& e : h.everything) {
+    const n2k::CanId id = n2k::parse_id(e.f.id);
+    if (id.pgn == n2k::pgn::kIsoRequest && id.source == n2k::kNullAddress) ++requests_from_null;
+  }
+  EXPECT_EQ(requests_from_null, 2);  // at start-up and on the return
+  EXPECT_EQ(h.ap->diagnostics().iso_requests_sent, 2u);
   EXPECT_FALSE(h.ap->alarms().active(Alarm::kHeadingLost));
   // Others may have taken the address while we were off the bus: the re-claim has its
   // 250 ms hold-off (ticks at +0, +80, +160, +240 ms of the return send nothing else).

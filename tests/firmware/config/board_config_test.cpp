@@ -339,6 +339,9 @@ const BadValue kBoardBad[] = {
      "16 hex digits"},
     {"[sources]", "heading", "[\"0xA09628000F203E8G\"]", S::kOutOfRange, "sources.heading[0]",
      "not an ISO NAME"},
+    // Bit 48 is the NAME's spare bit, 0 in every claim.
+    {"[sources]", "heading", "[\"0xA09728000F203E8C\"]", S::kOutOfRange, "sources.heading[0]",
+     "reserved bit 48"},
     {"[sources]", "heading", "[\"0xA09628000F203E8C\", 10, \"a09628000f203e8c\"]", S::kDuplicate,
      "sources.heading[2]", "duplicate NAME a09628000f203e8c"},
     {"[sources]", "command", "[40]", S::kInconsistent, "sources.command", "own address 40"},
@@ -449,7 +452,7 @@ TEST(BoardConfig, EveryBadValueHasItsOwnMessage) {
 TEST(BoardConfig, SourcesTakeAddressesAndIsoNames) {
   TomlDoc d = full_board();
   d.set("[sources]", "heading", "[\"0xA09628000F203E8C\", 10, \"00000000000000ff\"]");
-  d.set("[sources]", "rudder", "[\"0X0123456789abcdef\"]");
+  d.set("[sources]", "rudder", "[\"0X0122456789abcdef\"]");
   BoardConfig b;
   ConfigError e;
   ASSERT_EQ(load(d, b, e), ConfigStatus::kOk) << e.message;
@@ -470,7 +473,7 @@ TEST(BoardConfig, SourcesTakeAddressesAndIsoNames) {
   EXPECT_EQ(h.name_rank[1], 2u);
   EXPECT_EQ(b.sources.rudder.count, 0u);
   ASSERT_EQ(b.sources.rudder.name_count, 1u);
-  EXPECT_EQ(b.sources.rudder.name[0], (0x01234567ull << 32) | 0x89ABCDEFull);
+  EXPECT_EQ(b.sources.rudder.name[0], (0x01224567ull << 32) | 0x89ABCDEFull);
 }
 
 TEST(BoardConfig, SourcesMustNotListTheAutopilotsOwnName) {

@@ -35,8 +35,9 @@ TEST(Freshness, TimeoutBoundary) {
   EXPECT_EQ(f.age_us(5600), 600u);
 }
 
-// Three sources, timeout 100: the first one that delivered within 100 wins; a later one is
-// used only while every earlier one is silent; the earlier one takes over again at once.
+// Three sources, role timeout 100 us: a later source is used only while every earlier one
+// has been silent for its window, twice its own last frame interval, kept within half the
+// timeout and the whole timeout; the earlier one takes over again at once.
 TEST(SourcePriority, FirstDeliveringSourceWinsAndFailsOver) {
   SourcePriority<3> p;
   EXPECT_EQ(p.active(), -1);
@@ -44,17 +45,40 @@ TEST(SourcePriority, FirstDeliveringSourceWinsAndFailsOver) {
   EXPECT_FALSE(p.used(2, 0));       // the first use is not a switch
   EXPECT_EQ(p.active(), 2);
   EXPECT_TRUE(p.admit(0, 10, 100));
-  EXPECT_TRUE(p.used(0, 10));  // the first source takes over at once
-  EXPECT_FALSE(p.admit(1, 50, 100));
-  EXPECT_FALSE(p.admit(2, 110, 100));  // source 0 is 100 old: still fresh (boundary)
-  EXPECT_TRUE(p.admit(2, 111, 100));
-  EXPECT_TRUE(p.admit(1, 111, 100));
-  EXPECT_TRUE(p.used(1, 111));
+  EXPECT_TRUE(p.used(0, 10));           // the first source takes over at once
+  EXPECT_EQ(p.window_us(0, 100), 50u);  // no interval yet: half the timeout
+  EXPECT_FALSE(p.used(0, 30));
+  EXPECT_FALSE(p.used(0, 50));  // every 20 us: window max(40, 50) = 50
+  EXPECT_EQ(p.window_us(0, 100), 50u);
+  EXPECT_FALSE(p.admit(1, 100, 100));  // silent for 50: still its window
+  EXPECT_TRUE(p.admit(1, 101, 100));
+  EXPECT_TRUE(p.used(1, 101));
+  EXPECT_EQ(p.active(), 1);
   EXPECT_FALSE(p.admit(2, 150, 100));  // source 1 now delivers
   EXPECT_TRUE(p.admit(0, 150, 100));   // the first is always admitted
   EXPECT_FALSE(p.admit(3, 150, 100));  // beyond the list
   EXPECT_FALSE(p.used(3, 150));
-  EXPECT_EQ(p.active(), 1);
+  EXPECT_TRUE(p.used(0, 150));
+  EXPECT_EQ(p.active(), 0);
+}
+
+// A source that sends every 80 us under a 100 us timeout: twice its interval would be 160,
+// so the window is the whole timeout (a standby never gets in on an ordinary gap); an
+// outage longer than 2 s is not taken as its interval.
+TEST(SourcePriority, WindowFollowsTheSourcesOwnIntervalWithinTheTimeout) {
+  SourcePriority<2> q;
+  (void)q.used(0, 0);
+  (void)q.used(0, 80);
+  EXPECT_EQ(q.window_us(0, 100), 100u);
+  EXPECT_FALSE(q.admit(1, 180, 100));
+  EXPECT_TRUE(q.admit(1, 181, 100));
+  EXPECT_EQ(q.window_us(0, 250), 160u);   // under a longer timeout: twice the interval
+  EXPECT_EQ(q.window_us(0, 1000), 500u);  // but never under half the timeout
+  (void)q.used(0, 80 + 3000000);          // back after 3 s
+  EXPECT_EQ(q.window_us(0, 250), 160u);
+  (void)q.used(0, 80 + 3000000 + 300);
+  EXPECT_EQ(q.window_us(0, 1000), 600u);
+  EXPECT_EQ(q.window_us(0, 400), 400u);
 }
 
 TEST(JamDetector, NeedsPersistentError) {

@@ -125,26 +125,41 @@ class Freshness {
 };
 
 // Which of a role's N trusted sources is used (ranks 0..N-1: the board file's order). A
-// frame from a source is used unless an earlier one delivered within the timeout, so the
-// first source steers, a later one takes over only while every earlier one is silent
-// (failover), and the earlier one takes over again with its next frame. Two sensors that
-// both deliver are never mixed: their biases would alternate into the filter as noise.
+// frame from a source is used unless an earlier one delivered within its failover window,
+// so the first source steers, a later one takes over only while every earlier one is
+// silent (failover), and the earlier one takes over again with its next frame. Two sensors
+// that both deliver are never mixed: their biases would alternate into the filter as
+// noise. The window of a source is twice its own last frame interval (so ordinary gaps and
+// jitter never let a standby in), kept within half the role's timeout (fail over before
+// the role goes stale) and the whole timeout (never later than that).
 template <std::size_t N>
 class SourcePriority {
  public:
-  // May a frame from `rank` at rx_us be used? O(rank), cannot fail (rank >= N: no).
+  // May a frame from `rank` at rx_us be used, the role's timeout being timeout_us?
+  // O(rank), cannot fail (rank >= N: no).
   [[nodiscard]] bool admit(std::size_t rank, std::uint64_t rx_us,
                            std::uint64_t timeout_us) const noexcept {
     if (rank >= N) return false;
     for (std::size_t r = 0; r < rank; ++r) {
-      if (fresh_[r].fresh(rx_us, timeout_us)) return false;
+      if (fresh_[r].fresh(rx_us, window_us(r, timeout_us))) return false;
     }
     return true;
+  }
+  // The failover window of source `rank`. O(1).
+  [[nodiscard]] std::uint64_t window_us(std::size_t rank, std::uint64_t timeout_us) const noexcept {
+    const std::uint64_t lo = timeout_us / 2;
+    const std::uint64_t w = rank < N ? 2 * gap_us_[rank] : 0;
+    return w < lo ? lo : (w > timeout_us ? timeout_us : w);
   }
   // A frame from `rank` was used (decoded, valid). Returns true when the source in use
   // changed from another one (not on the first use). O(1).
   bool used(std::size_t rank, std::uint64_t rx_us) noexcept {
     if (rank >= N) return false;
+    // The interval between two frames; a longer silence (an outage) is not an interval.
+    if (fresh_[rank].ever() && rx_us > fresh_[rank].last_us()) {
+      const std::uint64_t gap = rx_us - fresh_[rank].last_us();
+      if (gap <= kMaxIntervalUs) gap_us_[rank] = gap;
+    }
     fresh_[rank].accept(rx_us);
     const bool changed = active_ >= 0 && static_cast<std::size_t>(active_) != rank;
     active_ = static_cast<int>(rank);
@@ -154,7 +169,11 @@ class SourcePriority {
   [[nodiscard]] int active() const noexcept { return active_; }
 
  private:
+  // Intervals longer than this are outages, not a sending rate (no NMEA 2000 sensor the
+  // roles use sends slower than 1 Hz).
+  static constexpr std::uint64_t kMaxIntervalUs = 2000000;
   std::array<Freshness, N> fresh_{};
+  std::array<std::uint64_t, N> gap_us_{};
   int active_ = -1;
 };
 

@@ -141,13 +141,12 @@ class Autopilot {
   // The one path of every sensor PGN: trust (by source address or NAME), decode, apply (store the
   // values), then mark fresh by the timestamp policy (receive time now, or tick time at
   // the next tick through pending_bit). Defined in autopilot.cpp. O(1), no heap.
-  // A role's sources, their priority, the silence of an earlier source after which a
-  // later one is used (half the role's timeout, so a role with a second source that
-  // delivers never goes stale on a failover) and the role's name (for the log).
+  // A role's sources, their priority, the role's timeout (the failover window derives
+  // from it: SourcePriority) and the role's name (for the log).
   struct SensorRole {
     const SourceList& trusted;
     SourcePriority<kMaxTrustedSources>& priority;
-    std::uint64_t failover_us;
+    std::uint64_t timeout_us;
     const char* name;
   };
   template <typename Msg, typename Apply>
