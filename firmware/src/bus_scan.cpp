@@ -84,7 +84,8 @@ void roles_trusting(const BoardConfig& board, const ScannedDevice& d, char* buf,
 }  // namespace
 
 std::size_t report_scan(const BusScan& scan, const BoardConfig& board, Logger& log) noexcept {
-  char line[kLogLineMax];
+  // A device line with every role in its last column is longer than a log line.
+  char line[kLogLineMax + 160];
   log.line(
       "address  NAME              mfr   unique   function class instance system aac  trusted as");
   for (std::size_t i = 0; i < scan.count(); ++i) {
