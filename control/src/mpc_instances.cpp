@@ -6,9 +6,15 @@
 
 namespace usv::control {
 
-template class Mpc<10, 10>;
-template class Mpc<20, 20>;
-template class Mpc<60, 10>;
-template class Mpc<80, 10>;
+#define USV_CONTROL_INSTANTIATE_MPC(NP, NC) \
+  template class MpcPrediction<NP, NC>;     \
+  template class MpcCache<NP, NC>;          \
+  template class MpcWorkspace<NP, NC>;      \
+  template class Mpc<NP, NC>;
+USV_CONTROL_INSTANTIATE_MPC(10, 10)
+USV_CONTROL_INSTANTIATE_MPC(20, 20)
+USV_CONTROL_INSTANTIATE_MPC(60, 10)
+USV_CONTROL_INSTANTIATE_MPC(80, 10)
+#undef USV_CONTROL_INSTANTIATE_MPC
 
 }  // namespace usv::control

@@ -19,6 +19,7 @@
 #include "usv/control/horizons.hpp"
 #include "usv/control/model.hpp"
 #include "usv/control/mpc.hpp"
+#include "usv/control/track_controller.hpp"
 
 namespace {
 using namespace usv::control;
@@ -59,6 +60,10 @@ const char* kHelp =
     "                                das: dual, range-space form; das-qr: dual, QR form;\n"
     "                                hildreth: plain Hildreth (the paper's reference, slow)\n"
     "  --max-iterations <n>          active-set change cap (default 8 Nc + 16)\n"
+    "Other:\n"
+    "  --sizes                       print the storage of the MPC parts and of the\n"
+    "                                TrackController (its speed table) per compiled\n"
+    "                                horizon pair, in bytes, and exit\n"
     "  --help                        this text\n"
     "\n"
     "Output: configuration, U (rad), u0, status, iterations, KKT residual, primal violation,\n"
@@ -142,6 +147,28 @@ void print_pz(const char* name, const ModelParams& p, const Row4& C, bool comma)
     if (pz.zeros[i].real() > 0) ++rhp;
   std::printf("    \"rhp_zeros\": %d,\n    \"gain\": %.17g\n  }%s\n", rhp, pz.gain,
               comma ? "," : "");
+}
+
+// Storage per compiled pair. TrackController::configure allocates nothing, so the heap a
+// program spends on the controller at start-up is one allocation of this size.
+template <int Np, int Nc>
+void print_sizes(bool comma) {
+  using Ctl = TrackController<Np, Nc>;
+  std::printf(
+      "  \"%d/%d\": {\"mpc\": %zu, \"mpc_cache\": %zu, \"mpc_workspace\": %zu, "
+      "\"mpc_prediction\": %zu, \"speed_entries\": %d, \"track_controller\": %zu}%s\n",
+      Np, Nc, sizeof(Mpc<Np, Nc>), sizeof(MpcCache<Np, Nc>), sizeof(MpcWorkspace<Np, Nc>),
+      sizeof(MpcPrediction<Np, Nc>), Ctl::kSpeedCapacity, sizeof(Ctl), comma ? "," : "");
+}
+int print_all_sizes() {
+  std::printf("{\n  \"scalar\": \"%s\",\n  \"unit\": \"bytes\",\n",
+              kScalarIsFloat ? "float" : "double");
+  print_sizes<10, 10>(true);
+  print_sizes<20, 20>(true);
+  print_sizes<60, 10>(true);
+  print_sizes<80, 10>(false);
+  std::printf("}\n");
+  return 0;
 }
 
 template <int Np, int Nc>
@@ -253,6 +280,7 @@ int main(int argc, char** argv) {
     kDrift,
     kMethod,
     kMaxIt,
+    kSizes,
     kHelpOpt
   };
   static const option longopts[] = {{"K", required_argument, nullptr, kK},
@@ -276,6 +304,7 @@ int main(int argc, char** argv) {
                                     {"drift", required_argument, nullptr, kDrift},
                                     {"method", required_argument, nullptr, kMethod},
                                     {"max-iterations", required_argument, nullptr, kMaxIt},
+                                    {"sizes", no_argument, nullptr, kSizes},
                                     {"help", no_argument, nullptr, kHelpOpt},
                                     {nullptr, 0, nullptr, 0}};
   opterr = 0;
@@ -380,6 +409,8 @@ int main(int argc, char** argv) {
       case kHelpOpt:
         std::fputs(kHelp, stdout);
         return 0;
+      case kSizes:
+        return print_all_sizes();
       case ':':
         bad(std::string("missing value for ") + argv[optind - 1]);
       default:

@@ -14,7 +14,7 @@ add_executable(usv_guidance_test
 target_link_libraries(usv_guidance_test PRIVATE usv_control usv_warnings GTest::gtest_main)
 gtest_discover_tests(usv_guidance_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
 
-if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp"
+if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc.hpp"
    AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_test.cpp")
   add_executable(usv_track_ctrl_test track_controller_test.cpp)
   target_link_libraries(usv_track_ctrl_test PRIVATE usv_control usv_warnings
@@ -39,7 +39,7 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp"
 endif()
 
 # The metrics sweep behind the default horizons (run by hand; not a test).
-if(USV_BUILD_DEV_TOOLS AND EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc_impl.hpp")
+if(USV_BUILD_DEV_TOOLS AND EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc.hpp")
   add_executable(usv_closed_loop_sweep closed_loop_sweep.cpp)
   target_link_libraries(usv_closed_loop_sweep PRIVATE usv_control usv_warnings)
 endif()

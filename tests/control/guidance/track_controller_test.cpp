@@ -98,24 +98,30 @@ TEST(TrackController, RejectsBadConfigurations) {
   EXPECT_EQ(ctl->configure(c), TrackConfigStatus::kCurrentParams);
 }
 
+// Largest |T| entry of an Mpc configured like the controller's entry in use (the table
+// keeps no T: only what a solve reads).
+double t_max_of(const Ctl& ctl, const TrackControllerConfig& c) {
+  auto m = std::make_unique<Ctl::MpcType>();
+  ModelParams p = c.model;
+  p.speed_mps = ctl.mpc().configured_speed_mps();
+  EXPECT_EQ(m->configure(p, c.weights, c.limits, c.output, c.mpc_settings), MpcStatus::kOk);
+  double t_max = 0;
+  for (int r = 0; r < Ctl::MpcType::kNY; ++r)
+    for (int col = 0; col < 60; ++col) t_max = std::fmax(t_max, std::fabs(D(m->T_entry(r, col))));
+  return t_max;
+}
+
 TEST(TrackController, TheImplementedRiskColumnIsNotZero) {
   // Paper-notes item 1: with the paper's output matrix T = 0 and the risk cannot act. With
   // the tracked offset e - U_sum the risk reaches the outputs, hence the rudder.
   TrackControllerConfig c = default_config(2.0);
   auto ctl = make_controller(c);
-  double t_max = 0;
-  for (int r = 0; r < Ctl::MpcType::kNY; ++r)
-    for (int col = 0; col < 60; ++col)
-      t_max = std::fmax(t_max, std::fabs(D(ctl->mpc().T_entry(r, col))));
-  EXPECT_GT(t_max, 1e-3);
+  EXPECT_GT(t_max_of(*ctl, c), 1e-3);
   EXPECT_GT(std::fabs(D(ctl->mpc().gain_risk().cwiseAbs().maxCoeff())), 0.0);
   c.output = OutputSelection::kPaperRUpsiE;
   auto paper = make_controller(c);
-  double p_max = 0;
-  for (int r = 0; r < Ctl::MpcType::kNY; ++r)
-    for (int col = 0; col < 60; ++col)
-      p_max = std::fmax(p_max, std::fabs(D(paper->mpc().T_entry(r, col))));
-  EXPECT_EQ(p_max, 0.0);
+  EXPECT_EQ(t_max_of(*paper, c), 0.0);
+  EXPECT_EQ(D(paper->mpc().gain_risk().cwiseAbs().maxCoeff()), 0.0);
 }
 
 TEST(TrackController, AnObstacleAheadChangesTheCommandToStarboard) {
@@ -211,9 +217,12 @@ TEST(TrackController, GainsFollowTheSpeedAndClampingIsReported) {
   EXPECT_FALSE(out.gain_switched);
   EXPECT_EQ(ctl->diagnostics().gain_switches, 3u);
   EXPECT_EQ(ctl->diagnostics().speed_clamped_ticks, 2u);
-  // Nothing was rebuilt: no entry ever ran Mpc::update_speed / a reconfiguration.
-  for (int i = 0; i < ctl->speed_entries(); ++i)
-    EXPECT_EQ(ctl->speed_table(i).diagnostics().speed_recomputes, 0u);
+  // Nothing was rebuilt: every entry still holds the gains of its own grid speed.
+  const Scalar spacing = (kMaxSpeed_mps - kMinSpeed_mps) / S(ctl->speed_entries() - 1);
+  for (int i = 0; i + 1 < ctl->speed_entries(); ++i)
+    EXPECT_EQ(D(ctl->speed_table(i).configured_speed_mps()),
+              D(kMinSpeed_mps + spacing * static_cast<Scalar>(i)));
+  EXPECT_EQ(D(ctl->speed_table(ctl->speed_entries() - 1).configured_speed_mps()), D(kMaxSpeed_mps));
 }
 
 TEST(TrackController, SpeedSelectionHasHysteresis) {
@@ -272,21 +281,27 @@ TEST(TrackController, EachTableEntryEqualsAFreshlyConfiguredMpc) {
     ASSERT_TRUE(command_computed(ctl->step(on_path(x, v), out)));
     const double w = D(out.scheduled_speed_mps);
     ASSERT_LE(std::fabs(w - v), 0.075 + kSpeedTol);
-    const Ctl::MpcType& e = ctl->speed_table(out.speed_entry);
+    const Ctl::CacheType& e = ctl->speed_table(out.speed_entry);
     ASSERT_EQ(D(e.configured_speed_mps()), w);
     auto fresh = std::make_unique<Ctl::MpcType>();
     ModelParams p = c.model;
     p.speed_mps = S(w);
     ASSERT_EQ(fresh->configure(p, c.weights, c.limits, c.output, c.mpc_settings), MpcStatus::kOk);
-    // Same inputs, same arithmetic: the cached gain is the fresh one (to rounding).
-    const double gscale = D(fresh->gain_row().cwiseAbs().maxCoeff());
-    EXPECT_LE(D((e.gain_row() - fresh->gain_row()).cwiseAbs().maxCoeff()), 1e-12 * gscale) << v;
+    // Same inputs, same arithmetic: the cached gains are the fresh ones (to rounding).
+    const double gscale = D(fresh->gain_x().cwiseAbs().maxCoeff());
+    EXPECT_LE(D((e.gain_x() - fresh->gain_x()).cwiseAbs().maxCoeff()), 1e-12 * gscale) << v;
+    const double pscale = D(fresh->gain_risk().cwiseAbs().maxCoeff());
+    EXPECT_LE(D((e.gain_risk() - fresh->gain_risk()).cwiseAbs().maxCoeff()), 1e-12 * pscale) << v;
+    const double hscale = D(fresh->hessian_inverse().cwiseAbs().maxCoeff());
+    EXPECT_LE(D((e.hessian_inverse() - fresh->hessian_inverse()).cwiseAbs().maxCoeff()),
+              1e-12 * hscale)
+        << v;
     EXPECT_LE(D((e.discrete_model().A - fresh->discrete_model().A).cwiseAbs().maxCoeff()), 1e-12);
-    // And a constrained solve (the entry copied: its warm start is the table's own).
-    auto copy = std::make_unique<Ctl::MpcType>(e);
+    // And a constrained solve with the entry, by a workspace of its own (cold).
+    auto ws = std::make_unique<Ctl::WorkspaceType>();
     for (const MpcInput<60>* in : {&hard, &soft}) {
       MpcSolution<10> a, b;
-      ASSERT_EQ(copy->solve(*in, a), SolveStatus::kOptimal);
+      ASSERT_EQ(ws->solve(e, *in, a), SolveStatus::kOptimal);
       ASSERT_EQ(fresh->solve(*in, b), SolveStatus::kOptimal);
       ASSERT_TRUE(a.certified && b.certified);
       EXPECT_LE(D((a.U - b.U).cwiseAbs().maxCoeff()), kScalarIsFloat ? 1e-4 : kSpeedTol) << v;
@@ -295,6 +310,18 @@ TEST(TrackController, EachTableEntryEqualsAFreshlyConfiguredMpc) {
   }
   // And the gains do differ between speeds (the test would see a table of one entry).
   EXPECT_GT(D((ctl->speed_table(0).gain_x() - ctl->speed_table(47).gain_x()).norm()), 1e-3);
+}
+
+TEST(TrackController, SpeedTableStoresPerSpeedOnlyWhatASolveReads) {
+  // One cache per speed; the workspace (scratch, warm start) and F, Phi (configure()'s
+  // scratch) once. A workspace or F and Phi per entry would take more than the bound.
+  using Cache = MpcCache<60, 10>;
+  constexpr std::size_t kOnce = sizeof(MpcWorkspace<60, 10>) + sizeof(MpcPrediction<60, 10>);
+  constexpr std::size_t kRest = 32 * 1024;  // guidance, risk, current, last input/solution
+  EXPECT_LE(sizeof(Ctl), Ctl::kSpeedCapacity * sizeof(Cache) + kOnce + kRest);
+  EXPECT_LT(sizeof(Cache), sizeof(Mpc<60, 10>) / 2);
+  // At most 1.2 MiB at the default horizons in double (0.6 MiB in float).
+  EXPECT_LE(sizeof(Ctl), (kScalarIsFloat ? 6u : 12u) * 1024u * 1024u / 10u) << sizeof(Ctl);
 }
 
 TEST(TrackController, SpeedTableCapacityAndStepAreChecked) {

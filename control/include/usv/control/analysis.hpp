@@ -67,9 +67,9 @@ struct ClosedLoopReport {
                                                       ClosedLoopReport& report,
                                                       double max_radius = 1.0 - 1e-9) noexcept;
 
-// The same for a configured Mpc (its model, gain and output selection).
+// The same for a configured MpcCache or Mpc (its model, gain and output selection).
 template <int Np, int Nc>
-[[nodiscard]] AnalysisStatus check_closed_loop_stable(const Mpc<Np, Nc>& mpc,
+[[nodiscard]] AnalysisStatus check_closed_loop_stable(const MpcCache<Np, Nc>& mpc,
                                                       ClosedLoopReport& report,
                                                       double max_radius = 1.0 - 1e-9) noexcept {
   if (!mpc.configured()) {

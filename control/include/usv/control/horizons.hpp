@@ -29,9 +29,15 @@ using DefaultMpc = Mpc<kDefaultNp, kDefaultNc>;
   return false;
 }
 
-extern template class Mpc<10, 10>;
-extern template class Mpc<20, 20>;
-extern template class Mpc<60, 10>;
-extern template class Mpc<80, 10>;
+#define USV_CONTROL_EXTERN_MPC(NP, NC)         \
+  extern template class MpcPrediction<NP, NC>; \
+  extern template class MpcCache<NP, NC>;      \
+  extern template class MpcWorkspace<NP, NC>;  \
+  extern template class Mpc<NP, NC>;
+USV_CONTROL_EXTERN_MPC(10, 10)
+USV_CONTROL_EXTERN_MPC(20, 20)
+USV_CONTROL_EXTERN_MPC(60, 10)
+USV_CONTROL_EXTERN_MPC(80, 10)
+#undef USV_CONTROL_EXTERN_MPC
 
 }  // namespace usv::control

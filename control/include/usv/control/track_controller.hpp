@@ -6,15 +6,17 @@
 // configure(); no I/O; no exceptions. docs/guidance-and-risk.md explains the formulation.
 //
 // Gain scheduling: the speed sits in the model's A, so the controller holds a table of
-// fully configured Mpc objects, one per speed of a uniform grid over [0.3, 5] m/s with a
-// spacing of at most MpcSettings::speed_step_mps (default 0.1 m/s: 48 entries), all built
-// in configure(). A tick only selects an entry (O(1), with hysteresis), never rebuilds one:
-// rebuilding inside the tick once took 108 ms under QEMU at engage (issue 4 note (e)).
+// MpcCache objects (what a solve reads), one per speed of a uniform grid over [0.3, 5] m/s
+// with a spacing of at most MpcSettings::speed_step_mps (default 0.1 m/s: 48 entries), all
+// built in configure(), and one MpcWorkspace (solve scratch and warm start) for whichever
+// entry is in use. A tick only selects an entry (O(1), with hysteresis), never rebuilds
+// one: rebuilding inside the tick once took 108 ms under QEMU at engage.
 //
-// Storage: NSpeeds * sizeof(Mpc<Np, Nc>) plus ~12 KB. With the default 48 entries, double:
-// <10,10> 1.1 MB, <20,20> 4.1 MB, <60,10> 2.3 MB, <80,10> 2.8 MB (sizeof(Mpc) 22.6, 84.5,
-// 48.6, 59.0 KB). Allocate the object once at start-up (heap or static), never on a stack;
-// on a small target choose NSpeeds and speed_step_mps to fit (e.g. 0.25 m/s: 20 entries).
+// Storage: NSpeeds * sizeof(MpcCache<Np, Nc>) plus one MpcWorkspace, one MpcPrediction
+// (configure()'s scratch) and ~17 KB; sizes per horizon pair are printed by
+// `usv-mpc --sizes`. Allocate the object once at start-up (heap or static), never on a
+// stack; on a small target choose NSpeeds and speed_step_mps to fit (e.g. 0.25 m/s: 20
+// entries).
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -177,7 +179,10 @@ class TrackController {
   static_assert(NSpeeds >= 2, "the speed table needs both ends of the range");
 
  public:
+  // An Mpc configured like one entry (same arithmetic) is the reference for an entry.
   using MpcType = Mpc<Np, Nc>;
+  using CacheType = MpcCache<Np, Nc>;
+  using WorkspaceType = MpcWorkspace<Np, Nc>;
   static constexpr int kSpeedCapacity = NSpeeds;
   // Hysteresis of the entry selection, as a fraction of the grid spacing: the entry in use
   // is kept until the speed is more than (1/2 + this) spacings away from it, so a speed
@@ -186,9 +191,9 @@ class TrackController {
   using VecNp = Eigen::Matrix<Scalar, Np, 1>;
   using VecNc = Eigen::Matrix<Scalar, Nc, 1>;
 
-  // Configures every part: the speed table (one Mpc per grid speed, see the top comment),
-  // guidance, risk, current; the entry nearest config.model.speed_mps is selected.
-  // Cost: speed_grid_entries(step) Mpc::configure calls (48 by default, a few ms on the
+  // Configures every part: the speed table (one MpcCache per grid speed, see the top
+  // comment), guidance, risk, current; the entry nearest config.model.speed_mps is selected.
+  // Cost: speed_grid_entries(step) MpcCache::configure calls (48 by default, a few ms on the
   // host: start-up only). On failure the controller is left not configured; a model,
   // weight or limit the Mpc refuses at any grid speed gives kMpcRejected (mpc_status(),
   // rejected_speed_mps()). The route is kept; the controller state (U_sum, drift, side
@@ -225,7 +230,7 @@ class TrackController {
       // The last entry is exactly the upper bound (no rounding past it).
       p.speed_mps = i == n - 1 ? kMaxSpeed_mps : kMinSpeed_mps + spacing * static_cast<Scalar>(i);
       mpc_status_ = table_[static_cast<std::size_t>(i)].configure(p, c.weights, c.limits, c.output,
-                                                                  c.mpc_settings);
+                                                                  c.mpc_settings, build_);
       if (mpc_status_ != MpcStatus::kOk) {
         rejected_speed_mps_ = p.speed_mps;
         return TrackConfigStatus::kMpcRejected;
@@ -263,7 +268,7 @@ class TrackController {
     offset_m_ = 0;
     current_.reset();
     risk_.reset();
-    entry().reset_warm_start();
+    workspace_.reset_warm_start();
     have_plan_ = false;
     plan_.setZero();
     plan_risk_.setZero();
@@ -272,7 +277,8 @@ class TrackController {
   }
 
   // One control tick. Cost: the speed-table selection O(1), guidance O(1), risk
-  // O(Np * obstacles) (one sqrt each), one Mpc::predict (O(16 Np)) and one Mpc::solve.
+  // O(Np * obstacles) (one sqrt each), one MpcCache::predict (O(16 Np)) and one
+  // MpcWorkspace::solve.
   // Nothing is rebuilt in a tick. Never allocates. The command is always finite and within the
   // amplitude limit; a held command (invalid input, no path, internal error) is the previous
   // command. Returns out.status.
@@ -313,7 +319,7 @@ class TrackController {
     out.speed_clamped = select_speed(in.speed_mps, out.gain_switched);
     if (out.speed_clamped) ++diag_.speed_clamped_ticks;
     if (out.gain_switched) ++diag_.gain_switches;
-    MpcType& solver = entry();
+    const CacheType& solver = entry();
     const Scalar w = solver.configured_speed_mps();
     out.scheduled_speed_mps = w;
     out.speed_entry = active_;
@@ -376,7 +382,7 @@ class TrackController {
     out.min_obstacle_gap_m = rs.current_gap_m;
 
     MpcSolution<Nc>& sol = solution_;
-    const SolveStatus sst = solver.solve(mi, sol);
+    const SolveStatus sst = workspace_.solve(solver, mi, sol);
     out.solve_status = sst;
     out.solver_iterations = sol.iterations;
     out.kkt_residual = sol.kkt_residual;
@@ -421,8 +427,8 @@ class TrackController {
 
   [[nodiscard]] bool configured() const noexcept { return configured_; }
   [[nodiscard]] MpcStatus mpc_status() const noexcept { return mpc_status_; }
-  // The Mpc of the speed-table entry in use.
-  [[nodiscard]] const MpcType& mpc() const noexcept {
+  // The cache of the speed-table entry in use.
+  [[nodiscard]] const CacheType& mpc() const noexcept {
     return table_[static_cast<std::size_t>(active_)];
   }
   // The speed table: entries 0..speed_entries()-1, entry i configured for speed
@@ -430,7 +436,7 @@ class TrackController {
   [[nodiscard]] int speed_entries() const noexcept { return n_speeds_; }
   [[nodiscard]] int active_speed_entry() const noexcept { return active_; }
   [[nodiscard]] Scalar speed_spacing_mps() const noexcept { return spacing_mps_; }
-  [[nodiscard]] const MpcType& speed_table(int i) const noexcept {
+  [[nodiscard]] const CacheType& speed_table(int i) const noexcept {
     return table_[static_cast<std::size_t>(i < 0 ? 0 : (i >= n_speeds_ ? n_speeds_ - 1 : i))];
   }
   // The grid speed whose configuration the Mpc refused (kMpcRejected), or the given speed.
@@ -439,6 +445,10 @@ class TrackController {
   [[nodiscard]] const CurrentEstimator& current_estimator() const noexcept { return current_; }
   [[nodiscard]] const RiskModel<Np>& risk_model() const noexcept { return risk_; }
   [[nodiscard]] const TrackDiagnostics& diagnostics() const noexcept { return diag_; }
+  // The solver's counters over every solve of every entry.
+  [[nodiscard]] const MpcDiagnostics& mpc_diagnostics() const noexcept {
+    return workspace_.diagnostics();
+  }
   [[nodiscard]] const TrackControllerConfig& config() const noexcept { return config_; }
   [[nodiscard]] Scalar offset_m() const noexcept { return offset_m_; }
   // The last tick's MPC input (risk sequence included) and solution, for telemetry/tests.
@@ -447,7 +457,7 @@ class TrackController {
   [[nodiscard]] const RiskRollout<Np>& last_rollout() const noexcept { return rollout_; }
 
  private:
-  MpcType& entry() noexcept { return table_[static_cast<std::size_t>(active_)]; }
+  const CacheType& entry() const noexcept { return table_[static_cast<std::size_t>(active_)]; }
   int nearest_entry(Scalar v) const noexcept {
     const Scalar c = v < kMinSpeed_mps ? kMinSpeed_mps : (v > kMaxSpeed_mps ? kMaxSpeed_mps : v);
     const long i = std::lround(static_cast<double>((c - kMinSpeed_mps) / spacing_mps_));
@@ -456,9 +466,9 @@ class TrackController {
   // Selects the entry for speed v (finite, >= 0: nav_valid). Returns true when v is outside
   // the range; then the bound's entry is taken at once (gains for the nearest bound, not
   // for a speed inside). Inside, the entry in use is kept while within the hysteresis
-  // band. A switch forgets the new entry's warm start: its active set is from whenever it
-  // was last used, so starting cold is the honest choice (the cold solve is exact, only a
-  // few active-set changes slower).
+  // band. A switch forgets the warm start: it is the previous entry's active set, so
+  // starting cold is the honest choice (the cold solve is exact, only a few active-set
+  // changes slower).
   bool select_speed(Scalar v, bool& switched) noexcept {
     const bool clamped = v < kMinSpeed_mps || v > kMaxSpeed_mps;
     int next = active_;
@@ -472,7 +482,7 @@ class TrackController {
     switched = next != active_;
     if (switched) {
       active_ = next;
-      entry().reset_warm_start();
+      workspace_.reset_warm_start();
     }
     return clamped;
   }
@@ -504,7 +514,9 @@ class TrackController {
   bool configured_ = false;
   TrackControllerConfig config_{};
   MpcStatus mpc_status_ = MpcStatus::kNotConfigured;
-  std::array<MpcType, static_cast<std::size_t>(NSpeeds)> table_{};
+  std::array<CacheType, static_cast<std::size_t>(NSpeeds)> table_{};
+  WorkspaceType workspace_{};      // the solve scratch and warm start of the entry in use
+  MpcPrediction<Np, Nc> build_{};  // configure()'s scratch for F, Phi (read by nothing else)
   int n_speeds_ = 1;
   int active_ = 0;
   Scalar spacing_mps_ = Scalar(1);

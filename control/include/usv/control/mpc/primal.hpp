@@ -1,0 +1,442 @@
+#pragma once
+// The primal active set on chains of rate-linked moves: kAuto's choice, the start point
+// (sequential clamping and the saturated candidates), the block iterations for amplitude
+// bounds only, and the chain method itself.
+// (Included by usv/control/mpc.hpp; do not include directly.)
+#include "usv/control/mpc/kernels.hpp"
+
+namespace usv::control {
+
+template <int Np, int Nc>
+void MpcWorkspace<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
+  // Sequential clamping of target; what clamps a move enters the working set (an
+  // amplitude bound pins the move, a rate bound links it to the previous one).
+  const Scalar snap = kScalarIsFloat ? Scalar(1e-6) : Scalar(1e-10);
+  for (int k = 0; k < Nc; ++k) {
+    Scalar lo = amp_lo(k), hi = amp_hi(k);
+    bool lo_rate = false, hi_rate = false;
+    if (rate_on_ && k > 0) {
+      if (x(k - 1) - dmax_ > lo) {
+        lo = x(k - 1) - dmax_;
+        lo_rate = true;
+      }
+      if (x(k - 1) + dmax_ < hi) {
+        hi = x(k - 1) + dmax_;
+        hi_rate = true;
+      }
+    }
+    const Scalar v = std::isfinite(target(k)) ? target(k) : Scalar(0);
+    amp_[k] = 0;
+    rt_[k] = 0;
+    if (v <= lo + snap) {
+      x(k) = lo;
+      (lo_rate ? rt_[k] : amp_[k]) = -1;
+    } else if (v >= hi - snap) {
+      x(k) = hi;
+      (hi_rate ? rt_[k] : amp_[k]) = 1;
+    } else {
+      x(k) = v;
+    }
+  }
+}
+
+// Start point for the primal method. The unconstrained optimum of a saturated problem is
+// a large pulse and counter-pulse (|u| >> umax), so clamping it pins most moves on the
+// wrong side; the saturated optimum instead holds the first move's side and switches at
+// most near the end of the horizon. Candidates, each made feasible by sequential clamping,
+// the cheapest by the QP cost wins: the clamped optimum, the first move's side held
+// throughout and that side until the last sign change of the unconstrained optimum (cold),
+// or the previous plan shifted one move ahead (warm: from one tick to the next it is
+// nearly always the best, and the two saturated shapes cost more to evaluate than the
+// changes they would save; measured in docs/control.md). Cost 3 (Nc^2 + Nc) cold, 2 warm;
+// with amplitude bounds only, two of the cold costs take O(Nc).
+template <int Np, int Nc>
+void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                                             const VecNc* shifted, bool x_clamped) noexcept {
+  if (!x_clamped) primal_start(u_unc, x);
+  auto cost_of = [&](const VecNc& v) {
+    VecNc hv;
+    hv.noalias() = c_->H_ * v;
+    return Scalar(0.5) * v.dot(hv) + f.dot(v);
+  };
+  Scalar best = cost_of(x);
+  const Scalar big = Scalar(4) * umax_;
+  const Scalar s0 = u_unc(0) >= Scalar(0) ? big : -big;
+  int last_change = Nc;
+  for (int k = Nc - 1; k >= 1; --k) {
+    if ((u_unc(k) >= Scalar(0)) != (u_unc(k - 1) >= Scalar(0))) {
+      last_change = k;
+      break;
+    }
+  }
+  VecNc t, cand;
+  std::int8_t amp_best[kNcU], rt_best[kNcU];
+  for (int variant = shifted != nullptr ? 2 : 0; variant < 3; ++variant) {
+    if (variant == 0) {
+      t.setConstant(s0);
+    } else if (variant == 1) {
+      if (last_change == Nc || last_change <= 1) continue;
+      for (int k = 0; k < Nc; ++k) t(k) = k < last_change ? s0 : -s0;
+    } else {
+      if (shifted == nullptr) continue;
+      t = *shifted;
+    }
+    for (int k = 0; k < Nc; ++k) {
+      amp_best[k] = amp_[k];
+      rt_best[k] = rt_[k];
+    }
+    primal_start(t, cand);
+    Scalar c;
+    if (!rate_on_ && variant < 2) {
+      // Amplitude bounds only: the clamped shape is +-umax on each side of one switch, so
+      // Hs cand is a combination of two column prefix sums of Hs (no product).
+      const int k1 = variant == 0 ? Nc : last_change;
+      const Scalar su = s0 > Scalar(0) ? umax_ : -umax_;
+      VecNc hv = su * (Scalar(2) * c_->Hcum_.col(k1) - c_->Hcum_.col(Nc));
+      c = Scalar(0.5) * cand.dot(hv) + f.dot(cand);
+    } else {
+      c = cost_of(cand);
+    }
+    if (c < best) {
+      best = c;
+      x = cand;
+    } else {
+      for (int k = 0; k < Nc; ++k) {
+        amp_[k] = amp_best[k];
+        rt_[k] = rt_best[k];
+      }
+    }
+  }
+}
+
+// kAuto's choice between the primal and the dual method, and the primal start point.
+// The primal method refactors its reduced Hessian (one row per free chain) per change, so
+// it wins where most moves end on a bound; the dual method starts from the unconstrained
+// optimum and wins where few do. The predictor is the share of moves that sequential
+// clamping of the unconstrained optimum (cold) or the previous plan (warm) puts on a
+// bound: 60 % or more selects the primal method (measured split, docs/control.md).
+template <int Np, int Nc>
+bool MpcWorkspace<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept {
+  const bool warm = c_->settings_.warm_start && prev_u_valid_;
+  VecNc shifted;
+  if (warm) {
+    for (int k = 0; k + 1 < Nc; ++k) shifted(k) = prev_U_(k + 1);
+    shifted(Nc - 1) = prev_U_(Nc - 1);
+  }
+  if (c_->settings_.method != SolverMethod::kAuto || !rate_on_) {
+    // Amplitude bounds only, the block iterations make the primal method the cheaper one
+    // on every measured set and horizon (docs/control.md).
+    primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, false);
+    return true;
+  }
+  primal_start(warm ? shifted : u_unc, x);
+  int on_bound = 0;
+  for (int k = 0; k < Nc; ++k)
+    if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
+  if (5 * on_bound < 3 * Nc) return false;
+  primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, !warm);
+  return true;
+}
+
+// Amplitude bounds only, where every move is its own chain: primal-dual active-set
+// iterations (Hintermueller, Ito and Kunisch 2003; semismooth Newton on the box) from the
+// primal start; "block" because they change many bounds at once. Each solves the QP with
+// the working set as equalities, in whichever form is smaller (Hs on the free moves, or
+// the precomputed Hs^-1 on the pinned ones), and then corrects at once every bound whose
+// status is wrong: a free move beyond its bound enters, a pinned move whose multiplier is
+// negative leaves. On the 20/20 bench states that takes 2-9 iterations where the
+// one-bound-at-a-time primal method needs 15-25 changes (docs/control.md). It is not
+// monotone and can cycle where Hs is not an M-matrix, so it stops after max_iterations;
+// the pinned moves then go onto their bounds, which leaves a feasible point on a
+// consistent working set for solve_primal_chains to finish exactly (and prove). Each
+// iteration counts as one change. Cost per iteration min(m, Nc-m)^3/6 + Nc^2 flops, m the
+// free moves. Needs rt_ all zero (no rate bound).
+template <int Np, int Nc>
+bool MpcWorkspace<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecNc& x,
+                                        int& iterations, int max_iterations) noexcept {
+  const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + c_->h_scale_ * umax_;
+  const Scalar drop_tol = (kScalarIsFloat ? Scalar(1e-5) : Scalar(1e-12)) * scale;
+  int fr[kNcU] = {}, ac[kNcU] = {};
+  Scalar y[kNcU] = {}, dinv[kNcU] = {};
+  Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
+  VecNc g;                // only its pinned entries are used
+  for (int it = 0;; ++it) {
+    int m = 0, a = 0;
+    for (int k = 0; k < Nc; ++k) {
+      if (amp_[k] == 0) {
+        fr[m++] = k;
+      } else {
+        ac[a++] = k;
+        x(k) = amp_[k] > 0 ? amp_hi(k) : amp_lo(k);
+      }
+    }
+    // The QP with the pinned moves fixed, in whichever form is smaller.
+    if (a < m) {
+      // Range space: Hs^-1 restricted to the pins, (Hs^-1)_AA nu = x_A - u_unc_A; then
+      // x = u_unc + (Hs^-1)_:A nu and the gradient on the pins is nu.
+      for (int i = 0; i < a; ++i) {
+        for (int j = 0; j <= i; ++j) L[i * Nc + j] = c_->Hinv_(ac[j], ac[i]);
+        y[i] = x(ac[i]) - u_unc(ac[i]);
+      }
+      if (!detail::chol_and_solve<Nc>(L, a, dinv, y)) return false;  // cannot: Hs^-1 > 0
+      // Whole-column updates: contiguous and vectorised, cheaper at these sizes than
+      // gathering the free rows of Hs^-1 (the same for Hs below).
+      VecNc xs = u_unc;
+      for (int j = 0; j < a; ++j) xs.noalias() += y[j] * c_->Hinv_.col(ac[j]);
+      for (int i = 0; i < m; ++i) x(fr[i]) = xs(fr[i]);
+      for (int i = 0; i < a; ++i) g(ac[i]) = y[i];
+    } else {
+      // Null space: Hs_FF x_F = -(f_F + Hs_FA x_A); then the gradient on the pins, from
+      // hA = f + Hs x built up column by column.
+      VecNc hA = f;
+      for (int j = 0; j < a; ++j) hA.noalias() += x(ac[j]) * c_->H_.col(ac[j]);
+      for (int i = 0; i < m; ++i) {
+        const int k = fr[i];
+        for (int j = 0; j <= i; ++j) L[i * Nc + j] = c_->H_(fr[j], k);
+        y[i] = -hA(k);
+      }
+      if (!detail::chol_and_solve<Nc>(L, m, dinv, y)) return false;  // cannot happen: Hs > 0
+      for (int i = 0; i < m; ++i) {
+        x(fr[i]) = y[i];
+        hA.noalias() += y[i] * c_->H_.col(fr[i]);
+      }
+      for (int i = 0; i < a; ++i) g(ac[i]) = hA(ac[i]);
+    }
+    // Every wrong status at once, judged at this point.
+    bool changed = false;
+    for (int i = 0; i < m; ++i) {
+      const int k = fr[i];
+      if (x(k) > amp_hi(k)) {
+        amp_[k] = 1;
+        changed = true;
+      } else if (x(k) < amp_lo(k)) {
+        amp_[k] = -1;
+        changed = true;
+      }
+    }
+    for (int i = 0; i < a; ++i) {
+      const int k = ac[i];
+      if ((amp_[k] > 0 ? -g(k) : g(k)) < -drop_tol) {
+        amp_[k] = 0;
+        changed = true;
+      }
+    }
+    if (!changed) {
+      q_ = 0;
+      for (int i = 0; i < a; ++i) {
+        const int k = ac[i];
+        active_[q_] = 2 * k + (amp_[k] > 0 ? 1 : 0);
+        u_[q_++] = std::max(Scalar(0), amp_[k] > 0 ? -g(k) : g(k));
+      }
+      return true;
+    }
+    ++iterations;
+    if (it + 1 >= max_iterations) break;
+  }
+  // Not settled: hand a feasible point on a consistent working set to the one-at-a-time
+  // method. Pinned moves (those just pinned included) go onto their bounds; a released
+  // move keeps its bound value; the other free moves were inside the box.
+  for (int k = 0; k < Nc; ++k) {
+    if (amp_[k] != 0) x(k) = amp_[k] > 0 ? amp_hi(k) : amp_lo(k);
+  }
+  return false;
+}
+
+// Primal active set on chains of rate-linked moves (docs/control.md). The working set
+// holds at most one amplitude bound per chain of moves joined by active rate bounds, so
+// its null space is spanned by one indicator vector per unpinned chain: the reduced
+// Hessian is a sum of blocks of Hs (no factor to update, m^3/6 to factor with m the
+// number of free chains) and the multipliers follow by a running sum along each chain.
+// Saturated solutions leave few free chains, which is where the dual method is slowest.
+// Sets x, active_, u_, q_; returns false at the cap (x then feasible, not optimal).
+template <int Np, int Nc>
+bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept {
+  const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + c_->h_scale_ * umax_;
+  const Scalar drop_tol = (kScalarIsFloat ? Scalar(1e-5) : Scalar(1e-12)) * scale;
+  const int cap = c_->cap_;  // shared with primal_block's iterations
+  VecNc g;
+  g.noalias() = c_->H_ * x;
+  g += f;
+  int start[kNcU + 1] = {}, pin[kNcU] = {};
+  int free_of[kNcU] = {};            // chain -> index among free chains, or -1
+  int fa[kNcU] = {}, fe[kNcU] = {};  // free chain i: moves fa[i] .. fe[i] - 1
+  Scalar dt[kNcU] = {}, gr[kNcU] = {}, nu[kNcU + 1] = {}, dinv[kNcU] = {};
+  Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
+  // g is updated along every step; it is recomputed from x only to confirm optimality,
+  // so that the certificate and the refinement step see no accumulated rounding. At the
+  // start it has just been computed from x, so a start point that is already optimal is
+  // confirmed without a second product.
+  bool stationary = false, refining = false, fresh = true;
+  int nch = 0, m = 0;
+  for (bool changed = true;; changed = !stationary) {
+    // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1. A pass that finds
+    // a stationary point changes no bound: the next pass keeps the chains.
+    if (changed) {
+      nch = 0;
+      m = 0;
+      for (int k = 0; k < Nc; ++k) {
+        if (k == 0 || rt_[k] == 0) {
+          start[nch] = k;
+          pin[nch] = -1;
+          ++nch;
+        }
+        if (amp_[k] != 0) pin[nch - 1] = k;
+      }
+      start[nch] = Nc;
+      for (int c = 0; c < nch; ++c) {
+        if (pin[c] >= 0) {
+          free_of[c] = -1;
+          continue;
+        }
+        free_of[c] = m;
+        fa[m] = start[c];
+        fe[m] = start[c + 1];
+        ++m;
+      }
+    }
+
+    if (!stationary && m > 0) {
+      // Newton step on the free chains' levels: Hr dt = -Z' g, Hr = Z' Hs Z. A chain's
+      // column of Hs Z is a difference of two column prefix sums of Hs.
+      for (int i = 0; i < m; ++i) {
+        HZ_.col(i) = c_->Hcum_.col(fe[i]) - c_->Hcum_.col(fa[i]);
+        Scalar sg = g(fa[i]);
+        for (int k = fa[i] + 1; k < fe[i]; ++k) sg += g(k);
+        gr[i] = -sg;
+      }
+      for (int i = 0; i < m; ++i) {
+        const Scalar* hz = &HZ_(0, i);
+        for (int j = 0; j <= i; ++j) {
+          Scalar sh = hz[fa[j]];
+          for (int k = fa[j] + 1; k < fe[j]; ++k) sh += hz[k];
+          L[i * Nc + j] = sh;  // lower triangle, row i
+        }
+      }
+      for (int i = 0; i < m; ++i) dt[i] = gr[i];
+      if (!detail::chol_and_solve<Nc>(L, m, dinv, dt)) return false;  // cannot happen: Hs > 0
+      // Ratio test over the bounds the step can reach: amplitude bounds of moving moves,
+      // rate bounds across chain boundaries.
+      Scalar alpha = Scalar(1);
+      int block = -1, block_side = 0;  // block: move k (amplitude) or Nc + k (rate k)
+      for (int i = 0; i < m && !refining; ++i) {
+        const Scalar d = dt[i];
+        if (d == Scalar(0)) continue;
+        // room < alpha d, i.e. room / d < alpha, divides only for a new minimum.
+        const Scalar ad = std::abs(d);
+        for (int k = fa[i]; k < fe[i]; ++k) {
+          const Scalar room = d > Scalar(0) ? amp_hi(k) - x(k) : x(k) - amp_lo(k);
+          if (room < alpha * ad) {
+            alpha = std::max(Scalar(0), room / ad);
+            block = k;
+            block_side = d > Scalar(0) ? 1 : -1;
+          }
+        }
+      }
+      if (rate_on_ && !refining) {
+        for (int c = 1; c < nch; ++c) {
+          const int k = start[c];
+          const Scalar dk = free_of[c] >= 0 ? dt[free_of[c]] : Scalar(0);
+          const Scalar dkm = free_of[c - 1] >= 0 ? dt[free_of[c - 1]] : Scalar(0);
+          const Scalar dd = dk - dkm;
+          if (dd == Scalar(0)) continue;
+          const Scalar dx = x(k) - x(k - 1);
+          const Scalar room = dd > Scalar(0) ? dmax_ - dx : dmax_ + dx;
+          const Scalar abs_dd = std::abs(dd);
+          if (room < alpha * abs_dd) {
+            alpha = std::max(Scalar(0), room / abs_dd);
+            block = Nc + k;
+            block_side = dd > Scalar(0) ? 1 : -1;
+          }
+        }
+      }
+      for (int i = 0; i < m; ++i) {
+        const Scalar s = alpha * dt[i];
+        for (int k = fa[i]; k < fe[i]; ++k) x(k) += s;
+        g += s * HZ_.col(i);
+      }
+      if (refining) return true;
+      fresh = false;
+      if (block >= 0) {
+        if (iterations >= cap) return false;
+        ++iterations;
+        if (block < Nc) {
+          // Snap the pinned move onto its bound (its chain moves rigidly with it).
+          const int k = block;
+          const Scalar b = block_side > 0 ? amp_hi(k) : amp_lo(k);
+          int c = 0;
+          while (start[c + 1] <= k) ++c;
+          const Scalar corr = b - x(k);
+          for (int i = start[c]; i < start[c + 1]; ++i) x(i) += corr;
+          amp_[k] = static_cast<std::int8_t>(block_side);
+        } else {
+          rt_[block - Nc] = static_cast<std::int8_t>(block_side);
+        }
+        continue;
+      }
+      stationary = true;
+      continue;
+    }
+
+    // Stationary on the working set: multipliers by running sums along each chain, then
+    // drop the most negative one. The active set and its multipliers are recorded on the
+    // confirming pass (fresh gradient) only.
+    Scalar worst = -drop_tol;
+    int worst_k = -1;  // move k (amplitude) or Nc + k (rate k)
+    q_ = 0;
+    for (int c = 0; c < nch; ++c) {
+      const int a = start[c], b = start[c + 1] - 1, p = pin[c];
+      nu[a] = Scalar(0);
+      const int left_end = p >= 0 ? p : b;
+      for (int k = a; k < left_end; ++k) nu[k + 1] = nu[k] - g(k);
+      if (p >= 0) {
+        nu[b + 1] = Scalar(0);
+        for (int k = b; k > p; --k) nu[k] = g(k) + nu[k + 1];
+        const Scalar alpha_p = g(p) - nu[p] + nu[p + 1];
+        const Scalar lam = amp_[p] < 0 ? alpha_p : -alpha_p;
+        if (lam < worst) {
+          worst = lam;
+          worst_k = p;
+        }
+        if (fresh) {
+          active_[q_] = 2 * p + (amp_[p] > 0 ? 1 : 0);
+          u_[q_++] = std::max(Scalar(0), lam);
+        }
+      }
+      for (int k = a + 1; k <= b; ++k) {
+        const Scalar lam = rt_[k] < 0 ? nu[k] : -nu[k];
+        if (lam < worst) {
+          worst = lam;
+          worst_k = Nc + k;
+        }
+        if (fresh) {
+          active_[q_] = 2 * Nc + 2 * (k - 1) + (rt_[k] > 0 ? 1 : 0);
+          u_[q_++] = std::max(Scalar(0), lam);
+        }
+      }
+    }
+    if (worst_k < 0) {
+      if (!fresh) {
+        // Confirm on the gradient recomputed from x (then nothing has drifted).
+        g.noalias() = c_->H_ * x;
+        g += f;
+        fresh = true;
+        continue;
+      }
+      // Optimal. One more Newton step from the fresh gradient (iterative refinement):
+      // the accumulated steps leave ~cond(Hs) eps in the free levels otherwise.
+      if (m == 0) return true;
+      refining = true;
+      stationary = false;
+      continue;
+    }
+    if (iterations >= cap) return false;
+    ++iterations;
+    if (worst_k < Nc)
+      amp_[worst_k] = 0;
+    else
+      rt_[worst_k - Nc] = 0;
+    stationary = false;
+  }
+}
+
+}  // namespace usv::control
