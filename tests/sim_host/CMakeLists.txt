@@ -36,17 +36,27 @@ add_dependencies(usv_sim_closedloop_test usv-sim)
 target_compile_definitions(usv_sim_closedloop_test PRIVATE
   USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
   USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
-  USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
+  USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}"
+  USV_GOLDEN_FILE="${CMAKE_CURRENT_SOURCE_DIR}/golden/trajectories.txt")
+# The golden hashes are of x86_64 builds (SSE2, no FMA, so no contraction of a*b+c: the
+# same rounding at -O1 and -O2); an FMA target rounds differently and checks determinism
+# run against run instead.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_CXX_FLAGS MATCHES "-march|-mfma")
+  target_compile_definitions(usv_sim_closedloop_test PRIVATE USV_GOLDEN_APPLIES=1)
+else()
+  target_compile_definitions(usv_sim_closedloop_test PRIVATE USV_GOLDEN_APPLIES=0)
+endif()
 
-# One ctest test per shipped scenario, the -as-published ones aside (recorded in
-# docs/scenarios.md, not asserted).
+# One ctest test per shipped scenario. The -as-published ones are compared with their
+# golden record only (their results are recorded in docs/scenarios.md, not asserted).
 file(GLOB USV_SIM_SCENARIOS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/sim_host/scenarios/*.toml")
 foreach(path ${USV_SIM_SCENARIOS})
   get_filename_component(name "${path}" NAME_WE)
   if(name MATCHES "-as-published$")
-    continue()
+    add_test(NAME sim_closedloop.${name} COMMAND usv_sim_closedloop_test ${name} --golden-only)
+  else()
+    add_test(NAME sim_closedloop.${name} COMMAND usv_sim_closedloop_test ${name})
   endif()
-  add_test(NAME sim_closedloop.${name} COMMAND usv_sim_closedloop_test ${name})
   set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
 endforeach()
 

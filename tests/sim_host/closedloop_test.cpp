@@ -1,11 +1,17 @@
-// Every shipped scenario (the -as-published ones aside) runs through the real usv-sim
-// executable in lock-step over the in-process loopback bus with the real firmware; the
-// thresholds are checked on metrics recomputed from its output files (run_checks.cpp).
+// Every shipped scenario runs through the real usv-sim executable in lock-step over the
+// in-process loopback bus with the real firmware. The thresholds are checked on metrics
+// recomputed from its output files (run_checks.cpp), the -as-published ones aside (their
+// results are recorded in docs/scenarios.md, not asserted). Every run, those included, is
+// compared with its golden record (golden/trajectories.txt), so a restructuring that
+// changes how the boat is steered, by one rudder frame, fails here.
 // One ctest test per scenario (see CMakeLists.txt) so they run in parallel.
+//   usv_sim_closedloop_test SCENARIO [BOARD.toml] [--golden-only]
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "run_checks.hpp"
@@ -13,46 +19,73 @@
 namespace {
 
 std::string scenario_arg;  // set from argv: the scenario name
-std::string board_arg;     // optional second argument: a board file (else usv-sim's default)
+std::string board_arg;     // optional: a board file (else usv-sim's default)
+bool golden_only = false;  // --golden-only: no thresholds (the -as-published scenarios)
+
+std::string run_scenario(const std::string& out) {
+  const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+  const std::string board = board_arg.empty() ? "" : " --board '" + board_arg + "'";
+  return "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario + "' --out '" + out +
+         "' --loopback --no-plot" + board + " > '" + out + "/sim.log' 2>&1";
+}
 
 TEST(ClosedLoop, ScenarioMeetsThresholds) {
   ASSERT_FALSE(scenario_arg.empty()) << "pass the scenario name as the first argument";
   const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
-  // Another board gets its own output directory: <scenario>-<board file name>.
-  const std::string board_tag =
-      board_arg.empty() ? "" : "-" + board_arg.substr(board_arg.find_last_of('/') + 1);
+  // Another board gets its own output directory and golden key: <scenario>@<board file name>.
+  const std::string board_name =
+      board_arg.empty() ? "" : board_arg.substr(board_arg.find_last_of('/') + 1);
+  const std::string board_tag = board_arg.empty() ? "" : "-" + board_name;
   const std::string out = std::string(USV_TEST_OUT_DIR) + "/closedloop/" + scenario_arg + board_tag;
-  const std::string board = board_arg.empty() ? "" : " --board '" + board_arg + "'";
-  const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
-                          "' --out '" + out + "' --loopback --no-plot" + board + " > '" + out +
-                          "/sim.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  ASSERT_EQ(rc, 0) << "usv-sim failed; see " << out << "/sim.log";
-  usv::sim::test::CheckSummary s;
-  const auto failures = usv::sim::test::check_run(scenario, out, &s);
-  for (const auto& f : failures) ADD_FAILURE() << scenario_arg << ": " << f;
-  std::printf(
-      "%s: rows=%zu min_clearance=%.2f m back_on_path_at=%.1f s goal_at=%.1f s "
-      "max|rudder|=%.1f deg\n",
-      scenario_arg.c_str(), s.rows, s.min_clearance_m, s.return_time_s, s.goal_time_s,
-      s.max_abs_rudder_deg);
-  // Determinism: a second run gives the identical trajectory.
+  // usv-sim exits 1 when the hull touched an obstacle: a finished run, which the
+  // as-published scenarios are expected to be (the paper's settings collide).
+  const int rc = std::system(run_scenario(out).c_str());
+  const bool collided = WIFEXITED(rc) && WEXITSTATUS(rc) == 1;
+  ASSERT_TRUE(rc == 0 || (golden_only && collided))
+      << "usv-sim failed (status " << rc << "); see " << out << "/sim.log";
+  if (!golden_only) {
+    usv::sim::test::CheckSummary s;
+    const auto failures = usv::sim::test::check_run(scenario, out, &s);
+    for (const auto& f : failures) ADD_FAILURE() << scenario_arg << ": " << f;
+    std::printf(
+        "%s: rows=%zu min_clearance=%.2f m back_on_path_at=%.1f s goal_at=%.1f s "
+        "max|rudder|=%.1f deg\n",
+        scenario_arg.c_str(), s.rows, s.min_clearance_m, s.return_time_s, s.goal_time_s,
+        s.max_abs_rudder_deg);
+  }
+  usv::sim::test::GoldenRun run;
+  run.key = scenario_arg + (board_arg.empty() ? "" : "@" + board_name);
+  run.trajectory_hash = usv::sim::test::file_fnv1a64(out + "/trajectory.csv");
+  run.candump_hash = usv::sim::test::file_fnv1a64(out + "/candump.log");
+  std::printf("golden-line: %s\n", usv::sim::test::golden_line(run).c_str());
+#if USV_GOLDEN_APPLIES
+  // The golden record also proves determinism: a run that differed from one run to the
+  // next could not keep matching a record made by another.
+  for (const auto& f : usv::sim::test::compare_golden(USV_GOLDEN_FILE, run)) ADD_FAILURE() << f;
+#else
+  // The record is of x86_64 without FMA contraction; elsewhere (another rounding of the
+  // same code) at least a second run must give the identical trajectory.
   const std::string out2 = out + "-again";
-  const std::string cmd2 = "mkdir -p '" + out2 + "' && '" + USV_SIM_EXE + "' run '" + scenario +
-                           "' --out '" + out2 + "' --loopback --no-plot" + board +
-                           " > /dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd2.c_str()), 0);
+  ASSERT_EQ(std::system(run_scenario(out2).c_str()), 0);
   for (const auto& f :
        usv::sim::test::compare_trajectories(out + "/trajectory.csv", out2 + "/trajectory.csv")) {
     ADD_FAILURE() << "not deterministic: " << f;
   }
+#endif
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  if (argc > 1) scenario_arg = argv[1];
-  if (argc > 2) board_arg = argv[2];
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--golden-only") == 0) {
+      golden_only = true;
+    } else if (scenario_arg.empty()) {
+      scenario_arg = argv[i];
+    } else {
+      board_arg = argv[i];
+    }
+  }
   return RUN_ALL_TESTS();
 }

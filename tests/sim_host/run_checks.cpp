@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -325,6 +327,57 @@ std::vector<std::string> compare_trajectories(const std::string& a, const std::s
     }
   }
   if (n < 10) fail.push_back("trajectories too short to compare");
+  return fail;
+}
+
+std::string file_fnv1a64(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  std::uint64_t h = 1469598103934665603ull;
+  char buf[1 << 14];
+  while (in) {
+    in.read(buf, sizeof buf);
+    const std::streamsize n = in.gcount();
+    for (std::streamsize i = 0; i < n; ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ull;
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+std::string golden_line(const GoldenRun& run) {
+  return run.key + " " + run.trajectory_hash + " " + run.candump_hash;
+}
+
+std::vector<std::string> compare_golden(const std::string& golden_path, const GoldenRun& run) {
+  std::vector<std::string> fail;
+  if (run.trajectory_hash.empty() || run.candump_hash.empty()) {
+    fail.push_back(run.key + ": trajectory.csv or candump.log missing");
+    return fail;
+  }
+  std::ifstream in(golden_path);
+  if (!in) {
+    fail.push_back("cannot open golden file " + golden_path);
+    return fail;
+  }
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    GoldenRun g;
+    ls >> g.key >> g.trajectory_hash >> g.candump_hash;
+    if (g.key != run.key) continue;
+    if (g.trajectory_hash != run.trajectory_hash || g.candump_hash != run.candump_hash) {
+      fail.push_back(run.key + ": behaviour changed: golden " + golden_line(g) + ", this run " +
+                     golden_line(run) + " (if intended, record the new line in " + golden_path +
+                     " and say why in the commit)");
+    }
+    return fail;
+  }
+  fail.push_back(run.key + ": no entry in " + golden_path + "; record: " + golden_line(run));
   return fail;
 }
 

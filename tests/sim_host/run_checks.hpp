@@ -15,7 +15,7 @@ struct CheckSummary {
   std::size_t rows = 0;
 };
 
-// Returns the list of failed checks (empty = pass). Thresholds (issue 5): no collision,
+// Returns the list of failed checks (empty = pass). Thresholds: no collision,
 // min clearance >= 1.0 m with obstacles, back within 0.5 m of the path after the last
 // obstacle (and at the end in every scenario), goal reached, rudder within its limit,
 // the exact CSV header, metrics.json consistent with the recomputation; fault scenarios:
@@ -25,5 +25,27 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
 
 // Row-by-row equality of two trajectory files (same header, same rows). Returns failures.
 std::vector<std::string> compare_trajectories(const std::string& a, const std::string& b);
+
+// FNV-1a (64 bit) of a file's bytes, as 16 lower-case hex digits; "" when it cannot be read.
+// Not a cryptographic hash: it only has to tell two runs' output files apart.
+std::string file_fnv1a64(const std::string& path);
+
+// The golden record of a run: its key (scenario name, plus "@board" for another board
+// file) and the hashes of trajectory.csv and candump.log. The bus log holds every frame
+// both sides sent, quantised as on the wire, so two runs with the same hashes steered the
+// same boat the same way; the trajectory adds the plant's state at print precision.
+struct GoldenRun {
+  std::string key;
+  std::string trajectory_hash;
+  std::string candump_hash;
+};
+
+// The line of a golden file for `run` ("key trajectory_hash candump_hash").
+std::string golden_line(const GoldenRun& run);
+
+// Compares a run's hashes with the entry of the same key in the golden file (lines as
+// golden_line writes them; '#' starts a comment). Returns failures: no entry, a hash that
+// differs (with the line to record if the change of behaviour is intended).
+std::vector<std::string> compare_golden(const std::string& golden_path, const GoldenRun& run);
 
 }  // namespace usv::sim::test

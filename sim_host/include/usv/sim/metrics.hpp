@@ -1,6 +1,7 @@
 #pragma once
-// One trajectory row per firmware tick and the run's figures of merit. The CSV header
-// is fixed by issue 5; metrics.json carries every key listed there (docs/scenarios.md).
+// One trajectory row per firmware tick and the run's figures of merit. The CSV header is
+// fixed (the checks and users' scripts read it by column); metrics.json carries every key
+// listed in docs/scenarios.md.
 #include <cstdint>
 #include <optional>
 #include <string>
