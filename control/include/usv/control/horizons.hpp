@@ -3,9 +3,9 @@
 // control/src/mpc_instances.cpp) and the firmware default. Other pairs work too (the
 // template is header-only); these are the ones tested and benchmarked.
 //
-// Default Np = 60, Nc = 10 (4.8 s ahead at Ts = 0.08 s): the prototype of issue 3 item 5
-// collided at 4 m/s with Np <= 40 and limit-cycled at Np = 10; docs/control.md gives the
-// evidence and the solver figures at this pair.
+// Default Np = 60, Nc = 10 (4.8 s ahead at Ts = 0.08 s): the first prototype of the
+// default collided at 4 m/s with Np <= 40 and limit-cycled at Np = 10; docs/control.md gives
+// the evidence and the solver figures at this pair.
 #include "usv/control/mpc.hpp"
 
 namespace usv::control {

@@ -220,32 +220,33 @@ struct MpcTypes {
   using StatePred = Eigen::Matrix<Scalar, kNx, Np>;
   using Markov = Eigen::Matrix<Scalar, kNy, Np>;
   using OutputMatrix = Eigen::Matrix<Scalar, kNy, kNx>;
+
+  // Constraint j (see MpcSolution::multipliers for the order) applied to v: n_j' v, and
+  // v += a n_j. Cost O(1). For configure(); the workspace keeps its own inline members
+  // (the same code), whose inlining in the solvers is what their instruction counts were
+  // measured with.
+  static Scalar constraint_dot(int j, const VecNc& v) noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      return (j & 1) ? -v(k) : v(k);
+    }
+    const int k = ((j - 2 * Nc) >> 1) + 1;
+    const Scalar dv = v(k) - v(k - 1);
+    return (j & 1) ? -dv : dv;
+  }
+  static void constraint_axpy(int j, Scalar a, VecNc& v) noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      v(k) += (j & 1) ? -a : a;
+      return;
+    }
+    const int k = ((j - 2 * Nc) >> 1) + 1;
+    const Scalar s = (j & 1) ? -a : a;
+    v(k) += s;
+    v(k - 1) -= s;
+  }
 };
 
-// Constraint j (see MpcSolution::multipliers for the order) applied to v: n_j' v, and
-// v += a n_j. Cost O(1).
-template <int Nc>
-inline Scalar mpc_cdot(int j, const Eigen::Matrix<Scalar, Nc, 1>& v) noexcept {
-  if (j < 2 * Nc) {
-    const int k = j >> 1;
-    return (j & 1) ? -v(k) : v(k);
-  }
-  const int k = ((j - 2 * Nc) >> 1) + 1;
-  const Scalar dv = v(k) - v(k - 1);
-  return (j & 1) ? -dv : dv;
-}
-template <int Nc>
-inline void mpc_caxpy(int j, Scalar a, Eigen::Matrix<Scalar, Nc, 1>& v) noexcept {
-  if (j < 2 * Nc) {
-    const int k = j >> 1;
-    v(k) += (j & 1) ? -a : a;
-    return;
-  }
-  const int k = ((j - 2 * Nc) >> 1) + 1;
-  const Scalar s = (j & 1) ? -a : a;
-  v(k) += s;
-  v(k - 1) -= s;
-}
 }  // namespace detail
 
 // The prediction matrices of one configuration: Y = F x0 + Phi U + T P + g d, the output
@@ -447,7 +448,15 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   friend class Mpc<Np, Nc>;  // counts its configure() and update_speed() events in diag_
 
   // --- constraints, j in [0, m): see MpcSolution::multipliers for the order ---
-  static Scalar cdot(int j, const VecNc& v) noexcept { return detail::mpc_cdot<Nc>(j, v); }
+  Scalar cdot(int j, const VecNc& v) const noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      return (j & 1) ? -v(k) : v(k);
+    }
+    const int k = ((j - 2 * Nc) >> 1) + 1;
+    const Scalar dv = v(k) - v(k - 1);
+    return (j & 1) ? -dv : dv;
+  }
   Scalar cb(int j) const noexcept {
     if (j < 2 * Nc) {
       const int k = j >> 1;
@@ -456,9 +465,19 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
     }
     return -dmax_;
   }
-  static void caxpy(int j, Scalar a, VecNc& v) noexcept { detail::mpc_caxpy<Nc>(j, a, v); }
+  void caxpy(int j, Scalar a, VecNc& v) const noexcept {
+    if (j < 2 * Nc) {
+      const int k = j >> 1;
+      v(k) += (j & 1) ? -a : a;
+      return;
+    }
+    const int k = ((j - 2 * Nc) >> 1) + 1;
+    const Scalar s = (j & 1) ? -a : a;
+    v(k) += s;
+    v(k - 1) -= s;
+  }
   // d = J' n_j
-  static void jtn(int j, const MatNc& J, VecNc& d) noexcept {
+  void jtn(int j, const MatNc& J, VecNc& d) const noexcept {
     if (j < 2 * Nc) {
       const int k = j >> 1;
       if (j & 1)

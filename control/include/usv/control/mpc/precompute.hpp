@@ -162,10 +162,10 @@ MpcStatus MpcCache<Np, Nc>::configure(const ModelParams& params, const MpcWeight
   // The dual matrix over all constraints, P(i, j) = n_i' Hs^-1 n_j, and Hs^-1 n_j.
   for (int i = 0; i < kM; ++i) {
     VecNc ni = VecNc::Zero(), hn;
-    detail::mpc_caxpy<Nc>(i, Scalar(1), ni);
+    Base::constraint_axpy(i, Scalar(1), ni);
     hn.noalias() = Hinv_ * ni;
     HN_.col(i) = hn;
-    for (int j = 0; j < kM; ++j) P_(i, j) = detail::mpc_cdot<Nc>(j, hn);
+    for (int j = 0; j < kM; ++j) P_(i, j) = Base::constraint_dot(j, hn);
   }
   h_scale_ = H_.cwiseAbs().maxCoeff();
   Hcum_.col(0).setZero();
