@@ -34,7 +34,7 @@
 // MpcPrediction (the builder's scratch).
 //
 // Storage (scalars, m = 4 Nc - 2 bounds): MpcCache O(m^2 + Nc (Np + m)), about 23 KB for
-// <60,10> in double; MpcPrediction O(3 Np (Nc + 6)), about 27 KB; MpcWorkspace O(Nc^2 + m),
+// <60,10> in double; MpcPrediction O(3 Np (Nc + 8)), about 25 KB; MpcWorkspace O(Nc^2 + m),
 // about 4 KB. Keep them static or as members, not on small stacks.
 #include <algorithm>
 #include <cmath>
