@@ -1,13 +1,14 @@
 // The control core behind the firmware's Steering interface: TrackController<Np, Nc> for
-// the mission's horizons, configured and stability-checked once at start-up.
+// the mission's horizons, configured and stability-checked once at start-up. The filters
+// in front of it are the navigation estimate's (nav_estimate.cpp).
 #include "usv/fw/steering.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <new>
 
 #include "usv/control/analysis.hpp"
-#include "usv/control/heading_filter.hpp"
 #include "usv/control/horizons.hpp"
 #include "usv/control/track_controller.hpp"
 
@@ -84,22 +85,6 @@ class TrackSteering final : public Steering {
       return SteeringInitStatus::kRouteRejected;
     }
     path_ = Path::kRoute;
-    control::HeadingFilterParams hp =
-        control::default_heading_filter_params(c.model.K, c.model.T_s, c.model.Ts_s);
-    hp.heading_sigma_rad = control::deg_to_rad(static_cast<Scalar>(board.heading_noise_deg));
-    hp.rate_sigma_radps = control::deg_to_rad(static_cast<Scalar>(board.rate_noise_degps));
-    if (filter_.configure(hp) != control::HeadingFilterConfigStatus::kOk) {
-      std::snprintf(why, why_len, "heading filter refused K=%g T=%g Ts=%g",
-                    static_cast<double>(hp.K_per_s), static_cast<double>(hp.T_s),
-                    static_cast<double>(hp.Ts_s));
-      return SteeringInitStatus::kModelRejected;
-    }
-    control::PositionFilterParams pp = control::default_position_filter_params(c.model.Ts_s);
-    pp.position_sigma_m = static_cast<Scalar>(board.position_noise_m);
-    if (!pfilter_.configure(pp)) {
-      std::snprintf(why, why_len, "position filter refused Ts=%g", static_cast<double>(pp.Ts_s));
-      return SteeringInitStatus::kModelRejected;
-    }
     // Closed-loop check of the unconstrained receding-horizon law at every entry of the
     // speed table, i.e. every gain a tick can select (paper-notes item 3).
     control::ClosedLoopReport rep;
@@ -116,37 +101,52 @@ class TrackSteering final : public Steering {
     return SteeringInitStatus::kOk;
   }
 
-  void step_track(const SteerInput& in, SteerOutput& out) noexcept override {
+  bool follow_route() noexcept override {
     if (path_ != Path::kRoute) {
-      if (ctrl_.set_route(route_.data(), route_count_) != control::RouteStatus::kOk) {
-        out = SteerOutput{};
-        out.status = SteerStatus::kInvalidInput;
-        return;
-      }
+      if (ctrl_.set_route(route_.data(), route_count_) != control::RouteStatus::kOk) return false;
       path_ = Path::kRoute;
     }
-    run(in, out);
+    return true;
   }
 
-  void step_heading_hold(const SteerInput& in, double heading_rad,
-                         SteerOutput& out) noexcept override {
+  bool hold_heading(double x_m, double y_m, double heading_rad) noexcept override {
     if (path_ != Path::kLine || heading_rad != line_heading_rad_) {
-      if (ctrl_.set_heading_hold(static_cast<Scalar>(in.x_m), static_cast<Scalar>(in.y_m),
+      if (ctrl_.set_heading_hold(static_cast<Scalar>(x_m), static_cast<Scalar>(y_m),
                                  static_cast<Scalar>(heading_rad)) != control::RouteStatus::kOk) {
-        out = SteerOutput{};
-        out.status = SteerStatus::kInvalidInput;
-        return;
+        return false;
       }
       path_ = Path::kLine;
       line_heading_rad_ = heading_rad;
     }
-    run(in, out);
+    return true;
+  }
+
+  const SteerOutput& step(const control::NavInput& nav) noexcept override {
+    assert(path_ != Path::kNone && "a path is chosen before every step");
+    const control::TrackStatus st = ctrl_.step(nav, out_.track);
+    out_.arrived = out_.track.arrived && path_ == Path::kRoute;
+    switch (st) {
+      case control::TrackStatus::kOk:
+      case control::TrackStatus::kObstacleRejected:
+        out_.status = out_.track.certified ? SteerStatus::kOk : SteerStatus::kFallback;
+        break;
+      case control::TrackStatus::kSolverFallback:
+        out_.status = SteerStatus::kFallback;
+        break;
+      case control::TrackStatus::kNotConfigured:
+        out_.status = SteerStatus::kNotReady;
+        break;
+      case control::TrackStatus::kInvalidInput:
+      case control::TrackStatus::kNoPath:
+      case control::TrackStatus::kInternalError:
+        out_.status = SteerStatus::kInvalidInput;
+        break;
+    }
+    return out_;
   }
 
   void reset() noexcept override {
     ctrl_.reset();
-    filter_.reset();  // after a gap (STANDBY, failsafe) start again from the next sample
-    pfilter_.reset();
     // A held heading is re-anchored at the vessel's position on the next HEADING_HOLD tick.
     if (path_ == Path::kLine) path_ = Path::kNone;
   }
@@ -156,92 +156,8 @@ class TrackSteering final : public Steering {
  private:
   enum class Path : std::uint8_t { kNone, kRoute, kLine };
 
-  void run(const SteerInput& in, SteerOutput& out) noexcept {
-    control::NavInput& n = nav_;
-    n.x_m = static_cast<Scalar>(in.x_m);
-    n.y_m = static_cast<Scalar>(in.y_m);
-    n.heading_rad = static_cast<Scalar>(in.heading_rad);
-    n.yaw_rate_radps = static_cast<Scalar>(in.yaw_rate_radps);
-    n.speed_mps = static_cast<Scalar>(in.speed_mps);
-    n.rudder_prev_rad = static_cast<Scalar>(in.rudder_prev_rad);
-    const std::size_t k = in.obstacle_count < static_cast<std::size_t>(control::kMaxObstacles)
-                              ? in.obstacle_count
-                              : static_cast<std::size_t>(control::kMaxObstacles);
-    for (std::size_t i = 0; i < k; ++i) {
-      const SteerObstacle& s = in.obstacles[i];
-      control::Obstacle& o = n.obstacles[i];
-      o.id = s.id;
-      o.x_m = static_cast<Scalar>(s.x_m);
-      o.y_m = static_cast<Scalar>(s.y_m);
-      o.radius_m = static_cast<Scalar>(s.radius_m);
-      o.vx_mps = static_cast<Scalar>(s.vx_mps);
-      o.vy_mps = static_cast<Scalar>(s.vy_mps);
-      o.lambda0 = static_cast<Scalar>(s.lambda0);
-      o.eta = static_cast<Scalar>(s.eta);
-    }
-    n.obstacle_count = static_cast<int>(k);
-    // Heading and yaw rate through the Nomoto-model filter, driven by the rudder commanded
-    // over the last tick. A rejected (non-finite) sample is passed on raw, so the controller
-    // refuses it and holds the command, exactly as without the filter.
-    const control::HeadingFilterStatus fs =
-        filter_.step(n.rudder_prev_rad, n.heading_rad, n.yaw_rate_radps, hest_);
-    const bool use_filter = hest_.valid && (fs == control::HeadingFilterStatus::kOk ||
-                                            fs == control::HeadingFilterStatus::kInitialised ||
-                                            fs == control::HeadingFilterStatus::kReinitialised);
-    if (use_filter) {
-      n.heading_rad = hest_.heading_rad;
-      n.yaw_rate_radps = hest_.yaw_rate_radps;
-    }
-    // Position along the filtered heading (or the raw one when the filter is not usable).
-    const control::PositionFilterStatus ps =
-        pfilter_.step(n.x_m, n.y_m, n.heading_rad, n.speed_mps, pest_);
-    if (pest_.valid && ps != control::PositionFilterStatus::kInputRejected &&
-        ps != control::PositionFilterStatus::kNotConfigured) {
-      n.x_m = pest_.x_m;
-      n.y_m = pest_.y_m;
-    }
-    out.heading_filtered = use_filter;
-    out.heading_filter_restarted = fs == control::HeadingFilterStatus::kReinitialised;
-    out.filtered_heading_rad = static_cast<double>(hest_.heading_rad);
-    out.filtered_yaw_rate_radps = static_cast<double>(hest_.yaw_rate_radps);
-    const control::TrackStatus st = ctrl_.step(n, tout_);
-    out.rudder_rad = static_cast<double>(tout_.rudder_cmd_rad);
-    out.xte_m = static_cast<double>(tout_.xte_m);
-    out.heading_error_rad = static_cast<double>(tout_.heading_error_rad);
-    out.heading_to_steer_rad = static_cast<double>(tout_.psi_path_rad);
-    out.track_course_rad = static_cast<double>(tout_.path_angle_rad);
-    out.leg = static_cast<std::uint32_t>(tout_.leg_index < 0 ? 0 : tout_.leg_index);
-    out.arrived = tout_.arrived && path_ == Path::kRoute;
-    out.gain_switched = tout_.gain_switched;
-    out.scheduled_speed_mps = static_cast<double>(tout_.scheduled_speed_mps);
-    out.iterations = static_cast<std::uint32_t>(tout_.solver_iterations);
-    out.kkt_residual = static_cast<double>(tout_.kkt_residual);
-    switch (st) {
-      case control::TrackStatus::kOk:
-      case control::TrackStatus::kObstacleRejected:
-        out.status = tout_.certified ? SteerStatus::kOk : SteerStatus::kFallback;
-        break;
-      case control::TrackStatus::kSolverFallback:
-        out.status = SteerStatus::kFallback;
-        break;
-      case control::TrackStatus::kNotConfigured:
-        out.status = SteerStatus::kNotReady;
-        break;
-      case control::TrackStatus::kInvalidInput:
-      case control::TrackStatus::kNoPath:
-      case control::TrackStatus::kInternalError:
-        out.status = SteerStatus::kInvalidInput;
-        break;
-    }
-  }
-
   control::TrackController<Np, Nc> ctrl_{};
-  control::HeadingFilter filter_{};
-  control::HeadingEstimate hest_{};
-  control::PositionFilter pfilter_{};
-  control::PositionEstimate pest_{};
-  control::NavInput nav_{};
-  control::TrackOutput tout_{};
+  SteerOutput out_{};
   std::array<control::Waypoint, kMaxWaypoints> route_{};
   int route_count_ = 0;
   Path path_ = Path::kNone;

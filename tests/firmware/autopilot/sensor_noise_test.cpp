@@ -9,7 +9,7 @@
 #include <random>
 
 #include "harness.hpp"
-#include "usv/fw/steering.hpp"
+#include "usv/fw/nav_estimate.hpp"
 
 namespace usv::fw::test {
 namespace {
@@ -18,10 +18,11 @@ double filtered_heading_rms_deg(const BoardConfig& board, const MissionConfig& m
                                 double heading_noise_deg, bool& all_filtered) {
   BoardConfig b = board;
   b.heading_noise_deg = heading_noise_deg;
-  std::unique_ptr<Steering> s;
+  NavEstimate est(b);
   char why[200] = {};
-  EXPECT_EQ(make_steering(b, mission, s, why, sizeof why), SteeringInitStatus::kOk) << why;
-  if (!s) return 0.0;
+  const bool configured = est.configure(mission, why, sizeof why);
+  EXPECT_TRUE(configured) << why;
+  if (!configured) return 0.0;
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, control::deg_to_rad(2.0));
   const double course = std::atan2(1.0, 1.0);  // compass course of the route's leg (NE)
@@ -30,19 +31,19 @@ double filtered_heading_rms_deg(const BoardConfig& board, const MissionConfig& m
   int n = 0;
   all_filtered = true;
   for (int k = 0; k < 400; ++k) {
-    SteerInput in;
+    using control::Scalar;
+    control::NavInput nav;
     const double along = speed * dt * k;
-    in.x_m = along * control::east_component(course);
-    in.y_m = along * control::north_component(course);
-    in.heading_rad = course + noise(rng);
-    in.yaw_rate_radps = 0.0;
-    in.speed_mps = speed;
-    in.rudder_prev_rad = 0.0;
-    SteerOutput out;
-    s->step_track(in, out);
-    all_filtered = all_filtered && out.heading_filtered;
+    nav.x_m = static_cast<Scalar>(along * control::east_component(course));
+    nav.y_m = static_cast<Scalar>(along * control::north_component(course));
+    nav.heading_rad = static_cast<Scalar>(course + noise(rng));
+    nav.yaw_rate_radps = 0;
+    nav.speed_mps = static_cast<Scalar>(speed);
+    nav.rudder_prev_rad = 0;
+    est.filter(nav);
+    all_filtered = all_filtered && est.filter_report().heading_filtered;
     if (k < 50) continue;  // the filter's start-up transient
-    const double e = control::wrap_pi(out.filtered_heading_rad - course);
+    const double e = control::wrap_pi(est.filter_report().filtered_heading_rad - course);
     sum2 += e * e;
     ++n;
   }

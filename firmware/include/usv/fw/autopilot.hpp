@@ -1,9 +1,13 @@
 #pragma once
-// The autopilot: one object that owns the loop state and does exactly one 0.08 s tick per
-// run_tick(now_us). No globals, no OS calls: the bus and the logger are passed in and time
-// is an argument, so the same code runs on the board (real-time runner), against the
-// simulator (lock-step runner, or in-process over a LoopbackBus with a ManualClock) and on
-// a recorded log (replay runner).
+// The autopilot: a short pipeline of stages that each own their state, run once every
+// 0.08 s by run_tick(now_us):
+//   BusPort -> SensorInputs -> NavEstimate -> Steering (with ObstacleTracks) ->
+//   CommandGuard -> Publisher,
+// with Network (address claims) beside the inputs and the mode machine and alarms as the
+// supervision between them (docs/architecture.md walks the path function by function). No globals,
+// no OS calls: the bus and the logger are passed in and time is an argument, so the same code runs
+// on the board (real-time runner), against the simulator (lock-step runner, or in-process over a
+// LoopbackBus with a ManualClock) and on a recorded log (replay runner).
 //
 //   BoardConfig board; MissionConfig mission;            // firmware/config loaders
 //   usv::fw::Autopilot ap(board, mission, bus, logger);
@@ -21,19 +25,26 @@
 #include <cstdint>
 #include <memory>
 
-#include "usv/control/geodesy.hpp"
+#include "usv/control/track_controller.hpp"
 #include "usv/fw/address_claim.hpp"
+#include "usv/fw/alarm_log.hpp"
 #include "usv/fw/alarms.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/bus_codec.hpp"
+#include "usv/fw/bus_port.hpp"
+#include "usv/fw/command_guard.hpp"
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/modes.hpp"
+#include "usv/fw/nav_estimate.hpp"
+#include "usv/fw/network.hpp"
+#include "usv/fw/obstacles.hpp"
+#include "usv/fw/publisher.hpp"
 #include "usv/fw/scheduler.hpp"
+#include "usv/fw/sensor_inputs.hpp"
 #include "usv/fw/steering.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_bus.hpp"
-#include "usv/n2k/messages.hpp"
 
 namespace usv::fw {
 
@@ -114,143 +125,75 @@ class Autopilot {
   [[nodiscard]] const FirmwareDiagnostics& diagnostics() const noexcept { return diag_; }
   [[nodiscard]] const TickRecord& last_tick() const noexcept { return rec_; }
   [[nodiscard]] Mode mode() const noexcept { return modes_.mode(); }
-  [[nodiscard]] const AlarmSet& alarms() const noexcept { return alarms_; }
+  [[nodiscard]] const AlarmSet& alarms() const noexcept { return alarms_.alarms(); }
   // The address we hold or are claiming (254 = cannot claim: nothing but that is sent).
-  [[nodiscard]] std::uint8_t address() const noexcept { return claimer_.address(); }
-  [[nodiscard]] ClaimState claim_state() const noexcept { return claimer_.state(); }
-  [[nodiscard]] double last_rudder_command_rad() const noexcept { return last_cmd_rad_; }
+  [[nodiscard]] std::uint8_t address() const noexcept { return network_.claimer().address(); }
+  [[nodiscard]] ClaimState claim_state() const noexcept { return network_.claimer().state(); }
+  [[nodiscard]] double last_rudder_command_rad() const noexcept { return guard_.last_rad(); }
 
  private:
-  struct ObstacleTrack {
-    bool used = false;
-    bool have_velocity = false;
-    std::uint8_t id = 0;
-    std::uint64_t rx_us = 0;
-    double x_m = 0, y_m = 0, radius_m = 0, vx_mps = 0, vy_mps = 0;
-  };
-
-  std::uint64_t stamp(const hal::CanFrame& f, std::uint64_t now_us) const noexcept;
-  // Returns true when the frame was a lock-step clock frame (filled into clock).
+  // The receive time of a frame (see TimestampPolicy).
+  [[nodiscard]] std::uint64_t stamp(const hal::CanFrame& f, std::uint64_t now_us) const noexcept;
+  // Takes up to kMaxFramesPerTick frames, each through handle_frame. O(frames), no heap.
+  void drain(std::uint64_t now_us) noexcept;
+  // One frame: to the stage it is for. Returns true when it was a lock-step clock frame
+  // (filled into clock when given).
   bool handle_frame(const hal::CanFrame& f, std::uint64_t now_us, ClockMsg* clock) noexcept;
-  // What a sensor frame's apply step made of the decoded message.
-  enum class SensorTake : std::uint8_t {
-    kFresh,     // stored: the quantity is fresh from this frame's time
-    kRejected,  // a field it needs is missing or unusable: counted as rejected
-    kIgnored,   // not for us (another rudder instance): not counted, not fresh
-  };
-  // The one path of every sensor PGN: trust (by source address or NAME), decode, apply (store the
-  // values), then mark fresh by the timestamp policy (receive time now, or tick time at
-  // the next tick through pending_bit). Defined in autopilot.cpp. O(1), no heap.
-  // A role's sources, their priority, the role's timeout (the failover window derives
-  // from it: SourcePriority) and the role's name (for the log).
-  struct SensorRole {
-    const SourceList& trusted;
-    SourcePriority<kMaxTrustedSources>& priority;
-    std::uint64_t timeout_us;
-    const char* name;
-  };
-  template <typename Msg, typename Apply>
-  void take_sensor(const hal::CanFrame& f, const SensorRole& role, std::uint8_t source,
-                   std::uint64_t rx_us, std::uint32_t pending_bit, Freshness& fresh,
-                   Apply&& apply) noexcept;
   void handle_command(const CommandMsg& c, std::uint64_t now_us) noexcept;
-  void handle_address_claim(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
-  // A role's list trusts `sa`: listed by address, or held by a listed NAME as far as the
-  // address claims seen tell. O(entries), no heap.
-  [[nodiscard]] bool trusts(const SourceList& list, std::uint8_t sa) const noexcept {
-    return trust_rank(list, sa) >= 0;
-  }
-  // The rank (file order) of the first entry of `list` that trusts `sa`, or -1. O(entries).
-  [[nodiscard]] int trust_rank(const SourceList& list, std::uint8_t sa) const noexcept;
-  // Logs and counts what a claim did to the trusted sources: a trusted NAME seen, moved,
-  // displaced or gone; a trusted address taken by another NAME. O(roles).
-  void note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_owner,
-                          std::uint64_t previous, bool had_address, std::uint8_t previous_address,
+  void handle_iso_request(const hal::CanFrame& f, std::uint8_t destination,
                           std::uint64_t now_us) noexcept;
-  // The global request for 60928 (from the null address) sent at start.
-  void send_claim_request(std::uint64_t now_us) noexcept;
-  void update_freshness(std::uint64_t now_us) noexcept;
+  // Supervision: the sensor-loss alarms, the dead-reckoning limit, the alarms that need
+  // the tick's command.
+  void supervise_sensors(std::uint64_t now_us) noexcept;
+  void supervise_position(std::uint64_t now_us) noexcept;
+  void supervise_output(std::uint64_t now_us) noexcept;
+  // The mode's rudder order through the controller (or the hold / centre actions) and the
+  // command guard.
   void steer(std::uint64_t now_us) noexcept;
-  double sanitise(double cmd_rad) noexcept;
-  void update_alarms(std::uint64_t now_us) noexcept;
   void publish(std::uint64_t now_us) noexcept;
-  // send(): every frame but the claim; held back (and counted) while the address is not
-  // ours. transmit(): the bus itself.
-  void send(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
-  void transmit(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
-  void send_claim(const ClaimTx& tx, std::uint64_t now_us) noexcept;
-  void send_rudder(double cmd_rad, std::uint64_t now_us) noexcept;
-  void send_status(std::uint64_t now_us) noexcept;
-  void send_heading_track(std::uint64_t now_us) noexcept;
-  void send_xte(std::uint64_t now_us) noexcept;
-  void send_heartbeat(std::uint64_t now_us) noexcept;
-  void set_alarm(Alarm a, bool on, std::uint64_t now_us) noexcept;
+  void record() noexcept;
+  // The controller and the filters in front of it start afresh.
+  void restart_controller() noexcept;
   void report_mode(const ModeChange& ch, const char* cause, std::uint64_t now_us) noexcept;
   [[nodiscard]] EngageConditions conditions(std::uint64_t now_us) const noexcept;
-  void bus_result(hal::CanStatus s, std::uint64_t now_us) noexcept;
+  [[nodiscard]] PublishInput publish_input() const noexcept;
 
   const BoardConfig& board_;
   const MissionConfig& mission_;
-  hal::CanBus& bus_;
   Logger& log_;
   TimestampPolicy policy_;
-  std::unique_ptr<Steering> steering_;
-  control::GeodeticDatum datum_{};
-  bool datum_ok_ = false;
-
-  AddressClaimer claimer_;
-  n2k::AddressClaim claim_msg_{};  // our NAME's fields, as 60928 carries them
-  bool initialised_ = false;
-  bool started_ = false;
-  std::uint64_t start_us_ = 0;
-  std::uint64_t last_overrun_us_ = 0;
-
-  ModeMachine modes_;
-  AlarmSet alarms_;
   FirmwareDiagnostics diag_;
   TickRecord rec_;
   TickStats timing_{};
+  ModeMachine modes_;
+  AlarmLog alarms_;
 
-  // Sensor state (values and receive times).
-  double heading_rad_ = 0, rate_radps_ = 0, cog_rad_ = 0, sog_mps_ = 0, rudder_fb_rad_ = 0;
-  double fix_x_m_ = 0, fix_y_m_ = 0;  // last position fix, local frame
-  std::uint32_t fix_seq_ = 0, used_fix_seq_ = 0;
-  Freshness heading_, rate_, position_, speed_, rudder_fb_;
-  // Which trusted source of each sensor role is in use (first in the board file's order
-  // that delivers; later ones only while the earlier are silent).
-  SourcePriority<kMaxTrustedSources> heading_src_, rate_src_, position_src_, speed_src_,
-      rudder_src_;
-  std::uint32_t pending_fresh_ = 0;  // kTickTime policy: quantities updated since last tick
-  std::array<ObstacleTrack, kMaxObstacles> obstacles_{};
+  // The stages, in the order of the data path.
+  Network network_;                     // address claim, the claims of others
+  BusPort port_;                        // frames in and out, bus health
+  SensorInputs inputs_;                 // trusted sensor values and their freshness
+  NavEstimate estimate_;                // position, heading, rate, speed; the filters
+  ObstacleTracks obstacles_;            // mission obstacles and detections
+  std::unique_ptr<Steering> steering_;  // the controller
+  control::NavInput nav_{};             // the controller's input, filled each steering tick
+  SteerOutput steer_{};                 // the controller's last output
+  CommandGuard guard_;                  // fallback hold, ramp, limits: the order sent
+  Publisher publisher_;                 // what is sent when
 
-  // Dead reckoning
-  bool dead_reckoning_ = false;
-  std::uint64_t dr_since_us_ = 0;
-  std::uint64_t last_tick_us_ = 0;
-  bool have_last_tick_ = false;
-  double est_x_m_ = 0, est_y_m_ = 0;
-
-  // Output state
-  double last_cmd_rad_ = 0;
-  double last_certified_cmd_rad_ = 0;
-  std::uint32_t fallback_run_ = 0;
-  bool steering_active_ = false;
-  SteerOutput steer_out_{};
-  SteerInput steer_in_{};
+  // Supervision state
   JamDetector jam_;
   LimitMonitor off_track_;
   LimitMonitor off_heading_;
-  bool bus_fault_ = false;
-  std::uint64_t tick_count_ = 0;
-  std::uint64_t last_heartbeat_us_ = 0;
-  std::uint8_t heartbeat_seq_ = 0;
-  std::uint8_t fast_packet_seq_ = 0;
-  std::uint8_t xte_sid_ = 0;
+  bool steering_active_ = false;
+  bool dead_reckoning_ = false;
+  std::uint64_t dr_since_us_ = 0;
+  std::uint64_t last_overrun_us_ = 0;
   std::uint8_t last_command_seq_ = 0;
   bool have_command_seq_ = false;
-  bool claim_pending_ = false;  // re-claim with the next publish (bus came back)
-  bool heartbeat_due_ = false;
-  bool status_due_ = false;
+  bool initialised_ = false;
+  bool started_ = false;
+  std::uint64_t start_us_ = 0;
+  std::uint64_t tick_count_ = 0;
 };
 
 }  // namespace usv::fw

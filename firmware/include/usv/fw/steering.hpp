@@ -1,76 +1,50 @@
 #pragma once
-// The firmware's narrow view of the control core: one call per tick, nav input in,
-// rudder command and guidance figures out. Wraps control::TrackController<Np, Nc> for the
-// mission's (Np, Nc), chosen at start-up among the compiled pairs (control/horizons.hpp),
-// so the Autopilot itself is not a template.
+// Steering, the third stage: the firmware's narrow view of the control core. One
+// control::TrackController<Np, Nc> for the mission's (Np, Nc), chosen at start-up among the
+// compiled pairs (control/horizons.hpp), so the Autopilot itself is not a template. Its
+// input is control::NavInput as the navigation estimate and the obstacle tracks fill it,
+// its output control::TrackOutput with the firmware's summary of the status.
+//
+//   std::unique_ptr<Steering> s;
+//   make_steering(board, mission, s, why, n);          // start-up: allocates, checks
+//   if (tracking ? s->follow_route() : s->hold_heading(x, y, held)) {
+//     est.filter(nav);                                 // the navigation filters
+//     const SteerOutput& out = s->step(nav);
+//   }
 //
 // Lifetime: created once by make_steering() at start-up (the only heap allocation, before
-// the loop); step*() never allocate.
-#include <array>
+// the loop); nothing after allocates.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 
+#include "usv/control/track_controller.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/mission_config.hpp"
 
 namespace usv::fw {
 
-struct SteerObstacle {
-  double x_m = 0, y_m = 0;  // centre now, local frame
-  double radius_m = 1;
-  double vx_mps = 0, vy_mps = 0;
-  double lambda0 = 5;
-  double eta = 10;
-  std::uint16_t id = 0;
-};
-
-inline constexpr std::size_t kMaxSteerObstacles = 16;
-
-struct SteerInput {
-  double x_m = 0, y_m = 0;  // local frame (fix or dead-reckoned)
-  double heading_rad = 0;   // compass
-  double yaw_rate_radps = 0;
-  double speed_mps = 0;
-  double rudder_prev_rad = 0;  // the command sent last tick
-  std::array<SteerObstacle, kMaxSteerObstacles> obstacles{};
-  std::size_t obstacle_count = 0;
-};
-
 enum class SteerStatus : std::uint8_t {
   kOk,            // certified command
   kFallback,      // solver fell back (iteration cap): command feasible but NOT certified
-  kInvalidInput,  // the controller refused its input (non-finite, bad speed...)
+  kInvalidInput,  // the controller refused its input or its path (non-finite, bad speed...)
   kNotReady,      // not configured
 };
 
 struct SteerOutput {
-  double rudder_rad = 0;  // finite and within the limits when status is kOk/kFallback
-  double xte_m = 0;       // + = vessel to starboard of the track
-  double heading_error_rad = 0;
-  double heading_to_steer_rad = 0;  // path course (compass)
-  double track_course_rad = 0;      // course of the active leg / virtual path
-  std::uint32_t leg = 0;
-  bool arrived = false;
-  // Another entry of the precomputed speed table was selected this tick (nothing is
-  // rebuilt in a tick; the name is kept for the Autopilot's counter).
-  bool gain_switched = false;      // the speed-table entry changed this tick
-  double scheduled_speed_mps = 0;  // the speed the gains in use belong to
-  // Heading filter (control/heading_filter.hpp): whether its estimate was given to the
-  // controller this tick, whether it restarted (a jump beyond its gate), and the estimate.
-  bool heading_filtered = false;
-  bool heading_filter_restarted = false;
-  double filtered_heading_rad = 0;
-  double filtered_yaw_rate_radps = 0;
-  std::uint32_t iterations = 0;
-  double kkt_residual = 0;
+  control::TrackOutput track{};  // the controller's output (rudder, guidance, solver figures)
   SteerStatus status = SteerStatus::kNotReady;
+  bool arrived = false;  // at the last waypoint of the mission route (not of a held line)
+  // The leg in use (TrackOutput's index, never negative).
+  [[nodiscard]] std::uint32_t leg() const noexcept {
+    return static_cast<std::uint32_t>(track.leg_index < 0 ? 0 : track.leg_index);
+  }
 };
 
 enum class SteeringInitStatus : std::uint8_t {
   kOk,
   kHorizonNotCompiled,  // (Np, Nc) not among the compiled pairs
-  kModelRejected,       // the MPC refused model / weights / limits
+  kModelRejected,       // the MPC refused model / weights / limits (or a filter its noise)
   kRouteRejected,       // route unusable (too few / duplicate waypoints)
   kUnstable,            // the start-up closed-loop check failed
   kObstacleRejected,
@@ -85,14 +59,16 @@ class Steering {
   Steering(const Steering&) = delete;
   Steering& operator=(const Steering&) = delete;
 
-  // TRACK: follow the mission route. Cost: one HeadingFilter step (heading and yaw rate,
-  // ~250 flops) and one TrackController step (speed-table selection, guidance, risk along
-  // the predicted motion, constrained MPC); no heap. Never fails by exception; status says.
-  virtual void step_track(const SteerInput& in, SteerOutput& out) noexcept = 0;
-  // HEADING_HOLD: the same MPC on a virtual straight path through the vessel along
-  // heading_rad (the path is re-anchored when the held heading changes).
-  virtual void step_heading_hold(const SteerInput& in, double heading_rad,
-                                 SteerOutput& out) noexcept = 0;
+  // The path of this tick. TRACK: the mission route (set again when another path was in
+  // use). HEADING_HOLD: a straight line through (x_m, y_m) along heading_rad, re-anchored
+  // when the held heading changes. False when the controller refuses the path (then step()
+  // must not be called this tick). O(waypoints), no heap.
+  [[nodiscard]] virtual bool follow_route() noexcept = 0;
+  [[nodiscard]] virtual bool hold_heading(double x_m, double y_m, double heading_rad) noexcept = 0;
+  // One controller step on the path chosen: speed-table selection, guidance, risk along
+  // the predicted motion, constrained MPC. No heap. Never fails by exception; the status
+  // says.
+  virtual const SteerOutput& step(const control::NavInput& nav) noexcept = 0;
   // Forget the warm start and predicted motion (after STANDBY, failsafe, mode change).
   virtual void reset() noexcept = 0;
   // (Np, Nc) in use.

@@ -1,0 +1,60 @@
+#pragma once
+// Network management (ISO 11783-5 as NMEA 2000 uses it): our address claim through the
+// AddressClaimer (address_claim.hpp), the claims of others (who holds which address: the
+// sources trusted by NAME follow from it), the requests for claims, and the log of what a
+// claim did to a trusted source.
+//
+//   Network net(board, diag, log);
+//   net.configure();                     // start-up: our NAME from the board file
+//   net.start(port, now_us);             // ask for everyone's claims, claim ours
+//   net.on_claim(frame, port, alarms, now_us);          // every 60928 received
+//   net.on_claim_request(destination, port, now_us);    // every 59904 asking for 60928
+//   net.publish(port, now_us);           // each tick, before anything else is sent
+//
+// O(addresses) per claim, O(1) otherwise; no heap; nothing fails (counted in diag).
+#include <cstdint>
+
+#include "usv/fw/address_claim.hpp"
+#include "usv/fw/alarm_log.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/bus_port.hpp"
+#include "usv/fw/diagnostics.hpp"
+#include "usv/fw/telemetry.hpp"
+#include "usv/hal/can_frame.hpp"
+#include "usv/n2k/messages.hpp"
+
+namespace usv::fw {
+
+class Network {
+ public:
+  // Keeps references: all must outlive the object.
+  Network(const BoardConfig& board, FirmwareDiagnostics& diag, Logger& log) noexcept
+      : board_(board), diag_(diag), log_(log), claimer_(0, board.preferred_address) {}
+
+  void configure() noexcept;
+  void start(BusPort& port, std::uint64_t now_us) noexcept;
+  void on_claim(const hal::CanFrame& f, BusPort& port, AlarmLog& alarms,
+                std::uint64_t now_us) noexcept;
+  void on_claim_request(std::uint8_t destination, BusPort& port, std::uint64_t now_us) noexcept;
+  void publish(BusPort& port, std::uint64_t now_us) noexcept;
+
+  [[nodiscard]] const AddressClaimer& claimer() const noexcept { return claimer_; }
+
+ private:
+  // The global request for 60928 (from the null address).
+  void send_claim_request(BusPort& port, std::uint64_t now_us) noexcept;
+  void send_claim(const ClaimTx& tx, BusPort& port, std::uint64_t now_us) noexcept;
+  // Logs and counts what a claim did to the trusted sources: a trusted NAME seen, moved,
+  // displaced or gone; a trusted address taken by another NAME. O(roles).
+  void note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_owner,
+                          std::uint64_t previous, bool had_address, std::uint8_t previous_address,
+                          std::uint64_t now_us) noexcept;
+
+  const BoardConfig& board_;
+  FirmwareDiagnostics& diag_;
+  Logger& log_;
+  AddressClaimer claimer_;
+  n2k::AddressClaim claim_msg_{};  // our NAME's fields, as 60928 carries them
+};
+
+}  // namespace usv::fw

@@ -1,0 +1,74 @@
+#pragma once
+// Publisher, the last stage: what is sent when.
+//   every tick            127245 rudder order (angle order, direction)
+//   every 3rd tick, and   127237 heading/track control and the proprietary status
+//     at once on a change   (mode, alarms, timing)
+//   every 12th tick       129283 cross-track error (TRACK, controller ran)
+//   every 60 s, and on    126993 heartbeat (first one after the claim hold-off)
+//     request
+// Everything goes through BusPort::send, so nothing leaves while the address is not ours.
+// Cost: O(1) per tick (127237: 3 fast-packet frames); no heap; nothing fails (an encoder
+// refusal is counted in diag and the frame not sent).
+#include <cstdint>
+
+#include "usv/fw/address_claim.hpp"
+#include "usv/fw/alarm_log.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/bus_port.hpp"
+#include "usv/fw/diagnostics.hpp"
+#include "usv/fw/modes.hpp"
+#include "usv/fw/scheduler.hpp"
+#include "usv/fw/steering.hpp"
+
+namespace usv::fw {
+
+// What the tick produced, as the publisher reports it.
+struct PublishInput {
+  double rudder_cmd_rad;
+  bool controller_ran;       // this tick (else no heading to steer, track or XTE is sent)
+  const SteerOutput& steer;  // the controller's last output
+  bool heading_ever;         // a heading was ever received (else none is reported)
+  double heading_rad;
+  const TickStats& timing;  // the runner's
+};
+
+class Publisher {
+ public:
+  static constexpr std::uint64_t kStatusPeriodTicks = 3;  // 127237 + status: every 240 ms
+  static constexpr std::uint64_t kXtePeriodTicks = 12;    // 129283: every 0.96 s
+  static constexpr std::uint64_t kHeartbeatPeriodUs = 60000000;
+
+  // Keeps references: all must outlive the publisher.
+  Publisher(const BoardConfig& board, BusPort& port, const AddressClaimer& claims,
+            const ModeMachine& modes, AlarmLog& alarms, FirmwareDiagnostics& diag) noexcept
+      : board_(board), port_(port), claims_(claims), modes_(modes), alarms_(alarms), diag_(diag) {}
+
+  // The frames of tick number `tick` (0 for the first), by the table above.
+  void publish(const PublishInput& in, std::uint64_t tick, std::uint64_t now_us) noexcept;
+
+  void rudder(double cmd_rad, std::uint64_t now_us) noexcept;
+  void heading_track(const PublishInput& in, std::uint64_t now_us) noexcept;
+  void status(const PublishInput& in, std::uint64_t now_us) noexcept;
+  // A request for the heartbeat: now, or after the claim hold-off.
+  void heartbeat_requested(std::uint64_t now_us) noexcept;
+  // The first heartbeat goes out with the first publish after the claim hold-off.
+  void heartbeat_due() noexcept { heartbeat_due_ = true; }
+
+ private:
+  void xte(const PublishInput& in, std::uint64_t now_us) noexcept;
+  void heartbeat(std::uint64_t now_us) noexcept;
+
+  const BoardConfig& board_;
+  BusPort& port_;
+  const AddressClaimer& claims_;
+  const ModeMachine& modes_;
+  AlarmLog& alarms_;
+  FirmwareDiagnostics& diag_;
+  std::uint64_t last_heartbeat_us_ = 0;
+  std::uint8_t heartbeat_seq_ = 0;
+  std::uint8_t fast_packet_seq_ = 0;
+  std::uint8_t xte_sid_ = 0;
+  bool heartbeat_due_ = false;
+};
+
+}  // namespace usv::fw

@@ -1,0 +1,126 @@
+#pragma once
+// Sensor inputs, the first stage of the tick: a table of sensor roles (heading, rate of
+// turn, position, COG/SOG, rudder feedback). Every frame of a role's PGN goes through one
+// path: trust (the sender is in the role's [sources] list, by address or by the ISO NAME
+// the address claims seen put there), priority and failover among the role's sources
+// (SourcePriority: the first in the board file's order that delivers), decode, store,
+// mark the role fresh. The stage owns the values, their freshness and the geodetic datum
+// positions are placed with.
+//
+//   SensorInputs in(board, claimer);
+//   in.set_datum(datum);                       // start-up, when the mission gives one
+//   SensorRole r;
+//   if (SensorInputs::role_of(pgn, r)) in.take(r, frame, sa, rx_us, true, diag, log);
+//   in.settle(now_us);                         // each tick, before the values are read
+//   if (in.fresh(SensorRole::kHeading, now_us)) use(in.values().heading_rad);
+//
+// Freshness: a frame taken with fresh_at_rx is fresh from its receive time rx_us; one taken
+// without (its receive time is not on the tick's clock) is fresh from the next tick:
+// settle(now_us) marks the roles it updated fresh at now_us.
+// Cost: O(sources of the role) per frame, O(roles) per settle; no heap; nothing fails
+// (refusals are counted in FirmwareDiagnostics).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "usv/control/geodesy.hpp"
+#include "usv/fw/address_claim.hpp"
+#include "usv/fw/alarms.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/diagnostics.hpp"
+#include "usv/fw/telemetry.hpp"
+#include "usv/hal/can_frame.hpp"
+#include "usv/n2k/can_id.hpp"
+
+namespace usv::fw {
+
+enum class SensorRole : std::uint8_t { kHeading, kRateOfTurn, kPosition, kCogSog, kRudder };
+inline constexpr std::size_t kSensorRoleCount = 5;
+
+// What the last frame taken for each role said.
+struct SensorValues {
+  double heading_rad = 0;           // 127250, compass
+  double rate_radps = 0;            // 127251, + = to starboard
+  double cog_rad = 0;               // 129026, NaN when the frame had none
+  double sog_mps = 0;               // 129026
+  double rudder_fb_rad = 0;         // 127245 of our rudder instance
+  double fix_x_m = 0, fix_y_m = 0;  // 129025 in the local frame (east, north)
+  std::uint32_t fix_seq = 0;        // fixes taken so far (a new value: a new fix)
+};
+
+// The rank (board file order) of the first entry of `list` that trusts source address
+// `sa`: listed by address, or held by a listed NAME as far as the claims in `claims` tell;
+// -1 when none does. O(entries), cannot fail.
+[[nodiscard]] int trust_rank(const SourceList& list, std::uint8_t sa,
+                             const AddressClaimer& claims) noexcept;
+[[nodiscard]] inline bool trusts(const SourceList& list, std::uint8_t sa,
+                                 const AddressClaimer& claims) noexcept {
+  return trust_rank(list, sa, claims) >= 0;
+}
+
+class SensorInputs {
+ public:
+  // Keeps references: both must outlive the stage. O(roles).
+  SensorInputs(const BoardConfig& board, const AddressClaimer& claims) noexcept;
+
+  // The datum positions are placed with. Without one every position frame is refused.
+  void set_datum(const control::GeodeticDatum& datum) noexcept;
+  [[nodiscard]] bool datum_ok() const noexcept { return datum_ok_; }
+
+  // The role whose PGN this is; false for any other PGN. O(roles).
+  [[nodiscard]] static bool role_of(n2k::Pgn pgn, SensorRole& role) noexcept;
+
+  // One frame of `role` from source address `source`, received at rx_us (the time the
+  // failover windows are measured on), fresh from rx_us or from the next settle() (see
+  // the file comment). Untrusted, standby-source and undecodable frames are
+  // counted in diag and change nothing; a rudder frame of another instance is ignored.
+  void take(SensorRole role, const hal::CanFrame& f, std::uint8_t source, std::uint64_t rx_us,
+            bool fresh_at_rx, FirmwareDiagnostics& diag, Logger& log) noexcept;
+
+  // Start of a tick: the roles updated by frames without a receive time are fresh from
+  // now_us. O(roles).
+  void settle(std::uint64_t now_us) noexcept;
+
+  // Fresh at now_us by the role's timeout in the board file. O(1).
+  [[nodiscard]] bool fresh(SensorRole role, std::uint64_t now_us) const noexcept {
+    const Role& r = roles_[index(role)];
+    return r.fresh.fresh(now_us, r.timeout_us);
+  }
+  [[nodiscard]] const Freshness& freshness(SensorRole role) const noexcept {
+    return roles_[index(role)].fresh;
+  }
+  // Seconds from the role's last fresh frame to now_us (0 when not before now_us).
+  [[nodiscard]] double age_s(SensorRole role, std::uint64_t now_us) const noexcept {
+    const std::uint64_t last = roles_[index(role)].fresh.last_us();
+    return now_us > last ? static_cast<double>(now_us - last) * 1e-6 : 0.0;
+  }
+  [[nodiscard]] const SensorValues& values() const noexcept { return values_; }
+
+ private:
+  enum class Take : std::uint8_t {
+    kFresh,     // stored: the role is fresh from this frame's time
+    kRejected,  // undecodable, or a field it needs is missing or unusable
+    kIgnored,   // not for us (another rudder instance): not counted, not fresh
+  };
+  struct Role {
+    const SourceList* trusted = nullptr;
+    std::uint64_t timeout_us = 0;  // also sets the failover window (SourcePriority)
+    const char* name = "";         // the key in [sources], for the log
+    SourcePriority<kMaxTrustedSources> priority{};
+    Freshness fresh{};
+    bool fresh_at_tick = false;  // taken without a receive time: fresh at the next settle()
+  };
+  static constexpr std::size_t index(SensorRole r) noexcept { return static_cast<std::size_t>(r); }
+  // Decodes the frame as the role's message and stores what it carries.
+  Take decode_and_store(SensorRole role, const hal::CanFrame& f,
+                        n2k::DecodeDiagnostics& diag) noexcept;
+
+  const BoardConfig& board_;
+  const AddressClaimer& claims_;
+  std::array<Role, kSensorRoleCount> roles_{};
+  SensorValues values_{};
+  control::GeodeticDatum datum_{};
+  bool datum_ok_ = false;
+};
+
+}  // namespace usv::fw

@@ -1,0 +1,87 @@
+#include "usv/fw/obstacles.hpp"
+
+#include <cassert>
+#include <cmath>
+
+namespace usv::fw {
+
+using control::Scalar;
+
+void ObstacleTracks::detected(const ObstacleMsg& o, double x_m, double y_m, std::uint64_t rx_us,
+                              FirmwareDiagnostics& diag) noexcept {
+  Track* slot = nullptr;
+  for (auto& tr : tracks_) {
+    if (tr.used && tr.id == o.id) slot = &tr;
+  }
+  for (auto& tr : tracks_) {
+    if (slot == nullptr && !tr.used) slot = &tr;
+  }
+  if (slot == nullptr) {
+    ++diag.obstacles_dropped_full;
+    return;
+  }
+  if (!slot->used || slot->id != o.id) {
+    *slot = Track{};
+    slot->id = o.id;
+  }
+  slot->used = true;
+  slot->rx_us = rx_us;
+  slot->x_m = x_m + o.range_m * std::sin(o.bearing_rad);
+  slot->y_m = y_m + o.range_m * std::cos(o.bearing_rad);
+  slot->radius_m = o.radius_m;
+}
+
+void ObstacleTracks::velocity(const ObstacleVelocityMsg& v) noexcept {
+  for (auto& tr : tracks_) {
+    if (tr.used && tr.id == v.id) {
+      tr.vx_mps = v.vx_mps;
+      tr.vy_mps = v.vy_mps;
+      tr.have_velocity = true;
+    }
+  }
+}
+
+void ObstacleTracks::expire(std::uint64_t now_us) noexcept {
+  for (auto& tr : tracks_) {
+    if (tr.used && now_us > tr.rx_us && now_us - tr.rx_us > board_.obstacle_timeout_us) {
+      tr.used = false;
+    }
+  }
+}
+
+int ObstacleTracks::fill(std::uint64_t now_us, std::uint64_t start_us,
+                         control::NavInput& nav) const noexcept {
+  constexpr auto kCap = static_cast<std::size_t>(control::kMaxObstacles);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < mission_.obstacle_count && n < kCap; ++i) {
+    const MissionObstacle& m = mission_.obstacles[i];
+    control::Obstacle& o = nav.obstacles[n++];
+    const double age_s = now_us > start_us ? static_cast<double>(now_us - start_us) * 1e-6 : 0.0;
+    o.x_m = static_cast<Scalar>(m.x_m + m.vx_mps * age_s);
+    o.y_m = static_cast<Scalar>(m.y_m + m.vy_mps * age_s);
+    o.radius_m = static_cast<Scalar>(0.5 * m.diameter_m);
+    o.vx_mps = static_cast<Scalar>(m.vx_mps);
+    o.vy_mps = static_cast<Scalar>(m.vy_mps);
+    o.lambda0 = static_cast<Scalar>(m.safety_factor);
+    o.eta = static_cast<Scalar>(m.eta);
+    o.id = static_cast<std::uint32_t>(i);
+  }
+  for (const auto& tr : tracks_) {
+    if (!tr.used || n >= kCap) continue;
+    control::Obstacle& o = nav.obstacles[n++];
+    const double age_s = now_us > tr.rx_us ? static_cast<double>(now_us - tr.rx_us) * 1e-6 : 0.0;
+    o.x_m = static_cast<Scalar>(tr.x_m + tr.vx_mps * age_s);
+    o.y_m = static_cast<Scalar>(tr.y_m + tr.vy_mps * age_s);
+    o.radius_m = static_cast<Scalar>(tr.radius_m);
+    o.vx_mps = static_cast<Scalar>(tr.vx_mps);
+    o.vy_mps = static_cast<Scalar>(tr.vy_mps);
+    o.lambda0 = static_cast<Scalar>(board_.perception_safety_factor);
+    o.eta = static_cast<Scalar>(board_.perception_eta);
+    o.id = kDetectionIdBase + tr.id;
+  }
+  assert(n <= kCap && "the controller's obstacle list is never overfilled");
+  nav.obstacle_count = static_cast<int>(n);
+  return static_cast<int>(n);
+}
+
+}  // namespace usv::fw

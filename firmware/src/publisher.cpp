@@ -1,0 +1,141 @@
+#include "usv/fw/publisher.hpp"
+
+#include <cassert>
+#include <cmath>
+
+#include "usv/control/angles.hpp"
+#include "usv/fw/bus_codec.hpp"
+#include "usv/n2k/messages.hpp"
+
+namespace usv::fw {
+
+void Publisher::publish(const PublishInput& in, std::uint64_t tick, std::uint64_t now_us) noexcept {
+  rudder(in.rudder_cmd_rad, now_us);
+  if (tick % kStatusPeriodTicks == 0 || alarms_.status_due()) {
+    heading_track(in, now_us);
+    status(in, now_us);
+    alarms_.status_sent();
+  }
+  if (tick % kXtePeriodTicks == 0) xte(in, now_us);
+  if (claims_.may_transmit(now_us) &&
+      (heartbeat_due_ || now_us - last_heartbeat_us_ >= kHeartbeatPeriodUs)) {
+    heartbeat_due_ = false;
+    heartbeat(now_us);
+  }
+}
+
+void Publisher::rudder(double cmd_rad, std::uint64_t now_us) noexcept {
+  assert(std::isfinite(cmd_rad) && "only a guarded order reaches the rudder");
+  n2k::Rudder r;
+  r.instance = board_.rudder_instance;
+  r.direction_order = cmd_rad > 0.0   ? n2k::RudderDirectionOrder::kToStarboard
+                      : cmd_rad < 0.0 ? n2k::RudderDirectionOrder::kToPort
+                                      : n2k::RudderDirectionOrder::kNoOrder;
+  r.angle_order_rad = cmd_rad;
+  if (!claims_.may_transmit(now_us)) ++diag_.rudder_commands_held;
+  hal::CanFrame f;
+  if (n2k::encode(r, claims_.address(), f) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  port_.send(f, now_us);
+}
+
+void Publisher::status(const PublishInput& in, std::uint64_t now_us) noexcept {
+  StatusMsg m;
+  m.mode = modes_.mode();
+  m.fault_flags = alarms_.bits();
+  m.overruns = in.timing.overruns;
+  m.worst_compute_us = in.timing.max_compute_us;
+  hal::CanFrame f;
+  if (encode_status(m, board_.proprietary_manufacturer_code, claims_.address(), f) !=
+      n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  port_.send(f, now_us);
+}
+
+void Publisher::heading_track(const PublishInput& in, std::uint64_t now_us) noexcept {
+  HeadingTrackMsg m;
+  m.mode = modes_.mode();
+  const bool ran = in.controller_ran;
+  const control::TrackOutput& t = in.steer.track;
+  m.rudder_limit_exceeded = std::fabs(in.rudder_cmd_rad) >= board_.rudder_limit_rad - 1e-9;
+  m.off_heading = alarms_.active(Alarm::kOffHeading);
+  m.off_track = alarms_.active(Alarm::kOffTrack);
+  m.commanded_rudder_rad = in.rudder_cmd_rad;
+  m.heading_to_steer_rad =
+      ran ? control::wrap_two_pi(static_cast<double>(t.psi_path_rad)) : std::nan("");
+  m.track_rad = ran ? control::wrap_two_pi(static_cast<double>(t.path_angle_rad)) : std::nan("");
+  m.rudder_limit_rad = board_.rudder_limit_rad;
+  m.off_heading_limit_rad = board_.off_heading_alarm_rad;
+  m.off_track_limit_m = board_.off_track_alarm_m;
+  m.vessel_heading_rad = in.heading_ever ? in.heading_rad : std::nan("");
+  hal::CanFrame frames[4];
+  std::size_t n = 0;
+  if (encode_heading_track(m, claims_.address(), fast_packet_seq_, frames, 4, n) !=
+      n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  fast_packet_seq_ = static_cast<std::uint8_t>((fast_packet_seq_ + 1) & 7u);
+  for (std::size_t i = 0; i < n; ++i) port_.send(frames[i], now_us);
+}
+
+void Publisher::xte(const PublishInput& in, std::uint64_t now_us) noexcept {
+  if (modes_.mode() != Mode::kTrack || !in.controller_ran) return;
+  n2k::CrossTrackError x;
+  x.sid = xte_sid_;
+  xte_sid_ = static_cast<std::uint8_t>(xte_sid_ >= 252 ? 0 : xte_sid_ + 1);
+  x.mode = n2k::XteMode::kAutonomous;
+  x.navigation_terminated = false;
+  x.xte_m = static_cast<double>(in.steer.track.xte_m);
+  hal::CanFrame f;
+  if (n2k::encode(x, claims_.address(), f) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  port_.send(f, now_us);
+}
+
+void Publisher::heartbeat_requested(std::uint64_t now_us) noexcept {
+  ++diag_.iso_requests_answered;
+  if (claims_.may_transmit(now_us)) {
+    heartbeat(now_us);
+  } else {
+    heartbeat_due_ = true;  // answered when the claim hold-off is over
+  }
+}
+
+void Publisher::heartbeat(std::uint64_t now_us) noexcept {
+  n2k::Heartbeat h;
+  h.interval_ms = static_cast<std::uint16_t>(kHeartbeatPeriodUs / 1000u);
+  h.sequence_counter = heartbeat_seq_;
+  heartbeat_seq_ = static_cast<std::uint8_t>(heartbeat_seq_ >= 252 ? 0 : heartbeat_seq_ + 1);
+  switch (port_.state()) {
+    case hal::CanBusState::kErrorActive:
+      h.can1_state = n2k::CanControllerState::kErrorActive;
+      break;
+    case hal::CanBusState::kErrorPassive:
+      h.can1_state = n2k::CanControllerState::kErrorPassive;
+      break;
+    case hal::CanBusState::kBusOff:
+    case hal::CanBusState::kDown:
+      h.can1_state = n2k::CanControllerState::kBusOff;
+      break;
+  }
+  const std::uint32_t serious = alarm_bit(Alarm::kHeadingLost) | alarm_bit(Alarm::kRateLost) |
+                                alarm_bit(Alarm::kRudderJam) | alarm_bit(Alarm::kControlFault);
+  h.equipment_status = (alarms_.bits() & serious) != 0 ? n2k::EquipmentStatus::kFault
+                                                       : n2k::EquipmentStatus::kOperational;
+  hal::CanFrame f;
+  if (n2k::encode(h, claims_.address(), f) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  last_heartbeat_us_ = now_us;
+  port_.send(f, now_us);
+}
+
+}  // namespace usv::fw

@@ -1,0 +1,178 @@
+#include "usv/fw/sensor_inputs.hpp"
+
+#include <cassert>
+#include <cmath>
+
+#include "usv/control/angles.hpp"
+#include "usv/n2k/messages.hpp"
+#include "usv/n2k/pgns.hpp"
+
+namespace usv::fw {
+namespace {
+
+// The table's order is SensorRole's.
+constexpr n2k::Pgn kRolePgn[kSensorRoleCount] = {n2k::pgn::kVesselHeading, n2k::pgn::kRateOfTurn,
+                                                 n2k::pgn::kPositionRapid, n2k::pgn::kCogSogRapid,
+                                                 n2k::pgn::kRudder};
+
+}  // namespace
+
+int trust_rank(const SourceList& list, std::uint8_t sa, const AddressClaimer& claims) noexcept {
+  int rank = -1;
+  for (std::uint8_t i = 0; i < list.count; ++i) {
+    if (list.address[i] == sa) rank = list.address_rank[i];
+  }
+  std::uint64_t name = 0;
+  if (list.name_count != 0 && claims.name_at(sa, name)) {
+    for (std::uint8_t i = 0; i < list.name_count; ++i) {
+      if (list.name[i] == name && (rank < 0 || list.name_rank[i] < rank)) rank = list.name_rank[i];
+    }
+  }
+  return rank;
+}
+
+SensorInputs::SensorInputs(const BoardConfig& board, const AddressClaimer& claims) noexcept
+    : board_(board), claims_(claims) {
+  const TrustedSources& s = board.sources;
+  roles_[index(SensorRole::kHeading)].trusted = &s.heading;
+  roles_[index(SensorRole::kHeading)].timeout_us = board.heading_timeout_us;
+  roles_[index(SensorRole::kHeading)].name = "heading";
+  roles_[index(SensorRole::kRateOfTurn)].trusted = &s.rate_of_turn;
+  roles_[index(SensorRole::kRateOfTurn)].timeout_us = board.rate_timeout_us;
+  roles_[index(SensorRole::kRateOfTurn)].name = "rate_of_turn";
+  roles_[index(SensorRole::kPosition)].trusted = &s.position;
+  roles_[index(SensorRole::kPosition)].timeout_us = board.position_timeout_us;
+  roles_[index(SensorRole::kPosition)].name = "position";
+  roles_[index(SensorRole::kCogSog)].trusted = &s.cog_sog;
+  roles_[index(SensorRole::kCogSog)].timeout_us = board.speed_timeout_us;
+  roles_[index(SensorRole::kCogSog)].name = "cog_sog";
+  roles_[index(SensorRole::kRudder)].trusted = &s.rudder;
+  roles_[index(SensorRole::kRudder)].timeout_us = board.rudder_feedback_timeout_us;
+  roles_[index(SensorRole::kRudder)].name = "rudder";
+}
+
+void SensorInputs::set_datum(const control::GeodeticDatum& datum) noexcept {
+  datum_ = datum;
+  datum_ok_ = true;
+}
+
+bool SensorInputs::role_of(n2k::Pgn pgn, SensorRole& role) noexcept {
+  for (std::size_t i = 0; i < kSensorRoleCount; ++i) {
+    if (kRolePgn[i] == pgn) {
+      role = static_cast<SensorRole>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const hal::CanFrame& f,
+                                                  n2k::DecodeDiagnostics& diag) noexcept {
+  switch (role) {
+    case SensorRole::kHeading: {
+      n2k::VesselHeading m;
+      if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.heading_rad) {
+        return Take::kRejected;
+      }
+      values_.heading_rad = *m.heading_rad;
+      return Take::kFresh;
+    }
+    case SensorRole::kRateOfTurn: {
+      n2k::RateOfTurn m;
+      if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.rate_radps) {
+        return Take::kRejected;
+      }
+      values_.rate_radps = *m.rate_radps;
+      return Take::kFresh;
+    }
+    case SensorRole::kPosition: {
+      n2k::PositionRapid m;
+      if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.latitude_deg ||
+          !m.longitude_deg) {
+        return Take::kRejected;
+      }
+      control::LocalPoint p;
+      if (!datum_ok_ || control::geodetic_to_local(datum_, control::deg_to_rad(*m.latitude_deg),
+                                                   control::deg_to_rad(*m.longitude_deg),
+                                                   p) != control::GeodesyStatus::kOk) {
+        return Take::kRejected;
+      }
+      values_.fix_x_m = p.east_m;
+      values_.fix_y_m = p.north_m;
+      ++values_.fix_seq;
+      return Take::kFresh;
+    }
+    case SensorRole::kCogSog: {
+      n2k::CogSogRapid m;
+      if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.sog_mps) {
+        return Take::kRejected;
+      }
+      values_.sog_mps = *m.sog_mps;
+      values_.cog_rad = m.cog_rad ? *m.cog_rad : std::nan("");
+      return Take::kFresh;
+    }
+    case SensorRole::kRudder: {
+      n2k::Rudder m;
+      if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.position_rad) {
+        return Take::kRejected;
+      }
+      if (m.instance && *m.instance != board_.rudder_instance) return Take::kIgnored;
+      values_.rudder_fb_rad = *m.position_rad;
+      return Take::kFresh;
+    }
+  }
+  return Take::kRejected;
+}
+
+void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t source,
+                        std::uint64_t rx_us, bool fresh_at_rx, FirmwareDiagnostics& diag,
+                        Logger& log) noexcept {
+  Role& r = roles_[index(role)];
+  assert(r.trusted != nullptr && "every role has its [sources] list");
+  const int rank = trust_rank(*r.trusted, source, claims_);
+  if (rank < 0) {
+    ++diag.frames_untrusted;
+    return;
+  }
+  const auto k = static_cast<std::size_t>(rank);
+  if (!r.priority.admit(k, rx_us, r.timeout_us)) {
+    ++diag.frames_standby_source;  // an earlier source of the role is delivering
+    return;
+  }
+  switch (decode_and_store(role, f, diag.decode)) {
+    case Take::kRejected:
+      ++diag.frames_rejected;
+      return;
+    case Take::kIgnored:
+      return;
+    case Take::kFresh:
+      break;
+  }
+  const int was = r.priority.active();
+  if (r.priority.used(k, rx_us)) {
+    ++diag.source_switches;
+    if (rank > was) {
+      log_event(log, rx_us,
+                "%s: failover to source %d of sources.%s (address %u): source %d silent", r.name,
+                rank + 1, r.name, source, was + 1);
+    } else {
+      log_event(log, rx_us, "%s: back to source %d of sources.%s (address %u), from source %d",
+                r.name, rank + 1, r.name, source, was + 1);
+    }
+  }
+  assert(r.priority.active() == rank && "the frame just used is the role's source in use");
+  if (fresh_at_rx) {
+    r.fresh.accept(rx_us);
+  } else {
+    r.fresh_at_tick = true;
+  }
+}
+
+void SensorInputs::settle(std::uint64_t now_us) noexcept {
+  for (Role& r : roles_) {
+    if (r.fresh_at_tick) r.fresh.accept(now_us);
+    r.fresh_at_tick = false;
+  }
+}
+
+}  // namespace usv::fw
