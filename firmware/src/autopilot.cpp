@@ -20,11 +20,10 @@ double deg(double rad) { return rad * 180.0 / control::kPi; }
 }  // namespace
 
 Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal::CanBus& bus,
-                     Logger& logger, TimestampPolicy policy) noexcept
+                     Logger& logger) noexcept
     : board_(board),
       mission_(mission),
       log_(logger),
-      policy_(policy),
       alarms_(logger, modes_),
       network_(board, diag_, logger),
       port_(bus, network_.claimer(), diag_, alarms_),
@@ -71,7 +70,6 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                                      n2k::pgn::kPropObstacle,
                                      n2k::pgn::kPropObstacleVelocity,
                                      n2k::pgn::kPropAutopilotCommand,
-                                     n2k::pgn::kPropLockstepClock,
                                      n2k::pgn::kIsoRequest,
                                      n2k::pgn::kIsoAddressClaim};
   hal::CanFilter filters[sizeof kRx / sizeof kRx[0]];
@@ -106,11 +104,6 @@ void Autopilot::start(std::uint64_t now_us) noexcept {
   network_.start(port_, now_us);
   publisher_.heartbeat_due();  // after the claim hold-off
   log_event(log_, now_us, "start address=%u mode=%s", address(), to_string(modes_.mode()));
-}
-
-std::uint64_t Autopilot::stamp(const hal::CanFrame& f, std::uint64_t now_us) const noexcept {
-  if (policy_ == TimestampPolicy::kTickTime || f.timestamp_us == 0) return now_us;
-  return f.timestamp_us;
 }
 
 void Autopilot::restart_controller() noexcept {
@@ -181,105 +174,78 @@ void Autopilot::handle_iso_request(const hal::CanFrame& f, std::uint8_t destinat
   }
 }
 
-bool Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us,
-                             ClockMsg* clock) noexcept {
+void Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
   ++diag_.frames_received;
   ++rec_.frames;
   if (!f.extended) {
     ++diag_.frames_not_extended;
-    return false;
+    return;
   }
   const n2k::CanId id = n2k::parse_id(f.id);
   const std::uint8_t sa = id.source;
-  const std::uint64_t t = stamp(f, now_us);
+  const bool has_receive_time = f.timestamp_us != 0;
+  const std::uint64_t t = has_receive_time ? f.timestamp_us : now_us;
   const std::uint16_t mfr = board_.proprietary_manufacturer_code;
   if (id.pgn == n2k::pgn::kIsoAddressClaim) {
     network_.on_claim(f, port_, alarms_, now_us);
-    return false;
+    return;
   }
   if (sa == address()) {
     ++diag_.frames_own_address;  // our own frames (TX echo, a replayed log)
-    return false;
+    return;
   }
   SensorRole role{};
   if (SensorInputs::role_of(id.pgn, role)) {
-    // Lock-step: the simulator's frames belong to the tick that takes them, not to the
-    // host's receive clock.
-    inputs_.take(role, f, sa, t, policy_ != TimestampPolicy::kTickTime, diag_, log_);
-    return false;
+    inputs_.take(role, f, sa, t, has_receive_time, diag_, log_);
+    return;
   }
   switch (id.pgn) {
     case n2k::pgn::kIsoRequest:
       handle_iso_request(f, id.destination, now_us);
-      return false;
+      return;
     case n2k::pgn::kPropAutopilotCommand: {
       CommandMsg c;
       const n2k::DecodeStatus s = decode_command(f, mfr, c, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) return ++diag_.frames_not_ours, false;
+      if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
       if (!trusts(board_.sources.command, sa, network_.claimer())) {
         ++diag_.commands_unauthorised;
         log_event(log_, now_us, "command from untrusted address %u ignored", sa);
-        return false;
+        return;
       }
-      if (s != n2k::DecodeStatus::kOk) return ++diag_.frames_rejected, false;
+      if (s != n2k::DecodeStatus::kOk) return (void)++diag_.frames_rejected;
       handle_command(c, now_us);
-      return false;
+      return;
     }
     case n2k::pgn::kPropObstacle: {
       ObstacleMsg o;
       const n2k::DecodeStatus s = decode_obstacle(f, mfr, o, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) return ++diag_.frames_not_ours, false;
+      if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
       if (!trusts(board_.sources.perception, sa, network_.claimer())) {
-        return ++diag_.frames_untrusted, false;
+        return (void)++diag_.frames_untrusted;
       }
-      if (s != n2k::DecodeStatus::kOk) return ++diag_.frames_rejected, false;
+      if (s != n2k::DecodeStatus::kOk) return (void)++diag_.frames_rejected;
       // Placed in the local frame from our own position estimate at reception.
       obstacles_.detected(o, estimate_.x_m(), estimate_.y_m(), t, diag_);
-      return false;
+      return;
     }
     case n2k::pgn::kPropObstacleVelocity: {
       ObstacleVelocityMsg v;
       const n2k::DecodeStatus s = decode_obstacle_velocity(f, mfr, v, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) return ++diag_.frames_not_ours, false;
+      if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
       if (!trusts(board_.sources.perception, sa, network_.claimer())) {
-        return ++diag_.frames_untrusted, false;
+        return (void)++diag_.frames_untrusted;
       }
-      if (s != n2k::DecodeStatus::kOk) return ++diag_.frames_rejected, false;
+      if (s != n2k::DecodeStatus::kOk) return (void)++diag_.frames_rejected;
       obstacles_.velocity(v);
-      return false;
-    }
-    case n2k::pgn::kPropLockstepClock: {
-      ClockMsg c;
-      const n2k::DecodeStatus s = decode_clock(f, mfr, c, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) return ++diag_.frames_not_ours, false;
-      if (s != n2k::DecodeStatus::kOk) return ++diag_.frames_rejected, false;
-      ++diag_.lockstep_clock_frames;
-      if (clock != nullptr) {
-        *clock = c;
-        return true;
-      }
-      return false;
+      return;
     }
     default:
       ++diag_.frames_unhandled_pgn;
-      return false;
+      return;
   }
 }
 
-bool Autopilot::poll_for_clock(std::uint64_t now_us, ClockMsg& clock) noexcept {
-  hal::CanFrame f;
-  for (std::size_t i = 0; i < kMaxFramesPerTick; ++i) {
-    const hal::CanStatus s = port_.receive(f);
-    if (s != hal::CanStatus::kOk) {
-      if (s != hal::CanStatus::kWouldBlock) port_.result(s, now_us);
-      return false;
-    }
-    if (handle_frame(f, now_us, &clock)) return true;
-  }
-  return false;
-}
-
-void Autopilot::drain(std::uint64_t now_us) noexcept {
+std::size_t Autopilot::drain(std::uint64_t now_us) noexcept {
   hal::CanFrame f;
   std::size_t taken = 0;
   for (; taken < kMaxFramesPerTick; ++taken) {
@@ -287,11 +253,12 @@ void Autopilot::drain(std::uint64_t now_us) noexcept {
     if (s == hal::CanStatus::kWouldBlock) break;
     port_.result(s, now_us);
     if (s != hal::CanStatus::kOk) break;
-    (void)handle_frame(f, now_us, nullptr);
+    handle_frame(f, now_us);
   }
-  if (taken == kMaxFramesPerTick) ++diag_.frames_deferred_ticks;
-  port_.recover_if_idle(now_us);
+  return taken;
 }
+
+void Autopilot::receive_frames(std::uint64_t now_us) noexcept { (void)drain(now_us); }
 
 void Autopilot::supervise_sensors(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
@@ -478,7 +445,9 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   assert(started_ && "start() before the first tick");
   rec_ = TickRecord{};
   rec_.now_us = now_us;
-  drain(now_us);                       // BusPort -> SensorInputs, Network, ObstacleTracks
+  // BusPort -> SensorInputs, Network, ObstacleTracks (bounded: the rest waits in the queue)
+  if (drain(now_us) == kMaxFramesPerTick) ++diag_.frames_deferred_ticks;
+  port_.recover_if_idle(now_us);       // an interface back up with nothing to read
   inputs_.settle(now_us);              // frames without a receive time: fresh from now
   supervise_sensors(now_us);           // heading / rate / speed / rudder-feedback alarms
   estimate_.advance(now_us, inputs_);  // position (fix or dead reckoning), speed

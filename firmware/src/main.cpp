@@ -181,7 +181,7 @@ int run(int argc, char** argv) {
     hal::PosixMonotonicClock check_clock;
     hal::LoopbackNetwork net(check_clock);
     hal::LoopbackBus check_bus(net, 16);
-    fw::Autopilot check_ap(*board, *mission, check_bus, log, fw::TimestampPolicy::kReceiveTime);
+    fw::Autopilot check_ap(*board, *mission, check_bus, log);
     char check_why[256] = {};
     if (check_ap.init(check_why, sizeof check_why) != fw::AutopilotStatus::kOk) {
       std::fprintf(stderr, "usv-autopilot: check failed: %s\n", check_why);
@@ -198,9 +198,12 @@ int run(int argc, char** argv) {
   if (!bitrate_allows_start(iface, board->can_bitrate, opts.board_path, log)) return 1;
   hal::PosixMonotonicClock clock;
   auto bus = std::make_unique<hal::SocketCanBus>();
-  fw::Autopilot ap(*board, *mission, *bus, log,
-                   opts.mode == fw::RunMode::kLockstep ? fw::TimestampPolicy::kTickTime
-                                                       : fw::TimestampPolicy::kReceiveTime);
+  // Lock-step: the simulator's clock frames are taken out of the stream by the bus
+  // adapter; the Autopilot sees only the other frames, without receive times.
+  fw::LockstepBus lockstep(*bus, board->proprietary_manufacturer_code);
+  hal::CanBus& ap_bus =
+      opts.mode == fw::RunMode::kLockstep ? static_cast<hal::CanBus&>(lockstep) : *bus;
+  fw::Autopilot ap(*board, *mission, ap_bus, log);
   // The socket is opened first (init() installs its filters) but nothing is sent until
   // init() has built the controller and passed the closed-loop check.
   // The bit rate is checked again whenever the interface returns to service: it may have
@@ -242,7 +245,7 @@ int run(int argc, char** argv) {
   notify.send("READY=1");
   fw::RunSummary s;
   if (opts.mode == fw::RunMode::kLockstep) {
-    s = fw::run_lockstep(ap, *bus, clock, fw::platform::g_stop, &observers);
+    s = fw::run_lockstep(ap, lockstep, clock, fw::platform::g_stop, &observers);
   } else {
     s = fw::run_realtime(ap, clock, fw::platform::g_stop, &observers);
   }

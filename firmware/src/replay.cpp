@@ -168,7 +168,7 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
     return 1;
   }
   ReplayBus bus(frames, out, iface);
-  Autopilot ap(board, mission, bus, logger, TimestampPolicy::kReceiveTime);
+  Autopilot ap(board, mission, bus, logger);
   char why[256] = {};
   if (ap.init(why, sizeof why) != AutopilotStatus::kOk) {
     error = why;

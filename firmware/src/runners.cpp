@@ -32,7 +32,19 @@ RunSummary run_realtime(Autopilot& ap, hal::MonotonicClock& clock,
   return out;
 }
 
-RunSummary run_lockstep(Autopilot& ap, hal::CanBus& bus, hal::MonotonicClock& clock,
+namespace {
+
+// The frames before the next clock frame, at the previous tick's time; then that clock
+// frame, if it came.
+bool lockstep_step(Autopilot& ap, LockstepBus& bus, std::uint64_t sim_now_us,
+                   ClockMsg& clock) noexcept {
+  ap.receive_frames(sim_now_us);
+  return bus.take_clock(clock);
+}
+
+}  // namespace
+
+RunSummary run_lockstep(Autopilot& ap, LockstepBus& bus, hal::MonotonicClock& clock,
                         const volatile std::sig_atomic_t& stop, TickObserver* observer,
                         const RunLimits& limits) noexcept {
   RunSummary out;
@@ -50,7 +62,7 @@ RunSummary run_lockstep(Autopilot& ap, hal::CanBus& bus, hal::MonotonicClock& cl
       clock.sleep_until_us(clock.now_us() + 20000);
     }
     ClockMsg c;
-    while (stop == 0 && ap.poll_for_clock(sim_now, c)) {
+    while (stop == 0 && lockstep_step(ap, bus, sim_now, c)) {
       const std::uint64_t begin = clock.now_us();
       if (have_tick && c.tick > expected_tick) stats.skipped_ticks += c.tick - expected_tick;
       expected_tick = c.tick + 1;

@@ -4,6 +4,7 @@
 
 #include "usv/fw/autopilot.hpp"
 #include "usv/fw/board_config.hpp"
+#include "usv/fw/lockstep_bus.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/telemetry.hpp"
 
@@ -14,6 +15,7 @@ struct LoopbackFirmware::Impl {
   fw::BoardConfig board;
   fw::MissionConfig mission;
   hal::LoopbackBus bus;
+  std::unique_ptr<fw::LockstepBus> lockstep;  // over bus, once the board file is read
   fw::NullLogger logger;
   std::unique_ptr<fw::Autopilot> ap;
   std::uint64_t iterations_max = 0;
@@ -37,8 +39,10 @@ std::unique_ptr<LoopbackFirmware> LoopbackFirmware::create(const std::string& bo
     error = err.message;
     return nullptr;
   }
-  impl->ap = std::make_unique<fw::Autopilot>(impl->board, impl->mission, impl->bus, impl->logger,
-                                             fw::TimestampPolicy::kTickTime);
+  impl->lockstep =
+      std::make_unique<fw::LockstepBus>(impl->bus, impl->board.proprietary_manufacturer_code);
+  impl->ap =
+      std::make_unique<fw::Autopilot>(impl->board, impl->mission, *impl->lockstep, impl->logger);
   char why[256] = {};
   if (impl->ap->init(why, sizeof why) != fw::AutopilotStatus::kOk) {
     error = std::string("autopilot init: ") + why;
@@ -54,7 +58,9 @@ bool LoopbackFirmware::pump(std::uint64_t now_us) {
   fw::ClockMsg c;
   // The same sequence as fw::run_lockstep (firmware/src/runners.cpp): frames before the
   // clock frame are handled at the previous tick's time, then the tick runs at the clock's.
-  while (impl_->ap->poll_for_clock(impl_->sim_now_us, c)) {
+  for (;;) {
+    impl_->ap->receive_frames(impl_->sim_now_us);
+    if (!impl_->lockstep->take_clock(c)) break;
     if (c.time_us >= impl_->sim_now_us) impl_->sim_now_us = c.time_us;
     impl_->ap->run_tick(impl_->sim_now_us);
     impl_->iterations_max =

@@ -417,13 +417,13 @@ TEST(Autopilot, SensorFramesUntrustedRejectedOrStored) {
   EXPECT_EQ(h.ap->last_tick().rudder_feedback_rad, 0.0);
 }
 
-TEST(Autopilot, FreshnessByTimestampPolicy) {
+TEST(Autopilot, FreshnessByReceiveTimeOrTickTime) {
   // A heading and rate frame received 1 s before the tick that takes it (timeout 0.5 s):
-  // stale by its receive time, fresh by tick time (lock-step: the simulator's frames
-  // belong to the tick that takes them).
-  for (const TimestampPolicy p : {TimestampPolicy::kReceiveTime, TimestampPolicy::kTickTime}) {
+  // stale by its receive time; through a LockstepBus (no receive times: the simulator's
+  // frames belong to the tick that takes them) fresh from that tick.
+  for (const bool lockstep : {false, true}) {
     Harness h(false);
-    h.init(p);
+    h.init(lockstep);
     h.send_heading = h.send_rate = h.send_position = h.send_speed = h.send_rudder = false;
     h.run(1);
     hal::CanFrame f;
@@ -437,9 +437,8 @@ TEST(Autopilot, FreshnessByTimestampPolicy) {
     h.send_frame(f);
     h.clock.advance_us(1000000);
     h.tick();
-    const bool tick_time = p == TimestampPolicy::kTickTime;
-    EXPECT_EQ(h.ap->alarms().active(Alarm::kHeadingLost), !tick_time);
-    EXPECT_EQ(h.ap->alarms().active(Alarm::kRateLost), !tick_time);
+    EXPECT_EQ(h.ap->alarms().active(Alarm::kHeadingLost), !lockstep);
+    EXPECT_EQ(h.ap->alarms().active(Alarm::kRateLost), !lockstep);
   }
 }
 

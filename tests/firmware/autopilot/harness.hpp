@@ -18,6 +18,7 @@
 #include "usv/control/geodesy.hpp"
 #include "usv/fw/autopilot.hpp"
 #include "usv/fw/board_config.hpp"
+#include "usv/fw/lockstep_bus.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/hal/loopback_bus.hpp"
 #include "usv/hal/manual_clock.hpp"
@@ -78,8 +79,12 @@ class Harness {
     if (init_now) init();
   }
 
-  void init(TimestampPolicy policy = TimestampPolicy::kReceiveTime) {
-    ap = std::make_unique<Autopilot>(*board, *mission, ap_bus, log, policy);
+  // lockstep: the Autopilot on a LockstepBus over its node (frames without receive
+  // times), as the lock-step runners build it.
+  void init(bool lockstep = false) {
+    lockstep_bus = std::make_unique<LockstepBus>(ap_bus, board->proprietary_manufacturer_code);
+    hal::CanBus& bus = lockstep ? static_cast<hal::CanBus&>(*lockstep_bus) : ap_bus;
+    ap = std::make_unique<Autopilot>(*board, *mission, bus, log);
     char why[256] = {};
     ASSERT_EQ(ap->init(why, sizeof why), AutopilotStatus::kOk) << why;
     cfg.manufacturer_code = board->proprietary_manufacturer_code;
@@ -234,6 +239,7 @@ class Harness {
   hal::ManualClock clock;
   hal::LoopbackNetwork net;
   hal::LoopbackBus ap_bus;
+  std::unique_ptr<LockstepBus> lockstep_bus;
   hal::LoopbackBus peer;
   RingLogger log;
   std::unique_ptr<BoardConfig> board;

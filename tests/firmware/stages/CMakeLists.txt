@@ -1,6 +1,7 @@
 # Unit tests of the autopilot's stages, each through its own API (no Autopilot, no bus).
 add_executable(usv_fw_stages_test
   command_guard_test.cpp
+  lockstep_bus_test.cpp
   nav_estimate_test.cpp
   obstacles_test.cpp
   sensor_inputs_test.cpp)

@@ -53,12 +53,6 @@ namespace usv::fw {
 // the kernel (or is dropped and counted there), and the tick stays on time.
 inline constexpr std::size_t kMaxFramesPerTick = 512;
 
-// How receive times are taken.
-enum class TimestampPolicy : std::uint8_t {
-  kReceiveTime,  // the frame's timestamp_us (real-time on the board, replay from the log)
-  kTickTime,     // the time of the tick that processes it (lock-step: the simulator's time)
-};
-
 enum class AutopilotStatus : std::uint8_t {
   kOk,
   kControllerRejected,  // the MPC / guidance refused the configuration (reason in why)
@@ -88,7 +82,7 @@ class Autopilot {
  public:
   // Stores references only. Cost: O(1).
   Autopilot(const BoardConfig& board, const MissionConfig& mission, hal::CanBus& bus,
-            Logger& logger, TimestampPolicy policy = TimestampPolicy::kReceiveTime) noexcept;
+            Logger& logger) noexcept;
   ~Autopilot();
   Autopilot(const Autopilot&) = delete;
   Autopilot& operator=(const Autopilot&) = delete;
@@ -111,10 +105,10 @@ class Autopilot {
   // finite and within the limits.
   void run_tick(std::uint64_t now_us) noexcept;
 
-  // Lock-step support: takes frames (up to the cap) until a simulator clock frame is
-  // taken; returns true and its content then. Frames taken are processed as in run_tick.
-  // No heap. Cannot fail.
-  [[nodiscard]] bool poll_for_clock(std::uint64_t now_us, ClockMsg& clock) noexcept;
+  // The frames queued now (up to kMaxFramesPerTick), handled at now_us, between ticks:
+  // what run_tick does first. The lock-step runners call it at the previous tick's time
+  // for the frames sent before a clock frame (LockstepBus). No heap. Cannot fail.
+  void receive_frames(std::uint64_t now_us) noexcept;
 
   // Orderly stop: rudder centred (127245 angle 0), STANDBY, one last status and 127237.
   void shutdown(std::uint64_t now_us) noexcept;
@@ -132,13 +126,13 @@ class Autopilot {
   [[nodiscard]] double last_rudder_command_rad() const noexcept { return guard_.last_rad(); }
 
  private:
-  // The receive time of a frame (see TimestampPolicy).
-  [[nodiscard]] std::uint64_t stamp(const hal::CanFrame& f, std::uint64_t now_us) const noexcept;
-  // Takes up to kMaxFramesPerTick frames, each through handle_frame. O(frames), no heap.
-  void drain(std::uint64_t now_us) noexcept;
-  // One frame: to the stage it is for. Returns true when it was a lock-step clock frame
-  // (filled into clock when given).
-  bool handle_frame(const hal::CanFrame& f, std::uint64_t now_us, ClockMsg* clock) noexcept;
+  // Takes up to kMaxFramesPerTick frames, each through handle_frame. Returns how many.
+  // O(frames), no heap.
+  std::size_t drain(std::uint64_t now_us) noexcept;
+  // One frame, to the stage it is for. Its time is its receive time, or now_us when it
+  // has none (timestamp_us == 0: a lock-step bus); a sensor frame without a receive time
+  // is fresh from the next tick (SensorInputs::settle).
+  void handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
   void handle_command(const CommandMsg& c, std::uint64_t now_us) noexcept;
   void handle_iso_request(const hal::CanFrame& f, std::uint8_t destination,
                           std::uint64_t now_us) noexcept;
@@ -161,7 +155,6 @@ class Autopilot {
   const BoardConfig& board_;
   const MissionConfig& mission_;
   Logger& log_;
-  TimestampPolicy policy_;
   FirmwareDiagnostics diag_;
   TickRecord rec_;
   TickStats timing_{};

@@ -26,7 +26,6 @@ struct FirmwareDiagnostics {
   std::uint64_t commands_repeated = 0;       // same sequence number again (ignored)
   std::uint64_t obstacles_dropped_full = 0;  // detections beyond the obstacle table
   std::uint64_t fast_packet_dropped = 0;     // (reserved: the autopilot receives none)
-  std::uint64_t lockstep_clock_frames = 0;
   // Transmit path
   std::uint64_t tx_frames = 0;
   std::uint64_t tx_failed = 0;             // send returned an error (down, bus-off, full)

@@ -2,7 +2,8 @@
 // The three ways to drive Autopilot::run_tick, all on the same Autopilot:
 //   run_realtime  absolute deadlines on the monotonic clock (tick n at start + n * 80 ms),
 //                 overruns and skipped ticks counted (TickScheduler)
-//   run_lockstep  one tick per simulator clock frame; now = the clock frame's time
+//   run_lockstep  one tick per simulator clock frame (LockstepBus); now = the clock
+//                 frame's time
 //   run_replay    (replay.hpp) offline on a candump -L log
 // The runners block until `stop` becomes non-zero (a signal handler sets it) and then
 // call Autopilot::shutdown. No heap inside the loops; the observer is called after every
@@ -12,6 +13,7 @@
 #include <cstdio>
 
 #include "usv/fw/autopilot.hpp"
+#include "usv/fw/lockstep_bus.hpp"
 #include "usv/fw/scheduler.hpp"
 #include "usv/hal/can_bus.hpp"
 #include "usv/hal/clock.hpp"
@@ -47,9 +49,10 @@ RunSummary run_realtime(Autopilot& ap, hal::MonotonicClock& clock,
                         const volatile std::sig_atomic_t& stop, TickObserver* observer,
                         const RunLimits& limits = {}) noexcept;
 
-// Lock-step loop: waits on the bus (at most 50 ms at a time, so `stop` is seen), runs one
-// tick per clock frame at the clock frame's time. Cannot fail.
-RunSummary run_lockstep(Autopilot& ap, hal::CanBus& bus, hal::MonotonicClock& clock,
+// Lock-step loop: waits on the bus (at most 50 ms at a time, so `stop` is seen), hands the
+// frames sent before each clock frame to the autopilot at the previous tick's time, then
+// runs one tick at the clock frame's time. `ap` must have been built on `bus`. Cannot fail.
+RunSummary run_lockstep(Autopilot& ap, LockstepBus& bus, hal::MonotonicClock& clock,
                         const volatile std::sig_atomic_t& stop, TickObserver* observer,
                         const RunLimits& limits = {}) noexcept;
 

@@ -1,7 +1,8 @@
 #pragma once
 // The firmware linked into the simulator for fast runs: a real usv::fw::Autopilot on its
-// own LoopbackBus node. It still sees only CAN frames (the simulator's clock frame makes it
-// tick), with receive times taken as tick times exactly as usv-autopilot --lockstep does.
+// own LoopbackBus node, behind a fw::LockstepBus exactly as usv-autopilot --lockstep is. It
+// sees only CAN frames; the simulator's clock frames, taken out by the LockstepBus, make it
+// tick.
 #include <memory>
 #include <string>
 
