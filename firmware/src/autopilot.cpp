@@ -32,9 +32,7 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       obstacles_(board, mission),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
-      jam_(board.rudder_jam_error_rad, board.rudder_jam_time_us),
-      off_track_(board.off_track_alarm_m),
-      off_heading_(board.off_heading_alarm_rad) {}
+      supervisor_(board, alarms_, diag_, logger) {}
 
 Autopilot::~Autopilot() = default;
 
@@ -264,49 +262,18 @@ void Autopilot::supervise_sensors(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
   const bool steering = mode == Mode::kHeadingHold || mode == Mode::kTrack ||
                         (mode == Mode::kArrived && modes_.arrived_holds_heading());
-  const bool heading_ok = inputs_.fresh(SensorRole::kHeading, now_us);
-  const bool rate_ok = inputs_.fresh(SensorRole::kRateOfTurn, now_us);
-  const bool was_failsafe = alarms_.active(Alarm::kHeadingLost) || alarms_.active(Alarm::kRateLost);
-  // Heading/rate alarms matter while steering; in STANDBY they are reported only once a
-  // sensor that was seen goes quiet (an unplugged compass is worth knowing about).
-  alarms_.set(Alarm::kHeadingLost,
-              !heading_ok && (steering || inputs_.freshness(SensorRole::kHeading).ever()), now_us);
-  alarms_.set(Alarm::kRateLost,
-              !rate_ok && (steering || inputs_.freshness(SensorRole::kRateOfTurn).ever()), now_us);
-  const bool failsafe = alarms_.active(Alarm::kHeadingLost) || alarms_.active(Alarm::kRateLost);
-  if (failsafe && !was_failsafe && steering) ++diag_.heading_failsafe_entries;
-  alarms_.set(Alarm::kSpeedLost, !inputs_.fresh(SensorRole::kCogSog, now_us) && steering, now_us);
-  alarms_.set(
-      Alarm::kRudderFeedbackLost,
-      inputs_.freshness(SensorRole::kRudder).ever() && !inputs_.fresh(SensorRole::kRudder, now_us),
-      now_us);
+  supervisor_.sensors(now_us, inputs_, steering);
 }
 
 void Autopilot::supervise_position(std::uint64_t now_us) noexcept {
-  // Without a fresh fix in TRACK the estimate is dead reckoning, allowed for a bounded time
-  // before falling back to HEADING_HOLD.
-  const bool fix_ok = inputs_.datum_ok() && inputs_.fresh(SensorRole::kPosition, now_us);
-  const bool dr = !fix_ok && modes_.mode() == Mode::kTrack;
-  if (dr && !dead_reckoning_) {
-    dr_since_us_ = now_us;
-    ++diag_.position_dead_reckoning_entries;
-  } else if (!dr && dead_reckoning_ && fix_ok) {
-    log_event(log_, now_us, "position fix back after %.1f s dead reckoning",
-              static_cast<double>(now_us - dr_since_us_) * 1e-6);
-  }
-  dead_reckoning_ = dr;
-  if (dead_reckoning_ && now_us - dr_since_us_ > board_.dead_reckoning_limit_us) {
+  if (supervisor_.dead_reckoning_expired(now_us, inputs_, modes_.mode() == Mode::kTrack)) {
+    // HEADING_HOLD on the course being steered when the fix was lost.
     const ModeChange ch =
         modes_.position_fallback(static_cast<double>(steer_.track.path_angle_rad));
-    ++diag_.position_fallbacks;
-    alarms_.set(Alarm::kPositionFallback, true, now_us);
+    supervisor_.fallen_back(now_us);
     report_mode(ch, "dead-reckoning limit", now_us);
-    dead_reckoning_ = false;
   }
-  alarms_.set(Alarm::kPositionLost, dead_reckoning_, now_us);
-  if (alarms_.active(Alarm::kPositionFallback) && fix_ok) {
-    alarms_.set(Alarm::kPositionFallback, false, now_us);
-  }
+  supervisor_.position_alarms(now_us, inputs_);
 }
 
 void Autopilot::steer(std::uint64_t now_us) noexcept {
@@ -314,7 +281,7 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
   const bool holds =
       mode == Mode::kHeadingHold || (mode == Mode::kArrived && modes_.arrived_holds_heading());
   const bool tracking = mode == Mode::kTrack;
-  const bool failsafe = alarms_.active(Alarm::kHeadingLost) || alarms_.active(Alarm::kRateLost);
+  const bool failsafe = supervisor_.failsafe();
   double cmd = 0.0;
   rec_.controller_ran = false;
   bool solver_fallback = false;
@@ -381,34 +348,9 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
 }
 
 void Autopilot::supervise_output(std::uint64_t now_us) noexcept {
-  const Mode mode = modes_.mode();
-  const bool jam = jam_.update(now_us, guard_.last_rad(), inputs_.values().rudder_fb_rad,
-                               inputs_.fresh(SensorRole::kRudder, now_us));
-  if (jam && !alarms_.active(Alarm::kRudderJam)) ++diag_.jam_alarms;
-  alarms_.set(Alarm::kRudderJam, jam, now_us);
-  bool off_track = false;
-  bool off_heading = false;
-  if (rec_.controller_ran) {
-    if (mode == Mode::kTrack) {
-      off_track = off_track_.update(static_cast<double>(steer_.track.xte_m));
-    } else {
-      off_track_.reset();
-    }
-    const double he = control::wrap_pi(inputs_.values().heading_rad -
-                                       static_cast<double>(steer_.track.psi_path_rad));
-    off_heading = off_heading_.update(he);
-  } else {
-    off_track_.reset();
-    off_heading_.reset();
-  }
-  if (off_track && !alarms_.active(Alarm::kOffTrack)) ++diag_.off_track_alarms;
-  if (off_heading && !alarms_.active(Alarm::kOffHeading)) ++diag_.off_heading_alarms;
-  alarms_.set(Alarm::kOffTrack, off_track, now_us);
-  alarms_.set(Alarm::kOffHeading, off_heading, now_us);
-  // Overrun alarm latched for 5 s after the last overrun, so one late tick is visible.
-  if (timing_.overruns > diag_.overruns) last_overrun_us_ = now_us;
-  diag_.overruns = timing_.overruns;
-  alarms_.set(Alarm::kOverrun, diag_.overruns > 0 && now_us - last_overrun_us_ < 5000000u, now_us);
+  supervisor_.outputs(now_us, inputs_,
+                      TickOutcome{guard_.last_rad(), rec_.controller_ran,
+                                  modes_.mode() == Mode::kTrack, steer_.track, timing_});
 }
 
 PublishInput Autopilot::publish_input() const noexcept {
@@ -433,7 +375,7 @@ void Autopilot::record() noexcept {
   rec_.x_m = estimate_.x_m();
   rec_.y_m = estimate_.y_m();
   rec_.speed_mps = estimate_.speed_mps();
-  rec_.position_dead_reckoned = dead_reckoning_;
+  rec_.position_dead_reckoned = supervisor_.dead_reckoning();
   rec_.xte_m = static_cast<double>(steer_.track.xte_m);
   rec_.heading_error_rad = static_cast<double>(steer_.track.heading_error_rad);
   rec_.heading_to_steer_rad = static_cast<double>(steer_.track.psi_path_rad);

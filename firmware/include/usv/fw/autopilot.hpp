@@ -43,6 +43,7 @@
 #include "usv/fw/scheduler.hpp"
 #include "usv/fw/sensor_inputs.hpp"
 #include "usv/fw/steering.hpp"
+#include "usv/fw/supervisor.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_bus.hpp"
 
@@ -173,14 +174,9 @@ class Autopilot {
   CommandGuard guard_;                  // fallback hold, ramp, limits: the order sent
   Publisher publisher_;                 // what is sent when
 
-  // Supervision state
-  JamDetector jam_;
-  LimitMonitor off_track_;
-  LimitMonitor off_heading_;
-  bool steering_active_ = false;
-  bool dead_reckoning_ = false;
-  std::uint64_t dr_since_us_ = 0;
-  std::uint64_t last_overrun_us_ = 0;
+  Supervisor supervisor_;  // the alarms on inputs and outputs, dead reckoning
+
+  bool steering_active_ = false;  // the controller ran last tick (else it restarts)
   std::uint8_t last_command_seq_ = 0;
   bool have_command_seq_ = false;
   bool initialised_ = false;

@@ -1,0 +1,85 @@
+#pragma once
+// Supervision between the stages: the alarms that judge the tick's inputs and outputs, and
+// the dead-reckoning timer. Owns the monitors (rudder jam, off-track, off-heading), the
+// dead-reckoning state and the overrun latch; raises and clears alarms through AlarmLog.
+// The mode changes it calls for are the Autopilot's to make.
+//
+//   sup.sensors(now, inputs, steering);                 // after SensorInputs::settle
+//   if (sup.dead_reckoning_expired(now, inputs, tracking)) {
+//     modes.position_fallback(...); sup.fallen_back(now); ...
+//   }
+//   sup.position_alarms(now, inputs);
+//   sup.outputs(now, {...});                            // after the command guard
+//
+// O(1) per call, no heap, nothing fails.
+#include <cstdint>
+
+#include "usv/control/track_controller.hpp"
+#include "usv/fw/alarm_log.hpp"
+#include "usv/fw/alarms.hpp"
+#include "usv/fw/board_config.hpp"
+#include "usv/fw/diagnostics.hpp"
+#include "usv/fw/scheduler.hpp"
+#include "usv/fw/sensor_inputs.hpp"
+#include "usv/fw/telemetry.hpp"
+
+namespace usv::fw {
+
+// What the output alarms look at.
+struct TickOutcome {
+  double rudder_cmd_rad;              // the order sent
+  bool controller_ran;                // this tick
+  bool tracking;                      // in TRACK
+  const control::TrackOutput& track;  // the controller's last output
+  const TickStats& timing;            // the runner's
+};
+
+class Supervisor {
+ public:
+  // Keeps references: all must outlive the supervisor.
+  Supervisor(const BoardConfig& board, AlarmLog& alarms, FirmwareDiagnostics& diag,
+             Logger& log) noexcept
+      : board_(board),
+        alarms_(alarms),
+        diag_(diag),
+        log_(log),
+        jam_(board.rudder_jam_error_rad, board.rudder_jam_time_us),
+        off_track_(board.off_track_alarm_m),
+        off_heading_(board.off_heading_alarm_rad) {}
+
+  // Heading, rate, speed and rudder-feedback loss. steering: the mode steers (then a
+  // stale heading or rate is the failsafe; in STANDBY only a sensor once seen is missed).
+  void sensors(std::uint64_t now_us, const SensorInputs& in, bool steering) noexcept;
+  // Position: TRACK without a fresh fix is dead reckoning. True when it has lasted past
+  // the board's limit: the caller falls back to HEADING_HOLD and calls fallen_back().
+  [[nodiscard]] bool dead_reckoning_expired(std::uint64_t now_us, const SensorInputs& in,
+                                            bool tracking) noexcept;
+  void fallen_back(std::uint64_t now_us) noexcept;
+  // The position-lost alarm; the fallback alarm cleared once a fix is back.
+  void position_alarms(std::uint64_t now_us, const SensorInputs& in) noexcept;
+  // Jam, off-track, off-heading, overrun.
+  void outputs(std::uint64_t now_us, const SensorInputs& in, const TickOutcome& out) noexcept;
+
+  [[nodiscard]] bool dead_reckoning() const noexcept { return dead_reckoning_; }
+  [[nodiscard]] bool failsafe() const noexcept {
+    return alarms_.active(Alarm::kHeadingLost) || alarms_.active(Alarm::kRateLost);
+  }
+
+ private:
+  [[nodiscard]] bool fix_ok(std::uint64_t now_us, const SensorInputs& in) const noexcept {
+    return in.datum_ok() && in.fresh(SensorRole::kPosition, now_us);
+  }
+
+  const BoardConfig& board_;
+  AlarmLog& alarms_;
+  FirmwareDiagnostics& diag_;
+  Logger& log_;
+  JamDetector jam_;
+  LimitMonitor off_track_;
+  LimitMonitor off_heading_;
+  bool dead_reckoning_ = false;
+  std::uint64_t dr_since_us_ = 0;
+  std::uint64_t last_overrun_us_ = 0;
+};
+
+}  // namespace usv::fw
