@@ -215,7 +215,7 @@ void Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexc
       return;
     }
     case n2k::pgn::kPropObstacle: {
-      ObstacleMsg o;
+      n2k::ObstacleDetection o;
       const n2k::DecodeStatus s = decode_obstacle(f, mfr, o, diag_.decode);
       if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
       if (!trusts(board_.sources.perception, sa, network_.claimer())) {
@@ -227,7 +227,7 @@ void Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexc
       return;
     }
     case n2k::pgn::kPropObstacleVelocity: {
-      ObstacleVelocityMsg v;
+      n2k::ObstacleVelocity v;
       const n2k::DecodeStatus s = decode_obstacle_velocity(f, mfr, v, diag_.decode);
       if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
       if (!trusts(board_.sources.perception, sa, network_.claimer())) {
@@ -269,7 +269,7 @@ void Autopilot::supervise_position(std::uint64_t now_us) noexcept {
   if (supervisor_.dead_reckoning_expired(now_us, inputs_, modes_.mode() == Mode::kTrack)) {
     // HEADING_HOLD on the course being steered when the fix was lost.
     const ModeChange ch =
-        modes_.position_fallback(static_cast<double>(steer_.track.path_angle_rad));
+        modes_.position_fallback(static_cast<double>(steer_->track.path_angle_rad));
     supervisor_.fallen_back(now_us);
     report_mode(ch, "dead-reckoning limit", now_us);
   }
@@ -303,16 +303,17 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
                                                             modes_.held_heading_rad());
     if (path_ok) {
       estimate_.filter(nav_);
-      steer_ = steering_->step(nav_);
+      steer_ = &steering_->step(nav_);
     } else {
-      steer_ = SteerOutput{};
-      steer_.status = SteerStatus::kInvalidInput;
+      no_output_ = SteerOutput{};
+      no_output_.status = SteerStatus::kInvalidInput;
+      steer_ = &no_output_;
     }
     rec_.controller_ran = true;
-    if (steer_.track.gain_switched) ++diag_.gain_switches;
-    switch (steer_.status) {
+    if (steer_->track.gain_switched) ++diag_.gain_switches;
+    switch (steer_->status) {
       case SteerStatus::kOk:
-        cmd = guard_.certified(static_cast<double>(steer_.track.rudder_cmd_rad));
+        cmd = guard_.certified(static_cast<double>(steer_->track.rudder_cmd_rad));
         break;
       case SteerStatus::kFallback:
         // Uncertified: not sent (the guard holds, then ramps to centre).
@@ -327,11 +328,11 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
         cmd = guard_.hold_or_centre();
         break;
     }
-    if (tracking && steer_.arrived) {
+    if (tracking && steer_->arrived) {
       const ModeChange ch = modes_.arrived(board_.arrival_action == ArrivalAction::kHoldHeading
                                                ? ArrivalBehaviour::kHoldHeading
                                                : ArrivalBehaviour::kStandby,
-                                           static_cast<double>(steer_.track.path_angle_rad));
+                                           static_cast<double>(steer_->track.path_angle_rad));
       report_mode(ch, "last waypoint", now_us);
     }
   }
@@ -342,21 +343,21 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
   const double safe = guard_.sanitise(cmd, diag_, blocked);
   if (blocked) alarms_.set(Alarm::kControlFault, true, now_us);
   rec_.rudder_cmd_rad = safe;
-  rec_.steer_status = steer_.status;
+  rec_.steer_status = steer_->status;
   rec_.iterations =
-      rec_.controller_ran ? static_cast<std::uint32_t>(steer_.track.solver_iterations) : 0;
+      rec_.controller_ran ? static_cast<std::uint32_t>(steer_->track.solver_iterations) : 0;
 }
 
 void Autopilot::supervise_output(std::uint64_t now_us) noexcept {
   supervisor_.outputs(now_us, inputs_,
                       TickOutcome{guard_.last_rad(), rec_.controller_ran,
-                                  modes_.mode() == Mode::kTrack, steer_.track, timing_});
+                                  modes_.mode() == Mode::kTrack, steer_->track, timing_});
 }
 
 PublishInput Autopilot::publish_input() const noexcept {
   return PublishInput{guard_.last_rad(),
                       rec_.controller_ran,
-                      steer_,
+                      *steer_,
                       inputs_.freshness(SensorRole::kHeading).ever(),
                       inputs_.values().heading_rad,
                       timing_};
@@ -376,11 +377,11 @@ void Autopilot::record() noexcept {
   rec_.y_m = estimate_.y_m();
   rec_.speed_mps = estimate_.speed_mps();
   rec_.position_dead_reckoned = supervisor_.dead_reckoning();
-  rec_.xte_m = static_cast<double>(steer_.track.xte_m);
-  rec_.heading_error_rad = static_cast<double>(steer_.track.heading_error_rad);
-  rec_.heading_to_steer_rad = static_cast<double>(steer_.track.psi_path_rad);
+  rec_.xte_m = static_cast<double>(steer_->track.xte_m);
+  rec_.heading_error_rad = static_cast<double>(steer_->track.heading_error_rad);
+  rec_.heading_to_steer_rad = static_cast<double>(steer_->track.psi_path_rad);
   rec_.rudder_feedback_rad = inputs_.values().rudder_fb_rad;
-  rec_.leg = steer_.leg();
+  rec_.leg = steer_->leg();
 }
 
 void Autopilot::run_tick(std::uint64_t now_us) noexcept {

@@ -78,27 +78,15 @@ n2k::DecodeStatus decode_command(const hal::CanFrame& f, std::uint16_t mfr, Comm
   return s;
 }
 
-n2k::DecodeStatus decode_obstacle(const hal::CanFrame& f, std::uint16_t mfr, ObstacleMsg& out,
-                                  n2k::DecodeDiagnostics& diag) {
-  n2k::ObstacleDetection m;
-  const n2k::DecodeStatus s = n2k::decode(f, cfg(mfr), m, diag);
-  if (s != n2k::DecodeStatus::kOk) return s;
-  out.id = m.obstacle_id;
-  out.range_m = m.range_m;
-  out.bearing_rad = m.bearing_rad;
-  out.radius_m = m.radius_m;
-  return s;
+n2k::DecodeStatus decode_obstacle(const hal::CanFrame& f, std::uint16_t mfr,
+                                  n2k::ObstacleDetection& out, n2k::DecodeDiagnostics& diag) {
+  return n2k::decode(f, cfg(mfr), out, diag);
 }
 
 n2k::DecodeStatus decode_obstacle_velocity(const hal::CanFrame& f, std::uint16_t mfr,
-                                           ObstacleVelocityMsg& out, n2k::DecodeDiagnostics& diag) {
-  n2k::ObstacleVelocity m;
-  const n2k::DecodeStatus s = n2k::decode(f, cfg(mfr), m, diag);
-  if (s != n2k::DecodeStatus::kOk) return s;
-  out.id = m.obstacle_id;
-  out.vx_mps = m.velocity_east_mps;
-  out.vy_mps = m.velocity_north_mps;
-  return s;
+                                           n2k::ObstacleVelocity& out,
+                                           n2k::DecodeDiagnostics& diag) {
+  return n2k::decode(f, cfg(mfr), out, diag);
 }
 
 n2k::DecodeStatus decode_clock(const hal::CanFrame& f, std::uint16_t mfr, ClockMsg& out,

@@ -12,7 +12,7 @@ void BusPort::transmit(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
   if (s != hal::CanStatus::kWouldBlock) result(s, now_us);
 }
 
-void BusPort::result(hal::CanStatus s, std::uint64_t now_us) noexcept {
+void BusPort::change(hal::CanStatus s, std::uint64_t now_us) noexcept {
   const bool fault =
       s == hal::CanStatus::kDown || s == hal::CanStatus::kBusOff || s == hal::CanStatus::kIoError;
   if (fault && !faulted_) {

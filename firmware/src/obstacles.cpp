@@ -7,22 +7,26 @@ namespace usv::fw {
 
 using control::Scalar;
 
-void ObstacleTracks::detected(const ObstacleMsg& o, double x_m, double y_m, std::uint64_t rx_us,
-                              FirmwareDiagnostics& diag) noexcept {
-  Track* slot = nullptr;
+void ObstacleTracks::detected(const n2k::ObstacleDetection& o, double x_m, double y_m,
+                              std::uint64_t rx_us, FirmwareDiagnostics& diag) noexcept {
+  // The track of this id (the last, were there several), else the first free one.
+  Track* same = nullptr;
+  Track* free = nullptr;
   for (auto& tr : tracks_) {
-    if (tr.used && tr.id == o.id) slot = &tr;
+    if (tr.used) {
+      if (tr.id == o.obstacle_id) same = &tr;
+    } else if (free == nullptr) {
+      free = &tr;
+    }
   }
-  for (auto& tr : tracks_) {
-    if (slot == nullptr && !tr.used) slot = &tr;
-  }
+  Track* const slot = same != nullptr ? same : free;
   if (slot == nullptr) {
     ++diag.obstacles_dropped_full;
     return;
   }
-  if (!slot->used || slot->id != o.id) {
+  if (!slot->used || slot->id != o.obstacle_id) {
     *slot = Track{};
-    slot->id = o.id;
+    slot->id = o.obstacle_id;
   }
   slot->used = true;
   slot->rx_us = rx_us;
@@ -31,11 +35,11 @@ void ObstacleTracks::detected(const ObstacleMsg& o, double x_m, double y_m, std:
   slot->radius_m = o.radius_m;
 }
 
-void ObstacleTracks::velocity(const ObstacleVelocityMsg& v) noexcept {
+void ObstacleTracks::velocity(const n2k::ObstacleVelocity& v) noexcept {
   for (auto& tr : tracks_) {
-    if (tr.used && tr.id == v.id) {
-      tr.vx_mps = v.vx_mps;
-      tr.vy_mps = v.vy_mps;
+    if (tr.used && tr.id == v.obstacle_id) {
+      tr.vx_mps = v.velocity_east_mps;
+      tr.vy_mps = v.velocity_north_mps;
       tr.have_velocity = true;
     }
   }

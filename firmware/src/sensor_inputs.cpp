@@ -8,29 +8,6 @@
 #include "usv/n2k/pgns.hpp"
 
 namespace usv::fw {
-namespace {
-
-// The table's order is SensorRole's.
-constexpr n2k::Pgn kRolePgn[kSensorRoleCount] = {n2k::pgn::kVesselHeading, n2k::pgn::kRateOfTurn,
-                                                 n2k::pgn::kPositionRapid, n2k::pgn::kCogSogRapid,
-                                                 n2k::pgn::kRudder};
-
-}  // namespace
-
-int trust_rank(const SourceList& list, std::uint8_t sa, const AddressClaimer& claims) noexcept {
-  int rank = -1;
-  for (std::uint8_t i = 0; i < list.count; ++i) {
-    if (list.address[i] == sa) rank = list.address_rank[i];
-  }
-  std::uint64_t name = 0;
-  if (list.name_count != 0 && claims.name_at(sa, name)) {
-    for (std::uint8_t i = 0; i < list.name_count; ++i) {
-      if (list.name[i] == name && (rank < 0 || list.name_rank[i] < rank)) rank = list.name_rank[i];
-    }
-  }
-  return rank;
-}
-
 SensorInputs::SensorInputs(const BoardConfig& board, const AddressClaimer& claims) noexcept
     : board_(board), claims_(claims) {
   const TrustedSources& s = board.sources;
@@ -56,18 +33,8 @@ void SensorInputs::set_datum(const control::GeodeticDatum& datum) noexcept {
   datum_ok_ = true;
 }
 
-bool SensorInputs::role_of(n2k::Pgn pgn, SensorRole& role) noexcept {
-  for (std::size_t i = 0; i < kSensorRoleCount; ++i) {
-    if (kRolePgn[i] == pgn) {
-      role = static_cast<SensorRole>(i);
-      return true;
-    }
-  }
-  return false;
-}
-
-SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const hal::CanFrame& f,
-                                                  n2k::DecodeDiagnostics& diag) noexcept {
+inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const hal::CanFrame& f,
+                                                         n2k::DecodeDiagnostics& diag) noexcept {
   switch (role) {
     case SensorRole::kHeading: {
       n2k::VesselHeading m;

@@ -19,8 +19,8 @@ TEST(ObstacleTracks, DetectionPlacedFromRangeAndTrueBearing) {
   MissionConfig m;
   ObstacleTracks t(b, m);
   FirmwareDiagnostics d;
-  ObstacleMsg o;
-  o.id = 7;
+  n2k::ObstacleDetection o;
+  o.obstacle_id = 7;
   o.range_m = 10;
   o.bearing_rad = kPi / 2;  // east
   o.radius_m = 2;
@@ -47,15 +47,15 @@ TEST(ObstacleTracks, MissionFirstThenDetectionsMovedToNow) {
   m.obstacles[0].eta = 7;
   ObstacleTracks t(b, m);
   FirmwareDiagnostics d;
-  ObstacleMsg o;
-  o.id = 1;
+  n2k::ObstacleDetection o;
+  o.obstacle_id = 1;
   o.range_m = 10;
   o.bearing_rad = 0;  // north
   o.radius_m = 1;
   t.detected(o, 0, 0, 2000000, d);
-  ObstacleVelocityMsg v;
-  v.id = 1;
-  v.vy_mps = -0.5;
+  n2k::ObstacleVelocity v;
+  v.obstacle_id = 1;
+  v.velocity_north_mps = -0.5;
   t.velocity(v);
   control::NavInput nav;
   ASSERT_EQ(t.fill(2500000, 500000, nav), 2);
@@ -74,7 +74,7 @@ TEST(ObstacleTracks, ExpiredAfterTheTimeout) {
   MissionConfig m;
   ObstacleTracks t(b, m);
   FirmwareDiagnostics d;
-  ObstacleMsg o;
+  n2k::ObstacleDetection o;
   o.range_m = 5;
   t.detected(o, 0, 0, 1000000, d);
   control::NavInput nav;
@@ -89,17 +89,17 @@ TEST(ObstacleTracks, FullTableDropsAndCounts) {
   MissionConfig m;
   ObstacleTracks t(b, m);
   FirmwareDiagnostics d;
-  ObstacleMsg o;
+  n2k::ObstacleDetection o;
   o.range_m = 5;
   for (std::size_t i = 0; i < kMaxObstacles + 2; ++i) {
-    o.id = static_cast<std::uint8_t>(i);
+    o.obstacle_id = static_cast<std::uint8_t>(i);
     t.detected(o, 0, 0, 1000000, d);
   }
   EXPECT_EQ(d.obstacles_dropped_full, 2u);
   control::NavInput nav;
   EXPECT_EQ(t.fill(1000000, 0, nav), static_cast<int>(kMaxObstacles));
   // A known id is updated in place, not dropped.
-  o.id = 3;
+  o.obstacle_id = 3;
   o.range_m = 8;
   t.detected(o, 0, 0, 1080000, d);
   EXPECT_EQ(d.obstacles_dropped_full, 2u);

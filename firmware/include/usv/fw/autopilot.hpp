@@ -170,9 +170,12 @@ class Autopilot {
   ObstacleTracks obstacles_;            // mission obstacles and detections
   std::unique_ptr<Steering> steering_;  // the controller
   control::NavInput nav_{};             // the controller's input, filled each steering tick
-  SteerOutput steer_{};                 // the controller's last output
-  CommandGuard guard_;                  // fallback hold, ramp, limits: the order sent
-  Publisher publisher_;                 // what is sent when
+  // The controller's last output: the Steering's own, or no_output_ (before the first
+  // step, or after the controller refused its path).
+  SteerOutput no_output_{};
+  const SteerOutput* steer_ = &no_output_;
+  CommandGuard guard_;   // fallback hold, ramp, limits: the order sent
+  Publisher publisher_;  // what is sent when
 
   Supervisor supervisor_;  // the alarms on inputs and outputs, dead reckoning
 

@@ -8,6 +8,7 @@
 
 #include "usv/fw/modes.hpp"
 #include "usv/hal/can_frame.hpp"
+#include "usv/n2k/proprietary.hpp"
 #include "usv/n2k/status.hpp"
 
 namespace usv::fw {
@@ -16,16 +17,6 @@ struct CommandMsg {
   ModeCommand command = ModeCommand::kStandby;
   double heading_rad = 0.0;  // heading to hold (kHeadingHold), NaN when absent
   std::uint8_t sequence = 0;
-};
-
-struct ObstacleMsg {
-  std::uint8_t id = 0;
-  double range_m = 0, bearing_rad = 0, radius_m = 0;  // true bearing from the vessel
-};
-
-struct ObstacleVelocityMsg {
-  std::uint8_t id = 0;
-  double vx_mps = 0, vy_mps = 0;
 };
 
 struct ClockMsg {
@@ -55,10 +46,13 @@ struct HeadingTrackMsg {
 // Decoders return kOk, kNotOurs (another manufacturer), or a rejection; counted in diag.
 [[nodiscard]] n2k::DecodeStatus decode_command(const hal::CanFrame& f, std::uint16_t mfr,
                                                CommandMsg& out, n2k::DecodeDiagnostics& diag);
+// The obstacle frames decode into the n2k layer's own messages (the one representation
+// of a detection until ObstacleTracks places it).
 [[nodiscard]] n2k::DecodeStatus decode_obstacle(const hal::CanFrame& f, std::uint16_t mfr,
-                                                ObstacleMsg& out, n2k::DecodeDiagnostics& diag);
+                                                n2k::ObstacleDetection& out,
+                                                n2k::DecodeDiagnostics& diag);
 [[nodiscard]] n2k::DecodeStatus decode_obstacle_velocity(const hal::CanFrame& f, std::uint16_t mfr,
-                                                         ObstacleVelocityMsg& out,
+                                                         n2k::ObstacleVelocity& out,
                                                          n2k::DecodeDiagnostics& diag);
 [[nodiscard]] n2k::DecodeStatus decode_clock(const hal::CanFrame& f, std::uint16_t mfr,
                                              ClockMsg& out, n2k::DecodeDiagnostics& diag);

@@ -41,7 +41,10 @@ class BusPort {
 
   // The bus's answer to a receive or send: a fault raises the bus-fault alarm, the first
   // success after one clears it and asks for a claim again.
-  void result(hal::CanStatus s, std::uint64_t now_us) noexcept;
+  void result(hal::CanStatus s, std::uint64_t now_us) noexcept {
+    if (s == hal::CanStatus::kOk && !faulted_) return;  // the common case, every frame
+    change(s, now_us);
+  }
   // An interface that comes back idle: its state says so even with nothing to read.
   void recover_if_idle(std::uint64_t now_us) noexcept {
     if (faulted_ && bus_.state() == hal::CanBusState::kErrorActive) {
@@ -56,6 +59,8 @@ class BusPort {
   }
 
  private:
+  void change(hal::CanStatus s, std::uint64_t now_us) noexcept;
+
   hal::CanBus& bus_;
   const AddressClaimer& claims_;
   FirmwareDiagnostics& diag_;

@@ -18,9 +18,9 @@
 
 #include "usv/control/track_controller.hpp"
 #include "usv/fw/board_config.hpp"
-#include "usv/fw/bus_codec.hpp"
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/mission_config.hpp"
+#include "usv/n2k/proprietary.hpp"
 
 namespace usv::fw {
 
@@ -32,10 +32,10 @@ class ObstacleTracks {
 
   // A detection (range and true bearing from the vessel), placed in the local frame from
   // the vessel's position estimate (x_m, y_m) at rx_us. A known id is updated in place.
-  void detected(const ObstacleMsg& o, double x_m, double y_m, std::uint64_t rx_us,
+  void detected(const n2k::ObstacleDetection& o, double x_m, double y_m, std::uint64_t rx_us,
                 FirmwareDiagnostics& diag) noexcept;
   // The velocity of a tracked detection (ignored for an unknown id).
-  void velocity(const ObstacleVelocityMsg& v) noexcept;
+  void velocity(const n2k::ObstacleVelocity& v) noexcept;
   // Detections not refreshed within the board's obstacle timeout are dropped (perception
   // owns their lifetime).
   void expire(std::uint64_t now_us) noexcept;

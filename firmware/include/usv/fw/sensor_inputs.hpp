@@ -31,6 +31,7 @@
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_frame.hpp"
 #include "usv/n2k/can_id.hpp"
+#include "usv/n2k/pgns.hpp"
 
 namespace usv::fw {
 
@@ -51,8 +52,21 @@ struct SensorValues {
 // The rank (board file order) of the first entry of `list` that trusts source address
 // `sa`: listed by address, or held by a listed NAME as far as the claims in `claims` tell;
 // -1 when none does. O(entries), cannot fail.
-[[nodiscard]] int trust_rank(const SourceList& list, std::uint8_t sa,
-                             const AddressClaimer& claims) noexcept;
+// Inline: it runs for every frame.
+[[nodiscard]] inline int trust_rank(const SourceList& list, std::uint8_t sa,
+                                    const AddressClaimer& claims) noexcept {
+  int rank = -1;
+  for (std::uint8_t i = 0; i < list.count; ++i) {
+    if (list.address[i] == sa) rank = list.address_rank[i];
+  }
+  std::uint64_t name = 0;
+  if (list.name_count != 0 && claims.name_at(sa, name)) {
+    for (std::uint8_t i = 0; i < list.name_count; ++i) {
+      if (list.name[i] == name && (rank < 0 || list.name_rank[i] < rank)) rank = list.name_rank[i];
+    }
+  }
+  return rank;
+}
 [[nodiscard]] inline bool trusts(const SourceList& list, std::uint8_t sa,
                                  const AddressClaimer& claims) noexcept {
   return trust_rank(list, sa, claims) >= 0;
@@ -67,8 +81,28 @@ class SensorInputs {
   void set_datum(const control::GeodeticDatum& datum) noexcept;
   [[nodiscard]] bool datum_ok() const noexcept { return datum_ok_; }
 
-  // The role whose PGN this is; false for any other PGN. O(roles).
-  [[nodiscard]] static bool role_of(n2k::Pgn pgn, SensorRole& role) noexcept;
+  // The role whose PGN this is; false for any other PGN. O(1) (inline: every frame asks).
+  [[nodiscard]] static bool role_of(n2k::Pgn pgn, SensorRole& role) noexcept {
+    switch (pgn) {
+      case n2k::pgn::kVesselHeading:
+        role = SensorRole::kHeading;
+        return true;
+      case n2k::pgn::kRateOfTurn:
+        role = SensorRole::kRateOfTurn;
+        return true;
+      case n2k::pgn::kPositionRapid:
+        role = SensorRole::kPosition;
+        return true;
+      case n2k::pgn::kCogSogRapid:
+        role = SensorRole::kCogSog;
+        return true;
+      case n2k::pgn::kRudder:
+        role = SensorRole::kRudder;
+        return true;
+      default:
+        return false;
+    }
+  }
 
   // One frame of `role` from source address `source`, received at rx_us (the time the
   // failover windows are measured on), fresh from rx_us or from the next settle() (see
