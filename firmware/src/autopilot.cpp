@@ -293,6 +293,7 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     cmd = guard_.hold_or_centre();
     steering_active_ = false;
   } else {
+    assert(steering_ && "init() built the controller before a mode that steers");
     if (!steering_active_) restart_controller();
     steering_active_ = true;
     estimate_.controller_input(now_us, inputs_, guard_.last_rad(), nav_);
