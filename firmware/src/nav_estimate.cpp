@@ -5,18 +5,17 @@
 #include <cstdio>
 
 #include "usv/control/angles.hpp"
+#include "usv/fw/steering.hpp"
 
 namespace usv::fw {
 
 using control::Scalar;
 
 bool NavEstimate::configure(const MissionConfig& mission, char* why, std::size_t why_len) noexcept {
-  // The controller's model (control/track_controller.hpp gets the same figures).
-  const ControllerConfig& cc = mission.controller;
-  const auto K = static_cast<Scalar>(cc.K_per_s.value_or(board_.vessel_K_per_s));
-  const auto T = static_cast<Scalar>(cc.T_s.value_or(board_.vessel_T_s));
-  const auto Ts = static_cast<Scalar>(cc.Ts_s);
-  control::HeadingFilterParams hp = control::default_heading_filter_params(K, T, Ts);
+  // The controller's model.
+  const VesselModel vm = vessel_model(board_, mission);
+  control::HeadingFilterParams hp =
+      control::default_heading_filter_params(vm.K_per_s, vm.T_s, vm.Ts_s);
   hp.heading_sigma_rad = control::deg_to_rad(static_cast<Scalar>(board_.heading_noise_deg));
   hp.rate_sigma_radps = control::deg_to_rad(static_cast<Scalar>(board_.rate_noise_degps));
   if (heading_filter_.configure(hp) != control::HeadingFilterConfigStatus::kOk) {
@@ -25,7 +24,7 @@ bool NavEstimate::configure(const MissionConfig& mission, char* why, std::size_t
                   static_cast<double>(hp.Ts_s));
     return false;
   }
-  control::PositionFilterParams pp = control::default_position_filter_params(Ts);
+  control::PositionFilterParams pp = control::default_position_filter_params(vm.Ts_s);
   pp.position_sigma_m = static_cast<Scalar>(board_.position_noise_m);
   if (!position_filter_.configure(pp)) {
     std::snprintf(why, why_len, "position filter refused Ts=%g", static_cast<double>(pp.Ts_s));

@@ -31,15 +31,16 @@ class TrackSteering final : public Steering {
                                std::size_t why_len) {
     const ControllerConfig& cc = mission.controller;
     control::TrackControllerConfig c;
-    c.model.K = static_cast<Scalar>(cc.K_per_s.value_or(board.vessel_K_per_s));
-    c.model.T_s = static_cast<Scalar>(cc.T_s.value_or(board.vessel_T_s));
+    const VesselModel vm = vessel_model(board, mission);
+    c.model.K = vm.K_per_s;
+    c.model.T_s = vm.T_s;
     double v0 = board.nominal_speed_mps;
     if (v0 < control::kMinSpeed_mps) v0 = control::kMinSpeed_mps;
     if (v0 > control::kMaxSpeed_mps) v0 = control::kMaxSpeed_mps;
     c.model.speed_mps = static_cast<Scalar>(v0);
     c.model.xi_per_s = static_cast<Scalar>(cc.xi_per_s);
     c.model.risk_gain = static_cast<Scalar>(cc.risk_gain);
-    c.model.Ts_s = static_cast<Scalar>(cc.Ts_s);
+    c.model.Ts_s = vm.Ts_s;
     c.model.discretisation = cc.discretisation == Discretisation::kEuler
                                  ? control::Discretisation::kEuler
                                  : control::Discretisation::kZeroOrderHold;

@@ -52,6 +52,21 @@ enum class SteeringInitStatus : std::uint8_t {
 
 [[nodiscard]] const char* to_string(SteeringInitStatus s) noexcept;
 
+// The vessel model the controller and the filters in front of it share: the mission's
+// figures where it gives them, else the board's. O(1).
+struct VesselModel {
+  control::Scalar K_per_s = 0;  // Nomoto gain
+  control::Scalar T_s = 0;      // Nomoto time constant
+  control::Scalar Ts_s = 0;     // sample time (the tick)
+};
+[[nodiscard]] inline VesselModel vessel_model(const BoardConfig& board,
+                                              const MissionConfig& mission) noexcept {
+  const ControllerConfig& cc = mission.controller;
+  return {static_cast<control::Scalar>(cc.K_per_s.value_or(board.vessel_K_per_s)),
+          static_cast<control::Scalar>(cc.T_s.value_or(board.vessel_T_s)),
+          static_cast<control::Scalar>(cc.Ts_s)};
+}
+
 class Steering {
  public:
   virtual ~Steering() = default;
