@@ -12,9 +12,9 @@ endif()
 # Runner that executes a command against a real kernel vcan (native or QEMU guest).
 set(USV_VCAN_RUN "${PROJECT_SOURCE_DIR}/scripts/vcan-run" CACHE INTERNAL "")
 
-set(USV_TEST_SUBDIRS control hal nmea2000 firmware sim_host bench)
+set(USV_TEST_SUBDIRS control geomag hal nmea2000 firmware sim_host bench)
 if(USV_ONLY_CONTROL)
-  set(USV_TEST_SUBDIRS control)
+  set(USV_TEST_SUBDIRS control geomag)
 endif()
 foreach(sub ${USV_TEST_SUBDIRS})
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt")
