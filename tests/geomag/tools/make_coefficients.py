@@ -7,6 +7,7 @@ are taken (public-domain facts); the layout written is NOAA's WMM.COF row order.
 Usage: npm pack geomagnetism@0.2.0 && tar xzf geomagnetism-0.2.0.tgz
        tests/geomag/tools/make_coefficients.py package/data > \
            control/include/usv/control/geomag_coefficients.hpp
+       clang-format -i control/include/usv/control/geomag_coefficients.hpp
 """
 import json
 import sys

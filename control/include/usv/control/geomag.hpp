@@ -9,13 +9,16 @@
 // heading the autopilot steers.
 //
 // Model choice by date (recordings go back years): WMM2020 on [2020.0, 2025.0), WMM2025 on
-// [2025.0, 2030.0]; any other date is refused (kDateOutOfRange). Each model's technical
-// report gives its validity as its five-year interval and the model is not to be used
-// outside it, so nothing is extrapolated: not WMM2020 before 2020.0, not WMM2025 after
-// 2030.0. The switch at 2025.0 follows the epochs, not the release dates (WMM2025 was
-// released in December 2024): one date, one model, whatever the date of the software.
+// [2025.0, 2030.0]; any other date is refused (kDateOutOfRange). Each model's documentation
+// gives its validity as its five-year interval (NCEI: WMM2020 "valid for 2020.0 - 2025.0",
+// WMM2025 "2025.0 - 2030.0"); the secular variation is a linear forecast that only degrades
+// beyond it, so nothing is extrapolated: not WMM2020 before 2020.0 (WMM2015 covered that),
+// not WMM2025 after 2030.0. The switch at 2025.0 follows the epochs, not the release dates
+// (WMM2025 came out in December 2024): one date gives one model, whenever it is evaluated.
+// At the switch the declination jumps by the older model's forecast error (0.12 deg at 52N
+// 4E, measured in tests/geomag).
 //
-// Equations (WMM technical reports, section 1.2, "The model" equations 7-19):
+// Equations (the model description of the WMM2020 and WMM2025 technical reports):
 //   geodetic (lat, lon, h) -> geocentric spherical (lat', lon, r) on WGS-84;
 //   g(t) = g(t0) + (t - t0) g', h(t) likewise;
 //   X' =  sum_n (a/r)^(n+2) sum_m (g cos m lon + h sin m lon) dP(n,m)/d theta
@@ -28,15 +31,18 @@
 // I = atan2(Z, H), D = atan2(Y, X). Written from those equations (no code copied); the
 // Legendre functions by the standard three-term recursion in the degree, column by column.
 //
-// Signs (docs/conventions.md): declination positive east (magnetic north east of true
-// north), so true = magnetic + declination; inclination positive down; X north, Y east,
-// Z down, in nT.
+// Signs (headings from north, clockwise, as in docs/conventions.md): declination positive east
+// (magnetic north east of true north), so true = magnetic + declination; inclination positive down;
+// X north, Y east, Z down, in nT.
 //
-// Templated on the scalar (float for the Cortex-M4F build, double on the host). Measured
-// (tests/geomag, docs/geomag.md): double agrees with NOAA's published test values to their
-// printed rounding; float to within 0.001 deg of double in declination away from the poles.
+// Templated on the scalar: float for the Cortex-M4F (single-precision FPU; the float path
+// converts nothing to double but the date check), double on the host. Measured
+// (tests/geomag, docs/geomag.md): in double, within the printed rounding (0.05 nT, 0.005
+// deg) of all 112 of NOAA's published test values and within 0.001 nT and 2e-6 deg of an
+// independent implementation at 120 points; in float, within 0.04 nT and 1e-4 deg of it.
 //
-// No heap, no I/O, no exceptions, no state; fixed-size arrays on the stack (< 0.5 kB).
+// No heap, no I/O, no exceptions, no state. Stack: three arrays of 13 scalars. Read-only
+// tables built at compile time per scalar type: 3.7 kB (float), 7.4 kB (double).
 #include <cmath>
 #include <cstdint>
 
@@ -105,7 +111,7 @@ struct GeomagneticField {
 // counts it: year + (day_of_year - 1 + seconds / 86400) / days_in_year. Cost: a few integer
 // divisions (proleptic Gregorian calendar, no loop). Fails with kNonFinite on a NaN or
 // infinite seconds and kDateOutOfRange on seconds outside [0, 86401) (86400.x is a leap
-// second) or days outside [0, 2^31 / 2); out left unchanged on failure. The result is not
+// second) or days outside [0, 2^30); out left unchanged on failure. The result is not
 // checked against the models' range: select_wmm_model() does that.
 [[nodiscard]] inline GeomagStatus decimal_year_from_days(std::int64_t days_since_1970,
                                                          double seconds_of_day,
@@ -173,7 +179,45 @@ constexpr RecursionFactors make_recursion_factors() {
   return f;
 }
 
-inline constexpr RecursionFactors kFactors = make_recursion_factors();
+// The factors and coefficients converted to the scalar once, at compile time: on the
+// Cortex-M4F a double -> float conversion is a library call, ~360 of them per evaluation.
+template <typename S>
+struct Tables {
+  S diag[kN + 1]{};
+  S a[kTriangle]{};
+  S b[kTriangle]{};
+  S g[2][kTriangle]{};  // [model][index(n, m)], index 0 unused
+  S h[2][kTriangle]{};
+  S g_dot[2][kTriangle]{};
+  S h_dot[2][kTriangle]{};
+};
+
+template <typename S>
+constexpr Tables<S> make_tables() {
+  const RecursionFactors f = make_recursion_factors();
+  Tables<S> t{};
+  for (int i = 0; i <= kN; ++i) t.diag[i] = static_cast<S>(f.diag[i]);
+  for (int i = 0; i < kTriangle; ++i) {
+    t.a[i] = static_cast<S>(f.a[i]);
+    t.b[i] = static_cast<S>(f.b[i]);
+  }
+  const wmm_data::WmmCoefficient* models[2] = {wmm_data::kWmm2020Coefficients,
+                                               wmm_data::kWmm2025Coefficients};
+  for (int k = 0; k < 2; ++k) {
+    for (int i = 0; i < wmm_data::kWmmCoefficientCount; ++i) {
+      const wmm_data::WmmCoefficient& c = models[k][i];
+      const int j = index(c.n, c.m);
+      t.g[k][j] = static_cast<S>(c.g_nT);
+      t.h[k][j] = static_cast<S>(c.h_nT);
+      t.g_dot[k][j] = static_cast<S>(c.g_dot_nT_per_year);
+      t.h_dot[k][j] = static_cast<S>(c.h_dot_nT_per_year);
+    }
+  }
+  return t;
+}
+
+template <typename S>
+inline constexpr Tables<S> kTables = make_tables<S>();
 
 }  // namespace geomag_detail
 
@@ -205,8 +249,8 @@ template <typename S>
   if (!(height_m >= static_cast<S>(kWmmMinHeight_m) && height_m <= static_cast<S>(kWmmMaxHeight_m)))
     return GeomagStatus::kHeightOutOfRange;
 
-  const wmm_data::WmmCoefficient* coef =
-      model == WmmModel::kWmm2020 ? wmm_data::kWmm2020Coefficients : wmm_data::kWmm2025Coefficients;
+  const geomag_detail::Tables<S>& t = geomag_detail::kTables<S>;
+  const int k = model == WmmModel::kWmm2020 ? 0 : 1;
   const S epoch = static_cast<S>(model == WmmModel::kWmm2020 ? wmm_data::kWmm2020Epoch_year
                                                              : wmm_data::kWmm2025Epoch_year);
   const S dt_year = decimal_year - epoch;
@@ -246,7 +290,7 @@ template <typename S>
       dp_diag = cos_t;  // P(1, 1) = sin theta (semi-normalised: no sqrt(1/2))
       p_diag = sin_t;
     } else if (m >= 2) {
-      const S d = static_cast<S>(geomag_detail::kFactors.diag[m]);
+      const S d = t.diag[m];
       dp_diag = d * (sin_t * dp_diag + cos_t * p_diag);
       p_diag = d * sin_t * p_diag;
     }
@@ -254,8 +298,8 @@ template <typename S>
     S p_cur = p_diag, dp_cur = dp_diag;  // P(n - 1, m) after the shift below
     for (int n = m; n <= kN; ++n) {
       if (n > m) {
-        const S a = static_cast<S>(geomag_detail::kFactors.a[index(n, m)]);
-        const S b = static_cast<S>(geomag_detail::kFactors.b[index(n, m)]);
+        const S a = t.a[index(n, m)];
+        const S b = t.b[index(n, m)];
         const S p_next = a * cos_t * p_cur - b * p_prev;
         const S dp_next = a * (cos_t * dp_cur - sin_t * p_cur) - b * dp_prev;
         p_prev = p_cur;
@@ -264,9 +308,9 @@ template <typename S>
         dp_cur = dp_next;
       }
       if (n == 0) continue;  // no monopole term
-      const wmm_data::WmmCoefficient& c = coef[index(n, m) - 1];
-      const S g = static_cast<S>(c.g_nT) + dt_year * static_cast<S>(c.g_dot_nT_per_year);
-      const S h = static_cast<S>(c.h_nT) + dt_year * static_cast<S>(c.h_dot_nT_per_year);
+      const int j = index(n, m);
+      const S g = t.g[k][j] + dt_year * t.g_dot[k][j];
+      const S h = t.h[k][j] + dt_year * t.h_dot[k][j];
       const S gc = g * cos_ml[m] + h * sin_ml[m];
       const S gs = g * sin_ml[m] - h * cos_ml[m];
       x_gc += ratio_pow[n] * gc * dp_cur;
