@@ -1,8 +1,8 @@
 // Tests of control/include/usv/control/geomag.hpp (World Magnetic Model) against
 // independent references:
-//  (a) NOAA's published test values: WMM2025_TEST_VALUES.txt (the 12 points of the WMM2025
-//      technical report's test-value table: 2025.0 and 2027.5, 0 and 100 km, three places)
-//      and WMM2020_TEST_VALUES.txt (NOAA's 100 points distributed with WMM2020COF.zip), see
+//  (a) NOAA's published test values: WMM2025_TEST_VALUES.txt (12 points: 2025.0 and
+//      2027.5, 0 and 100 km, three places, as in the reports' test-value tables) and
+//      WMM2020_TEST_VALUES.txt (100 points), both from NOAA's coefficient zips, see
 //      tests/geomag/PROVENANCE.md;
 //  (b) the npm package geomagnetism 0.2.0 (a port of NOAA's C software) at 120 points,
 //      recorded once in data/geomagnetism-0.2.0-fixture.csv by tools/make_fixture.js;
