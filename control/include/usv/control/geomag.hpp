@@ -251,8 +251,8 @@ template <typename S>
 
   const geomag_detail::Tables<S>& t = geomag_detail::kTables<S>;
   const int k = model == WmmModel::kWmm2020 ? 0 : 1;
-  const S epoch = static_cast<S>(model == WmmModel::kWmm2020 ? wmm_data::kWmm2020Epoch_year
-                                                             : wmm_data::kWmm2025Epoch_year);
+  const S epoch = model == WmmModel::kWmm2020 ? static_cast<S>(wmm_data::kWmm2020Epoch_year)
+                                              : static_cast<S>(wmm_data::kWmm2025Epoch_year);
   const S dt_year = decimal_year - epoch;
 
   // Geodetic -> geocentric spherical on WGS-84. atan2(z, p) rather than asin(z / r): the
