@@ -66,7 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // A stream of frames: 13 bytes each (4 id, 1 flags/len, 8 data).
   static const Pgn pgns[] = {127250, 127251, 127245, 129025, 129026, 129283, 126993, 60928,
-                             59904,  127237, 65400,  65401,  65402,  65403,  65404};
+                             59904,  127237, 65400,  65401,  65402,  65403,  65404,  127258};
   const ProprietaryConfig cfg{static_cast<std::uint16_t>(data[0] << 3)};
   FastPacketAssembler assembler(2);
   DecodeDiagnostics d;
@@ -87,6 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     f.timestamp_us = at * 1000u;
     standard<VesselHeading>(f, d);
     standard<RateOfTurn>(f, d);
+    standard<MagneticVariation>(f, d);
     standard<Rudder>(f, d);
     standard<PositionRapid>(f, d);
     standard<CogSogRapid>(f, d);

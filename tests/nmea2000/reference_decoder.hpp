@@ -65,7 +65,9 @@ inline const Field* find(const Layout& l, const std::string& name) {
 
 // Tables (off:len in bits), transcribed from nmea2000-frames.md; 129283 from canboat's
 // pgns database (SID, XTE mode 4 bits, reserved 2, navigation terminated 2, XTE s32
-// 0.01 m, reserved 16). Proprietary layouts from docs/can-interface.md.
+// 0.01 m, reserved 16); 127258 from canboat's pgns database (SID, source 4 bits, reserved
+// 4, age of service u16 days, variation s16 1e-4 rad, reserved 16). Proprietary layouts from
+// docs/can-interface.md.
 inline const std::vector<Layout>& layouts() {
   static const std::vector<Layout> all = {
       {"127250",
@@ -83,6 +85,15 @@ inline const std::vector<Layout>& layouts() {
        {{"sid", 0, 8, Kind::kUnsigned, 1},
         {"rate", 8, 32, Kind::kSigned, 3.125e-8},
         {"reserved", 40, 24, Kind::kReserved, 1}}},
+      {"127258",
+       127258,
+       8,
+       {{"sid", 0, 8, Kind::kUnsigned, 1},
+        {"source", 8, 4, Kind::kUnsigned, 1},
+        {"reserved1", 12, 4, Kind::kReserved, 1},
+        {"age", 16, 16, Kind::kUnsigned, 1},
+        {"variation", 32, 16, Kind::kSigned, 1e-4},
+        {"reserved2", 48, 16, Kind::kReserved, 1}}},
       {"127245",
        127245,
        8,

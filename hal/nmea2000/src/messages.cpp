@@ -21,6 +21,7 @@ constexpr double kLatLonScale = 1.0e7;
 constexpr Scaled kHeadingF{8, 16, false, kAngleScale, 0, kTwoPiRaw};
 constexpr Scaled kDeviationF{24, 16, true, kAngleScale, -kPiRaw, kPiRaw};
 constexpr Scaled kVariationF{40, 16, true, kAngleScale, -kPiRaw, kPiRaw};
+constexpr Scaled kMagVariationF{32, 16, true, kAngleScale, -kPiRaw, kPiRaw};
 constexpr Scaled kRateF{8, 32, true, kRateScale, -kRateRaw, kRateRaw};
 constexpr Scaled kAngleOrderF{16, 16, true, kAngleScale, -kRudderRaw, kRudderRaw};
 constexpr Scaled kPositionF{32, 16, true, kAngleScale, -kRudderRaw, kRudderRaw};
@@ -119,6 +120,31 @@ DecodeStatus decode(const hal::CanFrame& f, RateOfTurn& out, DecodeDiagnostics& 
   const std::uint8_t* d = f.data.data();
   USV_N2K_TRY_DEC(diag, get_u8(d, 0, out.sid));
   USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kRateF, out.rate_radps));
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 127258 -------------------------------------------------------------------------
+EncodeStatus encode(const MagneticVariation& m, std::uint8_t source, hal::CanFrame& out,
+                    std::uint8_t prio) noexcept {
+  Payload p = ones();
+  USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
+  USV_N2K_TRY_ENC(put_enum(p, 8, 4, 10, m.source));
+  USV_N2K_TRY_ENC(put_uint(p, 16, 16, m.age_of_service_days));
+  USV_N2K_TRY_ENC(put_scaled(p, kMagVariationF, m.variation_rad));
+  return finish(pgn::kMagneticVariation, prio, source, p, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, MagneticVariation& out,
+                    DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kMagneticVariation, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, get_u8(d, 0, out.sid));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 8, 4, 10, out.source));
+  std::optional<std::uint64_t> age;
+  USV_N2K_TRY_DEC(diag, detail::read_uint(d, 16, 16, age));
+  out.age_of_service_days.reset();
+  if (age) out.age_of_service_days = static_cast<std::uint16_t>(*age);
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kMagVariationF, out.variation_rad));
   return diag.count(DecodeStatus::kOk);
 }
 

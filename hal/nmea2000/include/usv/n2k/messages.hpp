@@ -23,7 +23,10 @@
 
 namespace usv::n2k {
 
-// Direction reference of headings and courses (2-bit field; 2 = error, 3 = n/a).
+// Direction reference of headings and courses (2-bit field; 2 = error, 3 = n/a). A
+// frame whose reference is "error" is refused by its decoder with kErrorIndicated (and
+// counted in DecodeDiagnostics::error_indicated), so a heading of unknown reference never
+// reaches a consumer; "not available" decodes as an empty reference.
 enum class DirectionReference : std::uint8_t { kTrue = 0, kMagnetic = 1 };
 
 // Valid physical ranges (encoders refuse, decoders reject beyond them).
@@ -37,6 +40,30 @@ struct VesselHeading {
   std::optional<double> deviation_rad;  // [-pi, pi]
   std::optional<double> variation_rad;  // [-pi, pi], + = east
   std::optional<DirectionReference> reference;
+};
+
+// 4-bit source of a magnetic variation in 127258 (canboat MAGNETIC_VARIATION; 14 =
+// error, 15 = n/a, 10..13 undefined).
+enum class VariationSource : std::uint8_t {
+  kManual = 0,
+  kAutomaticChart = 1,
+  kAutomaticTable = 2,
+  kAutomaticCalculation = 3,
+  kWmm2000 = 4,
+  kWmm2005 = 5,
+  kWmm2010 = 6,
+  kWmm2015 = 7,
+  kWmm2020 = 8,
+  kWmm2025 = 9,
+};
+
+// PGN 127258 Magnetic Variation, sent by GNSS receivers and displays. Most recorded
+// senders leave source and age of service "not available".
+struct MagneticVariation {
+  std::optional<std::uint8_t> sid;
+  std::optional<VariationSource> source;
+  std::optional<std::uint16_t> age_of_service_days;  // days since 1970-01-01, 0..65532
+  std::optional<double> variation_rad;               // [-pi, pi], + = east, 1e-4 rad
 };
 
 // PGN 127251 Rate of Turn. + = turning to starboard (clockwise seen from above).
@@ -137,6 +164,9 @@ struct IsoRequest {
                                   std::uint8_t prio = priority::kVesselHeading) noexcept;
 [[nodiscard]] EncodeStatus encode(const RateOfTurn& m, std::uint8_t source, hal::CanFrame& out,
                                   std::uint8_t prio = priority::kRateOfTurn) noexcept;
+[[nodiscard]] EncodeStatus encode(const MagneticVariation& m, std::uint8_t source,
+                                  hal::CanFrame& out,
+                                  std::uint8_t prio = priority::kMagneticVariation) noexcept;
 [[nodiscard]] EncodeStatus encode(const Rudder& m, std::uint8_t source, hal::CanFrame& out,
                                   std::uint8_t prio = priority::kRudder) noexcept;
 [[nodiscard]] EncodeStatus encode(const PositionRapid& m, std::uint8_t source, hal::CanFrame& out,
@@ -161,6 +191,8 @@ struct IsoRequest {
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, VesselHeading& out,
                                   DecodeDiagnostics& diag) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, RateOfTurn& out,
+                                  DecodeDiagnostics& diag) noexcept;
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, MagneticVariation& out,
                                   DecodeDiagnostics& diag) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, Rudder& out,
                                   DecodeDiagnostics& diag) noexcept;

@@ -18,6 +18,7 @@ inline constexpr Pgn kHeadingTrackControl = 127237;  // 0x1F105, fast packet
 inline constexpr Pgn kRudder = 127245;               // 0x1F10D
 inline constexpr Pgn kVesselHeading = 127250;        // 0x1F112
 inline constexpr Pgn kRateOfTurn = 127251;           // 0x1F113
+inline constexpr Pgn kMagneticVariation = 127258;    // 0x1F11A
 inline constexpr Pgn kPositionRapid = 129025;        // 0x1F801
 inline constexpr Pgn kCogSogRapid = 129026;          // 0x1F802
 inline constexpr Pgn kCrossTrackError = 129283;      // 0x1F903
@@ -43,6 +44,9 @@ inline constexpr std::uint8_t kHeadingTrackControl = 2;
 inline constexpr std::uint8_t kRudder = 2;
 inline constexpr std::uint8_t kVesselHeading = 2;
 inline constexpr std::uint8_t kRateOfTurn = 2;
+// 7: the variation changes over years; canboat's database and the recorded GNSS receivers
+// and displays send it at 7.
+inline constexpr std::uint8_t kMagneticVariation = 7;
 inline constexpr std::uint8_t kPositionRapid = 2;
 inline constexpr std::uint8_t kCogSogRapid = 2;
 inline constexpr std::uint8_t kCrossTrackError = 3;
