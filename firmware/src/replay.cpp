@@ -47,7 +47,7 @@ class ReplayBus final : public hal::CanBus {
   hal::CanStatus receive(hal::CanFrame& frame) noexcept override {
     while (deliverable()) {
       const hal::CanFrame& f = frames_[next_++];
-      if (!passes(f)) continue;
+      if (!filters_.matches(f)) continue;
       frame = f;
       ++counters_.rx_frames;
       return hal::CanStatus::kOk;
@@ -60,10 +60,7 @@ class ReplayBus final : public hal::CanBus {
   }
 
   hal::CanStatus set_filters(const hal::CanFilter* filters, std::size_t count) noexcept override {
-    if (count > hal::kMaxCanFilters) return hal::CanStatus::kInvalidArgument;
-    for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
-    filter_count_ = count;
-    return hal::CanStatus::kOk;
+    return hal::to_can_status(filters_.assign(filters, count));
   }
 
   [[nodiscard]] hal::CanBusState state() const noexcept override {
@@ -75,14 +72,6 @@ class ReplayBus final : public hal::CanBus {
   bool deliverable() const noexcept {
     return next_ < frames_.size() && next_ < end_index_ && frames_[next_].timestamp_us <= now_us_;
   }
-  bool passes(const hal::CanFrame& f) const noexcept {
-    if (filter_count_ == 0) return true;
-    for (std::size_t i = 0; i < filter_count_; ++i) {
-      const hal::CanFilter& flt = filters_[i];
-      if (flt.extended == f.extended && (f.id & flt.mask) == (flt.id & flt.mask)) return true;
-    }
-    return false;
-  }
 
   const std::vector<hal::CanFrame>& frames_;
   std::FILE* out_;
@@ -91,12 +80,16 @@ class ReplayBus final : public hal::CanBus {
   std::size_t end_index_ = SIZE_MAX;
   std::uint64_t now_us_ = 0;
   std::uint64_t sent_ = 0;
-  hal::CanFilter filters_[hal::kMaxCanFilters] = {};
-  std::size_t filter_count_ = 0;
+  hal::CanFilterSet filters_;  // the kernel's rule, applied as each logged frame is read
   hal::CanCounters counters_{};
 };
 
 }  // namespace
+
+std::unique_ptr<hal::CanBus> make_replay_bus(const std::vector<hal::CanFrame>& frames,
+                                             std::FILE* out, const char* iface) {
+  return std::make_unique<ReplayBus>(frames, out, iface);
+}
 
 int run_replay(const BoardConfig& board, const MissionConfig& mission, const char* log_path,
                const char* out_dir, Logger& logger, ReplayResult& result, std::string& error) {

@@ -52,17 +52,6 @@ LoopbackBus::~LoopbackBus() {
   if (attached_) net_.detach(this);
 }
 
-namespace {
-// No filters = accept all; otherwise any filter matching (as CAN_RAW_FILTER).
-bool filters_accept(const CanFilter* filters, std::size_t count, const CanFrame& frame) {
-  if (count == 0) return true;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (filter_accepts(filters[i], frame)) return true;
-  }
-  return false;
-}
-}  // namespace
-
 // A node off any network (over the node limit, or its network destroyed first) is down;
 // net_ is not touched then.
 bool LoopbackBus::link_down() const noexcept { return !attached_ || node_down_ || net_.is_down(); }
@@ -106,7 +95,7 @@ CanStatus LoopbackBus::send(const CanFrame& frame) noexcept {
 
 void LoopbackBus::deliver(const CanFrame& frame) noexcept {
   if (link_down()) return;  // not on the bus: the frame never reaches this node
-  if (!filters_accept(filters_, filter_count_, frame)) return;
+  if (!filters_.matches(frame)) return;
   if (size_ == capacity_) {
     ++counters_.rx_dropped_overflow;
     return;
@@ -138,15 +127,7 @@ CanStatus LoopbackBus::wait_readable(std::uint32_t /*timeout_us*/) noexcept {
 }
 
 CanStatus LoopbackBus::set_filters(const CanFilter* filters, std::size_t count) noexcept {
-  if (count > kMaxCanFilters || (count > 0 && filters == nullptr)) {
-    return CanStatus::kInvalidArgument;
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!filter_is_valid(filters[i])) return CanStatus::kInvalidArgument;
-  }
-  for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
-  filter_count_ = count;
-  return CanStatus::kOk;
+  return to_can_status(filters_.assign(filters, count));
 }
 
 void LoopbackBus::set_down(bool down) noexcept {

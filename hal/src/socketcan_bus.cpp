@@ -84,19 +84,27 @@ void SocketCanBus::close() noexcept {
 }
 
 int SocketCanBus::apply_filters(int fd) const noexcept {
-  can_filter kf[kMaxCanFilters]{};
-  std::size_t n = filter_count_;
-  if (n == 0) {
+  can_filter kf[CanFilterSet::kCapacity]{};
+  std::size_t n = 0;
+  if (filters_.empty()) {
     // Accept every data frame, standard and extended; RTR frames (unused by NMEA 2000,
     // and CanFrame cannot carry the flag) never pass.
     kf[0].can_id = 0;
     kf[0].can_mask = CAN_RTR_FLAG;
     n = 1;
   } else {
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const CanFilter& f : filters_) {
+      // The kernel cuts a standard filter's mask to 11 bits (can_rcv_list_find(), "SFF
+      // only" filters), so one that cares about an id bit above bit 10 would accept
+      // frames CanFilterSet::matches() refuses. Such a filter matches no standard frame:
+      // leave it out. With every filter left out the kernel gets none and passes nothing,
+      // as the set says.
+      if (!f.extended && (f.id & f.mask & ~CanFrame::kStdIdMask) != 0) continue;
       // EFF and RTR always in the mask: the extended flag must match, RTR never passes.
-      kf[i].can_id = filters_[i].id | (filters_[i].extended ? CAN_EFF_FLAG : 0u);
-      kf[i].can_mask = filters_[i].mask | CAN_EFF_FLAG | CAN_RTR_FLAG;
+      // CanFilterSet keeps id and mask to 29 bits, so no flag bit comes from the caller.
+      kf[n].can_id = f.id | (f.extended ? CAN_EFF_FLAG : 0u);
+      kf[n].can_mask = f.mask | CAN_EFF_FLAG | CAN_RTR_FLAG;
+      ++n;
     }
   }
   const auto bytes = static_cast<socklen_t>(n * sizeof(can_filter));
@@ -512,14 +520,8 @@ CanStatus SocketCanBus::wait_readable(std::uint32_t timeout_us) noexcept {
 }
 
 CanStatus SocketCanBus::set_filters(const CanFilter* filters, std::size_t count) noexcept {
-  if (count > kMaxCanFilters || (count > 0 && filters == nullptr)) {
-    return CanStatus::kInvalidArgument;
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!filter_is_valid(filters[i])) return CanStatus::kInvalidArgument;
-  }
-  for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
-  filter_count_ = count;
+  const CanFilterSetStatus s = filters_.assign(filters, count);
+  if (s != CanFilterSetStatus::kOk) return to_can_status(s);
   if (fd_ < 0) return CanStatus::kOk;  // applied at open
   const int rc = apply_filters(fd_);
   if (rc != 0) {

@@ -1,7 +1,11 @@
-# HAL tests. One behavioural suite (can_bus_contract.hpp), two backends:
-#   usv_hal_unit_tests  loopback + clocks + SocketCAN open errors, label unit
-#   usv_hal_vcan_tests  SocketCAN on a real kernel vcan via scripts/vcan-run, label vcan
+# HAL tests. Two behavioural suites, every backend through them: can_bus_contract.hpp
+# (loopback, SocketCAN) and can_filter_contract.hpp (loopback, SocketCAN, the replay's bus):
+#   usv_hal_unit_tests            loopback + filter set + clocks + SocketCAN open errors +
+#                                 bit-rate parser, label unit
+#   usv_hal_replay_filter_tests   the filter contract on the replay's bus, label unit
+#   usv_hal_vcan_tests            SocketCAN on a real kernel vcan via scripts/vcan-run, label vcan
 add_executable(usv_hal_unit_tests
+  can_filter_set_test.cpp
   clock_test.cpp
   loopback_test.cpp
   loopback_contract_test.cpp
@@ -11,6 +15,15 @@ target_link_libraries(usv_hal_unit_tests PRIVATE
   usv_hal usv_hal_socketcan usv_test_alloc_counter GTest::gtest_main Threads::Threads
   usv_warnings)
 gtest_discover_tests(usv_hal_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The replay's bus lives in the firmware (it reads a log, not a device), but it answers
+# to the same filter contract as the HAL's backends.
+if(TARGET usv_firmware)
+  add_executable(usv_hal_replay_filter_tests replay_filter_contract_test.cpp)
+  target_link_libraries(usv_hal_replay_filter_tests PRIVATE usv_firmware GTest::gtest_main
+                                                            usv_warnings)
+  gtest_discover_tests(usv_hal_replay_filter_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
 
 # The real-vcan suite needs a kernel with vcan (natively or in the QEMU guest that
 # scripts/vcan-run boots); the cross build cannot run x86 QEMU guests of its binaries.

@@ -22,32 +22,10 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "can_test_frames.hpp"
 #include "usv/hal/can_bus.hpp"
 
 namespace usv::hal::test {
-
-inline CanFrame make_frame(std::uint32_t id, bool extended, std::uint8_t len, std::uint32_t seq) {
-  CanFrame f;
-  f.id = id;
-  f.extended = extended;
-  f.len = len;
-  for (std::uint8_t i = 0; i < 8; ++i) {
-    f.data[i] =
-        i < len ? static_cast<std::uint8_t>((seq >> (8 * (i % 4))) + i * 0x11u) : std::uint8_t{0};
-  }
-  if (len >= 4) {
-    f.data[0] = static_cast<std::uint8_t>(seq);
-    f.data[1] = static_cast<std::uint8_t>(seq >> 8);
-    f.data[2] = static_cast<std::uint8_t>(seq >> 16);
-    f.data[3] = static_cast<std::uint8_t>(seq >> 24);
-  }
-  return f;
-}
-
-inline std::uint32_t seq_of(const CanFrame& f) {
-  return static_cast<std::uint32_t>(f.data[0]) | static_cast<std::uint32_t>(f.data[1]) << 8 |
-         static_cast<std::uint32_t>(f.data[2]) << 16 | static_cast<std::uint32_t>(f.data[3]) << 24;
-}
 
 // Takes every frame queued at bus (until kWouldBlock), waiting up to settle_us for late
 // ones on a real bus. Returns the frames; status_out gets the last non-kOk status.
@@ -427,14 +405,6 @@ TYPED_TEST_P(CanBusContract, SteadyStateDoesNotAllocate) {
   EXPECT_EQ(scope.allocations(), 0u);
   EXPECT_EQ(received, 200u);
 }
-
-// Test names say the backend through the instantiation prefix; the type adds nothing.
-struct BackendName {
-  template <class T>
-  static std::string GetName(int) {
-    return "backend";
-  }
-};
 
 REGISTER_TYPED_TEST_SUITE_P(CanBusContract, DeliversToOthersNotToSelf,
                             PreservesOrderAcrossInterleavedDrains,

@@ -1,5 +1,7 @@
-// The CanBus contract suite against the in-process loopback backend (label unit).
+// The CanBus and acceptance-filter contract suites against the in-process loopback
+// backend (label unit).
 #include "can_bus_contract.hpp"
+#include "can_filter_contract.hpp"
 #include "usv/hal/loopback_bus.hpp"
 #include "usv/hal/manual_clock.hpp"
 
@@ -29,6 +31,28 @@ struct LoopbackBackend {
 };
 
 INSTANTIATE_TYPED_TEST_SUITE_P(Loopback, CanBusContract, LoopbackBackend, BackendName);
+
+struct LoopbackFilterBackend {
+  bool setup(std::string& why) {
+    if (!a.attached() || !c.attached()) why = "loopback nodes not attached";
+    return a.attached() && c.attached();
+  }
+  CanBus& rx() { return c; }
+  std::vector<CanFrame> carry(const std::vector<CanFrame>& frames) {
+    for (const CanFrame& f : frames) EXPECT_EQ(a.send(f), CanStatus::kOk);
+    std::vector<CanFrame> got;
+    CanFrame f;
+    while (c.receive(f) == CanStatus::kOk) got.push_back(f);
+    return got;
+  }
+
+  ManualClock clock{5000000};
+  LoopbackNetwork net{clock};
+  LoopbackBus a{net, 16};
+  LoopbackBus c{net, 1024};  // holds a whole carry() without overflow
+};
+
+INSTANTIATE_TYPED_TEST_SUITE_P(Loopback, CanFilterContract, LoopbackFilterBackend, BackendName);
 
 }  // namespace
 }  // namespace usv::hal::test

@@ -13,12 +13,15 @@
 // with the tick time) and ticks.csv (CsvWriter columns, timing columns 0).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/telemetry.hpp"
+#include "usv/hal/can_bus.hpp"
 #include "usv/hal/can_frame.hpp"
 
 namespace usv::fw {
@@ -38,5 +41,14 @@ struct ReplayResult {
 // outputs cannot be written, or the Autopilot refuses the configuration.
 int run_replay(const BoardConfig& board, const MissionConfig& mission, const char* log_path,
                const char* out_dir, Logger& logger, ReplayResult& result, std::string& error);
+
+// The bus run_replay() reads the log through, over frames (in log order; they must
+// outlive it): receive() hands out, in order, each frame stamped at or before the replay
+// time (0 until the replay sets it) that passes the acceptance filters; send() writes a
+// candump -L line for iface to out (which must stay open). Public so that the HAL's filter
+// contract (tests/hal/can_filter_contract.hpp) runs on the replay as on every backend.
+// Allocates the bus once; no heap in its calls.
+[[nodiscard]] std::unique_ptr<hal::CanBus> make_replay_bus(const std::vector<hal::CanFrame>& frames,
+                                                           std::FILE* out, const char* iface);
 
 }  // namespace usv::fw

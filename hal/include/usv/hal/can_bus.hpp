@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "usv/hal/can_filter_set.hpp"
 #include "usv/hal/can_frame.hpp"
 
 namespace usv::hal {
@@ -73,7 +74,10 @@ struct CanCounters {
   int last_errno = 0;
 };
 
-inline constexpr std::size_t kMaxCanFilters = 32;
+// What set_filters() returns for a CanFilterSet::assign() result. O(1).
+[[nodiscard]] constexpr CanStatus to_can_status(CanFilterSetStatus s) noexcept {
+  return s == CanFilterSetStatus::kOk ? CanStatus::kOk : CanStatus::kInvalidArgument;
+}
 
 class CanBus {
  public:
@@ -98,7 +102,10 @@ class CanBus {
   [[nodiscard]] virtual CanStatus wait_readable(std::uint32_t timeout_us) noexcept = 0;
 
   // Replace the acceptance filters (at most kMaxCanFilters; zero filters = accept all).
-  // Applied where the backend can (the kernel for SocketCAN). kOk or kInvalidArgument.
+  // Validity and matching are CanFilterSet's (can_filter_set.hpp), the same on every
+  // backend; a refused set (kInvalidArgument) leaves the previous filters in force.
+  // Applied where the backend can (the kernel for SocketCAN). kOk, kInvalidArgument, or
+  // kIoError (SocketCAN: the kernel refused the set).
   [[nodiscard]] virtual CanStatus set_filters(const CanFilter* filters,
                                               std::size_t count) noexcept = 0;
 

@@ -1,6 +1,7 @@
 #pragma once
 // A classic CAN 2.0 frame as the HAL moves it. No OS headers here: only the
-// SocketCAN backend includes <linux/can.h>.
+// SocketCAN backend includes <linux/can.h>. Acceptance filters (CanFilter, CanFilterSet)
+// are in can_filter_set.hpp.
 #include <array>
 #include <cstdint>
 
@@ -17,30 +18,11 @@ struct CanFrame {
   std::uint64_t timestamp_us = 0;  // receive time on the bus clock (monotonic), 0 on TX
 };
 
-// Kernel-side (or backend-side) acceptance filter: a frame passes when
-// (frame.id & mask) == (id & mask) and the extended flag matches.
-struct CanFilter {
-  std::uint32_t id = 0;
-  std::uint32_t mask = 0;
-  bool extended = true;
-};
-
 // The validity rule every backend applies before sending: len <= 8 and the id fits in
 // 29 (extended) or 11 (standard) bits. O(1).
 [[nodiscard]] constexpr bool frame_is_valid(const CanFrame& frame) noexcept {
   return frame.len <= 8 &&
          frame.id <= (frame.extended ? CanFrame::kExtIdMask : CanFrame::kStdIdMask);
-}
-
-// Filters hold 29-bit values (id and mask); set_filters() rejects anything wider. O(1).
-[[nodiscard]] constexpr bool filter_is_valid(const CanFilter& filter) noexcept {
-  return (filter.id & ~CanFrame::kExtIdMask) == 0 && (filter.mask & ~CanFrame::kExtIdMask) == 0;
-}
-
-// The acceptance rule of one filter (what CAN_RAW_FILTER does in the kernel). O(1).
-[[nodiscard]] constexpr bool filter_accepts(const CanFilter& filter,
-                                            const CanFrame& frame) noexcept {
-  return filter.extended == frame.extended && (frame.id & filter.mask) == (filter.id & filter.mask);
 }
 
 }  // namespace usv::hal

@@ -33,6 +33,7 @@
 #include <memory>
 
 #include "usv/hal/can_bus.hpp"
+#include "usv/hal/can_filter_set.hpp"
 #include "usv/hal/clock.hpp"
 
 namespace usv::hal {
@@ -76,7 +77,8 @@ class LoopbackBus final : public CanBus {
   LoopbackBus(LoopbackNetwork& net, std::size_t rx_capacity);
   ~LoopbackBus() override;
 
-  // CanBus. All O(1) except send, O(nodes x filters). No heap, no blocking.
+  // CanBus. All O(1) except send, O(nodes x filters), and set_filters, O(filters). No
+  // heap, no blocking. Filters (CanFilterSet) apply on delivery, as the kernel's do.
   [[nodiscard]] CanStatus send(const CanFrame& frame) noexcept override;
   [[nodiscard]] CanStatus receive(CanFrame& frame) noexcept override;
   [[nodiscard]] CanStatus wait_readable(std::uint32_t timeout_us) noexcept override;
@@ -107,8 +109,7 @@ class LoopbackBus final : public CanBus {
   std::size_t capacity_;
   std::size_t head_ = 0;  // oldest frame
   std::size_t size_ = 0;
-  CanFilter filters_[kMaxCanFilters] = {};
-  std::size_t filter_count_ = 0;
+  CanFilterSet filters_;
   CanCounters counters_{};
   CanBusState controller_ = CanBusState::kErrorActive;  // error-active/passive/bus-off
   bool node_down_ = false;

@@ -6,9 +6,13 @@
 //   SocketCanBus bus;
 //   if (auto r = bus.open("can0"); r.status != CanStatus::kOk) { log(r.message); ... }
 //
-// - Filters: set_filters() installs CAN_RAW_FILTER in the kernel (CAN_EFF_FLAG from
-//   CanFilter::extended; RTR frames never pass). Frames filtered out never cost the
-//   socket buffer.
+// - Filters: set_filters() validates the set as CanFilterSet does on every backend and
+//   installs it as CAN_RAW_FILTER in the kernel (CAN_EFF_FLAG from CanFilter::extended;
+//   RTR frames never pass), which then accepts exactly the frames CanFilterSet::matches
+//   (tests/hal/can_filter_contract.hpp checks it on a real vcan). A standard filter that
+//   can match nothing (an id bit above bit 10 under its mask) is not given to the kernel,
+//   which would cut its mask to 11 bits and accept frames. Frames filtered out never
+//   cost the socket buffer.
 // - Error frames: CAN_RAW_ERR_FILTER takes controller reports (bus-off, error-passive,
 //   back to error-active, restarted, controller overflows); they update state() and the
 //   counters (rx_error_frames, bus_off_events, recoveries, rx_dropped_overflow for
@@ -40,6 +44,7 @@
 #include <cstdint>
 
 #include "usv/hal/can_bus.hpp"
+#include "usv/hal/can_filter_set.hpp"
 
 namespace usv::hal {
 
@@ -132,8 +137,7 @@ class SocketCanBus final : public CanBus {
   char ifname_[16] = {};
   char message_[160] = {};
   SocketCanOptions opts_{};
-  CanFilter filters_[kMaxCanFilters] = {};
-  std::size_t filter_count_ = 0;
+  CanFilterSet filters_;  // kept to re-apply on a re-opened socket
   CanCounters counters_{};
   CanBusState controller_ = CanBusState::kErrorActive;
   bool down_ = false;
