@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "usv/hal/socketcan_bus.hpp"
+#include "usv/hal/can_bitrate.hpp"
 
 namespace {
 

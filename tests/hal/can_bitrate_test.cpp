@@ -9,6 +9,8 @@
 // kernel's kvaser_pci/sja1000 driver on QEMU's emulated Kvaser PCI board (taken once by
 // hand, see the fixtures); CI's live real-kernel test is vcan only
 // (can_bitrate_vcan_test.cpp), as scripts/vcan-run does not attach that board.
+#include "usv/hal/can_bitrate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cerrno>
@@ -17,8 +19,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include "usv/hal/socketcan_bus.hpp"
 
 namespace usv::hal {
 namespace {

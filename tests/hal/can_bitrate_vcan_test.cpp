@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "usv/hal/can_bitrate.hpp"
 #include "usv/hal/posix_clock.hpp"
 #include "usv/hal/socketcan_bus.hpp"
 
