@@ -200,6 +200,9 @@ TEST(CanFilterSet, ARefusedSetLeavesTheSetAsItWas) {
   EXPECT_EQ(copy.size(), 2u);
 }
 
+// The size the header states (a set is 32 of these plus a count).
+static_assert(sizeof(CanFilter) == 12);
+
 // Usable in constant expressions (a board's filter table can be checked at compile time).
 constexpr bool kConstexprWorks = [] {
   const CanFilter f[] = {{0x00F11200u, 0x00FFFF00u, true}};

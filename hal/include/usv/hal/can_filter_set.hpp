@@ -20,17 +20,18 @@
 namespace usv::hal {
 
 // One acceptance filter: a frame passes when the extended flag matches and
-// (frame.id & mask) == (id & mask), which is what CAN_RAW_FILTER does in the kernel with
-// CAN_EFF_FLAG in both id and mask. A standard-format filter compares the frame's 11-bit
-// id, so mask bits above bit 10 that are set in id too make it match nothing.
+// (frame.id & mask) == (id & mask), as CAN_RAW_FILTER does with CAN_EFF_FLAG in both id
+// and mask. A standard-format filter compares the frame's 11-bit id, so mask bits above
+// bit 10 that are set in id too make it match nothing (the kernel would cut such a mask
+// to 11 bits instead; SocketCanBus keeps that filter from it).
 struct CanFilter {
   std::uint32_t id = 0;
   std::uint32_t mask = 0;
   bool extended = true;
 };
 
-// The most filters a set (and so CanBus::set_filters) takes. Bounds the per-frame
-// matching cost; the firmware needs 11.
+// The most filters a set (and so CanBus::set_filters) takes: bounds the per-frame
+// matching cost and the set's size, with room to spare for the autopilot's receive list.
 inline constexpr std::size_t kMaxCanFilters = 32;
 
 // Filters hold 29-bit values (id and mask): a wider one would put the kernel's can_id
