@@ -1,5 +1,7 @@
 #include "usv/hal/loopback_bus.hpp"
 
+#include <cassert>
+
 namespace usv::hal {
 
 LoopbackNetwork::~LoopbackNetwork() {
@@ -100,6 +102,8 @@ void LoopbackBus::deliver(const CanFrame& frame) noexcept {
     ++counters_.rx_dropped_overflow;
     return;
   }
+  // The ring: head_ indexes the oldest of size_ frames, never more than capacity_.
+  assert(head_ < capacity_ && size_ < capacity_);
   ring_[(head_ + size_) % capacity_] = frame;
   ++size_;
 }
@@ -108,6 +112,7 @@ CanStatus LoopbackBus::receive(CanFrame& frame) noexcept {
   if (!attached_) return CanStatus::kIoError;
   if (link_down()) return CanStatus::kDown;
   if (size_ == 0) return CanStatus::kWouldBlock;
+  assert(head_ < capacity_ && size_ <= capacity_);
   frame = ring_[head_];
   head_ = (head_ + 1) % capacity_;
   --size_;
