@@ -11,6 +11,10 @@
 //                                    order (any number up to 1000, without loss), and
 //                                    return everything rx() then receives
 // Expectations come from the reference and from the sequence numbers in the frames.
+// Not part of the contract: which filters apply to frames already queued when the set
+// changes (the loopback and the kernel filter on arrival and keep what was queued; the
+// replay's bus filters as it reads the log). Every test here drains before it changes
+// the set; the firmware sets its filters once, before it receives.
 #include <gtest/gtest.h>
 
 #include <cstdint>
