@@ -31,8 +31,10 @@ endif()
 # CPack does not mark them by itself, so list them in the control archive.
 set(USV_CONFFILES "${CMAKE_CURRENT_BINARY_DIR}/conffiles")
 file(WRITE "${USV_CONFFILES}" "${USV_ETC_DIR}/board.toml\n${USV_ETC_DIR}/mission.toml\n")
-# Maintainer scripts: daemon-reload on install/removal, stop on removal, restart a running
-# service on upgrade (the service is never enabled behind the user's back).
+# Maintainer scripts, as debhelper's dh_installsystemd would generate them (through
+# deb-systemd-helper / deb-systemd-invoke): daemon-reload on install and removal, stop on
+# removal, restart a running service on upgrade; the service is never enabled behind the
+# user's back, and an administrator's enable is remembered until purge.
 list(APPEND CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${USV_CONFFILES}"
      "${CMAKE_CURRENT_SOURCE_DIR}/debian/postinst" "${CMAKE_CURRENT_SOURCE_DIR}/debian/prerm"
      "${CMAKE_CURRENT_SOURCE_DIR}/debian/postrm")

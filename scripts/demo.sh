@@ -5,10 +5,12 @@
 #   ./scripts/demo.sh [SCENARIO.toml]      outputs in ${USV_DEMO_OUT:-./demo-out}
 #   USV_DEMO_BUILD_DIR=build/x ./scripts/demo.sh   reuse an existing build, skip building
 #
-# Steps: install what is missing (scripts/install-deps.sh), configure and build the
-# host-release preset, bring up vcan0 through scripts/vcan-run (natively when the kernel
-# has vcan, else in a QEMU guest), run usv-sim there, which spawns usv-autopilot on
-# vcan0 and drives it tick by tick; then print where the plot and metrics are.
+# Steps: install what is missing for the demo (scripts/install-deps.sh --demo), configure
+# the host-release preset and build only the two programs the demo runs (usv-autopilot,
+# usv-sim; ./scripts/test.sh later builds the rest in the same tree), bring up vcan0
+# through scripts/vcan-run (natively when the kernel has vcan, else in a QEMU guest), run
+# usv-sim there, which spawns usv-autopilot on vcan0 and drives it tick by tick; then
+# print where the plot and metrics are.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -19,12 +21,12 @@ build=${USV_DEMO_BUILD_DIR:-$root/build/host-release}
 step() { printf '\n== %s\n' "$*"; }
 
 step "1/4 dependencies"
-"$root/scripts/install-deps.sh"
+"$root/scripts/install-deps.sh" --demo
 
-step "2/4 build (host-release)"
+step "2/4 build usv-autopilot and usv-sim (host-release)"
 if [[ -z ${USV_DEMO_BUILD_DIR:-} ]]; then  # set it to reuse an existing build instead
   cmake --preset host-release >/dev/null
-  cmake --build --preset host-release -j"$(nproc)"
+  cmake --build --preset host-release -j"$(nproc)" --target usv-autopilot usv-sim
 fi
 for exe in "$build/firmware/usv-autopilot" "$build/sim_host/usv-sim"; do
   [[ -x $exe ]] || { echo "demo: $exe was not built" >&2; exit 1; }

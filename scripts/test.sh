@@ -3,11 +3,18 @@
 # Installs missing Debian packages, then for each build it configures, builds and runs:
 #   host-release  every test, including the real-vcan ones (label vcan, through
 #                 scripts/vcan-run: native vcan or a QEMU guest) and the bench smoke runs
-#   host-asan     unit and closed-loop tests under AddressSanitizer + UBSan, built -O1 -g1
-#                 (the level the ASan manual suggests; reports keep function and line),
-#                 without the binaries only vcan tests or nobody (by-hand tools) run
+#   host-debug    static checks on the Debug configuration (assertions on): clang-tidy
+#                 (scripts/tidy.sh, the checks in .clang-tidy) over the project's sources
+#                 and the firmware's tick objects compiled without exceptions and RTTI
+#                 (scripts/check-fw-objects.sh); no build: host-asan runs the tests with
+#                 assertions on
+#   host-asan     unit and closed-loop tests under AddressSanitizer + UBSan with
+#                 assertions on (no NDEBUG), built -O1 -g1 (the level the ASan manual
+#                 suggests; reports keep function and line), without the binaries only
+#                 vcan tests or nobody (by-hand tools) run
 #   host-float    control/ tests with float as the scalar type
-#   aarch64       the SL-20Y cross build; its unit tests under qemu-aarch64-static
+#   aarch64       the SL-20Y cross build; its unit tests under qemu-aarch64-static; the
+#                 .deb (cpack) and Debian's checker on it (lintian: no error, no warning)
 #   cortex-m4     control/ compiled for a bare-metal Cortex-M4F (size reported)
 # Usage: scripts/test.sh [stage ...]   (default: all stages)
 set -uo pipefail
@@ -15,7 +22,12 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 JOBS=${JOBS:-$(nproc)}
 stages=("$@")
-((${#stages[@]})) || stages=(host-release host-asan host-float aarch64 cortex-m4)
+# Sources clang-tidy reads in CI (a regex on the path): everything that ships or runs in
+# the simulator, and the test support library. The test sources (about two thirds of
+# the tidy time: Eigen and GoogleTest templates) are checked by `scripts/tidy.sh` alone,
+# or here with USV_TIDY_FILES=. ; the tree is clean either way.
+TIDY_FILES=${USV_TIDY_FILES:-'^(control|firmware|hal|sim_host|tests/support)/'}
+((${#stages[@]})) || stages=(host-release host-debug host-asan host-float aarch64 cortex-m4)
 
 "$ROOT/scripts/install-deps.sh" || { echo "test.sh: package installation failed"; exit 1; }
 
@@ -51,14 +63,35 @@ build_preset() {
   cmake --build --preset "$preset" -j "$JOBS" 2>&1 | grep -vE '^\[ *[0-9]+%\] (Building|Linking)' ; return "${PIPESTATUS[0]}"
 }
 
+# The arm64 .deb of a finished aarch64 build, then lintian on it: any error or warning
+# fails (informational tags are printed, not counted).
+package_aarch64() {
+  local dir=$ROOT/build/aarch64 deb
+  rm -f "$dir"/usv-autopilot_*_arm64.deb
+  (cd "$dir" && cpack -G DEB >"$dir/cpack.log" 2>&1) || { cat "$dir/cpack.log"; return 1; }
+  deb=$(ls "$dir"/usv-autopilot_*_arm64.deb 2>/dev/null | head -1)
+  [[ -n $deb ]] || { echo "test.sh: cpack made no usv-autopilot_*_arm64.deb"; return 1; }
+  echo "test.sh: $(basename "$deb"), $(du -k "$deb" | cut -f1) kB; lintian:"
+  lintian --info --fail-on error,warning "$deb"
+}
+
 mkdir -p "$ROOT/build"
 for stage in "${stages[@]}"; do
   start=$(date +%s)
   echo "=== test.sh: stage $stage ==="
   ok=1
   case $stage in
-    host-release|host-asan|host-float|aarch64)
+    host-release|host-asan|host-float)
       build_preset "$stage" && run_ctest_preset "$stage" || ok=0 ;;
+    aarch64)
+      build_preset "$stage" && run_ctest_preset "$stage" && package_aarch64 || ok=0 ;;
+    host-debug)
+      cmake --preset host-debug >"$ROOT/build/host-debug.configure.log" 2>&1 \
+        || { cat "$ROOT/build/host-debug.configure.log"; ok=0; }
+      if ((ok)); then
+        "$ROOT/scripts/tidy.sh" "$ROOT/build/host-debug" "$TIDY_FILES" || ok=0
+        "$ROOT/scripts/check-fw-objects.sh" "$ROOT/build/host-debug" || ok=0
+      fi ;;
     cortex-m4)
       if [[ -x "$ROOT/scripts/build-cortex-m4.sh" ]]; then
         "$ROOT/scripts/build-cortex-m4.sh" || ok=0

@@ -22,8 +22,8 @@ bool is_trailing_space(char c) noexcept { return c == ' ' || c == '\t' || c == '
 
 // Appends to a bounded buffer, remembering overflow.
 struct Writer {
-  char* buf;
-  std::size_t cap;
+  char* buf = nullptr;
+  std::size_t cap = 0;
   std::size_t n = 0;
   bool overflow = false;
   void put(char c) noexcept {

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# clang-tidy (the checks in .clang-tidy) over every project translation unit of a
+# build's compile_commands.json, JOBS files at a time. Compiler warnings are the build's
+# business (gcc, -Werror), so clang's own are silenced here (-w): only tidy checks count.
+# Usage: scripts/tidy.sh [BUILD_DIR] [FILE-REGEX]
+#   BUILD_DIR   default build/host-debug (configured with its preset when missing); a
+#               tree with assertions on, so the assert expressions are checked too
+#   FILE-REGEX  only the sources matching it (default: all of them)
+# Prints each finding, then one summary line; exit 1 on any finding.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+BUILD=${1:-$ROOT/build/host-debug}
+FILTER=${2:-}
+JOBS=${JOBS:-$(nproc)}
+TIDY=${CLANG_TIDY:-clang-tidy-14}
+command -v "$TIDY" >/dev/null || { echo "tidy: $TIDY not found (apt-get install clang-tidy)"; exit 1; }
+if [[ ! -f $BUILD/compile_commands.json ]]; then
+  [[ $BUILD == "$ROOT/build/host-debug" ]] || { echo "tidy: no $BUILD/compile_commands.json"; exit 1; }
+  cmake --preset host-debug >/dev/null || exit 1
+fi
+
+# Project sources only (not googletest's, which a cross build compiles from /usr/src).
+mapfile -t files < <(python3 - "$BUILD/compile_commands.json" "$ROOT" "$FILTER" <<'PY'
+import json, os, re, sys
+db, root, flt = json.load(open(sys.argv[1])), os.path.realpath(sys.argv[2]), sys.argv[3]
+seen = set()
+for e in db:
+    f = os.path.realpath(os.path.join(e["directory"], e["file"]))
+    rel = os.path.relpath(f, root)
+    if rel.startswith("..") or rel.startswith("build/") or f in seen:
+        continue
+    if flt and not re.search(flt, rel):
+        continue
+    seen.add(f)
+    print(f)
+PY
+)
+((${#files[@]})) || { echo "tidy: no source matched"; exit 1; }
+
+# One log per source under BUILD/tidy/ (kept: a CI log shows them), with the CPU time.
+out=${TIDY_LOG_DIR:-$BUILD/tidy}
+rm -rf "$out"
+mkdir -p "$out"
+start=$(date +%s)
+export TIDY BUILD out
+printf '%s\n' "${files[@]}" | xargs -P "$JOBS" -I{} sh -c '
+  log="$out/$(printf %s "{}" | sed "s|^$0/||" | tr / _).log"
+  /usr/bin/time -f "%U" -o "$log.cpu" "$TIDY" -p "$BUILD" --quiet --extra-arg=-w "{}" >"$log" 2>&1 ||
+    echo "{}" >>"$log.failed"' "$ROOT"
+cat "$out"/*.log | grep -vE '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$|^Suppressed [0-9]+ warnings|^Use -header-filter=|^Error while processing ' || true
+# A header included by several sources is reported once per source: count unique findings.
+n=$(cat "$out"/*.log | grep -E '(warning|error): .*\[[a-z0-9.,-]+\]$' | sort -u | wc -l)
+nfail=$(cat "$out"/*.failed 2>/dev/null | wc -l)
+cpu=$(cat "$out"/*.cpu | awk '{s += $1} END {printf "%.0f", s}')
+echo "tidy: ${#files[@]} files, $n distinct findings, $nfail files failing, $(( $(date +%s) - start )) s (${cpu} s CPU)"
+((n == 0 && nfail == 0))
