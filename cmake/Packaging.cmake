@@ -61,6 +61,9 @@ if(NOT usv_gzip_rc EQUAL 0)
 endif()
 install(FILES "${CMAKE_BINARY_DIR}/changelog.Debian.gz" "${USV_DEB_DIR}/copyright"
         DESTINATION "${USV_DOC_DIR}")
+# The one lintian tag that does not apply (the file says why).
+install(FILES "${USV_DEB_DIR}/lintian-overrides" DESTINATION share/lintian/overrides
+        RENAME usv-autopilot)
 
 # Manual pages, generated from each program's --help by help2man (section 1: both are in
 # /usr/bin). A cross build runs the program under its emulator through a wrapper named
