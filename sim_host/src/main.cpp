@@ -172,6 +172,7 @@ int do_run(RunArgs& a) {
         std::vector<std::string> args = {a.autopilot, "--board", a.board, "--mission",
                                          a.scenario,  "--can",   a.can,   "--lockstep"};
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (auto& s : args) argv.push_back(s.data());
         argv.push_back(nullptr);
         ::execv(argv[0], argv.data());
@@ -377,6 +378,7 @@ int do_sweep(const std::string& self, const std::string& scenario, const std::st
         std::vector<std::string> args = {self,         "run",     c.file, "--out",    c.dir,
                                          "--loopback", "--board", board,  "--no-plot"};
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (auto& s : args) argv.push_back(s.data());
         argv.push_back(nullptr);
         ::execv(argv[0], argv.data());

@@ -96,6 +96,8 @@ bool load_sim_addresses(const std::string& board_path, SimAddresses& out, std::s
 }
 
 SimFrames::SimFrames(const SimAddresses& a, const RouteSpec& route) : a_(a) {
+  // make_datum fills datum_: the flag is set once every member exists.
+  // NOLINTNEXTLINE(cppcoreguidelines-prefer-member-initializer)
   datum_ok_ = control::make_datum(control::deg_to_rad(route.datum_lat_deg),
                                   control::deg_to_rad(route.datum_lon_deg), 0.0,
                                   datum_) == control::GeodesyStatus::kOk;
