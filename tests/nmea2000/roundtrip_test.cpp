@@ -123,8 +123,11 @@ void sweep(unsigned pgn, const Msg& base, const ScaledCase<Msg>& c, const EncFn<
   }
 }
 
+// A type and a member name cannot be parenthesised.
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define FIELD(Msg, member) \
   [](Msg& m, std::optional<double> v) { m.member = v; }, [](const Msg& m) { return m.member; }
+// NOLINTEND(bugprone-macro-parentheses)
 
 TEST(RoundTrip, VesselHeading) {
   const EncFn<VesselHeading> enc = [](const VesselHeading& m, hal::CanFrame& f) {
