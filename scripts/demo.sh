@@ -10,7 +10,7 @@
 # usv-sim; ./scripts/test.sh later builds the rest in the same tree), bring up vcan0
 # through scripts/vcan-run (natively when the kernel has vcan, else in a QEMU guest), run
 # usv-sim there, which spawns usv-autopilot on vcan0 and drives it tick by tick; then
-# print where the plot and metrics are.
+# draw the plot on the host and print where it and the metrics are.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -42,7 +42,13 @@ rc=0
   "$build/sim_host/usv-sim" run "$scenario" --out "$out" --can vcan0 \
   --autopilot "$build/firmware/usv-autopilot" \
   --board "$root/boards/host-sim/board.toml" --progress \
-  --tick-timeout-ms 10000 --startup-timeout-ms 60000 || rc=$?
+  --tick-timeout-ms 10000 --startup-timeout-ms 60000 --no-plot || rc=$?
+# The plot is drawn here on the host: in a QEMU guest (software emulation) Python and
+# matplotlib take minutes to start, more on a first run that builds matplotlib's font cache.
+if [[ -f $out/trajectory.csv ]]; then
+  /usr/bin/python3 "$root/sim_host/tools/plot_run.py" "$out" "$scenario" >/dev/null \
+    || echo "demo: no plot.png (needs /usr/bin/python3 with matplotlib)" >&2
+fi
 elapsed=$(( $(date +%s) - start ))
 
 step "4/4 results (${elapsed} s)"
