@@ -324,7 +324,7 @@ std::vector<std::string> compare_trajectories(const std::string& a, const std::s
       break;
     }
   }
-  if (n < 10) fail.push_back("trajectories too short to compare");
+  if (n < 10) fail.emplace_back("trajectories too short to compare");
   return fail;
 }
 
