@@ -24,10 +24,18 @@ step "1/4 dependencies"
 "$root/scripts/install-deps.sh" --demo
 
 step "2/4 build usv-autopilot and usv-sim (host-release)"
+# Meanwhile the vcan guest's kernel is downloaded (once, about 70 MB; nothing where the
+# kernel has vcan itself): the network works while the compiler does.
+prep_log=$(mktemp "${TMPDIR:-/tmp}/usv-demo-vcan.XXXXXX")
+"$root/scripts/vcan-run" --prepare >"$prep_log" 2>&1 &
+prep_pid=$!
 if [[ -z ${USV_DEMO_BUILD_DIR:-} ]]; then  # set it to reuse an existing build instead
   cmake --preset host-release >/dev/null
   cmake --build --preset host-release -j"$(nproc)" --target usv-autopilot usv-sim
 fi
+# A failed preparation is not fatal here: the run below tries again and says why.
+wait "$prep_pid" || cat "$prep_log" >&2
+rm -f "$prep_log"
 for exe in "$build/firmware/usv-autopilot" "$build/sim_host/usv-sim"; do
   [[ -x $exe ]] || { echo "demo: $exe was not built" >&2; exit 1; }
 done
