@@ -23,9 +23,9 @@ ROOT=$PWD
 JOBS=${JOBS:-$(nproc)}
 stages=("$@")
 # Sources clang-tidy reads in CI (a regex on the path): everything that ships or runs in
-# the simulator, and the test support library. The test sources (about two thirds of
-# the tidy time: Eigen and GoogleTest templates) are checked by `scripts/tidy.sh` alone,
-# or here with USV_TIDY_FILES=. (both must report nothing).
+# the simulator, and the test support library. The test sources (most of the tidy time:
+# Eigen and GoogleTest templates) are checked by `scripts/tidy.sh` alone, or here with
+# USV_TIDY_FILES=. (both must report nothing).
 TIDY_FILES=${USV_TIDY_FILES:-'^(control|firmware|hal|sim_host|tests/support)/'}
 ((${#stages[@]})) || stages=(host-release host-debug host-asan host-float aarch64 cortex-m4)
 
