@@ -5,10 +5,12 @@
 #   ./scripts/demo.sh [SCENARIO.toml]      outputs in ${USV_DEMO_OUT:-./demo-out}
 #   USV_DEMO_BUILD_DIR=build/x ./scripts/demo.sh   reuse an existing build, skip building
 #
-# Steps: install what is missing (scripts/install-deps.sh), configure and build the
-# host-release preset, bring up vcan0 through scripts/vcan-run (natively when the kernel
-# has vcan, else in a QEMU guest), run usv-sim there, which spawns usv-autopilot on
-# vcan0 and drives it tick by tick; then print where the plot and metrics are.
+# Steps: install what is missing for the demo (scripts/install-deps.sh --demo), configure
+# the host-release preset and build only the two programs the demo runs (usv-autopilot,
+# usv-sim; ./scripts/test.sh later builds the rest in the same tree), bring up vcan0
+# through scripts/vcan-run (natively when the kernel has vcan, else in a QEMU guest), run
+# usv-sim there, which spawns usv-autopilot on vcan0 and drives it tick by tick; then
+# draw the plot on the host and print where it and the metrics are.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -19,13 +21,21 @@ build=${USV_DEMO_BUILD_DIR:-$root/build/host-release}
 step() { printf '\n== %s\n' "$*"; }
 
 step "1/4 dependencies"
-"$root/scripts/install-deps.sh"
+"$root/scripts/install-deps.sh" --demo
 
-step "2/4 build (host-release)"
+step "2/4 build usv-autopilot and usv-sim (host-release)"
+# Meanwhile the vcan guest's kernel is downloaded (once, about 70 MB; nothing where the
+# kernel has vcan itself): the network works while the compiler does.
+prep_log=$(mktemp "${TMPDIR:-/tmp}/usv-demo-vcan.XXXXXX")
+"$root/scripts/vcan-run" --prepare >"$prep_log" 2>&1 &
+prep_pid=$!
 if [[ -z ${USV_DEMO_BUILD_DIR:-} ]]; then  # set it to reuse an existing build instead
   cmake --preset host-release >/dev/null
-  cmake --build --preset host-release -j"$(nproc)"
+  cmake --build --preset host-release -j"$(nproc)" --target usv-autopilot usv-sim
 fi
+# A failed preparation is not fatal here: the run below tries again and says why.
+wait "$prep_pid" || cat "$prep_log" >&2
+rm -f "$prep_log"
 for exe in "$build/firmware/usv-autopilot" "$build/sim_host/usv-sim"; do
   [[ -x $exe ]] || { echo "demo: $exe was not built" >&2; exit 1; }
 done
@@ -40,7 +50,13 @@ rc=0
   "$build/sim_host/usv-sim" run "$scenario" --out "$out" --can vcan0 \
   --autopilot "$build/firmware/usv-autopilot" \
   --board "$root/boards/host-sim/board.toml" --progress \
-  --tick-timeout-ms 10000 --startup-timeout-ms 60000 || rc=$?
+  --tick-timeout-ms 10000 --startup-timeout-ms 60000 --no-plot || rc=$?
+# The plot is drawn here on the host: in a QEMU guest (software emulation) Python and
+# matplotlib take minutes to start, more on a first run that builds matplotlib's font cache.
+if [[ -f $out/trajectory.csv ]]; then
+  /usr/bin/python3 "$root/sim_host/tools/plot_run.py" "$out" "$scenario" >/dev/null \
+    || echo "demo: no plot.png (needs /usr/bin/python3 with matplotlib)" >&2
+fi
 elapsed=$(( $(date +%s) - start ))
 
 step "4/4 results (${elapsed} s)"
