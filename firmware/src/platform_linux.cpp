@@ -21,8 +21,7 @@ extern "C" void on_stop_signal(int) { g_stop = 1; }
 }  // namespace
 
 bool install_stop_handlers() noexcept {
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
+  struct sigaction sa{};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;
@@ -34,8 +33,7 @@ void enter_realtime(int priority, Logger& log) noexcept {
   char msg[kLogLineMax];
   const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   const int lock_errno = errno;
-  sched_param sp;
-  std::memset(&sp, 0, sizeof sp);
+  sched_param sp{};
   sp.sched_priority = priority;
   const bool fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
   const int fifo_errno = errno;
@@ -56,9 +54,10 @@ SdNotify::SdNotify() noexcept {
   const char* path = std::getenv("NOTIFY_SOCKET");
   if (path == nullptr || path[0] == '\0') return;
   const std::size_t len = std::strlen(path);
-  sockaddr_un sa;
-  if (len >= sizeof sa.sun_path || len >= sizeof addr_ - 2) return;
-  std::memset(&sa, 0, sizeof sa);
+  sockaddr_un sa{};
+  // addr_ holds a whole sockaddr_un, so the path limit is sun_path's.
+  static_assert(sizeof addr_ >= sizeof sa, "addr_ holds a sockaddr_un");
+  if (len >= sizeof sa.sun_path) return;
   sa.sun_family = AF_UNIX;
   std::memcpy(sa.sun_path, path, len);
   if (path[0] == '@') sa.sun_path[0] = '\0';  // abstract namespace

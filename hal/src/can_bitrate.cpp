@@ -24,7 +24,7 @@ namespace {
 // Reads a T from unaligned bytes (a reply buffer of a test need not be aligned).
 template <typename T>
 T load(const unsigned char* p) noexcept {
-  T v;
+  T v{};
   std::memcpy(&v, p, sizeof v);
   return v;
 }

@@ -45,8 +45,8 @@ void LoopbackNetwork::broadcast(const LoopbackBus* from, const CanFrame& frame) 
 LoopbackBus::LoopbackBus(LoopbackNetwork& net, std::size_t rx_capacity)
     : net_(net),
       ring_(new CanFrame[rx_capacity == 0 ? 1 : rx_capacity]),
-      capacity_(rx_capacity == 0 ? 1 : rx_capacity) {
-  attached_ = net_.attach(this);
+      capacity_(rx_capacity == 0 ? 1 : rx_capacity),
+      attached_(net_.attach(this)) {  // last: attach may deliver into the ring at once
   update_link();
 }
 

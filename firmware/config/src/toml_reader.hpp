@@ -31,9 +31,9 @@ namespace usv::fw::detail {
 
 // A closed or half-open interval of accepted numbers and its unit for messages.
 struct Range {
-  double lo;
-  double hi;
-  const char* unit;  // "" when dimensionless
+  double lo = 0;
+  double hi = 0;
+  const char* unit = "";  // "" when dimensionless
   bool lo_open = false;
   bool hi_open = false;
 };

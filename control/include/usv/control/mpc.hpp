@@ -54,11 +54,11 @@ enum class OutputSelection : std::uint8_t {
 };
 
 struct MpcWeights {
-  Scalar q_r;    // weight on r per step
-  Scalar q_psi;  // weight on psi_bar per step
-  Scalar q_e;    // weight on e (or e - U_sum) per step
-  Scalar R;      // weight on every move u_k^2
-  Scalar H;      // weight on P' H P: reported in the cost, inert for U (P is fixed)
+  Scalar q_r = Scalar(0);    // weight on r per step
+  Scalar q_psi = Scalar(0);  // weight on psi_bar per step
+  Scalar q_e = Scalar(0);    // weight on e (or e - U_sum) per step
+  Scalar R = Scalar(0);      // weight on every move u_k^2 (0 is refused by configure)
+  Scalar H = Scalar(0);      // weight on P' H P: reported in the cost, inert for U (P is fixed)
   Scalar q_terminal_scale = Scalar(1);  // multiplies the three weights of the last step
 };
 

@@ -127,7 +127,7 @@ class SocketCanBus final : public CanBus {
   [[nodiscard]] int apply_filters(int fd) const noexcept;
   void enter_down(int err, bool gone) noexcept;
   [[nodiscard]] bool try_recover() noexcept;  // rate-limited; true if back in service
-  void handle_error_frame(std::uint32_t can_id, const std::uint8_t* data) noexcept;
+  void handle_error_frame(std::uint32_t err_class, const std::uint8_t* data) noexcept;
   void account_kernel_drops(std::uint32_t cumulative) noexcept;
   void refresh_kernel_drops() noexcept;
   void refresh_clock_offset(std::uint64_t now_us) noexcept;
