@@ -24,6 +24,7 @@
 #   valgrind                  instruction counts (callgrind)
 #   clang clang-format clang-tidy libclang-rt-14-dev   fuzzer and static checks
 #   help2man lintian          the .deb's manual pages (from --help) and Debian's checker
+#   xz-utils                  the real-bus recordings in tests/data are xz-compressed
 set -euo pipefail
 want=(cmake g++ make libeigen3-dev libtomlplusplus-dev libgtest-dev libgmock-dev googletest
       libbenchmark-dev qemu-system-x86 busybox-static cpio kmod iproute2 python3-matplotlib)
@@ -31,7 +32,7 @@ case ${1:-} in
   --demo) ;;
   "") want+=(can-utils g++-aarch64-linux-gnu qemu-user-static gcc-arm-none-eabi
              libstdc++-arm-none-eabi-newlib valgrind clang clang-format clang-tidy
-             libclang-rt-14-dev help2man lintian) ;;
+             libclang-rt-14-dev help2man lintian xz-utils) ;;
   *) echo "usage: scripts/install-deps.sh [--demo]" >&2; exit 2 ;;
 esac
 missing=()
