@@ -87,6 +87,18 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
     set_why(why, why_len, "bus refused the acceptance filters");
     return AutopilotStatus::kFilterRejected;
   }
+  // The date the World Magnetic Model is evaluated at, for magnetic headings: the
+  // firmware's build date (the bus's own date, 126992 / 129029, is not read yet). It is
+  // within the models' range for years after a build, and the declination drifts by
+  // ~0.1 deg a year: an old build errs by that much per year.
+  double year = std::nan("");
+  const bool year_ok = decimal_year_from_build_date(__DATE__, year);
+  inputs_.set_decimal_year(year);
+  log_event(log_, 0,
+            "magnetic variation: frame, else compass.magnetic_variation_deg%s, else "
+            "World Magnetic Model at the position fix for %s %.2f (build date)",
+            board_.has_magnetic_variation() ? " (set)" : " (unset)",
+            year_ok ? "date" : "no date:", year_ok ? year : 0.0);
   network_.configure();
   initialised_ = true;
   log_event(log_, 0, "init controller Np=%d Nc=%d board=%s mission=%s datum=%s", steering_->np(),
@@ -130,6 +142,7 @@ EngageConditions Autopilot::conditions(std::uint64_t now_us) const noexcept {
       inputs_.fresh(SensorRole::kHeading, now_us) && inputs_.fresh(SensorRole::kRateOfTurn, now_us);
   c.position_ok = inputs_.datum_ok() && inputs_.fresh(SensorRole::kPosition, now_us);
   c.route_ok = mission_.waypoint_count >= 2 && modes_.mode() != Mode::kArrived;
+  c.heading_true = inputs_.values().heading_true;
   return c;
 }
 
@@ -361,7 +374,8 @@ PublishInput Autopilot::publish_input() const noexcept {
                       *steer_,
                       inputs_.freshness(SensorRole::kHeading).ever(),
                       inputs_.values().heading_rad,
-                      timing_};
+                      timing_,
+                      inputs_.values().heading_true};
 }
 
 void Autopilot::publish(std::uint64_t now_us) noexcept {
@@ -373,6 +387,9 @@ void Autopilot::record() noexcept {
   rec_.mode = modes_.mode();
   rec_.alarms = alarms_.bits();
   rec_.heading_rad = inputs_.values().heading_rad;
+  rec_.heading_true = inputs_.values().heading_true;
+  rec_.variation_rad = inputs_.values().variation_rad;
+  rec_.variation_source = inputs_.values().variation_source;
   rec_.yaw_rate_radps = inputs_.values().rate_radps;
   rec_.x_m = estimate_.x_m();
   rec_.y_m = estimate_.y_m();

@@ -72,6 +72,7 @@ void Publisher::heading_track(const PublishInput& in, std::uint64_t now_us) noex
   m.off_heading_limit_rad = board_.off_heading_alarm_rad;
   m.off_track_limit_m = board_.off_track_alarm_m;
   m.vessel_heading_rad = in.heading_ever ? in.heading_rad : std::nan("");
+  m.headings_true = in.heading_true;
   hal::CanFrame frames[4];
   std::size_t n = 0;
   if (encode_heading_track(m, claims_.address(), fast_packet_seq_, frames, 4, n) !=

@@ -99,7 +99,8 @@ CsvWriter::~CsvWriter() { close(); }
 const char* CsvWriter::header() noexcept {
   return "t_s,tick,mode,alarms,heading_deg,yaw_rate_degps,speed_mps,x_m,y_m,dead_reckoned,"
          "xte_m,heading_error_deg,heading_to_steer_deg,rudder_cmd_deg,rudder_feedback_deg,leg,"
-         "obstacles,solver_iterations,steer_status,frames,late_us,compute_us";
+         "obstacles,solver_iterations,steer_status,frames,late_us,compute_us,heading_ref,"
+         "variation_deg,variation_source";
 }
 
 bool CsvWriter::open(const char* path) {
@@ -135,11 +136,13 @@ void CsvWriter::write_row(const Autopilot& ap, const TickStart& t, bool with_tim
                d(r.heading_to_steer_rad), d(r.rudder_cmd_rad), d(r.rudder_feedback_rad), r.leg,
                r.obstacles, r.iterations, static_cast<unsigned>(r.steer_status), r.frames);
   if (with_timing) {
-    std::fprintf(f_, "%llu,%llu\n", static_cast<unsigned long long>(t.late_us),
+    std::fprintf(f_, "%llu,%llu,", static_cast<unsigned long long>(t.late_us),
                  static_cast<unsigned long long>(ap.diagnostics().worst_compute_us));
   } else {
-    std::fputs("0,0\n", f_);
+    std::fputs("0,0,", f_);
   }
+  std::fprintf(f_, "%s,%.4f,%s\n", r.heading_true ? "true" : "magnetic", d(r.variation_rad),
+               to_string(r.variation_source));
 }
 
 }  // namespace usv::fw

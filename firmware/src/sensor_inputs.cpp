@@ -9,7 +9,7 @@
 
 namespace usv::fw {
 SensorInputs::SensorInputs(const BoardConfig& board, const AddressClaimer& claims) noexcept
-    : board_(board), claims_(claims) {
+    : board_(board), claims_(claims), variation_(board) {
   const TrustedSources& s = board.sources;
   roles_[index(SensorRole::kHeading)].trusted = &s.heading;
   roles_[index(SensorRole::kHeading)].timeout_us = board.heading_timeout_us;
@@ -34,6 +34,7 @@ void SensorInputs::set_datum(const control::GeodeticDatum& datum) noexcept {
 }
 
 inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const hal::CanFrame& f,
+                                                         std::uint64_t rx_us,
                                                          n2k::DecodeDiagnostics& diag) noexcept {
   switch (role) {
     case SensorRole::kHeading: {
@@ -41,7 +42,11 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
       if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.heading_rad) {
         return Take::kRejected;
       }
-      values_.heading_rad = *m.heading_rad;
+      const HeadingSample h = variation_.to_true(m);
+      values_.heading_rad = h.heading_rad;
+      values_.heading_true = h.is_true;
+      values_.variation_rad = h.variation_rad;
+      values_.variation_source = h.source;
       return Take::kFresh;
     }
     case SensorRole::kRateOfTurn: {
@@ -59,11 +64,13 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
         return Take::kRejected;
       }
       control::LocalPoint p;
-      if (!datum_ok_ || control::geodetic_to_local(datum_, control::deg_to_rad(*m.latitude_deg),
-                                                   control::deg_to_rad(*m.longitude_deg),
-                                                   p) != control::GeodesyStatus::kOk) {
+      const double lat_rad = control::deg_to_rad(*m.latitude_deg);
+      const double lon_rad = control::deg_to_rad(*m.longitude_deg);
+      if (!datum_ok_ ||
+          control::geodetic_to_local(datum_, lat_rad, lon_rad, p) != control::GeodesyStatus::kOk) {
         return Take::kRejected;
       }
+      variation_.position(lat_rad, lon_rad, rx_us);
       values_.fix_x_m = p.east_m;
       values_.fix_y_m = p.north_m;
       ++values_.fix_seq;
@@ -106,7 +113,7 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
     ++diag.frames_standby_source;  // an earlier source of the role is delivering
     return;
   }
-  switch (decode_and_store(role, f, diag.decode)) {
+  switch (decode_and_store(role, f, rx_us, diag.decode)) {
     case Take::kRejected:
       ++diag.frames_rejected;
       return;
@@ -128,10 +135,37 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
     }
   }
   assert(r.priority.active() == rank && "the frame just used is the role's source in use");
+  if (role == SensorRole::kHeading) log_variation(rx_us, log);
   if (fresh_at_rx) {
     r.fresh.accept(rx_us);
   } else {
     r.fresh_at_tick = true;
+  }
+}
+
+void SensorInputs::log_variation(std::uint64_t rx_us, Logger& log) noexcept {
+  const SensorValues& v = values_;
+  const bool same = variation_logged_ && v.heading_true == logged_true_ &&
+                    v.variation_source == logged_source_ &&
+                    std::fabs(v.variation_rad - logged_variation_rad_) <= control::deg_to_rad(0.1);
+  if (same) return;
+  const bool first = !variation_logged_;
+  variation_logged_ = true;
+  logged_true_ = v.heading_true;
+  logged_source_ = v.variation_source;
+  logged_variation_rad_ = v.variation_rad;
+  // A true heading at the first frame is the case of every simulated or true-heading
+  // compass: nothing to report.
+  if (first && v.heading_true && v.variation_source == VariationSource::kNone) return;
+  if (!v.heading_true) {
+    log_event(log, rx_us,
+              "heading: magnetic, no variation known (no variation in the frame, no "
+              "compass.magnetic_variation_deg, no position for the World Magnetic Model)");
+  } else if (v.variation_source == VariationSource::kNone) {
+    log_event(log, rx_us, "heading: true as sent");
+  } else {
+    log_event(log, rx_us, "heading: magnetic + variation %.2f deg (%s)",
+              control::rad_to_deg(v.variation_rad), to_string(v.variation_source));
   }
 }
 

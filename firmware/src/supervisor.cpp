@@ -16,6 +16,7 @@ void Supervisor::sensors(std::uint64_t now_us, const SensorInputs& in, bool stee
               !rate_ok && (steering || in.freshness(SensorRole::kRateOfTurn).ever()), now_us);
   if (failsafe() && !was_failsafe && steering) ++diag_.heading_failsafe_entries;
   alarms_.set(Alarm::kSpeedLost, !in.fresh(SensorRole::kCogSog, now_us) && steering, now_us);
+  alarms_.set(Alarm::kNoTrueHeading, heading_ok && !in.values().heading_true, now_us);
   alarms_.set(Alarm::kRudderFeedbackLost,
               in.freshness(SensorRole::kRudder).ever() && !in.fresh(SensorRole::kRudder, now_us),
               now_us);

@@ -168,7 +168,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   }
   USV_TRY(rd.check_keys(root, "",
                         {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts",
-                         "perception", "sensor_noise", "alarms", "actions", "loop"}));
+                         "perception", "sensor_noise", "compass", "alarms", "actions", "loop"}));
 
   // [board]
   const toml::table* t = nullptr;
@@ -333,6 +333,12 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                     b.rate_noise_degps));
   USV_TRY(rd.number(t, "sensor_noise", "position_m", Range{0.01, 20.0, "m"}, false,
                     b.position_noise_m));
+
+  // [compass]: a variation beyond a half turn is a typing error, not a place on Earth.
+  USV_TRY(rd.table(root, "", "compass", false, t));
+  if (t != nullptr) USV_TRY(rd.check_keys(*t, "compass", {"magnetic_variation_deg"}));
+  USV_TRY(rd.number(t, "compass", "magnetic_variation_deg", Range{-180.0, 180.0, "deg"}, false,
+                    b.magnetic_variation_deg));
 
   // [alarms]
   USV_TRY(rd.table(root, "", "alarms", false, t));

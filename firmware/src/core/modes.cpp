@@ -25,6 +25,7 @@ ModeChange ModeMachine::command(ModeCommand cmd, double heading_rad,
       return go(Mode::kHeadingHold, ModeReason::kCommand);
     case ModeCommand::kTrack:
       if (!c.heading_ok) return refuse(ModeReason::kRefusedNoHeading);
+      if (!c.heading_true) return refuse(ModeReason::kRefusedNoTrueHeading);
       if (!c.position_ok) return refuse(ModeReason::kRefusedNoPosition);
       if (!c.route_ok) return refuse(ModeReason::kRefusedNoRoute);
       return go(Mode::kTrack, mode_ == Mode::kTrack ? ModeReason::kNone : ModeReason::kCommand);

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -102,7 +103,22 @@ TEST(Replay, RecordedLogReproducesTheCommands) {
   // The per-tick CSV has a header and one row per tick.
   std::ifstream csv(dir + "/ticks.csv");
   std::size_t rows = 0;
-  for (std::string l; std::getline(csv, l);) ++rows;
+  std::size_t header_columns = 0;
+  const auto columns = [](const std::string& l) {
+    return static_cast<std::size_t>(std::count(l.begin(), l.end(), ',')) + 1;
+  };
+  for (std::string l; std::getline(csv, l);) {
+    if (rows == 0) {
+      header_columns = columns(l);
+      // The heading's reference and the variation in use, last.
+      EXPECT_NE(l.find(",heading_ref,variation_deg,variation_source"), std::string::npos) << l;
+    } else {
+      EXPECT_EQ(columns(l), header_columns) << l;
+      // The harness's compass sends true headings: no variation involved.
+      EXPECT_NE(l.find(",true,0.0000,none"), std::string::npos) << l;
+    }
+    ++rows;
+  }
   EXPECT_EQ(rows, sent_ticks + 1);
   // A changed configuration gives different commands (the comparison can fail).
   h.board->rudder_limit_rad = control::deg_to_rad(10.0);

@@ -73,6 +73,7 @@ TomlDoc full_board() {
       .kv("heading_deg", "2.5")
       .kv("rate_degps", "0.8")
       .kv("position_m", "1.5");
+  d.section("[compass]").kv("magnetic_variation_deg", "-15.25");
   d.section("[alarms]")
       .kv("off_track_m", "12.5")
       .kv("off_heading_deg", "45")
@@ -134,6 +135,7 @@ TEST(BoardConfig, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(b.heading_noise_deg, 1.0);
   EXPECT_EQ(b.rate_noise_degps, 0.5);
   EXPECT_EQ(b.position_noise_m, 0.2);
+  EXPECT_FALSE(b.has_magnetic_variation());  // unset: the World Magnetic Model is used
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 10.0);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(30), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(5), 1e-15);
@@ -181,6 +183,8 @@ TEST(BoardConfig, FullFileValuesAreConvertedToCodeUnits) {
   EXPECT_DOUBLE_EQ(b.heading_noise_deg, 2.5);
   EXPECT_DOUBLE_EQ(b.rate_noise_degps, 0.8);
   EXPECT_DOUBLE_EQ(b.position_noise_m, 1.5);
+  EXPECT_TRUE(b.has_magnetic_variation());
+  EXPECT_DOUBLE_EQ(b.magnetic_variation_deg, -15.25);
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 12.5);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(45), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(7), 1e-15);
@@ -391,6 +395,17 @@ const BadValue kBoardBad[] = {
     {"[perception]", "eta", "true", S::kWrongType, "perception.eta", "got a boolean"},
     {"[perception]", "lambda0", "5", S::kUnknownKey, "perception.lambda0",
      "accepted here: safety_factor, eta"},
+    // [compass]
+    {"[compass]", "magnetic_variation_deg", "180.5", S::kOutOfRange,
+     "compass.magnetic_variation_deg", "from -180 to 180 deg"},
+    {"[compass]", "magnetic_variation_deg", "-181", S::kOutOfRange,
+     "compass.magnetic_variation_deg", "from -180 to 180 deg"},
+    {"[compass]", "magnetic_variation_deg", "nan", S::kNotFinite, "compass.magnetic_variation_deg",
+     "from -180 to 180 deg"},
+    {"[compass]", "magnetic_variation_deg", "\"2.4E\"", S::kWrongType,
+     "compass.magnetic_variation_deg", "got a string"},
+    {"[compass]", "variation_deg", "2", S::kUnknownKey, "compass.variation_deg",
+     "accepted here: magnetic_variation_deg"},
     // [sensor_noise]
     {"[sensor_noise]", "heading_deg", "0", S::kOutOfRange, "sensor_noise.heading_deg",
      "from 0.05 to 20 deg"},

@@ -2,6 +2,7 @@
 add_executable(usv_fw_stages_test
   command_guard_test.cpp
   lockstep_bus_test.cpp
+  magnetic_variation_test.cpp
   nav_estimate_test.cpp
   obstacles_test.cpp
   publisher_test.cpp

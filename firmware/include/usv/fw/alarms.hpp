@@ -24,7 +24,8 @@ enum class Alarm : std::uint8_t {
   kControlFault = 11,    // controller rejected its input / non-finite output blocked
   kOverrun = 12,         // a tick finished after the next tick's deadline (latched 5 s)
   kAddressLost = 13,     // ISO address claim lost with no address left: nothing is sent
-  kCount = 14,
+  kNoTrueHeading = 14,   // magnetic heading, no variation known: TRACK unavailable
+  kCount = 15,
 };
 
 inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCount);
@@ -59,6 +60,8 @@ inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCoun
       return "overrun";
     case Alarm::kAddressLost:
       return "address-cannot-claim";
+    case Alarm::kNoTrueHeading:
+      return "no-true-heading";
     case Alarm::kCount:
       break;
   }

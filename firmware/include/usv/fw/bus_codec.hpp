@@ -41,6 +41,7 @@ struct HeadingTrackMsg {
   double off_heading_limit_rad = 0;
   double off_track_limit_m = 0;
   double vessel_heading_rad = 0;  // NaN = n/a
+  bool headings_true = true;      // the reference of the headings (else magnetic)
 };
 
 // Decoders return kOk, kNotOurs (another manufacturer), or a rejection; counted in diag.

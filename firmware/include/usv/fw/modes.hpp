@@ -56,6 +56,7 @@ enum class ModeReason : std::uint8_t {
   kRefusedNoRoute,     // TRACK refused: route finished or unusable
   kRefusedBadHeading,  // HEADING_HOLD refused: heading to hold not finite
   kRefusedNothingToResume,
+  kRefusedNoTrueHeading,  // TRACK refused: magnetic heading and no variation to make it true
 };
 
 [[nodiscard]] constexpr const char* to_string(ModeReason r) noexcept {
@@ -78,6 +79,8 @@ enum class ModeReason : std::uint8_t {
       return "refused:bad-heading";
     case ModeReason::kRefusedNothingToResume:
       return "refused:nothing-to-resume";
+    case ModeReason::kRefusedNoTrueHeading:
+      return "refused:magnetic-heading-no-variation";
   }
   return "?";
 }
@@ -95,6 +98,9 @@ struct EngageConditions {
   bool heading_ok = false;   // heading and rate of turn fresh
   bool position_ok = false;  // position fresh (not dead-reckoned)
   bool route_ok = false;     // route configured and not yet finished
+  // The heading is true (a magnetic one with a variation to make it so): a route's bearings
+  // are true, so TRACK needs it; HEADING_HOLD holds whatever reference the compass gives.
+  bool heading_true = true;
 };
 
 class ModeMachine {

@@ -29,7 +29,8 @@ struct PublishInput {
   const SteerOutput& steer;  // the controller's last output
   bool heading_ever;         // a heading was ever received (else none is reported)
   double heading_rad;
-  const TickStats& timing;  // the runner's
+  const TickStats& timing;   // the runner's
+  bool heading_true = true;  // the headings' reference (magnetic: no variation known)
 };
 
 class Publisher {

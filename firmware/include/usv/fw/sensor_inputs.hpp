@@ -28,6 +28,7 @@
 #include "usv/fw/alarms.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/diagnostics.hpp"
+#include "usv/fw/magnetic_variation.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_frame.hpp"
 #include "usv/n2k/can_id.hpp"
@@ -40,7 +41,10 @@ inline constexpr std::size_t kSensorRoleCount = 5;
 
 // What the last frame taken for each role said.
 struct SensorValues {
-  double heading_rad = 0;           // 127250, compass
+  double heading_rad = 0;    // 127250, true (magnetic when !heading_true)
+  bool heading_true = true;  // false: magnetic, no variation known
+  double variation_rad = 0;  // added to the last magnetic heading (0: none / true)
+  VariationSource variation_source = VariationSource::kNone;
   double rate_radps = 0;            // 127251, + = to starboard
   double cog_rad = 0;               // 129026, NaN when the frame had none
   double sog_mps = 0;               // 129026
@@ -80,6 +84,11 @@ class SensorInputs {
   // The datum positions are placed with. Without one every position frame is refused.
   void set_datum(const control::GeodeticDatum& datum) noexcept;
   [[nodiscard]] bool datum_ok() const noexcept { return datum_ok_; }
+
+  // The date the World Magnetic Model is evaluated at (decimal year), for magnetic
+  // headings (magnetic_variation.hpp). Start-up.
+  void set_decimal_year(double year) noexcept { variation_.set_decimal_year(year); }
+  [[nodiscard]] const MagneticVariation& variation() const noexcept { return variation_; }
 
   // The role whose PGN this is; false for any other PGN. O(1) (inline: every frame asks).
   [[nodiscard]] static bool role_of(n2k::Pgn pgn, SensorRole& role) noexcept {
@@ -146,8 +155,10 @@ class SensorInputs {
   };
   static constexpr std::size_t index(SensorRole r) noexcept { return static_cast<std::size_t>(r); }
   // Decodes the frame as the role's message and stores what it carries.
-  Take decode_and_store(SensorRole role, const hal::CanFrame& f,
+  Take decode_and_store(SensorRole role, const hal::CanFrame& f, std::uint64_t rx_us,
                         n2k::DecodeDiagnostics& diag) noexcept;
+  // One log line when the variation's source changes or its value by more than 0.1 deg.
+  void log_variation(std::uint64_t rx_us, Logger& log) noexcept;
 
   const BoardConfig& board_;
   const AddressClaimer& claims_;
@@ -155,6 +166,11 @@ class SensorInputs {
   SensorValues values_{};
   control::GeodeticDatum datum_{};
   bool datum_ok_ = false;
+  MagneticVariation variation_;
+  bool variation_logged_ = false;
+  bool logged_true_ = true;
+  VariationSource logged_source_ = VariationSource::kNone;
+  double logged_variation_rad_ = 0;
 };
 
 }  // namespace usv::fw

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -168,6 +169,14 @@ struct BoardConfig {
   double heading_noise_deg = 1.0;
   double rate_noise_degps = 0.5;
   double position_noise_m = 0.2;
+
+  // [compass]: the local magnetic variation (declination, + = east) to turn a magnetic
+  // heading true when the heading frame carries none; unset (NaN): the World Magnetic
+  // Model at the position estimate is used instead.
+  double magnetic_variation_deg = std::numeric_limits<double>::quiet_NaN();
+  [[nodiscard]] bool has_magnetic_variation() const noexcept {
+    return magnetic_variation_deg == magnetic_variation_deg;  // not NaN
+  }
 
   // [alarms]
   double off_track_alarm_m = 10.0;

@@ -1,0 +1,87 @@
+#pragma once
+// Magnetic variation: the one place a compass heading becomes true. A 127250 heading sent
+// as true is used as sent; a magnetic one becomes
+//   true = magnetic + deviation (when the frame carries it) + variation,
+// the variation (declination, + = east, docs/conventions.md) taken, in this order, from
+// the frame's own variation field, the board's [compass] magnetic_variation_deg, the World
+// Magnetic Model (control/geomag.hpp) at the last position fix and the date in use. With
+// none of them the heading stays magnetic and says so (HeadingSample::is_true false).
+//
+//   MagneticVariation mv(board);
+//   mv.set_decimal_year(y);                  // start-up (the build date, see below)
+//   mv.position(lat_rad, lon_rad, rx_us);    // each fix: the WMM, at most once a second
+//   HeadingSample h = mv.to_true(heading_frame);
+//
+// The WMM is evaluated at most once a second of receive time (and at the first fix): the
+// declination changes by well under 0.1 deg per km away from the magnetic poles and a
+// boat covers a few metres in a second, so this loses nothing and bounds the cost (a
+// degree-12 spherical-harmonic sum, ~3000 flops, no heap) to once a second.
+// Cost: to_true O(1); position O(1) or one WMM evaluation. No heap; nothing fails.
+#include <cstdint>
+
+#include "usv/fw/board_config.hpp"
+#include "usv/n2k/messages.hpp"
+
+namespace usv::fw {
+
+// Where the variation in use came from.
+enum class VariationSource : std::uint8_t { kNone = 0, kFrame = 1, kBoard = 2, kWmm = 3 };
+
+[[nodiscard]] constexpr const char* to_string(VariationSource s) noexcept {
+  switch (s) {
+    case VariationSource::kNone:
+      return "none";
+    case VariationSource::kFrame:
+      return "frame";
+    case VariationSource::kBoard:
+      return "board";
+    case VariationSource::kWmm:
+      return "wmm";
+  }
+  return "?";
+}
+
+// A heading as the autopilot uses it.
+struct HeadingSample {
+  double heading_rad = 0;  // [0, 2*pi): true when is_true, else magnetic (+ deviation)
+  bool is_true = true;
+  double variation_rad = 0;  // added to the magnetic heading (0 for a true heading)
+  VariationSource source = VariationSource::kNone;
+};
+
+// The decimal year of a __DATE__ string ("Mmm dd yyyy", as the compiler writes it), false
+// when it does not parse. O(1), no heap.
+[[nodiscard]] bool decimal_year_from_build_date(const char* date, double& year) noexcept;
+
+class MagneticVariation {
+ public:
+  explicit MagneticVariation(const BoardConfig& board) noexcept : board_(board) {}
+
+  // The date the WMM is evaluated at (a decimal year); NaN or out of the models' range:
+  // the WMM gives nothing.
+  void set_decimal_year(double year) noexcept;
+  [[nodiscard]] double decimal_year() const noexcept { return year_; }
+
+  // A position fix (geodetic, radians) received at rx_us.
+  void position(double lat_rad, double lon_rad, std::uint64_t rx_us) noexcept;
+  [[nodiscard]] bool have_wmm() const noexcept { return wmm_ok_; }
+  [[nodiscard]] double wmm_declination_rad() const noexcept { return wmm_rad_; }
+  // WMM evaluations so far (tests: the once-a-second bound).
+  [[nodiscard]] std::uint32_t wmm_evaluations() const noexcept { return wmm_evaluations_; }
+
+  // The heading of a decoded 127250 (heading_rad present). A reference the frame does not
+  // give is taken as true, as the autopilot always has (only a frame saying "magnetic" is
+  // converted); "error" never gets here (the decoder refuses it).
+  [[nodiscard]] HeadingSample to_true(const n2k::VesselHeading& m) const noexcept;
+
+ private:
+  const BoardConfig& board_;
+  double year_ = 0;
+  bool year_ok_ = false;
+  bool wmm_ok_ = false;
+  double wmm_rad_ = 0;
+  std::uint64_t wmm_at_us_ = 0;
+  std::uint32_t wmm_evaluations_ = 0;
+};
+
+}  // namespace usv::fw
