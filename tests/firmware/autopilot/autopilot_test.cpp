@@ -486,5 +486,37 @@ TEST(Autopilot, DetectedObstacleRiskParametersComeFromTheBoard) {
   EXPECT_NE(no_repulsion.orders, defaults.orders);
 }
 
+TEST(Autopilot, MagneticHeadingWithoutVariationHoldsButRefusesTrack) {
+  Harness h;
+  h.magnetic_heading = true;
+  h.send_position = false;  // no fix: no World Magnetic Model; no board key, no frame field
+  h.run(3);
+  EXPECT_FALSE(h.ap->last_tick().heading_true);
+  EXPECT_NE(h.ap->last_tick().alarms & alarm_bit(Alarm::kNoTrueHeading), 0u);
+  EXPECT_TRUE(h.log.contains("heading: magnetic, no variation known"));
+  h.command(n2k::AutopilotCommandKind::kTrack);
+  h.run(1);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  EXPECT_TRUE(h.log.contains("refused:magnetic-heading-no-variation"));
+  h.command(n2k::AutopilotCommandKind::kHeadingHold, 1.0);
+  h.run(2);
+  EXPECT_EQ(h.ap->mode(), Mode::kHeadingHold);
+  // 127237 says its headings are magnetic.
+  ASSERT_FALSE(h.heading_track.empty());
+  ASSERT_TRUE(h.heading_track.back().heading_reference);
+  EXPECT_EQ(*h.heading_track.back().heading_reference, n2k::DirectionReference::kMagnetic);
+  // A fix arrives: the model makes the heading true, the alarm clears, TRACK is accepted.
+  h.send_position = true;
+  h.run(3);
+  EXPECT_TRUE(h.ap->last_tick().heading_true);
+  EXPECT_EQ(h.ap->last_tick().variation_source, VariationSource::kWmm);
+  EXPECT_EQ(h.ap->last_tick().alarms & alarm_bit(Alarm::kNoTrueHeading), 0u);
+  h.command(n2k::AutopilotCommandKind::kTrack);
+  h.run(2);
+  EXPECT_EQ(h.ap->mode(), Mode::kTrack);
+  ASSERT_TRUE(h.heading_track.back().heading_reference);
+  EXPECT_EQ(*h.heading_track.back().heading_reference, n2k::DirectionReference::kTrue);
+}
+
 }  // namespace
 }  // namespace usv::fw::test

@@ -122,6 +122,8 @@ class Harness {
   // --- sensors (which ones to send this tick) --------------------------------------
   bool send_heading = true, send_rate = true, send_position = true, send_speed = true,
        send_rudder = true;
+  // The compass says "magnetic" (no variation field) for the same heading value.
+  bool magnetic_heading = false;
   std::uint8_t heading_source() const { return board->sources.heading.address[0]; }
 
   void send_frame(const hal::CanFrame& f) { ASSERT_EQ(peer.send(f), hal::CanStatus::kOk); }
@@ -131,7 +133,8 @@ class Harness {
     if (send_heading) {
       n2k::VesselHeading h;
       h.heading_rad = heading_rad;
-      h.reference = n2k::DirectionReference::kTrue;
+      h.reference =
+          magnetic_heading ? n2k::DirectionReference::kMagnetic : n2k::DirectionReference::kTrue;
       ASSERT_EQ(n2k::encode(h, board->sources.heading.address[0], f), n2k::EncodeStatus::kOk);
       send_frame(f);
     }

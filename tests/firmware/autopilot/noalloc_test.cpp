@@ -1,6 +1,7 @@
 // Zero heap allocations in the real run_tick over >= 1,000 ticks, covering steering in
 // TRACK and HEADING_HOLD, obstacles from perception, a heading failsafe, mode changes and
-// their log lines, status frames, ISO requests and untrusted traffic.
+// their log lines, status frames, ISO requests and untrusted traffic, and magnetic headings
+// made true by the World Magnetic Model at the position fixes.
 #include "alloc_counter.hpp"
 #include "harness.hpp"
 
@@ -45,6 +46,7 @@ TEST(NoAlloc, RunTickAllocatesNothingOver1500Ticks) {
     if (i == 700) h.command(AutopilotCommandKind::kHeadingHold, 2.0);
     if (i == 1100) h.command(AutopilotCommandKind::kStandby);
     if (i == 1150) h.command(AutopilotCommandKind::kResume);
+    if (i == 1200) h.magnetic_heading = true;  // the World Magnetic Model at the fixes
     h.send_sensors();
     h.integrate(0.08);
     h.clock.advance_us(80000);
@@ -65,6 +67,7 @@ TEST(NoAlloc, RunTickAllocatesNothingOver1500Ticks) {
   EXPECT_GT(h.ap->diagnostics().iso_requests_answered, 100u);
   EXPECT_GT(h.ap->diagnostics().frames_untrusted, 100u);
   EXPECT_GT(h.log.count(), 5u);
+  EXPECT_EQ(h.ap->last_tick().variation_source, VariationSource::kWmm);
   if (!usv::test::malloc_is_hooked()) {
     std::printf("note: sanitizer build: only operator new is counted\n");
   }
