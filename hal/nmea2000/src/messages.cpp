@@ -344,4 +344,116 @@ DecodeStatus decode(const hal::CanFrame& f, IsoRequest& out, DecodeDiagnostics& 
   return diag.count(DecodeStatus::kOk);
 }
 
+// --- 59392 --------------------------------------------------------------------------
+EncodeStatus encode(const IsoAcknowledgement& m, std::uint8_t source, std::uint8_t destination,
+                    hal::CanFrame& out, std::uint8_t prio) noexcept {
+  if (m.pgn > 0x3FFFFu) return EncodeStatus::kOutOfRange;
+  if (static_cast<unsigned>(m.control) > 3u) return EncodeStatus::kInvalidEnum;
+  Payload p = ones();  // bytes 2..4 reserved
+  p[0] = static_cast<std::uint8_t>(m.control);
+  p[1] = m.group_function;
+  put_bits(p.data(), 40, 24, m.pgn);
+  return detail::finish_frame(pgn::kIsoAcknowledgement, prio, source, destination, p.data(), 8,
+                              false, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, IsoAcknowledgement& out,
+                    DecodeDiagnostics& diag) noexcept {
+  USV_N2K_TRY_DEC(diag, detail::check_frame(f, pgn::kIsoAcknowledgement, 8, 8));
+  const std::uint8_t* d = f.data.data();
+  if (d[0] > 3u) return diag.count(DecodeStatus::kReservedValue);
+  const auto v = static_cast<Pgn>(get_bits(d, 40, 24));
+  if (v > 0x3FFFFu) return diag.count(DecodeStatus::kOutOfRange);
+  out.control = static_cast<IsoControl>(d[0]);
+  out.group_function = d[1];
+  out.pgn = v;
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 126996 -------------------------------------------------------------------------
+namespace {
+constexpr Scaled kN2kVersionF{0, 16, false, 1000.0, 0, 0xFFFC};
+constexpr unsigned kModelIdOff = 4;
+constexpr unsigned kSoftwareOff = 36;
+constexpr unsigned kModelVersionOff = 68;
+constexpr unsigned kSerialOff = 100;
+constexpr unsigned kCertificationOff = 132;
+constexpr unsigned kLoadOff = 133;
+constexpr std::uint8_t kStringPad = 0xFF;
+
+bool string_end(std::uint8_t c) noexcept { return c == 0xFF || c == 0x00 || c == '@'; }
+
+EncodeStatus put_string(std::uint8_t* d, const ProductString& s) noexcept {
+  std::size_t n = 0;
+  while (n < s.size() && s[n] != '\0') ++n;
+  if (n > kProductStringLen) return EncodeStatus::kOutOfRange;  // unterminated
+  for (std::size_t i = 0; i < kProductStringLen; ++i) {
+    d[i] = i < n ? static_cast<std::uint8_t>(s[i]) : kStringPad;
+  }
+  return EncodeStatus::kOk;
+}
+
+void get_string(const std::uint8_t* d, ProductString& s) noexcept {
+  std::size_t n = 0;
+  while (n < kProductStringLen && !string_end(d[n])) ++n;
+  while (n > 0 && d[n - 1] == ' ') --n;
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = i < n ? static_cast<char>(d[i]) : '\0';
+}
+
+template <std::size_t N>
+EncodeStatus put_uint_at(std::array<std::uint8_t, N>& p, unsigned off, unsigned len,
+                         const std::optional<std::uint64_t>& v) noexcept {
+  std::uint64_t bits = 0;
+  USV_N2K_TRY_ENC(detail::uint_to_raw(v, len, bits));
+  put_bits(p.data(), off, len, bits);
+  return EncodeStatus::kOk;
+}
+
+template <typename T>
+std::optional<std::uint64_t> widen(const std::optional<T>& v) noexcept {
+  if (!v) return std::nullopt;
+  return static_cast<std::uint64_t>(*v);
+}
+}  // namespace
+
+void set_product_string(ProductString& out, const char* text) noexcept {
+  out.fill('\0');
+  for (std::size_t i = 0; i < kProductStringLen && text != nullptr && text[i] != '\0'; ++i) {
+    out[i] = text[i];
+  }
+}
+
+EncodeStatus encode_payload(const ProductInformation& m,
+                            std::array<std::uint8_t, kProductInformationLen>& out) noexcept {
+  out.fill(0xFF);
+  std::uint64_t bits = 0;
+  USV_N2K_TRY_ENC(detail::to_raw(kN2kVersionF, m.nmea2000_version, bits));
+  put_bits(out.data(), kN2kVersionF.off, kN2kVersionF.len, bits);
+  USV_N2K_TRY_ENC(put_uint_at(out, 16, 16, widen(m.product_code)));
+  USV_N2K_TRY_ENC(put_string(out.data() + kModelIdOff, m.model_id));
+  USV_N2K_TRY_ENC(put_string(out.data() + kSoftwareOff, m.software_version));
+  USV_N2K_TRY_ENC(put_string(out.data() + kModelVersionOff, m.model_version));
+  USV_N2K_TRY_ENC(put_string(out.data() + kSerialOff, m.serial_code));
+  USV_N2K_TRY_ENC(put_uint_at(out, 8 * kCertificationOff, 8, widen(m.certification_level)));
+  USV_N2K_TRY_ENC(put_uint_at(out, 8 * kLoadOff, 8, widen(m.load_equivalency)));
+  return EncodeStatus::kOk;
+}
+
+DecodeStatus decode_payload(const std::uint8_t* d, std::size_t len, ProductInformation& out,
+                            DecodeDiagnostics& diag) noexcept {
+  if (d == nullptr || len < kProductInformationLen) return diag.count(DecodeStatus::kWrongLength);
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kN2kVersionF, out.nmea2000_version));
+  std::optional<std::uint64_t> v;
+  USV_N2K_TRY_DEC(diag, detail::read_uint(d, 16, 16, v));
+  out.product_code =
+      v ? std::optional<std::uint16_t>(static_cast<std::uint16_t>(*v)) : std::nullopt;
+  get_string(d + kModelIdOff, out.model_id);
+  get_string(d + kSoftwareOff, out.software_version);
+  get_string(d + kModelVersionOff, out.model_version);
+  get_string(d + kSerialOff, out.serial_code);
+  USV_N2K_TRY_DEC(diag, get_u8(d, 8 * kCertificationOff, out.certification_level));
+  USV_N2K_TRY_DEC(diag, get_u8(d, 8 * kLoadOff, out.load_equivalency));
+  return diag.count(DecodeStatus::kOk);
+}
+
 }  // namespace usv::n2k

@@ -13,6 +13,8 @@
 //   the first failing check is returned and counted once in `diag`. On failure `out` is
 //   left in an unspecified but valid state; use it only after kOk.
 // - Cost of every function here: O(1), a few dozen instructions; no heap, no OS calls.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -154,6 +156,38 @@ struct IsoRequest {
   Pgn requested_pgn = 0;  // 0..0x3FFFF
 };
 
+// PGN 59392 ISO Acknowledgement (8 bytes, addressed to the requester). Only the answer
+// to an ISO request is modelled: group function 0xFF (not available), PGN = the one
+// requested.
+enum class IsoControl : std::uint8_t { kAck = 0, kNack = 1, kAccessDenied = 2, kAddressBusy = 3 };
+struct IsoAcknowledgement {
+  IsoControl control = IsoControl::kNack;
+  std::uint8_t group_function = 0xFF;
+  Pgn pgn = 0;  // 0..0x3FFFF
+};
+
+// PGN 126996 Product Information: 134 bytes, sent as a fast packet. The four strings are
+// fixed 32-byte fields; the encoder pads them with 0xFF (the NMEA 2000 "unknown" byte,
+// which canboat's database lists first among the end-of-string bytes it accepts: 0xFF,
+// '@', 0x00), the decoder stops at the first of those and drops trailing spaces (most
+// recorded devices pad with spaces).
+inline constexpr std::size_t kProductInformationLen = 134;
+inline constexpr std::size_t kProductStringLen = 32;
+using ProductString = std::array<char, kProductStringLen + 1>;  // NUL-terminated
+struct ProductInformation {
+  std::optional<double> nmea2000_version;  // 0..65.532, resolution 0.001 (2.100 = v2.1)
+  std::optional<std::uint16_t> product_code;
+  ProductString model_id{};
+  ProductString software_version{};
+  ProductString model_version{};
+  ProductString serial_code{};
+  std::optional<std::uint8_t> certification_level;  // 0 = level A, 1 = level B
+  std::optional<std::uint8_t> load_equivalency;     // units of 50 mA
+};
+
+// Copies `text` into `out`, truncated to kProductStringLen characters. Cost: O(32).
+void set_product_string(ProductString& out, const char* text) noexcept;
+
 // --- encoders -------------------------------------------------------------------------
 // Each fills `out` (extended id, len 8, or 3 for IsoRequest; timestamp 0) from `m`, with
 // source address `source` (0..253; 254, the null address, only for AddressClaim and for
@@ -184,6 +218,16 @@ struct IsoRequest {
                                   std::uint8_t destination, hal::CanFrame& out,
                                   std::uint8_t prio = priority::kIsoRequest) noexcept;
 
+[[nodiscard]] EncodeStatus encode(const IsoAcknowledgement& m, std::uint8_t source,
+                                  std::uint8_t destination, hal::CanFrame& out,
+                                  std::uint8_t prio = priority::kIsoAcknowledgement) noexcept;
+// The 134-byte payload of 126996 (split it with split_fast_packet). Fails with
+// kOutOfRange (a version beyond 65.532, a string with no NUL in its 33 chars) or
+// kNonFinite; `out` is unspecified then. A '@' in a string ends it for canboat's decoder:
+// do not use one. Cost: O(134).
+[[nodiscard]] EncodeStatus encode_payload(
+    const ProductInformation& m, std::array<std::uint8_t, kProductInformationLen>& out) noexcept;
+
 // --- decoders -------------------------------------------------------------------------
 // Length rules: exactly 8 bytes, except IsoRequest: 3..8 bytes (some senders pad to 8),
 // only the first 3 are read. Reserved bits are not checked on receive (ISO 11783
@@ -208,5 +252,13 @@ struct IsoRequest {
                                   DecodeDiagnostics& diag) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, IsoRequest& out,
                                   DecodeDiagnostics& diag) noexcept;
+
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, IsoAcknowledgement& out,
+                                  DecodeDiagnostics& diag) noexcept;
+// A reassembled 126996 payload (`len` bytes, at least 134; more is ignored, as canboat
+// does). Cost: O(134).
+[[nodiscard]] DecodeStatus decode_payload(const std::uint8_t* data, std::size_t len,
+                                          ProductInformation& out,
+                                          DecodeDiagnostics& diag) noexcept;
 
 }  // namespace usv::n2k

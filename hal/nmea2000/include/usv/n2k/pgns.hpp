@@ -10,10 +10,12 @@ using Pgn = std::uint32_t;
 
 namespace pgn {
 // ISO 11783 network management (PDU1, addressed).
-inline constexpr Pgn kIsoRequest = 59904;       // 0xEA00
-inline constexpr Pgn kIsoAddressClaim = 60928;  // 0xEE00
+inline constexpr Pgn kIsoAcknowledgement = 59392;  // 0xE800
+inline constexpr Pgn kIsoRequest = 59904;          // 0xEA00
+inline constexpr Pgn kIsoAddressClaim = 60928;     // 0xEE00
 // NMEA 2000 standard.
 inline constexpr Pgn kHeartbeat = 126993;            // 0x1F011
+inline constexpr Pgn kProductInformation = 126996;   // 0x1F014, fast packet
 inline constexpr Pgn kHeadingTrackControl = 127237;  // 0x1F105, fast packet
 inline constexpr Pgn kRudder = 127245;               // 0x1F10D
 inline constexpr Pgn kVesselHeading = 127250;        // 0x1F112
@@ -39,6 +41,9 @@ inline constexpr Pgn kProprietarySingleLast = 65535;
 namespace priority {
 inline constexpr std::uint8_t kIsoRequest = 6;
 inline constexpr std::uint8_t kIsoAddressClaim = 6;
+inline constexpr std::uint8_t kIsoAcknowledgement = 6;
+// 6: as every device answering it in the real-bus recordings.
+inline constexpr std::uint8_t kProductInformation = 6;
 inline constexpr std::uint8_t kHeartbeat = 7;
 inline constexpr std::uint8_t kHeadingTrackControl = 2;
 inline constexpr std::uint8_t kRudder = 2;
@@ -59,7 +64,7 @@ inline constexpr std::uint8_t kPropLockstepClock = 1;
 
 // True for the PGNs this layer transports as fast packets. Cost: O(1).
 [[nodiscard]] constexpr bool is_fast_packet(Pgn p) noexcept {
-  return p == pgn::kHeadingTrackControl;
+  return p == pgn::kHeadingTrackControl || p == pgn::kProductInformation;
 }
 
 }  // namespace usv::n2k
