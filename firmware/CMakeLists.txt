@@ -38,6 +38,8 @@ if(USV_FW_DEPS_OK)
   target_link_libraries(usv_firmware
     PUBLIC usv_fw_core usv_control usv_hal usv_nmea2000 usv_fw_config
     PRIVATE usv_warnings)
+  # The software version 126996 states.
+  target_compile_definitions(usv_firmware PRIVATE USV_VERSION="${PROJECT_VERSION}")
 
   add_executable(usv-autopilot src/main.cpp src/platform_linux.cpp)
   target_link_libraries(usv-autopilot PRIVATE usv_firmware usv_hal_socketcan usv_warnings

@@ -167,8 +167,13 @@ void Autopilot::handle_iso_request(const hal::CanFrame& f, std::uint8_t destinat
   if (destination != address() && destination != n2k::kGlobalAddress) return;
   if (r.requested_pgn == n2k::pgn::kHeartbeat) {
     publisher_.heartbeat_requested(now_us);
+  } else if (r.requested_pgn == n2k::pgn::kProductInformation) {
+    publisher_.product_information_requested(now_us);
   } else {
     ++diag_.iso_requests_unsupported;
+    if (destination != n2k::kGlobalAddress) {
+      network_.not_provided(r.requested_pgn, n2k::parse_id(f.id).source, port_, now_us);
+    }
   }
 }
 

@@ -57,6 +57,23 @@ void Network::on_claim_request(std::uint8_t destination, BusPort& port,
   send_claim(tx, port, now_us);
 }
 
+void Network::not_provided(n2k::Pgn requested, std::uint8_t requester, BusPort& port,
+                           std::uint64_t now_us) noexcept {
+  n2k::IsoAcknowledgement a;
+  a.control = n2k::IsoControl::kNack;
+  a.pgn = requested;
+  hal::CanFrame f;
+  // A request from the null address (254) cannot be answered to its sender: it is sent to
+  // all, as ISO 11783-5 answers a claim request from there.
+  const std::uint8_t to = requester > kMaxClaimableAddress ? n2k::kGlobalAddress : requester;
+  if (n2k::encode(a, claimer_.address(), to, f) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  ++diag_.iso_nacks_sent;
+  port.send(f, now_us);
+}
+
 void Network::publish(BusPort& port, std::uint64_t now_us) noexcept {
   if (port.take_reclaim()) {
     // Back from a bus fault: claims made meanwhile (a trusted device that moved, another

@@ -1,11 +1,18 @@
 #include "usv/fw/publisher.hpp"
 
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 
 #include "usv/control/angles.hpp"
 #include "usv/fw/bus_codec.hpp"
+#include "usv/n2k/fast_packet.hpp"
 #include "usv/n2k/messages.hpp"
+
+#ifndef USV_VERSION
+#define USV_VERSION "0.0.0"
+#endif
 
 namespace usv::fw {
 
@@ -21,6 +28,10 @@ void Publisher::publish(const PublishInput& in, std::uint64_t tick, std::uint64_
       (heartbeat_due_ || now_us - last_heartbeat_us_ >= kHeartbeatPeriodUs)) {
     heartbeat_due_ = false;
     heartbeat(now_us);
+  }
+  if (product_info_due_ && claims_.may_transmit(now_us)) {
+    product_info_due_ = false;
+    send_product_information(now_us);
   }
 }
 
@@ -136,6 +147,51 @@ void Publisher::heartbeat(std::uint64_t now_us) noexcept {
   }
   last_heartbeat_us_ = now_us;
   port_.send(f, now_us);
+}
+
+void Publisher::product_information_requested(std::uint64_t now_us) noexcept {
+  ++diag_.iso_requests_answered;
+  if (claims_.may_transmit(now_us)) {
+    send_product_information(now_us);
+  } else {
+    product_info_due_ = true;  // answered when the claim hold-off is over
+  }
+}
+
+n2k::ProductInformation Publisher::product_information() const noexcept {
+  n2k::ProductInformation p;
+  // Version 2.100 of the standard, the one most devices in the real-bus recordings state.
+  p.nmea2000_version = 2.1;
+  // Product codes are assigned by NMEA to certified products: this one has none.
+  p.product_code = std::nullopt;
+  n2k::set_product_string(p.model_id, "USV Autopilot");
+  n2k::set_product_string(p.software_version, USV_VERSION);
+  // The serial code tells two units apart as the NAME's unique number does.
+  std::array<char, 12> serial{};
+  (void)std::snprintf(serial.data(), serial.size(), "%lu",
+                      static_cast<unsigned long>(board_.iso_name.unique_number));
+  n2k::set_product_string(p.serial_code, serial.data());
+  // Level B: a subset of NMEA 2000 (no group function, no transport protocol).
+  p.certification_level = 1;
+  // Powered from the vessel's supply, not from the NMEA 2000 bus.
+  p.load_equivalency = 0;
+  return p;
+}
+
+void Publisher::send_product_information(std::uint64_t now_us) noexcept {
+  std::array<std::uint8_t, n2k::kProductInformationLen> payload{};
+  hal::CanFrame frames[n2k::fast_packet_frame_count(n2k::kProductInformationLen)];
+  std::size_t n = 0;
+  if (n2k::encode_payload(product_information(), payload) != n2k::EncodeStatus::kOk ||
+      n2k::split_fast_packet(n2k::pgn::kProductInformation, n2k::priority::kProductInformation,
+                             claims_.address(), n2k::kGlobalAddress, product_info_seq_,
+                             payload.data(), payload.size(), frames, std::size(frames),
+                             n) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  product_info_seq_ = static_cast<std::uint8_t>((product_info_seq_ + 1) & 7u);
+  for (std::size_t i = 0; i < n; ++i) port_.send(frames[i], now_us);
 }
 
 }  // namespace usv::fw

@@ -7,11 +7,13 @@ add_executable(usv_autopilot_test
   bus_scan_test.cpp
   failsafe_test.cpp
   outputs_test.cpp
+  product_info_test.cpp
   replay_test.cpp
   sensor_noise_test.cpp)
 target_link_libraries(usv_autopilot_test PRIVATE usv_firmware usv_hal usv_nmea2000
                                                  usv_warnings GTest::gtest_main)
-target_compile_definitions(usv_autopilot_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}")
+target_compile_definitions(usv_autopilot_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
+                                                   USV_EXPECTED_VERSION="${PROJECT_VERSION}")
 gtest_discover_tests(usv_autopilot_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
 
 # Zero heap allocations over >= 1,000 real run_tick calls: its own binary, because the

@@ -74,7 +74,7 @@ TEST(Outputs, AnswersIsoRequestForAddressClaim) {
   EXPECT_EQ(h.claims, before + 2);
   request(static_cast<std::uint8_t>(h.ap->address() + 7), n2k::pgn::kIsoAddressClaim);
   EXPECT_EQ(h.claims, before + 2);       // addressed to someone else
-  request(n2k::kGlobalAddress, 126996);  // product information: not supported
+  request(n2k::kGlobalAddress, 130306);  // wind data: not provided
   EXPECT_EQ(h.ap->diagnostics().iso_requests_unsupported, 1u);
   EXPECT_EQ(h.ap->diagnostics().iso_requests_answered, 2u);
   // The claim carries our NAME.

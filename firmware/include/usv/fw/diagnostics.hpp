@@ -58,6 +58,7 @@ struct FirmwareDiagnostics {
   std::uint64_t address_cannot_claim = 0;  // lost with no address left (or not capable)
   std::uint64_t iso_requests_answered = 0;
   std::uint64_t iso_requests_unsupported = 0;
+  std::uint64_t iso_nacks_sent = 0;     // 59392 NACKs, to requests addressed to us
   std::uint64_t iso_requests_sent = 0;  // requests for 60928 (at start)
   // A trusted address claimed by another NAME than the one seen there before.
   std::uint64_t trusted_address_owner_changes = 0;

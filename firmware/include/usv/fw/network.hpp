@@ -9,6 +9,7 @@
 //   net.start(port, now_us);             // ask for everyone's claims, claim ours
 //   net.on_claim(frame, port, alarms, now_us);          // every 60928 received
 //   net.on_claim_request(destination, port, now_us);    // every 59904 asking for 60928
+//   net.not_provided(pgn, requester, port, now_us);     // an addressed 59904 we cannot answer
 //   net.publish(port, now_us);           // each tick, before anything else is sent
 //
 // O(addresses) per claim, O(1) otherwise; no heap; nothing fails (counted in diag).
@@ -36,6 +37,11 @@ class Network {
   void on_claim(const hal::CanFrame& f, BusPort& port, AlarmLog& alarms,
                 std::uint64_t now_us) noexcept;
   void on_claim_request(std::uint8_t destination, BusPort& port, std::uint64_t now_us) noexcept;
+  // The answer to a request addressed to us for a PGN this device does not provide: an
+  // ISO Acknowledgement (59392, NACK) to the requester (ISO 11783-3; a global request gets
+  // none). Held back like every frame while the address is not ours.
+  void not_provided(n2k::Pgn requested, std::uint8_t requester, BusPort& port,
+                    std::uint64_t now_us) noexcept;
   void publish(BusPort& port, std::uint64_t now_us) noexcept;
 
   [[nodiscard]] const AddressClaimer& claimer() const noexcept { return claimer_; }

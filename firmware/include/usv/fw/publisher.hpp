@@ -6,6 +6,7 @@
 //   every 12th tick       129283 cross-track error (TRACK, controller ran)
 //   every 60 s, and on    126993 heartbeat (first one after the claim hold-off)
 //     request
+//   on request            126996 product information (fast packet, 20 frames)
 // Everything goes through BusPort::send, so nothing leaves while the address is not ours.
 // Cost: O(1) per tick (127237: 3 fast-packet frames); no heap; nothing fails (an encoder
 // refusal is counted in diag and the frame not sent).
@@ -19,6 +20,7 @@
 #include "usv/fw/modes.hpp"
 #include "usv/fw/scheduler.hpp"
 #include "usv/fw/steering.hpp"
+#include "usv/n2k/messages.hpp"
 
 namespace usv::fw {
 
@@ -53,10 +55,17 @@ class Publisher {
   void heartbeat_requested(std::uint64_t now_us) noexcept;
   // The first heartbeat goes out with the first publish after the claim hold-off.
   void heartbeat_due() noexcept { heartbeat_due_ = true; }
+  // A request for 126996: answered now, or with the first publish after the claim
+  // hold-off (one answer however many requests came meanwhile).
+  void product_information_requested(std::uint64_t now_us) noexcept;
+  // What 126996 says about this device: model ID and software version from the build,
+  // serial code = the unique number of our ISO NAME (decimal). Cost: O(134); cannot fail.
+  [[nodiscard]] n2k::ProductInformation product_information() const noexcept;
 
  private:
   void xte(const PublishInput& in, std::uint64_t now_us) noexcept;
   void heartbeat(std::uint64_t now_us) noexcept;
+  void send_product_information(std::uint64_t now_us) noexcept;
 
   const BoardConfig& board_;
   BusPort& port_;
@@ -69,6 +78,8 @@ class Publisher {
   std::uint8_t fast_packet_seq_ = 0;
   std::uint8_t xte_sid_ = 0;
   bool heartbeat_due_ = false;
+  std::uint8_t product_info_seq_ = 0;  // fast-packet sequence of 126996
+  bool product_info_due_ = false;
 };
 
 }  // namespace usv::fw
