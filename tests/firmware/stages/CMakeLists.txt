@@ -5,6 +5,7 @@ add_executable(usv_fw_stages_test
   nav_estimate_test.cpp
   obstacles_test.cpp
   publisher_test.cpp
+  requests_test.cpp
   sensor_inputs_test.cpp
   supervisor_test.cpp)
 target_link_libraries(usv_fw_stages_test PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
