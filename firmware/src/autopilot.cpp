@@ -167,8 +167,8 @@ void Autopilot::handle_iso_request(const hal::CanFrame& f, std::uint8_t destinat
   if (destination != address() && destination != n2k::kGlobalAddress) return;
   if (r.requested_pgn == n2k::pgn::kHeartbeat) {
     publisher_.heartbeat_requested(now_us);
-  } else if (r.requested_pgn == n2k::pgn::kProductInformation) {
-    publisher_.product_information_requested(now_us);
+  } else if (publisher_.information_requested(r.requested_pgn, now_us)) {
+    // 126996, 126998, 126464: sent by the publisher
   } else {
     ++diag_.iso_requests_unsupported;
     if (destination != n2k::kGlobalAddress) {

@@ -29,9 +29,12 @@ void Publisher::publish(const PublishInput& in, std::uint64_t tick, std::uint64_
     heartbeat_due_ = false;
     heartbeat(now_us);
   }
-  if (product_info_due_ && claims_.may_transmit(now_us)) {
-    product_info_due_ = false;
-    send_product_information(now_us);
+  if (information_owed_ != 0 && claims_.may_transmit(now_us)) {
+    const unsigned owed = information_owed_;
+    information_owed_ = 0;
+    for (unsigned bit = 0; bit < 3; ++bit) {
+      if ((owed & (1u << bit)) != 0) send_information(bit, now_us);
+    }
   }
 }
 
@@ -149,13 +152,84 @@ void Publisher::heartbeat(std::uint64_t now_us) noexcept {
   port_.send(f, now_us);
 }
 
-void Publisher::product_information_requested(std::uint64_t now_us) noexcept {
+namespace {
+// Bits of information_owed_, in the order they are sent.
+unsigned information_bit(n2k::Pgn p) noexcept {
+  switch (p) {
+    case n2k::pgn::kProductInformation:
+      return 0;
+    case n2k::pgn::kConfigurationInformation:
+      return 1;
+    case n2k::pgn::kPgnList:
+      return 2;
+    default:
+      return 3;
+  }
+}
+}  // namespace
+
+bool Publisher::information_requested(n2k::Pgn requested, std::uint64_t now_us) noexcept {
+  const unsigned bit = information_bit(requested);
+  if (bit > 2) return false;
   ++diag_.iso_requests_answered;
   if (claims_.may_transmit(now_us)) {
-    send_product_information(now_us);
+    send_information(bit, now_us);
   } else {
-    product_info_due_ = true;  // answered when the claim hold-off is over
+    information_owed_ |= 1u << bit;  // answered when the claim hold-off is over
   }
+  return true;
+}
+
+void Publisher::send_information(unsigned bit, std::uint64_t now_us) noexcept {
+  if (bit == 0) send_product_information(now_us);
+  if (bit == 1) send_configuration_information(now_us);
+  if (bit == 2) send_pgn_lists(now_us);
+}
+
+void Publisher::send_fast_packet(n2k::Pgn pgn, std::uint8_t prio, std::uint8_t& seq,
+                                 const std::uint8_t* payload, std::size_t len,
+                                 std::uint64_t now_us) noexcept {
+  hal::CanFrame frames[n2k::kFastPacketMaxFrames];
+  std::size_t n = 0;
+  if (n2k::split_fast_packet(pgn, prio, claims_.address(), n2k::kGlobalAddress, seq, payload, len,
+                             frames, std::size(frames), n) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  seq = static_cast<std::uint8_t>((seq + 1) & 7u);
+  for (std::size_t i = 0; i < n; ++i) port_.send(frames[i], now_us);
+}
+
+void Publisher::send_configuration_information(std::uint64_t now_us) noexcept {
+  n2k::ConfigurationInformation c;
+  c.manufacturer_information = "Open-source USV autopilot";
+  std::array<std::uint8_t, n2k::kFastPacketMaxPayload> payload{};
+  std::size_t len = 0;
+  if (n2k::encode_payload(c, payload.data(), payload.size(), len) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  send_fast_packet(n2k::pgn::kConfigurationInformation, n2k::priority::kConfigurationInformation,
+                   config_info_seq_, payload.data(), len, now_us);
+}
+
+void Publisher::send_pgn_lists(std::uint64_t now_us) noexcept {
+  std::array<std::uint8_t, n2k::kFastPacketMaxPayload> payload{};
+  std::size_t len = 0;
+  if (n2k::encode_pgn_list(n2k::PgnListFunction::kTransmit, kTransmitPgns, std::size(kTransmitPgns),
+                           payload.data(), payload.size(), len) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  send_fast_packet(n2k::pgn::kPgnList, n2k::priority::kPgnList, pgn_list_seq_, payload.data(), len,
+                   now_us);
+  if (n2k::encode_pgn_list(n2k::PgnListFunction::kReceive, kReceivePgns, std::size(kReceivePgns),
+                           payload.data(), payload.size(), len) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  send_fast_packet(n2k::pgn::kPgnList, n2k::priority::kPgnList, pgn_list_seq_, payload.data(), len,
+                   now_us);
 }
 
 n2k::ProductInformation Publisher::product_information() const noexcept {
@@ -180,18 +254,12 @@ n2k::ProductInformation Publisher::product_information() const noexcept {
 
 void Publisher::send_product_information(std::uint64_t now_us) noexcept {
   std::array<std::uint8_t, n2k::kProductInformationLen> payload{};
-  hal::CanFrame frames[n2k::fast_packet_frame_count(n2k::kProductInformationLen)];
-  std::size_t n = 0;
-  if (n2k::encode_payload(product_information(), payload) != n2k::EncodeStatus::kOk ||
-      n2k::split_fast_packet(n2k::pgn::kProductInformation, n2k::priority::kProductInformation,
-                             claims_.address(), n2k::kGlobalAddress, product_info_seq_,
-                             payload.data(), payload.size(), frames, std::size(frames),
-                             n) != n2k::EncodeStatus::kOk) {
+  if (n2k::encode_payload(product_information(), payload) != n2k::EncodeStatus::kOk) {
     ++diag_.encode_failed;
     return;
   }
-  product_info_seq_ = static_cast<std::uint8_t>((product_info_seq_ + 1) & 7u);
-  for (std::size_t i = 0; i < n; ++i) port_.send(frames[i], now_us);
+  send_fast_packet(n2k::pgn::kProductInformation, n2k::priority::kProductInformation,
+                   product_info_seq_, payload.data(), payload.size(), now_us);
 }
 
 }  // namespace usv::fw

@@ -1,4 +1,5 @@
-// 126996 Product Information and 59392 ISO Acknowledgement: the encoder's frames are the
+// 126996 Product Information, 126998 Configuration Information, 126464 PGN List and 59392
+// ISO Acknowledgement: the encoder's frames are the
 // ones canboat's analyzer (v8.0.0-beta3, run once on them; no canboat code here) decoded
 // to the values written beside them, byte for byte; the decoder reads those frames back
 // to the same values; the encoder refuses what the wire cannot carry. The decoder is
@@ -207,8 +208,79 @@ TEST(IsoAcknowledgement, NackAsCanboatDecodedIt) {
   EXPECT_EQ(encode(a, 254, 7, f), EncodeStatus::kInvalidAddress);
 }
 
+// canboat decoded these (source 35) as 126998 {"Installation Description #1":"Port aft
+// locker","Installation Description #2":null,"Manufacturer Information":"Open-source USV
+// autopilot"}, 126464 {"Function Code":"Transmit PGN list","list":[59392, 59904, 60928,
+// 126464, 126993, 126996, 126998, 127237, 127245, 129283, 65403]} and 126464
+// {"Function Code":"Receive PGN list","list":[59904, 60928]}.
+constexpr std::array<const char*, 7> kConfigFrames = {
+    "19F01623#002E1101506F7274", "19F01623#0120616674206C6F", "19F01623#02636B657202011B",
+    "19F01623#03014F70656E2D73", "19F01623#046F757263652055", "19F01623#055356206175746F",
+    "19F01623#0670696C6F74FFFF",
+};
+constexpr std::array<const char*, 5> kTransmitListFrames = {
+    "19EEFF23#00220000E80000EA", "19EEFF23#010000EE0000EE01", "19EEFF23#0211F00114F00116",
+    "19EEFF23#03F00105F1010DF1", "19EEFF23#040103F9017BFF00",
+};
+constexpr std::array<const char*, 2> kReceiveListFrames = {
+    "19EEFF23#20070100EA0000EE",
+    "19EEFF23#2100FFFFFFFFFFFF",
+};
+
+template <std::size_t N>
+void expect_fast_packet(Pgn pgn, std::uint8_t seq, const std::uint8_t* payload, std::size_t len,
+                        const std::array<const char*, N>& expected) {
+  std::array<hal::CanFrame, kFastPacketMaxFrames> frames{};
+  std::size_t n = 0;
+  ASSERT_EQ(split_fast_packet(pgn, 6, 35, kGlobalAddress, seq, payload, len, frames.data(),
+                              frames.size(), n),
+            EncodeStatus::kOk);
+  ASSERT_EQ(n, N);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(hex_of(frames[i]), expected[i]) << "frame " << i;
+}
+
+TEST(ConfigurationInformation, EncodesTheFramesCanboatDecoded) {
+  ConfigurationInformation c;
+  c.installation_description_1 = "Port aft locker";
+  c.manufacturer_information = "Open-source USV autopilot";
+  std::array<std::uint8_t, kFastPacketMaxPayload> p{};
+  std::size_t len = 0;
+  ASSERT_EQ(encode_payload(c, p.data(), p.size(), len), EncodeStatus::kOk);
+  EXPECT_EQ(len, 17u + 2u + 27u);
+  expect_fast_packet(pgn::kConfigurationInformation, 0, p.data(), len, kConfigFrames);
+  // Too long for a fast packet, or for the buffer.
+  const std::string long_text(120, 'x');
+  c.installation_description_1 = long_text.c_str();
+  c.installation_description_2 = long_text.c_str();
+  EXPECT_EQ(encode_payload(c, p.data(), p.size(), len), EncodeStatus::kTooLong);
+  c.installation_description_2 = "";
+  EXPECT_EQ(encode_payload(c, p.data(), 100, len), EncodeStatus::kTooLong);
+}
+
+TEST(PgnList, EncodesTheFramesCanboatDecoded) {
+  const Pgn tx[] = {59392,  59904,  60928,  126464, 126993, 126996,
+                    126998, 127237, 127245, 129283, 65403};
+  const Pgn rx[] = {59904, 60928};
+  std::array<std::uint8_t, kFastPacketMaxPayload> p{};
+  std::size_t len = 0;
+  ASSERT_EQ(encode_pgn_list(PgnListFunction::kTransmit, tx, std::size(tx), p.data(), p.size(), len),
+            EncodeStatus::kOk);
+  EXPECT_EQ(len, 1u + 3u * std::size(tx));
+  expect_fast_packet(pgn::kPgnList, 0, p.data(), len, kTransmitListFrames);
+  ASSERT_EQ(encode_pgn_list(PgnListFunction::kReceive, rx, std::size(rx), p.data(), p.size(), len),
+            EncodeStatus::kOk);
+  expect_fast_packet(pgn::kPgnList, 1, p.data(), len, kReceiveListFrames);
+  const Pgn bad[] = {0x40000};
+  EXPECT_EQ(encode_pgn_list(PgnListFunction::kReceive, bad, 1, p.data(), p.size(), len),
+            EncodeStatus::kOutOfRange);
+  EXPECT_EQ(encode_pgn_list(PgnListFunction::kReceive, tx, std::size(tx), p.data(), 10, len),
+            EncodeStatus::kTooLong);
+}
+
 TEST(IsoAcknowledgement, FastPacketPgns) {
   EXPECT_TRUE(is_fast_packet(pgn::kProductInformation));
+  EXPECT_TRUE(is_fast_packet(pgn::kConfigurationInformation));
+  EXPECT_TRUE(is_fast_packet(pgn::kPgnList));
   EXPECT_FALSE(is_fast_packet(pgn::kIsoAcknowledgement));
 }
 

@@ -456,4 +456,46 @@ DecodeStatus decode_payload(const std::uint8_t* d, std::size_t len, ProductInfor
   return diag.count(DecodeStatus::kOk);
 }
 
+// --- 126998, 126464 -----------------------------------------------------------------
+namespace {
+constexpr std::size_t kMaxFastPacket = 223;
+
+bool put_lau(const char* text, std::uint8_t* out, std::size_t capacity, std::size_t& at) noexcept {
+  std::size_t n = 0;
+  while (text != nullptr && text[n] != '\0') ++n;
+  if (n + 2 > 255 || at + n + 2 > capacity) return false;
+  out[at++] = static_cast<std::uint8_t>(n + 2);
+  out[at++] = 1;  // ASCII
+  for (std::size_t i = 0; i < n; ++i) out[at++] = static_cast<std::uint8_t>(text[i]);
+  return true;
+}
+}  // namespace
+
+EncodeStatus encode_payload(const ConfigurationInformation& m, std::uint8_t* out,
+                            std::size_t capacity, std::size_t& len) noexcept {
+  const std::size_t cap = capacity < kMaxFastPacket ? capacity : kMaxFastPacket;
+  std::size_t at = 0;
+  if (out == nullptr || !put_lau(m.installation_description_1, out, cap, at) ||
+      !put_lau(m.installation_description_2, out, cap, at) ||
+      !put_lau(m.manufacturer_information, out, cap, at)) {
+    return EncodeStatus::kTooLong;
+  }
+  len = at;
+  return EncodeStatus::kOk;
+}
+
+EncodeStatus encode_pgn_list(PgnListFunction function, const Pgn* pgns, std::size_t n,
+                             std::uint8_t* out, std::size_t capacity, std::size_t& len) noexcept {
+  if (n > kMaxPgnListEntries || out == nullptr || capacity < 1 + 3 * n)
+    return EncodeStatus::kTooLong;
+  if (n > 0 && pgns == nullptr) return EncodeStatus::kTooLong;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pgns[i] > 0x3FFFFu) return EncodeStatus::kOutOfRange;
+  }
+  out[0] = static_cast<std::uint8_t>(function);
+  for (std::size_t i = 0; i < n; ++i) put_bits(out + 1 + 3 * i, 0, 24, pgns[i]);
+  len = 1 + 3 * n;
+  return EncodeStatus::kOk;
+}
+
 }  // namespace usv::n2k

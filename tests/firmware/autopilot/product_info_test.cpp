@@ -4,7 +4,9 @@
 // an addressed request for a PGN it does not provide, none to a global one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "harness.hpp"
 #include "usv/n2k/fast_packet.hpp"
@@ -148,6 +150,71 @@ TEST(IsoAcknowledgement, HeldBackWhileTheAddressIsNotOurs) {
   h.run(Harness::kHoldOffTicks);
   EXPECT_TRUE(answers(h, 0).acks.empty());
   EXPECT_EQ(h.ap->diagnostics().iso_nacks_sent, 1u);
+}
+
+}  // namespace
+}  // namespace usv::fw::test
+
+namespace usv::fw::test {
+namespace {
+
+// 126998 and both 126464 lists on one global request each; every PGN the autopilot sent
+// in a run (all modes' traffic, the answers included) is in its transmit list.
+TEST(PgnList, ListsWhatItSendsAndReads) {
+  Harness h;
+  h.command(n2k::AutopilotCommandKind::kHeadingHold, 1.0);
+  h.run(20);
+  const std::size_t from = h.all_sent.size();
+  request(h, n2k::kGlobalAddress, n2k::pgn::kConfigurationInformation);
+  request(h, n2k::kGlobalAddress, n2k::pgn::kPgnList);
+  request(h, h.ap->address(), 130306);  // a NACK, so 59392 is in the traffic
+  h.run(13);                            // a 129283 is not sent in heading hold
+  n2k::FastPacketAssembler fp;
+  std::vector<n2k::FastPacketMessage> lists;
+  int configs = 0;
+  for (std::size_t i = from; i < h.all_sent.size(); ++i) {
+    n2k::FastPacketMessage m;
+    const n2k::Pgn p = n2k::parse_id(h.all_sent[i].f.id).pgn;
+    if (p != n2k::pgn::kPgnList && p != n2k::pgn::kConfigurationInformation) continue;
+    if (fp.accept(h.all_sent[i].f, m) != n2k::FastPacketStatus::kComplete) continue;
+    if (p == n2k::pgn::kPgnList) lists.push_back(m);
+    if (p == n2k::pgn::kConfigurationInformation) {
+      ++configs;
+      // Three length-prefixed ASCII strings: lengths add up to the message.
+      std::size_t at = 0;
+      for (int s = 0; s < 3; ++s) {
+        ASSERT_LT(at + 1, m.len);
+        EXPECT_EQ(m.data[at + 1], 1);  // ASCII
+        at += m.data[at];
+      }
+      EXPECT_EQ(at, m.len);
+    }
+  }
+  EXPECT_EQ(configs, 1);
+  ASSERT_EQ(lists.size(), 2u);
+  const auto pgns = [](const n2k::FastPacketMessage& m) {
+    std::vector<n2k::Pgn> v;
+    for (std::size_t i = 1; i + 2 < m.len; i += 3) {
+      v.push_back(static_cast<n2k::Pgn>(m.data[i] | (m.data[i + 1] << 8) | (m.data[i + 2] << 16)));
+    }
+    return v;
+  };
+  EXPECT_EQ(lists[0].data[0], 0);  // transmit
+  EXPECT_EQ(lists[1].data[0], 1);  // receive
+  const std::vector<n2k::Pgn> tx = pgns(lists[0]);
+  const std::vector<n2k::Pgn> rx = pgns(lists[1]);
+  EXPECT_EQ(tx.size(), std::size(Publisher::kTransmitPgns));
+  EXPECT_EQ(rx.size(), std::size(Publisher::kReceivePgns));
+  for (const SentFrame& s : h.all_sent) {
+    const n2k::Pgn p = n2k::parse_id(s.f.id).pgn;
+    EXPECT_NE(std::find(tx.begin(), tx.end(), p), tx.end()) << "sent " << p << ", not listed";
+  }
+  for (const n2k::Pgn p :
+       {n2k::pgn::kVesselHeading, n2k::pgn::kRateOfTurn, n2k::pgn::kPositionRapid,
+        n2k::pgn::kCogSogRapid, n2k::pgn::kPropAutopilotCommand}) {
+    EXPECT_NE(std::find(rx.begin(), rx.end(), p), rx.end()) << p;
+  }
+  EXPECT_TRUE(answers(h, from).acks.size() == 1u);
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 //   every 12th tick       129283 cross-track error (TRACK, controller ran)
 //   every 60 s, and on    126993 heartbeat (first one after the claim hold-off)
 //     request
-//   on request            126996 product information (fast packet, 20 frames)
+//   on request            126996 product information (fast packet, 20 frames),
+//                         126998 configuration information, 126464 PGN lists (transmit
+//                         and receive)
 // Everything goes through BusPort::send, so nothing leaves while the address is not ours.
 // Cost: O(1) per tick (127237: 3 fast-packet frames); no heap; nothing fails (an encoder
 // refusal is counted in diag and the frame not sent).
@@ -55,9 +57,32 @@ class Publisher {
   void heartbeat_requested(std::uint64_t now_us) noexcept;
   // The first heartbeat goes out with the first publish after the claim hold-off.
   void heartbeat_due() noexcept { heartbeat_due_ = true; }
-  // A request for 126996: answered now, or with the first publish after the claim
-  // hold-off (one answer however many requests came meanwhile).
-  void product_information_requested(std::uint64_t now_us) noexcept;
+  // The PGNs this device sends and reads (126464 states them).
+  static constexpr n2k::Pgn kTransmitPgns[] = {n2k::pgn::kIsoAcknowledgement,
+                                               n2k::pgn::kIsoRequest,
+                                               n2k::pgn::kIsoAddressClaim,
+                                               n2k::pgn::kPgnList,
+                                               n2k::pgn::kHeartbeat,
+                                               n2k::pgn::kProductInformation,
+                                               n2k::pgn::kConfigurationInformation,
+                                               n2k::pgn::kHeadingTrackControl,
+                                               n2k::pgn::kRudder,
+                                               n2k::pgn::kCrossTrackError,
+                                               n2k::pgn::kPropAutopilotStatus};
+  static constexpr n2k::Pgn kReceivePgns[] = {
+      n2k::pgn::kIsoRequest,          n2k::pgn::kIsoAddressClaim, n2k::pgn::kRudder,
+      n2k::pgn::kVesselHeading,       n2k::pgn::kRateOfTurn,      n2k::pgn::kPositionRapid,
+      n2k::pgn::kCogSogRapid,         n2k::pgn::kPropObstacle,    n2k::pgn::kPropObstacleVelocity,
+      n2k::pgn::kPropAutopilotCommand};
+
+  // A request for 126996, 126998 or 126464 (both lists): answered now, or with the first
+  // publish after the claim hold-off (one answer however many requests came meanwhile).
+  // Returns false for any other PGN (nothing done). Cost: O(1) when held, else one
+  // fast-packet message (up to 20 frames).
+  bool information_requested(n2k::Pgn requested, std::uint64_t now_us) noexcept;
+  void product_information_requested(std::uint64_t now_us) noexcept {
+    (void)information_requested(n2k::pgn::kProductInformation, now_us);
+  }
   // What 126996 says about this device: model ID and software version from the build,
   // serial code = the unique number of our ISO NAME (decimal). Cost: O(134); cannot fail.
   [[nodiscard]] n2k::ProductInformation product_information() const noexcept;
@@ -66,6 +91,12 @@ class Publisher {
   void xte(const PublishInput& in, std::uint64_t now_us) noexcept;
   void heartbeat(std::uint64_t now_us) noexcept;
   void send_product_information(std::uint64_t now_us) noexcept;
+  void send_configuration_information(std::uint64_t now_us) noexcept;
+  void send_pgn_lists(std::uint64_t now_us) noexcept;
+  void send_fast_packet(n2k::Pgn pgn, std::uint8_t prio, std::uint8_t& seq,
+                        const std::uint8_t* payload, std::size_t len,
+                        std::uint64_t now_us) noexcept;
+  void send_information(unsigned bit, std::uint64_t now_us) noexcept;
 
   const BoardConfig& board_;
   BusPort& port_;
@@ -78,8 +109,10 @@ class Publisher {
   std::uint8_t fast_packet_seq_ = 0;
   std::uint8_t xte_sid_ = 0;
   bool heartbeat_due_ = false;
-  std::uint8_t product_info_seq_ = 0;  // fast-packet sequence of 126996
-  bool product_info_due_ = false;
+  std::uint8_t product_info_seq_ = 0;  // fast-packet sequences of 126996, 126998, 126464
+  std::uint8_t config_info_seq_ = 0;
+  std::uint8_t pgn_list_seq_ = 0;
+  unsigned information_owed_ = 0;  // bits: the answers held back during the hold-off
 };
 
 }  // namespace usv::fw

@@ -188,6 +188,19 @@ struct ProductInformation {
 // Copies `text` into `out`, truncated to kProductStringLen characters. Cost: O(32).
 void set_product_string(ProductString& out, const char* text) noexcept;
 
+// PGN 126998 Configuration Information (fast packet): three variable-length strings, each
+// sent as canboat's STRING_LAU (length byte = text + 2, control byte 1 = ASCII, the text).
+struct ConfigurationInformation {
+  const char* installation_description_1 = "";
+  const char* installation_description_2 = "";
+  const char* manufacturer_information = "";
+};
+
+// PGN 126464 PGN List (fast packet): which PGNs a device transmits or receives. Function
+// code byte, then each PGN as u24 little-endian.
+enum class PgnListFunction : std::uint8_t { kTransmit = 0, kReceive = 1 };
+inline constexpr std::size_t kMaxPgnListEntries = 74;  // (223 - 1) / 3
+
 // --- encoders -------------------------------------------------------------------------
 // Each fills `out` (extended id, len 8, or 3 for IsoRequest; timestamp 0) from `m`, with
 // source address `source` (0..253; 254, the null address, only for AddressClaim and for
@@ -227,6 +240,16 @@ void set_product_string(ProductString& out, const char* text) noexcept;
 // do not use one. Cost: O(134).
 [[nodiscard]] EncodeStatus encode_payload(
     const ProductInformation& m, std::array<std::uint8_t, kProductInformationLen>& out) noexcept;
+
+// The payload of 126998 into `out[0..len)`. Fails with kTooLong when the three strings
+// need more than `capacity` or 223 bytes (nothing meaningful in `out` then). Cost: O(len).
+[[nodiscard]] EncodeStatus encode_payload(const ConfigurationInformation& m, std::uint8_t* out,
+                                          std::size_t capacity, std::size_t& len) noexcept;
+// The payload of 126464 for `n` PGNs. Fails with kTooLong (n > kMaxPgnListEntries or
+// capacity too small) or kOutOfRange (a PGN > 0x3FFFF). Cost: O(n).
+[[nodiscard]] EncodeStatus encode_pgn_list(PgnListFunction function, const Pgn* pgns, std::size_t n,
+                                           std::uint8_t* out, std::size_t capacity,
+                                           std::size_t& len) noexcept;
 
 // --- decoders -------------------------------------------------------------------------
 // Length rules: exactly 8 bytes, except IsoRequest: 3..8 bytes (some senders pad to 8),

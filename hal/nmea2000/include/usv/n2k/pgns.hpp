@@ -14,16 +14,18 @@ inline constexpr Pgn kIsoAcknowledgement = 59392;  // 0xE800
 inline constexpr Pgn kIsoRequest = 59904;          // 0xEA00
 inline constexpr Pgn kIsoAddressClaim = 60928;     // 0xEE00
 // NMEA 2000 standard.
-inline constexpr Pgn kHeartbeat = 126993;            // 0x1F011
-inline constexpr Pgn kProductInformation = 126996;   // 0x1F014, fast packet
-inline constexpr Pgn kHeadingTrackControl = 127237;  // 0x1F105, fast packet
-inline constexpr Pgn kRudder = 127245;               // 0x1F10D
-inline constexpr Pgn kVesselHeading = 127250;        // 0x1F112
-inline constexpr Pgn kRateOfTurn = 127251;           // 0x1F113
-inline constexpr Pgn kMagneticVariation = 127258;    // 0x1F11A
-inline constexpr Pgn kPositionRapid = 129025;        // 0x1F801
-inline constexpr Pgn kCogSogRapid = 129026;          // 0x1F802
-inline constexpr Pgn kCrossTrackError = 129283;      // 0x1F903
+inline constexpr Pgn kHeartbeat = 126993;                 // 0x1F011
+inline constexpr Pgn kPgnList = 126464;                   // 0x1EE00, fast packet
+inline constexpr Pgn kProductInformation = 126996;        // 0x1F014, fast packet
+inline constexpr Pgn kConfigurationInformation = 126998;  // 0x1F016, fast packet
+inline constexpr Pgn kHeadingTrackControl = 127237;       // 0x1F105, fast packet
+inline constexpr Pgn kRudder = 127245;                    // 0x1F10D
+inline constexpr Pgn kVesselHeading = 127250;             // 0x1F112
+inline constexpr Pgn kRateOfTurn = 127251;                // 0x1F113
+inline constexpr Pgn kMagneticVariation = 127258;         // 0x1F11A
+inline constexpr Pgn kPositionRapid = 129025;             // 0x1F801
+inline constexpr Pgn kCogSogRapid = 129026;               // 0x1F802
+inline constexpr Pgn kCrossTrackError = 129283;           // 0x1F903
 // Proprietary single frame (ours). Every number in 65280-65535 is shared by all vendors
 // (Simrad, Raymarine, Furuno, ... each define their own meanings): the manufacturer code
 // in the payload header, not the number, is what makes a frame ours.
@@ -44,6 +46,8 @@ inline constexpr std::uint8_t kIsoAddressClaim = 6;
 inline constexpr std::uint8_t kIsoAcknowledgement = 6;
 // 6: as every device answering it in the real-bus recordings.
 inline constexpr std::uint8_t kProductInformation = 6;
+inline constexpr std::uint8_t kConfigurationInformation = 6;
+inline constexpr std::uint8_t kPgnList = 6;
 inline constexpr std::uint8_t kHeartbeat = 7;
 inline constexpr std::uint8_t kHeadingTrackControl = 2;
 inline constexpr std::uint8_t kRudder = 2;
@@ -64,7 +68,8 @@ inline constexpr std::uint8_t kPropLockstepClock = 1;
 
 // True for the PGNs this layer transports as fast packets. Cost: O(1).
 [[nodiscard]] constexpr bool is_fast_packet(Pgn p) noexcept {
-  return p == pgn::kHeadingTrackControl || p == pgn::kProductInformation;
+  return p == pgn::kHeadingTrackControl || p == pgn::kProductInformation ||
+         p == pgn::kConfigurationInformation || p == pgn::kPgnList;
 }
 
 }  // namespace usv::n2k
