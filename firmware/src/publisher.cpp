@@ -1,11 +1,18 @@
 #include "usv/fw/publisher.hpp"
 
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 
 #include "usv/control/angles.hpp"
 #include "usv/fw/bus_codec.hpp"
+#include "usv/n2k/fast_packet.hpp"
 #include "usv/n2k/messages.hpp"
+
+#ifndef USV_VERSION
+#define USV_VERSION "0.0.0"
+#endif
 
 namespace usv::fw {
 
@@ -21,6 +28,13 @@ void Publisher::publish(const PublishInput& in, std::uint64_t tick, std::uint64_
       (heartbeat_due_ || now_us - last_heartbeat_us_ >= kHeartbeatPeriodUs)) {
     heartbeat_due_ = false;
     heartbeat(now_us);
+  }
+  if (information_owed_ != 0 && claims_.may_transmit(now_us)) {
+    const unsigned owed = information_owed_;
+    information_owed_ = 0;
+    for (unsigned bit = 0; bit < 3; ++bit) {
+      if ((owed & (1u << bit)) != 0) send_information(bit, now_us);
+    }
   }
 }
 
@@ -137,6 +151,116 @@ void Publisher::heartbeat(std::uint64_t now_us) noexcept {
   }
   last_heartbeat_us_ = now_us;
   port_.send(f, now_us);
+}
+
+namespace {
+// Bits of information_owed_, in the order they are sent.
+unsigned information_bit(n2k::Pgn p) noexcept {
+  switch (p) {
+    case n2k::pgn::kProductInformation:
+      return 0;
+    case n2k::pgn::kConfigurationInformation:
+      return 1;
+    case n2k::pgn::kPgnList:
+      return 2;
+    default:
+      return 3;
+  }
+}
+}  // namespace
+
+bool Publisher::information_requested(n2k::Pgn requested, std::uint64_t now_us) noexcept {
+  const unsigned bit = information_bit(requested);
+  if (bit > 2) return false;
+  ++diag_.iso_requests_answered;
+  if (claims_.may_transmit(now_us)) {
+    send_information(bit, now_us);
+  } else {
+    information_owed_ |= 1u << bit;  // answered when the claim hold-off is over
+  }
+  return true;
+}
+
+void Publisher::send_information(unsigned bit, std::uint64_t now_us) noexcept {
+  if (bit == 0) send_product_information(now_us);
+  if (bit == 1) send_configuration_information(now_us);
+  if (bit == 2) send_pgn_lists(now_us);
+}
+
+void Publisher::send_fast_packet(n2k::Pgn pgn, std::uint8_t prio, std::uint8_t& seq,
+                                 const std::uint8_t* payload, std::size_t len,
+                                 std::uint64_t now_us) noexcept {
+  hal::CanFrame frames[n2k::kFastPacketMaxFrames];
+  std::size_t n = 0;
+  if (n2k::split_fast_packet(pgn, prio, claims_.address(), n2k::kGlobalAddress, seq, payload, len,
+                             frames, std::size(frames), n) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  seq = static_cast<std::uint8_t>((seq + 1) & 7u);
+  for (std::size_t i = 0; i < n; ++i) port_.send(frames[i], now_us);
+}
+
+void Publisher::send_configuration_information(std::uint64_t now_us) noexcept {
+  n2k::ConfigurationInformation c;
+  c.manufacturer_information = "Open-source USV autopilot";
+  std::array<std::uint8_t, n2k::kFastPacketMaxPayload> payload{};
+  std::size_t len = 0;
+  if (n2k::encode_payload(c, payload.data(), payload.size(), len) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  send_fast_packet(n2k::pgn::kConfigurationInformation, n2k::priority::kConfigurationInformation,
+                   config_info_seq_, payload.data(), len, now_us);
+}
+
+void Publisher::send_pgn_lists(std::uint64_t now_us) noexcept {
+  std::array<std::uint8_t, n2k::kFastPacketMaxPayload> payload{};
+  std::size_t len = 0;
+  if (n2k::encode_pgn_list(n2k::PgnListFunction::kTransmit, kTransmitPgns, std::size(kTransmitPgns),
+                           payload.data(), payload.size(), len) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  send_fast_packet(n2k::pgn::kPgnList, n2k::priority::kPgnList, pgn_list_seq_, payload.data(), len,
+                   now_us);
+  if (n2k::encode_pgn_list(n2k::PgnListFunction::kReceive, kReceivePgns, std::size(kReceivePgns),
+                           payload.data(), payload.size(), len) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  send_fast_packet(n2k::pgn::kPgnList, n2k::priority::kPgnList, pgn_list_seq_, payload.data(), len,
+                   now_us);
+}
+
+n2k::ProductInformation Publisher::product_information() const noexcept {
+  n2k::ProductInformation p;
+  // Version 2.100 of the standard, the one most devices in the real-bus recordings state.
+  p.nmea2000_version = 2.1;
+  // Product codes are assigned by NMEA to certified products: this one has none.
+  p.product_code = std::nullopt;
+  n2k::set_product_string(p.model_id, "USV Autopilot");
+  n2k::set_product_string(p.software_version, USV_VERSION);
+  // The serial code tells two units apart as the NAME's unique number does.
+  std::array<char, 12> serial{};
+  (void)std::snprintf(serial.data(), serial.size(), "%lu",
+                      static_cast<unsigned long>(board_.iso_name.unique_number));
+  n2k::set_product_string(p.serial_code, serial.data());
+  // Level B: a subset of NMEA 2000 (no group function, no transport protocol).
+  p.certification_level = 1;
+  // Powered from the vessel's supply, not from the NMEA 2000 bus.
+  p.load_equivalency = 0;
+  return p;
+}
+
+void Publisher::send_product_information(std::uint64_t now_us) noexcept {
+  std::array<std::uint8_t, n2k::kProductInformationLen> payload{};
+  if (n2k::encode_payload(product_information(), payload) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  send_fast_packet(n2k::pgn::kProductInformation, n2k::priority::kProductInformation,
+                   product_info_seq_, payload.data(), payload.size(), now_us);
 }
 
 }  // namespace usv::fw
