@@ -21,7 +21,7 @@ extern "C" void on_stop_signal(int) { g_stop = 1; }
 }  // namespace
 
 bool install_stop_handlers() noexcept {
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;

@@ -87,7 +87,8 @@ class TrackSteering final : public Steering {
     }
     path_ = Path::kRoute;
     // Closed-loop check of the unconstrained receding-horizon law at every entry of the
-    // speed table, i.e. every gain a tick can select (paper-notes item 3).
+    // speed table, i.e. every gain a tick can select (the paper's stability proof assumes a
+    // terminal constraint its QP lacks, so stability is checked instead).
     control::ClosedLoopReport rep;
     Scalar at_speed = 0;
     const control::AnalysisStatus as = control::check_speed_table_stable(ctrl_, rep, at_speed);

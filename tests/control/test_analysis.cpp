@@ -1,4 +1,4 @@
-// Poles, zeros (paper section 3.3 as corrected in paper-notes item 2) and closed-loop
+// Poles, zeros (paper section 3.3, as corrected in docs/control.md) and closed-loop
 // eigenvalues of the unconstrained law.
 #include <gtest/gtest.h>
 

@@ -76,7 +76,7 @@ TYPED_TEST(Prediction, MatricesMatchBruteForceRollouts) {
       EXPECT_GT(T.cwiseAbs().maxCoeff(), 1e-3L);
       EXPECT_GT(mpc->gain_risk().cwiseAbs().maxCoeff(), Scalar(1e-6));
     } else {
-      EXPECT_EQ(T.cwiseAbs().maxCoeff(), 0.0L);  // paper-notes item 1: T = 0
+      EXPECT_EQ(T.cwiseAbs().maxCoeff(), 0.0L);  // the paper's output matrix: T = 0
       EXPECT_EQ(mpc->gain_risk().cwiseAbs().maxCoeff(), Scalar(0));
     }
   }

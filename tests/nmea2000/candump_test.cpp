@@ -1,5 +1,5 @@
-// candump -L lines: the example, round trips of random frames (11- and 29-bit,
-// 0-8 bytes), malformed lines with their specific status, and the istream reader.
+// candump -L lines: can-utils' documented example, round trips of random frames (11- and
+// 29-bit, 0-8 bytes), malformed lines with their specific status, and the istream reader.
 #include <gtest/gtest.h>
 
 #include <cstdio>

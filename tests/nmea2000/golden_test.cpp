@@ -1,4 +1,4 @@
-// Golden frames: those of issue 2 (checked with canboat's analyzer by the issue author)
+// Golden frames: frames checked once with canboat's analyzer (an independent decoder)
 // decode to exactly the listed values and encode back to exactly the listed bytes.
 // The additional golden frames (129283, 126993, 60928, 59904, 127237) were written by
 // hand from the field tables; each is first checked against the independent reference

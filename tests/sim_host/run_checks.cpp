@@ -122,7 +122,7 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
   std::ifstream csv(out_dir + "/trajectory.csv");
   std::string line;
   if (!std::getline(csv, line) || line != kHeader) {
-    F("trajectory.csv header is not the issue's: " + line);
+    F("trajectory.csv header is not the documented one: " + line);
     return fail;
   }
   std::vector<Row> rows;

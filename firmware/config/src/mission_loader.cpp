@@ -1,5 +1,5 @@
 // Mission file loader. The accepted schema is the firmware's part of the simulator's
-// scenario schema (issue 5 item 4): [route], [[obstacle]], [controller]. The simulator's
+// scenario schema (docs/scenarios.md): [route], [[obstacle]], [controller]. The simulator's
 // own tables are recognised and skipped (and reported), everything else is an error.
 #include <cmath>
 #include <cstdint>

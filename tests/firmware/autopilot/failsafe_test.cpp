@@ -1,4 +1,4 @@
-// Failsafes and alarms (issue 4 item 4) through the real Autopilot.
+// Failsafes and alarms (docs/firmware.md) through the real Autopilot.
 #include <cmath>
 #include <random>
 

@@ -1,4 +1,4 @@
-// Outputs on CAN (issue 4 item 5) and network management.
+// Outputs on CAN (docs/can-interface.md) and network management.
 #include <cmath>
 
 #include "harness.hpp"

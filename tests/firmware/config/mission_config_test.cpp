@@ -488,7 +488,7 @@ TEST(MissionConfig, GeodeticWaypointsConvertThroughTheDatum) {
   EXPECT_NE(e.message.find("from -90 to 90 deg"), std::string::npos) << e.message;
 }
 
-// The simulator's scenario schema (issue 5, item 4) verbatim: a valid mission file.
+// The simulator's scenario schema (docs/scenarios.md) verbatim: a valid mission file.
 const char* kIssueScenario = R"(name = "issue-5-example"
 duration_s = 60.0
 seed = 1

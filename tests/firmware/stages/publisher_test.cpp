@@ -62,7 +62,7 @@ TEST(Publisher, ScheduleAfterTheHoldOff) {
   }
   r.read();
   EXPECT_EQ(r.seen[n2k::pgn::kRudder], 24);
-  EXPECT_EQ(r.seen[n2k::pgn::kPropAutopilotStatus], 8);      // ticks 0, 3, ..., 21
+  EXPECT_EQ(r.seen[n2k::pgn::kPropAutopilotStatus], 8);  // ticks 0, 3, ..., 21
   // 127237 with every status: its 21 bytes in 4 fast-packet frames (6 + 7 + 7 + 1).
   EXPECT_EQ(r.seen[n2k::pgn::kHeadingTrackControl], 8 * 4);
   EXPECT_EQ(r.seen[n2k::pgn::kCrossTrackError], 0);  // STANDBY: no cross-track error

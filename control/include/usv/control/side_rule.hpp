@@ -1,6 +1,7 @@
 #pragma once
-// The deterministic side rule for passing obstacles (the potential-field deadlock of
-// paper-notes item 4). The side sigma (+1 = vessel passes with the obstacle to port, i.e.
+// The deterministic side rule for passing obstacles (a potential field gives no sideways
+// push for an obstacle dead on the path: without a rule the vessel stalls in front of it).
+// The side sigma (+1 = vessel passes with the obstacle to port, i.e.
 // alters to starboard; -1 = to port) is chosen ONCE when an obstacle enters the horizon:
 // starboard when the obstacle's centre is within `deadband_m` of the path (marine practice),
 // else away from the obstacle. It is then held (hysteresis: released only after the

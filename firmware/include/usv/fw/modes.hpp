@@ -1,5 +1,5 @@
 #pragma once
-// Steering modes (issue 4 item 3) as a small state machine with no I/O. The Autopilot
+// Steering modes (docs/firmware.md) as a small state machine with no I/O. The Autopilot
 // feeds it commands from the trusted command station and events from guidance and the
 // failsafes; every change comes back as a ModeChange so the caller logs and reports it.
 //

@@ -1,6 +1,6 @@
 #pragma once
 // The mission file: route, static obstacles and controller settings. Its schema is a
-// subset of the simulator's scenario schema (issue 5, item 4: same [route], [[obstacle]]
+// subset of the simulator's scenario schema (docs/scenarios.md: same [route], [[obstacle]]
 // and [controller] tables and keys), so a scenario file is a valid mission file; the
 // tables only the simulator uses are accepted and reported, any other unknown key is an
 // error. Schema, units, defaults and ranges: docs/configuration.md.
