@@ -46,7 +46,7 @@ AnalysisStatus poles_zeros(const ModelParams& params, const Row4& C, PolesZeros&
   if (continuous_model(params, cm) != ModelStatus::kOk) return AnalysisStatus::kModelInvalid;
   const Eigen::Matrix4d A = cm.A.cast<double>();
   const Eigen::Vector4d B = cm.B.cast<double>();
-  const Eigen::RowVector4d c = C.cast<double>();
+  const Eigen::RowVector4d& c = C.cast<double>();  // C itself in double, a copy in float
   // Faddeev-LeVerrier: det(sI - A) = sum den[k] s^(4-k), adj(sI - A) = sum M_k s^(4-k).
   PolesZeros r;
   r.den_coeffs[0] = 1.0;

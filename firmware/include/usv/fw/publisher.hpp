@@ -28,11 +28,11 @@ namespace usv::fw {
 
 // What the tick produced, as the publisher reports it.
 struct PublishInput {
-  double rudder_cmd_rad;
-  bool controller_ran;       // this tick (else no heading to steer, track or XTE is sent)
-  const SteerOutput& steer;  // the controller's last output
-  bool heading_ever;         // a heading was ever received (else none is reported)
-  double heading_rad;
+  double rudder_cmd_rad = 0;
+  bool controller_ran = false;  // this tick (else no heading to steer, track or XTE is sent)
+  const SteerOutput& steer;     // the controller's last output
+  bool heading_ever = false;    // a heading was ever received (else none is reported)
+  double heading_rad = 0;
   const TickStats& timing;   // the runner's
   bool heading_true = true;  // the headings' reference (magnetic: no variation known)
 };
