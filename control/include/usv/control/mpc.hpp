@@ -222,9 +222,9 @@ struct MpcTypes {
   using OutputMatrix = Eigen::Matrix<Scalar, kNy, kNx>;
 
   // Constraint j (see MpcSolution::multipliers for the order) applied to v: n_j' v, and
-  // v += a n_j. Cost O(1). For configure(); the workspace keeps its own inline members
-  // (the same code), whose inlining in the solvers is what their instruction counts were
-  // measured with.
+  // v += a n_j. Cost O(1). The one definition of the constraint rows: configure() calls
+  // these, the workspace's cdot/caxpy forward to them (inlined alike, so the solvers'
+  // instruction counts are unchanged).
   static Scalar constraint_dot(int j, const VecNc& v) noexcept {
     if (j < 2 * Nc) {
       const int k = j >> 1;
@@ -448,15 +448,7 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   friend class Mpc<Np, Nc>;  // counts its configure() and update_speed() events in diag_
 
   // --- constraints, j in [0, m): see MpcSolution::multipliers for the order ---
-  Scalar cdot(int j, const VecNc& v) const noexcept {
-    if (j < 2 * Nc) {
-      const int k = j >> 1;
-      return (j & 1) ? -v(k) : v(k);
-    }
-    const int k = ((j - 2 * Nc) >> 1) + 1;
-    const Scalar dv = v(k) - v(k - 1);
-    return (j & 1) ? -dv : dv;
-  }
+  Scalar cdot(int j, const VecNc& v) const noexcept { return Base::constraint_dot(j, v); }
   Scalar cb(int j) const noexcept {
     if (j < 2 * Nc) {
       const int k = j >> 1;
@@ -465,17 +457,7 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
     }
     return -dmax_;
   }
-  void caxpy(int j, Scalar a, VecNc& v) const noexcept {
-    if (j < 2 * Nc) {
-      const int k = j >> 1;
-      v(k) += (j & 1) ? -a : a;
-      return;
-    }
-    const int k = ((j - 2 * Nc) >> 1) + 1;
-    const Scalar s = (j & 1) ? -a : a;
-    v(k) += s;
-    v(k - 1) -= s;
-  }
+  void caxpy(int j, Scalar a, VecNc& v) const noexcept { Base::constraint_axpy(j, a, v); }
   // d = J' n_j
   void jtn(int j, const MatNc& J, VecNc& d) const noexcept {
     if (j < 2 * Nc) {
