@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "usv/control/angles.hpp"
+#include "usv/control/tuning_defaults.hpp"
 #include "usv/n2k/proprietary.hpp"
 #include "usv/sim/path.hpp"
 #include "usv/sim/runner.hpp"
@@ -29,7 +30,7 @@ const char* to_string(RunStatus s) noexcept {
 
 namespace {
 
-constexpr std::uint64_t kTickUs = 80000;
+constexpr std::uint64_t kTickUs = control::tuning::kTickPeriod_us;
 constexpr std::uint64_t kIsoClaimHoldOffUs = 250000;  // ISO 11783-5 claim hold-off
 // Sensor rates (docs/scenarios.md): what a small boat's AHRS, GNSS and rudder sensor send.
 // Heading, rate and position are aligned with the 80 ms tick: the lock-step firmware stamps

@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "usv/control/scalar.hpp"
+#include "usv/control/tuning_defaults.hpp"
 
 namespace usv::control {
 
@@ -104,8 +105,8 @@ class CurrentEstimator {
  private:
   CurrentParams params_{};
   CurrentDiagnostics diag_{};
-  Scalar Ts_s_ = Scalar(0.08);
-  Scalar gain_ = Scalar(0.08) / Scalar(3.0);
+  Scalar Ts_s_ = Scalar(tuning::kTs_s);
+  Scalar gain_ = Scalar(tuning::kTs_s) / Scalar(3.0);
   Scalar drift_mps_ = 0;
   Scalar e_predicted_m_ = 0;
   bool have_prediction_ = false;

@@ -11,6 +11,7 @@
 #include "usv/control/obstacle.hpp"
 #include "usv/control/scalar.hpp"
 #include "usv/control/side_rule.hpp"
+#include "usv/control/tuning_defaults.hpp"
 
 namespace usv::control {
 
@@ -117,7 +118,7 @@ struct RiskRollout {
   Leg leg{};             // the active leg (extended as a line)
   Scalar along0_m = 0;   // vessel's along-track distance now
   Scalar speed_mps = 0;  // surge speed used for the along-track advance
-  Scalar Ts_s = Scalar(0.08);
+  Scalar Ts_s = Scalar(tuning::kTs_s);
   StateVec x0 = StateVec::Zero();                                        // state now
   Eigen::Matrix<Scalar, kNx, Np> x_pred = decltype(x_pred)::Zero();      // x(1..Np)
   Eigen::Matrix<Scalar, Np, 1> risk_used = decltype(risk_used)::Zero();  // p behind x_pred

@@ -1,4 +1,6 @@
 #pragma once
+#include <cstdint>
+
 // The controller's default tuning: ONE definition, used by the firmware's mission defaults
 // (firmware/config), the control-level closed-loop tests (tests/control/guidance) and the
 // simulator's scenarios that leave [controller] out. These are the values the closed-loop
@@ -16,6 +18,11 @@ inline constexpr double kR = 5.0;             // weight on each rudder move (rad
 inline constexpr double kH = 1.0;             // risk weight: changes J, never the optimal U
 inline constexpr double kRiskGain = 20.0;     // k_r: lateral repulsion -> U_sum rate
 inline constexpr double kXi_per_s = 0.15;     // decay of U_sum back to the path
-inline constexpr double kTs_s = 0.08;         // the firmware tick
+// The control tick: the one definition of the period. The firmware's scheduler, replay
+// grid and board check, the simulator's lock-step clock and every Ts default derive from
+// it. The controller's horizons and precomputed gains are built for this period only.
+inline constexpr std::uint64_t kTickPeriod_us = 80000;
+// Exact: 80000 / 1e6 is correctly rounded, so this is the double nearest 0.08.
+inline constexpr double kTs_s = static_cast<double>(kTickPeriod_us) / 1e6;
 
 }  // namespace usv::control::tuning

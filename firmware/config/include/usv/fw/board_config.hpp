@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "usv/control/tuning_defaults.hpp"
 #include "usv/fw/config_error.hpp"
 #include "usv/fw/fixed_string.hpp"
 
@@ -17,8 +18,9 @@ namespace usv::fw {
 
 // Each trusted device role accepts frames from 1 to this many source addresses.
 inline constexpr std::size_t kMaxTrustedSources = 4;
-// The one tick period the controller and its precomputed gains are built for.
-inline constexpr std::uint64_t kTickPeriodUs = 80000;
+// The one tick period the controller and its precomputed gains are built for (defined
+// with the controller's tuning).
+inline constexpr std::uint64_t kTickPeriodUs = control::tuning::kTickPeriod_us;
 // NMEA 2000 source addresses 0..251 can be claimed; 252..255 are special.
 inline constexpr std::uint8_t kMaxClaimableAddress = 251;
 // Manufacturer code used when the file gives none. NOT an NMEA-assigned code: a real

@@ -92,8 +92,9 @@ struct AutopilotStatus {
 // now = tick * tick_period_us when this frame arrives, and answers with its 127245.
 struct LockstepClock {
   std::uint32_t tick = 0;                // 0..0xFFFFFFFC
-  std::uint32_t tick_period_us = 80000;  // 100..6553200, a multiple of 100 us
-  // Simulated time of this tick. Cost: O(1).
+  // 100..6553200, a multiple of 100 us. No default: the sender states its tick (the
+  // simulator sends the firmware's); 0 is refused by encode().
+  std::uint32_t tick_period_us = 0;  // Simulated time of this tick. Cost: O(1).
   [[nodiscard]] std::uint64_t now_us() const noexcept {
     return std::uint64_t{tick} * tick_period_us;
   }
