@@ -194,7 +194,7 @@ bool SimFrames::command_track(std::uint8_t sequence, hal::CanFrame& f) noexcept 
 bool SimFrames::clock(std::uint32_t tick, hal::CanFrame& f) noexcept {
   n2k::LockstepClock c;
   c.tick = tick;
-  c.tick_period_us = 80000;
+  c.tick_period_us = static_cast<std::uint32_t>(fw::kTickPeriodUs);
   USV_SIM_ENCODE(n2k::encode(c, n2k::ProprietaryConfig{a_.manufacturer_code}, a_.clock, f));
 }
 
@@ -204,36 +204,57 @@ bool SimFrames::request_address_claim(hal::CanFrame& f) noexcept {
   USV_SIM_ENCODE(n2k::encode(r, a_.command, n2k::kGlobalAddress, f));
 }
 
-std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr) noexcept {
+std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr,
+                              SimDevice device) noexcept {
+  // (class, function) pairs of the NMEA 2000 device function list.
+  std::uint8_t device_class = 60;
+  std::uint8_t function = 145;
+  switch (device) {
+    case SimDevice::kHeading: device_class = 40; function = 160; break;
+    case SimDevice::kRate: device_class = 60; function = 160; break;
+    case SimDevice::kPosition:
+    case SimDevice::kCogSog: device_class = 60; function = 145; break;
+    case SimDevice::kRudder: device_class = 40; function = 155; break;
+    case SimDevice::kPerception: device_class = 60; function = 200; break;
+    case SimDevice::kCommand: device_class = 40; function = 140; break;
+  }
   n2k::AddressClaim c;
   c.unique_number = 0x5100u + address;
   c.manufacturer_code = mfr;
-  c.device_function = 130;
-  c.device_class = 60;
+  c.device_function = function;
+  c.device_class = device_class;
   c.industry_group = 4;
   c.arbitrary_address_capable = false;
   return n2k::name_of(c);
 }
 
 std::size_t SimFrames::device_claims(std::array<hal::CanFrame, kMaxSimDevices>& out) noexcept {
-  const std::pair<std::uint8_t, std::uint64_t> dev[kMaxSimDevices] = {
-      {a_.heading, a_.heading_name},   {a_.rate, a_.rate_name},
-      {a_.position, a_.position_name}, {a_.cog_sog, a_.cog_sog_name},
-      {a_.rudder, a_.rudder_name},     {a_.perception, a_.perception_name},
-      {a_.command, a_.command_name}};
+  struct Dev {
+    std::uint8_t address;
+    std::uint64_t name;
+    SimDevice device;
+  };
+  const Dev dev[kMaxSimDevices] = {{a_.heading, a_.heading_name, SimDevice::kHeading},
+                                   {a_.rate, a_.rate_name, SimDevice::kRate},
+                                   {a_.position, a_.position_name, SimDevice::kPosition},
+                                   {a_.cog_sog, a_.cog_sog_name, SimDevice::kCogSog},
+                                   {a_.rudder, a_.rudder_name, SimDevice::kRudder},
+                                   {a_.perception, a_.perception_name, SimDevice::kPerception},
+                                   {a_.command, a_.command_name, SimDevice::kCommand}};
   std::array<std::uint8_t, kMaxSimDevices> done{};
   std::size_t n = 0;
   for (std::size_t i = 0; i < kMaxSimDevices; ++i) {
-    const std::uint8_t sa = dev[i].first;
+    const std::uint8_t sa = dev[i].address;
     bool seen = false;
     for (std::size_t j = 0; j < n; ++j) seen = seen || done[j] == sa;
     if (seen) continue;
-    // The NAME any role at this address gives, else the made-up one.
+    // The NAME any role at this address gives, else one made up for the first role there
+    // (an AHRS sending heading and rate is a heading sensor).
     std::uint64_t name = 0;
-    for (const auto& [sb, nb] : dev) {
-      if (sb == sa && name == 0) name = nb;
+    for (const Dev& d : dev) {
+      if (d.address == sa && name == 0) name = d.name;
     }
-    if (name == 0) name = sim_device_name(sa, a_.manufacturer_code);
+    if (name == 0) name = sim_device_name(sa, a_.manufacturer_code, dev[i].device);
     if (n2k::encode(n2k::address_claim_of(name), sa, n2k::kGlobalAddress, out[n]) !=
         n2k::EncodeStatus::kOk) {
       ++encode_failures;

@@ -135,6 +135,12 @@ TEST(SimFrames, DevicesClaimTheirAddressesAndAnswerRequests) {
   const std::size_t n = fr.device_claims(claims);
   ASSERT_EQ(n, 5u);
   const std::uint8_t expected_sa[] = {10, 20, 30, 40, 50};
+  const SimDevice expected_dev[] = {SimDevice::kHeading, SimDevice::kPosition, SimDevice::kRudder,
+                                    SimDevice::kPerception, SimDevice::kCommand};
+  const int expected_class[] = {40, 60, 40, 60, 40};
+  const int expected_function[] = {160, 145, 155, 200, 140};
+  const char* const expected_what[] = {"Heading Sensors", "Ownship Position (GNSS)", "Rudder",
+                                       "Radar", "Mode Controller"};
   for (std::size_t i = 0; i < n; ++i) {
     const n2k::CanId id = n2k::parse_id(claims[i].id);
     EXPECT_EQ(id.pgn, n2k::pgn::kIsoAddressClaim);
@@ -146,10 +152,15 @@ TEST(SimFrames, DevicesClaimTheirAddressesAndAnswerRequests) {
     // The NAME as the payload's little-endian number, not through name_of.
     std::uint64_t name = 0;
     for (int b = 7; b >= 0; --b) name = (name << 8) | claims[i].data[static_cast<std::size_t>(b)];
-    EXPECT_EQ(name, i == 0 ? a.heading_name : sim_device_name(expected_sa[i], a.manufacturer_code));
+    EXPECT_EQ(name, i == 0 ? a.heading_name
+                           : sim_device_name(expected_sa[i], a.manufacturer_code, expected_dev[i]));
     if (i > 0) {
       EXPECT_EQ(c.unique_number, 0x5100u + expected_sa[i]);
       EXPECT_FALSE(c.arbitrary_address_capable);
+      // What canboat's analyzer prints for the NAME (its DEVICE_CLASS / DEVICE_FUNCTION
+      // lookup tables, canboat 01d0dc3), so a device list shows what each device is.
+      EXPECT_EQ(c.device_class, expected_class[i]) << expected_what[i];
+      EXPECT_EQ(c.device_function, expected_function[i]) << expected_what[i];
     }
   }
   hal::CanFrame f;

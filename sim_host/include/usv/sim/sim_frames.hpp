@@ -37,10 +37,23 @@ struct SimAddresses {
                 rudder_name = 0, perception_name = 0, command_name = 0;
 };
 
-// The made-up NAME of the simulated device at `address`: manufacturer `mfr`, unique
-// number 0x5100 + address, function 130, class 60 (navigation), marine, fixed address
-// (not arbitrary-address capable). O(1), cannot fail.
-[[nodiscard]] std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr) noexcept;
+// What a simulated device is, for the device class and function of its NAME.
+enum class SimDevice : std::uint8_t {
+  kHeading,     // class 40 Steering and Control surfaces, function 160 Heading Sensors
+  kRate,        // class 60 Navigation, function 160 Turn Rate Indicator
+  kPosition,    // class 60 Navigation, function 145 Ownship Position (GNSS)
+  kCogSog,      // the same GNSS receiver's function
+  kRudder,      // class 40, function 155 Rudder
+  kPerception,  // class 60, function 200 Radar (the nearest listed target sensor)
+  kCommand,     // class 40, function 140 Mode Controller (the station's mode commands)
+};
+
+// The made-up NAME of the simulated `device` at `address`: manufacturer `mfr`, unique
+// number 0x5100 + address, the class and function above (as the NMEA 2000 device list
+// names them; a chartplotter or canboat shows the compass as "Heading Sensors"), marine,
+// fixed address (not arbitrary-address capable). O(1), cannot fail.
+[[nodiscard]] std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr,
+                                            SimDevice device) noexcept;
 
 // Up to one claim per distinct device address of SimAddresses.
 inline constexpr std::size_t kMaxSimDevices = 7;
