@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (.ci/run calls exactly this).
 # Installs missing Debian packages, then for each build it configures, builds and runs:
-#   host-release  every test, including the real-vcan ones (label vcan, through
-#                 scripts/vcan-run: native vcan or a QEMU guest) and the bench smoke runs
+#   host-release  the tests only the host's release build can run: the real-vcan ones
+#                 (label vcan, through scripts/vcan-run: native vcan or a QEMU guest) and
+#                 the bench smoke runs, including the tick's no-allocation check (label
+#                 bench); it builds their executables only (target usv_release_stage).
+#                 Every unit and closed-loop test runs in host-asan (sanitizers, the
+#                 golden trajectories) and at -O2 on the board's build in aarch64, so a
+#                 third build of them here would repeat work; `ctest --preset
+#                 host-release` after a full build still runs them all
 #   host-debug    static checks on the Debug configuration (assertions on): clang-tidy
 #                 (scripts/tidy.sh, the checks in .clang-tidy) over the project's sources
 #                 and the firmware's tick objects compiled without exceptions and RTTI
@@ -56,11 +62,11 @@ run_ctest_preset() {  # preset [extra ctest args]
   return "$rc"
 }
 
-build_preset() {
-  local preset=$1
+build_preset() {  # preset [cmake --build args, e.g. --target T]
+  local preset=$1; shift
   cmake --preset "$preset" >"$ROOT/build/$preset.configure.log" 2>&1 \
     || { cat "$ROOT/build/$preset.configure.log"; return 1; }
-  cmake --build --preset "$preset" -j "$JOBS" 2>&1 | grep -vE '^\[ *[0-9]+%\] (Building|Linking)' ; return "${PIPESTATUS[0]}"
+  cmake --build --preset "$preset" -j "$JOBS" "$@" 2>&1 | grep -vE '^\[ *[0-9]+%\] (Building|Linking)' ; return "${PIPESTATUS[0]}"
 }
 
 # The arm64 .deb of a finished aarch64 build, then lintian on it: any error or warning
@@ -81,7 +87,10 @@ for stage in "${stages[@]}"; do
   echo "=== test.sh: stage $stage ==="
   ok=1
   case $stage in
-    host-release|host-asan|host-float)
+    host-release)
+      build_preset "$stage" --target usv_release_stage \
+        && run_ctest_preset "$stage" -L '^(vcan|bench)$' || ok=0 ;;
+    host-asan|host-float)
       build_preset "$stage" && run_ctest_preset "$stage" || ok=0 ;;
     aarch64)
       build_preset "$stage" && run_ctest_preset "$stage" && package_aarch64 || ok=0 ;;

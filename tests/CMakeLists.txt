@@ -9,6 +9,17 @@ if(NOT USV_SANITIZE)
   target_compile_definitions(usv_test_alloc_counter PRIVATE USV_ALLOC_HOOK_MALLOC)
 endif()
 
+# What scripts/test.sh's host-release stage builds: the executables of the tests labelled
+# vcan or bench, the only ones that stage runs (every unit and closed-loop test runs under
+# the sanitizers in host-asan and at -O2 on the board's build in aarch64; building them a
+# third time here bought nothing). Each place that adds a vcan or bench test names its
+# executables with usv_release_stage_needs(); one it forgets fails that stage with
+# "Could not find executable".
+add_custom_target(usv_release_stage)
+function(usv_release_stage_needs)
+  add_dependencies(usv_release_stage ${ARGN})
+endfunction()
+
 # Runner that executes a command against a real kernel vcan (native or QEMU guest).
 set(USV_VCAN_RUN "${PROJECT_SOURCE_DIR}/scripts/vcan-run" CACHE INTERNAL "")
 

@@ -8,6 +8,7 @@ target_link_libraries(bench_mpc PRIVATE usv_control benchmark::benchmark usv_tes
 target_include_directories(bench_mpc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../control)
 add_test(NAME bench_mpc_smoke COMMAND bench_mpc --benchmark_min_time=0.002)
 set_tests_properties(bench_mpc_smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+usv_release_stage_needs(bench_mpc)
 
 # Per-state instruction counts (scripts/callgrind-states.sh). Needs valgrind's client
 # request header, which the valgrind package installs.
@@ -26,4 +27,5 @@ if(USV_HAVE_CALLGRIND_H)
   add_test(NAME solve_states_sequence_one_tick COMMAND solve_states 2 1 auto 20/20 742)
   set_tests_properties(solve_states_sequence_smoke solve_states_sequence_one_tick
                        PROPERTIES LABELS "bench" TIMEOUT 120)
+  usv_release_stage_needs(solve_states)
 endif()

@@ -36,6 +36,7 @@ if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS)
   # The guest limit sits below ctest's, so a hung guest reports itself.
   set_tests_properties(hal.socketcan.vcan PROPERTIES
     LABELS vcan TIMEOUT 600 ENVIRONMENT "USV_VCAN_TIMEOUT_S=540")
+  usv_release_stage_needs(usv_hal_vcan_tests)
 endif()
 
 # What the kernel reports for an interface's bit rate (by hand, or on a real controller).
@@ -68,5 +69,6 @@ if(TARGET usv-autopilot AND NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(hal.bitrate.startup.realcan PROPERTIES
     LABELS vcan TIMEOUT 600 SKIP_RETURN_CODE 77
     ENVIRONMENT "USV_VCAN_TIMEOUT_S=540;USV_VCAN_CAN_BOARD=kvaser_pci")
+  usv_release_stage_needs(usv-autopilot)
   endif()  # USV_BUILD_VCAN_TESTS
 endif()

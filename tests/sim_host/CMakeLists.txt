@@ -112,4 +112,5 @@ if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
     set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
                          RESOURCE_LOCK usv_sim_vcan_guest)
   endforeach()
+  usv_release_stage_needs(usv-sim usv-autopilot usv_sim_check_run)
 endif()

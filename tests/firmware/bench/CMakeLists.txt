@@ -17,3 +17,4 @@ target_link_libraries(usv-fw-jitter PRIVATE usv_firmware usv_hal usv_nmea2000 us
 target_compile_definitions(usv-fw-jitter PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}")
 add_test(NAME firmware.jitter.smoke COMMAND usv-fw-jitter 2)
 set_tests_properties(firmware.jitter.smoke PROPERTIES LABELS bench TIMEOUT 60)
+usv_release_stage_needs(usv_fw_tick_bench usv-fw-jitter)

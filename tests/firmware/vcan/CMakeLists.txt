@@ -10,3 +10,4 @@ add_test(NAME firmware.autopilot.vcan
                  ${USV_FW_SRC_ROOT}/boards/host-sim/mission.toml)
 set_tests_properties(firmware.autopilot.vcan PROPERTIES
   LABELS vcan TIMEOUT 600 ENVIRONMENT "USV_VCAN_TIMEOUT_S=540")
+usv_release_stage_needs(usv-fw-vcan-peer usv-autopilot)
