@@ -7,7 +7,8 @@ add_library(usv_nmea2000 STATIC
   src/messages.cpp
   src/fast_packet.cpp
   src/proprietary.cpp
-  src/candump_log.cpp)
+  src/candump_log.cpp
+  src/ais.cpp)
 target_include_directories(usv_nmea2000 PUBLIC include)
 target_link_libraries(usv_nmea2000 PUBLIC usv_hal_api PRIVATE usv_warnings)
 

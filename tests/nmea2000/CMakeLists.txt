@@ -9,7 +9,8 @@ add_executable(usv_n2k_test
   candump_test.cpp
   magnetic_variation_test.cpp
   product_info_test.cpp
-  no_alloc_test.cpp)
+  no_alloc_test.cpp
+  ais_test.cpp)
 target_link_libraries(usv_n2k_test PRIVATE usv_nmea2000 usv_nmea2000_io usv_test_alloc_counter
                                            usv_warnings GTest::gtest_main)
 gtest_discover_tests(usv_n2k_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -106,7 +107,7 @@ if(USV_XZ)
     list(APPEND _real_out "${_real_dir}/${_name}")
   endforeach()
   add_custom_target(usv_real_n2k_data DEPENDS ${_real_out})
-  add_executable(usv_n2k_real_bus_test real_bus_test.cpp product_info_real_test.cpp)
+  add_executable(usv_n2k_real_bus_test real_bus_test.cpp product_info_real_test.cpp ais_real_test.cpp)
   add_dependencies(usv_n2k_real_bus_test usv_real_n2k_data)
   target_compile_definitions(usv_n2k_real_bus_test PRIVATE "USV_REAL_N2K_DIR=\"${_real_dir}\"")
   target_link_libraries(usv_n2k_real_bus_test PRIVATE usv_nmea2000 usv_nmea2000_io usv_warnings
