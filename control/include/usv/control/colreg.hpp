@@ -1,0 +1,476 @@
+#pragma once
+// The collision regulations (COLREG 1972, rules 8 and 13-17) for one power-driven vessel,
+// ours, against other vessels: which encounter each one is, our role in it, the side to
+// pass on and the course alteration to make. Decided per target when a risk of collision
+// first appears and held until the target is past and clear, so the decision never flips
+// between sides while the encounter lasts. Pure: no I/O, no heap, time passed in.
+//
+// Geometry (compass angles, + = clockwise; local frame x east, y north):
+//   relative bearing  beta  = bearing of the target from us - our heading   (+ = starboard)
+//   aspect            alpha = bearing of us from the target - its heading   (+ = its starboard)
+// Sector limits, from what the rules say a vessel sees (rule 21 light arcs):
+//   - Overtaking (rule 13): coming up "from a direction more than 22.5 degrees abaft her
+//     beam", i.e. where only the sternlight is seen: |alpha| > 90 + 22.5 = 112.5 deg.
+//     Being overtaken: the target is in our stern sector, |beta| > 112.5 deg.
+//   - Head-on (rule 14): "reciprocal or nearly reciprocal courses", each sees the other
+//     "ahead or nearly ahead", masthead lights in line and both sidelights. The two
+//     sidelights are both seen only within a few degrees of dead ahead; the rule leaves the
+//     width open, and practice uses 6 to 10 deg: |beta| <= 10 and |alpha| <= 10 deg by
+//     default (so courses within 20 deg of reciprocal).
+//   - Crossing (rule 15): any other encounter with risk; the target on our starboard side
+//     (0 < beta <= 112.5 deg) makes us the give-way vessel, on our port side (rule 17) the
+//     stand-on vessel.
+// Order: overtaking first (rule 13 applies "notwithstanding" the crossing and head-on
+// rules), then being overtaken, head-on, crossing.
+//
+// Decisions:
+//   head-on:          give way, alter to starboard, pass port to port (rule 14(a));
+//   crossing, target to starboard: give way (rules 15, 16), alter to starboard to pass
+//                     astern of it; an alteration that would still cross ahead is not
+//                     accepted;
+//   crossing, target to port: stand on (rule 17(a)(i)); when DCPA is below the clearance
+//                     and TCPA below ColregParams::stand_on_act_tcpa_s (the give-way vessel
+//                     is evidently not acting, 17(a)(ii)/(b)) act, to starboard only: never
+//                     a turn to port for a vessel on our port side (17(c));
+//   overtaking:       keep clear on either side (rule 13): away from the side the target
+//                     is on (starboard within a dead band about dead ahead);
+//   being overtaken:  stand on; act as in 17(b) at the same threshold, away from it;
+//   a vessel we must keep out of the way of by rule 18 (the caller says so: not under
+//                     command, restricted in manoeuvrability, fishing, sailing): give way,
+//                     to starboard;
+//   a stationary vessel: keep clear as of an obstacle (starboard unless it lies to our
+//                     starboard beyond the dead band).
+// Rule 8: every alteration is at least ColregParams::min_alteration_rad ("large enough to
+// be readily apparent"), made once and held until the target is past and clear, then
+// released (the caller steers back to its route). Throughout, a turn to port is never
+// chosen for a target on our port side.
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "usv/control/angles.hpp"
+#include "usv/control/cpa.hpp"
+#include "usv/control/scalar.hpp"
+
+namespace usv::control {
+
+enum class Encounter : std::uint8_t {
+  kNone = 0,         // no risk of collision (not engaged), or released
+  kHeadOn,           // rule 14
+  kCrossingGiveWay,  // rules 15, 16: the target on our starboard side
+  kCrossingStandOn,  // rule 17: the target on our port side
+  kOvertaking,       // rule 13: we overtake the target
+  kBeingOvertaken,   // rule 13 / 17: the target overtakes us
+  kStationary,       // the target is not making way: an obstacle to keep clear of
+};
+
+enum class ColregRole : std::uint8_t {
+  kNone = 0,
+  kGiveWay,        // we keep out of the way: alteration on `side`
+  kStandOn,        // we keep course and speed
+  kStandOnActing,  // stand-on vessel acting alone (17(a)(ii), 17(b))
+};
+
+[[nodiscard]] constexpr const char* to_string(Encounter e) noexcept {
+  switch (e) {
+    case Encounter::kNone:
+      return "none";
+    case Encounter::kHeadOn:
+      return "head-on";
+    case Encounter::kCrossingGiveWay:
+      return "crossing-give-way";
+    case Encounter::kCrossingStandOn:
+      return "crossing-stand-on";
+    case Encounter::kOvertaking:
+      return "overtaking";
+    case Encounter::kBeingOvertaken:
+      return "being-overtaken";
+    case Encounter::kStationary:
+      return "stationary";
+  }
+  return "?";
+}
+
+struct ColregParams {
+  // Clearance wanted between hulls; the clearance from a target is the larger of this and
+  // the target's safety domain (TrafficTarget::clearance_m).
+  Scalar min_cpa_m = 20;
+  // Risk of collision: DCPA below engage_cpa_factor x clearance within engage_tcpa_s.
+  Scalar engage_tcpa_s = 120;
+  Scalar engage_cpa_factor = Scalar(1.5);
+  Scalar head_on_sector_rad = deg_to_rad(Scalar(10));        // half width
+  Scalar overtaking_sector_rad = deg_to_rad(Scalar(112.5));  // from ahead
+  // Rule 8: the smallest alteration made, and the largest searched.
+  Scalar min_alteration_rad = deg_to_rad(Scalar(30));
+  Scalar max_alteration_rad = deg_to_rad(Scalar(90));
+  Scalar alteration_step_rad = deg_to_rad(Scalar(2));
+  // The stand-on vessel acts when DCPA < clearance and TCPA < this.
+  Scalar stand_on_act_tcpa_s = 30;
+  // Past and clear: range opening and above clear_range_factor x clearance for clear_hold_s.
+  Scalar clear_range_factor = Scalar(1.5);
+  Scalar clear_hold_s = 5;
+  // Overtaking / stationary: a target within this of dead ahead is passed to starboard.
+  Scalar side_deadband_rad = deg_to_rad(Scalar(5));
+  // Below this speed a target is stationary (not making way).
+  Scalar stationary_speed_mps = Scalar(0.25);
+};
+
+enum class ColregParamStatus : std::uint8_t {
+  kOk = 0,
+  kNonFinite,
+  kMinCpaNotPositive,
+  kEngageInvalid,      // engage_tcpa_s <= 0 or engage_cpa_factor < 1
+  kSectorsInvalid,     // need 0 < head_on < 90 deg < overtaking < 180 deg
+  kAlterationInvalid,  // need 0 < min <= max <= 180 deg, 0 < step
+  kStandOnInvalid,     // stand_on_act_tcpa_s <= 0
+  kClearInvalid,       // clear_range_factor < 1 or clear_hold_s < 0
+  kDeadbandInvalid,    // side_deadband_rad < 0 or >= 90 deg
+  kStationaryInvalid,  // stationary_speed_mps < 0
+};
+
+[[nodiscard]] constexpr const char* to_string(ColregParamStatus s) noexcept {
+  switch (s) {
+    case ColregParamStatus::kOk:
+      return "ok";
+    case ColregParamStatus::kNonFinite:
+      return "a colreg parameter is not finite";
+    case ColregParamStatus::kMinCpaNotPositive:
+      return "min_cpa_m must be > 0";
+    case ColregParamStatus::kEngageInvalid:
+      return "engage_tcpa_s must be > 0 and engage_cpa_factor >= 1";
+    case ColregParamStatus::kSectorsInvalid:
+      return "need 0 < head_on_sector < 90 deg < overtaking_sector < 180 deg";
+    case ColregParamStatus::kAlterationInvalid:
+      return "need 0 < min_alteration <= max_alteration <= 180 deg and a step > 0";
+    case ColregParamStatus::kStandOnInvalid:
+      return "stand_on_act_tcpa_s must be > 0";
+    case ColregParamStatus::kClearInvalid:
+      return "clear_range_factor must be >= 1 and clear_hold_s >= 0";
+    case ColregParamStatus::kDeadbandInvalid:
+      return "side_deadband must be in [0, 90) deg";
+    case ColregParamStatus::kStationaryInvalid:
+      return "stationary_speed_mps must be >= 0";
+  }
+  return "?";
+}
+
+// Cost: a few compares. Returns the first problem found.
+[[nodiscard]] inline ColregParamStatus validate(const ColregParams& p) noexcept {
+  const Scalar v[] = {p.min_cpa_m,           p.engage_tcpa_s,         p.engage_cpa_factor,
+                      p.head_on_sector_rad,  p.overtaking_sector_rad, p.min_alteration_rad,
+                      p.max_alteration_rad,  p.alteration_step_rad,   p.stand_on_act_tcpa_s,
+                      p.clear_range_factor,  p.clear_hold_s,          p.side_deadband_rad,
+                      p.stationary_speed_mps};
+  for (const Scalar x : v) {
+    if (!std::isfinite(x)) return ColregParamStatus::kNonFinite;
+  }
+  const auto pi = static_cast<Scalar>(kPi);
+  if (!(p.min_cpa_m > 0)) return ColregParamStatus::kMinCpaNotPositive;
+  if (!(p.engage_tcpa_s > 0) || !(p.engage_cpa_factor >= 1))
+    return ColregParamStatus::kEngageInvalid;
+  if (!(p.head_on_sector_rad > 0) || !(p.head_on_sector_rad < pi / 2) ||
+      !(p.overtaking_sector_rad > pi / 2) || !(p.overtaking_sector_rad < pi))
+    return ColregParamStatus::kSectorsInvalid;
+  if (!(p.min_alteration_rad > 0) || !(p.max_alteration_rad >= p.min_alteration_rad) ||
+      !(p.max_alteration_rad <= pi) || !(p.alteration_step_rad > 0))
+    return ColregParamStatus::kAlterationInvalid;
+  if (!(p.stand_on_act_tcpa_s > 0)) return ColregParamStatus::kStandOnInvalid;
+  if (!(p.clear_range_factor >= 1) || !(p.clear_hold_s >= 0))
+    return ColregParamStatus::kClearInvalid;
+  if (!(p.side_deadband_rad >= 0) || !(p.side_deadband_rad < pi / 2))
+    return ColregParamStatus::kDeadbandInvalid;
+  if (!(p.stationary_speed_mps >= 0)) return ColregParamStatus::kStationaryInvalid;
+  return ColregParamStatus::kOk;
+}
+
+struct OwnVessel {
+  MovingPoint motion;      // position and ground velocity
+  Scalar heading_rad = 0;  // compass
+};
+
+struct TrafficTarget {
+  std::uint32_t id = 0;  // MMSI
+  MovingPoint motion;
+  Scalar heading_rad = 0;   // its heading, or its COG when it sends no heading
+  Scalar clearance_m = 0;   // its safety domain radius (safety_domain_radius_m)
+  bool privileged = false;  // rule 18: a vessel we keep out of the way of whatever the geometry
+};
+
+struct EncounterGeometry {
+  Scalar relative_bearing_rad = 0;  // beta, (-pi, pi]
+  Scalar aspect_rad = 0;            // alpha, (-pi, pi]
+};
+
+// beta and alpha (see the top of this file). Cost: one atan2. Coincident positions give 0.
+[[nodiscard]] inline EncounterGeometry encounter_geometry(const OwnVessel& own,
+                                                          const TrafficTarget& t) noexcept {
+  const Scalar dx = t.motion.x_m - own.motion.x_m, dy = t.motion.y_m - own.motion.y_m;
+  const Scalar bearing = std::atan2(dx, dy);
+  EncounterGeometry g;
+  g.relative_bearing_rad = wrap_pi(bearing - own.heading_rad);
+  g.aspect_rad = wrap_pi(bearing + static_cast<Scalar>(kPi) - t.heading_rad);
+  return g;
+}
+
+// The encounter from geometry alone (the caller has established a risk of collision).
+// Cost: one atan2 and a few compares; cannot fail (non-finite input gives some encounter,
+// callers check their inputs).
+[[nodiscard]] inline Encounter classify_encounter(const OwnVessel& own, const TrafficTarget& t,
+                                                  const ColregParams& p) noexcept {
+  const Scalar speed = std::hypot(t.motion.vx_mps, t.motion.vy_mps);
+  if (speed < p.stationary_speed_mps) return Encounter::kStationary;
+  const EncounterGeometry g = encounter_geometry(own, t);
+  const Scalar b = std::fabs(g.relative_bearing_rad), a = std::fabs(g.aspect_rad);
+  const Scalar o = p.overtaking_sector_rad, h = p.head_on_sector_rad;
+  if (a > o && b <= o) return Encounter::kOvertaking;
+  if (b > o && a <= o) return Encounter::kBeingOvertaken;
+  if (b <= h && a <= h) return Encounter::kHeadOn;
+  return g.relative_bearing_rad > 0 ? Encounter::kCrossingGiveWay : Encounter::kCrossingStandOn;
+}
+
+// True when `c` is a risk of collision for a target needing `clearance_m`: DCPA below
+// engage_cpa_factor x clearance, closing, within engage_tcpa_s. Cost: a few compares.
+[[nodiscard]] inline bool collision_risk(const Cpa& c, Scalar clearance_m,
+                                         const ColregParams& p) noexcept {
+  if (c.status != CpaStatus::kOk) return true;
+  return c.range_rate_mps < 0 && c.tcpa_s <= p.engage_tcpa_s &&
+         c.dcpa_m < p.engage_cpa_factor * clearance_m;
+}
+
+struct ColregDecision {
+  std::uint32_t id = 0;
+  Encounter encounter = Encounter::kNone;
+  ColregRole role = ColregRole::kNone;
+  // +1: alter to starboard (the target passes on our port side), -1: alter to port, 0: hold.
+  int side = 0;
+  // The course alteration from the course we had when the encounter began (>= the minimum
+  // apparent alteration when giving way or acting, 0 otherwise), on `side`. Held: it never
+  // shrinks while the encounter lasts (no succession of small alterations, rule 8(b)).
+  Scalar alteration_rad = 0;
+  // The course to steer: reference course + side x alteration (compass); our heading
+  // when holding.
+  Scalar course_rad = 0;
+  // False when even the largest alteration does not reach the clearance (slow down too).
+  bool alteration_sufficient = true;
+  Cpa cpa;  // on our present velocity
+  EncounterGeometry geometry;
+};
+
+struct ColregDiagnostics {
+  std::uint32_t engagements = 0;       // encounters begun
+  std::uint32_t releases = 0;          // encounters ended past and clear, or target gone
+  std::uint32_t stand_on_actions = 0;  // stand-on vessel began to act
+  std::uint32_t insufficient = 0;      // decisions whose largest alteration fell short
+  std::uint32_t table_full = 0;        // targets decided without memory (no free slot)
+  std::uint32_t invalid_targets = 0;   // non-finite target input, decided as kNone
+};
+
+// The alteration search: the smallest alteration in [min, max] (steps of `step`) from
+// `ref_course_rad` on `side` whose CPA at our present speed reaches `clearance_m`, and for
+// `astern` also passes astern of the target. Cost: up to (max - min) / step + 1 CPA
+// evaluations (31 with the defaults). `sufficient` false: the largest alteration returned.
+[[nodiscard]] inline Scalar find_alteration(const OwnVessel& own, const TrafficTarget& t,
+                                            Scalar ref_course_rad, int side, Scalar clearance_m,
+                                            bool astern, const ColregParams& p,
+                                            bool& sufficient) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  const Scalar tvx = t.motion.vx_mps, tvy = t.motion.vy_mps;
+  for (Scalar d = p.min_alteration_rad; d <= p.max_alteration_rad + Scalar(1e-6);
+       d += p.alteration_step_rad) {
+    const Scalar course = ref_course_rad + static_cast<Scalar>(side) * d;
+    MovingPoint m = own.motion;
+    m.vx_mps = speed * std::sin(course);
+    m.vy_mps = speed * std::cos(course);
+    const Cpa c = compute_cpa(m, t.motion);
+    bool ok = c.dcpa_m >= clearance_m;
+    if (ok && astern) {
+      // At the closest approach we are behind the target: our position relative to it has
+      // a negative component along its velocity.
+      const Scalar rx = (m.x_m + m.vx_mps * c.tcpa_s) - (t.motion.x_m + tvx * c.tcpa_s);
+      const Scalar ry = (m.y_m + m.vy_mps * c.tcpa_s) - (t.motion.y_m + tvy * c.tcpa_s);
+      ok = rx * tvx + ry * tvy < 0;
+    }
+    if (ok) {
+      sufficient = true;
+      return d;
+    }
+  }
+  sufficient = false;
+  return p.max_alteration_rad;
+}
+
+// Per-target COLREG state over time (the hysteresis): up to Capacity targets, keyed by id.
+// Context: one thread. Construction allocates nothing; step() allocates nothing.
+template <int Capacity = 32>
+class ColregTracker {
+ public:
+  static_assert(Capacity > 0, "capacity must be positive");
+
+  // `params` must be valid (validate()); the tracker copies them.
+  explicit ColregTracker(const ColregParams& params = ColregParams{}) noexcept : p_(params) {}
+
+  // Decides for targets[0..n) at now_s (seconds, any origin, non-decreasing) into
+  // out[0..n). A target not in this call's list is forgotten (its encounter released).
+  // Cost: O(n x Capacity) lookups plus at most one alteration search per giving-way or
+  // acting target (31 CPA evaluations with the defaults). Failures: a target with a
+  // non-finite field is decided kNone and counted; n beyond Capacity is decided without
+  // memory (engaged afresh each call) and counted in table_full.
+  void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, int n,
+            ColregDecision* out) noexcept {
+    for (Slot& s : slots_) s.seen = false;
+    for (int i = 0; i < n; ++i) out[i] = decide(now_s, own, targets[i]);
+    for (Slot& s : slots_) {
+      if (s.used && !s.seen) {
+        s = Slot{};
+        ++diag_.releases;
+      }
+    }
+  }
+
+  [[nodiscard]] const ColregDiagnostics& diagnostics() const noexcept { return diag_; }
+  [[nodiscard]] const ColregParams& params() const noexcept { return p_; }
+
+ private:
+  struct Slot {
+    bool used = false;
+    bool seen = false;
+    std::uint32_t id = 0;
+    Encounter encounter = Encounter::kNone;
+    ColregRole role = ColregRole::kNone;
+    int side = 0;
+    Scalar ref_course_rad = 0;
+    Scalar alteration_rad = 0;  // held: it only grows while the encounter lasts (rule 8)
+    bool clearing = false;
+    Scalar clear_since_s = 0;
+  };
+
+  Slot* slot_for(std::uint32_t id) noexcept {
+    Slot* free_slot = nullptr;
+    for (Slot& s : slots_) {
+      if (s.used && s.id == id) return &s;
+      if (!s.used && free_slot == nullptr) free_slot = &s;
+    }
+    if (free_slot != nullptr) {
+      *free_slot = Slot{};
+      free_slot->used = true;
+      free_slot->id = id;
+    }
+    return free_slot;
+  }
+
+  static bool finite(const TrafficTarget& t) noexcept {
+    return std::isfinite(t.motion.x_m) && std::isfinite(t.motion.y_m) &&
+           std::isfinite(t.motion.vx_mps) && std::isfinite(t.motion.vy_mps) &&
+           std::isfinite(t.heading_rad) && std::isfinite(t.clearance_m);
+  }
+
+  void engage(Slot& s, const OwnVessel& own, const TrafficTarget& t,
+              const EncounterGeometry& g) noexcept {
+    s.encounter = classify_encounter(own, t, p_);
+    s.ref_course_rad = std::hypot(own.motion.vx_mps, own.motion.vy_mps) > Scalar(0.05)
+                           ? std::atan2(own.motion.vx_mps, own.motion.vy_mps)
+                           : own.heading_rad;
+    s.clearing = false;
+    const Scalar beta = g.relative_bearing_rad;
+    const bool target_to_starboard = beta > p_.side_deadband_rad;
+    switch (s.encounter) {
+      case Encounter::kHeadOn:
+      case Encounter::kCrossingGiveWay:
+        s.role = ColregRole::kGiveWay;
+        s.side = +1;
+        break;
+      case Encounter::kCrossingStandOn:
+      case Encounter::kBeingOvertaken:
+        s.role = ColregRole::kStandOn;
+        s.side = 0;
+        break;
+      case Encounter::kOvertaking:
+      case Encounter::kStationary:
+        s.role = ColregRole::kGiveWay;
+        s.side = target_to_starboard ? -1 : +1;
+        break;
+      case Encounter::kNone:
+        break;
+    }
+    if (t.privileged && s.role == ColregRole::kStandOn) {
+      s.role = ColregRole::kGiveWay;
+      s.side = target_to_starboard ? -1 : +1;
+    }
+    ++diag_.engagements;
+  }
+
+  ColregDecision decide(Scalar now_s, const OwnVessel& own, const TrafficTarget& t) noexcept {
+    ColregDecision d;
+    d.id = t.id;
+    d.course_rad = wrap_two_pi(own.heading_rad);
+    if (!finite(t)) {
+      ++diag_.invalid_targets;
+      d.cpa.status = CpaStatus::kNonFinite;
+      return d;
+    }
+    const Scalar clearance = t.clearance_m > p_.min_cpa_m ? t.clearance_m : p_.min_cpa_m;
+    d.cpa = compute_cpa(own.motion, t.motion);
+    d.geometry = encounter_geometry(own, t);
+    Slot tmp;
+    Slot* s = slot_for(t.id);
+    if (s == nullptr) {
+      ++diag_.table_full;
+      s = &tmp;
+    }
+    s->seen = true;
+    if (s->encounter == Encounter::kNone) {
+      if (collision_risk(d.cpa, clearance, p_)) engage(*s, own, t, d.geometry);
+    } else {
+      // Past and clear: opening and well outside the clearance, for clear_hold_s.
+      const bool clear =
+          d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance;
+      if (!clear) {
+        s->clearing = false;
+      } else if (!s->clearing) {
+        s->clearing = true;
+        s->clear_since_s = now_s;
+      }
+      if (s->clearing && now_s - s->clear_since_s >= p_.clear_hold_s) {
+        const std::uint32_t id = s->id;
+        const bool used = s->used;
+        *s = Slot{};
+        s->used = used;
+        s->id = id;
+        s->seen = true;
+        ++diag_.releases;
+      }
+    }
+    if (s->role == ColregRole::kStandOn && d.cpa.dcpa_m < clearance && d.cpa.range_rate_mps < 0 &&
+        d.cpa.tcpa_s < p_.stand_on_act_tcpa_s) {
+      s->role = ColregRole::kStandOnActing;
+      // 17(c): to starboard for a vessel on our port side; away from an overtaker.
+      s->side = d.geometry.relative_bearing_rad > p_.side_deadband_rad ? -1 : +1;
+      if (s->encounter == Encounter::kCrossingStandOn) s->side = +1;
+      ++diag_.stand_on_actions;
+    }
+    // Never a turn to port for a vessel on our port side (a safety net over every branch).
+    if (s->side < 0 && d.geometry.relative_bearing_rad <= 0) s->side = +1;
+    d.encounter = s->encounter;
+    d.role = s->role;
+    d.side = s->side;
+    if (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing) {
+      const bool astern = s->encounter == Encounter::kCrossingGiveWay;
+      bool sufficient = true;
+      const Scalar found =
+          find_alteration(own, t, s->ref_course_rad, s->side, clearance, astern, p_, sufficient);
+      if (found > s->alteration_rad) s->alteration_rad = found;
+      d.alteration_rad = s->alteration_rad;
+      d.alteration_sufficient = sufficient;
+      if (!sufficient) ++diag_.insufficient;
+      d.course_rad =
+          wrap_two_pi(s->ref_course_rad + static_cast<Scalar>(s->side) * d.alteration_rad);
+    }
+    return d;
+  }
+
+  ColregParams p_;
+  std::array<Slot, static_cast<std::size_t>(Capacity)> slots_{};
+  ColregDiagnostics diag_{};
+};
+
+}  // namespace usv::control

@@ -1,0 +1,440 @@
+// The COLREG unit: each encounter type from its geometry, the sector limits, the held
+// decision (no flip-flop on noisy geometry), the release once past and clear, the stand-on
+// action threshold, rule 8's minimum alteration, the rule 17(c) invariant over random
+// geometries, parameter validation, and closed-loop kinematic runs of each encounter at
+// 1, 2 and 4 m/s judged by the distance kept and the side passed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "usv/control/colreg.hpp"
+
+namespace usv::control {
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+
+Scalar S(double v) { return static_cast<Scalar>(v); }
+
+OwnVessel own_at(double x, double y, double course_deg, double speed) {
+  OwnVessel o;
+  o.motion = MovingPoint{S(x), S(y), S(speed * std::sin(course_deg * kDeg)),
+                         S(speed * std::cos(course_deg * kDeg))};
+  o.heading_rad = S(course_deg * kDeg);
+  return o;
+}
+
+TrafficTarget target_at(std::uint32_t id, double x, double y, double course_deg, double speed,
+                        double clearance = 20) {
+  TrafficTarget t;
+  t.id = id;
+  t.motion = MovingPoint{S(x), S(y), S(speed * std::sin(course_deg * kDeg)),
+                         S(speed * std::cos(course_deg * kDeg))};
+  t.heading_rad = S(std::fmod(course_deg + 360.0, 360.0) * kDeg);
+  t.clearance_m = S(clearance);
+  return t;
+}
+
+// A target on a collision course with us (at the origin, heading north at own_speed): the
+// two meet at (0, own_speed * t_meet) after t_meet seconds.
+TrafficTarget collision(std::uint32_t id, double own_speed, double course_deg, double speed,
+                        double t_meet = 100) {
+  const double mx = 0, my = own_speed * t_meet;
+  return target_at(id, mx - speed * std::sin(course_deg * kDeg) * t_meet,
+                   my - speed * std::cos(course_deg * kDeg) * t_meet, course_deg, speed);
+}
+
+ColregDecision decide_once(const OwnVessel& own, const TrafficTarget& t,
+                           const ColregParams& p = ColregParams{}) {
+  ColregTracker<> tr(p);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  return d;
+}
+
+TEST(Colreg, DefaultsAreValidAndEachBadParameterIsNamed) {
+  EXPECT_EQ(validate(ColregParams{}), ColregParamStatus::kOk);
+  const auto bad = [](auto edit) {
+    ColregParams p;
+    edit(p);
+    return validate(p);
+  };
+  EXPECT_EQ(bad([](ColregParams& p) { p.min_cpa_m = 0; }), ColregParamStatus::kMinCpaNotPositive);
+  EXPECT_EQ(bad([](ColregParams& p) { p.min_cpa_m = std::numeric_limits<Scalar>::quiet_NaN(); }),
+            ColregParamStatus::kNonFinite);
+  EXPECT_EQ(bad([](ColregParams& p) { p.engage_cpa_factor = S(0.9); }),
+            ColregParamStatus::kEngageInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.engage_tcpa_s = 0; }), ColregParamStatus::kEngageInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.head_on_sector_rad = 0; }),
+            ColregParamStatus::kSectorsInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.overtaking_sector_rad = S(80 * kDeg); }),
+            ColregParamStatus::kSectorsInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.min_alteration_rad = S(100 * kDeg); }),
+            ColregParamStatus::kAlterationInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.alteration_step_rad = 0; }),
+            ColregParamStatus::kAlterationInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.stand_on_act_tcpa_s = -1; }),
+            ColregParamStatus::kStandOnInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.clear_range_factor = S(0.5); }),
+            ColregParamStatus::kClearInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.side_deadband_rad = S(-0.1); }),
+            ColregParamStatus::kDeadbandInvalid);
+  EXPECT_EQ(bad([](ColregParams& p) { p.stationary_speed_mps = -1; }),
+            ColregParamStatus::kStationaryInvalid);
+}
+
+TEST(Colreg, HeadOnAltersToStarboardAtLeastTheApparentMinimum) {
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  const ColregDecision d = decide_once(own, target_at(1, 5, 600, 180, 3));
+  EXPECT_EQ(d.encounter, Encounter::kHeadOn);
+  EXPECT_EQ(d.role, ColregRole::kGiveWay);
+  EXPECT_EQ(d.side, +1);
+  EXPECT_GE(double(d.alteration_rad), 30 * kDeg - 1e-6);
+  EXPECT_TRUE(d.alteration_sufficient);
+  EXPECT_NEAR(double(d.course_rad), double(d.alteration_rad), 1e-5);
+}
+
+TEST(Colreg, HeadOnSectorLimit) {
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  const ColregParams p;
+  // Target 1000 m away heading straight at us (aspect 0), at relative bearings 9 and 11 deg:
+  // just inside and outside the 10 deg half width.
+  const auto at_bearing = [&](double b) {
+    return target_at(1, 1000 * std::sin(b * kDeg), 1000 * std::cos(b * kDeg), b + 180, 3);
+  };
+  EXPECT_EQ(classify_encounter(own, at_bearing(9), p), Encounter::kHeadOn);
+  EXPECT_EQ(classify_encounter(own, at_bearing(11), p), Encounter::kCrossingGiveWay);
+  EXPECT_EQ(classify_encounter(own, at_bearing(-9), p), Encounter::kHeadOn);
+  EXPECT_EQ(classify_encounter(own, at_bearing(-11), p), Encounter::kCrossingStandOn);
+  // Dead ahead but its heading 12 deg off reciprocal: its aspect is out of the sector.
+  EXPECT_EQ(classify_encounter(own, target_at(1, 0, 1000, 192, 3), p), Encounter::kCrossingStandOn);
+}
+
+TEST(Colreg, CrossingFromStarboardGivesWayAndPassesAstern) {
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  // Target 45 deg on our starboard bow, heading west, on a collision course.
+  const TrafficTarget t = collision(7, 2, 270, 2);
+  const ColregDecision d = decide_once(own, t);
+  EXPECT_EQ(d.encounter, Encounter::kCrossingGiveWay);
+  EXPECT_EQ(d.role, ColregRole::kGiveWay);
+  EXPECT_EQ(d.side, +1);
+  EXPECT_TRUE(d.alteration_sufficient);
+  // On the chosen course, at the closest approach we are behind the target.
+  MovingPoint m = own.motion;
+  m.vx_mps = S(2) * std::sin(d.course_rad);
+  m.vy_mps = S(2) * std::cos(d.course_rad);
+  const Cpa c = compute_cpa(m, t.motion);
+  EXPECT_GE(double(c.dcpa_m), 20.0 - 1e-3);
+  const double rx =
+      double(m.x_m + m.vx_mps * c.tcpa_s) - double(t.motion.x_m + t.motion.vx_mps * c.tcpa_s);
+  EXPECT_GT(rx, 0.0);  // the target heads west: astern of it is to its east
+}
+
+TEST(Colreg, CrossingFromPortStandsOnThenActsToStarboardOnlyAtTheThreshold) {
+  ColregParams p;
+  ColregTracker<> tr(p);
+  // Target 45 deg on our port bow heading east, collision course, 2 m/s each.
+  OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t = collision(9, 2, 90, 2);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  EXPECT_EQ(d.encounter, Encounter::kCrossingStandOn);
+  EXPECT_EQ(d.role, ColregRole::kStandOn);
+  EXPECT_EQ(d.side, 0);
+  EXPECT_EQ(double(d.alteration_rad), 0.0);
+  EXPECT_NEAR(double(d.course_rad), 0.0, 1e-6);
+  // The give-way vessel does nothing: step both along their courses. The stand-on vessel
+  // holds until TCPA drops below 30 s, then acts to starboard.
+  double acted_at_tcpa = -1;
+  for (int k = 1; k <= 150; ++k) {
+    const Scalar dt = 1;
+    own.motion.x_m += own.motion.vx_mps * dt;
+    own.motion.y_m += own.motion.vy_mps * dt;
+    t.motion.x_m += t.motion.vx_mps * dt;
+    t.motion.y_m += t.motion.vy_mps * dt;
+    tr.step(S(k), own, &t, 1, &d);
+    if (d.role == ColregRole::kStandOnActing) {
+      acted_at_tcpa = double(d.cpa.tcpa_s);
+      break;
+    }
+    EXPECT_EQ(d.role, ColregRole::kStandOn) << k;
+  }
+  ASSERT_GT(acted_at_tcpa, 0.0);
+  EXPECT_LT(acted_at_tcpa, 30.0);
+  EXPECT_GT(acted_at_tcpa, 28.0);
+  EXPECT_EQ(d.side, +1);
+  EXPECT_GE(double(d.alteration_rad), 30 * kDeg - 1e-6);
+  EXPECT_EQ(tr.diagnostics().stand_on_actions, 1u);
+}
+
+TEST(Colreg, OvertakingKeepsClearOnTheSideAwayFromTheTarget) {
+  const OwnVessel own = own_at(0, 0, 0, 3);
+  // Target 300 m ahead, slower, on the same course.
+  ColregDecision d = decide_once(own, target_at(2, 3, 200, 0, 1));
+  EXPECT_EQ(d.encounter, Encounter::kOvertaking);
+  EXPECT_EQ(d.role, ColregRole::kGiveWay);
+  EXPECT_EQ(d.side, +1);  // within the dead band about dead ahead: starboard
+  // Target ahead but 8 deg to starboard: pass it leaving it to starboard (alter to port).
+  d = decide_once(own, target_at(2, 28, 200, 0, 1));
+  EXPECT_EQ(d.encounter, Encounter::kOvertaking);
+  EXPECT_EQ(d.side, -1);
+  d = decide_once(own, target_at(2, -28, 200, 0, 1));
+  EXPECT_EQ(d.side, +1);
+}
+
+TEST(Colreg, OvertakingSectorLimitIs22Point5AbaftTheBeam) {
+  const OwnVessel own = own_at(0, 0, 0, 4);
+  // Target dead ahead heading h: we are at 180 - h on its bow. Overtaking needs us more
+  // than 112.5 deg from its bow, i.e. h within 67.5 deg of our course.
+  const ColregParams p;
+  EXPECT_EQ(classify_encounter(own, target_at(3, 0, 300, 66, 1.5), p), Encounter::kOvertaking);
+  EXPECT_EQ(classify_encounter(own, target_at(3, 0, 300, -66, 1.5), p), Encounter::kOvertaking);
+  EXPECT_NE(classify_encounter(own, target_at(3, 0, 300, 69, 1.5), p), Encounter::kOvertaking);
+  // Being overtaken: the target in our stern sector (|beta| > 112.5 deg).
+  const auto behind = [](double b) {
+    return target_at(4, 300 * std::sin(b * kDeg), 300 * std::cos(b * kDeg), 0, 6);
+  };
+  EXPECT_EQ(classify_encounter(own, behind(114), p), Encounter::kBeingOvertaken);
+  EXPECT_NE(classify_encounter(own, behind(111), p), Encounter::kBeingOvertaken);
+}
+
+TEST(Colreg, BeingOvertakenStandsOn) {
+  const OwnVessel own = own_at(0, 0, 0, 1);
+  const ColregDecision d = decide_once(own, target_at(4, 2, -250, 0, 4));
+  EXPECT_EQ(d.encounter, Encounter::kBeingOvertaken);
+  EXPECT_EQ(d.role, ColregRole::kStandOn);
+  EXPECT_EQ(d.side, 0);
+}
+
+TEST(Colreg, PrivilegedVesselOnOurPortSideIsGivenWayToStarboard) {
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t = collision(9, 2, 90, 2);
+  t.privileged = true;  // e.g. a sailing vessel (rule 18)
+  const ColregDecision d = decide_once(own, t);
+  EXPECT_EQ(d.encounter, Encounter::kCrossingStandOn);
+  EXPECT_EQ(d.role, ColregRole::kGiveWay);
+  EXPECT_EQ(d.side, +1);
+}
+
+TEST(Colreg, NoRiskNoEncounter) {
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  // Passing 300 m off, and an opening target.
+  EXPECT_EQ(decide_once(own, target_at(5, 300, 600, 180, 3)).encounter, Encounter::kNone);
+  EXPECT_EQ(decide_once(own, target_at(5, 0, -100, 180, 3)).encounter, Encounter::kNone);
+}
+
+// A target whose reported position and course jitter across the head-on / crossing
+// boundary (relative bearing 8..12 deg): the first decision is held throughout.
+TEST(Colreg, DecisionIsHeldOnNoisyGeometryUntilPastAndClear) {
+  ColregTracker<> tr;
+  std::uint64_t s = 12345;
+  const auto noise = [&s]() {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(s >> 11) / static_cast<double>(1ull << 53) - 0.5;
+  };
+  OwnVessel own = own_at(0, 0, 0, 2);
+  // Relative bearing 10.8 deg, aspect -7.2 deg: on the head-on sector's edge.
+  TrafficTarget truth = collision(11, 2, 198, 3);
+  ColregDecision d;
+  tr.step(0, own, &truth, 1, &d);
+  const Encounter first = d.encounter;
+  const int first_side = d.side;
+  ASSERT_NE(first, Encounter::kNone);
+  bool released = false;
+  double last_alteration = 0;
+  for (int k = 1; k < 600; ++k) {
+    const Scalar dt = 1;
+    // We steer the decided course (instantly) and the target holds its course.
+    const Scalar course = d.role == ColregRole::kGiveWay ? d.course_rad : Scalar(0);
+    own.motion.vx_mps = S(2) * std::sin(course);
+    own.motion.vy_mps = S(2) * std::cos(course);
+    own.heading_rad = course;
+    own.motion.x_m += own.motion.vx_mps * dt;
+    own.motion.y_m += own.motion.vy_mps * dt;
+    truth.motion.x_m += truth.motion.vx_mps * dt;
+    truth.motion.y_m += truth.motion.vy_mps * dt;
+    TrafficTarget seen = truth;
+    seen.motion.x_m += S(15 * noise());
+    seen.motion.y_m += S(15 * noise());
+    seen.heading_rad = truth.heading_rad + S(6 * kDeg * noise());
+    tr.step(S(k), own, &seen, 1, &d);
+    if (d.encounter == Encounter::kNone) {
+      released = true;
+      break;
+    }
+    EXPECT_EQ(d.encounter, first) << k;
+    EXPECT_EQ(d.side, first_side) << k;
+    EXPECT_GE(double(d.alteration_rad), last_alteration - 1e-9) << k;
+    last_alteration = double(d.alteration_rad);
+  }
+  EXPECT_TRUE(released);
+  EXPECT_EQ(tr.diagnostics().engagements, 1u);
+  EXPECT_EQ(tr.diagnostics().releases, 1u);
+}
+
+TEST(Colreg, ReleaseWaitsForTheClearHoldTime) {
+  ColregParams p;
+  p.clear_hold_s = 5;
+  ColregTracker<> tr(p);
+  OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t = target_at(12, 5, 600, 180, 3);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.encounter, Encounter::kHeadOn);
+  // Jump to the target well past and opening: still held for 5 s, then released.
+  t = target_at(12, 60, -200, 180, 3);
+  tr.step(10, own, &t, 1, &d);
+  EXPECT_EQ(d.encounter, Encounter::kHeadOn);
+  tr.step(14, own, &t, 1, &d);
+  EXPECT_EQ(d.encounter, Encounter::kHeadOn);
+  tr.step(15, own, &t, 1, &d);
+  EXPECT_EQ(d.encounter, Encounter::kNone);
+  EXPECT_EQ(d.role, ColregRole::kNone);
+}
+
+TEST(Colreg, ATargetLeavingTheListIsForgotten) {
+  ColregTracker<> tr;
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  const TrafficTarget t = target_at(13, 5, 600, 180, 3);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  tr.step(1, own, &t, 0, &d);
+  EXPECT_EQ(tr.diagnostics().releases, 1u);
+}
+
+TEST(Colreg, NonFiniteTargetIsDecidedNoneAndCounted) {
+  ColregTracker<> tr;
+  TrafficTarget t = target_at(14, 5, 600, 180, 3);
+  t.motion.vx_mps = std::numeric_limits<Scalar>::quiet_NaN();
+  ColregDecision d;
+  tr.step(0, own_at(0, 0, 0, 2), &t, 1, &d);
+  EXPECT_EQ(d.encounter, Encounter::kNone);
+  EXPECT_EQ(tr.diagnostics().invalid_targets, 1u);
+}
+
+TEST(Colreg, MoreTargetsThanSlotsAreStillDecided) {
+  ColregTracker<2> tr;
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  const TrafficTarget ts[3] = {collision(1, 2, 180, 3), collision(2, 2, 270, 2),
+                               collision(3, 2, 90, 2)};
+  ColregDecision d[3];
+  tr.step(0, own, ts, 3, d);
+  EXPECT_EQ(d[2].encounter, Encounter::kCrossingStandOn);
+  EXPECT_EQ(tr.diagnostics().table_full, 1u);
+}
+
+// Rule 17(c) as an invariant: over random encounters, no decision turns to port for a
+// target on our port side.
+TEST(Colreg, NeverAPortTurnForAVesselOnOurPortSide) {
+  std::uint64_t s = 99;
+  const auto u = [&s](double lo, double hi) {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(s >> 11) / static_cast<double>(1ull << 53);
+  };
+  int decided = 0;
+  for (int k = 0; k < 5000; ++k) {
+    // A target on (or near) a collision course: it reaches a point near our track after
+    // t_meet seconds.
+    const double c = u(0, 360), v = u(0.5, 5), t_meet = u(20, 110);
+    const OwnVessel own = own_at(0, 0, c, v);
+    const double mx = v * t_meet * std::sin(c * kDeg) + u(-25, 25);
+    const double my = v * t_meet * std::cos(c * kDeg) + u(-25, 25);
+    const double tc = u(0, 360), tv = u(0, 8);
+    const TrafficTarget t = target_at(1, mx - tv * t_meet * std::sin(tc * kDeg),
+                                      my - tv * t_meet * std::cos(tc * kDeg), tc, tv);
+    TrafficTarget arr[1] = {t};
+    ColregTracker<> tr;
+    ColregDecision d;
+    tr.step(0, own, arr, 1, &d);
+    // Also after the stand-on vessel's action point: move both to 20 s before the CPA.
+    if (d.role == ColregRole::kStandOn && d.cpa.tcpa_s > 20) {
+      const Scalar dt = d.cpa.tcpa_s - 20;
+      OwnVessel o2 = own;
+      o2.motion.x_m += own.motion.vx_mps * dt;
+      o2.motion.y_m += own.motion.vy_mps * dt;
+      arr[0].motion.x_m += t.motion.vx_mps * dt;
+      arr[0].motion.y_m += t.motion.vy_mps * dt;
+      tr.step(dt, o2, arr, 1, &d);
+    }
+    if (d.side != 0) ++decided;
+    if (d.side < 0) {
+      EXPECT_GT(double(d.geometry.relative_bearing_rad), 0.0) << "case " << k;
+    }
+  }
+  EXPECT_GT(decided, 2000);
+}
+
+// Closed loop on constant-velocity kinematics: we turn towards the decided course at
+// 10 deg/s and steer back to our route course (north) once released; the target holds
+// its course. Each encounter type at 1, 2 and 4 m/s keeps the clearance (within the
+// turn's lag) and passes on the side the rule asks.
+struct PassResult {
+  double min_range = 1e9;
+  bool passed_astern = false;  // for a crossing target: we crossed its track behind it
+  bool port_to_port = false;   // for a head-on target: it passed on our port side
+  Encounter encounter = Encounter::kNone;
+};
+
+PassResult simulate(double own_speed, TrafficTarget t) {
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, own_speed);
+  Scalar course = 0;
+  PassResult r;
+  const Scalar dt = S(0.5);
+  for (int k = 0; k < 1200; ++k) {
+    ColregDecision d;
+    tr.step(S(k) * dt, own, &t, 1, &d);
+    if (r.encounter == Encounter::kNone) r.encounter = d.encounter;
+    const bool altering = d.role == ColregRole::kGiveWay || d.role == ColregRole::kStandOnActing;
+    const Scalar want = altering ? d.course_rad : Scalar(0);
+    const Scalar err = wrap_pi(want - course);
+    const Scalar step = S(10 * kDeg) * dt;
+    course += err > step ? step : (err < -step ? -step : err);
+    own.heading_rad = wrap_two_pi(course);
+    own.motion.vx_mps = S(own_speed) * std::sin(course);
+    own.motion.vy_mps = S(own_speed) * std::cos(course);
+    own.motion.x_m += own.motion.vx_mps * dt;
+    own.motion.y_m += own.motion.vy_mps * dt;
+    t.motion.x_m += t.motion.vx_mps * dt;
+    t.motion.y_m += t.motion.vy_mps * dt;
+    const double rx = double(own.motion.x_m - t.motion.x_m),
+                 ry = double(own.motion.y_m - t.motion.y_m);
+    r.min_range = std::min(r.min_range, std::hypot(rx, ry));
+    // Crossing the target's track line: which side of the target are we on along its way?
+    const double tvx = double(t.motion.vx_mps), tvy = double(t.motion.vy_mps);
+    if (std::fabs(rx * tvy - ry * tvx) < std::hypot(tvx, tvy) * 2 && rx * tvx + ry * tvy < 0)
+      r.passed_astern = true;
+    // Port to port: when abeam of each other, the target is on our port side.
+    const double fwdx = std::sin(double(course)), fwdy = std::cos(double(course));
+    const double along = -rx * fwdx - ry * fwdy;    // target ahead of us > 0
+    const double lateral = -rx * fwdy + ry * fwdx;  // target to starboard > 0
+    if (std::fabs(along) < 5 && std::hypot(rx, ry) < 1000) r.port_to_port = lateral < 0;
+  }
+  return r;
+}
+
+TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
+  for (const double v : {1.0, 2.0, 4.0}) {
+    // Head-on, slightly to starboard (the awkward case: a starboard turn must still clear).
+    const double tgt_v = 3;
+    const double t_meet = 150;
+    PassResult r = simulate(v, target_at(1, 5, (v + tgt_v) * t_meet, 180, tgt_v));
+    EXPECT_EQ(r.encounter, Encounter::kHeadOn) << v;
+    EXPECT_GE(r.min_range, 18.0) << "head-on at " << v;
+    EXPECT_TRUE(r.port_to_port) << "head-on at " << v;
+    // Crossing from starboard on a collision course: meet at (0, v * t_meet).
+    r = simulate(v, target_at(2, tgt_v * t_meet, v * t_meet, 270, tgt_v));
+    EXPECT_EQ(r.encounter, Encounter::kCrossingGiveWay) << v;
+    EXPECT_GE(r.min_range, 18.0) << "crossing at " << v;
+    EXPECT_TRUE(r.passed_astern) << "crossing at " << v;
+    // Overtaking a target at a quarter of our speed, 100 m ahead.
+    r = simulate(v, target_at(3, 2, 100 + 0.0, 0, v / 4));
+    EXPECT_EQ(r.encounter, Encounter::kOvertaking) << v;
+    EXPECT_GE(r.min_range, 18.0) << "overtaking at " << v;
+  }
+}
+
+}  // namespace
+}  // namespace usv::control
