@@ -12,3 +12,9 @@ add_executable(usv_fw_stages_test
 target_link_libraries(usv_fw_stages_test PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
                                                  GTest::gtest_main)
 gtest_discover_tests(usv_fw_stages_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The AIS target table (its own executable: it links the allocation counter).
+add_executable(usv_fw_ais_test ais_targets_test.cpp)
+target_link_libraries(usv_fw_ais_test PRIVATE usv_firmware usv_test_alloc_counter usv_warnings
+                                              GTest::gtest_main)
+gtest_discover_tests(usv_fw_ais_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

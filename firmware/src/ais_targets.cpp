@@ -1,0 +1,334 @@
+#include "usv/fw/ais_targets.hpp"
+
+#include <cmath>
+
+#include "usv/control/angles.hpp"
+
+namespace usv::fw {
+namespace {
+constexpr double kKnot_mps = 1852.0 / 3600.0;
+constexpr double kDegToRad = control::kPi / 180.0;
+
+double seconds_between(std::uint64_t from_us, std::uint64_t to_us) noexcept {
+  return to_us > from_us ? static_cast<double>(to_us - from_us) * 1e-6 : 0.0;
+}
+
+bool privileged(const std::optional<n2k::AisNavStatus>& s) noexcept {
+  if (!s) return false;
+  switch (*s) {
+    case n2k::AisNavStatus::kNotUnderCommand:
+    case n2k::AisNavStatus::kRestrictedManoeuvrability:
+    case n2k::AisNavStatus::kConstrainedByDraught:
+    case n2k::AisNavStatus::kEngagedInFishing:
+    case n2k::AisNavStatus::kUnderWaySailing:
+      return true;
+    default:
+      return false;
+  }
+}
+
+template <std::size_t N>
+void copy_name(n2k::AisName& out, const std::array<char, N>& in) noexcept {
+  out.fill('\0');
+  for (std::size_t i = 0; i < N && i + 1 < out.size() && in[i] != '\0'; ++i) out[i] = in[i];
+}
+}  // namespace
+
+double AisTargetTable::reporting_interval_s(const AisTarget& t) noexcept {
+  if (!t.have_position) return 180.0;
+  const double sog = t.sog_mps;
+  if (t.ais_class == n2k::AisClass::kB) return sog <= 2.0 * kKnot_mps ? 180.0 : 30.0;
+  const bool at_rest = t.nav_status && (*t.nav_status == n2k::AisNavStatus::kAtAnchor ||
+                                        *t.nav_status == n2k::AisNavStatus::kMoored);
+  if (at_rest && sog <= 3.0 * kKnot_mps) return 180.0;
+  if (sog <= 14.0 * kKnot_mps) return 10.0;
+  if (sog <= 23.0 * kKnot_mps) return 6.0;
+  return 2.0;
+}
+
+control::MovingPoint AisTargetTable::predict(const AisTarget& t, std::uint64_t now_us) noexcept {
+  const double dt = seconds_between(t.report_us, now_us);
+  const double vx = t.sog_mps * std::sin(t.cog_rad), vy = t.sog_mps * std::cos(t.cog_rad);
+  control::MovingPoint m;
+  m.x_m = static_cast<control::Scalar>(t.x_m + vx * dt);
+  m.y_m = static_cast<control::Scalar>(t.y_m + vy * dt);
+  m.vx_mps = static_cast<control::Scalar>(vx);
+  m.vy_mps = static_cast<control::Scalar>(vy);
+  return m;
+}
+
+double AisTargetTable::domain_radius_m(const AisTarget& t) const noexcept {
+  control::HullSize h;
+  h.length_m = static_cast<control::Scalar>(t.size_known ? t.length_m : cfg_.default_length_m);
+  h.beam_m = static_cast<control::Scalar>(t.size_known ? t.beam_m : cfg_.default_beam_m);
+  h.have_offsets = t.size_known && t.have_offsets;
+  h.ref_from_bow_m = static_cast<control::Scalar>(t.ref_from_bow_m);
+  h.ref_from_starboard_m = static_cast<control::Scalar>(t.ref_from_starboard_m);
+  return static_cast<double>(
+      control::safety_domain_radius_m(h, static_cast<control::Scalar>(t.sog_mps), cfg_.domain));
+}
+
+double AisTargetTable::relevance(const AisTarget& t, const OwnShip& own,
+                                 std::uint64_t now_us) const noexcept {
+  if (!t.have_position || !own.valid) return -1.0;
+  const control::MovingPoint us{
+      static_cast<control::Scalar>(own.x_m), static_cast<control::Scalar>(own.y_m),
+      static_cast<control::Scalar>(own.vx_mps), static_cast<control::Scalar>(own.vy_mps)};
+  const control::Cpa c = control::compute_cpa(us, predict(t, now_us));
+  return static_cast<double>(
+      control::traffic_risk(c, static_cast<control::Scalar>(domain_radius_m(t)),
+                            static_cast<control::Scalar>(cfg_.risk_horizon_s)));
+}
+
+AisTarget* AisTargetTable::find_mut(std::uint32_t mmsi) noexcept {
+  for (AisTarget& t : t_) {
+    if (t.used && t.mmsi == mmsi) return &t;
+  }
+  return nullptr;
+}
+
+const AisTarget* AisTargetTable::find(std::uint32_t mmsi) const noexcept {
+  for (const AisTarget& t : t_) {
+    if (t.used && t.mmsi == mmsi) return &t;
+  }
+  return nullptr;
+}
+
+std::size_t AisTargetTable::size() const noexcept {
+  std::size_t n = 0;
+  for (const AisTarget& t : t_) n += t.used ? 1u : 0u;
+  return n;
+}
+
+AisTarget* AisTargetTable::make_room(double new_relevance, bool positioned, const OwnShip* own,
+                                     std::uint64_t now_us) noexcept {
+  AisTarget* least = nullptr;
+  double least_rel = 0;
+  for (AisTarget& t : t_) {
+    if (!t.used) return &t;
+    const double r = own != nullptr ? relevance(t, *own, now_us) : (t.have_position ? 0.0 : -1.0);
+    // Ties: the one reported longest ago goes first.
+    if (least == nullptr || r < least_rel || (r == least_rel && t.report_us < least->report_us)) {
+      least = &t;
+      least_rel = r;
+    }
+  }
+  // A static-only newcomer never displaces a positioned target.
+  if (least == nullptr || !(least_rel < new_relevance) || (!positioned && least->have_position)) {
+    ++diag_.refused_full;
+    return nullptr;
+  }
+  ++diag_.evicted;
+  *least = AisTarget{};
+  return least;
+}
+
+AisIngest AisTargetTable::ingest(const n2k::AisPositionReport& r,
+                                 const control::GeodeticDatum& datum, const OwnShip& own,
+                                 std::uint64_t rx_us) noexcept {
+  ++diag_.position_reports;
+  if (r.mmsi == 0) {
+    ++diag_.mmsi_zero;
+    return AisIngest::kIgnored;
+  }
+  // Transceiver code 4 is "own information, not broadcast": the transponder's own vessel.
+  if ((cfg_.own_mmsi != 0 && r.mmsi == cfg_.own_mmsi) || r.transceiver == 4) {
+    ++diag_.own_vessel;
+    return AisIngest::kIgnored;
+  }
+  if (!r.latitude_deg || !r.longitude_deg) {
+    ++diag_.no_position;
+    return AisIngest::kIgnored;
+  }
+  double cog = 0, sog = 0;
+  if (r.cog_rad && r.sog_mps) {
+    cog = *r.cog_rad;
+    sog = *r.sog_mps;
+  } else if (!r.cog_rad && r.sog_mps && *r.sog_mps < cfg_.stationary_speed_mps) {
+    sog = 0;  // at rest: no course needed
+  } else {
+    ++diag_.no_course;
+    return AisIngest::kIgnored;
+  }
+  control::LocalPoint p;
+  if (control::geodetic_to_local(datum, *r.latitude_deg * kDegToRad, *r.longitude_deg * kDegToRad,
+                                 p) != control::GeodesyStatus::kOk) {
+    ++diag_.out_of_area;
+    return AisIngest::kIgnored;
+  }
+  if (own.valid && std::hypot(p.east_m - own.x_m, p.north_m - own.y_m) < cfg_.own_echo_radius_m) {
+    ++diag_.own_position;
+    return AisIngest::kIgnored;
+  }
+  last_own_ = own;
+  last_us_ = rx_us;
+
+  AisTarget fresh;
+  fresh.used = true;
+  fresh.have_position = true;
+  fresh.mmsi = r.mmsi;
+  fresh.ais_class = r.ais_class;
+  fresh.x_m = p.east_m;
+  fresh.y_m = p.north_m;
+  fresh.cog_rad = cog;
+  fresh.sog_mps = sog;
+  fresh.heading_rad = r.heading_rad;
+  fresh.nav_status = r.nav_status;
+  // A rate of turn only with a heading (the recorded transponders send a false constant
+  // without one) and below M.1371's "no turn indicator" code.
+  if (r.rate_of_turn_radps && r.heading_rad &&
+      std::fabs(*r.rate_of_turn_radps) < n2k::kAisRotNoIndicator_radps) {
+    fresh.rate_of_turn_radps = r.rate_of_turn_radps;
+  }
+  fresh.report_us = rx_us;
+
+  AisIngest result = AisIngest::kUpdated;
+  AisTarget* t = find_mut(r.mmsi);
+  if (t == nullptr) {
+    t = make_room(relevance(fresh, own, rx_us), true, &own, rx_us);
+    if (t == nullptr) return AisIngest::kDroppedFull;
+    result = AisIngest::kAdded;
+  } else {
+    // Keep what static data gave.
+    fresh.static_us = t->static_us;
+    fresh.size_known = t->size_known;
+    fresh.length_m = t->length_m;
+    fresh.beam_m = t->beam_m;
+    fresh.have_offsets = t->have_offsets;
+    fresh.ref_from_bow_m = t->ref_from_bow_m;
+    fresh.ref_from_starboard_m = t->ref_from_starboard_m;
+    fresh.ship_type = t->ship_type;
+    fresh.name = t->name;
+    if (!t->have_position) result = AisIngest::kAdded;
+  }
+  *t = fresh;
+  return result;
+}
+
+AisTarget* AisTargetTable::static_slot(std::uint32_t mmsi, std::uint64_t rx_us,
+                                       AisIngest& result) noexcept {
+  ++diag_.static_reports;
+  result = AisIngest::kIgnored;
+  if (mmsi == 0) {
+    ++diag_.mmsi_zero;
+    return nullptr;
+  }
+  if (cfg_.own_mmsi != 0 && mmsi == cfg_.own_mmsi) {
+    ++diag_.own_vessel;
+    return nullptr;
+  }
+  AisTarget* t = find_mut(mmsi);
+  result = AisIngest::kUpdated;
+  if (t == nullptr) {
+    t = make_room(-1.0, false, last_own_.valid ? &last_own_ : nullptr, last_us_);
+    if (t == nullptr) {
+      result = AisIngest::kDroppedFull;
+      return nullptr;
+    }
+    t->used = true;
+    t->mmsi = mmsi;
+    t->report_us = rx_us;
+    result = AisIngest::kAdded;
+  }
+  t->static_us = rx_us;
+  return t;
+}
+
+void AisTargetTable::set_size(AisTarget& t, const n2k::AisDimensions& d) const noexcept {
+  // M.1371: dimensions of 0 are "not available".
+  if (d.length_m && d.beam_m && *d.length_m > 0 && *d.beam_m > 0) {
+    t.size_known = true;
+    t.length_m = *d.length_m;
+    t.beam_m = *d.beam_m;
+    t.have_offsets = d.ref_from_bow_m && d.ref_from_starboard_m &&
+                     *d.ref_from_bow_m <= *d.length_m && *d.ref_from_starboard_m <= *d.beam_m;
+    t.ref_from_bow_m = t.have_offsets ? *d.ref_from_bow_m : 0.0;
+    t.ref_from_starboard_m = t.have_offsets ? *d.ref_from_starboard_m : 0.0;
+  }
+}
+
+AisIngest AisTargetTable::ingest(const n2k::AisClassAStatic& s, std::uint64_t rx_us) noexcept {
+  AisIngest result = AisIngest::kIgnored;
+  AisTarget* t = static_slot(s.mmsi, rx_us, result);
+  if (t == nullptr) return result;
+  if (!t->have_position) t->ais_class = n2k::AisClass::kA;
+  set_size(*t, s.dimensions);
+  t->ship_type = s.ship_type;
+  copy_name(t->name, s.name);
+  return result;
+}
+
+AisIngest AisTargetTable::ingest(const n2k::AisClassBStaticA& s, std::uint64_t rx_us) noexcept {
+  AisIngest result = AisIngest::kIgnored;
+  AisTarget* t = static_slot(s.mmsi, rx_us, result);
+  if (t == nullptr) return result;
+  if (!t->have_position) t->ais_class = n2k::AisClass::kB;
+  copy_name(t->name, s.name);
+  return result;
+}
+
+AisIngest AisTargetTable::ingest(const n2k::AisClassBStaticB& s, std::uint64_t rx_us) noexcept {
+  AisIngest result = AisIngest::kIgnored;
+  AisTarget* t = static_slot(s.mmsi, rx_us, result);
+  if (t == nullptr) return result;
+  if (!t->have_position) t->ais_class = n2k::AisClass::kB;
+  set_size(*t, s.dimensions);
+  t->ship_type = s.ship_type;
+  return result;
+}
+
+void AisTargetTable::expire(std::uint64_t now_us) noexcept {
+  for (AisTarget& t : t_) {
+    if (!t.used) continue;
+    double limit = cfg_.static_only_stale_s;
+    double age = seconds_between(t.static_us, now_us);
+    if (t.have_position) {
+      limit = cfg_.missed_reports * reporting_interval_s(t);
+      if (limit < cfg_.min_stale_s) limit = cfg_.min_stale_s;
+      age = seconds_between(t.report_us, now_us);
+    }
+    if (age > limit) {
+      t = AisTarget{};
+      ++diag_.stale_dropped;
+    }
+  }
+}
+
+std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, RankedTarget* out,
+                                   std::size_t max) const noexcept {
+  if (!own.valid || out == nullptr) return 0;
+  if (max > kMaxSelected) max = kMaxSelected;
+  const control::MovingPoint us{
+      static_cast<control::Scalar>(own.x_m), static_cast<control::Scalar>(own.y_m),
+      static_cast<control::Scalar>(own.vx_mps), static_cast<control::Scalar>(own.vy_mps)};
+  std::size_t n = 0;
+  for (const AisTarget& t : t_) {
+    if (!t.used || !t.have_position) continue;
+    RankedTarget r;
+    r.mmsi = t.mmsi;
+    r.motion = predict(t, now_us);
+    r.heading_rad = t.heading_rad ? *t.heading_rad : t.cog_rad;
+    r.domain_radius_m = domain_radius_m(t);
+    r.cpa = control::compute_cpa(us, r.motion);
+    r.risk = static_cast<double>(
+        control::traffic_risk(r.cpa, static_cast<control::Scalar>(r.domain_radius_m),
+                              static_cast<control::Scalar>(cfg_.risk_horizon_s)));
+    r.age_s = seconds_between(t.report_us, now_us);
+    r.privileged = privileged(t.nav_status);
+    // Insertion into the sorted prefix out[0..n): higher risk first, then nearer.
+    const auto before = [](const RankedTarget& a, const RankedTarget& b) {
+      if (a.risk != b.risk) return a.risk > b.risk;
+      return a.cpa.range_m < b.cpa.range_m;
+    };
+    std::size_t at = n;
+    while (at > 0 && before(r, out[at - 1])) --at;
+    if (at >= max) continue;
+    const std::size_t last = n < max ? n : max - 1;
+    for (std::size_t k = last; k > at; --k) out[k] = out[k - 1];
+    out[at] = r;
+    if (n < max) ++n;
+  }
+  return n;
+}
+
+}  // namespace usv::fw
