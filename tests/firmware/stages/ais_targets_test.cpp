@@ -115,10 +115,10 @@ TEST(AisTargets, StaleAfterMissedReportsAtTheM1371Rates) {
   const auto d = datum();
   const OwnShip own = own_at(0, 0);
   struct Case {
-    n2k::AisClass cls;
-    double sog;
+    n2k::AisClass cls = n2k::AisClass::kA;
+    double sog = 0;
     std::optional<n2k::AisNavStatus> status;
-    double interval_s;
+    double interval_s = 0;
   };
   const Case cases[] = {
       {n2k::AisClass::kA, 5.0, n2k::AisNavStatus::kUnderWayUsingEngine, 10},  // <= 14 kn
