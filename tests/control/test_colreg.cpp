@@ -216,6 +216,10 @@ TEST(Colreg, PrivilegedVesselOnOurPortSideIsGivenWayToStarboard) {
   EXPECT_EQ(d.encounter, Encounter::kCrossingStandOn);
   EXPECT_EQ(d.role, ColregRole::kGiveWay);
   EXPECT_EQ(d.side, +1);
+  // An overtaking vessel keeps clear whatever it is: we still stand on.
+  TrafficTarget o = target_at(4, 2, -250, 0, 4);
+  o.privileged = true;
+  EXPECT_EQ(decide_once(own_at(0, 0, 0, 1), o).role, ColregRole::kStandOn);
 }
 
 TEST(Colreg, NoRiskNoEncounter) {

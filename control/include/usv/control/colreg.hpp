@@ -35,9 +35,10 @@
 //   overtaking:       keep clear on either side (rule 13): away from the side the target
 //                     is on (starboard within a dead band about dead ahead);
 //   being overtaken:  stand on; act as in 17(b) at the same threshold, away from it;
-//   a vessel we must keep out of the way of by rule 18 (the caller says so: not under
-//                     command, restricted in manoeuvrability, fishing, sailing): give way,
-//                     to starboard;
+//   a crossing vessel on our port side that we must keep out of the way of by rule 18
+//                     (the caller says so: not under command, restricted in
+//                     manoeuvrability, fishing, sailing): give way, to starboard (an
+//                     overtaking vessel keeps clear whatever it is: rule 13);
 //   a stationary vessel: keep clear as of an obstacle (starboard unless it lies to our
 //                     starboard beyond the dead band).
 // Rule 8: every alteration is at least ColregParams::min_alteration_rad ("large enough to
@@ -392,9 +393,11 @@ class ColregTracker {
       case Encounter::kNone:
         break;
     }
-    if (t.privileged && s.role == ColregRole::kStandOn) {
+    // Rule 18 makes us keep out of the way of a crossing vessel on our port side too; an
+    // overtaking vessel keeps clear whatever it is (rule 13 applies notwithstanding 18).
+    if (t.privileged && s.encounter == Encounter::kCrossingStandOn) {
       s.role = ColregRole::kGiveWay;
-      s.side = target_to_starboard ? -1 : +1;
+      s.side = +1;
     }
     ++diag_.engagements;
   }
