@@ -25,6 +25,7 @@ usv_control_test(test_control_analysis test_analysis.cpp)
 usv_control_test(test_control_no_alloc test_no_alloc.cpp)
 usv_control_test(test_control_cpa test_cpa.cpp)
 usv_control_test(test_control_colreg test_colreg.cpp)
+usv_control_test(test_control_identify test_identify.cpp)
 target_link_libraries(test_control_no_alloc PRIVATE usv_test_alloc_counter)
 
 # usv-mpc (control/tools): a certified solve, --help, and bad input rejected.
