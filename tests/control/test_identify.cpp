@@ -21,9 +21,9 @@ using usv::control::NomotoIdentifier;
 constexpr double kDeg = 0.017453292519943295;
 
 struct Plant {
-  double K_per_s;
-  double T_s;
-  double offset_rad;
+  double K_per_s = 0.0;
+  double T_s = 0.0;
+  double offset_rad = 0.0;
   double slew_radps = 40.0 * kDeg;  // <= 0: instantaneous
 };
 

@@ -193,6 +193,19 @@ TEST(IdentifyLog, RealRaymarineEv1) {
   EXPECT_NE(q.message.find("does not excite the dynamics: rudder -17"), std::string::npos)
       << q.message;
   std::printf("real log: %s\n", q.message.c_str());
+  // Forced past the excitation limits, the fit says what the data hold: the rate does not
+  // follow the rudder (b = -9e-5, K about -0.005 1/s): refused, never a model.
+  s.fit.min_rudder_span_rad = 0.0;
+  s.fit.min_rate_std_radps = 0.0;
+  const IdentifyLogResult forced = run(buf.str(), s);
+  std::printf(
+      "forced: status %s, K %.4f T %.3f offset %.2f deg rms %.3f rel_std %.3g cond %.3g "
+      "a %.5f b %.6f\n",
+      usv::control::to_string(forced.fit.status), forced.fit.K_per_s, forced.fit.T_s,
+      forced.fit.rudder_offset_rad / kDeg, forced.fit.residual_rms_degps, forced.fit.rel_std,
+      forced.fit.condition, forced.fit.a, forced.fit.b);
+  EXPECT_NE(forced.fit.status, usv::control::IdentifyStatus::kOk);
+  EXPECT_LT(std::fabs(forced.fit.b / (1.0 - forced.fit.a)), 0.05);
 }
 #endif
 

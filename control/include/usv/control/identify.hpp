@@ -211,7 +211,7 @@ class NomotoIdentifier {
     }
     const Eigen::Matrix3d Rs = R * cn.cwiseInverse().asDiagonal();
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(Rs);
-    const Eigen::Vector3d sv = svd.singularValues();
+    const Eigen::Vector3d& sv = svd.singularValues();
     f.condition = sv(2) > 0.0 ? sv(0) / sv(2) : std::numeric_limits<double>::infinity();
     if (!(f.condition <= s.max_condition)) {
       f.status = IdentifyStatus::kNotExcited;
