@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -283,6 +284,22 @@ std::string vessel_table(const IdentifyLogResult& r) {
   out += fmt("# residual %.3f deg/s, relative std %.3f, condition %.3g, %.0f samples\n",
              f.residual_rms_degps, f.rel_std, f.condition, static_cast<double>(f.samples));
   return out;
+}
+
+int identify_main(const char* path, std::FILE* out, std::FILE* err) {
+  std::ifstream in(path != nullptr ? path : "");
+  if (!in) {
+    std::fprintf(err, "usv-autopilot: identify: cannot open %s\n", path != nullptr ? path : "");
+    return 2;
+  }
+  const IdentifyLogResult r = identify_from_candump(in, IdentifyLogSettings{});
+  if (r.status != IdentifyLogStatus::kOk) {
+    std::fprintf(err, "usv-autopilot: identify: %s\n", r.message.c_str());
+    return 1;
+  }
+  std::fprintf(out, "# identified from %s: %s\n%s", path, r.message.c_str(),
+               vessel_table(r).c_str());
+  return 0;
 }
 
 }  // namespace usv::fw

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -166,6 +167,36 @@ TEST(IdentifyLog, GarbageCountedNotFatal) {
   const IdentifyLogResult r = run(log);
   EXPECT_EQ(r.status, IdentifyLogStatus::kOk) << r.message;
   EXPECT_GE(r.bad_lines + r.decode_errors, 2u);
+}
+
+TEST(IdentifyLog, MainWritesVesselTableOrReason) {
+  const std::string path = ::testing::TempDir() + "identify_main_test.log";
+  {
+    std::ofstream f(path);
+    f << zigzag_log(LogSpec{}, 6u);
+  }
+  std::FILE* out = std::tmpfile();
+  std::FILE* err = std::tmpfile();
+  ASSERT_NE(out, nullptr);
+  ASSERT_NE(err, nullptr);
+  EXPECT_EQ(usv::fw::identify_main(path.c_str(), out, err), 0);
+  std::rewind(out);
+  char buf[2048] = {};
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, out);
+  const std::string text(buf, n);
+  const std::size_t at = text.find("[vessel]\nK = ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_NEAR(std::stod(text.substr(at + 13)), 0.6, 0.06) << text;  // LogSpec's K
+  EXPECT_NE(text.find("\nT = "), std::string::npos) << text;
+  EXPECT_EQ(usv::fw::identify_main("/nonexistent/identify.log", out, err), 2);
+  {
+    std::ofstream f(path);
+    f << "(1.0) can0 09F11322#0102\n";
+  }
+  EXPECT_EQ(usv::fw::identify_main(path.c_str(), out, err), 1);
+  std::fclose(out);
+  std::fclose(err);
+  std::remove(path.c_str());
 }
 
 #ifdef USV_REAL_N2K_DIR

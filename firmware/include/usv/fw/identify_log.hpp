@@ -7,6 +7,7 @@
 // the longest segment is fitted. A host tool for `usv-autopilot --identify LOG`: it reads
 // a whole file into memory (allocates), never runs in the tick.
 #include <cstdint>
+#include <cstdio>
 #include <istream>
 #include <string>
 
@@ -52,5 +53,11 @@ struct IdentifyLogResult {
 // The result as a board file `[vessel]` table (K, T at the measured speed, speed_mps =
 // that speed), with the offset, residual and confidence as comments. Only for kOk.
 [[nodiscard]] std::string vessel_table(const IdentifyLogResult& r);
+
+// `usv-autopilot --identify LOG`: identifies from the file at `path` with the default
+// settings; on success writes the `[vessel]` table to `out` and returns 0; on a refusal
+// writes `usv-autopilot: identify: <reason>` to `err` and returns 1; an unreadable file:
+// the message and 2. Cost: that of identify_from_candump().
+[[nodiscard]] int identify_main(const char* path, std::FILE* out, std::FILE* err);
 
 }  // namespace usv::fw
