@@ -138,6 +138,18 @@ TEST(IdentifyLog, SyntheticZigZagRateFromHeading) {
   EXPECT_NEAR(r.fit.rudder_offset_rad / kDeg, p.offset_deg, 0.5);
 }
 
+// Heading noise of 0.5 deg differenced over 0.1 s is 7 deg/s of rate noise: the fit must
+// refuse (residual far above 1 deg/s), not report a biased model.
+TEST(IdentifyLog, NoisyHeadingOnlyRefusedAsPoorFit) {
+  LogSpec p;
+  p.rate_pgn = false;
+  p.heading_noise_deg = 0.5;
+  const IdentifyLogResult r = run(zigzag_log(p, 7u));
+  ASSERT_EQ(r.status, IdentifyLogStatus::kFitRefused) << r.message;
+  EXPECT_NE(r.fit.status, usv::control::IdentifyStatus::kOk) << r.message;
+  std::printf("noisy heading: %s\n", r.message.c_str());
+}
+
 TEST(IdentifyLog, TooSlowRefused) {
   LogSpec p;
   p.speed_mps = 0.3;
