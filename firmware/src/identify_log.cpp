@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "usv/n2k/can_id.hpp"
@@ -287,12 +288,27 @@ std::string vessel_table(const IdentifyLogResult& r) {
 }
 
 int identify_main(const char* path, std::FILE* out, std::FILE* err) {
-  std::ifstream in(path != nullptr ? path : "");
-  if (!in) {
+  std::ifstream file(path != nullptr ? path : "");
+  if (!file) {
     std::fprintf(err, "usv-autopilot: identify: cannot open %s\n", path != nullptr ? path : "");
     return 2;
   }
+  std::stringstream text;
+  text << file.rdbuf();
+  std::istringstream in(text.str());
   const IdentifyLogResult r = identify_from_candump(in, IdentifyLogSettings{});
+  if (r.status == IdentifyLogStatus::kNoSpeed) {
+    // Say also what the rest of the log holds, so a log without speed that would not have
+    // identified anyway is not taken for one that only lacks a speed.
+    IdentifyLogSettings s;
+    s.require_speed = false;
+    std::istringstream again(text.str());
+    const IdentifyLogResult q = identify_from_candump(again, s);
+    std::fprintf(err, "usv-autopilot: identify: %s; without a speed: %s\n", r.message.c_str(),
+                 q.status == IdentifyLogStatus::kOk ? "the fit would succeed (speed unknown)"
+                                                    : q.message.c_str());
+    return 1;
+  }
   if (r.status != IdentifyLogStatus::kOk) {
     std::fprintf(err, "usv-autopilot: identify: %s\n", r.message.c_str());
     return 1;

@@ -248,6 +248,23 @@ TEST(IdentifyLog, RealRaymarineEv1) {
       forced.fit.rudder_offset_rad / kDeg, forced.fit.residual_rms_degps, forced.fit.rel_std,
       forced.fit.condition, forced.fit.a, forced.fit.b);
   EXPECT_NE(forced.fit.status, usv::control::IdentifyStatus::kOk);
+  // The command line's answer: no speed, and without one it would not excite either.
+  std::FILE* out = std::tmpfile();
+  std::FILE* err = std::tmpfile();
+  ASSERT_NE(out, nullptr);
+  ASSERT_NE(err, nullptr);
+  EXPECT_EQ(
+      usv::fw::identify_main(
+          (std::string(USV_REAL_N2K_DIR) + "/canboat-ydnu02-raymarine-ev1.candump.log").c_str(),
+          out, err),
+      1);
+  std::rewind(err);
+  char msg[1024] = {};
+  const std::string said(msg, std::fread(msg, 1, sizeof msg - 1, err));
+  EXPECT_NE(said.find("no speed"), std::string::npos) << said;
+  EXPECT_NE(said.find("without a speed: does not excite the dynamics"), std::string::npos) << said;
+  std::fclose(out);
+  std::fclose(err);
   EXPECT_LT(std::fabs(forced.fit.b / (1.0 - forced.fit.a)), 0.05);
 }
 #endif
