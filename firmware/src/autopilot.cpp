@@ -17,6 +17,8 @@ void set_why(char* why, std::size_t len, const char* text) {
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
+constexpr const char* kUntrustedCommand = "command from untrusted address";
+
 }  // namespace
 
 Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal::CanBus& bus,
@@ -225,7 +227,9 @@ void Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexc
       if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
       if (!trusts(board_.sources.command, sa, network_.claimer())) {
         ++diag_.commands_unauthorised;
-        log_event(log_, now_us, "command from untrusted address %u ignored", sa);
+        if (untrusted_lines_.admit(kUntrustedCommand, log_, now_us)) {
+          log_event(log_, now_us, "command from untrusted address %u ignored", sa);
+        }
         return;
       }
       if (s != n2k::DecodeStatus::kOk) return (void)++diag_.frames_rejected;
@@ -384,7 +388,7 @@ PublishInput Autopilot::publish_input() const noexcept {
 }
 
 void Autopilot::publish(std::uint64_t now_us) noexcept {
-  network_.publish(port_, now_us);
+  network_.publish(port_, alarms_, now_us);
   publisher_.publish(publish_input(), tick_count_, now_us);
 }
 
@@ -422,6 +426,8 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   steer(now_us);             // NavEstimate -> Steering -> CommandGuard
   supervise_output(now_us);  // jam, off-track, off-heading, overrun
   publish(now_us);           // Network, Publisher
+  alarms_.flush(now_us);     // log summaries of rate-limited lines
+  untrusted_lines_.flush(kUntrustedCommand, log_, now_us);
   record();
   ++tick_count_;
 }

@@ -74,41 +74,72 @@ void Network::not_provided(n2k::Pgn requested, std::uint8_t requester, BusPort& 
   port.send(f, now_us);
 }
 
-void Network::publish(BusPort& port, std::uint64_t now_us) noexcept {
+void Network::publish(BusPort& port, AlarmLog& alarms, std::uint64_t now_us) noexcept {
   if (port.take_reclaim()) {
     // Back from a bus fault: claims made meanwhile (a trusted device that moved, another
     // that took its address) were missed, so ask for everyone's again, then claim.
     send_claim_request(port, now_us);
     send_claim(claimer_.reclaim(now_us), port, now_us);
   }
-  claimer_.update(now_us);
+  const std::uint64_t aged = claimer_.entries_aged_out();
+  claimer_.update(now_us);  // hold-off over; an audit over: silent devices dropped
+  if (claimer_.entries_aged_out() != aged) {
+    diag_.claim_entries_aged_out += claimer_.entries_aged_out() - aged;
+    if (limit_.admit(kAuditLines, log_, now_us)) {
+      log_event(log_, now_us, "address claims: %llu device(s) did not answer the request, dropped",
+                static_cast<unsigned long long>(claimer_.entries_aged_out() - aged));
+    }
+  }
+  if (claimer_.request_due(now_us)) send_claim_request(port, now_us);
+  const ClaimTx retried = claimer_.retry(now_us);
+  if (retried.send) {
+    ++diag_.address_retries;
+    if (limit_.admit(kContestLines, log_, now_us)) {
+      log_event(log_, now_us, "address %u free after the request for claims: claiming it",
+                retried.source);
+    }
+  }
+  send_claim(retried, port, now_us);
   const ClaimTx deferred = claimer_.due(now_us);  // a cannot-claim answer, after its delay
   if (deferred.send) ++diag_.iso_requests_answered;
   send_claim(deferred, port, now_us);
+  if (claimer_.state() == ClaimState::kClaimed) {
+    alarms.set(Alarm::kAddressLost, false, now_us);
+    if (claimer_.address() == claimer_.preferred()) {
+      alarms.set(Alarm::kAddressDisplaced, false, now_us);
+    }
+  }
+  limit_.flush(log_, now_us);
 }
 
 void Network::note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_owner,
                                  std::uint64_t previous, bool had_address,
                                  std::uint8_t previous_address, std::uint64_t now_us) noexcept {
+  // Counted always; logged within the rate limit (a node forging claims for a trusted
+  // address would otherwise write a line per frame).
+  const auto say = [&]() { return limit_.admit(kTrustedLines, log_, now_us); };
   const auto name = static_cast<unsigned long long>(their);
   if (had_owner && previous != their) {
     if (const char* role = role_of_name(board_.sources, previous); role != nullptr) {
       ++diag_.trusted_name_moves;
-      log_event(log_, now_us, "trusted NAME %016llx (%s) lost address %u to NAME %016llx",
-                static_cast<unsigned long long>(previous), role, sa, name);
+      if (say())
+        log_event(log_, now_us, "trusted NAME %016llx (%s) lost address %u to NAME %016llx",
+                  static_cast<unsigned long long>(previous), role, sa, name);
     }
   }
   if (const char* role = role_of_name(board_.sources, their); role != nullptr) {
     if (sa > kMaxClaimableAddress) {
       ++diag_.trusted_name_moves;
-      log_event(log_, now_us, "trusted NAME %016llx (%s) cannot claim: its frames are not used",
-                name, role);
+      if (say())
+        log_event(log_, now_us, "trusted NAME %016llx (%s) cannot claim: its frames are not used",
+                  name, role);
     } else if (!had_address) {
-      log_event(log_, now_us, "trusted NAME %016llx (%s) at address %u", name, role, sa);
+      if (say()) log_event(log_, now_us, "trusted NAME %016llx (%s) at address %u", name, role, sa);
     } else if (previous_address != sa) {
       ++diag_.trusted_name_moves;
-      log_event(log_, now_us, "trusted NAME %016llx (%s) moved from address %u to %u", name, role,
-                previous_address, sa);
+      if (say())
+        log_event(log_, now_us, "trusted NAME %016llx (%s) moved from address %u to %u", name, role,
+                  previous_address, sa);
     }
   }
   if (sa > kMaxClaimableAddress) return;
@@ -116,12 +147,14 @@ void Network::note_trusted_claim(std::uint8_t sa, std::uint64_t their, bool had_
     if (had_owner && previous != their) {
       // Trusted by address: whoever holds it now is believed. Say so loudly.
       ++diag_.trusted_address_owner_changes;
-      log_event(log_, now_us,
-                "WARNING trusted address %u (%s) now claimed by NAME %016llx, was %016llx: "
-                "its frames are trusted (list the NAME in [sources] to follow the device)",
-                sa, role, name, static_cast<unsigned long long>(previous));
+      if (say())
+        log_event(log_, now_us,
+                  "WARNING trusted address %u (%s) now claimed by NAME %016llx, was %016llx: "
+                  "its frames are trusted (list the NAME in [sources] to follow the device)",
+                  sa, role, name, static_cast<unsigned long long>(previous));
     } else if (!had_owner) {
-      log_event(log_, now_us, "trusted address %u (%s) held by NAME %016llx", sa, role, name);
+      if (say())
+        log_event(log_, now_us, "trusted address %u (%s) held by NAME %016llx", sa, role, name);
     }
   }
 }
@@ -136,6 +169,7 @@ void Network::send_claim_request(BusPort& port, std::uint64_t now_us) noexcept {
   }
   ++diag_.iso_requests_sent;
   port.transmit(f, now_us);
+  claimer_.request_sent(now_us);  // the answers to it decide which entries stay
 }
 
 void Network::on_claim(const hal::CanFrame& f, BusPort& port, AlarmLog& alarms,
@@ -169,19 +203,31 @@ void Network::on_claim(const hal::CanFrame& f, BusPort& port, AlarmLog& alarms,
     case ClaimEvent::kDefended:
       ++diag_.address_conflicts;
       ++diag_.address_defended;
-      log_event(log_, now_us, "address %u contested by NAME %016llx: defended", old, name);
+      if (limit_.admit(kContestLines, log_, now_us)) {
+        log_event(log_, now_us, "address %u contested by NAME %016llx: defended", old, name);
+      }
       break;
     case ClaimEvent::kMoved:
       ++diag_.address_conflicts;
       ++diag_.address_changes;
-      log_event(log_, now_us, "address %u lost to NAME %016llx: claiming %u", old, name, tx.source);
+      if (limit_.admit(kContestLines, log_, now_us)) {
+        log_event(log_, now_us, "address %u lost to NAME %016llx: claiming %u", old, name,
+                  tx.source);
+      }
+      alarms.set(Alarm::kAddressDisplaced, true, now_us);
       break;
     case ClaimEvent::kCannotClaim:
       ++diag_.address_conflicts;
       ++diag_.address_cannot_claim;
-      log_event(log_, now_us, "address %u lost to NAME %016llx: cannot claim (%s), not sending",
-                old, name,
-                name_arbitrary_capable(claimer_.name()) ? "no free address" : "fixed address");
+      if (limit_.admit(kContestLines, log_, now_us)) {
+        log_event(log_, now_us,
+                  "address %u lost to NAME %016llx: cannot claim (%s), not sending; asking "
+                  "who is there, again every %.0f s",
+                  old, name,
+                  name_arbitrary_capable(claimer_.name()) ? "no free address" : "fixed address",
+                  static_cast<double>(kCannotClaimRetryUs) * 1e-6);
+      }
+      alarms.set(Alarm::kAddressDisplaced, true, now_us);
       alarms.set(Alarm::kAddressLost, true, now_us);
       break;
     default:

@@ -34,6 +34,8 @@ const char* to_string(ClaimEvent e) noexcept {
       return "request-deferred";
     case ClaimEvent::kRequestNotOurs:
       return "request-not-ours";
+    case ClaimEvent::kRetried:
+      return "retried";
   }
   return "?";
 }
@@ -68,6 +70,46 @@ void AddressClaimer::note(std::uint8_t addr, std::uint64_t their_name) noexcept 
   forget(their_name);
   taken_[addr] = true;
   owner_[addr] = their_name;
+  seen_after_[addr] = requests_;
+}
+
+bool AddressClaimer::retry_address(std::uint8_t& out) const noexcept {
+  if (!taken_[preferred_]) {
+    out = preferred_;
+    return true;
+  }
+  return name_arbitrary_capable(name_) && next_free(preferred_, out);
+}
+
+void AddressClaimer::schedule_request(std::uint64_t now_us) noexcept {
+  if (request_pending_) return;
+  request_pending_ = true;
+  request_at_us_ = requested_ever_ && now_us < last_request_us_ + kCannotClaimRetryUs
+                       ? last_request_us_ + kCannotClaimRetryUs
+                       : now_us;
+}
+
+void AddressClaimer::request_sent(std::uint64_t now_us) noexcept {
+  request_pending_ = false;
+  requested_ever_ = true;
+  last_request_us_ = now_us;
+  ++requests_;
+  audit_open_ = true;
+  audit_start_us_ = now_us;
+}
+
+ClaimTx AddressClaimer::retry(std::uint64_t now_us) noexcept {
+  if (state_ != ClaimState::kCannotClaim || !audit_done_) return ClaimTx{};
+  audit_done_ = false;
+  std::uint8_t a = 0;
+  if (retry_address(a)) {
+    claim(a, now_us);
+    return ClaimTx{true, address_, ClaimEvent::kRetried};
+  }
+  // Still nowhere to go: ask again after the retry period.
+  request_pending_ = true;
+  request_at_us_ = last_request_us_ + kCannotClaimRetryUs;
+  return ClaimTx{};
 }
 
 bool AddressClaimer::next_free(std::uint8_t from, std::uint8_t& out) const noexcept {
@@ -97,7 +139,12 @@ ClaimTx AddressClaimer::on_claim(std::uint8_t source, std::uint64_t their_name,
   }
   note(source, their_name);
   const bool holding = state_ == ClaimState::kClaiming || state_ == ClaimState::kClaimed;
-  if (!holding || source != address_) return ClaimTx{false, 0, ClaimEvent::kNoted};
+  if (!holding || source != address_) {
+    // No address left for a move: find out which of the holders are still there.
+    std::uint8_t free = 0;
+    if (holding && (!next_free(address_, free) || free == address_)) schedule_request(now_us);
+    return ClaimTx{false, 0, ClaimEvent::kNoted};
+  }
   if (name_ < their_name) return ClaimTx{true, address_, ClaimEvent::kDefended};
   std::uint8_t next = 0;
   if (name_arbitrary_capable(name_) && next_free(address_, next)) {
@@ -105,6 +152,12 @@ ClaimTx AddressClaimer::on_claim(std::uint8_t source, std::uint64_t their_name,
     return ClaimTx{true, address_, ClaimEvent::kMoved};
   }
   state_ = ClaimState::kCannotClaim;
+  // Ask at once who is still there; retry() claims again after the answers (a request
+  // sent before this loss does not count: the winner has to answer one after it).
+  audit_done_ = false;
+  audit_open_ = false;
+  request_pending_ = true;
+  request_at_us_ = now_us;
   return ClaimTx{true, kNullAddress, ClaimEvent::kCannotClaim};
 }
 
@@ -144,6 +197,17 @@ ClaimTx AddressClaimer::reclaim(std::uint64_t now_us) noexcept {
 
 void AddressClaimer::update(std::uint64_t now_us) noexcept {
   if (state_ == ClaimState::kClaiming && now_us >= hold_off_end_us_) state_ = ClaimState::kClaimed;
+  if (audit_open_ && now_us >= audit_start_us_ + kClaimAnswerWindowUs) {
+    // Devices that did not claim since our request are gone (or were never there).
+    for (std::size_t a = 0; a < taken_.size(); ++a) {
+      if (taken_[a] && seen_after_[a] < requests_) {
+        taken_[a] = false;
+        ++aged_out_;
+      }
+    }
+    audit_open_ = false;
+    audit_done_ = true;
+  }
 }
 
 bool AddressClaimer::may_transmit(std::uint64_t now_us) const noexcept {

@@ -170,6 +170,9 @@ TEST(Outputs, AddressContentionLowerNameWinsWeMoveAndHoldOff) {
             static_cast<std::uint64_t>(Harness::kHoldOffTicks + 1));
   EXPECT_EQ(n2k::parse_id(h.all_sent.back().f.id).source, ours + 1);
   EXPECT_FALSE(h.ap->alarms().active(Alarm::kAddressLost));
+  // Displaced: raised, and it stays while we are not at the preferred address.
+  EXPECT_TRUE(h.ap->alarms().active(Alarm::kAddressDisplaced));
+  EXPECT_TRUE(h.log.contains("alarm address-displaced RAISED"));
   // The winner's address is remembered: a second device (another NAME) contests 36,
   // we skip 35 and go to 37.
   n2k::AddressClaim low2 = lowest_device();
@@ -217,11 +220,17 @@ TEST(Outputs, FixedAddressLoserCannotClaimSendsNothingElseAndAnswersFrom254) {
   EXPECT_TRUE(h.ap->alarms().active(Alarm::kAddressLost));
   EXPECT_TRUE(h.log.contains("cannot claim (fixed address)"));
   EXPECT_EQ(h.ap->diagnostics().address_cannot_claim, 1u);
+  EXPECT_TRUE(h.ap->alarms().active(Alarm::kAddressDisplaced));
+  // It asks at once who is there (a request for 60928 from 254); the winner answers, so
+  // the address stays taken after the answer window.
+  EXPECT_EQ(seen_from(h, kNullAddress, t_lost, h.clock.now_us()).others, 1);
+  h.send_frame(f);
   h.run(20);
-  // Exactly one cannot-claim from 254 and nothing else from anywhere we could use.
+  EXPECT_EQ(h.ap->claim_state(), ClaimState::kCannotClaim);
+  // Exactly one cannot-claim and the request from 254, nothing from anywhere we could use.
   const Seen null = seen_from(h, kNullAddress, t_lost, h.clock.now_us());
   EXPECT_EQ(null.claims, 1);
-  EXPECT_EQ(null.others, 0);
+  EXPECT_EQ(null.others, 1);
   const Seen old = seen_from(h, ours, t_lost, h.clock.now_us());
   EXPECT_EQ(old.claims + old.others, 0);
   EXPECT_GE(h.ap->diagnostics().rudder_commands_held, 21u);
@@ -254,6 +263,81 @@ TEST(Outputs, FixedAddressLoserCannotClaimSendsNothingElseAndAnswersFrom254) {
   h.ap->shutdown(h.clock.now_us());
   h.read_peer();
   EXPECT_EQ(h.everything.size(), n);
+}
+
+// The winner of our address goes silent (a forged claim, or a device switched off): after
+// the answer window of the request sent at the loss, the address is claimed again, 250 ms
+// later the rudder orders resume from it, and the address alarms clear. While the winner
+// answers, the request is repeated every 5 s and nothing else is sent.
+TEST(Outputs, CannotClaimRetriesAndResumesWhenTheWinnerIsSilent) {
+  Harness h(false);
+  h.board->iso_name.arbitrary_address_capable = false;
+  h.init();
+  h.run(3);
+  h.command(AutopilotCommandKind::kHeadingHold, control::deg_to_rad(100.0));
+  h.run(5);
+  const std::uint8_t ours = h.ap->address();
+  hal::CanFrame winner;
+  ASSERT_EQ(n2k::encode(lowest_device(), ours, n2k::kGlobalAddress, winner),
+            n2k::EncodeStatus::kOk);
+  const auto requests_from_254 = [&](std::uint64_t from_us) {
+    int n = 0;
+    for (const auto& e : h.everything) {
+      const n2k::CanId id = n2k::parse_id(e.f.id);
+      if (id.source == kNullAddress && id.pgn == n2k::pgn::kIsoRequest && e.t_us >= from_us) ++n;
+    }
+    return n;
+  };
+  const auto last_request_us = [&]() {
+    std::uint64_t t = 0;
+    for (const auto& e : h.everything) {
+      const n2k::CanId id = n2k::parse_id(e.f.id);
+      if (id.source == kNullAddress && id.pgn == n2k::pgn::kIsoRequest) t = e.t_us;
+    }
+    return t;
+  };
+  h.send_frame(winner);
+  const std::uint64_t t_lost = h.clock.now_us() + 80000;
+  h.tick();
+  ASSERT_EQ(h.ap->claim_state(), ClaimState::kCannotClaim);
+  EXPECT_EQ(requests_from_254(t_lost), 1);
+  // The winner answers every request: 5 s after each request, another; still no address.
+  for (int round = 0; round < 2; ++round) {
+    h.send_frame(winner);
+    const std::uint64_t t_req = last_request_us();
+    while (h.clock.now_us() + 80000 < t_req + kCannotClaimRetryUs) h.tick();
+    EXPECT_EQ(requests_from_254(t_req + 1), 0) << round;
+    h.run(2);
+    EXPECT_EQ(requests_from_254(t_req + 1), 1) << round;
+    EXPECT_EQ(h.ap->claim_state(), ClaimState::kCannotClaim) << round;
+    EXPECT_EQ(seen_from(h, ours, t_lost, h.clock.now_us()).claims +
+                  seen_from(h, ours, t_lost, h.clock.now_us()).others,
+              0);
+  }
+  // Now it stays silent: the address is claimed again once the window is over.
+  const std::uint64_t t_req = last_request_us();
+  while (h.ap->claim_state() == ClaimState::kCannotClaim &&
+         h.clock.now_us() < t_req + 2 * kClaimAnswerWindowUs) {
+    h.tick();
+  }
+  ASSERT_EQ(h.ap->claim_state(), ClaimState::kClaiming);
+  const std::uint64_t t_claim = h.clock.now_us();
+  EXPECT_GE(t_claim, t_req + kClaimAnswerWindowUs);
+  EXPECT_LT(t_claim, t_req + kClaimAnswerWindowUs + 2 * 80000);
+  EXPECT_EQ(h.ap->address(), ours);
+  EXPECT_EQ(h.ap->diagnostics().address_retries, 1u);
+  EXPECT_TRUE(h.log.contains("free after the request for claims: claiming it"));
+  const std::size_t orders = h.rudder_orders.size();
+  h.run(10);
+  // The claim, 250 ms of silence, then an order every tick from our address again.
+  const Seen quiet = seen_from(h, ours, t_claim, t_claim + kClaimHoldOffUs - 1);
+  EXPECT_EQ(quiet.claims, 1);
+  EXPECT_EQ(quiet.others, 0);
+  EXPECT_GE(h.rudder_orders.size() - orders, 6u);
+  EXPECT_EQ(h.ap->claim_state(), ClaimState::kClaimed);
+  EXPECT_FALSE(h.ap->alarms().active(Alarm::kAddressLost));
+  EXPECT_FALSE(h.ap->alarms().active(Alarm::kAddressDisplaced));
+  EXPECT_TRUE(h.log.contains("alarm address-displaced cleared"));
 }
 
 TEST(Outputs, ShutdownCentresRudderAndSendsLastStatus) {

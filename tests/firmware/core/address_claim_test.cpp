@@ -179,7 +179,7 @@ TEST(AddressClaim, ExhaustionGoesToCannotClaim) {
     ac.update(kT0 + 300000 + dt);
     EXPECT_FALSE(ac.may_transmit(kT0 + 300000 + dt));
   }
-  // No way back by itself: a re-claim after a bus outage does nothing.
+  // A re-claim after a bus outage does nothing; the way back is the audit (below).
   EXPECT_FALSE(ac.reclaim(kT0 + 20000000).send);
   // One address short of exhaustion: the only free one is taken.
   AddressClaimer one(kAac | 0xFFFF, 35);
@@ -188,6 +188,142 @@ TEST(AddressClaim, ExhaustionGoesToCannotClaim) {
   }
   (void)one.start(kT0);
   EXPECT_EQ(one.on_claim(35, 0x01, kT0 + 10).source, 200);
+}
+
+// Fill every address but ours with NAMEs that never answer, then take ours with a lower
+// NAME: cannot claim, a request is due at once, and after its answer window the silent
+// entries are gone and the preferred address is claimed again (hold-off and all).
+TEST(AddressClaim, FullTableOfSilentDevicesAgesOutAndTheAddressIsClaimedAgain) {
+  AddressClaimer ac(kAac | 0xFFFF, 35);
+  (void)ac.start(kT0);
+  ac.request_sent(kT0);  // the start-up request
+  ac.update(kT0 + kClaimHoldOffUs);
+  const std::uint64_t t_fill = kT0 + 10000000;
+  for (unsigned a = 0; a <= kMaxClaimable; ++a) {
+    if (a != 35) (void)ac.on_claim(static_cast<std::uint8_t>(a), 0x1000 + a, t_fill);
+  }
+  // Full: a request is due (while we still hold our address).
+  EXPECT_EQ(ac.state(), ClaimState::kClaimed);
+  EXPECT_TRUE(ac.request_due(t_fill));
+  const ClaimTx lost = ac.on_claim(35, 0x01, t_fill);
+  ASSERT_EQ(lost.event, ClaimEvent::kCannotClaim);
+  EXPECT_TRUE(ac.request_due(t_fill));
+  ac.request_sent(t_fill);
+  EXPECT_FALSE(ac.request_due(t_fill));
+  EXPECT_TRUE(ac.auditing());
+  // Two devices answer within the window; the rest (and the winner) stay silent.
+  (void)ac.on_claim(36, 0x1000 + 36, t_fill + 100000);
+  (void)ac.on_claim(200, 0x1000 + 200, t_fill + 1200000);
+  // Nothing before the window is over.
+  ac.update(t_fill + kClaimAnswerWindowUs - 1);
+  EXPECT_FALSE(ac.retry(t_fill + kClaimAnswerWindowUs - 1).send);
+  EXPECT_TRUE(ac.taken_by_other(37));
+  const std::uint64_t t_end = t_fill + kClaimAnswerWindowUs;
+  ac.update(t_end);
+  EXPECT_FALSE(ac.auditing());
+  EXPECT_TRUE(ac.taken_by_other(36));
+  EXPECT_TRUE(ac.taken_by_other(200));
+  EXPECT_FALSE(ac.taken_by_other(37));
+  EXPECT_FALSE(ac.taken_by_other(35));
+  EXPECT_EQ(ac.entries_aged_out(), 252u - 2u);  // 249 silent ones and the winner
+  const ClaimTx back = ac.retry(t_end);
+  EXPECT_EQ(back.event, ClaimEvent::kRetried);
+  EXPECT_TRUE(back.send);
+  EXPECT_EQ(back.source, 35);
+  EXPECT_EQ(ac.state(), ClaimState::kClaiming);
+  EXPECT_FALSE(ac.may_transmit(t_end + kClaimHoldOffUs - 1));
+  EXPECT_TRUE(ac.may_transmit(t_end + kClaimHoldOffUs));
+  EXPECT_FALSE(ac.retry(t_end + 1).send);  // once
+}
+
+// Claims seen before our request (even in the same tick, at the same time) do not count
+// as answers to it; only claims after it keep their entries.
+TEST(AddressClaim, OnlyClaimsAfterTheRequestKeepTheirEntries) {
+  AddressClaimer ac(kAac | 0x50, 35);
+  (void)ac.start(kT0);
+  (void)ac.on_claim(10, kAac | 0x60, kT0 + 5);
+  (void)ac.on_claim(11, kAac | 0x61, kT0 + 5);
+  ac.request_sent(kT0 + 5);
+  (void)ac.on_claim(11, kAac | 0x61, kT0 + 5);  // answers, same microsecond
+  ac.update(kT0 + 5 + kClaimAnswerWindowUs);
+  EXPECT_FALSE(ac.taken_by_other(10));
+  EXPECT_TRUE(ac.taken_by_other(11));
+  std::uint64_t n = 0;
+  EXPECT_FALSE(ac.name_at(10, n));
+  EXPECT_EQ(ac.entries_aged_out(), 1u);
+}
+
+struct RetryCase {
+  const char* what;
+  std::uint64_t ours;
+  bool winner_answers;
+  bool block_36;  // 36 held by a device that answers too
+  bool claims;
+  std::uint8_t address;
+};
+
+// After the loss: claim the preferred address when its holder is silent; a capable NAME
+// takes the next free one when the holder answers; a fixed-address NAME waits and asks
+// again kCannotClaimRetryUs after the last request.
+TEST(AddressClaim, RetryFromCannotClaimByCase) {
+  const RetryCase cases[] = {
+      {"fixed, winner silent", 0x7000, false, false, true, 35},
+      {"fixed, winner answers", 0x7000, true, false, false, kNullAddress},
+      {"capable, winner silent", kAac | 0x7000, false, true, true, 35},
+      {"capable, winner answers", kAac | 0x7000, true, true, true, 37},
+  };
+  for (const auto& c : cases) {
+    AddressClaimer ac(c.ours, 35);
+    // Every other address held, so that a capable NAME cannot move either.
+    for (unsigned a = 0; a <= kMaxClaimable; ++a) {
+      if (a != 35) (void)ac.on_claim(static_cast<std::uint8_t>(a), 0x1000 + a, kT0);
+    }
+    (void)ac.start(kT0);
+    ac.update(kT0 + kClaimHoldOffUs);
+    const std::uint64_t t = kT0 + 1000000;
+    ASSERT_EQ(ac.on_claim(35, 0x01, t).event, ClaimEvent::kCannotClaim) << c.what;
+    ASSERT_TRUE(ac.request_due(t)) << c.what;
+    ac.request_sent(t);
+    if (c.winner_answers) (void)ac.on_claim(35, 0x01, t + 50000);
+    if (c.block_36) (void)ac.on_claim(36, 0x1000 + 36, t + 60000);
+    ac.update(t + kClaimAnswerWindowUs);
+    const ClaimTx r = ac.retry(t + kClaimAnswerWindowUs);
+    EXPECT_EQ(r.send, c.claims) << c.what;
+    EXPECT_EQ(ac.address(), c.address) << c.what;
+    if (!c.claims) {
+      EXPECT_EQ(ac.state(), ClaimState::kCannotClaim) << c.what;
+      EXPECT_FALSE(ac.request_due(t + kCannotClaimRetryUs - 1)) << c.what;
+      EXPECT_TRUE(ac.request_due(t + kCannotClaimRetryUs)) << c.what;
+    }
+  }
+}
+
+// A node that keeps filling the table cannot make us send more than one request per
+// kCannotClaimRetryUs; a request we sent for another reason counts as the last one.
+TEST(AddressClaim, FullTableRequestsAreSpacedByTheRetryPeriod) {
+  AddressClaimer ac(kAac | 0xFFFF, 35);
+  (void)ac.start(kT0);
+  ac.update(kT0 + kClaimHoldOffUs);
+  EXPECT_FALSE(ac.request_due(kT0 + kClaimHoldOffUs));
+  const std::uint64_t t = kT0 + 2000000;
+  for (unsigned a = 0; a <= kMaxClaimable; ++a) {
+    if (a != 35 && a != 100) (void)ac.on_claim(static_cast<std::uint8_t>(a), 0x1000 + a, t);
+  }
+  EXPECT_FALSE(ac.request_due(t)) << "one address left: not full";
+  (void)ac.on_claim(100, 0x1000 + 100, t);
+  ASSERT_TRUE(ac.request_due(t));
+  ac.request_sent(t);
+  // Nobody answers: all dropped; refilled at once: the next request waits for the period.
+  ac.update(t + kClaimAnswerWindowUs);
+  EXPECT_EQ(ac.state(), ClaimState::kClaimed);
+  EXPECT_FALSE(ac.taken_by_other(100));
+  const std::uint64_t t2 = t + kClaimAnswerWindowUs + 1;
+  for (unsigned a = 0; a <= kMaxClaimable; ++a) {
+    if (a != 35) (void)ac.on_claim(static_cast<std::uint8_t>(a), 0x2000 + a, t2);
+  }
+  EXPECT_FALSE(ac.request_due(t2));
+  EXPECT_FALSE(ac.request_due(t + kCannotClaimRetryUs - 1));
+  EXPECT_TRUE(ac.request_due(t + kCannotClaimRetryUs));
 }
 
 struct RequestCase {

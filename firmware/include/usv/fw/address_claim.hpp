@@ -9,6 +9,8 @@
 //   send(ac.on_claim(sa, their_name, now));          // every 60928 received
 //   send(ac.on_request(destination, now));           // every 59904 asking for 60928
 //   ac.update(now);                                  // once per tick
+//   if (ac.request_due(now)) { send_request_from_254(); ac.request_sent(now); }
+//   send(ac.retry(now));                             // cannot claim: try again
 //   if (ac.may_transmit(now)) send_everything_else();
 //
 // Rules implemented (ISO 11783-5 section 4.4, as NMEA 2000 uses them):
@@ -30,8 +32,21 @@
 //   in "cannot claim", with the cannot-claim frame from 254 after a pseudo-random delay of
 //   0 to 153 ms, so several devices that cannot claim do not answer at the same instant
 //   with the same identifier; requests addressed to a specific address are not ours then).
-// The request for address claimed that the firmware sends at start-up (from the null
-// address, so every device answers with its claim) is the caller's: it is not a claim.
+// - The table cannot be exhausted for good: every global request for 60928 we send (from
+//   the null address; request_sent) opens an audit, and the entries of devices that have
+//   not claimed again kClaimAnswerWindowUs (1.25 s) after it are dropped. A device on the
+//   bus answers such a request at once (a cannot-claim device within 153 ms); one that
+//   stays silent is gone, or was never there (claims forged by a faulty or hostile node).
+//   A request is due when a claim leaves no address free for a move (the table is full;
+//   at most once per kCannotClaimRetryUs) and when we enter "cannot claim".
+// - "Cannot claim" is not for ever: once the audit after the loss is over, the preferred
+//   address (an arbitrary-address capable NAME: else the next free one) is claimed again
+//   if no live device holds it; if none is free, the request and the audit are repeated
+//   every kCannotClaimRetryUs (5 s). A device with a lower NAME that still holds the
+//   address contests the new claim inside the hold-off, so nothing but the claim is sent
+//   from an address that is not ours.
+// The request sent at start-up and after a bus recovery is the caller's too; it opens an
+// audit like any other.
 // Not implemented: commanded address (PGN 65240; it comes over the transport protocol).
 #include <array>
 #include <cstdint>
@@ -43,6 +58,15 @@ inline constexpr std::uint8_t kNullAddress = 254;
 inline constexpr std::uint8_t kGlobalDestination = 255;
 // Source addresses 0..251 can be claimed.
 inline constexpr std::uint8_t kMaxClaimable = 251;
+// After our request for 60928: how long the claims that answer it are waited for before
+// the entries of silent devices are dropped. Answers come at once (a cannot-claim device
+// delays its answer by up to 153 ms); 1.25 s leaves room for a loaded bus.
+inline constexpr std::uint64_t kClaimAnswerWindowUs = 1250000;
+// In "cannot claim", the period of the request and the claim that follows it; also the
+// shortest interval between two requests for a full table (so a node that keeps filling
+// it cannot make us flood the bus with requests). A request makes every device answer
+// with one frame: at 5 s that is a small fraction of the bus even with 250 devices.
+inline constexpr std::uint64_t kCannotClaimRetryUs = 5000000;
 
 enum class ClaimState : std::uint8_t {
   kIdle,         // not started
@@ -63,6 +87,7 @@ enum class ClaimEvent : std::uint8_t {
   kRequestAnswered,
   kRequestDeferred,  // in "cannot claim": answered after the pseudo-random delay (due())
   kRequestNotOurs,   // a request addressed to another device
+  kRetried,          // "cannot claim" left: an address was free after an audit, claimed
 };
 
 [[nodiscard]] const char* to_string(ClaimEvent e) noexcept;
@@ -112,8 +137,24 @@ class AddressClaimer {
   // others may have taken it meanwhile). Nothing in "cannot claim" or before start. O(1).
   [[nodiscard]] ClaimTx reclaim(std::uint64_t now_us) noexcept;
 
-  // Ends the hold-off when its time has come. O(1).
+  // Ends the hold-off when its time has come; ends an audit whose answer window is over,
+  // dropping the entries of devices that did not claim again during it. O(addresses)
+  // when an audit ends, else O(1).
   void update(std::uint64_t now_us) noexcept;
+
+  // True when a global request for 60928 should be sent now (from the null address).
+  // O(1).
+  [[nodiscard]] bool request_due(std::uint64_t now_us) const noexcept {
+    return request_pending_ && now_us >= request_at_us_;
+  }
+  // Our global request for 60928 was sent at now_us (start-up, bus recovery, or because
+  // request_due said so): opens an audit of the table. O(1).
+  void request_sent(std::uint64_t now_us) noexcept;
+  // In "cannot claim", once the audit after the loss (or the last retry) is over: the
+  // claim of a free address (event kRetried, hold-off restarted), or nothing and the next
+  // request scheduled kCannotClaimRetryUs after the last. Nothing in other states. Call
+  // every tick after update(). O(addresses).
+  [[nodiscard]] ClaimTx retry(std::uint64_t now_us) noexcept;
 
   // True when frames other than the claim may be sent from address(): claimed and the
   // hold-off over. O(1).
@@ -125,6 +166,12 @@ class AddressClaimer {
     return state_ == ClaimState::kCannotClaim ? kNullAddress : address_;
   }
   [[nodiscard]] std::uint64_t name() const noexcept { return name_; }
+  // The address claimed first, and again after "cannot claim" when it is free.
+  [[nodiscard]] std::uint8_t preferred() const noexcept { return preferred_; }
+  // Table entries dropped because their device did not answer a request (only grows).
+  [[nodiscard]] std::uint64_t entries_aged_out() const noexcept { return aged_out_; }
+  // True while an audit's answer window is open.
+  [[nodiscard]] bool auditing() const noexcept { return audit_open_; }
   // True when another NAME was last seen claiming `addr`. O(1).
   [[nodiscard]] bool taken_by_other(std::uint8_t addr) const noexcept {
     return addr <= kMaxClaimable && taken_[addr];
@@ -144,6 +191,12 @@ class AddressClaimer {
   // Next address not taken by another NAME, upwards from after `from`, wrapping;
   // returns false when none is free.
   [[nodiscard]] bool next_free(std::uint8_t from, std::uint8_t& out) const noexcept;
+  // The address to claim on leaving "cannot claim": the preferred one when free, else
+  // (capable NAME only) the next free one. False when none.
+  [[nodiscard]] bool retry_address(std::uint8_t& out) const noexcept;
+  // A request at now_us or, when the last was sent less than kCannotClaimRetryUs ago, at
+  // that interval after it (unless one is already pending sooner).
+  void schedule_request(std::uint64_t now_us) noexcept;
 
   std::uint64_t name_;
   std::uint8_t preferred_;
@@ -155,6 +208,18 @@ class AddressClaimer {
   std::uint32_t rng_ = 1;  // xorshift32 state, never 0
   std::array<bool, kMaxClaimable + 1> taken_{};
   std::array<std::uint64_t, kMaxClaimable + 1> owner_{};
+  // The request (numbered from 1) after which each entry's claim was last seen: an audit
+  // keeps the entries that claimed after its request, not just in the same tick.
+  std::array<std::uint32_t, kMaxClaimable + 1> seen_after_{};
+  std::uint32_t requests_ = 0;
+  bool request_pending_ = false;
+  std::uint64_t request_at_us_ = 0;
+  bool requested_ever_ = false;
+  std::uint64_t last_request_us_ = 0;
+  bool audit_open_ = false;
+  std::uint64_t audit_start_us_ = 0;
+  bool audit_done_ = false;  // an audit ended since the last retry() in "cannot claim"
+  std::uint64_t aged_out_ = 0;
 };
 
 }  // namespace usv::fw

@@ -25,7 +25,10 @@ enum class Alarm : std::uint8_t {
   kOverrun = 12,         // a tick finished after the next tick's deadline (latched 5 s)
   kAddressLost = 13,     // ISO address claim lost with no address left: nothing is sent
   kNoTrueHeading = 14,   // magnetic heading, no variation known: TRACK unavailable
-  kCount = 15,
+  // Another NAME took our address (a move or "cannot claim"); cleared when the preferred
+  // address is ours again. A rudder unit that listens to that address hears us no more.
+  kAddressDisplaced = 15,
+  kCount = 16,
 };
 
 inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCount);
@@ -62,6 +65,8 @@ inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCoun
       return "address-cannot-claim";
     case Alarm::kNoTrueHeading:
       return "no-true-heading";
+    case Alarm::kAddressDisplaced:
+      return "address-displaced";
     case Alarm::kCount:
       break;
   }

@@ -34,6 +34,7 @@
 #include "usv/fw/bus_port.hpp"
 #include "usv/fw/command_guard.hpp"
 #include "usv/fw/diagnostics.hpp"
+#include "usv/fw/log_limiter.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/modes.hpp"
 #include "usv/fw/nav_estimate.hpp"
@@ -184,6 +185,7 @@ class Autopilot {
 
   Supervisor supervisor_;  // the alarms on inputs and outputs, dead reckoning
 
+  LineBudget untrusted_lines_;    // the log lines of untrusted commands (a flood)
   bool steering_active_ = false;  // the controller ran last tick (else it restarts)
   std::uint8_t last_command_seq_ = 0;
   bool have_command_seq_ = false;

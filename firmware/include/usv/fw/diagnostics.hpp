@@ -59,10 +59,13 @@ struct FirmwareDiagnostics {
   std::uint64_t iso_requests_answered = 0;
   std::uint64_t iso_requests_unsupported = 0;
   std::uint64_t iso_nacks_sent = 0;     // 59392 NACKs, to requests addressed to us
-  std::uint64_t iso_requests_sent = 0;  // requests for 60928 (at start)
+  std::uint64_t iso_requests_sent = 0;  // requests for 60928 (start, recovery, audits)
   // A trusted address claimed by another NAME than the one seen there before.
   std::uint64_t trusted_address_owner_changes = 0;
-  std::uint64_t trusted_name_moves = 0;  // a trusted NAME lost or moved its address
+  std::uint64_t trusted_name_moves = 0;      // a trusted NAME lost or moved its address
+  std::uint64_t address_retries = 0;         // "cannot claim" left: a free address claimed again
+  std::uint64_t claim_entries_aged_out = 0;  // claim-table entries of devices that did not
+                                             // answer our request for 60928
   // Timing (filled by the runner through note_tick_timing)
   std::uint64_t overruns = 0;
   std::uint64_t skipped_ticks = 0;
