@@ -7,6 +7,7 @@
 
 #include "usv/control/angles.hpp"
 #include "usv/fw/bus_codec.hpp"
+#include "usv/fw/rudder_order.hpp"
 #include "usv/n2k/fast_packet.hpp"
 #include "usv/n2k/messages.hpp"
 
@@ -42,10 +43,10 @@ void Publisher::rudder(double cmd_rad, std::uint64_t now_us) noexcept {
   assert(std::isfinite(cmd_rad) && "only a guarded order reaches the rudder");
   n2k::Rudder r;
   r.instance = board_.rudder_instance;
-  r.direction_order = cmd_rad > 0.0   ? n2k::RudderDirectionOrder::kToStarboard
-                      : cmd_rad < 0.0 ? n2k::RudderDirectionOrder::kToPort
-                                      : n2k::RudderDirectionOrder::kNoOrder;
-  r.angle_order_rad = cmd_rad;
+  // On the 1e-4 rad grid within the limit; "no order" when it goes out as 0.
+  const RudderWireOrder w = rudder_wire_order(cmd_rad, board_.rudder_limit_rad);
+  r.direction_order = w.direction;
+  r.angle_order_rad = w.angle_rad;
   if (!claims_.may_transmit(now_us)) ++diag_.rudder_commands_held;
   hal::CanFrame f;
   if (n2k::encode(r, claims_.address(), f) != n2k::EncodeStatus::kOk) {
@@ -78,7 +79,8 @@ void Publisher::heading_track(const PublishInput& in, std::uint64_t now_us) noex
   m.rudder_limit_exceeded = std::fabs(in.rudder_cmd_rad) >= board_.rudder_limit_rad - 1e-9;
   m.off_heading = alarms_.active(Alarm::kOffHeading);
   m.off_track = alarms_.active(Alarm::kOffTrack);
-  m.commanded_rudder_rad = in.rudder_cmd_rad;
+  // The order as 127245 sends it (on its grid, within the limit).
+  m.commanded_rudder_rad = rudder_wire_order(in.rudder_cmd_rad, board_.rudder_limit_rad).angle_rad;
   m.heading_to_steer_rad =
       ran ? control::wrap_two_pi(static_cast<double>(t.psi_path_rad)) : std::nan("");
   m.track_rad = ran ? control::wrap_two_pi(static_cast<double>(t.path_angle_rad)) : std::nan("");

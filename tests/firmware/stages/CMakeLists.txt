@@ -6,6 +6,7 @@ add_executable(usv_fw_stages_test
   nav_estimate_test.cpp
   obstacles_test.cpp
   publisher_test.cpp
+  rudder_order_test.cpp
   requests_test.cpp
   sensor_inputs_test.cpp
   supervisor_test.cpp)
