@@ -270,6 +270,35 @@ TEST(Autopilot, CommandFromUnauthorisedAddressIsIgnored) {
   EXPECT_EQ(h.ap->mode(), Mode::kTrack);
 }
 
+// A flood of untrusted commands (20 a tick for 70 s, 17,500 frames): every one counted,
+// the log gets the first 5 lines and one summary for the minute, exact.
+TEST(Autopilot, UntrustedCommandFloodIsRateLimitedInTheLog) {
+  Harness h;
+  h.run(3);
+  const std::size_t lines0 = h.log.count();
+  const int ticks = 875;  // 70 s
+  n2k::AutopilotCommand c;
+  c.command = AutopilotCommandKind::kTrack;
+  for (int k = 0; k < ticks; ++k) {
+    for (int i = 0; i < 20; ++i) {
+      c.sequence = static_cast<std::uint8_t>((k * 20 + i) % 250);
+      hal::CanFrame f;
+      ASSERT_EQ(n2k::encode(c, h.cfg, 77, f), n2k::EncodeStatus::kOk);
+      h.send_frame(f);
+    }
+    h.tick();
+  }
+  EXPECT_EQ(h.ap->diagnostics().commands_unauthorised, 20u * ticks);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  // 5 lines, then the summary once the minute from the first one is over, then 5 more.
+  EXPECT_TRUE(h.log.contains("command from untrusted address 77 ignored"));
+  char summary[96];
+  std::snprintf(summary, sizeof summary, "command from untrusted address: %d more line(s)",
+                20 * 750 - 5);  // the first minute: 750 ticks of 20 frames
+  EXPECT_TRUE(h.log.contains(summary)) << summary;
+  EXPECT_LE(h.log.count() - lines0, 2u * 5u + 1u);
+}
+
 TEST(Autopilot, EngageRefusedWithoutSensorsAndReported) {
   Harness h;
   h.send_heading = false;
