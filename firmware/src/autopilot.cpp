@@ -17,8 +17,6 @@ void set_why(char* why, std::size_t len, const char* text) {
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
-constexpr const char* kUntrustedCommand = "command from untrusted address";
-
 }  // namespace
 
 Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal::CanBus& bus,
@@ -34,6 +32,7 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       obstacles_(board, mission),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
+      router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
       supervisor_(board, alarms_, diag_, logger) {}
 
 Autopilot::~Autopilot() = default;
@@ -168,101 +167,10 @@ void Autopilot::handle_command(const CommandMsg& c, std::uint64_t now_us) noexce
   report_mode(ch, cause, now_us);
 }
 
-void Autopilot::handle_iso_request(const hal::CanFrame& f, std::uint8_t destination,
-                                   std::uint64_t now_us) noexcept {
-  n2k::IsoRequest r;
-  if (n2k::decode(f, r, diag_.decode) != n2k::DecodeStatus::kOk) {
-    ++diag_.frames_rejected;
-    return;
-  }
-  if (r.requested_pgn == n2k::pgn::kIsoAddressClaim) {
-    network_.on_claim_request(destination, port_, now_us);
-    return;
-  }
-  if (destination != address() && destination != n2k::kGlobalAddress) return;
-  if (r.requested_pgn == n2k::pgn::kHeartbeat) {
-    publisher_.heartbeat_requested(now_us);
-  } else if (publisher_.information_requested(r.requested_pgn, now_us)) {
-    // 126996, 126998, 126464: sent by the publisher
-  } else {
-    ++diag_.iso_requests_unsupported;
-    if (destination != n2k::kGlobalAddress) {
-      network_.not_provided(r.requested_pgn, n2k::parse_id(f.id).source, port_, now_us);
-    }
-  }
-}
-
 void Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
-  ++diag_.frames_received;
   ++rec_.frames;
-  if (!f.extended) {
-    ++diag_.frames_not_extended;
-    return;
-  }
-  const n2k::CanId id = n2k::parse_id(f.id);
-  const std::uint8_t sa = id.source;
-  const bool has_receive_time = f.timestamp_us != 0;
-  const std::uint64_t t = has_receive_time ? f.timestamp_us : now_us;
-  const std::uint16_t mfr = board_.proprietary_manufacturer_code;
-  if (id.pgn == n2k::pgn::kIsoAddressClaim) {
-    network_.on_claim(f, port_, alarms_, now_us);
-    return;
-  }
-  if (sa == address()) {
-    ++diag_.frames_own_address;  // our own frames (TX echo, a replayed log)
-    return;
-  }
-  SensorRole role{};
-  if (SensorInputs::role_of(id.pgn, role)) {
-    inputs_.take(role, f, sa, t, has_receive_time, diag_, log_);
-    return;
-  }
-  switch (id.pgn) {
-    case n2k::pgn::kIsoRequest:
-      handle_iso_request(f, id.destination, now_us);
-      return;
-    case n2k::pgn::kPropAutopilotCommand: {
-      CommandMsg c;
-      const n2k::DecodeStatus s = decode_command(f, mfr, c, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
-      if (!trusts(board_.sources.command, sa, network_.claimer())) {
-        ++diag_.commands_unauthorised;
-        if (untrusted_lines_.admit(kUntrustedCommand, log_, now_us)) {
-          log_event(log_, now_us, "command from untrusted address %u ignored", sa);
-        }
-        return;
-      }
-      if (s != n2k::DecodeStatus::kOk) return (void)++diag_.frames_rejected;
-      handle_command(c, now_us);
-      return;
-    }
-    case n2k::pgn::kPropObstacle: {
-      n2k::ObstacleDetection o;
-      const n2k::DecodeStatus s = decode_obstacle(f, mfr, o, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
-      if (!trusts(board_.sources.perception, sa, network_.claimer())) {
-        return (void)++diag_.frames_untrusted;
-      }
-      if (s != n2k::DecodeStatus::kOk) return (void)++diag_.frames_rejected;
-      // Placed in the local frame from our own position estimate at reception.
-      obstacles_.detected(o, estimate_.x_m(), estimate_.y_m(), t, diag_);
-      return;
-    }
-    case n2k::pgn::kPropObstacleVelocity: {
-      n2k::ObstacleVelocity v;
-      const n2k::DecodeStatus s = decode_obstacle_velocity(f, mfr, v, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) return (void)++diag_.frames_not_ours;
-      if (!trusts(board_.sources.perception, sa, network_.claimer())) {
-        return (void)++diag_.frames_untrusted;
-      }
-      if (s != n2k::DecodeStatus::kOk) return (void)++diag_.frames_rejected;
-      obstacles_.velocity(v);
-      return;
-    }
-    default:
-      ++diag_.frames_unhandled_pgn;
-      return;
-  }
+  CommandMsg c;
+  if (router_.route(f, now_us, estimate_.x_m(), estimate_.y_m(), c)) handle_command(c, now_us);
 }
 
 std::size_t Autopilot::drain(std::uint64_t now_us) noexcept {
@@ -427,7 +335,7 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   supervise_output(now_us);  // jam, off-track, off-heading, overrun
   publish(now_us);           // Network, Publisher
   alarms_.flush(now_us);     // log summaries of rate-limited lines
-  untrusted_lines_.flush(kUntrustedCommand, log_, now_us);
+  router_.flush(now_us);
   record();
   ++tick_count_;
 }

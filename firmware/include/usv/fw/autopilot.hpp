@@ -34,7 +34,7 @@
 #include "usv/fw/bus_port.hpp"
 #include "usv/fw/command_guard.hpp"
 #include "usv/fw/diagnostics.hpp"
-#include "usv/fw/log_limiter.hpp"
+#include "usv/fw/frame_router.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/modes.hpp"
 #include "usv/fw/nav_estimate.hpp"
@@ -136,13 +136,11 @@ class Autopilot {
   // Takes up to kMaxFramesPerTick frames, each through handle_frame. Returns how many.
   // O(frames), no heap.
   std::size_t drain(std::uint64_t now_us) noexcept;
-  // One frame, to the stage it is for. Its time is its receive time, or now_us when it
-  // has none (timestamp_us == 0: a lock-step bus); a sensor frame without a receive time
-  // is fresh from the next tick (SensorInputs::settle).
+  // One frame, to the stage it is for (FrameRouter). Its time is its receive time, or
+  // now_us when it has none (timestamp_us == 0: a lock-step bus); a sensor frame without
+  // a receive time is fresh from the next tick (SensorInputs::settle).
   void handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexcept;
   void handle_command(const CommandMsg& c, std::uint64_t now_us) noexcept;
-  void handle_iso_request(const hal::CanFrame& f, std::uint8_t destination,
-                          std::uint64_t now_us) noexcept;
   // Supervision: the sensor-loss alarms, the dead-reckoning limit, the alarms that need
   // the tick's command.
   void supervise_sensors(std::uint64_t now_us) noexcept;
@@ -182,10 +180,10 @@ class Autopilot {
   const SteerOutput* steer_ = &no_output_;
   CommandGuard guard_;   // fallback hold, ramp, limits: the order sent
   Publisher publisher_;  // what is sent when
+  FrameRouter router_;   // each received frame to its stage
 
   Supervisor supervisor_;  // the alarms on inputs and outputs, dead reckoning
 
-  LineBudget untrusted_lines_;    // the log lines of untrusted commands (a flood)
   bool steering_active_ = false;  // the controller ran last tick (else it restarts)
   std::uint8_t last_command_seq_ = 0;
   bool have_command_seq_ = false;
