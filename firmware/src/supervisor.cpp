@@ -4,10 +4,26 @@
 
 namespace usv::fw {
 
-void Supervisor::sensors(std::uint64_t now_us, const SensorInputs& in, bool steering) noexcept {
-  const bool heading_ok = in.fresh(SensorRole::kHeading, now_us);
+void Supervisor::sensors(std::uint64_t now_us, const SensorInputs& in, bool steering,
+                         bool needs_true_heading) noexcept {
+  const bool heading_fresh = in.fresh(SensorRole::kHeading, now_us);
   const bool rate_ok = in.fresh(SensorRole::kRateOfTurn, now_us);
+  const bool is_true = in.values().heading_true;
   const bool was_failsafe = failsafe();
+  // A steering mode that has used a true heading (TRACK always does: its bearings are true)
+  // cannot go on with a magnetic one: the error would be the local variation, up to tens of
+  // degrees, with nothing to show it. That is a heading loss like a silent compass. A hold
+  // engaged on a magnetic heading keeps holding in magnetic.
+  if (!steering) {
+    steered_true_ = false;
+  } else if (heading_fresh && is_true) {
+    steered_true_ = true;
+  }
+  const bool reference_lost =
+      steering && heading_fresh && !is_true && (steered_true_ || needs_true_heading);
+  if (reference_lost && !reference_lost_) ++diag_.heading_reference_losses;
+  reference_lost_ = reference_lost;
+  const bool heading_ok = heading_fresh && !reference_lost;
   // Heading/rate alarms matter while steering; in STANDBY they are reported only once a
   // sensor that was seen goes quiet (an unplugged compass is worth knowing about).
   alarms_.set(Alarm::kHeadingLost,
@@ -16,7 +32,7 @@ void Supervisor::sensors(std::uint64_t now_us, const SensorInputs& in, bool stee
               !rate_ok && (steering || in.freshness(SensorRole::kRateOfTurn).ever()), now_us);
   if (failsafe() && !was_failsafe && steering) ++diag_.heading_failsafe_entries;
   alarms_.set(Alarm::kSpeedLost, !in.fresh(SensorRole::kCogSog, now_us) && steering, now_us);
-  alarms_.set(Alarm::kNoTrueHeading, heading_ok && !in.values().heading_true, now_us);
+  alarms_.set(Alarm::kNoTrueHeading, heading_fresh && !is_true, now_us);
   alarms_.set(Alarm::kRudderFeedbackLost,
               in.freshness(SensorRole::kRudder).ever() && !in.fresh(SensorRole::kRudder, now_us),
               now_us);

@@ -45,6 +45,85 @@ TEST(Supervisor, HeadingLossIsTheFailsafeOnlyWhileSteering) {
   EXPECT_EQ(r.diag.heading_failsafe_entries, 1u);  // not steering: no failsafe entry
 }
 
+hal::CanFrame magnetic_heading_frame(double rad, std::uint8_t source) {
+  n2k::VesselHeading m;
+  m.heading_rad = rad;
+  m.reference = n2k::DirectionReference::kMagnetic;  // no variation field
+  return frame_of(m, source);
+}
+
+// The rig has no board variation and no WMM date: a magnetic heading stays magnetic.
+TEST(Supervisor, TrueHeadingTurningMagneticWhileSteeringIsAHeadingLoss) {
+  Rig r;
+  std::uint64_t t = 1000000;
+  r.take(SensorRole::kHeading, heading_frame(1.0, 10), t);
+  r.take(SensorRole::kRateOfTurn, rate_frame(0.0, 10), t);
+  r.sup.sensors(t, r.in, true);
+  ASSERT_FALSE(r.sup.failsafe());
+  ASSERT_TRUE(r.in.values().heading_true);
+  // The compass keeps sending, but magnetic and with no variation to make it true.
+  t += 80000;
+  r.take(SensorRole::kHeading, magnetic_heading_frame(1.0, 10), t);
+  r.take(SensorRole::kRateOfTurn, rate_frame(0.0, 10), t);
+  ASSERT_TRUE(r.in.fresh(SensorRole::kHeading, t));
+  ASSERT_FALSE(r.in.values().heading_true);
+  r.sup.sensors(t, r.in, true);
+  EXPECT_TRUE(r.sup.failsafe());
+  EXPECT_TRUE(r.alarms.active(Alarm::kHeadingLost));
+  EXPECT_TRUE(r.alarms.active(Alarm::kNoTrueHeading));
+  EXPECT_EQ(r.diag.heading_failsafe_entries, 1u);
+  EXPECT_EQ(r.diag.heading_reference_losses, 1u);
+  // Still magnetic: still lost, counted once.
+  t += 80000;
+  r.take(SensorRole::kHeading, magnetic_heading_frame(1.0, 10), t);
+  r.take(SensorRole::kRateOfTurn, rate_frame(0.0, 10), t);
+  r.sup.sensors(t, r.in, true);
+  EXPECT_TRUE(r.sup.failsafe());
+  EXPECT_EQ(r.diag.heading_reference_losses, 1u);
+  // True again: recovered, as from a silent compass.
+  t += 80000;
+  r.take(SensorRole::kHeading, heading_frame(1.0, 10), t);
+  r.take(SensorRole::kRateOfTurn, rate_frame(0.0, 10), t);
+  r.sup.sensors(t, r.in, true);
+  EXPECT_FALSE(r.sup.failsafe());
+  EXPECT_FALSE(r.alarms.active(Alarm::kNoTrueHeading));
+  EXPECT_EQ(r.diag.heading_failsafe_entries, 1u);
+}
+
+TEST(Supervisor, HoldEngagedOnAMagneticHeadingKeepsHolding) {
+  Rig r;
+  std::uint64_t t = 1000000;
+  for (int i = 0; i < 3; ++i, t += 80000) {
+    r.take(SensorRole::kHeading, magnetic_heading_frame(1.0, 10), t);
+    r.take(SensorRole::kRateOfTurn, rate_frame(0.0, 10), t);
+    r.sup.sensors(t, r.in, true);  // HEADING_HOLD, engaged in magnetic
+    EXPECT_FALSE(r.sup.failsafe());
+    EXPECT_TRUE(r.alarms.active(Alarm::kNoTrueHeading));
+  }
+  EXPECT_EQ(r.diag.heading_reference_losses, 0u);
+  // A mode that needs a true heading (TRACK) never steers on a magnetic one, even when
+  // it never saw a true one.
+  r.sup.sensors(t - 80000, r.in, true, true);
+  EXPECT_TRUE(r.sup.failsafe());
+  EXPECT_EQ(r.diag.heading_reference_losses, 1u);
+}
+
+TEST(Supervisor, LeavingTheSteeringModesForgetsTheTrueReference) {
+  Rig r;
+  std::uint64_t t = 1000000;
+  r.take(SensorRole::kHeading, heading_frame(1.0, 10), t);
+  r.take(SensorRole::kRateOfTurn, rate_frame(0.0, 10), t);
+  r.sup.sensors(t, r.in, true);  // steered on a true heading
+  t += 80000;
+  r.take(SensorRole::kHeading, magnetic_heading_frame(1.0, 10), t);
+  r.take(SensorRole::kRateOfTurn, rate_frame(0.0, 10), t);
+  r.sup.sensors(t, r.in, false);  // STANDBY
+  EXPECT_FALSE(r.alarms.active(Alarm::kHeadingLost));
+  r.sup.sensors(t, r.in, true);  // a hold engaged again, now in magnetic
+  EXPECT_FALSE(r.sup.failsafe());
+  EXPECT_EQ(r.diag.heading_reference_losses, 0u);
+}
+
 TEST(Supervisor, DeadReckoningLimitCallsForTheFallback) {
   Rig r;
   const std::uint64_t t0 = 1000000;

@@ -44,6 +44,8 @@ struct FirmwareDiagnostics {
   std::uint64_t gain_switches = 0;       // speed-table entry switched (gains of another speed)
   // Failsafes
   std::uint64_t heading_failsafe_entries = 0;
+  // A steering mode's true heading became magnetic-only (no variation known): lost.
+  std::uint64_t heading_reference_losses = 0;
   std::uint64_t position_dead_reckoning_entries = 0;
   std::uint64_t position_fallbacks = 0;
   std::uint64_t jam_alarms = 0;

@@ -49,7 +49,11 @@ class Supervisor {
 
   // Heading, rate, speed and rudder-feedback loss. steering: the mode steers (then a
   // stale heading or rate is the failsafe; in STANDBY only a sensor once seen is missed).
-  void sensors(std::uint64_t now_us, const SensorInputs& in, bool steering) noexcept;
+  // A heading that turns magnetic-only (no variation known) is lost too while steering,
+  // once the steering has used a true one since it last left STANDBY, or always when
+  // needs_true_heading (TRACK: the route's bearings are true).
+  void sensors(std::uint64_t now_us, const SensorInputs& in, bool steering,
+               bool needs_true_heading = false) noexcept;
   // Position: TRACK without a fresh fix is dead reckoning. True when it has lasted past
   // the board's limit: the caller falls back to HEADING_HOLD and calls fallen_back().
   [[nodiscard]] bool dead_reckoning_expired(std::uint64_t now_us, const SensorInputs& in,
@@ -78,6 +82,8 @@ class Supervisor {
   LimitMonitor off_track_;
   LimitMonitor off_heading_;
   bool dead_reckoning_ = false;
+  bool steered_true_ = false;    // steering, and a true heading was used since engaging
+  bool reference_lost_ = false;  // the heading lost its true reference while steering
   std::uint64_t dr_since_us_ = 0;
   std::uint64_t last_overrun_us_ = 0;
 };
