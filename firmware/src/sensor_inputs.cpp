@@ -9,7 +9,10 @@
 
 namespace usv::fw {
 SensorInputs::SensorInputs(const BoardConfig& board, const AddressClaimer& claims) noexcept
-    : board_(board), claims_(claims), variation_(board) {
+    : board_(board),
+      claims_(claims),
+      variation_(board),
+      limits_(usv::fw::plausibility_limits(board)) {
   const TrustedSources& s = board.sources;
   roles_[index(SensorRole::kHeading)].trusted = &s.heading;
   roles_[index(SensorRole::kHeading)].timeout_us = board.heading_timeout_us;
@@ -43,6 +46,11 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
         return Take::kRejected;
       }
       const HeadingSample h = variation_.to_true(m);
+      // As the compass sent it (before the variation): a variation that appears or
+      // changes is not a turn of the boat.
+      if (!plausible(role, control::wrap_two_pi(h.heading_rad - h.variation_rad), 0.0, rx_us)) {
+        return Take::kImplausible;
+      }
       values_.heading_rad = h.heading_rad;
       values_.heading_true = h.is_true;
       values_.variation_rad = h.variation_rad;
@@ -54,6 +62,7 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
       if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.rate_radps) {
         return Take::kRejected;
       }
+      if (!plausible(role, *m.rate_radps, 0.0, rx_us)) return Take::kImplausible;
       values_.rate_radps = *m.rate_radps;
       return Take::kFresh;
     }
@@ -70,6 +79,7 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
           control::geodetic_to_local(datum_, lat_rad, lon_rad, p) != control::GeodesyStatus::kOk) {
         return Take::kRejected;
       }
+      if (!plausible(role, p.east_m, p.north_m, rx_us)) return Take::kImplausible;
       variation_.position(lat_rad, lon_rad, rx_us);
       values_.fix_x_m = p.east_m;
       values_.fix_y_m = p.north_m;
@@ -98,6 +108,35 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
   return Take::kRejected;
 }
 
+bool SensorInputs::plausible(SensorRole role, double a, double b, std::uint64_t rx_us) noexcept {
+  const PlausibilityLimits& l = limits_;
+  GateVerdict v = GateVerdict::kAccepted;
+  switch (role) {
+    case SensorRole::kPosition: {
+      // The speed over ground when fresh; else the stated bound alone.
+      const double sog = fresh(SensorRole::kCogSog, rx_us) ? values_.sog_mps : 0.0;
+      v = position_gate_.check(a, b, rx_us, plausible_speed_mps(sog), l.position_margin_m,
+                               l.reinit_after_us, ContinuityGate::Metric::kPlane);
+      break;
+    }
+    case SensorRole::kHeading:
+      v = heading_gate_.check(a, b, rx_us, l.max_turn_rate_radps, l.heading_margin_rad,
+                              l.reinit_after_us, ContinuityGate::Metric::kAngle);
+      break;
+    case SensorRole::kRateOfTurn:
+      // No re-initialisation: no boat turns faster for long; a sensor that says so is
+      // broken, and the role goes stale (the rate-lost failsafe).
+      v = std::fabs(a) <= l.max_turn_rate_radps + l.rate_margin_radps ? GateVerdict::kAccepted
+                                                                      : GateVerdict::kRejected;
+      break;
+    case SensorRole::kCogSog:
+    case SensorRole::kRudder:
+      break;
+  }
+  reinit_ = v == GateVerdict::kReinitialised;
+  return v != GateVerdict::kRejected;
+}
+
 void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t source,
                         std::uint64_t rx_us, bool fresh_at_rx, FirmwareDiagnostics& diag,
                         Logger& log) noexcept {
@@ -119,8 +158,25 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
       return;
     case Take::kIgnored:
       return;
+    case Take::kImplausible:
+      if (role == SensorRole::kPosition) ++diag.fixes_implausible;
+      if (role == SensorRole::kHeading) ++diag.headings_implausible;
+      if (role == SensorRole::kRateOfTurn) ++diag.rates_implausible;
+      plausibility_.rejected_any = true;
+      plausibility_.last_rejected_us = rx_us;
+      return;
     case Take::kFresh:
       break;
+  }
+  if (reinit_) {
+    reinit_ = false;
+    ++diag.nav_reinitialisations;
+    plausibility_.reinitialised_any = true;
+    plausibility_.last_reinit_us = rx_us;
+    log_event(log, rx_us,
+              "%s: an offset from the last plausible value held for %.1f s: accepted as a "
+              "re-initialisation (source %d of sources.%s, address %u)",
+              r.name, PlausibilityLimits::kReinitAfter_s, rank + 1, r.name, source);
   }
   const int was = r.priority.active();
   if (r.priority.used(k, rx_us)) {

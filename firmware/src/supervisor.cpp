@@ -33,6 +33,15 @@ void Supervisor::sensors(std::uint64_t now_us, const SensorInputs& in, bool stee
   if (failsafe() && !was_failsafe && steering) ++diag_.heading_failsafe_entries;
   alarms_.set(Alarm::kSpeedLost, !in.fresh(SensorRole::kCogSog, now_us) && steering, now_us);
   alarms_.set(Alarm::kNoTrueHeading, heading_fresh && !is_true, now_us);
+  // Latched so one refused sample is seen, not just a one-tick blip.
+  const PlausibilityState& pl = in.plausibility();
+  const auto within = [now_us](bool any, std::uint64_t at_us, std::uint64_t hold_us) {
+    return any && (now_us < at_us || now_us - at_us < hold_us);
+  };
+  alarms_.set(Alarm::kImplausibleSample,
+              within(pl.rejected_any, pl.last_rejected_us, kImplausibleAlarmHoldUs), now_us);
+  alarms_.set(Alarm::kNavReinitialised,
+              within(pl.reinitialised_any, pl.last_reinit_us, kReinitAlarmHoldUs), now_us);
   alarms_.set(Alarm::kRudderFeedbackLost,
               in.freshness(SensorRole::kRudder).ever() && !in.fresh(SensorRole::kRudder, now_us),
               now_us);

@@ -24,3 +24,35 @@ target_link_libraries(usv_autopilot_noalloc_test PRIVATE usv_firmware usv_hal us
                                                          GTest::gtest_main)
 target_compile_definitions(usv_autopilot_noalloc_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}")
 gtest_discover_tests(usv_autopilot_noalloc_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
+
+# Sensor plausibility on the hostile-input reproductions (tests/data/reliability, xz in the
+# tree, decompressed into the build tree; without xz the test reports itself skipped).
+set(_nav_rel_src "${PROJECT_SOURCE_DIR}/tests/data/reliability")
+set(_nav_rel_dir "${CMAKE_CURRENT_BINARY_DIR}/reliability")
+find_program(USV_XZ NAMES xz)
+if(USV_XZ)
+  set(_nav_rel_out "")
+  foreach(_name gps_one_glitch_5km.log gps_glitch_then_standby_track.log heading_flip180.log)
+    add_custom_command(
+      OUTPUT "${_nav_rel_dir}/${_name}"
+      COMMAND "${CMAKE_COMMAND}" -E make_directory "${_nav_rel_dir}"
+      COMMAND sh -c "\"$0\" -dc \"$1\" > \"$2\"" "${USV_XZ}" "${_nav_rel_src}/${_name}.xz"
+              "${_nav_rel_dir}/${_name}"
+      DEPENDS "${_nav_rel_src}/${_name}.xz"
+      COMMENT "Decompressing ${_name}"
+      VERBATIM)
+    list(APPEND _nav_rel_out "${_nav_rel_dir}/${_name}")
+  endforeach()
+  add_custom_target(usv_nav_reliability_data DEPENDS ${_nav_rel_out})
+  add_executable(usv_nav_replay_test nav_replay_test.cpp)
+  add_dependencies(usv_nav_replay_test usv_nav_reliability_data)
+  target_link_libraries(usv_nav_replay_test PRIVATE usv_firmware usv_hal usv_nmea2000
+                                                    usv_warnings GTest::gtest_main)
+  target_compile_definitions(usv_nav_replay_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
+                                                     USV_RELIABILITY_DIR="${_nav_rel_dir}")
+  gtest_discover_tests(usv_nav_replay_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
+else()
+  add_test(NAME nav_replay COMMAND "${CMAKE_COMMAND}" -E echo
+                                   "nav_replay SKIPPED: xz not found (apt-get install xz-utils)")
+  set_tests_properties(nav_replay PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED")
+endif()

@@ -190,7 +190,7 @@ TEST(Autopilot, SensorTrustedByNameFollowsItsAddressClaims) {
 }
 
 // Two compasses, [10, 11]: while 10 delivers, 11's frames are not used (their headings are
-// 0.3 rad off, so mixing would show); 10 silent for half the heading timeout -> 11 is
+// 0.15 rad off, so mixing would show); 10 silent for half the heading timeout -> 11 is
 // used, before the heading goes stale; 10 back -> 10 again at once. Logged and counted.
 TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   Harness h(false);
@@ -200,6 +200,8 @@ TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   heading.count = 2;
   h.init();
   h.send_heading = false;  // both compasses are played here, the first one's frame first
+  // 0.15 rad (8.6 deg) apart: within the heading plausibility gate, so each switch is
+  // taken at once (a larger offset is a re-initialisation, plausibility_test.cpp).
   const auto compass = [&](std::uint8_t sa, double offset_rad) {
     n2k::VesselHeading m;
     m.heading_rad = control::wrap_two_pi(h.heading_rad + offset_rad);
@@ -217,7 +219,7 @@ TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   }
   for (int i = 0; i < 10; ++i) {
     compass(10, 0.0);
-    compass(11, 0.3);  // arrives last: mixing would leave its value
+    compass(11, 0.15);  // arrives last: mixing would leave its value
     h.tick();
     EXPECT_NEAR(used_offset(), 0.0, 1e-3);
   }
@@ -227,26 +229,26 @@ TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   // The first compass stops.
   int ticks_to_failover = 0;
   for (int i = 0; i < 20 && h.ap->diagnostics().source_switches == 0; ++i) {
-    compass(11, 0.3);
+    compass(11, 0.15);
     h.tick();
     ++ticks_to_failover;
     EXPECT_FALSE(h.ap->alarms().active(Alarm::kHeadingLost));
   }
   // Half the 0.5 s timeout is 3.1 ticks of silence: the fourth tick's frame is used.
   EXPECT_EQ(ticks_to_failover, 4);
-  EXPECT_NEAR(used_offset(), 0.3, 1e-3);
+  EXPECT_NEAR(used_offset(), 0.15, 1e-3);
   EXPECT_TRUE(h.log.contains("heading: failover to source 2 of sources.heading (address 11)"));
   for (int i = 0; i < 10; ++i) {
-    compass(11, 0.3);
+    compass(11, 0.15);
     h.tick();
-    EXPECT_NEAR(used_offset(), 0.3, 1e-3);
+    EXPECT_NEAR(used_offset(), 0.15, 1e-3);
     EXPECT_FALSE(h.ap->alarms().active(Alarm::kHeadingLost));
   }
   EXPECT_EQ(h.ap->diagnostics().source_switches, 1u);
 
   // The first compass is back: used with its first frame.
   compass(10, 0.0);
-  compass(11, 0.3);
+  compass(11, 0.15);
   h.tick();
   EXPECT_NEAR(used_offset(), 0.0, 1e-3);
   EXPECT_EQ(h.ap->diagnostics().source_switches, 2u);

@@ -5,6 +5,7 @@ add_executable(usv_fw_stages_test
   magnetic_variation_test.cpp
   nav_estimate_test.cpp
   obstacles_test.cpp
+  plausibility_test.cpp
   publisher_test.cpp
   requests_test.cpp
   sensor_inputs_test.cpp
@@ -12,3 +13,4 @@ add_executable(usv_fw_stages_test
 target_link_libraries(usv_fw_stages_test PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
                                                  GTest::gtest_main)
 gtest_discover_tests(usv_fw_stages_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+

@@ -73,20 +73,22 @@ TEST(SensorInputs, TrustByNameFollowsTheClaims) {
 
 TEST(SensorInputs, SecondSourceOnlyWhileTheFirstIsSilent) {
   Inputs t;
+  // The two compasses agree within the heading gate (plausibility.hpp): a switch between
+  // sources that disagree more is a re-initialisation, tested there.
   std::uint64_t now = 1000000;
   for (int i = 0; i < 5; ++i, now += 100000) {
     t.take(SensorRole::kHeading, heading_frame(1.0, 10), 10, now);
-    t.take(SensorRole::kHeading, heading_frame(2.0, 11), 11, now + 1000);
+    t.take(SensorRole::kHeading, heading_frame(1.1, 11), 11, now + 1000);
   }
   EXPECT_EQ(t.diag.frames_standby_source, 5u);
   EXPECT_NEAR(t.in.values().heading_rad, 1.0, 1e-4);
   // The first goes quiet: its window is twice its 100 ms interval, kept within
   // [timeout / 2, timeout] = [250, 500] ms, so 11 is used once 10 is 250 ms silent.
   const std::uint64_t last10 = now - 100000;
-  t.take(SensorRole::kHeading, heading_frame(2.0, 11), 11, last10 + 200000);
+  t.take(SensorRole::kHeading, heading_frame(1.1, 11), 11, last10 + 200000);
   EXPECT_NEAR(t.in.values().heading_rad, 1.0, 1e-4);
-  t.take(SensorRole::kHeading, heading_frame(2.0, 11), 11, last10 + 260000);
-  EXPECT_NEAR(t.in.values().heading_rad, 2.0, 1e-4);
+  t.take(SensorRole::kHeading, heading_frame(1.1, 11), 11, last10 + 260000);
+  EXPECT_NEAR(t.in.values().heading_rad, 1.1, 1e-4);
   EXPECT_EQ(t.diag.source_switches, 1u);
   // Back to the first as soon as it delivers again.
   t.take(SensorRole::kHeading, heading_frame(1.0, 10), 10, last10 + 300000);

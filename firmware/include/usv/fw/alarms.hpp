@@ -25,7 +25,10 @@ enum class Alarm : std::uint8_t {
   kOverrun = 12,         // a tick finished after the next tick's deadline (latched 5 s)
   kAddressLost = 13,     // ISO address claim lost with no address left: nothing is sent
   kNoTrueHeading = 14,   // magnetic heading, no variation known: TRACK unavailable
-  kCount = 15,
+  // Plausibility gates (plausibility.hpp), both latched for a stated time:
+  kImplausibleSample = 15,  // a fix, heading or rate a boat cannot produce was refused
+  kNavReinitialised = 16,   // a persistent offset (a source switch) accepted as a new start
+  kCount = 17,
 };
 
 inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCount);
@@ -62,6 +65,10 @@ inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCoun
       return "address-cannot-claim";
     case Alarm::kNoTrueHeading:
       return "no-true-heading";
+    case Alarm::kImplausibleSample:
+      return "implausible-sample";
+    case Alarm::kNavReinitialised:
+      return "nav-reinitialised";
     case Alarm::kCount:
       break;
   }

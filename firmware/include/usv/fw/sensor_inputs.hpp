@@ -29,6 +29,7 @@
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/magnetic_variation.hpp"
+#include "usv/fw/plausibility.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_frame.hpp"
 #include "usv/n2k/can_id.hpp"
@@ -38,6 +39,14 @@ namespace usv::fw {
 
 enum class SensorRole : std::uint8_t { kHeading, kRateOfTurn, kPosition, kCogSog, kRudder };
 inline constexpr std::size_t kSensorRoleCount = 5;
+
+// What the plausibility gates (plausibility.hpp) did, for the supervisor's alarms.
+struct PlausibilityState {
+  bool rejected_any = false;  // a sample was refused at least once
+  std::uint64_t last_rejected_us = 0;
+  bool reinitialised_any = false;  // a persistent offset was accepted at least once
+  std::uint64_t last_reinit_us = 0;
+};
 
 // What the last frame taken for each role said.
 struct SensorValues {
@@ -138,12 +147,15 @@ class SensorInputs {
     return now_us > last ? static_cast<double>(now_us - last) * 1e-6 : 0.0;
   }
   [[nodiscard]] const SensorValues& values() const noexcept { return values_; }
+  [[nodiscard]] const PlausibilityState& plausibility() const noexcept { return plausibility_; }
+  [[nodiscard]] const PlausibilityLimits& plausibility_limits() const noexcept { return limits_; }
 
  private:
   enum class Take : std::uint8_t {
     kFresh,     // stored: the role is fresh from this frame's time
     kRejected,  // undecodable, or a field it needs is missing or unusable
     kIgnored,   // not for us (another rudder instance): not counted, not fresh
+    kImplausible,  // decoded, but refused by a plausibility gate: counted, not fresh
   };
   struct Role {
     const SourceList* trusted = nullptr;
@@ -157,6 +169,8 @@ class SensorInputs {
   // Decodes the frame as the role's message and stores what it carries.
   Take decode_and_store(SensorRole role, const hal::CanFrame& f, std::uint64_t rx_us,
                         n2k::DecodeDiagnostics& diag) noexcept;
+  // The role's plausibility gate on a decoded sample; sets reinit_ on a re-initialisation.
+  [[nodiscard]] bool plausible(SensorRole role, double a, double b, std::uint64_t rx_us) noexcept;
   // One log line when the variation's source changes or its value by more than 0.1 deg.
   void log_variation(std::uint64_t rx_us, Logger& log) noexcept;
 
@@ -167,6 +181,11 @@ class SensorInputs {
   control::GeodeticDatum datum_{};
   bool datum_ok_ = false;
   MagneticVariation variation_;
+  PlausibilityLimits limits_;
+  ContinuityGate position_gate_{};
+  ContinuityGate heading_gate_{};
+  bool reinit_ = false;  // the sample just decoded re-initialised its gate
+  PlausibilityState plausibility_{};
   bool variation_logged_ = false;
   bool logged_true_ = true;
   VariationSource logged_source_ = VariationSource::kNone;

@@ -47,7 +47,7 @@ class Supervisor {
         off_track_(board.off_track_alarm_m),
         off_heading_(board.off_heading_alarm_rad) {}
 
-  // Heading, rate, speed and rudder-feedback loss. steering: the mode steers (then a
+  // Heading, rate, speed and rudder-feedback loss, and the plausibility alarms. steering: the mode steers (then a
   // stale heading or rate is the failsafe; in STANDBY only a sensor once seen is missed).
   // A heading that turns magnetic-only (no variation known) is lost too while steering,
   // once the steering has used a true one since it last left STANDBY, or always when
@@ -63,6 +63,11 @@ class Supervisor {
   void position_alarms(std::uint64_t now_us, const SensorInputs& in) noexcept;
   // Jam, off-track, off-heading, overrun.
   void outputs(std::uint64_t now_us, const SensorInputs& in, const TickOutcome& out) noexcept;
+
+  // How long the plausibility alarms stay raised after the last refused sample and after
+  // a re-initialisation.
+  static constexpr std::uint64_t kImplausibleAlarmHoldUs = 5000000;
+  static constexpr std::uint64_t kReinitAlarmHoldUs = 10000000;
 
   [[nodiscard]] bool dead_reckoning() const noexcept { return dead_reckoning_; }
   [[nodiscard]] bool failsafe() const noexcept {
