@@ -4,6 +4,7 @@
 // is the same log with the bad frames removed: a refused sample must change nothing the
 // autopilot sends to the rudder, so the 127245 orders of the two runs are equal line for
 // line.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,8 +12,6 @@
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/mission_config.hpp"
@@ -54,8 +53,8 @@ void replay(const std::vector<std::string>& lines, ReplayRun& run) {
   ASSERT_EQ(load_board(USV_SOURCE_DIR "/boards/host-sim/board.toml", board, cerr),
             ConfigStatus::kOk)
       << cerr.message;
-  ASSERT_EQ(load_mission(USV_SOURCE_DIR "/sim_host/scenarios/paper-2-single-obstacle.toml",
-                         mission, cerr),
+  ASSERT_EQ(load_mission(USV_SOURCE_DIR "/sim_host/scenarios/paper-2-single-obstacle.toml", mission,
+                         cerr),
             ConfigStatus::kOk)
       << cerr.message;
   char dir_template[] = "/tmp/usv-nav-replay-XXXXXX";
@@ -66,9 +65,9 @@ void replay(const std::vector<std::string>& lines, ReplayRun& run) {
     for (const auto& l : lines) out << l << "\n";
   }
   std::string err;
-  ASSERT_EQ(run_replay(board, mission, (dir + "/in.log").c_str(), dir.c_str(), run.log,
-                       run.result, err),
-            0)
+  ASSERT_EQ(
+      run_replay(board, mission, (dir + "/in.log").c_str(), dir.c_str(), run.log, run.result, err),
+      0)
       << err;
   EXPECT_EQ(run.result.bad_lines, 0u);
   for (const auto& l : read_lines(dir + "/commands.log")) {
@@ -147,7 +146,8 @@ TEST(NavReplay, HeadingFlipping180DegreesIsNotFollowed) {
   ReplayRun clean;
   replay(clean_lines, clean);
   EXPECT_EQ(flip.log.count("TRACK -> ARRIVED"), 1);
-  EXPECT_EQ(flip.log.count("alarm off-heading RAISED"), clean.log.count("alarm off-heading RAISED"));
+  EXPECT_EQ(flip.log.count("alarm off-heading RAISED"),
+            clean.log.count("alarm off-heading RAISED"));
   EXPECT_EQ(flip.log.count("alarm implausible-sample RAISED"), 1);  // raised, held
   EXPECT_EQ(flip.log.count("re-initialisation"), 0);
   ASSERT_GT(flip.orders.size(), 800u);

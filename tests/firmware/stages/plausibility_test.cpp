@@ -23,8 +23,7 @@ TEST(ContinuityGate, PlaneStepWithinSpeedTimesTimePlusMargin) {
   ContinuityGate g;
   EXPECT_EQ(g.check(0, 0, 1000000, 10.0, 20.0, 3000000, Metric::kPlane), GateVerdict::kAccepted);
   // 1 s later at 10 m/s with a 20 m margin: 30 m is the edge.
-  EXPECT_EQ(g.check(29.9, 0, 2000000, 10.0, 20.0, 3000000, Metric::kPlane),
-            GateVerdict::kAccepted);
+  EXPECT_EQ(g.check(29.9, 0, 2000000, 10.0, 20.0, 3000000, Metric::kPlane), GateVerdict::kAccepted);
   EXPECT_EQ(g.check(29.9, 30.1 + 0.1, 3000000, 10.0, 20.0, 3000000, Metric::kPlane),
             GateVerdict::kRejected);
   // The anchor is still the last accepted sample (29.9, 0) at 2 s: 2 s on, 40 m allowed.
@@ -68,9 +67,8 @@ TEST(ContinuityGate, ValueFlippingBackAndForthNeverReinitialises) {
   int rejected = 0;
   for (int k = 0; k < 500; ++k) {  // 40 s at 12.5 Hz: 0 deg, 180 deg, 0 deg, ...
     const double h = (k % 2) != 0 ? kPi : 0.0;
-    const GateVerdict v =
-        g.check(h, 0, static_cast<std::uint64_t>(k) * 80000, deg_to_rad(20.0), deg_to_rad(10.0),
-                3000000, Metric::kAngle);
+    const GateVerdict v = g.check(h, 0, static_cast<std::uint64_t>(k) * 80000, deg_to_rad(20.0),
+                                  deg_to_rad(10.0), 3000000, Metric::kAngle);
     ASSERT_NE(v, GateVerdict::kReinitialised) << k;
     EXPECT_EQ(v == GateVerdict::kRejected, (k % 2) != 0) << k;
     rejected += v == GateVerdict::kRejected ? 1 : 0;

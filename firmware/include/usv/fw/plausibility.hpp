@@ -30,9 +30,9 @@
 namespace usv::fw {
 
 enum class GateVerdict : std::uint8_t {
-  kAccepted,        // plausible: stored
-  kRejected,        // implausible: refused and counted
-  kReinitialised,   // a persistent offset, accepted as a new start of the gate
+  kAccepted,       // plausible: stored
+  kRejected,       // implausible: refused and counted
+  kReinitialised,  // a persistent offset, accepted as a new start of the gate
 };
 
 // The stated limits, and the ones the board's vessel model and sensor noise give.

@@ -47,9 +47,9 @@ class Supervisor {
         off_track_(board.off_track_alarm_m),
         off_heading_(board.off_heading_alarm_rad) {}
 
-  // Heading, rate, speed and rudder-feedback loss, and the plausibility alarms. steering: the mode steers (then a
-  // stale heading or rate is the failsafe; in STANDBY only a sensor once seen is missed).
-  // A heading that turns magnetic-only (no variation known) is lost too while steering,
+  // Heading, rate, speed and rudder-feedback loss, and the plausibility alarms. steering: the mode
+  // steers (then a stale heading or rate is the failsafe; in STANDBY only a sensor once seen is
+  // missed). A heading that turns magnetic-only (no variation known) is lost too while steering,
   // once the steering has used a true one since it last left STANDBY, or always when
   // needs_true_heading (TRACK: the route's bearings are true).
   void sensors(std::uint64_t now_us, const SensorInputs& in, bool steering,
