@@ -61,7 +61,8 @@ void MagneticVariation::position(double lat_rad, double lon_rad, std::uint64_t r
   if (wmm_ok_) wmm_rad_ = d;
 }
 
-HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m) const noexcept {
+HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m,
+                                         const double* bus_variation_rad) const noexcept {
   HeadingSample h;
   const double sent = m.heading_rad ? *m.heading_rad : std::nan("");
   if (!m.reference || *m.reference == n2k::DirectionReference::kTrue) {
@@ -72,6 +73,9 @@ HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m) const noex
   if (m.variation_rad) {
     h.source = VariationSource::kFrame;
     h.variation_rad = *m.variation_rad;
+  } else if (bus_variation_rad != nullptr) {
+    h.source = VariationSource::k127258;
+    h.variation_rad = *bus_variation_rad;
   } else if (board_.has_magnetic_variation()) {
     h.source = VariationSource::kBoard;
     h.variation_rad = control::deg_to_rad(board_.magnetic_variation_deg);

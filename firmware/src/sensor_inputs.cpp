@@ -29,6 +29,9 @@ SensorInputs::SensorInputs(const BoardConfig& board, const AddressClaimer& claim
   roles_[index(SensorRole::kRudder)].trusted = &s.rudder;
   roles_[index(SensorRole::kRudder)].timeout_us = board.rudder_feedback_timeout_us;
   roles_[index(SensorRole::kRudder)].name = "rudder";
+  roles_[index(SensorRole::kVariation)].trusted = &s.variation;
+  roles_[index(SensorRole::kVariation)].timeout_us = board.variation_timeout_us;
+  roles_[index(SensorRole::kVariation)].name = "variation";
 }
 
 void SensorInputs::set_datum(const control::GeodeticDatum& datum) noexcept {
@@ -45,7 +48,9 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
       if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.heading_rad) {
         return Take::kRejected;
       }
-      const HeadingSample h = variation_.to_true(m);
+      // 127258 of the variation role, while fresh at this heading's receive time.
+      const bool bus = fresh(SensorRole::kVariation, rx_us);
+      const HeadingSample h = variation_.to_true(m, bus ? &values_.bus_variation_rad : nullptr);
       // As the compass sent it (before the variation): a variation that appears or
       // changes is not a turn of the boat.
       if (!plausible(role, control::wrap_two_pi(h.heading_rad - h.variation_rad), 0.0, rx_us)) {
@@ -95,6 +100,15 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
       values_.cog_rad = m.cog_rad ? *m.cog_rad : std::nan("");
       return Take::kFresh;
     }
+    case SensorRole::kVariation: {
+      n2k::MagneticVariation m;
+      // The decoder refuses a value beyond +-180 deg; a frame without one is no variation.
+      if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.variation_rad) {
+        return Take::kRejected;
+      }
+      values_.bus_variation_rad = *m.variation_rad;
+      return Take::kFresh;
+    }
     case SensorRole::kRudder: {
       n2k::Rudder m;
       if (n2k::decode(f, m, diag) != n2k::DecodeStatus::kOk || !m.position_rad) {
@@ -131,6 +145,7 @@ bool SensorInputs::plausible(SensorRole role, double a, double b, std::uint64_t 
       break;
     case SensorRole::kCogSog:
     case SensorRole::kRudder:
+    case SensorRole::kVariation:
       break;
   }
   reinit_ = v == GateVerdict::kReinitialised;

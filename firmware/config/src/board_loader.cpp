@@ -242,9 +242,9 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
 
   // [sources]
   USV_TRY(rd.table(root, "", "sources", true, t));
-  USV_TRY(rd.check_keys(
-      *t, "sources",
-      {"heading", "rate_of_turn", "position", "cog_sog", "rudder", "perception", "command"}));
+  USV_TRY(rd.check_keys(*t, "sources",
+                        {"heading", "rate_of_turn", "position", "cog_sog", "rudder", "perception",
+                         "command", "variation"}));
   TrustedSources& s = b.sources;
   USV_TRY(read_sources(rd, t, "heading", true, s.heading));
   USV_TRY(read_sources(rd, t, "rate_of_turn", true, s.rate_of_turn));
@@ -253,6 +253,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(read_sources(rd, t, "rudder", true, s.rudder));
   USV_TRY(read_sources(rd, t, "perception", false, s.perception));
   USV_TRY(read_sources(rd, t, "command", true, s.command));
+  USV_TRY(read_sources(rd, t, "variation", false, s.variation));
   // Trusting our own address would let a second node that claimed it steer us.
   const std::uint64_t own_name = pack_iso_name(b.iso_name);
   for (const auto& [role, list] : trusted_roles(s)) {
@@ -299,9 +300,10 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   // [timeouts]
   USV_TRY(rd.table(root, "", "timeouts", false, t));
   if (t != nullptr) {
-    USV_TRY(rd.check_keys(*t, "timeouts",
-                          {"heading_s", "rate_of_turn_s", "position_s", "speed_s",
-                           "rudder_feedback_s", "obstacle_s", "dead_reckoning_limit_s"}));
+    USV_TRY(
+        rd.check_keys(*t, "timeouts",
+                      {"heading_s", "rate_of_turn_s", "position_s", "speed_s", "rudder_feedback_s",
+                       "obstacle_s", "dead_reckoning_limit_s", "variation_s"}));
   }
   // A timeout shorter than one tick would declare every sensor stale between two ticks.
   const Range sensor{0.08, 10.0, "s"};
@@ -312,6 +314,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(seconds(rd, t, "timeouts", "speed_s", slow, b.speed_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "rudder_feedback_s", sensor, b.rudder_feedback_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "obstacle_s", slow, b.obstacle_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "variation_s", slow, b.variation_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "dead_reckoning_limit_s", Range{0.0, 120.0, "s"},
                   b.dead_reckoning_limit_us));
 

@@ -491,6 +491,34 @@ TEST(BoardConfig, SourcesTakeAddressesAndIsoNames) {
   EXPECT_EQ(b.sources.rudder.name[0], (0x01224567ull << 32) | 0x89ABCDEFull);
 }
 
+// The optional variation role (127258): addresses or NAMEs like every role, its own timeout.
+TEST(BoardConfig, VariationRoleAndTimeout) {
+  {
+    TomlDoc d = full_board();
+    BoardConfig b;
+    ConfigError e;
+    ASSERT_EQ(load(d, b, e), ConfigStatus::kOk) << e.message;
+    EXPECT_EQ(b.sources.variation.count + b.sources.variation.name_count, 0u);  // optional
+    EXPECT_EQ(b.variation_timeout_us, 5000000u);
+  }
+  TomlDoc d = full_board();
+  d.set("[sources]", "variation", "[21, \"0xA09628000F203E8C\"]");
+  d.set("[timeouts]", "variation_s", "12.5");
+  BoardConfig b;
+  ConfigError e;
+  ASSERT_EQ(load(d, b, e), ConfigStatus::kOk) << e.message;
+  ASSERT_EQ(b.sources.variation.count, 1u);
+  EXPECT_EQ(b.sources.variation.address[0], 21u);
+  EXPECT_EQ(b.sources.variation.address_rank[0], 0u);
+  ASSERT_EQ(b.sources.variation.name_count, 1u);
+  EXPECT_EQ(b.sources.variation.name_rank[0], 1u);
+  EXPECT_EQ(b.variation_timeout_us, 12500000u);
+  // Out of range: refused with the key.
+  d.set("[timeouts]", "variation_s", "0.01");
+  EXPECT_NE(load(d, b, e), ConfigStatus::kOk);
+  EXPECT_NE(e.message.find("timeouts.variation_s"), std::string::npos) << e.message;
+}
+
 TEST(BoardConfig, SourcesMustNotListTheAutopilotsOwnName) {
   TomlDoc d = full_board();
   BoardConfig b;

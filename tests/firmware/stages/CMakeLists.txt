@@ -9,8 +9,15 @@ add_executable(usv_fw_stages_test
   publisher_test.cpp
   requests_test.cpp
   sensor_inputs_test.cpp
-  supervisor_test.cpp)
+  supervisor_test.cpp
+  variation_role_test.cpp)
 target_link_libraries(usv_fw_stages_test PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
                                                  GTest::gtest_main)
 gtest_discover_tests(usv_fw_stages_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The real recordings, decompressed by tests/nmea2000 (when xz is there).
+if(TARGET usv_real_n2k_data)
+  add_dependencies(usv_fw_stages_test usv_real_n2k_data)
+  target_compile_definitions(usv_fw_stages_test
+                             PRIVATE "USV_REAL_N2K_DIR=\"${CMAKE_BINARY_DIR}/tests/nmea2000/real-n2k\"")
+endif()

@@ -3,14 +3,16 @@
 // as true is used as sent; a magnetic one becomes
 //   true = magnetic + deviation (when the frame carries it) + variation,
 // the variation (declination, + = east, docs/conventions.md) taken, in this order, from
-// the frame's own variation field, the board's [compass] magnetic_variation_deg, the World
-// Magnetic Model (control/geomag.hpp) at the last position fix and the date in use. With
+// the frame's own variation field, PGN 127258 from a trusted [sources] variation (fresh by
+// [timeouts] variation_s; the caller passes it), the board's [compass]
+// magnetic_variation_deg, the World Magnetic Model (control/geomag.hpp) at the last
+// position fix and the date in use. With
 // none of them the heading stays magnetic and says so (HeadingSample::is_true false).
 //
 //   MagneticVariation mv(board);
 //   mv.set_decimal_year(y);                  // start-up (the build date, see below)
 //   mv.position(lat_rad, lon_rad, rx_us);    // each fix: the WMM, at most once a second
-//   HeadingSample h = mv.to_true(heading_frame);
+//   HeadingSample h = mv.to_true(heading_frame, fresh_127258 ? &its_rad : nullptr);
 //
 // The WMM is evaluated at most once a second of receive time (and at the first fix): the
 // declination changes by well under 0.1 deg per km away from the magnetic poles and a
@@ -25,7 +27,15 @@
 namespace usv::fw {
 
 // Where the variation in use came from.
-enum class VariationSource : std::uint8_t { kNone = 0, kFrame = 1, kBoard = 2, kWmm = 3 };
+// (The numbers are what ticks.csv and the log show; the order of use is kFrame, k127258,
+// kBoard, kWmm.)
+enum class VariationSource : std::uint8_t {
+  kNone = 0,
+  kFrame = 1,
+  kBoard = 2,
+  kWmm = 3,
+  k127258 = 4,  // PGN 127258 from a trusted [sources] variation
+};
 
 [[nodiscard]] constexpr const char* to_string(VariationSource s) noexcept {
   switch (s) {
@@ -37,6 +47,8 @@ enum class VariationSource : std::uint8_t { kNone = 0, kFrame = 1, kBoard = 2, k
       return "board";
     case VariationSource::kWmm:
       return "wmm";
+    case VariationSource::k127258:
+      return "127258";
   }
   return "?";
 }
@@ -72,7 +84,9 @@ class MagneticVariation {
   // The heading of a decoded 127250 (heading_rad present). A reference the frame does not
   // give is taken as true, as the autopilot always has (only a frame saying "magnetic" is
   // converted); "error" never gets here (the decoder refuses it).
-  [[nodiscard]] HeadingSample to_true(const n2k::VesselHeading& m) const noexcept;
+  // bus_variation_rad: the variation of a fresh 127258 from a trusted source, or null.
+  [[nodiscard]] HeadingSample to_true(const n2k::VesselHeading& m,
+                                      const double* bus_variation_rad = nullptr) const noexcept;
 
  private:
   const BoardConfig& board_;

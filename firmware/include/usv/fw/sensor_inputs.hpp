@@ -1,8 +1,8 @@
 #pragma once
 // Sensor inputs, the first stage of the tick: a table of sensor roles (heading, rate of
-// turn, position, COG/SOG, rudder feedback). Every frame of a role's PGN goes through one
-// path: trust (the sender is in the role's [sources] list, by address or by the ISO NAME
-// the address claims seen put there), priority and failover among the role's sources
+// turn, position, COG/SOG, rudder feedback, magnetic variation). Every frame of a role's PGN goes
+// through one path: trust (the sender is in the role's [sources] list, by address or by the ISO
+// NAME the address claims seen put there), priority and failover among the role's sources
 // (SourcePriority: the first in the board file's order that delivers), decode, store,
 // mark the role fresh. The stage owns the values, their freshness and the geodetic datum
 // positions are placed with.
@@ -37,8 +37,15 @@
 
 namespace usv::fw {
 
-enum class SensorRole : std::uint8_t { kHeading, kRateOfTurn, kPosition, kCogSog, kRudder };
-inline constexpr std::size_t kSensorRoleCount = 5;
+enum class SensorRole : std::uint8_t {
+  kHeading,
+  kRateOfTurn,
+  kPosition,
+  kCogSog,
+  kRudder,
+  kVariation,  // 127258, optional: makes magnetic headings true (magnetic_variation.hpp)
+};
+inline constexpr std::size_t kSensorRoleCount = 6;
 
 // What the plausibility gates (plausibility.hpp) did, for the supervisor's alarms.
 struct PlausibilityState {
@@ -60,6 +67,7 @@ struct SensorValues {
   double rudder_fb_rad = 0;         // 127245 of our rudder instance
   double fix_x_m = 0, fix_y_m = 0;  // 129025 in the local frame (east, north)
   std::uint32_t fix_seq = 0;        // fixes taken so far (a new value: a new fix)
+  double bus_variation_rad = 0;     // 127258 from the variation role, + = east
 };
 
 // The rank (board file order) of the first entry of `list` that trusts source address
@@ -117,6 +125,9 @@ class SensorInputs {
       case n2k::pgn::kRudder:
         role = SensorRole::kRudder;
         return true;
+      case n2k::pgn::kMagneticVariation:
+        role = SensorRole::kVariation;
+        return true;
       default:
         return false;
     }
@@ -152,9 +163,9 @@ class SensorInputs {
 
  private:
   enum class Take : std::uint8_t {
-    kFresh,     // stored: the role is fresh from this frame's time
-    kRejected,  // undecodable, or a field it needs is missing or unusable
-    kIgnored,   // not for us (another rudder instance): not counted, not fresh
+    kFresh,        // stored: the role is fresh from this frame's time
+    kRejected,     // undecodable, or a field it needs is missing or unusable
+    kIgnored,      // not for us (another rudder instance): not counted, not fresh
     kImplausible,  // decoded, but refused by a plausibility gate: counted, not fresh
   };
   struct Role {

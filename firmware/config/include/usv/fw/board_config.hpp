@@ -86,6 +86,7 @@ struct TrustedSources {
   SourceList rudder;        // 127245 rudder feedback (position)
   SourceList perception;    // proprietary obstacle detection / velocity (optional)
   SourceList command;       // proprietary autopilot command (command station)
+  SourceList variation;     // 127258 magnetic variation (optional: GNSS receivers, displays)
 };
 
 // A role's key in [sources] and its list.
@@ -96,14 +97,15 @@ struct TrustedRole {
 
 // Every role, in the file's order (for checks and log lines that name the role). O(1),
 // cannot fail; the pointers are into `s`.
-[[nodiscard]] inline std::array<TrustedRole, 7> trusted_roles(const TrustedSources& s) noexcept {
+[[nodiscard]] inline std::array<TrustedRole, 8> trusted_roles(const TrustedSources& s) noexcept {
   return {{{"heading", &s.heading},
            {"rate_of_turn", &s.rate_of_turn},
            {"position", &s.position},
            {"cog_sog", &s.cog_sog},
            {"rudder", &s.rudder},
            {"perception", &s.perception},
-           {"command", &s.command}}};
+           {"command", &s.command},
+           {"variation", &s.variation}}};
 }
 
 // What the rudder does while heading or rate of turn is stale.
@@ -157,6 +159,8 @@ struct BoardConfig {
   std::uint64_t rudder_feedback_timeout_us = 1000000;
   std::uint64_t obstacle_timeout_us = 1000000;       // a detection not refreshed is dropped
   std::uint64_t dead_reckoning_limit_us = 10000000;  // then TRACK falls back to HEADING_HOLD
+  // 127258 is sent about once a second: five missed frames.
+  std::uint64_t variation_timeout_us = 5000000;
 
   // [perception]: risk parameters of every obstacle the perception node reports (the
   // mission's own obstacles carry theirs); same meaning and range as [[obstacle]] keys.
