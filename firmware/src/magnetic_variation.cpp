@@ -70,10 +70,17 @@ HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m,
     return h;
   }
   const double magnetic = sent + (m.deviation_rad ? *m.deviation_rad : 0.0);
-  if (m.variation_rad) {
-    h.source = VariationSource::kFrame;
-    h.variation_rad = *m.variation_rad;
-  } else if (bus_variation_rad != nullptr) {
+  if (!m.variation_rad) return course_to_true(magnetic, bus_variation_rad);
+  h.source = VariationSource::kFrame;
+  h.variation_rad = *m.variation_rad;
+  h.heading_rad = control::wrap_two_pi(magnetic + h.variation_rad);
+  return h;
+}
+
+HeadingSample MagneticVariation::course_to_true(double magnetic,
+                                                const double* bus_variation_rad) const noexcept {
+  HeadingSample h;
+  if (bus_variation_rad != nullptr) {
     h.source = VariationSource::k127258;
     h.variation_rad = *bus_variation_rad;
   } else if (board_.has_magnetic_variation()) {

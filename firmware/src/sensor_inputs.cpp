@@ -98,6 +98,15 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
       }
       values_.sog_mps = *m.sog_mps;
       values_.cog_rad = m.cog_rad ? *m.cog_rad : std::nan("");
+      if (m.cog_rad && m.cog_reference == n2k::DirectionReference::kMagnetic) {
+        // A magnetic course, made true as a heading is; without a variation it is no
+        // course over ground in the route's frame: dead reckoning uses the heading then.
+        const bool bus = fresh(SensorRole::kVariation, rx_us);
+        const HeadingSample c =
+            variation_.course_to_true(*m.cog_rad, bus ? &values_.bus_variation_rad : nullptr);
+        values_.cog_rad = c.is_true ? c.heading_rad : std::nan("");
+        cog_unconverted_ = !c.is_true;
+      }
       return Take::kFresh;
     }
     case SensorRole::kVariation: {
@@ -182,6 +191,10 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
       return;
     case Take::kFresh:
       break;
+  }
+  if (cog_unconverted_) {
+    cog_unconverted_ = false;
+    ++diag.cogs_magnetic_no_variation;
   }
   if (reinit_) {
     reinit_ = false;

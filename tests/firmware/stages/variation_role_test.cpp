@@ -135,6 +135,43 @@ TEST(VariationRole, BoardKeysAndTheTrustedRoles) {
   EXPECT_TRUE(listed);
 }
 
+hal::CanFrame cog_frame(double cog_rad, n2k::DirectionReference ref, std::uint8_t source) {
+  n2k::CogSogRapid c;
+  c.cog_reference = ref;
+  c.cog_rad = cog_rad;
+  c.sog_mps = 1.5;
+  return frame_of(c, source);
+}
+
+TEST(MagneticCog, MadeTrueAsAHeadingIsElseNotUsed) {
+  Inputs t;
+  const auto cog = [&t](n2k::DirectionReference ref, std::uint64_t now) {
+    t.in.take(SensorRole::kCogSog, cog_frame(1.0, ref, 10), 10, now, true, t.diag, t.log);
+  };
+  // True: as sent, bit for bit (what the 129026 decoder gives).
+  n2k::CogSogRapid sent;
+  n2k::DecodeDiagnostics d;
+  ASSERT_EQ(n2k::decode(cog_frame(1.0, n2k::DirectionReference::kTrue, 10), sent, d),
+            n2k::DecodeStatus::kOk);
+  cog(n2k::DirectionReference::kTrue, 1000000);
+  EXPECT_EQ(t.in.values().cog_rad, *sent.cog_rad);
+  // Magnetic with no variation known: no course over ground (the speed is still used).
+  cog(n2k::DirectionReference::kMagnetic, 1100000);
+  EXPECT_TRUE(std::isnan(t.in.values().cog_rad));
+  EXPECT_NEAR(t.in.values().sog_mps, 1.5, 1e-9);
+  EXPECT_EQ(t.diag.cogs_magnetic_no_variation, 1u);
+  // With a 127258 of the variation role, then with the board key once it is stale.
+  t.variation(deg_to_rad(-15.0), 10, 1200000);
+  cog(n2k::DirectionReference::kMagnetic, 1200000);
+  // 127258 carries 1e-4 rad.
+  EXPECT_NEAR(t.in.values().cog_rad, *sent.cog_rad + std::round(deg_to_rad(-15.0) * 1e4) * 1e-4,
+              1e-12);
+  t.board.magnetic_variation_deg = 9.5;
+  cog(n2k::DirectionReference::kMagnetic, 1200001 + t.board.variation_timeout_us);
+  EXPECT_NEAR(t.in.values().cog_rad, *sent.cog_rad + deg_to_rad(9.5), 1e-12);
+  EXPECT_EQ(t.diag.cogs_magnetic_no_variation, 1u);
+}
+
 #ifdef USV_REAL_N2K_DIR
 TEST(VariationRole, RealBusPrecision9MadeTrueBy127258OfTheIgps) {
   std::ifstream in(USV_REAL_N2K_DIR "/canboat-can0-1.candump.log");
@@ -184,6 +221,49 @@ TEST(VariationRole, RealBusPrecision9MadeTrueBy127258OfTheIgps) {
   EXPECT_EQ(diag.headings_implausible, 0u);
   // The other senders of 127258 on that bus are not trusted: counted, not used.
   EXPECT_GT(diag.frames_untrusted, 300u);
+}
+
+// The ZG100 antenna (127) on the same bus sends 129026 with reference = magnetic.
+TEST(MagneticCog, RealBusZg100CourseMadeTrueBy127258) {
+  std::ifstream in(USV_REAL_N2K_DIR "/canboat-can0-1.candump.log");
+  ASSERT_TRUE(in.good());
+  BoardConfig board;
+  board.sources.cog_sog.address[0] = 127;
+  board.sources.cog_sog.address_rank[0] = 0;
+  board.sources.cog_sog.count = 1;
+  board.sources.variation.address[0] = 21;
+  board.sources.variation.address_rank[0] = 0;
+  board.sources.variation.count = 1;
+  board.vessel_K_per_s = 0.2;
+  board.vessel_T_s = 2.0;
+  AddressClaimer claims{0x1234, 100};
+  SensorInputs inputs{board, claims};
+  FirmwareDiagnostics diag;
+  CountingLogger log;
+  std::size_t cogs = 0, made_true = 0;
+  for (std::string line; std::getline(in, line);) {
+    n2k::CandumpRecord r;
+    if (n2k::parse_candump_line(line, r) != n2k::CandumpStatus::kOk) continue;
+    const n2k::CanId id = n2k::parse_id(r.frame.id);
+    SensorRole role = SensorRole::kHeading;
+    if (!SensorInputs::role_of(id.pgn, role)) continue;
+    if (role != SensorRole::kCogSog && role != SensorRole::kVariation) continue;
+    inputs.take(role, r.frame, id.source, r.timestamp_us, true, diag, log);
+    if (role != SensorRole::kCogSog || id.source != 127) continue;
+    n2k::CogSogRapid m;
+    n2k::DecodeDiagnostics d;
+    ASSERT_EQ(n2k::decode(r.frame, m, d), n2k::DecodeStatus::kOk);
+    ASSERT_EQ(m.cog_reference, n2k::DirectionReference::kMagnetic);
+    if (!m.cog_rad) continue;
+    ++cogs;
+    if (std::isnan(inputs.values().cog_rad)) continue;
+    ++made_true;
+    EXPECT_NEAR(std::fabs(control::wrap_pi(inputs.values().cog_rad - *m.cog_rad - 0.0413)), 0.0,
+                1e-9);
+  }
+  EXPECT_EQ(cogs, 596u);
+  EXPECT_GT(made_true, 570u);
+  EXPECT_EQ(diag.cogs_magnetic_no_variation, cogs - made_true);
 }
 #endif
 

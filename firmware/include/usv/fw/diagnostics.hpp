@@ -20,11 +20,12 @@ struct FirmwareDiagnostics {
   std::uint64_t frames_rejected = 0;        // decode failed (per reason: decode below)
   std::uint64_t frames_not_ours = 0;        // proprietary frame of another manufacturer
   // Plausibility gates (plausibility.hpp): decoded, but not a sample a boat can produce.
-  std::uint64_t fixes_implausible = 0;      // farther than the speed and the time allow
-  std::uint64_t headings_implausible = 0;   // a step beyond the maximum turn rate
-  std::uint64_t rates_implausible = 0;      // a rate of turn beyond the maximum turn rate
-  std::uint64_t nav_reinitialisations = 0;  // a persistent offset accepted as a new start
-  n2k::DecodeDiagnostics decode{};          // per-reason decode counters
+  std::uint64_t fixes_implausible = 0;           // farther than the speed and the time allow
+  std::uint64_t headings_implausible = 0;        // a step beyond the maximum turn rate
+  std::uint64_t rates_implausible = 0;           // a rate of turn beyond the maximum turn rate
+  std::uint64_t nav_reinitialisations = 0;       // a persistent offset accepted as a new start
+  std::uint64_t cogs_magnetic_no_variation = 0;  // 129026 magnetic, no variation: COG unused
+  n2k::DecodeDiagnostics decode{};               // per-reason decode counters
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_refused = 0;        // trusted but refused by the mode machine
   std::uint64_t commands_unauthorised = 0;   // command frame from an untrusted address

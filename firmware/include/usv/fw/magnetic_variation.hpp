@@ -84,6 +84,11 @@ class MagneticVariation {
   // The heading of a decoded 127250 (heading_rad present). A reference the frame does not
   // give is taken as true, as the autopilot always has (only a frame saying "magnetic" is
   // converted); "error" never gets here (the decoder refuses it).
+  // A course over ground sent as magnetic (129026, which has no variation field): made
+  // true with the same sources after the frame's field; is_true false when none is known.
+  [[nodiscard]] HeadingSample course_to_true(double magnetic_rad,
+                                             const double* bus_variation_rad) const noexcept;
+
   // bus_variation_rad: the variation of a fresh 127258 from a trusted source, or null.
   [[nodiscard]] HeadingSample to_true(const n2k::VesselHeading& m,
                                       const double* bus_variation_rad = nullptr) const noexcept;

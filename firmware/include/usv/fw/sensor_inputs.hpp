@@ -62,7 +62,7 @@ struct SensorValues {
   double variation_rad = 0;  // added to the last magnetic heading (0: none / true)
   VariationSource variation_source = VariationSource::kNone;
   double rate_radps = 0;            // 127251, + = to starboard
-  double cog_rad = 0;               // 129026, NaN when the frame had none
+  double cog_rad = 0;               // 129026, true; NaN when none (or magnetic, no variation)
   double sog_mps = 0;               // 129026
   double rudder_fb_rad = 0;         // 127245 of our rudder instance
   double fix_x_m = 0, fix_y_m = 0;  // 129025 in the local frame (east, north)
@@ -195,7 +195,8 @@ class SensorInputs {
   PlausibilityLimits limits_;
   ContinuityGate position_gate_{};
   ContinuityGate heading_gate_{};
-  bool reinit_ = false;  // the sample just decoded re-initialised its gate
+  bool reinit_ = false;           // the sample just decoded re-initialised its gate
+  bool cog_unconverted_ = false;  // the 129026 just decoded: magnetic, no variation known
   PlausibilityState plausibility_{};
   bool variation_logged_ = false;
   bool logged_true_ = true;
