@@ -19,7 +19,13 @@ struct FirmwareDiagnostics {
   std::uint64_t frames_own_address = 0;     // our own source address seen (echo/replay/conflict)
   std::uint64_t frames_rejected = 0;        // decode failed (per reason: decode below)
   std::uint64_t frames_not_ours = 0;        // proprietary frame of another manufacturer
-  n2k::DecodeDiagnostics decode{};          // per-reason decode counters
+  // Plausibility gates (plausibility.hpp): decoded, but not a sample a boat can produce.
+  std::uint64_t fixes_implausible = 0;           // farther than the speed and the time allow
+  std::uint64_t headings_implausible = 0;        // a step beyond the maximum turn rate
+  std::uint64_t rates_implausible = 0;           // a rate of turn beyond the maximum turn rate
+  std::uint64_t nav_reinitialisations = 0;       // a persistent offset accepted as a new start
+  std::uint64_t cogs_magnetic_no_variation = 0;  // 129026 magnetic, no variation: COG unused
+  n2k::DecodeDiagnostics decode{};               // per-reason decode counters
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_refused = 0;        // trusted but refused by the mode machine
   std::uint64_t commands_unauthorised = 0;   // command frame from an untrusted address
@@ -44,6 +50,8 @@ struct FirmwareDiagnostics {
   std::uint64_t gain_switches = 0;       // speed-table entry switched (gains of another speed)
   // Failsafes
   std::uint64_t heading_failsafe_entries = 0;
+  // A steering mode's true heading became magnetic-only (no variation known): lost.
+  std::uint64_t heading_reference_losses = 0;
   std::uint64_t position_dead_reckoning_entries = 0;
   std::uint64_t position_fallbacks = 0;
   std::uint64_t jam_alarms = 0;

@@ -1,8 +1,8 @@
 #pragma once
 // Sensor inputs, the first stage of the tick: a table of sensor roles (heading, rate of
-// turn, position, COG/SOG, rudder feedback). Every frame of a role's PGN goes through one
-// path: trust (the sender is in the role's [sources] list, by address or by the ISO NAME
-// the address claims seen put there), priority and failover among the role's sources
+// turn, position, COG/SOG, rudder feedback, magnetic variation). Every frame of a role's PGN goes
+// through one path: trust (the sender is in the role's [sources] list, by address or by the ISO
+// NAME the address claims seen put there), priority and failover among the role's sources
 // (SourcePriority: the first in the board file's order that delivers), decode, store,
 // mark the role fresh. The stage owns the values, their freshness and the geodetic datum
 // positions are placed with.
@@ -29,6 +29,7 @@
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/magnetic_variation.hpp"
+#include "usv/fw/plausibility.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_frame.hpp"
 #include "usv/n2k/can_id.hpp"
@@ -36,8 +37,23 @@
 
 namespace usv::fw {
 
-enum class SensorRole : std::uint8_t { kHeading, kRateOfTurn, kPosition, kCogSog, kRudder };
-inline constexpr std::size_t kSensorRoleCount = 5;
+enum class SensorRole : std::uint8_t {
+  kHeading,
+  kRateOfTurn,
+  kPosition,
+  kCogSog,
+  kRudder,
+  kVariation,  // 127258, optional: makes magnetic headings true (magnetic_variation.hpp)
+};
+inline constexpr std::size_t kSensorRoleCount = 6;
+
+// What the plausibility gates (plausibility.hpp) did, for the supervisor's alarms.
+struct PlausibilityState {
+  bool rejected_any = false;  // a sample was refused at least once
+  std::uint64_t last_rejected_us = 0;
+  bool reinitialised_any = false;  // a persistent offset was accepted at least once
+  std::uint64_t last_reinit_us = 0;
+};
 
 // What the last frame taken for each role said.
 struct SensorValues {
@@ -46,11 +62,12 @@ struct SensorValues {
   double variation_rad = 0;  // added to the last magnetic heading (0: none / true)
   VariationSource variation_source = VariationSource::kNone;
   double rate_radps = 0;            // 127251, + = to starboard
-  double cog_rad = 0;               // 129026, NaN when the frame had none
+  double cog_rad = 0;               // 129026, true; NaN when none (or magnetic, no variation)
   double sog_mps = 0;               // 129026
   double rudder_fb_rad = 0;         // 127245 of our rudder instance
   double fix_x_m = 0, fix_y_m = 0;  // 129025 in the local frame (east, north)
   std::uint32_t fix_seq = 0;        // fixes taken so far (a new value: a new fix)
+  double bus_variation_rad = 0;     // 127258 from the variation role, + = east
 };
 
 // The rank (board file order) of the first entry of `list` that trusts source address
@@ -108,6 +125,9 @@ class SensorInputs {
       case n2k::pgn::kRudder:
         role = SensorRole::kRudder;
         return true;
+      case n2k::pgn::kMagneticVariation:
+        role = SensorRole::kVariation;
+        return true;
       default:
         return false;
     }
@@ -138,12 +158,15 @@ class SensorInputs {
     return now_us > last ? static_cast<double>(now_us - last) * 1e-6 : 0.0;
   }
   [[nodiscard]] const SensorValues& values() const noexcept { return values_; }
+  [[nodiscard]] const PlausibilityState& plausibility() const noexcept { return plausibility_; }
+  [[nodiscard]] const PlausibilityLimits& plausibility_limits() const noexcept { return limits_; }
 
  private:
   enum class Take : std::uint8_t {
-    kFresh,     // stored: the role is fresh from this frame's time
-    kRejected,  // undecodable, or a field it needs is missing or unusable
-    kIgnored,   // not for us (another rudder instance): not counted, not fresh
+    kFresh,        // stored: the role is fresh from this frame's time
+    kRejected,     // undecodable, or a field it needs is missing or unusable
+    kIgnored,      // not for us (another rudder instance): not counted, not fresh
+    kImplausible,  // decoded, but refused by a plausibility gate: counted, not fresh
   };
   struct Role {
     const SourceList* trusted = nullptr;
@@ -157,6 +180,8 @@ class SensorInputs {
   // Decodes the frame as the role's message and stores what it carries.
   Take decode_and_store(SensorRole role, const hal::CanFrame& f, std::uint64_t rx_us,
                         n2k::DecodeDiagnostics& diag) noexcept;
+  // The role's plausibility gate on a decoded sample; sets reinit_ on a re-initialisation.
+  [[nodiscard]] bool plausible(SensorRole role, double a, double b, std::uint64_t rx_us) noexcept;
   // One log line when the variation's source changes or its value by more than 0.1 deg.
   void log_variation(std::uint64_t rx_us, Logger& log) noexcept;
 
@@ -167,6 +192,12 @@ class SensorInputs {
   control::GeodeticDatum datum_{};
   bool datum_ok_ = false;
   MagneticVariation variation_;
+  PlausibilityLimits limits_;
+  ContinuityGate position_gate_{};
+  ContinuityGate heading_gate_{};
+  bool reinit_ = false;           // the sample just decoded re-initialised its gate
+  bool cog_unconverted_ = false;  // the 129026 just decoded: magnetic, no variation known
+  PlausibilityState plausibility_{};
   bool variation_logged_ = false;
   bool logged_true_ = true;
   VariationSource logged_source_ = VariationSource::kNone;

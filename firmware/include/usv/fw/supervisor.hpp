@@ -47,9 +47,13 @@ class Supervisor {
         off_track_(board.off_track_alarm_m),
         off_heading_(board.off_heading_alarm_rad) {}
 
-  // Heading, rate, speed and rudder-feedback loss. steering: the mode steers (then a
-  // stale heading or rate is the failsafe; in STANDBY only a sensor once seen is missed).
-  void sensors(std::uint64_t now_us, const SensorInputs& in, bool steering) noexcept;
+  // Heading, rate, speed and rudder-feedback loss, and the plausibility alarms. steering: the mode
+  // steers (then a stale heading or rate is the failsafe; in STANDBY only a sensor once seen is
+  // missed). A heading that turns magnetic-only (no variation known) is lost too while steering,
+  // once the steering has used a true one since it last left STANDBY, or always when
+  // needs_true_heading (TRACK: the route's bearings are true).
+  void sensors(std::uint64_t now_us, const SensorInputs& in, bool steering,
+               bool needs_true_heading = false) noexcept;
   // Position: TRACK without a fresh fix is dead reckoning. True when it has lasted past
   // the board's limit: the caller falls back to HEADING_HOLD and calls fallen_back().
   [[nodiscard]] bool dead_reckoning_expired(std::uint64_t now_us, const SensorInputs& in,
@@ -59,6 +63,11 @@ class Supervisor {
   void position_alarms(std::uint64_t now_us, const SensorInputs& in) noexcept;
   // Jam, off-track, off-heading, overrun.
   void outputs(std::uint64_t now_us, const SensorInputs& in, const TickOutcome& out) noexcept;
+
+  // How long the plausibility alarms stay raised after the last refused sample and after
+  // a re-initialisation.
+  static constexpr std::uint64_t kImplausibleAlarmHoldUs = 5000000;
+  static constexpr std::uint64_t kReinitAlarmHoldUs = 10000000;
 
   [[nodiscard]] bool dead_reckoning() const noexcept { return dead_reckoning_; }
   [[nodiscard]] bool failsafe() const noexcept {
@@ -78,6 +87,8 @@ class Supervisor {
   LimitMonitor off_track_;
   LimitMonitor off_heading_;
   bool dead_reckoning_ = false;
+  bool steered_true_ = false;    // steering, and a true heading was used since engaging
+  bool reference_lost_ = false;  // the heading lost its true reference while steering
   std::uint64_t dr_since_us_ = 0;
   std::uint64_t last_overrun_us_ = 0;
 };
