@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "usv/control/tuning_defaults.hpp"
 #include "usv/fw/config_error.hpp"
 #include "usv/fw/fixed_string.hpp"
 
@@ -17,8 +18,9 @@ namespace usv::fw {
 
 // Each trusted device role accepts frames from 1 to this many source addresses.
 inline constexpr std::size_t kMaxTrustedSources = 4;
-// The one tick period the controller and its precomputed gains are built for.
-inline constexpr std::uint64_t kTickPeriodUs = 80000;
+// The one tick period the controller and its precomputed gains are built for (defined
+// with the controller's tuning).
+inline constexpr std::uint64_t kTickPeriodUs = control::tuning::kTickPeriod_us;
 // NMEA 2000 source addresses 0..251 can be claimed; 252..255 are special.
 inline constexpr std::uint8_t kMaxClaimableAddress = 251;
 // Manufacturer code used when the file gives none. NOT an NMEA-assigned code: a real
@@ -86,6 +88,7 @@ struct TrustedSources {
   SourceList rudder;        // 127245 rudder feedback (position)
   SourceList perception;    // proprietary obstacle detection / velocity (optional)
   SourceList command;       // proprietary autopilot command (command station)
+  SourceList variation;     // 127258 magnetic variation (optional: GNSS receivers, displays)
 };
 
 // A role's key in [sources] and its list.
@@ -96,14 +99,15 @@ struct TrustedRole {
 
 // Every role, in the file's order (for checks and log lines that name the role). O(1),
 // cannot fail; the pointers are into `s`.
-[[nodiscard]] inline std::array<TrustedRole, 7> trusted_roles(const TrustedSources& s) noexcept {
+[[nodiscard]] inline std::array<TrustedRole, 8> trusted_roles(const TrustedSources& s) noexcept {
   return {{{"heading", &s.heading},
            {"rate_of_turn", &s.rate_of_turn},
            {"position", &s.position},
            {"cog_sog", &s.cog_sog},
            {"rudder", &s.rudder},
            {"perception", &s.perception},
-           {"command", &s.command}}};
+           {"command", &s.command},
+           {"variation", &s.variation}}};
 }
 
 // What the rudder does while heading or rate of turn is stale.
@@ -157,6 +161,8 @@ struct BoardConfig {
   std::uint64_t rudder_feedback_timeout_us = 1000000;
   std::uint64_t obstacle_timeout_us = 1000000;       // a detection not refreshed is dropped
   std::uint64_t dead_reckoning_limit_us = 10000000;  // then TRACK falls back to HEADING_HOLD
+  // 127258 is sent about once a second: five missed frames.
+  std::uint64_t variation_timeout_us = 5000000;
 
   // [perception]: risk parameters of every obstacle the perception node reports (the
   // mission's own obstacles carry theirs); same meaning and range as [[obstacle]] keys.
