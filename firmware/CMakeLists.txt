@@ -37,7 +37,8 @@ if(USV_FW_DEPS_OK)
   target_include_directories(usv_firmware PUBLIC include)
   target_link_libraries(usv_firmware
     PUBLIC usv_fw_core usv_control usv_hal usv_nmea2000 usv_fw_config
-    PRIVATE usv_warnings)
+    # usv_nmea2000_io: the candump line reader, for the replay (host-only) alone.
+    PRIVATE usv_nmea2000_io usv_warnings)
   # The software version 126996 states.
   target_compile_definitions(usv_firmware PRIVATE USV_VERSION="${PROJECT_VERSION}")
 

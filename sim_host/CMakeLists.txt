@@ -23,7 +23,8 @@ set(USV_SIM_HAVE_FIRMWARE ${USV_SIM_HAVE_FIRMWARE} CACHE INTERNAL "usv_sim links
 
 add_library(usv_sim STATIC ${USV_SIM_CORE_SOURCES})
 target_include_directories(usv_sim PUBLIC include)
-target_link_libraries(usv_sim PUBLIC usv_control PRIVATE usv_tomlpp usv_warnings)
+# usv_fw_config: the bounded file reader the firmware's own loaders use.
+target_link_libraries(usv_sim PUBLIC usv_control PRIVATE usv_tomlpp usv_fw_config usv_warnings)
 target_compile_definitions(usv_sim PRIVATE
   USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

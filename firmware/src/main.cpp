@@ -164,14 +164,16 @@ int run(int argc, char** argv) {
       std::fprintf(stderr, "usv-autopilot: replay: %s\n", why.c_str());
       return rc;
     }
+    const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
     std::fprintf(stderr,
                  "usv-autopilot: replay: %llu frames, %llu ticks (%s), %llu frames written to "
-                 "%s/commands.log, %llu bad lines\n",
-                 static_cast<unsigned long long>(rr.frames),
-                 static_cast<unsigned long long>(rr.ticks),
-                 rr.ticks_from_log ? "times of the logged 127245" : "80 ms grid",
-                 static_cast<unsigned long long>(rr.frames_sent), opts.out_dir,
-                 static_cast<unsigned long long>(rr.bad_lines));
+                 "%s/commands.log, %llu bad lines (%llu backward, %llu future timestamps), "
+                 "%llu ticks skipped in %llu gaps, %llu own frames off the tick grid\n",
+                 u(rr.frames), u(rr.ticks),
+                 rr.ticks_from_log ? "80 ms grid at the logged 127245" : "80 ms grid",
+                 u(rr.frames_sent), opts.out_dir, u(rr.bad_lines), u(rr.backward_timestamps),
+                 u(rr.future_timestamps), u(rr.skipped_ticks), u(rr.gaps),
+                 u(rr.own_frames_off_grid));
     return 0;
   }
 

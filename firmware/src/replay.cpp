@@ -4,13 +4,16 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <string_view>
 
 #include "usv/fw/autopilot.hpp"
+#include "usv/fw/bounded_file.hpp"
 #include "usv/fw/runners.hpp"
 #include "usv/hal/can_bus.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_log.hpp"
+#include "usv/n2k/candump_reader.hpp"
 
 namespace usv::fw {
 namespace {
@@ -91,35 +94,75 @@ std::unique_ptr<hal::CanBus> make_replay_bus(const std::vector<hal::CanFrame>& f
   return std::make_unique<ReplayBus>(frames, out, iface);
 }
 
+namespace {
+
+// Refuses a line with its exact number; the first kReplayMaxBadLineMessages are reported.
+void bad_line(Logger& logger, const char* log_path, std::uint64_t line, const char* why,
+              ReplayResult& result) {
+  ++result.bad_lines;
+  if (result.bad_lines > kReplayMaxBadLineMessages) return;
+  const std::string msg = std::string("replay: ") + log_path + ":" + std::to_string(line) + ": " +
+                          why + " line ignored" +
+                          (result.bad_lines == kReplayMaxBadLineMessages
+                               ? " (further bad lines are counted, not listed)"
+                               : "");
+  logger.line(msg.c_str());
+}
+
+// The tick grid: tick k at base_us + k * kTickPeriodUs.
+struct Grid {
+  std::uint64_t base_us = 0;
+  [[nodiscard]] std::uint64_t at(std::uint64_t k) const noexcept {
+    return base_us + k * kTickPeriodUs;
+  }
+  // The slot holding t (t >= base_us).
+  [[nodiscard]] std::uint64_t slot(std::uint64_t t_us) const noexcept {
+    return (t_us - base_us) / kTickPeriodUs;
+  }
+};
+
+// An own 127245 frame taken as the time of its slot's tick.
+struct OwnTick {
+  std::uint64_t slot = 0;
+  std::size_t index = 0;  // in the frame list
+};
+
+}  // namespace
+
 int run_replay(const BoardConfig& board, const MissionConfig& mission, const char* log_path,
                const char* out_dir, Logger& logger, ReplayResult& result, std::string& error) {
   result = ReplayResult{};
-  std::FILE* in = std::fopen(log_path, "r");
-  if (in == nullptr) {
-    error = std::string(log_path) + ": cannot open: " + std::strerror(errno);
+  std::string text;
+  if (read_bounded_file(log_path, InputKind::kReplayLog, text, error) != FileReadStatus::kOk) {
     return 1;
   }
   std::vector<hal::CanFrame> frames;
-  std::vector<std::uint64_t> own_ticks;
-  std::vector<std::size_t> own_index;
+  std::vector<std::size_t> own;  // indices of own 127245 frames
   char iface[32] = "can0";
   bool have_iface = false;
-  char line[512];
-  while (std::fgets(line, sizeof line, in) != nullptr) {
-    ++result.lines;
+  n2k::CandumpReader reader{std::string_view(text)};
+  for (;;) {
     n2k::CandumpRecord rec;
-    const n2k::CandumpStatus s = n2k::parse_candump_line(std::string_view(line), rec);
-    if (s == n2k::CandumpStatus::kSkip) {
-      ++result.skipped_lines;
+    const n2k::CandumpReader::Result r = reader.next(rec);
+    if (r == n2k::CandumpReader::Result::kEnd) break;
+    if (r == n2k::CandumpReader::Result::kRejected) {
+      bad_line(logger, log_path, reader.line_number(), reader.last_reason(), result);
       continue;
     }
-    if (s != n2k::CandumpStatus::kOk) {
-      ++result.bad_lines;
-      char msg[96];
-      std::snprintf(msg, sizeof msg, "replay: %s:%llu: %s line ignored", log_path,
-                    static_cast<unsigned long long>(result.lines), n2k::to_string(s));
-      logger.line(msg);
-      continue;
+    if (!frames.empty()) {
+      const std::uint64_t last = frames.back().timestamp_us;
+      // candump logs are in receive order: a frame stamped before the last one, or far
+      // beyond it, carries a wrong stamp and must not move the replay clock.
+      if (rec.timestamp_us < last) {
+        ++result.backward_timestamps;
+        bad_line(logger, log_path, reader.line_number(), "backward-timestamp", result);
+        continue;
+      }
+      if (rec.timestamp_us - last > kReplayMaxForwardJumpUs) {
+        ++result.future_timestamps;
+        bad_line(logger, log_path, reader.line_number(), "future-timestamp", result);
+        continue;
+      }
     }
     if (!have_iface) {
       std::snprintf(iface, sizeof iface, "%.*s", static_cast<int>(rec.interface_len),
@@ -127,26 +170,53 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
       have_iface = true;
     }
     rec.frame.timestamp_us = rec.timestamp_us;
-    if (!frames.empty() && rec.timestamp_us < frames.back().timestamp_us) {
-      // candump logs are in receive order; a step back is kept in place (stamp clamped) so
-      // frame order is preserved.
-      rec.frame.timestamp_us = frames.back().timestamp_us;
-    }
     frames.push_back(rec.frame);
     if (rec.frame.extended) {
       const n2k::CanId id = n2k::parse_id(rec.frame.id);
       if (id.pgn == n2k::pgn::kRudder && id.source == board.preferred_address) {
-        own_ticks.push_back(rec.frame.timestamp_us);
-        own_index.push_back(frames.size() - 1);
+        own.push_back(frames.size() - 1);
       }
     }
   }
-  std::fclose(in);
+  text = std::string();  // the frames hold what is needed
+  result.lines = reader.stats().lines;
+  result.skipped_lines = reader.stats().skipped;
   result.frames = frames.size();
   if (frames.empty()) {
     error = std::string(log_path) + ": no CAN frames in the log";
     return 1;
   }
+  // The grid's phase is that of our own first 127245 frame when there is one (the ticks
+  // the log was recorded on), else one period after the first frame; it starts at its
+  // first point after the first frame, so the ticks before our first command (the
+  // address claim's hold-off) are replayed too.
+  const std::uint64_t first_us = frames.front().timestamp_us;
+  const std::uint64_t last_us = frames.back().timestamp_us;
+  Grid grid;
+  if (own.empty()) {
+    grid.base_us = first_us + kTickPeriodUs;
+  } else {
+    const std::uint64_t anchor = frames[own.front()].timestamp_us;
+    const std::uint64_t back = anchor > first_us ? (anchor - first_us - 1) / kTickPeriodUs : 0;
+    grid.base_us = anchor - back * kTickPeriodUs;
+  }
+  // One own frame per slot, in the first half of it (a tick sends late, never early).
+  std::vector<OwnTick> own_ticks;
+  for (const std::size_t i : own) {
+    const std::uint64_t t = frames[i].timestamp_us;
+    const std::uint64_t k = grid.slot(t);
+    const bool new_slot = own_ticks.empty() || k > own_ticks.back().slot;
+    if (new_slot && t - grid.at(k) < kTickPeriodUs / 2) {
+      own_ticks.push_back(OwnTick{k, i});
+    } else {
+      ++result.own_frames_off_grid;
+    }
+  }
+  result.ticks_from_log = !own_ticks.empty();
+  // The last tick delivers the last frame (and runs our last logged command's slot).
+  std::uint64_t last_slot = (last_us + kTickPeriodUs - grid.base_us) / kTickPeriodUs;
+  if (!own_ticks.empty() && own_ticks.back().slot > last_slot) last_slot = own_ticks.back().slot;
+
   const std::string cmd_path = std::string(out_dir) + "/commands.log";
   const std::string csv_path = std::string(out_dir) + "/ticks.csv";
   std::FILE* out = std::fopen(cmd_path.c_str(), "w");
@@ -168,34 +238,55 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
     std::fclose(out);
     return 1;
   }
-  std::vector<std::uint64_t> ticks;
-  if (!own_ticks.empty()) {
-    result.ticks_from_log = true;
-    ticks = own_ticks;
-  } else {
-    for (std::uint64_t t = frames.front().timestamp_us + kTickPeriodUs;
-         t <= frames.back().timestamp_us + kTickPeriodUs; t += kTickPeriodUs) {
-      ticks.push_back(t);
+  // Start (address claim) at the first frame, as the real run did.
+  bus.set_time(first_us, 0);
+  ap.start(first_us);
+  std::size_t next_own = 0;
+  std::size_t seen = 0;  // frames stamped at or before the last tick's time
+  std::uint64_t last_frame_us = first_us;
+  for (std::uint64_t k = 0; k <= last_slot; ++k) {
+    std::uint64_t now = grid.at(k);
+    if (seen < frames.size() && frames[seen].timestamp_us > now &&
+        now - last_frame_us > kReplaySilenceSkipUs) {
+      // Ticked through the silence long enough: skip to the slot of the next frame.
+      const std::uint64_t to = grid.slot(frames[seen].timestamp_us);
+      std::uint64_t stop = to;
+      if (next_own < own_ticks.size() && own_ticks[next_own].slot < stop) {
+        stop = own_ticks[next_own].slot;
+      }
+      if (stop > k) {
+        result.skipped_ticks += stop - k;
+        ++result.gaps;
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "replay: %.1f s without a frame after t=%.6f s: %llu ticks skipped",
+                      static_cast<double>(frames[seen].timestamp_us - last_frame_us) * 1e-6,
+                      static_cast<double>(last_frame_us) * 1e-6,
+                      static_cast<unsigned long long>(stop - k));
+        logger.line(msg);
+        k = stop;
+        now = grid.at(k);
+      }
     }
-  }
-  // Start (address claim) just before the first tick, as the real run did.
-  const std::uint64_t t0 = frames.front().timestamp_us;
-  bus.set_time(t0, 0);
-  ap.start(t0);
-  for (std::size_t i = 0; i < ticks.size(); ++i) {
-    if (result.ticks_from_log) {
-      bus.set_time(ticks[i], own_index[i]);
+    if (next_own < own_ticks.size() && own_ticks[next_own].slot == k) {
+      const std::size_t idx = own_ticks[next_own].index;
+      now = frames[idx].timestamp_us;
+      bus.set_time(now, idx);
+      ++next_own;
     } else {
-      bus.set_time(ticks[i]);
+      bus.set_time(now);
     }
-    ap.run_tick(ticks[i]);
+    while (seen < frames.size() && frames[seen].timestamp_us <= now) {
+      last_frame_us = frames[seen].timestamp_us;
+      ++seen;
+    }
+    ap.run_tick(now);
     TickStart t;
-    t.index = i;
-    t.due_us = ticks[i];
-    t.now_us = ticks[i];
+    t.index = k;
+    t.due_us = grid.at(k);
+    t.now_us = now;
     csv.write_row(ap, t, false);
+    ++result.ticks;
   }
-  result.ticks = ticks.size();
   result.frames_sent = bus.sent();
   csv.close();
   std::fclose(out);

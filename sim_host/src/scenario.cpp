@@ -3,9 +3,10 @@
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <sstream>
+
+#include "usv/fw/bounded_file.hpp"
 
 namespace usv::sim {
 
@@ -370,16 +371,16 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
 }
 
 ScenarioStatus load_scenario(const std::string& path, Scenario& out, ScenarioError& err) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::string text;
+  std::string why;
+  if (fw::read_bounded_file(path, fw::InputKind::kScenario, text, why) !=
+      fw::FileReadStatus::kOk) {
     err = ScenarioError{};
     err.status = ScenarioStatus::kFileError;
-    err.message = path + ": cannot open the scenario file";
+    err.message = why;  // names the file, and the limit when it is too large
     return err.status;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_scenario_from_string(ss.str(), path, out, err);
+  return load_scenario_from_string(text, path, out, err);
 }
 
 }  // namespace usv::sim

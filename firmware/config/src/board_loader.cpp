@@ -403,7 +403,7 @@ ConfigStatus load_board(const std::string& path, BoardConfig& out, ConfigError& 
   err = ConfigError{};
   Reader rd(path, err);
   toml::table root;
-  USV_TRY(rd.parse_file(path, root));
+  USV_TRY(rd.parse_file(path, InputKind::kBoard, root));
   return load(rd, root, out);
 }
 

@@ -326,7 +326,7 @@ ConfigStatus load_mission(const std::string& path, MissionConfig& out, ConfigErr
   err = ConfigError{};
   Reader rd(path, err);
   toml::table root;
-  USV_TRY(rd.parse_file(path, root));
+  USV_TRY(rd.parse_file(path, InputKind::kMission, root));
   return load(rd, root, out);
 }
 

@@ -4,8 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 namespace usv::fw::detail {
 
@@ -102,16 +100,18 @@ ConfigStatus Reader::parse_text(std::string_view text, toml::table& out) {
   return ConfigStatus::kOk;
 }
 
-ConfigStatus Reader::parse_file(const std::string& path, toml::table& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return fail_at(ConfigStatus::kFileNotFound, "", 0,
-                   "cannot open the file (does it exist and is it readable?)");
+ConfigStatus Reader::parse_file(const std::string& path, InputKind kind, toml::table& out) {
+  std::string text;
+  std::string why;
+  if (read_bounded_file(path, kind, text, why) != FileReadStatus::kOk) {
+    if (err_.status != ConfigStatus::kOk) return ConfigStatus::kFileNotFound;
+    err_.status = ConfigStatus::kFileNotFound;
+    err_.file = std::string(file_);
+    err_.key.clear();
+    err_.line = 0;
+    err_.message = why;  // names the file already
+    return err_.status;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return fail_at(ConfigStatus::kFileNotFound, "", 0, "read error");
-  const std::string text = ss.str();
   return parse_text(text, out);
 }
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 
+#include "usv/fw/bounded_file.hpp"
 #include "usv/fw/config_error.hpp"
 
 // Returns the status of `expr` from the enclosing function unless it is kOk: the loaders
@@ -55,8 +56,9 @@ class Reader {
   ConfigStatus fail_at(ConfigStatus status, std::string_view key, std::uint32_t line,
                        const std::string& what);
 
-  // Reads the whole file (kFileNotFound when it cannot), then parses it.
-  ConfigStatus parse_file(const std::string& path, toml::table& out);
+  // Reads the whole file through read_bounded_file (kFileNotFound when it cannot: missing,
+  // unreadable, not a regular file or over the kind's size limit), then parses it.
+  ConfigStatus parse_file(const std::string& path, InputKind kind, toml::table& out);
   ConfigStatus parse_text(std::string_view text, toml::table& out);
 
   // Every key of `t` must be in `allowed`; `prefix` is t's dotted path ("" = root).

@@ -1,11 +1,30 @@
 #pragma once
 // Replay: the same Autopilot::run_tick, fed offline from a recorded candump -L log.
 //
-// Time comes from the log. Tick times: the timestamps of the autopilot's own 127245
-// frames in the log (our source address), when the log has them, so a sea-trial log is
-// re-run on exactly the ticks it was recorded on; otherwise an 80 ms grid from the first
-// frame's time. Before each tick every logged frame stamped at or before the tick time is
-// delivered (through the same acceptance filters the kernel would apply), with its logged
+// The log is read whole through read_bounded_file (a regular file of at most
+// kMaxReplayLogBytes) and split by n2k::CandumpReader: a line longer than
+// kMaxCandumpLogLine, one holding a NUL byte and one the parser refuses is a bad line,
+// reported with its exact line number and skipped whole.
+//
+// Time comes from the log, and only forward. A frame stamped before the last accepted
+// one (a backward step) or more than kReplayMaxForwardJumpUs after it (a "future"
+// timestamp: a clock set wrong, a corrupted stamp) is a bad line: counted and reported,
+// never allowed to move the replay clock.
+//
+// Tick times: the autopilot's own 127245 frames in the log (our source address) mark the
+// ticks the log was recorded on, when they are the log's clock: one per 80 ms slot of the
+// grid anchored at the first of them, within the first half of the slot (a real tick
+// sends late, never early); a second own frame in a slot or one in the second half is
+// not a tick (a spoofer or a duplicate; counted). They are the clock when they mark at
+// least half of the slots the log spans; otherwise ticks are an 80 ms grid from the
+// first frame's time, so a few frames spoofed from our address cannot stand in for the
+// clock. Either way the tick list is never stored: ticks are produced as the replay
+// runs. On the grid, a silence longer than kReplaySilenceSkipUs is ticked through for
+// that long, then the ticks up to the next frame are skipped (counted and reported)
+// rather than run one by one.
+//
+// Before each tick every logged frame stamped at or before the tick time is delivered
+// (through the same acceptance filters the kernel would apply), with its logged
 // timestamp as the receive time. The autopilot's own logged frames are ignored (counted as
 // own-address frames), so the output is what the code under test would have sent.
 //
@@ -26,19 +45,38 @@
 
 namespace usv::fw {
 
+// A timestamp this far after the last accepted one is refused as a future timestamp:
+// a day, longer than any pause in one recording (a log spliced from two days is two
+// logs).
+inline constexpr std::uint64_t kReplayMaxForwardJumpUs = 86'400'000'000ULL;
+// A silence this long is ticked through before the rest of it is skipped: longer than
+// the longest silence the board's timeouts react to (timeouts.position_s at most 60 s,
+// then timeouts.dead_reckoning_limit_s at most 120 s), so every failsafe has fired.
+inline constexpr std::uint64_t kReplaySilenceSkipUs = 200'000'000ULL;
+// At most this many bad lines are reported one by one; the rest are counted.
+inline constexpr std::uint64_t kReplayMaxBadLineMessages = 20;
+
 struct ReplayResult {
   std::uint64_t lines = 0;
   std::uint64_t frames = 0;
   std::uint64_t skipped_lines = 0;  // not starting with '(' (as canplayer)
-  std::uint64_t bad_lines = 0;      // malformed (reported with the line number)
+  std::uint64_t bad_lines = 0;      // refused (reported with the line number), all kinds
+  std::uint64_t backward_timestamps = 0;  // of bad_lines: stamped before the last frame
+  std::uint64_t future_timestamps = 0;    // of bad_lines: beyond kReplayMaxForwardJumpUs
+  std::uint64_t own_frames_off_grid = 0;  // own 127245 frames not taken as ticks
   std::uint64_t ticks = 0;
+  std::uint64_t skipped_ticks = 0;  // grid slots not run: silences, slots the log lacks
+  std::uint64_t gaps = 0;           // silences whose ticks were skipped
   std::uint64_t frames_sent = 0;
   bool ticks_from_log = false;  // tick times taken from our own 127245 frames
 };
 
-// Runs the replay. Offline: allocates (the log is loaded into memory), file I/O.
-// Returns 0 on success; 1 with a message in `error` when the log cannot be read, the
-// outputs cannot be written, or the Autopilot refuses the configuration.
+// Runs the replay. Offline: allocates (the log and its frames are held in memory, at
+// most kMaxReplayLogBytes plus one CanFrame a line), file I/O; time linear in the log's
+// size and span (silences skipped as above). Returns 0 on success; 1 with a message in
+// `error` when the log cannot be read (missing, not a regular file, over the limit),
+// holds no frame, the outputs cannot be written, or the Autopilot refuses the
+// configuration.
 int run_replay(const BoardConfig& board, const MissionConfig& mission, const char* log_path,
                const char* out_dir, Logger& logger, ReplayResult& result, std::string& error);
 

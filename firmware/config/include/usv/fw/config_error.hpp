@@ -10,7 +10,7 @@ namespace usv::fw {
 
 enum class ConfigStatus : std::uint8_t {
   kOk = 0,
-  kFileNotFound,  // the file does not exist or cannot be read
+  kFileNotFound,  // cannot be read: missing, unreadable, not a regular file, too large
   kParseError,    // not valid TOML
   kMissingKey,    // a required key is absent
   kWrongType,     // e.g. a string where a number is expected
