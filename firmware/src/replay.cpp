@@ -213,9 +213,14 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
     }
   }
   result.ticks_from_log = !own_ticks.empty();
-  // The last tick delivers the last frame (and runs our last logged command's slot).
+  // On the plain grid the last tick is the first one after the last frame. With our own
+  // frames, it is the slot of the last of them, or the first grid point at or after the
+  // last frame if that comes later (a log that goes on after our last command).
   std::uint64_t last_slot = (last_us + kTickPeriodUs - grid.base_us) / kTickPeriodUs;
-  if (!own_ticks.empty() && own_ticks.back().slot > last_slot) last_slot = own_ticks.back().slot;
+  if (!own_ticks.empty()) {
+    last_slot = (last_us - grid.base_us + kTickPeriodUs - 1) / kTickPeriodUs;
+    if (own_ticks.back().slot > last_slot) last_slot = own_ticks.back().slot;
+  }
 
   const std::string cmd_path = std::string(out_dir) + "/commands.log";
   const std::string csv_path = std::string(out_dir) + "/ticks.csv";
@@ -242,7 +247,8 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
   bus.set_time(first_us, 0);
   ap.start(first_us);
   std::size_t next_own = 0;
-  std::size_t seen = 0;  // frames stamped at or before the last tick's time
+  std::size_t seen = 0;    // frames stamped at or before the last tick's time
+  std::size_t before = 0;  // frames stamped before this tick's grid time
   std::uint64_t last_frame_us = first_us;
   for (std::uint64_t k = 0; k <= last_slot; ++k) {
     std::uint64_t now = grid.at(k);
@@ -267,11 +273,16 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
         now = grid.at(k);
       }
     }
+    while (before < frames.size() && frames[before].timestamp_us < now) ++before;
     if (next_own < own_ticks.size() && own_ticks[next_own].slot == k) {
       const std::size_t idx = own_ticks[next_own].index;
       now = frames[idx].timestamp_us;
       bus.set_time(now, idx);
       ++next_own;
+    } else if (result.ticks_from_log) {
+      // A tick that sent nothing (the claim hold-off, a silence of ours): a frame stamped
+      // at its very instant was, as at our logged ticks, taken after it.
+      bus.set_time(now, before);
     } else {
       bus.set_time(now);
     }

@@ -24,3 +24,35 @@ target_link_libraries(usv_autopilot_noalloc_test PRIVATE usv_firmware usv_hal us
                                                          GTest::gtest_main)
 target_compile_definitions(usv_autopilot_noalloc_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}")
 gtest_discover_tests(usv_autopilot_noalloc_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
+
+# Replay of the hostile logs in tests/data/reliability/ (decompressed at build time).
+find_program(USV_XZ_RELIABILITY NAMES xz)
+if(USV_XZ_RELIABILITY)
+  set(_rel_src "${USV_FW_SRC_ROOT}/tests/data/reliability")
+  set(_rel_dir "${CMAKE_CURRENT_BINARY_DIR}/reliability")
+  set(_rel_out "")
+  foreach(_name hidden_frame_in_comment.log noengage.log epoch_gap.log future_timestamp.log
+                far_fix.log near_fix.log)
+    add_custom_command(
+      OUTPUT "${_rel_dir}/${_name}"
+      COMMAND "${CMAKE_COMMAND}" -E make_directory "${_rel_dir}"
+      COMMAND sh -c "\"$0\" -dc \"$1\" > \"$2\"" "${USV_XZ_RELIABILITY}" "${_rel_src}/${_name}.xz"
+              "${_rel_dir}/${_name}"
+      DEPENDS "${_rel_src}/${_name}.xz"
+      COMMENT "Decompressing ${_name}"
+      VERBATIM)
+    list(APPEND _rel_out "${_rel_dir}/${_name}")
+  endforeach()
+  add_custom_target(usv_reliability_data DEPENDS ${_rel_out})
+  add_executable(usv_replay_hostile_test replay_hostile_test.cpp)
+  add_dependencies(usv_replay_hostile_test usv_reliability_data)
+  target_link_libraries(usv_replay_hostile_test PRIVATE usv_firmware usv_hal usv_nmea2000
+                                                        usv_warnings GTest::gtest_main)
+  target_compile_definitions(usv_replay_hostile_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
+                                                         USV_RELIABILITY_DIR="${_rel_dir}")
+  gtest_discover_tests(usv_replay_hostile_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
+else()
+  add_test(NAME replay_hostile COMMAND "${CMAKE_COMMAND}" -E echo
+                                       "replay_hostile SKIPPED: xz not found (apt-get install xz-utils)")
+  set_tests_properties(replay_hostile PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED")
+endif()

@@ -79,10 +79,10 @@ TEST(Replay, RecordedLogReproducesTheCommands) {
       0)
       << err;
   EXPECT_TRUE(rr.ticks_from_log);
-  // Ticks at the logged 127245 frames: the claim hold-off's ticks sent none, so they are
-  // not replayed as ticks of their own (their frames are taken by the first one).
+  // Ticks at the logged 127245 frames, on their 80 ms grid: the claim hold-off's ticks
+  // sent none and are replayed at their grid times, as the live run ran them.
   const std::size_t sent_ticks = 253u - Harness::kHoldOffTicks;
-  EXPECT_EQ(rr.ticks, sent_ticks);
+  EXPECT_EQ(rr.ticks, 253u);
   EXPECT_EQ(rr.skipped_lines, 1u);
   EXPECT_EQ(rr.bad_lines, 0u);
   std::vector<std::string> replayed;
@@ -119,7 +119,7 @@ TEST(Replay, RecordedLogReproducesTheCommands) {
     }
     ++rows;
   }
-  EXPECT_EQ(rows, sent_ticks + 1);
+  EXPECT_EQ(rows, 253u + 1);  // every tick of the live run, with the hold-off
   // A changed configuration gives different commands (the comparison can fail).
   h.board->rudder_limit_rad = control::deg_to_rad(10.0);
   ASSERT_EQ(
