@@ -222,5 +222,42 @@ TEST(CandumpReader, SkipsRejectsAndReads) {
   EXPECT_EQ(reader.stats().rejected, 1u);
 }
 
+// Lines of any length are read whole, from a stream and from text in memory alike: a
+// line over the limit or holding a NUL is one rejected line, never partly parsed.
+TEST(CandumpReader, LongLinesAndNulBytesAreOneBadLineEach) {
+  const std::string frame = "(1.000000) can0 09F11223#01AE1EFF7FFF7FFD";
+  std::string text = frame + "\n";
+  text += "#" + std::string(600, 'y') + frame + "\n";                            // 2: comment
+  text += std::string(kMaxCandumpLogLine + 1, '#') + frame + "\n";              // 3: too long
+  text += frame + std::string(kMaxCandumpLogLine - frame.size(), ' ') + "\n";   // 4: at limit
+  text += std::string("(2.000000) can0 09F11223#01") + '\0' + "AE\n";           // 5: NUL
+  text += frame;                                                                 // 6: no '\n'
+  for (int from_stream = 0; from_stream < 2; ++from_stream) {
+    std::istringstream in(text);
+    CandumpReader by_stream(in);
+    CandumpReader by_text{std::string_view(text)};
+    CandumpReader& reader = from_stream != 0 ? by_stream : by_text;
+    CandumpRecord r;
+    ASSERT_EQ(reader.next(r), CandumpReader::Result::kFrame);
+    EXPECT_EQ(reader.line_number(), 1u);
+    ASSERT_EQ(reader.next(r), CandumpReader::Result::kRejected);
+    EXPECT_EQ(reader.line_number(), 3u);
+    EXPECT_EQ(reader.last_fault(), CandumpLineFault::kTooLong);
+    EXPECT_STREQ(reader.last_reason(), "line-too-long");
+    ASSERT_EQ(reader.next(r), CandumpReader::Result::kFrame);
+    EXPECT_EQ(reader.line_number(), 4u);
+    ASSERT_EQ(reader.next(r), CandumpReader::Result::kRejected);
+    EXPECT_EQ(reader.line_number(), 5u);
+    EXPECT_STREQ(reader.last_reason(), "nul-byte");
+    ASSERT_EQ(reader.next(r), CandumpReader::Result::kFrame);
+    EXPECT_EQ(reader.line_number(), 6u);
+    EXPECT_EQ(reader.last_fault(), CandumpLineFault::kNone);
+    ASSERT_EQ(reader.next(r), CandumpReader::Result::kEnd);
+    EXPECT_EQ(reader.stats().frames, 3u);
+    EXPECT_EQ(reader.stats().skipped, 1u);
+    EXPECT_EQ(reader.stats().rejected, 2u);
+  }
+}
+
 }  // namespace
 }  // namespace usv::n2k

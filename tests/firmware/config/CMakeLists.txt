@@ -1,5 +1,5 @@
 # Tests of firmware/config (board and mission files). Added by tests/firmware/CMakeLists.txt.
-add_executable(usv_fw_config_test board_config_test.cpp mission_config_test.cpp)
+add_executable(usv_fw_config_test board_config_test.cpp mission_config_test.cpp bounded_file_test.cpp)
 target_link_libraries(usv_fw_config_test PRIVATE usv_fw_config usv_control usv_warnings
                                                  GTest::gtest_main)
 target_include_directories(usv_fw_config_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -18,7 +18,8 @@ endif()
 # The real executable refuses a bad file: non-zero exit, the key and range on stderr, and
 # (checked by the script) nothing else started. Only where fwloop's usv-autopilot exists.
 if(TARGET usv-autopilot)
-  foreach(case board_range board_missing mission_range mission_unknown missing_file good_files)
+  foreach(case board_range board_missing mission_range mission_unknown missing_file board_not_a_file
+               board_directory good_files)
     add_test(NAME fw_config_cli_${case}
              COMMAND ${CMAKE_COMMAND}
                      -DEXE=$<TARGET_FILE:usv-autopilot>
