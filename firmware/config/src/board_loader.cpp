@@ -1,6 +1,7 @@
 // Board file loader: every key of docs/configuration.md "Board file", checked in file
 // order of the tables so the first message is about the first problem a reader meets.
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <string>
 
@@ -181,11 +182,28 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(
       rd.check_keys(*t, "can", {"interface", "bitrate", "preferred_address", "manufacturer_code"}));
   USV_TRY(fixed(rd, t, "can", "interface", 1, true, b.can_interface));
-  for (char c : b.can_interface.view()) {
-    if (c == '/' || c == ' ' || c == '\t' || c == ':') {
+  {
+    // Linux's own rule (dev_valid_name), with every control character refused as well:
+    // a name the kernel could never have would fail only later, at the socket.
+    const std::string_view name = b.can_interface.view();
+    bool ok = name != "." && name != "..";
+    std::string shown;
+    for (const char c : name) {
+      const auto u = static_cast<unsigned char>(c);
+      ok = ok && u > ' ' && u < 127 && c != '/' && c != ':';
+      if (u < ' ' || u >= 127) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "\\x%02x", u);
+        shown += hex;
+      } else {
+        shown += c;
+      }
+    }
+    if (!ok) {
       return rd.fail(ConfigStatus::kOutOfRange, "can.interface", get(t, "interface"),
-                     "not a network interface name: \"" + std::string(b.can_interface.view()) +
-                         "\" (accepted: 1 to 15 bytes without '/', ':' or blanks, e.g. \"can0\")");
+                     "not a network interface name: \"" + shown +
+                         "\" (accepted: 1 to 15 printable bytes without '/', ':' or blanks, "
+                         "not \".\" or \"..\", e.g. \"can0\")");
     }
   }
   if (const toml::node* n = get(t, "bitrate"); n != nullptr) {

@@ -20,6 +20,9 @@ using detail::Reader;
 constexpr double kDegToRad = 0.017453292519943295;
 // The local frame is a tangent plane: geodesy refuses points beyond 50 km of the datum.
 constexpr double kMaxLocal_m = 50000.0;
+// The widest repulsion band an obstacle may have: beyond a kilometre it would push a
+// small boat's whole route, far outside any horizon the controller looks over.
+constexpr double kMaxInfluence_m = 1000.0;
 
 const toml::node* get(const toml::table* t, std::string_view key) {
   return t == nullptr ? nullptr : t->get(key);
@@ -129,24 +132,47 @@ ConfigStatus read_route(Reader& rd, const toml::table& root, MissionConfig& m) {
                            detail::range_text(lat_r) + " (or give route.datum_lat_deg)");
       }
     }
-    control::GeodeticDatum datum{};
-    if (control::make_datum(m.datum_lat_deg * kDegToRad, m.datum_lon_deg * kDegToRad, 0.0, datum) !=
-        control::GeodesyStatus::kOk) {
-      return rd.fail(
-          ConfigStatus::kOutOfRange, "route.datum_lat_deg", get(t, "datum_lat_deg"),
-          "cannot build a local frame at this datum (accepted: " + detail::range_text(lat_r) + ")");
+  }
+  control::GeodeticDatum datum{};
+  if (control::make_datum(m.datum_lat_deg * kDegToRad, m.datum_lon_deg * kDegToRad, 0.0, datum) !=
+      control::GeodesyStatus::kOk) {
+    return rd.fail(
+        ConfigStatus::kOutOfRange, "route.datum_lat_deg", get(t, "datum_lat_deg"),
+        "cannot build a local frame at this datum (accepted: " + detail::range_text(lat_r) + ")");
+  }
+  const toml::array* wa = (wm != nullptr ? wm : wd)->as_array();
+  for (std::size_t i = 0; i < n; ++i) {
+    // The firmware takes a position fix only where control::geodetic_to_local accepts it
+    // (SensorInputs): a local point within kGeodesyMaxRange_m of the datum. A waypoint in
+    // degrees is checked with that function; one in metres with local_to_geodetic, which
+    // applies the same limit to the local point. So a route --check passes is a route
+    // whose fixes are taken, and its straight legs stay inside the accepted disc.
+    control::LocalPoint p{};
+    bool ok = true;
+    if (wm != nullptr) {
+      control::GeodeticPoint g{};
+      ok = control::local_to_geodetic(datum, pts[i][0], pts[i][1], g) ==
+           control::GeodesyStatus::kOk;
+    } else {
+      ok = control::geodetic_to_local(datum, pts[i][0] * kDegToRad, pts[i][1] * kDegToRad, p) ==
+           control::GeodesyStatus::kOk;
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      control::LocalPoint p{};
-      if (control::geodetic_to_local(datum, pts[i][0] * kDegToRad, pts[i][1] * kDegToRad, p) !=
-          control::GeodesyStatus::kOk) {
-        return rd.fail(ConfigStatus::kOutOfRange, "route.waypoints_deg[" + std::to_string(i) + "]",
-                       wd->as_array()->get(i),
-                       "farther than " + detail::number_text(kMaxLocal_m / 1000.0) +
-                           " km from the datum (the local frame is a tangent plane)");
-      }
-      m.waypoints[i] = Waypoint{p.east_m, p.north_m};
+    if (!ok) {
+      const std::string km = detail::number_text(control::kGeodesyMaxRange_m / 1000.0);
+      const std::string at =
+          wm != nullptr
+              ? " (" + detail::number_text(std::hypot(pts[i][0], pts[i][1]) / 1000.0) + " km)"
+              : "";
+      return rd.fail(ConfigStatus::kOutOfRange,
+                     std::string(wm != nullptr ? "route.waypoints_m[" : "route.waypoints_deg[") +
+                         std::to_string(i) + "]",
+                     wa != nullptr ? wa->get(i) : nullptr,
+                     "farther than " + km + " km from the datum" + at +
+                         ": the firmware refuses every position fix there (the local frame is "
+                         "a tangent plane of that radius; accepted: within " +
+                         km + " km of route.datum_lat_deg/datum_lon_deg)");
     }
+    if (wd != nullptr) m.waypoints[i] = Waypoint{p.east_m, p.north_m};
   }
   m.waypoint_count = n;
   const toml::node* wn = wm != nullptr ? wm : wd;
@@ -195,6 +221,32 @@ ConfigStatus read_obstacles(Reader& rd, const toml::table& root, MissionConfig& 
     USV_TRY(rd.number(t, k, "xi", Range{0.0, 10.0, ""}, true, o.xi));
     USV_TRY(rd.number(t, k, "vx_mps", Range{-10.0, 10.0, "m/s"}, false, o.vx_mps));
     USV_TRY(rd.number(t, k, "vy_mps", Range{-10.0, 10.0, "m/s"}, false, o.vy_mps));
+    const double radius_m = o.diameter_m / 2.0;
+    const double d0_m = o.safety_factor * radius_m;
+    if (!(d0_m <= kMaxInfluence_m)) {
+      return rd.fail(ConfigStatus::kInconsistent, k + ".safety_factor", get(t, "safety_factor"),
+                     "influence distance d0 = safety_factor * diameter_m / 2 = " +
+                         detail::number_text(d0_m) + " m (accepted: at most " +
+                         detail::number_text(kMaxInfluence_m) +
+                         " m, or the repulsion acts over the whole route)");
+    }
+    // A fixed obstacle over a waypoint makes the route impossible: the boat would have to
+    // start inside it or enter it to arrive. A moving one may have left by then.
+    if (o.vx_mps == 0.0 && o.vy_mps == 0.0) {
+      for (std::size_t w = 0; w < m.waypoint_count; ++w) {
+        const double d = std::hypot(m.waypoints[w].x_m - o.x_m, m.waypoints[w].y_m - o.y_m);
+        if (d < radius_m) {
+          const std::string which = w == 0                       ? " (the start)"
+                                    : w + 1 == m.waypoint_count ? " (the goal)"
+                                                                : "";
+          return rd.fail(ConfigStatus::kInconsistent, k, a->get(i),
+                         "covers waypoint " + std::to_string(w) + which + ": it is " +
+                             detail::number_text(d) + " m from the obstacle's centre, inside its " +
+                             detail::number_text(radius_m) +
+                             " m radius (accepted: every waypoint outside every fixed obstacle)");
+        }
+      }
+    }
     m.obstacles[i] = o;
   }
   m.obstacle_count = a->size();
@@ -256,7 +308,9 @@ ConfigStatus read_controller(Reader& rd, const toml::table& root, MissionConfig&
                          ", not all zero)");
     }
   }
-  USV_TRY(rd.number(t, "controller", "R", Range{0.0, 1e6, "", true}, false, c.R));
+  // R is the Hessian's diagonal: a subnormal or tiny R leaves the QP without curvature
+  // where the rudder is unconstrained (its condition number grows as 1/R).
+  USV_TRY(rd.number(t, "controller", "R", Range{1e-6, 1e6, ""}, false, c.R));
   USV_TRY(rd.number(t, "controller", "H", Range{0.0, 1e6, ""}, false, c.H));
   if (get(t, "K") != nullptr) {
     double k = 0.0;
