@@ -95,6 +95,26 @@ bool bitrate_allows_start(const char* iface, std::uint32_t expected_bps, const c
 // --scan: who is on the bus (fw/bus_scan.hpp). The report goes to stdout, one line a
 // device; exit 0 when the scan ran (even if trusted sources were not seen: the report says
 // which), 1 when the interface cannot be used.
+// A refused start-up names the files and the keys the refused configuration comes from:
+// the controller is built from the mission's [controller] (or its defaults) and the
+// board's vessel model and rudder limits; the filters from the board's sources.
+std::string init_refusal(fw::AutopilotStatus s, const fw::CliOptions& opts, const char* why) {
+  const std::string board = opts.board_path;
+  const std::string mission = opts.mission_path;
+  switch (s) {
+    case fw::AutopilotStatus::kUnstable:
+    case fw::AutopilotStatus::kControllerRejected:
+      return mission +
+             ": controller.Np, Nc, Q, R, H, K, T, xi, risk_gain (or their defaults), with " +
+             board + ": vessel.K, vessel.T, rudder.limit_deg, rudder.rate_dps: " + why;
+    case fw::AutopilotStatus::kFilterRejected:
+      return board + ": sources: " + why;
+    case fw::AutopilotStatus::kOk:
+      break;
+  }
+  return why;
+}
+
 int scan_bus(const fw::CliOptions& opts, const fw::BoardConfig& board, fw::Logger& log) {
   const char* iface = opts.can_iface != nullptr ? opts.can_iface : board.can_interface.c_str();
   if (!bitrate_allows_start(iface, board.can_bitrate, opts.board_path, log)) return 1;
@@ -184,9 +204,11 @@ int run(int argc, char** argv) {
     hal::LoopbackNetwork net(check_clock);
     hal::LoopbackBus check_bus(net, 16);
     fw::Autopilot check_ap(*board, *mission, check_bus, log);
-    char check_why[256] = {};
-    if (check_ap.init(check_why, sizeof check_why) != fw::AutopilotStatus::kOk) {
-      std::fprintf(stderr, "usv-autopilot: check failed: %s\n", check_why);
+    char check_why[1024] = {};
+    if (const fw::AutopilotStatus s = check_ap.init(check_why, sizeof check_why);
+        s != fw::AutopilotStatus::kOk) {
+      std::fprintf(stderr, "usv-autopilot: check failed: %s\n",
+                   init_refusal(s, opts, check_why).c_str());
       return 1;
     }
     std::fprintf(stderr,
@@ -217,9 +239,10 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "usv-autopilot: cannot open CAN interface %s: %s\n", iface, o.message);
     return 1;
   }
-  char why[256] = {};
-  if (ap.init(why, sizeof why) != fw::AutopilotStatus::kOk) {
-    std::fprintf(stderr, "usv-autopilot: refusing to start: %s\n", why);
+  char why[1024] = {};
+  if (const fw::AutopilotStatus s = ap.init(why, sizeof why); s != fw::AutopilotStatus::kOk) {
+    std::fprintf(stderr, "usv-autopilot: refusing to start: %s\n",
+                 init_refusal(s, opts, why).c_str());
     return 1;
   }
   fw::CsvWriter csv;

@@ -237,7 +237,7 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
   }
   ReplayBus bus(frames, out, iface);
   Autopilot ap(board, mission, bus, logger);
-  char why[256] = {};
+  char why[1024] = {};
   if (ap.init(why, sizeof why) != AutopilotStatus::kOk) {
     error = why;
     std::fclose(out);

@@ -20,7 +20,7 @@ endif()
 # (checked by the script) nothing else started. Only where fwloop's usv-autopilot exists.
 if(TARGET usv-autopilot)
   foreach(case board_range board_missing mission_range mission_unknown missing_file board_not_a_file
-               board_directory good_files)
+               board_directory mission_unstable good_files)
     add_test(NAME fw_config_cli_${case}
              COMMAND ${CMAKE_COMMAND}
                      -DEXE=$<TARGET_FILE:usv-autopilot>

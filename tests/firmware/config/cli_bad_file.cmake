@@ -27,6 +27,13 @@ elseif(CASE STREQUAL "mission_range")
 elseif(CASE STREQUAL "mission_unknown")
   string(PREPEND mission "colour = \"red\"\n")
   set(expect "invalid mission file" "mission.toml:1: colour: unknown key" "accepted at top level")
+elseif(CASE STREQUAL "mission_unstable")
+  # Valid keys one by one, an unstable closed loop together: --check names both files and
+  # the keys the controller is built from.
+  string(APPEND mission "\n[controller]\nR = 1e6\n")
+  set(extra --check)
+  set(expect "check failed: " "mission.toml: controller.Np, Nc, Q, R, H, K, T"
+             "board.toml: vessel.K, vessel.T" "closed loop not stable")
 elseif(CASE STREQUAL "good_files")
   # Control case: the shipped host-sim files pass, so the run gets as far as the bus.
   set(expect "cannot open CAN interface usvnone0")
@@ -46,7 +53,7 @@ endif()
 file(WRITE "${WORK}/board.toml" "${board}")
 file(WRITE "${WORK}/mission.toml" "${mission}")
 
-set(cmd ${EMULATOR} "${EXE}" --board "${board_path}" --mission "${mission_path}")
+set(cmd ${EMULATOR} "${EXE}" --board "${board_path}" --mission "${mission_path}" ${extra})
 execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
                 TIMEOUT 30)
 message(STATUS "exit ${rc}; stderr:\n${err}")
