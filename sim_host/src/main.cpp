@@ -7,8 +7,9 @@
 //                [--jobs N] [--board FILE]
 //   usv-sim check SCENARIO.toml...
 //
-// Exit status: 0 ok; 1 collision; 2 usage or scenario error; 3 no answer from the
-// autopilot / bus error; 4 output error. sweep: 0 when every case exited 0, else 1.
+// Exit status: 0 ok (goal reached, no collision); 1 collision; 2 usage or scenario
+// error; 3 no answer from the autopilot / bus error; 4 output error; 5 the run ended
+// without reaching the goal. sweep: 0 when every case exited 0, else 1.
 #include <getopt.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -62,6 +63,24 @@ void usage(std::FILE* out) {
       "Outputs in DIR: trajectory.csv, metrics.json, candump.log, plot.png (+ autopilot.log).\n");
 }
 
+// At most this many runs in one sweep: each writes a directory of outputs.
+constexpr long long kMaxSweepCases = 10000;
+
+// A whole decimal integer in [lo, hi], or a message naming the option and the range.
+bool parse_int(const char* option, const char* text, long long lo, long long hi, long long& out) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text, &end, 10);
+  const bool whole = end != text && *end == '\0' && errno != ERANGE;
+  if (!whole || v < lo || v > hi) {
+    std::fprintf(stderr, "usv-sim: %s %s: %s (accepted: an integer from %lld to %lld)\n", option,
+                 text, whole ? "out of range" : "not an integer", lo, hi);
+    return false;
+  }
+  out = v;
+  return true;
+}
+
 bool make_dir(const std::string& d) {
   std::string cur;
   std::stringstream ss(d);
@@ -83,7 +102,7 @@ struct RunArgs {
   std::string board = kDefaultBoard;
   bool loopback = false;
   bool plot = true;
-  long seed = -1;
+  long long seed = -1;
   sim::RunOptions opt;
 };
 
@@ -204,18 +223,23 @@ int do_run(RunArgs& a) {
 #endif
   }
   const sim::Metrics& m = res.metrics;
+  char goal_buf[32] = "-";  // no time to a goal never reached
+  if (m.goal_reached) std::snprintf(goal_buf, sizeof goal_buf, "%.1f s", m.time_to_goal_s);
+  const std::string goal_time = goal_buf;
   std::printf(
-      "%s: %s  goal=%s t=%.1f s  min_clearance=%s m  max|xte|=%.2f m  rms_xte=%.2f m  "
+      "%s: %s  goal=%s t=%s  min_clearance=%s m  max|xte|=%.2f m  rms_xte=%.2f m  "
       "max|rudder|=%.1f deg  timeouts=%llu\n",
-      sc.name.c_str(), sim::to_string(res.status), m.goal_reached ? "yes" : "no",
-      m.goal_reached ? m.time_to_goal_s : 0.0,
+      sc.name.c_str(),
+      res.status == sim::RunStatus::kOk && !m.goal_reached ? "goal-not-reached"
+                                                            : sim::to_string(res.status),
+      m.goal_reached ? "yes" : "no", goal_time.c_str(),
       m.has_obstacles ? std::to_string(m.min_clearance_m).c_str() : "-", m.max_abs_xte_m,
       m.rms_xte_m, m.max_abs_rudder_deg, static_cast<unsigned long long>(m.fw.lockstep_timeouts));
   if (!res.message.empty()) std::fprintf(stderr, "usv-sim: %s\n", res.message.c_str());
   if (a.plot && res.status != sim::RunStatus::kOutputError) plot_run(a.out, a.scenario);
   switch (res.status) {
     case sim::RunStatus::kOk:
-      return 0;
+      return m.goal_reached ? 0 : 5;
     case sim::RunStatus::kCollision:
       return 1;
     case sim::RunStatus::kNoFirmware:
@@ -290,7 +314,7 @@ std::map<std::string, std::string> read_json_flat(const std::string& path) {
 }
 
 int do_sweep(const std::string& self, const std::string& scenario, const std::string& out,
-             const std::string& seeds, const std::vector<std::string>& varies, long jobs,
+             const std::string& seeds, const std::vector<std::string>& varies, long long jobs,
              const std::string& board) {
   toml::parse_result base = toml::parse_file(scenario);
   if (!base) {
@@ -315,19 +339,43 @@ int do_sweep(const std::string& self, const std::string& scenario, const std::st
       }
     }
     cases = next;
+    if (static_cast<long long>(cases.size()) > kMaxSweepCases) {
+      std::fprintf(stderr, "usv-sim: --vary: more than %lld cases\n", kMaxSweepCases);
+      return 2;
+    }
   }
-  std::vector<long> seed_list;
+  std::vector<long long> seed_list;
   if (!seeds.empty()) {
     const auto dash = seeds.find('-');
     if (dash != std::string::npos) {
-      const long a = std::atol(seeds.substr(0, dash).c_str());
-      const long b = std::atol(seeds.substr(dash + 1).c_str());
-      for (long s = a; s <= b; ++s) seed_list.push_back(s);
+      long long a = 0;
+      long long b = 0;
+      if (!parse_int("--seeds", seeds.substr(0, dash).c_str(), 0, sim::kMaxSeed, a) ||
+          !parse_int("--seeds", seeds.substr(dash + 1).c_str(), 0, sim::kMaxSeed, b)) {
+        return 2;
+      }
+      if (b < a || b - a + 1 > kMaxSweepCases) {
+        std::fprintf(stderr,
+                     "usv-sim: --seeds %s: %s (accepted: A-B with A <= B and at most %lld seeds)\n",
+                     seeds.c_str(), b < a ? "empty range" : "too many seeds", kMaxSweepCases);
+        return 2;
+      }
+      for (long long s = a; s <= b; ++s) seed_list.push_back(s);
     } else {
-      for (const std::string& s : split(seeds, ',')) seed_list.push_back(std::atol(s.c_str()));
+      for (const std::string& s : split(seeds, ',')) {
+        long long v = 0;
+        if (!parse_int("--seeds", s.c_str(), 0, sim::kMaxSeed, v)) return 2;
+        seed_list.push_back(v);
+      }
     }
   }
   if (seed_list.empty()) seed_list.push_back(-1);
+  if (static_cast<long long>(cases.size()) * static_cast<long long>(seed_list.size()) >
+      kMaxSweepCases) {
+    std::fprintf(stderr, "usv-sim: sweep: %zu cases (accepted: at most %lld)\n",
+                 cases.size() * seed_list.size(), kMaxSweepCases);
+    return 2;
+  }
   if (!make_dir(out)) {
     std::fprintf(stderr, "usv-sim: %s: cannot create\n", out.c_str());
     return 4;
@@ -337,7 +385,7 @@ int do_sweep(const std::string& self, const std::string& scenario, const std::st
   };
   std::vector<Case> all;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
-    for (long seed : seed_list) {
+    for (long long seed : seed_list) {
       toml::table t = base.table();
       std::string label;
       for (const auto& kv : cases[ci]) {
@@ -367,7 +415,7 @@ int do_sweep(const std::string& self, const std::string& scenario, const std::st
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
   while (next < all.size() || !running.empty()) {
-    while (next < all.size() && static_cast<long>(running.size()) < jobs) {
+    while (next < all.size() && static_cast<long long>(running.size()) < jobs) {
       const Case& c = all[next];
       std::fflush(nullptr);  // a forked child must not repeat buffered output
       const pid_t pid = ::fork();
@@ -466,7 +514,8 @@ int main(int argc, char** argv) {
   RunArgs a;
   std::string seeds;
   std::vector<std::string> varies;
-  long jobs = 0;
+  long long jobs = 0;
+  long long v = 0;
   static const option kLong[] = {{"out", required_argument, nullptr, 'o'},
                                  {"can", required_argument, nullptr, 'c'},
                                  {"loopback", no_argument, nullptr, 'l'},
@@ -504,7 +553,7 @@ int main(int argc, char** argv) {
         a.board = optarg;
         break;
       case 's':
-        a.seed = std::atol(optarg);
+        if (!parse_int("--seed", optarg, 0, sim::kMaxSeed, a.seed)) return 2;
         break;
       case 'S':
         seeds = optarg;
@@ -513,7 +562,7 @@ int main(int argc, char** argv) {
         varies.emplace_back(optarg);
         break;
       case 'j':
-        jobs = std::atol(optarg);
+        if (!parse_int("--jobs", optarg, 1, 256, jobs)) return 2;
         break;
       case 'r':
         a.opt.realtime = true;
@@ -522,13 +571,16 @@ int main(int argc, char** argv) {
         a.opt.progress = true;
         break;
       case 't':
-        a.opt.tick_timeout_ms = static_cast<std::uint32_t>(std::atol(optarg));
+        if (!parse_int("--tick-timeout-ms", optarg, 1, 3600000, v)) return 2;
+        a.opt.tick_timeout_ms = static_cast<std::uint32_t>(v);
         break;
       case 'T':
-        a.opt.startup_timeout_ms = static_cast<std::uint32_t>(std::atol(optarg));
+        if (!parse_int("--startup-timeout-ms", optarg, 1, 3600000, v)) return 2;
+        a.opt.startup_timeout_ms = static_cast<std::uint32_t>(v);
         break;
       case 'd':
-        a.opt.step_us = static_cast<std::uint64_t>(std::atol(optarg));
+        if (!parse_int("--step-us", optarg, 1, 10000, v)) return 2;
+        a.opt.step_us = static_cast<std::uint64_t>(v);
         break;
       case 'P':
         a.plot = false;

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <optional>
 #include <sstream>
 
@@ -52,6 +53,8 @@ const char* to_string(ScenarioStatus s) noexcept {
       return "out-of-range";
     case ScenarioStatus::kUnknownValue:
       return "unknown-value";
+    case ScenarioStatus::kUnknownKey:
+      return "unknown-key";
   }
   return "?";
 }
@@ -108,6 +111,59 @@ class Reader {
     return *v;
   }
 
+  // An integer within [lo, hi]; a float (even 1.0) is a wrong type, not truncated.
+  std::int64_t integer(const toml::node* n, const std::string& key, std::int64_t lo,
+                       std::int64_t hi, std::optional<std::int64_t> def,
+                       const toml::node* parent) {
+    if (!ok()) return 0;
+    if (n == nullptr) {
+      if (def) return *def;
+      fail(ScenarioStatus::kMissingKey, key, parent, "required key is missing");
+      return 0;
+    }
+    const auto* i = n->as_integer();
+    if (i == nullptr) {
+      fail(ScenarioStatus::kWrongType, key, n,
+           "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+      return 0;
+    }
+    if (i->get() < lo || i->get() > hi) {
+      fail(ScenarioStatus::kOutOfRange, key, n,
+           "value " + std::to_string(i->get()) + " out of range [" + std::to_string(lo) + ", " +
+               std::to_string(hi) + "]");
+      return 0;
+    }
+    return i->get();
+  }
+
+  // Every key of `t` must be one of `allowed`; `prefix` is t's dotted path with its dot
+  // ("" at the top level).
+  void keys(const toml::table* t, const std::string& prefix,
+            std::initializer_list<const char*> allowed) {
+    if (!ok() || t == nullptr) return;
+    for (auto&& [k, v] : *t) {
+      bool known = false;
+      for (const char* a : allowed) known = known || k.str() == a;
+      if (known) continue;
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      const toml::node* where = &v;
+      if (!ok()) return;
+      err_.status = ScenarioStatus::kUnknownKey;
+      err_.key = prefix + std::string(k.str());
+      std::ostringstream m;
+      m << file_;
+      const std::uint32_t line =
+          k.source().begin.line != 0 ? k.source().begin.line : where->source().begin.line;
+      if (line > 0) m << ':' << line;
+      m << ": " << err_.key << ": unknown key (accepted in "
+        << (prefix.empty() ? std::string("the top level") : prefix.substr(0, prefix.size() - 1))
+        << ": " << list << ")";
+      err_.message = m.str();
+      return;
+    }
+  }
+
   std::string string(const toml::node* n, const std::string& key, std::optional<std::string> def,
                      const toml::node* parent) {
     if (!ok()) return {};
@@ -161,6 +217,9 @@ const toml::node* get(const toml::table* t, const char* key) {
 void load_vessel(Reader& rd, const toml::table& root, VesselSpec& v) {
   const toml::table* t = rd.table(root, "vessel", true);
   if (t == nullptr) return;
+  rd.keys(t, "vessel.",
+          {"K", "T", "speed_mps", "model", "rudder_limit_deg", "rudder_rate_dps",
+           "rudder_deadband_deg"});
   v.K_per_s = rd.number(get(t, "K"), "vessel.K", 0.01, 10.0, std::nullopt, t);
   v.T_s = rd.number(get(t, "T"), "vessel.T", 0.01, 100.0, std::nullopt, t);
   v.speed_mps = rd.number(get(t, "speed_mps"), "vessel.speed_mps", 0.1, 5.0, std::nullopt, t);
@@ -189,6 +248,7 @@ void load_vessel(Reader& rd, const toml::table& root, VesselSpec& v) {
 void load_start(Reader& rd, const toml::table& root, StartSpec& s) {
   const toml::table* t = rd.table(root, "start", true);
   if (t == nullptr) return;
+  rd.keys(t, "start.", {"x_m", "y_m", "heading_deg", "yaw_rate_dps"});
   s.x_m = rd.number(get(t, "x_m"), "start.x_m", -1e5, 1e5, std::nullopt, t);
   s.y_m = rd.number(get(t, "y_m"), "start.y_m", -1e5, 1e5, std::nullopt, t);
   s.heading_rad =
@@ -201,6 +261,7 @@ void load_start(Reader& rd, const toml::table& root, StartSpec& s) {
 void load_route(Reader& rd, const toml::table& root, RouteSpec& r) {
   const toml::table* t = rd.table(root, "route", true);
   if (t == nullptr) return;
+  rd.keys(t, "route.", {"waypoints_m", "datum_lat_deg", "datum_lon_deg", "acceptance_radius_m"});
   const toml::node* wn = get(t, "waypoints_m");
   if (wn == nullptr) {
     rd.fail(ScenarioStatus::kMissingKey, "route.waypoints_m", t, "required key is missing");
@@ -254,6 +315,7 @@ void load_obstacles(Reader& rd, const toml::table& root, std::vector<ObstacleSpe
   for (std::size_t i = 0; i < a->size() && rd.ok(); ++i) {
     const toml::table* t = (*a)[i].as_table();
     const std::string k = "obstacle[" + std::to_string(i) + "].";
+    rd.keys(t, k, {"x_m", "y_m", "diameter_m", "safety_factor", "eta", "xi", "vx_mps", "vy_mps"});
     ObstacleSpec o;
     o.x_m = rd.number(get(t, "x_m"), k + "x_m", -1e5, 1e5, std::nullopt, t);
     o.y_m = rd.number(get(t, "y_m"), k + "y_m", -1e5, 1e5, std::nullopt, t);
@@ -271,6 +333,10 @@ void load_obstacles(Reader& rd, const toml::table& root, std::vector<ObstacleSpe
 void load_environment(Reader& rd, const toml::table& root, EnvironmentSpec& e) {
   const toml::table* t = rd.table(root, "environment", false);
   const std::string k = "environment.";
+  rd.keys(t, k,
+          {"current_mps", "current_to_deg", "heading_noise_deg", "rate_noise_dps",
+           "position_noise_m", "wave_yaw_rate_dps", "wave_correlation_s", "sensor_latency_s",
+           "obstacle_range_m"});
   e.current_mps = rd.number(get(t, "current_mps"), k + "current_mps", 0.0, 3.0, 0.0, t);
   e.current_to_rad =
       rd.number(get(t, "current_to_deg"), k + "current_to_deg", 0.0, 360.0, 0.0, t) * kDegToRad;
@@ -299,6 +365,7 @@ void load_faults(Reader& rd, const toml::table& root, double duration_s,
   for (std::size_t i = 0; i < a->size() && rd.ok(); ++i) {
     const toml::table* t = (*a)[i].as_table();
     const std::string k = "fault[" + std::to_string(i) + "].";
+    rd.keys(t, k, {"kind", "start_s", "end_s"});
     FaultSpec f;
     const std::string kind = rd.string(get(t, "kind"), k + "kind", std::nullopt, t);
     if (!rd.ok()) return;
@@ -354,8 +421,13 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   }
   out.duration_s =
       rd.number(root.get("duration_s"), "duration_s", 0.1, 3600.0, std::nullopt, &root);
+  // The firmware's mission loader reads route, obstacle and controller (and checks the
+  // controller's keys); the rest is the simulator's.
+  rd.keys(&root, "",
+          {"name", "duration_s", "seed", "vessel", "start", "route", "obstacle", "environment",
+           "fault", "controller"});
   out.seed = static_cast<std::uint64_t>(
-      rd.number(root.get("seed"), "seed", 0.0, 4294967295.0, 1.0, &root));
+      rd.integer(root.get("seed"), "seed", 0, kMaxSeed, 1, &root));
   load_vessel(rd, root, out.vessel);
   load_start(rd, root, out.start);
   load_route(rd, root, out.route);

@@ -91,6 +91,14 @@ add_test(NAME sim_cli.bad_scenario
           ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-fault-kind.toml ${USV_SIM_TEST_OUT}/bad-scenario)
 set_tests_properties(sim_cli.bad_scenario PROPERTIES LABELS unit TIMEOUT 60)
 
+# Bad arguments and files refused with the accepted range; a run that misses its goal
+# exits 5.
+add_test(NAME sim_cli.hostile_args
+  COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_hostile_args.sh $<TARGET_FILE:usv-sim>
+          ${PROJECT_SOURCE_DIR}/sim_host/scenarios/paper-1-target-point.toml
+          ${USV_SIM_TEST_OUT}/hostile-args)
+set_tests_properties(sim_cli.hostile_args PROPERTIES LABELS unit TIMEOUT 300)
+
 # Host-in-the-loop: usv-autopilot and usv-sim as two processes over a real vcan, the
 # three paper scenarios; trajectory must equal the loopback run's.
 if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot

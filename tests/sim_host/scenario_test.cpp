@@ -150,6 +150,27 @@ TEST(Scenario, BadFilesGiveClearErrors) {
        ScenarioStatus::kOutOfRange, "environment.heading_noise_deg", "out of range"},
       {"not TOML", "duration_s = 10.0", "duration_s = = 10.0", ScenarioStatus::kParseError, "",
        "not valid TOML"},
+      // Strict: integers where integers, no key silently ignored.
+      {"fractional seed", "seed = 3", "seed = 1.5", ScenarioStatus::kWrongType, "seed",
+       "expected an integer from 0 to 4294967295"},
+      {"negative seed", "seed = 3", "seed = -5", ScenarioStatus::kOutOfRange, "seed",
+       "out of range [0, 4294967295]"},
+      {"misspelt environment key", "[controller]", "[environment]\ncurent_mps = 0.5\n[controller]",
+       ScenarioStatus::kUnknownKey, "environment.curent_mps", "current_mps, current_to_deg"},
+      {"unknown vessel key", "speed_mps = 2.0", "speed_mps = 2.0\nmass_kg = 30.0",
+       ScenarioStatus::kUnknownKey, "vessel.mass_kg", "accepted in vessel: K, T, speed_mps"},
+      {"unknown start key", "heading_deg = 45.0", "heading_deg = 45.0\nz_m = 1.0",
+       ScenarioStatus::kUnknownKey, "start.z_m", "unknown key"},
+      {"unknown obstacle key", "[controller]",
+       "[[obstacle]]\nx_m = 1.0\ny_m = 1.0\ndiameter_m = 2.0\nsafety_factor = 5.0\neta = 1.0\n"
+       "xi = 0.001\nradius_m = 1.0\n[controller]",
+       ScenarioStatus::kUnknownKey, "obstacle[0].radius_m", "unknown key"},
+      {"unknown fault key", "[controller]",
+       "[[fault]]\nkind = \"rudder_jam\"\nstart_s = 1.0\nend_s = 2.0\nduration_s = 1.0\n"
+       "[controller]",
+       ScenarioStatus::kUnknownKey, "fault[0].duration_s", "unknown key"},
+      {"unknown top-level table", "[controller]", "[enviroment]\ncurrent_mps = 0.5\n[controller]",
+       ScenarioStatus::kUnknownKey, "enviroment", "accepted in the top level"},
   };
   for (const BadCase& c : cases) {
     Scenario sc;
@@ -177,6 +198,35 @@ TEST(Scenario, MissingFile) {
   ScenarioError err;
   EXPECT_EQ(load_scenario("/nonexistent/x.toml", sc, err), ScenarioStatus::kFileError);
   EXPECT_NE(err.message.find("/nonexistent/x.toml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace usv::sim
+
+namespace usv::sim {
+namespace {
+
+TEST(Scenario, UnknownKeyNamesItsLine) {
+  std::string text = kGood;
+  const std::string from = "[controller]";
+  text.replace(text.find(from), from.size(), "[environment]\ncurent_mps = 0.5\n[controller]");
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.find("curent_mps"); ++i) line += text[i] == '\n' ? 1u : 0u;
+  Scenario sc;
+  ScenarioError err;
+  ASSERT_EQ(load_scenario_from_string(text, "bad.toml", sc, err), ScenarioStatus::kUnknownKey);
+  EXPECT_EQ(err.message.rfind("bad.toml:" + std::to_string(line) + ": environment.curent_mps", 0),
+            0u)
+      << err.message;
+}
+
+TEST(Scenario, FileReadIsBounded) {
+  Scenario sc;
+  ScenarioError err;
+  EXPECT_EQ(load_scenario("/dev/zero", sc, err), ScenarioStatus::kFileError);
+  EXPECT_EQ(err.message, "/dev/zero: is a character device (a scenario file must be a regular file)");
+  EXPECT_EQ(load_scenario("/", sc, err), ScenarioStatus::kFileError);
+  EXPECT_EQ(err.message, "/: is a directory (a scenario file must be a regular file)");
 }
 
 }  // namespace

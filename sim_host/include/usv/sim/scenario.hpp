@@ -102,6 +102,9 @@ struct Scenario {
   std::vector<FaultSpec> faults;
 };
 
+// Seeds are 32-bit: in a scenario's `seed` and on usv-sim's command line.
+inline constexpr std::int64_t kMaxSeed = 4294967295;
+
 enum class ScenarioStatus : std::uint8_t {
   kOk,
   kFileError,   // cannot be opened or read
@@ -110,6 +113,7 @@ enum class ScenarioStatus : std::uint8_t {
   kWrongType,
   kOutOfRange,
   kUnknownValue,  // enum string or fault kind not known
+  kUnknownKey,    // a key or table the schema does not have (a misspelling is not ignored)
 };
 
 [[nodiscard]] const char* to_string(ScenarioStatus s) noexcept;
