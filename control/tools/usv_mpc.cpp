@@ -1,6 +1,11 @@
 // usv-mpc: configure the MPC, run one constrained solve and the analysis, print JSON.
 // A host tool (does I/O); not part of usv_control. Exit codes: 0 ok, 1 the configuration
-// is valid but its closed loop is not stable (JSON still printed), 2 bad input.
+// is valid but its closed loop is not stable (JSON still printed), 2 bad input, 3 the
+// solve gave a non-finite result (JSON still printed, with null for each non-finite
+// number and status "non-finite").
+//
+// The output is always valid JSON: a number JSON cannot carry (nan, inf) is printed as
+// null, and the top-level status says so.
 #include <getopt.h>
 
 #include <Eigen/Eigenvalues>
@@ -70,7 +75,11 @@ const char* kHelp =
     "certificate, multipliers, the explicit gain row (first row of (Phi'Q Phi+R)^-1 Phi'Q),\n"
     "its state/risk/drift gains, the Hessian condition number, closed-loop eigenvalues and\n"
     "verdict, and the poles/zeros for C = [1 1 1 1] and [1 1 1 0].\n"
-    "Exit: 0 ok; 1 closed loop not stable (JSON printed); 2 bad input (message on stderr).\n";
+    "Numbers JSON cannot carry (nan, inf) are printed as null; a solve with any of them in\n"
+    "U, u0 or its residuals has status \"non-finite\" (the solver's own in solver_status).\n"
+    "Every number argument is checked against its range (stated in the message).\n"
+    "Exit: 0 ok; 1 closed loop not stable (JSON printed); 2 bad input (message on stderr);\n"
+    "3 non-finite solve result (JSON printed).\n";
 
 struct Options {
   ModelParams model = sl20y_default_model();
@@ -90,37 +99,66 @@ struct Options {
   std::exit(2);
 }
 
-double parse_num(const char* flag, const char* s) {
+// A number in [lo, hi] (a closed range; open_lo excludes lo). A value too small for a
+// double (strtod's underflow, e.g. 1e-400) is a number, refused by its range, not "not a
+// number".
+struct NumRange {
+  double lo;
+  double hi;
+  const char* unit;
+  bool open_lo = false;
+};
+double parse_num(const char* flag, const char* s, const NumRange& r) {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s, &end);
-  if (errno != 0 || end == s || *end != '\0' || !std::isfinite(v))
+  const bool overflow = errno == ERANGE && std::fabs(v) > 1.0;
+  if (end == s || *end != '\0' || overflow || !std::isfinite(v))
     bad(std::string("--") + flag + ": not a finite number: '" + s + "'");
+  if (!(r.open_lo ? v > r.lo : v >= r.lo) || !(v <= r.hi)) {
+    char range[160];
+    std::snprintf(range, sizeof range, "%s %.15g to %.15g%s%s",
+                  r.open_lo ? "greater than" : "from", r.lo, r.hi, r.unit[0] != '\0' ? " " : "",
+                  r.unit);
+    bad(std::string("--") + flag + ": out of range: '" + s + "' (accepted: " + range + ")");
+  }
   return v;
 }
 int parse_int(const char* flag, const char* s) {
-  const double v = parse_num(flag, s);
-  if (v != std::floor(v) || v < 0 || v > 100000)
-    bad(std::string("--") + flag + ": not a count: '" + s + "'");
+  const double v = parse_num(flag, s, NumRange{0, 100000, ""});
+  if (v != std::floor(v)) bad(std::string("--") + flag + ": not a count: '" + s + "'");
   return static_cast<int>(v);
 }
-std::vector<double> parse_list(const char* flag, const char* s) {
+std::vector<double> parse_list(const char* flag, const char* s, const NumRange& r) {
   std::vector<double> out;
   std::string str(s), item;
   size_t pos = 0;
   while (true) {
     const size_t c = str.find(',', pos);
     item = str.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
-    out.push_back(parse_num(flag, item.c_str()));
+    out.push_back(parse_num(flag, item.c_str(), r));
     if (c == std::string::npos) break;
     pos = c + 1;
   }
   return out;
 }
 
+// A JSON number, or null for one JSON has no spelling for.
+// Full precision by default; `short_form` for residuals and condition numbers (6 digits).
+std::string jnum(double v, bool short_form = false) {
+  if (!std::isfinite(v)) return "null";
+  char b[40];
+  if (short_form) {
+    std::snprintf(b, sizeof b, "%.6g", v);
+  } else {
+    std::snprintf(b, sizeof b, "%.17g", v);
+  }
+  return b;
+}
+
 void print_array(const char* name, const double* v, int n, bool comma = true) {
   std::printf("  \"%s\": [", name);
-  for (int i = 0; i < n; ++i) std::printf("%s%.17g", i ? ", " : "", v[i]);
+  for (int i = 0; i < n; ++i) std::printf("%s%s", i ? ", " : "", jnum(v[i]).c_str());
   std::printf("]%s\n", comma ? "," : "");
 }
 template <typename Derived>
@@ -132,7 +170,8 @@ void print_vec(const char* name, const Eigen::MatrixBase<Derived>& m, bool comma
 void print_complex(const char* name, const std::complex<double>* z, int n, bool comma) {
   std::printf("    \"%s\": [", name);
   for (int i = 0; i < n; ++i)
-    std::printf("%s{\"re\": %.17g, \"im\": %.17g}", i ? ", " : "", z[i].real(), z[i].imag());
+    std::printf("%s{\"re\": %s, \"im\": %s}", i ? ", " : "", jnum(z[i].real()).c_str(),
+                jnum(z[i].imag()).c_str());
   std::printf("]%s\n", comma ? "," : "");
 }
 
@@ -145,7 +184,7 @@ void print_pz(const char* name, const ModelParams& p, const Row4& C, bool comma)
   int rhp = 0;
   for (int i = 0; i < pz.num_zeros; ++i)
     if (pz.zeros[i].real() > 0) ++rhp;
-  std::printf("    \"rhp_zeros\": %d,\n    \"gain\": %.17g\n  }%s\n", rhp, pz.gain,
+  std::printf("    \"rhp_zeros\": %d,\n    \"gain\": %s\n  }%s\n", rhp, jnum(pz.gain).c_str(),
               comma ? "," : "");
 }
 
@@ -204,26 +243,53 @@ int run(const Options& o) {
       mpc->hessian().template cast<double>());
   const double cond = es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
 
+  // A rudder sequence JSON cannot carry is not "optimal", whatever the solver says. A
+  // residual that is not finite (Hildreth stopped at its cap has none) is printed as null
+  // and listed in "non_finite"; the solver's status says why.
+  bool finite = std::isfinite(double(sol.u0_rad)) && std::isfinite(double(sol.u0_unconstrained_rad));
+  for (Eigen::Index i = 0; i < sol.U.size(); ++i) finite = finite && std::isfinite(double(sol.U(i)));
+  std::string non_finite;
+  const auto note = [&non_finite](const char* name, double v) {
+    if (!std::isfinite(v)) non_finite += std::string(non_finite.empty() ? "" : ", ") + "\"" + name + "\"";
+  };
+  for (Eigen::Index i = 0; i < sol.U.size(); ++i) {
+    if (!std::isfinite(double(sol.U(i)))) {
+      note("U_rad", double(sol.U(i)));
+      break;
+    }
+  }
+  note("u0_rad", double(sol.u0_rad));
+  note("u0_unconstrained_rad", double(sol.u0_unconstrained_rad));
+  note("kkt_residual", double(sol.kkt_residual));
+  note("primal_violation", double(sol.primal_violation));
+  note("cost", double(mpc->cost(in, sol.U)));
+  note("hessian_condition", cond);
+  note("spectral_radius", rep.spectral_radius);
+  const auto j = [](double v) { return jnum(v); };
   std::printf("{\n");
   std::printf("  \"horizons\": {\"Np\": %d, \"Nc\": %d},\n", Np, Nc);
   std::printf(
-      "  \"model\": {\"K\": %.17g, \"T_s\": %.17g, \"speed_mps\": %.17g, \"xi_per_s\": %.17g, "
-      "\"risk_gain\": %.17g, \"Ts_s\": %.17g, \"discretisation\": \"%s\"},\n",
-      double(o.model.K), double(o.model.T_s), double(o.model.speed_mps), double(o.model.xi_per_s),
-      double(o.model.risk_gain), double(o.model.Ts_s),
+      "  \"model\": {\"K\": %s, \"T_s\": %s, \"speed_mps\": %s, \"xi_per_s\": %s, "
+      "\"risk_gain\": %s, \"Ts_s\": %s, \"discretisation\": \"%s\"},\n",
+      j(double(o.model.K)).c_str(), j(double(o.model.T_s)).c_str(),
+      j(double(o.model.speed_mps)).c_str(), j(double(o.model.xi_per_s)).c_str(),
+      j(double(o.model.risk_gain)).c_str(), j(double(o.model.Ts_s)).c_str(),
       o.model.discretisation == Discretisation::kEuler ? "euler" : "zoh");
   std::printf("  \"outputs\": \"%s\",\n", to_string(o.sel));
   std::printf("  \"scalar\": \"%s\",\n", kScalarIsFloat ? "float" : "double");
-  std::printf("  \"rudder_limit_rad\": %.17g,\n  \"rate_limit_radps\": %.17g,\n",
-              double(lim.rudder_limit_rad), double(lim.rudder_rate_limit_radps));
-  std::printf("  \"status\": \"%s\",\n", to_string(ss));
+  std::printf("  \"rudder_limit_rad\": %s,\n  \"rate_limit_radps\": %s,\n",
+              j(double(lim.rudder_limit_rad)).c_str(), j(double(lim.rudder_rate_limit_radps)).c_str());
+  std::printf("  \"status\": \"%s\",\n  \"solver_status\": \"%s\",\n",
+              finite ? to_string(ss) : "non-finite", to_string(ss));
+  std::printf("  \"non_finite\": [%s],\n", non_finite.c_str());
   print_vec("U_rad", sol.U);
-  std::printf("  \"u0_rad\": %.17g,\n  \"u0_unconstrained_rad\": %.17g,\n", double(sol.u0_rad),
-              double(sol.u0_unconstrained_rad));
+  std::printf("  \"u0_rad\": %s,\n  \"u0_unconstrained_rad\": %s,\n", j(double(sol.u0_rad)).c_str(),
+              j(double(sol.u0_unconstrained_rad)).c_str());
   std::printf("  \"iterations\": %d,\n  \"iteration_cap\": %d,\n", sol.iterations,
               mpc->iteration_cap());
-  std::printf("  \"kkt_residual\": %.6g,\n  \"primal_violation\": %.6g,\n",
-              double(sol.kkt_residual), double(sol.primal_violation));
+  std::printf("  \"kkt_residual\": %s,\n  \"primal_violation\": %s,\n",
+              jnum(double(sol.kkt_residual), true).c_str(),
+              jnum(double(sol.primal_violation), true).c_str());
   std::printf("  \"certified\": %s,\n  \"fallback\": %s,\n  \"active_count\": %d,\n",
               sol.certified ? "true" : "false", sol.fallback ? "true" : "false", sol.active_count);
   const int m = lim.rudder_rate_limit_radps > 0 ? mpc_num_constraints(Nc) : 2 * Nc;
@@ -231,22 +297,26 @@ int run(const Options& o) {
   std::printf(
       "  \"multiplier_order\": \"for k=0..Nc-1: (u_k >= lb_k, u_k <= ub_k); then for k=1..Nc-1: "
       "(u_k-u_(k-1) >= -rate Ts, <= rate Ts)\",\n");
-  std::printf("  \"cost\": %.17g,\n", double(mpc->cost(in, sol.U)));
+  std::printf("  \"cost\": %s,\n", j(double(mpc->cost(in, sol.U))).c_str());
   print_vec("gain_row", mpc->gain_row());
   print_vec("gain_x", mpc->gain_x());
   print_vec("gain_risk", mpc->gain_risk());
-  std::printf("  \"gain_drift\": %.17g,\n", double(mpc->gain_drift()));
-  std::printf("  \"hessian_condition\": %.6g,\n", cond);
+  std::printf("  \"gain_drift\": %s,\n", j(double(mpc->gain_drift())).c_str());
+  std::printf("  \"hessian_condition\": %s,\n", jnum(cond, true).c_str());
   std::printf("  \"closed_loop\": {\n    \"status\": \"%s\",\n    \"stable\": %s,\n", to_string(as),
               as == AnalysisStatus::kOk ? "true" : "false");
   print_complex("eigenvalues", rep.eigenvalues, kNx, true);
   std::printf(
-      "    \"spectral_radius\": %.17g,\n    \"risk_mode_excluded\": %s,\n    \"reason\": \"%s\"\n  "
+      "    \"spectral_radius\": %s,\n    \"risk_mode_excluded\": %s,\n    \"reason\": \"%s\"\n  "
       "},\n",
-      rep.spectral_radius, rep.risk_mode_excluded ? "true" : "false", rep.reason);
+      j(rep.spectral_radius).c_str(), rep.risk_mode_excluded ? "true" : "false", rep.reason);
   print_pz("poles_zeros_C1111", o.model, Row4(1, 1, 1, 1), true);
   print_pz("poles_zeros_C1110", o.model, Row4(1, 1, 1, 0), false);
   std::printf("}\n");
+  if (!finite) {
+    std::fprintf(stderr, "usv-mpc: the solve gave a non-finite result (%s)\n", to_string(ss));
+    return 3;
+  }
   if (as != AnalysisStatus::kOk) {
     std::fprintf(stderr, "usv-mpc: closed loop not stable: %s\n", rep.reason);
     return 1;
@@ -308,27 +378,28 @@ int main(int argc, char** argv) {
                                     {"help", no_argument, nullptr, kHelpOpt},
                                     {nullptr, 0, nullptr, 0}};
   opterr = 0;
+  bool have_u_prev = false;
   int c;
   while ((c = getopt_long(argc, argv, ":", longopts, nullptr)) != -1) {
     const char* a = optarg;
     switch (c) {
       case kK:
-        o.model.K = static_cast<Scalar>(parse_num("K", a));
+        o.model.K = static_cast<Scalar>(parse_num("K", a, NumRange{0.01, 10, "1/s"}));
         break;
       case kT:
-        o.model.T_s = static_cast<Scalar>(parse_num("T", a));
+        o.model.T_s = static_cast<Scalar>(parse_num("T", a, NumRange{0.01, 100, "s"}));
         break;
       case kSpeed:
-        o.model.speed_mps = static_cast<Scalar>(parse_num("speed", a));
+        o.model.speed_mps = static_cast<Scalar>(parse_num("speed", a, NumRange{0.3, 5, "m/s"}));
         break;
       case kXi:
-        o.model.xi_per_s = static_cast<Scalar>(parse_num("xi", a));
+        o.model.xi_per_s = static_cast<Scalar>(parse_num("xi", a, NumRange{0, 10, "1/s"}));
         break;
       case kRiskGain:
-        o.model.risk_gain = static_cast<Scalar>(parse_num("risk-gain", a));
+        o.model.risk_gain = static_cast<Scalar>(parse_num("risk-gain", a, NumRange{0, 100, ""}));
         break;
       case kTs:
-        o.model.Ts_s = static_cast<Scalar>(parse_num("Ts", a));
+        o.model.Ts_s = static_cast<Scalar>(parse_num("Ts", a, NumRange{0.001, 10, "s"}));
         break;
       case kDisc:
         if (!std::strcmp(a, "zoh"))
@@ -345,7 +416,7 @@ int main(int argc, char** argv) {
         o.nc = parse_int("Nc", a);
         break;
       case kQ: {
-        const auto q = parse_list("Q", a);
+        const auto q = parse_list("Q", a, NumRange{0, 1e6, ""});
         if (q.size() != 3) bad("--Q: expected three weights q_r,q_psi,q_e");
         o.w.q_r = static_cast<Scalar>(q[0]);
         o.w.q_psi = static_cast<Scalar>(q[1]);
@@ -353,10 +424,10 @@ int main(int argc, char** argv) {
         break;
       }
       case kR:
-        o.w.R = static_cast<Scalar>(parse_num("R", a));
+        o.w.R = static_cast<Scalar>(parse_num("R", a, NumRange{1e-6, 1e6, ""}));
         break;
       case kH:
-        o.w.H = static_cast<Scalar>(parse_num("H", a));
+        o.w.H = static_cast<Scalar>(parse_num("H", a, NumRange{0, 1e6, ""}));
         break;
       case kOutputs:
         if (!std::strcmp(a, "track_offset"))
@@ -367,26 +438,26 @@ int main(int argc, char** argv) {
           bad(std::string("--outputs: expected track_offset or paper, got '") + a + "'");
         break;
       case kRudder:
-        o.rudder_limit_deg = parse_num("rudder-limit-deg", a);
+        o.rudder_limit_deg = parse_num("rudder-limit-deg", a, NumRange{0, 90, "deg", true});
         break;
       case kRate:
-        o.rate_limit_degps = parse_num("rate-limit-degps", a);
-        if (o.rate_limit_degps <= 0)
-          bad("--rate-limit-degps: must be > 0 (omit it for no rate bound)");
+        // Omit it for no rate bound.
+        o.rate_limit_degps = parse_num("rate-limit-degps", a, NumRange{0, 1000, "deg/s", true});
         break;
       case kUprev:
-        o.u_prev_deg = parse_num("u-prev-deg", a);
+        o.u_prev_deg = parse_num("u-prev-deg", a, NumRange{-90, 90, "deg"});
+        have_u_prev = true;
         break;
       case kState:
-        o.state = parse_list("state", a);
+        o.state = parse_list("state", a, NumRange{-HUGE_VAL, HUGE_VAL, ""});  // ranges below
         if (o.state.size() != 4) bad("--state: expected four values r,psi_bar,e,U_sum");
         o.have_state = true;
         break;
       case kRisk:
-        o.risk = parse_list("risk", a);
+        o.risk = parse_list("risk", a, NumRange{0, 1e6, ""});
         break;
       case kDrift:
-        o.drift = parse_num("drift", a);
+        o.drift = parse_num("drift", a, NumRange{-10, 10, "m/s"});
         break;
       case kMethod:
         if (!std::strcmp(a, "auto"))
@@ -419,8 +490,29 @@ int main(int argc, char** argv) {
   }
   if (optind < argc) bad(std::string("unexpected argument '") + argv[optind] + "'");
   if (!o.have_state) bad("--state is required");
-  if (o.rudder_limit_deg <= 0 || o.rudder_limit_deg > 90)
-    bad("--rudder-limit-deg: must be in (0, 90]");
+  // Each state component within what the model describes: a turn rate of a boat, an
+  // angle, and offsets within the local frame's extent.
+  static const char* const kStateNames[] = {"r", "psi_bar", "e", "U_sum"};
+  static const NumRange kStateRanges[] = {
+      {-10, 10, "rad/s"}, {-2 * kPi, 2 * kPi, "rad"}, {-1e5, 1e5, "m"}, {-1e5, 1e5, "m"}};
+  for (size_t i = 0; i < 4; ++i) {
+    const NumRange& r = kStateRanges[i];
+    if (!(o.state[i] >= r.lo && o.state[i] <= r.hi)) {
+      char msg[200];
+      std::snprintf(msg, sizeof msg, "--state: %s = %.15g out of range (accepted: %.15g to %.15g %s)",
+                    kStateNames[i], o.state[i], r.lo, r.hi, r.unit);
+      bad(msg);
+    }
+  }
+  // The solver clamps a previous rudder beyond the limit; say so instead.
+  if (have_u_prev && std::fabs(o.u_prev_deg) > o.rudder_limit_deg) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg,
+                  "--u-prev-deg: %.15g deg is beyond the rudder limit (accepted: -%.15g to %.15g "
+                  "deg, --rudder-limit-deg)",
+                  o.u_prev_deg, o.rudder_limit_deg, o.rudder_limit_deg);
+    bad(msg);
+  }
   if (o.np == 10 && o.nc == 10) return run<10, 10>(o);
   if (o.np == 20 && o.nc == 20) return run<20, 20>(o);
   if (o.np == 60 && o.nc == 10) return run<60, 10>(o);

@@ -41,6 +41,9 @@ if(TARGET usv-mpc)
   add_test(NAME usv_mpc_help COMMAND usv-mpc --help)
   set_tests_properties(usv_mpc_help PROPERTIES LABELS "unit;control" PASS_REGULAR_EXPRESSION "--rate-limit-degps")
   # Bad input: exit status exactly 2 with a message on stderr.
+  # Out-of-range values are refused with their range (a state of 1e308 solved to nan and
+  # was printed as "optimal"; a previous rudder beyond the limit was clamped silently; a
+  # tiny K was called "not a finite number").
   foreach(bad "--Np|7|--Nc|3|--state|0,0,0,0" "--state|0,0,1" "--speed|fast|--state|0,0,0,0"
               "--K|-1|--state|0,0,0,0" "--bogus" "--state|0,0,0,0|--risk|1,2,x"
               "--state|0,0,0,0|--method|fast")
@@ -50,6 +53,34 @@ if(TARGET usv-mpc)
                      "-DARGS=${bad}" -DCODE=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
     set_tests_properties(usv_mpc_bad_${id} PROPERTIES LABELS "unit;control")
   endforeach()
+  foreach(case "--state|1e308,1e308,1e308,1e308@r = 1e+308 out of range (accepted: -10 to 10 rad/s)"
+               "--state|0,0,0,0|--u-prev-deg|90@beyond the rudder limit (accepted: -30 to 30 deg"
+               "--state|0,0,0,0|--K|1e-308@--K: out of range: '1e-308' (accepted: from 0.01 to 10 1/s)"
+               "--state|0,0,0,0|--R|5e-324@--R: out of range: '5e-324' (accepted: from 1e-06 to 1000000)")
+    string(FIND "${case}" "@" at)
+    string(SUBSTRING "${case}" 0 ${at} args)
+    math(EXPR at "${at} + 1")
+    string(SUBSTRING "${case}" ${at} -1 want)
+    string(MAKE_C_IDENTIFIER "${args}" id)
+    add_test(NAME usv_mpc_range_${id}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:usv-mpc> "-DEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                     "-DARGS=${args}" -DCODE=2 "-DWANT=${want}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+    set_tests_properties(usv_mpc_range_${id} PROPERTIES LABELS "unit;control")
+  endforeach()
+  # Always valid JSON: Hildreth stopped at its cap has no KKT residual (it was printed as
+  # inf); it is null, listed in non_finite, and the status says the cap was hit.
+  add_test(NAME usv_mpc_json_hildreth_cap
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:usv-mpc> "-DEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                   "-DARGS=--method|hildreth|--state|0.3,1,10,0|--rate-limit-degps|30|--Np|20|--Nc|20"
+                   -DCODE=0 "-DSTATUS=iteration cap hit, feasible fallback" -DNULL_KEY=kkt_residual
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/usv_mpc_json.cmake)
+  add_test(NAME usv_mpc_json_certified
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:usv-mpc> "-DEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                   "-DARGS=--state|0.3,1,10,0|--rate-limit-degps|30|--Np|20|--Nc|20"
+                   -DCODE=0 -DSTATUS=optimal -P ${CMAKE_CURRENT_SOURCE_DIR}/usv_mpc_json.cmake)
+  set_tests_properties(usv_mpc_json_hildreth_cap usv_mpc_json_certified PROPERTIES
+                       LABELS "unit;control")
 endif()
 
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/guidance/CMakeLists.txt")

@@ -37,11 +37,12 @@ TEST(ClosedLoop, ScenarioMeetsThresholds) {
       board_arg.empty() ? "" : board_arg.substr(board_arg.find_last_of('/') + 1);
   const std::string board_tag = board_arg.empty() ? "" : "-" + board_name;
   const std::string out = std::string(USV_TEST_OUT_DIR) + "/closedloop/" + scenario_arg + board_tag;
-  // usv-sim exits 1 when the hull touched an obstacle: a finished run, which the
-  // as-published scenarios are expected to be (the paper's settings collide).
+  // usv-sim exits 1 when the hull touched an obstacle and 5 when the run ended short of
+  // the goal: finished runs, which the as-published scenarios may be (the paper's
+  // settings collide or miss the target). Every other scenario must exit 0.
   const int rc = std::system(run_scenario(out).c_str());
-  const bool collided = WIFEXITED(rc) && WEXITSTATUS(rc) == 1;
-  ASSERT_TRUE(rc == 0 || (golden_only && collided))
+  const bool finished_short = WIFEXITED(rc) && (WEXITSTATUS(rc) == 1 || WEXITSTATUS(rc) == 5);
+  ASSERT_TRUE(rc == 0 || (golden_only && finished_short))
       << "usv-sim failed (status " << rc << "); see " << out << "/sim.log";
   if (!golden_only) {
     usv::sim::test::CheckSummary s;
