@@ -103,9 +103,9 @@ struct Options {
 // double (strtod's underflow, e.g. 1e-400) is a number, refused by its range, not "not a
 // number".
 struct NumRange {
-  double lo;
-  double hi;
-  const char* unit;
+  double lo = 0;
+  double hi = 0;
+  const char* unit = "";
   bool open_lo = false;
 };
 double parse_num(const char* flag, const char* s, const NumRange& r) {
@@ -117,9 +117,8 @@ double parse_num(const char* flag, const char* s, const NumRange& r) {
     bad(std::string("--") + flag + ": not a finite number: '" + s + "'");
   if (!(r.open_lo ? v > r.lo : v >= r.lo) || !(v <= r.hi)) {
     char range[160];
-    std::snprintf(range, sizeof range, "%s %.15g to %.15g%s%s",
-                  r.open_lo ? "greater than" : "from", r.lo, r.hi, r.unit[0] != '\0' ? " " : "",
-                  r.unit);
+    std::snprintf(range, sizeof range, "%s %.15g to %.15g%s%s", r.open_lo ? "greater than" : "from",
+                  r.lo, r.hi, r.unit[0] != '\0' ? " " : "", r.unit);
     bad(std::string("--") + flag + ": out of range: '" + s + "' (accepted: " + range + ")");
   }
   return v;
@@ -246,11 +245,14 @@ int run(const Options& o) {
   // A rudder sequence JSON cannot carry is not "optimal", whatever the solver says. A
   // residual that is not finite (Hildreth stopped at its cap has none) is printed as null
   // and listed in "non_finite"; the solver's status says why.
-  bool finite = std::isfinite(double(sol.u0_rad)) && std::isfinite(double(sol.u0_unconstrained_rad));
-  for (Eigen::Index i = 0; i < sol.U.size(); ++i) finite = finite && std::isfinite(double(sol.U(i)));
+  bool finite =
+      std::isfinite(double(sol.u0_rad)) && std::isfinite(double(sol.u0_unconstrained_rad));
+  for (Eigen::Index i = 0; i < sol.U.size(); ++i)
+    finite = finite && std::isfinite(double(sol.U(i)));
   std::string non_finite;
   const auto note = [&non_finite](const char* name, double v) {
-    if (!std::isfinite(v)) non_finite += std::string(non_finite.empty() ? "" : ", ") + "\"" + name + "\"";
+    if (!std::isfinite(v))
+      non_finite += std::string(non_finite.empty() ? "" : ", ") + "\"" + name + "\"";
   };
   for (Eigen::Index i = 0; i < sol.U.size(); ++i) {
     if (!std::isfinite(double(sol.U(i)))) {
@@ -278,7 +280,8 @@ int run(const Options& o) {
   std::printf("  \"outputs\": \"%s\",\n", to_string(o.sel));
   std::printf("  \"scalar\": \"%s\",\n", kScalarIsFloat ? "float" : "double");
   std::printf("  \"rudder_limit_rad\": %s,\n  \"rate_limit_radps\": %s,\n",
-              j(double(lim.rudder_limit_rad)).c_str(), j(double(lim.rudder_rate_limit_radps)).c_str());
+              j(double(lim.rudder_limit_rad)).c_str(),
+              j(double(lim.rudder_rate_limit_radps)).c_str());
   std::printf("  \"status\": \"%s\",\n  \"solver_status\": \"%s\",\n",
               finite ? to_string(ss) : "non-finite", to_string(ss));
   std::printf("  \"non_finite\": [%s],\n", non_finite.c_str());
@@ -499,7 +502,8 @@ int main(int argc, char** argv) {
     const NumRange& r = kStateRanges[i];
     if (!(o.state[i] >= r.lo && o.state[i] <= r.hi)) {
       char msg[200];
-      std::snprintf(msg, sizeof msg, "--state: %s = %.15g out of range (accepted: %.15g to %.15g %s)",
+      std::snprintf(msg, sizeof msg,
+                    "--state: %s = %.15g out of range (accepted: %.15g to %.15g %s)",
                     kStateNames[i], o.state[i], r.lo, r.hi, r.unit);
       bad(msg);
     }

@@ -264,10 +264,10 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
         result.skipped_ticks += stop - k;
         ++result.gaps;
         char msg[160];
-        std::snprintf(msg, sizeof msg, "replay: %.1f s without a frame after t=%.6f s: %llu ticks skipped",
-                      static_cast<double>(frames[seen].timestamp_us - last_frame_us) * 1e-6,
-                      static_cast<double>(last_frame_us) * 1e-6,
-                      static_cast<unsigned long long>(stop - k));
+        std::snprintf(
+            msg, sizeof msg, "replay: %.1f s without a frame after t=%.6f s: %llu ticks skipped",
+            static_cast<double>(frames[seen].timestamp_us - last_frame_us) * 1e-6,
+            static_cast<double>(last_frame_us) * 1e-6, static_cast<unsigned long long>(stop - k));
         logger.line(msg);
         k = stop;
         now = grid.at(k);

@@ -231,7 +231,7 @@ int do_run(RunArgs& a) {
       "max|rudder|=%.1f deg  timeouts=%llu\n",
       sc.name.c_str(),
       res.status == sim::RunStatus::kOk && !m.goal_reached ? "goal-not-reached"
-                                                            : sim::to_string(res.status),
+                                                           : sim::to_string(res.status),
       m.goal_reached ? "yes" : "no", goal_time.c_str(),
       m.has_obstacles ? std::to_string(m.min_clearance_m).c_str() : "-", m.max_abs_xte_m,
       m.rms_xte_m, m.max_abs_rudder_deg, static_cast<unsigned long long>(m.fw.lockstep_timeouts));

@@ -113,8 +113,7 @@ class Reader {
 
   // An integer within [lo, hi]; a float (even 1.0) is a wrong type, not truncated.
   std::int64_t integer(const toml::node* n, const std::string& key, std::int64_t lo,
-                       std::int64_t hi, std::optional<std::int64_t> def,
-                       const toml::node* parent) {
+                       std::int64_t hi, std::optional<std::int64_t> def, const toml::node* parent) {
     if (!ok()) return 0;
     if (n == nullptr) {
       if (def) return *def;
@@ -333,10 +332,10 @@ void load_obstacles(Reader& rd, const toml::table& root, std::vector<ObstacleSpe
 void load_environment(Reader& rd, const toml::table& root, EnvironmentSpec& e) {
   const toml::table* t = rd.table(root, "environment", false);
   const std::string k = "environment.";
-  rd.keys(t, k,
-          {"current_mps", "current_to_deg", "heading_noise_deg", "rate_noise_dps",
-           "position_noise_m", "wave_yaw_rate_dps", "wave_correlation_s", "sensor_latency_s",
-           "obstacle_range_m"});
+  rd.keys(
+      t, k,
+      {"current_mps", "current_to_deg", "heading_noise_deg", "rate_noise_dps", "position_noise_m",
+       "wave_yaw_rate_dps", "wave_correlation_s", "sensor_latency_s", "obstacle_range_m"});
   e.current_mps = rd.number(get(t, "current_mps"), k + "current_mps", 0.0, 3.0, 0.0, t);
   e.current_to_rad =
       rd.number(get(t, "current_to_deg"), k + "current_to_deg", 0.0, 360.0, 0.0, t) * kDegToRad;
@@ -426,8 +425,8 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   rd.keys(&root, "",
           {"name", "duration_s", "seed", "vessel", "start", "route", "obstacle", "environment",
            "fault", "controller"});
-  out.seed = static_cast<std::uint64_t>(
-      rd.integer(root.get("seed"), "seed", 0, kMaxSeed, 1, &root));
+  out.seed =
+      static_cast<std::uint64_t>(rd.integer(root.get("seed"), "seed", 0, kMaxSeed, 1, &root));
   load_vessel(rd, root, out.vessel);
   load_start(rd, root, out.start);
   load_route(rd, root, out.route);
@@ -445,8 +444,7 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
 ScenarioStatus load_scenario(const std::string& path, Scenario& out, ScenarioError& err) {
   std::string text;
   std::string why;
-  if (fw::read_bounded_file(path, fw::InputKind::kScenario, text, why) !=
-      fw::FileReadStatus::kOk) {
+  if (fw::read_bounded_file(path, fw::InputKind::kScenario, text, why) != fw::FileReadStatus::kOk) {
     err = ScenarioError{};
     err.status = ScenarioStatus::kFileError;
     err.message = why;  // names the file, and the limit when it is too large

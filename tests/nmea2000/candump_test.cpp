@@ -227,11 +227,11 @@ TEST(CandumpReader, SkipsRejectsAndReads) {
 TEST(CandumpReader, LongLinesAndNulBytesAreOneBadLineEach) {
   const std::string frame = "(1.000000) can0 09F11223#01AE1EFF7FFF7FFD";
   std::string text = frame + "\n";
-  text += "#" + std::string(600, 'y') + frame + "\n";                            // 2: comment
-  text += std::string(kMaxCandumpLogLine + 1, '#') + frame + "\n";              // 3: too long
-  text += frame + std::string(kMaxCandumpLogLine - frame.size(), ' ') + "\n";   // 4: at limit
-  text += std::string("(2.000000) can0 09F11223#01") + '\0' + "AE\n";           // 5: NUL
-  text += frame;                                                                 // 6: no '\n'
+  text += "#" + std::string(600, 'y') + frame + "\n";                          // 2: comment
+  text += std::string(kMaxCandumpLogLine + 1, '#') + frame + "\n";             // 3: too long
+  text += frame + std::string(kMaxCandumpLogLine - frame.size(), ' ') + "\n";  // 4: at limit
+  text += std::string("(2.000000) can0 09F11223#01") + '\0' + "AE\n";          // 5: NUL
+  text += frame;                                                               // 6: no '\n'
   for (int from_stream = 0; from_stream < 2; ++from_stream) {
     std::istringstream in(text);
     CandumpReader by_stream(in);

@@ -224,7 +224,8 @@ TEST(Scenario, FileReadIsBounded) {
   Scenario sc;
   ScenarioError err;
   EXPECT_EQ(load_scenario("/dev/zero", sc, err), ScenarioStatus::kFileError);
-  EXPECT_EQ(err.message, "/dev/zero: is a character device (a scenario file must be a regular file)");
+  EXPECT_EQ(err.message,
+            "/dev/zero: is a character device (a scenario file must be a regular file)");
   EXPECT_EQ(load_scenario("/", sc, err), ScenarioStatus::kFileError);
   EXPECT_EQ(err.message, "/: is a directory (a scenario file must be a regular file)");
 }

@@ -1,8 +1,8 @@
 // Board file loader: every key of docs/configuration.md "Board file", checked in file
 // order of the tables so the first message is about the first problem a reader meets.
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "toml_reader.hpp"

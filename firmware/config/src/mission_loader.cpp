@@ -151,8 +151,8 @@ ConfigStatus read_route(Reader& rd, const toml::table& root, MissionConfig& m) {
     bool ok = true;
     if (wm != nullptr) {
       control::GeodeticPoint g{};
-      ok = control::local_to_geodetic(datum, pts[i][0], pts[i][1], g) ==
-           control::GeodesyStatus::kOk;
+      ok =
+          control::local_to_geodetic(datum, pts[i][0], pts[i][1], g) == control::GeodesyStatus::kOk;
     } else {
       ok = control::geodetic_to_local(datum, pts[i][0] * kDegToRad, pts[i][1] * kDegToRad, p) ==
            control::GeodesyStatus::kOk;
@@ -224,11 +224,11 @@ ConfigStatus read_obstacles(Reader& rd, const toml::table& root, MissionConfig& 
     const double radius_m = o.diameter_m / 2.0;
     const double d0_m = o.safety_factor * radius_m;
     if (!(d0_m <= kMaxInfluence_m)) {
-      return rd.fail(ConfigStatus::kInconsistent, k + ".safety_factor", get(t, "safety_factor"),
-                     "influence distance d0 = safety_factor * diameter_m / 2 = " +
-                         detail::number_text(d0_m) + " m (accepted: at most " +
-                         detail::number_text(kMaxInfluence_m) +
-                         " m, or the repulsion acts over the whole route)");
+      return rd.fail(
+          ConfigStatus::kInconsistent, k + ".safety_factor", get(t, "safety_factor"),
+          "influence distance d0 = safety_factor * diameter_m / 2 = " + detail::number_text(d0_m) +
+              " m (accepted: at most " + detail::number_text(kMaxInfluence_m) +
+              " m, or the repulsion acts over the whole route)");
     }
     // A fixed obstacle over a waypoint makes the route impossible: the boat would have to
     // start inside it or enter it to arrive. A moving one may have left by then.
@@ -236,7 +236,7 @@ ConfigStatus read_obstacles(Reader& rd, const toml::table& root, MissionConfig& 
       for (std::size_t w = 0; w < m.waypoint_count; ++w) {
         const double d = std::hypot(m.waypoints[w].x_m - o.x_m, m.waypoints[w].y_m - o.y_m);
         if (d < radius_m) {
-          const std::string which = w == 0                       ? " (the start)"
+          const std::string which = w == 0                      ? " (the start)"
                                     : w + 1 == m.waypoint_count ? " (the goal)"
                                                                 : "";
           return rd.fail(ConfigStatus::kInconsistent, k, a->get(i),

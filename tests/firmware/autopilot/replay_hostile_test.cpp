@@ -36,8 +36,7 @@ class ReplayHostile : public ::testing::Test {
  protected:
   void SetUp() override {
     ConfigError e;
-    ASSERT_EQ(load_board(USV_SOURCE_DIR "/boards/host-sim/board.toml", board, e),
-              ConfigStatus::kOk)
+    ASSERT_EQ(load_board(USV_SOURCE_DIR "/boards/host-sim/board.toml", board, e), ConfigStatus::kOk)
         << e.message;
     ASSERT_EQ(load_mission(kScenario, mission, e), ConfigStatus::kOk) << e.message;
     char tmpl[] = "/tmp/usv-replay-hostile-XXXXXX";

@@ -36,8 +36,7 @@ TEST_F(BoundedFile, ReadsARegularFileWhole) {
   std::ofstream(dir + "/f", std::ios::binary) << text;
   std::string out;
   std::string err;
-  ASSERT_EQ(read_bounded_file(dir + "/f", InputKind::kBoard, out, err), FileReadStatus::kOk)
-      << err;
+  ASSERT_EQ(read_bounded_file(dir + "/f", InputKind::kBoard, out, err), FileReadStatus::kOk) << err;
   EXPECT_EQ(out, text);
 }
 
@@ -69,8 +68,7 @@ TEST_F(BoundedFile, OverTheLimitIsRefusedWithTheLimit) {
     std::ofstream f(dir + "/f", std::ios::binary | std::ios::app);
     f << '#';
   }
-  EXPECT_EQ(read_bounded_file(dir + "/f", InputKind::kBoard, out, err),
-            FileReadStatus::kTooLarge);
+  EXPECT_EQ(read_bounded_file(dir + "/f", InputKind::kBoard, out, err), FileReadStatus::kTooLarge);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(err, dir + "/f: larger than the 1048576-byte limit for a board file");
 }

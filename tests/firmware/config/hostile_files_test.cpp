@@ -50,9 +50,10 @@ TEST(MissionRouteLimit, TheLoaderAcceptsExactlyWhereTheFirmwareTakesFixes) {
     ASSERT_EQ(control::local_to_geodetic(datum, 49000.0 * s, 49000.0 * c, g49),
               control::GeodesyStatus::kOk);
     for (double r_m : {45000.0, 49000.0, 49500.0, 50500.0, 51000.0, 56000.0}) {
-      const std::string text = "name = \"edge\"\n[route]\ndatum_lat_deg = 30.25\n"
-                               "datum_lon_deg = 120.15\nwaypoints_m = [[0.0, 0.0], [" +
-                               std::to_string(r_m * s) + ", " + std::to_string(r_m * c) + "]]\n";
+      const std::string text =
+          "name = \"edge\"\n[route]\ndatum_lat_deg = 30.25\n"
+          "datum_lon_deg = 120.15\nwaypoints_m = [[0.0, 0.0], [" +
+          std::to_string(r_m * s) + ", " + std::to_string(r_m * c) + "]]\n";
       MissionConfig m;
       ConfigError e;
       const bool loader_ok = load_mission_from_string(text, "edge.toml", m, e) == ConfigStatus::kOk;
@@ -75,8 +76,7 @@ TEST(MissionRouteLimit, TheLoaderAcceptsExactlyWhereTheFirmwareTakesFixes) {
 TEST(MissionConfig, ObstacleOnStartOrGoalIsRefused) {
   MissionConfig m;
   ConfigError e;
-  EXPECT_EQ(load_mission(rel("mission_obstacle_on_start.toml"), m, e),
-            ConfigStatus::kInconsistent);
+  EXPECT_EQ(load_mission(rel("mission_obstacle_on_start.toml"), m, e), ConfigStatus::kInconsistent);
   EXPECT_EQ(e.key, "obstacle[0]");
   EXPECT_EQ(e.line, 12u);
   EXPECT_NE(e.message.find("covers waypoint 0 (the start)"), std::string::npos) << e.message;
@@ -100,9 +100,10 @@ TEST(MissionConfig, MovingObstacleOverAWaypointIsAccepted) {
 
 TEST(MissionConfig, InfluenceDistanceIsBounded) {
   const auto mission = [](const char* diameter, const char* factor) {
-    return std::string("name = \"m\"\n[route]\ndatum_lat_deg = 30.25\ndatum_lon_deg = 120.15\n"
-                       "waypoints_m = [[0.0, 0.0], [140.0, 140.0]]\n[[obstacle]]\nx_m = 5000.0\n"
-                       "y_m = 0.0\ndiameter_m = ") +
+    return std::string(
+               "name = \"m\"\n[route]\ndatum_lat_deg = 30.25\ndatum_lon_deg = 120.15\n"
+               "waypoints_m = [[0.0, 0.0], [140.0, 140.0]]\n[[obstacle]]\nx_m = 5000.0\n"
+               "y_m = 0.0\ndiameter_m = ") +
            diameter + "\nsafety_factor = " + factor + "\neta = 12.0\nxi = 0.001\n";
   };
   MissionConfig m;
@@ -136,7 +137,8 @@ TEST(BoardConfig, InterfaceNameIsALinuxName) {
     t.replace(t.find(key), key.size(), "interface = \"" + name + "\"");
     return t;
   };
-  for (const char* bad : {".", "..", "can\\t0", "a/b", "can:0", "can 0", "caf\\u00e9", "x\\u007f"}) {
+  for (const char* bad :
+       {".", "..", "can\\t0", "a/b", "can:0", "can 0", "caf\\u00e9", "x\\u007f"}) {
     EXPECT_EQ(load_board_from_string(with(bad), "b.toml", b, e), ConfigStatus::kOutOfRange) << bad;
     EXPECT_EQ(e.key, "can.interface") << bad;
   }

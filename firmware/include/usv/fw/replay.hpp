@@ -59,8 +59,8 @@ inline constexpr std::uint64_t kReplayMaxBadLineMessages = 20;
 struct ReplayResult {
   std::uint64_t lines = 0;
   std::uint64_t frames = 0;
-  std::uint64_t skipped_lines = 0;  // not starting with '(' (as canplayer)
-  std::uint64_t bad_lines = 0;      // refused (reported with the line number), all kinds
+  std::uint64_t skipped_lines = 0;        // not starting with '(' (as canplayer)
+  std::uint64_t bad_lines = 0;            // refused (reported with the line number), all kinds
   std::uint64_t backward_timestamps = 0;  // of bad_lines: stamped before the last frame
   std::uint64_t future_timestamps = 0;    // of bad_lines: beyond kReplayMaxForwardJumpUs
   std::uint64_t own_frames_off_grid = 0;  // own 127245 frames not taken as ticks
