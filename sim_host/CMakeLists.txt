@@ -49,7 +49,7 @@ endif()
 
 if(USV_SIM_HAVE_BUS)
   add_executable(usv-sim src/main.cpp)
-  target_link_libraries(usv-sim PRIVATE usv_sim usv_tomlpp usv_warnings)
+  target_link_libraries(usv-sim PRIVATE usv_sim usv_fw_config usv_tomlpp usv_warnings)
   target_compile_definitions(usv-sim PRIVATE USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   install(TARGETS usv-sim RUNTIME DESTINATION bin)
 endif()

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "usv/fw/bounded_file.hpp"
 #include "usv/hal/loopback_bus.hpp"
 #include "usv/hal/manual_clock.hpp"
 #include "usv/hal/posix_clock.hpp"
@@ -316,7 +317,14 @@ std::map<std::string, std::string> read_json_flat(const std::string& path) {
 int do_sweep(const std::string& self, const std::string& scenario, const std::string& out,
              const std::string& seeds, const std::vector<std::string>& varies, long long jobs,
              const std::string& board) {
-  toml::parse_result base = toml::parse_file(scenario);
+  std::string text;
+  std::string why;
+  if (fw::read_bounded_file(scenario, fw::InputKind::kScenario, text, why) !=
+      fw::FileReadStatus::kOk) {
+    std::fprintf(stderr, "usv-sim: %s\n", why.c_str());
+    return 2;
+  }
+  toml::parse_result base = toml::parse(text, scenario);
   if (!base) {
     std::fprintf(stderr, "usv-sim: %s: not valid TOML: %s\n", scenario.c_str(),
                  std::string(base.error().description()).c_str());

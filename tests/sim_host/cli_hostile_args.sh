@@ -37,6 +37,8 @@ expect 2 "--jobs 0: out of range" -- sweep "$scenario" --out "$out/sweep" --jobs
 [ ! -e "$out/sweep/case-0" ] || { echo "FAIL: a refused sweep wrote cases"; fail=1; }
 expect 2 "/dev/zero: is a character device (a scenario file must be a regular file)" -- \
   run /dev/zero --out "$out/run" --loopback --no-plot
+expect 2 "/dev/zero: is a character device (a scenario file must be a regular file)" -- \
+  sweep /dev/zero --out "$out/sweep" --jobs 1
 sed 's/^seed = .*/seed = 1.5/' "$scenario" > "$out/fractional-seed.toml"
 expect 2 "fractional-seed.toml:" -- check "$out/fractional-seed.toml"
 # A run too short to reach the goal: exit 5, no time to goal printed.
