@@ -61,7 +61,10 @@ void usage(std::FILE* out) {
       "--can IFACE: a real SocketCAN interface; usv-autopilot runs as its own process,\n"
       "  started by usv-sim with --autopilot PATH (recommended: it is then listening\n"
       "  before the autopilot claims its address), or by the caller AFTER usv-sim.\n"
-      "Outputs in DIR: trajectory.csv, metrics.json, candump.log, plot.png (+ autopilot.log).\n");
+      "Outputs in DIR: trajectory.csv, metrics.json, candump.log, plot.png (+ autopilot.log).\n"
+      "Exit status of run: 0 goal reached; 1 collision; 2 usage or scenario error; 3 no\n"
+      "  answer from the autopilot / bus error; 4 output error; 5 goal not reached.\n"
+      "  sweep: 0 when every case exited 0, else 1.\n");
 }
 
 // At most this many runs in one sweep: each writes a directory of outputs.
