@@ -149,6 +149,11 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
       bad_line(logger, log_path, reader.line_number(), reader.last_reason(), result);
       continue;
     }
+    if (rec.timestamp_us > kReplayMaxTimestampUs) {
+      ++result.future_timestamps;
+      bad_line(logger, log_path, reader.line_number(), "future-timestamp", result);
+      continue;
+    }
     if (!frames.empty()) {
       const std::uint64_t last = frames.back().timestamp_us;
       // candump logs are in receive order: a frame stamped before the last one, or far

@@ -219,6 +219,17 @@ TEST_F(ReplayHostile, FutureTimestampDoesNotHoldTheClock) {
   }
 }
 
+TEST_F(ReplayHostile, StampNearTheEndOfTimeIsAFutureTimestamp) {
+  // As the first frame, the largest stamp candump can write: the grid one period later
+  // would wrap around 64 bits.
+  std::string text = "(18446744073709.551615) can0 09F1120A#00AE1EFF7FFF7FFD\n";
+  text += headings(0, 400000);
+  ASSERT_EQ(replay(write_log(text)), 0) << err;
+  EXPECT_EQ(rr.future_timestamps, 1u);
+  EXPECT_EQ(rr.frames, 6u);
+  EXPECT_EQ(rr.ticks, 6u);  // 0.08 .. 0.48 s
+}
+
 TEST_F(ReplayHostile, BackwardStepIsABadLine) {
   std::string text = headings(0, 400000);
   text += line(100000, 127250, 10, "00AE1EFF7FFF7FFD");  // back by 0.3 s

@@ -49,6 +49,10 @@ namespace usv::fw {
 // a day, longer than any pause in one recording (a log spliced from two days is two
 // logs).
 inline constexpr std::uint64_t kReplayMaxForwardJumpUs = 86'400'000'000ULL;
+// No log is stamped after this (the year 5138; candump's stamps are Unix time): a later
+// stamp is a future timestamp whatever came before, which keeps the tick arithmetic far
+// from 64-bit overflow.
+inline constexpr std::uint64_t kReplayMaxTimestampUs = 100'000'000'000'000'000ULL;
 // A silence this long is ticked through before the rest of it is skipped: longer than
 // the longest silence the board's timeouts react to (timeouts.position_s at most 60 s,
 // then timeouts.dead_reckoning_limit_s at most 120 s), so every failsafe has fired.
