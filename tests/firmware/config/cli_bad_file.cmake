@@ -27,19 +27,33 @@ elseif(CASE STREQUAL "mission_range")
 elseif(CASE STREQUAL "mission_unknown")
   string(PREPEND mission "colour = \"red\"\n")
   set(expect "invalid mission file" "mission.toml:1: colour: unknown key" "accepted at top level")
+elseif(CASE STREQUAL "mission_unstable")
+  # Valid keys one by one, an unstable closed loop together: --check names both files and
+  # the keys the controller is built from.
+  string(APPEND mission "\n[controller]\nR = 1e6\n")
+  set(extra --check)
+  set(expect "check failed: " "mission.toml: controller.Np, Nc, Q, R, H, K, T"
+             "board.toml: vessel.K, vessel.T" "closed loop not stable")
 elseif(CASE STREQUAL "good_files")
   # Control case: the shipped host-sim files pass, so the run gets as far as the bus.
   set(expect "cannot open CAN interface usvnone0")
 elseif(CASE STREQUAL "missing_file")
   set(board_path "${WORK}/does-not-exist.toml")
-  set(expect "invalid board file" "does-not-exist.toml: cannot open the file")
+  set(expect "invalid board file" "does-not-exist.toml: cannot open: No such file or directory")
+elseif(CASE STREQUAL "board_not_a_file")
+  # Read bounded: a device is refused before it is read (it would grow without end).
+  set(board_path "/dev/zero")
+  set(expect "invalid board file" "/dev/zero: is a character device (a board file must be a regular file)")
+elseif(CASE STREQUAL "board_directory")
+  set(board_path "${WORK}")
+  set(expect "invalid board file" ": is a directory (a board file must be a regular file)")
 else()
   message(FATAL_ERROR "unknown CASE ${CASE}")
 endif()
 file(WRITE "${WORK}/board.toml" "${board}")
 file(WRITE "${WORK}/mission.toml" "${mission}")
 
-set(cmd ${EMULATOR} "${EXE}" --board "${board_path}" --mission "${mission_path}")
+set(cmd ${EMULATOR} "${EXE}" --board "${board_path}" --mission "${mission_path}" ${extra})
 execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
                 TIMEOUT 30)
 message(STATUS "exit ${rc}; stderr:\n${err}")
