@@ -38,7 +38,7 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
 Autopilot::~Autopilot() = default;
 
 AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
-  char reason[200] = {};
+  char reason[1024] = {};
   SteeringInitStatus s = make_steering(board_, mission_, steering_, reason, sizeof reason);
   if (s == SteeringInitStatus::kOk && !estimate_.configure(mission_, reason, sizeof reason)) {
     steering_.reset();
@@ -66,6 +66,7 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                                      n2k::pgn::kPositionRapid,
                                      n2k::pgn::kCogSogRapid,
                                      n2k::pgn::kRudder,
+                                     n2k::pgn::kMagneticVariation,
                                      n2k::pgn::kPropObstacle,
                                      n2k::pgn::kPropObstacleVelocity,
                                      n2k::pgn::kPropAutopilotCommand,
@@ -96,7 +97,8 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
   const bool year_ok = decimal_year_from_build_date(__DATE__, year);
   inputs_.set_decimal_year(year);
   log_event(log_, 0,
-            "magnetic variation: frame, else compass.magnetic_variation_deg%s, else "
+            "magnetic variation: frame, else 127258 from sources.variation, else "
+            "compass.magnetic_variation_deg%s, else "
             "World Magnetic Model at the position fix for %s %.2f (build date)",
             board_.has_magnetic_variation() ? " (set)" : " (unset)",
             year_ok ? "date" : "no date:", year_ok ? year : 0.0);
@@ -192,7 +194,7 @@ void Autopilot::supervise_sensors(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
   const bool steering = mode == Mode::kHeadingHold || mode == Mode::kTrack ||
                         (mode == Mode::kArrived && modes_.arrived_holds_heading());
-  supervisor_.sensors(now_us, inputs_, steering);
+  supervisor_.sensors(now_us, inputs_, steering, mode == Mode::kTrack);
 }
 
 void Autopilot::supervise_position(std::uint64_t now_us) noexcept {

@@ -1,4 +1,4 @@
-# The address-claim reproductions of tests/data/reliability (see address-claim.md there),
+# The address-claim reproductions of tests/data/reliability (see its README.md, "Address claim"),
 # replayed by the real usv-autopilot: the rudder orders resume after the address is stolen.
 get_filename_component(_claim_src "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 find_program(USV_XZ NAMES xz)

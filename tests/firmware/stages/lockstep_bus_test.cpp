@@ -19,6 +19,7 @@ constexpr std::uint16_t kMfr = 1851;
 hal::CanFrame clock_frame(std::uint32_t tick, std::uint16_t mfr = kMfr) {
   n2k::LockstepClock c;
   c.tick = tick;
+  c.tick_period_us = 80000;  // the sender states its tick; 0 is refused
   n2k::ProprietaryConfig cfg;
   cfg.manufacturer_code = mfr;
   hal::CanFrame f;
