@@ -1,5 +1,6 @@
 #include "usv/fw/sensor_inputs.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -80,10 +81,18 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
       control::LocalPoint p;
       const double lat_rad = control::deg_to_rad(*m.latitude_deg);
       const double lon_rad = control::deg_to_rad(*m.longitude_deg);
-      if (!datum_ok_ ||
-          control::geodetic_to_local(datum_, lat_rad, lon_rad, p) != control::GeodesyStatus::kOk) {
-        return Take::kRejected;
+      if (!datum_ok_) return Take::kRejected;
+      const control::GeodesyStatus g = control::geodetic_to_local(datum_, lat_rad, lon_rad, p);
+      if (g == control::GeodesyStatus::kTooFar) {
+        // The distance for the log line, from the spherical law of cosines: a fix this far
+        // off needs no better than a kilometre.
+        const double c = std::sin(datum_.origin.lat_rad) * std::sin(lat_rad) +
+                         std::cos(datum_.origin.lat_rad) * std::cos(lat_rad) *
+                             std::cos(lon_rad - datum_.origin.lon_rad);
+        out_of_frame_km_ = 6371.0 * std::acos(std::clamp(c, -1.0, 1.0));
+        return Take::kOutOfFrame;
       }
+      if (g != control::GeodesyStatus::kOk) return Take::kRejected;
       if (!plausible(role, p.east_m, p.north_m, rx_us)) return Take::kImplausible;
       variation_.position(lat_rad, lon_rad, rx_us);
       values_.fix_x_m = p.east_m;
@@ -181,6 +190,15 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
       ++diag.frames_rejected;
       return;
     case Take::kIgnored:
+      return;
+    case Take::kOutOfFrame:
+      ++diag.fixes_out_of_frame;
+      if (out_of_frame_log_.admit("position fix beyond the local frame", log, rx_us)) {
+        log_event(log, rx_us,
+                  "position: fix %.1f km from the mission datum refused (the local frame "
+                  "reaches %.0f km; TRACK needs a fix inside it)",
+                  out_of_frame_km_, control::kGeodesyMaxRange_m / 1000.0);
+      }
       return;
     case Take::kImplausible:
       if (role == SensorRole::kPosition) ++diag.fixes_implausible;

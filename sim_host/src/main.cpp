@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "usv/control/tuning_defaults.hpp"
 #include "usv/fw/bounded_file.hpp"
 #include "usv/hal/loopback_bus.hpp"
 #include "usv/hal/manual_clock.hpp"
@@ -614,8 +615,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usv-sim: --loopback and --can exclude each other\n");
     return 2;
   }
-  if (a.opt.step_us == 0 || a.opt.step_us > 10000 || 80000 % a.opt.step_us != 0) {
-    std::fprintf(stderr, "usv-sim: --step-us must divide 80000 and be at most 10000\n");
+  constexpr std::uint64_t kTick_us = usv::control::tuning::kTickPeriod_us;
+  if (a.opt.step_us == 0 || a.opt.step_us > 10000 || kTick_us % a.opt.step_us != 0) {
+    std::fprintf(stderr, "usv-sim: --step-us must divide the %llu us tick and be at most 10000\n",
+                 static_cast<unsigned long long>(kTick_us));
     return 2;
   }
   if (cmd == "sweep") {

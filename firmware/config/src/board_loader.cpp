@@ -324,8 +324,9 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                        "obstacle_s", "dead_reckoning_limit_s", "variation_s"}));
   }
   // A timeout shorter than one tick would declare every sensor stale between two ticks.
-  const Range sensor{0.08, 10.0, "s"};
-  const Range slow{0.08, 60.0, "s"};
+  const double tick_s = control::tuning::kTs_s;
+  const Range sensor{tick_s, 10.0, "s"};
+  const Range slow{tick_s, 60.0, "s"};
   USV_TRY(seconds(rd, t, "timeouts", "heading_s", sensor, b.heading_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "rate_of_turn_s", sensor, b.rate_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "position_s", slow, b.position_timeout_us));
@@ -375,7 +376,8 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(degrees(rd, t, "alarms", "rudder_jam_error_deg", Range{0.5, 90.0, "deg"},
                   b.rudder_jam_error_rad));
   USV_TRY(
-      seconds(rd, t, "alarms", "rudder_jam_time_s", Range{0.08, 60.0, "s"}, b.rudder_jam_time_us));
+      seconds(rd, t, "alarms", "rudder_jam_time_s", Range{control::tuning::kTs_s, 60.0, "s"},
+              b.rudder_jam_time_us));
 
   // [actions]
   USV_TRY(rd.table(root, "", "actions", false, t));
@@ -392,13 +394,13 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   if (t != nullptr) {
     USV_TRY(rd.check_keys(*t, "loop", {"tick_s", "realtime_priority", "watchdog", "csv_path"}));
   }
-  double tick_s = 0.08;
-  USV_TRY(rd.number(t, "loop", "tick_s", Range{0.001, 10.0, "s"}, false, tick_s));
-  if (std::fabs(tick_s - 0.08) > 1e-9) {
+  double loop_tick_s = control::tuning::kTs_s;
+  USV_TRY(rd.number(t, "loop", "tick_s", Range{0.001, 10.0, "s"}, false, loop_tick_s));
+  if (std::fabs(loop_tick_s - control::tuning::kTs_s) > 1e-9) {
     return rd.fail(ConfigStatus::kOutOfRange, "loop.tick_s", get(t, "tick_s"),
-                   "unsupported tick period " + detail::number_text(tick_s) +
-                       " s (accepted: only 0.08 s; the controller's horizons, gains and "
-                       "timeouts are built for it)");
+                   "unsupported tick period " + detail::number_text(loop_tick_s) +
+                       " s (accepted: only " + detail::number_text(control::tuning::kTs_s) +
+                       " s; the controller's horizons, gains and timeouts are built for it)");
   }
   b.tick_period_us = kTickPeriodUs;
   iv = b.realtime_priority;

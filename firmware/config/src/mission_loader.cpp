@@ -282,12 +282,13 @@ ConfigStatus read_controller(Reader& rd, const toml::table& root, MissionConfig&
   c.Np = static_cast<int>(np);
   c.Nc = static_cast<int>(nc);
   USV_TRY(rd.number(t, "controller", "Ts_s", Range{0.001, 10.0, "s"}, false, c.Ts_s));
-  if (std::fabs(c.Ts_s - 0.08) > 1e-9) {
+  if (std::fabs(c.Ts_s - control::tuning::kTs_s) > 1e-9) {
     return rd.fail(ConfigStatus::kOutOfRange, "controller.Ts_s", get(t, "Ts_s"),
                    "unsupported sample period " + detail::number_text(c.Ts_s) +
-                       " s (accepted: only 0.08 s, the firmware tick)");
+                       " s (accepted: only " + detail::number_text(control::tuning::kTs_s) +
+                       " s, the firmware tick)");
   }
-  c.Ts_s = 0.08;
+  c.Ts_s = control::tuning::kTs_s;
   if (const toml::node* q = get(t, "Q"); q != nullptr) {
     const toml::array* a = q->as_array();
     const Range qr{0.0, 1e6, ""};

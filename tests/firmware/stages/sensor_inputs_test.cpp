@@ -131,6 +131,30 @@ TEST(SensorInputs, PositionNeedsTheDatum) {
   EXPECT_NEAR(t.in.values().fix_y_m, 111.3, 0.6);
 }
 
+// A fix beyond the local frame's 50 km (a wrong datum, a GNSS far away) is not silently
+// dropped: counted apart from undecodable frames and logged, at a bounded rate.
+TEST(SensorInputs, FixBeyondTheLocalFrameIsCountedAndLogged) {
+  Inputs t;
+  control::GeodeticDatum d{};
+  ASSERT_EQ(control::make_datum(control::deg_to_rad(54.0), control::deg_to_rad(10.0), 0.0, d),
+            control::GeodesyStatus::kOk);
+  t.in.set_datum(d);
+  n2k::PositionRapid p;
+  p.latitude_deg = 54.6;  // about 67 km north
+  p.longitude_deg = 10.0;
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    t.take(SensorRole::kPosition, frame_of(p, 10), 10, 1000000 + k * 100000);
+  }
+  EXPECT_EQ(t.diag.fixes_out_of_frame, 100u);
+  EXPECT_EQ(t.diag.frames_rejected, 0u);
+  EXPECT_EQ(t.in.values().fix_seq, 0u);
+  EXPECT_EQ(t.log.lines, static_cast<int>(kLogBurstLines));  // 10 s of them: one burst
+  p.latitude_deg = 54.001;  // inside: taken
+  t.take(SensorRole::kPosition, frame_of(p, 10), 10, 12000000);
+  EXPECT_EQ(t.in.values().fix_seq, 1u);
+  EXPECT_EQ(t.diag.fixes_out_of_frame, 100u);
+}
+
 TEST(SensorInputs, OtherRudderInstanceIgnored) {
   Inputs t;
   n2k::Rudder r;

@@ -21,6 +21,7 @@ struct FirmwareDiagnostics {
   std::uint64_t frames_not_ours = 0;        // proprietary frame of another manufacturer
   // Plausibility gates (plausibility.hpp): decoded, but not a sample a boat can produce.
   std::uint64_t fixes_implausible = 0;           // farther than the speed and the time allow
+  std::uint64_t fixes_out_of_frame = 0;          // beyond the local frame's range from the datum
   std::uint64_t headings_implausible = 0;        // a step beyond the maximum turn rate
   std::uint64_t rates_implausible = 0;           // a rate of turn beyond the maximum turn rate
   std::uint64_t nav_reinitialisations = 0;       // a persistent offset accepted as a new start

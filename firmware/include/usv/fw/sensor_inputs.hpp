@@ -28,6 +28,7 @@
 #include "usv/fw/alarms.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/diagnostics.hpp"
+#include "usv/fw/log_limiter.hpp"
 #include "usv/fw/magnetic_variation.hpp"
 #include "usv/fw/plausibility.hpp"
 #include "usv/fw/telemetry.hpp"
@@ -167,6 +168,7 @@ class SensorInputs {
     kRejected,     // undecodable, or a field it needs is missing or unusable
     kIgnored,      // not for us (another rudder instance): not counted, not fresh
     kImplausible,  // decoded, but refused by a plausibility gate: counted, not fresh
+    kOutOfFrame,   // a fix beyond the local frame's range from the datum: counted, logged
   };
   struct Role {
     const SourceList* trusted = nullptr;
@@ -199,6 +201,9 @@ class SensorInputs {
   bool cog_unconverted_ = false;  // the 129026 just decoded: magnetic, no variation known
   PlausibilityState plausibility_{};
   bool variation_logged_ = false;
+  // Fixes beyond the local frame: logged (why TRACK says refused:no-position), rate-limited.
+  LineBudget out_of_frame_log_{};
+  double out_of_frame_km_ = 0.0;
   bool logged_true_ = true;
   VariationSource logged_source_ = VariationSource::kNone;
   double logged_variation_rad_ = 0;
