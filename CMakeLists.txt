@@ -19,6 +19,9 @@ option(USV_SCALAR_FLOAT "Build control/ with float instead of double" OFF)
 option(USV_ONLY_CONTROL "Configure only control/ and its tests (float and bare-metal checks)" OFF)
 option(USV_WERROR "Treat warnings as errors" ON)
 option(USV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets of tests/fuzz (clang only: configure preset `fuzz`). Every target is
+# instrumented for coverage, ASan and UBSan, so the fuzzer sees into the parsers' libraries.
+option(USV_FUZZ "Build the libFuzzer targets (clang; instruments every target)" OFF)
 # Off in presets whose ctest filter drops label vcan anyway (host-asan): skips building
 # binaries only the vcan tests run, and the by-hand tools under tests/ (no test runs them).
 option(USV_BUILD_VCAN_TESTS "Build and register the real-vcan tests (label vcan)" ON)
@@ -30,6 +33,15 @@ include(Dependencies)
 
 if(USV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(USV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "USV_FUZZ needs clang (libFuzzer): cmake --preset fuzz")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

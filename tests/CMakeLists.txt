@@ -12,7 +12,7 @@ endif()
 # Runner that executes a command against a real kernel vcan (native or QEMU guest).
 set(USV_VCAN_RUN "${PROJECT_SOURCE_DIR}/scripts/vcan-run" CACHE INTERNAL "")
 
-set(USV_TEST_SUBDIRS control geomag hal nmea2000 firmware sim_host bench)
+set(USV_TEST_SUBDIRS control geomag hal nmea2000 firmware sim_host bench fuzz)
 if(USV_ONLY_CONTROL)
   set(USV_TEST_SUBDIRS control geomag)
 endif()
