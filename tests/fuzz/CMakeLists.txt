@@ -29,7 +29,7 @@ if(USV_FUZZ)
   set(USV_FUZZ_LIBS_mission usv_fuzz_config_loader)
 else()
   set(USV_FUZZ_LIBS_board usv_fw_config)
-  set(USV_FUZZ_LIBS_mission usv_fw_config)
+  set(USV_FUZZ_LIBS_mission usv_fw_config usv_control)  # its header includes control/ tuning
 endif()
 if(USV_FUZZ OR NOT TARGET usv_sim)
   add_library(usv_fuzz_scenario_loader STATIC "${USV_FUZZ_SRC_ROOT}/sim_host/src/scenario.cpp")
