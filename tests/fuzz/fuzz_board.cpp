@@ -45,8 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                    std::isfinite(board.rudder_jam_error_rad));
   USV_FUZZ_REQUIRE(std::isfinite(board.perception_safety_factor) &&
                    std::isfinite(board.perception_eta));
-  USV_FUZZ_REQUIRE(std::isfinite(board.heading_noise_deg) && std::isfinite(board.rate_noise_degps) &&
-                   std::isfinite(board.position_noise_m));
+  USV_FUZZ_REQUIRE(std::isfinite(board.heading_noise_deg) &&
+                   std::isfinite(board.rate_noise_degps) && std::isfinite(board.position_noise_m));
   USV_FUZZ_REQUIRE(!board.has_magnetic_variation() || std::isfinite(board.magnetic_variation_deg));
   USV_FUZZ_REQUIRE(!board.name.empty() && !board.can_interface.empty());
   return 0;

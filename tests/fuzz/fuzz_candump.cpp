@@ -29,8 +29,8 @@ void round_trip(const CandumpRecord& r) {
   USV_FUZZ_REQUIRE(r.frame.timestamp_us == r.timestamp_us);
   char buf[kMaxCandumpLine + 1];
   std::size_t n = 0;
-  USV_FUZZ_REQUIRE(format_candump_line(r.frame, r.interface_name(), r.timestamp_us, buf,
-                                       sizeof buf, n) == CandumpStatus::kOk);
+  USV_FUZZ_REQUIRE(format_candump_line(r.frame, r.interface_name(), r.timestamp_us, buf, sizeof buf,
+                                       n) == CandumpStatus::kOk);
   USV_FUZZ_REQUIRE(n <= kMaxCandumpLine && buf[n] == '\0');
   CandumpRecord again;
   USV_FUZZ_REQUIRE(parse_candump_line(std::string_view(buf, n), again) == CandumpStatus::kOk);
@@ -52,7 +52,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The whole input as a log.
   std::istringstream in{std::string(text)};
   CandumpReader reader(in);
-  const std::size_t line_ends = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  const std::size_t line_ends =
+      static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
   for (;;) {
     const CandumpReader::Result res = reader.next(r);
     const CandumpReaderStats& st = reader.stats();

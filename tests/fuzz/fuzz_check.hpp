@@ -15,9 +15,9 @@ namespace usv::fuzz {
   std::abort();
 }
 
-#define USV_FUZZ_REQUIRE(cond)                                    \
-  do {                                                            \
-    if (!(cond)) ::usv::fuzz::fail(#cond, __FILE__, __LINE__);    \
+#define USV_FUZZ_REQUIRE(cond)                                 \
+  do {                                                         \
+    if (!(cond)) ::usv::fuzz::fail(#cond, __FILE__, __LINE__); \
   } while (false)
 
 // Reads the input front to back; past the end every read gives 0, so a target never

@@ -143,8 +143,8 @@ void split_and_reassemble(const std::uint8_t* payload, std::size_t len, std::uin
   for (std::size_t i = 0; i < count; ++i) {
     frames[i].timestamp_us = 1000 * (i + 1);
     const FastPacketStatus s = a.accept(frames[i], m);
-    USV_FUZZ_REQUIRE(s == (i + 1 == count ? FastPacketStatus::kComplete
-                                          : FastPacketStatus::kInProgress));
+    USV_FUZZ_REQUIRE(
+        s == (i + 1 == count ? FastPacketStatus::kComplete : FastPacketStatus::kInProgress));
   }
   USV_FUZZ_REQUIRE(m.len == len && std::memcmp(m.data.data(), payload, len) == 0);
   USV_FUZZ_REQUIRE(m.pgn == pgn::kProductInformation && m.source == 0x23 &&

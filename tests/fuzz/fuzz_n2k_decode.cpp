@@ -72,8 +72,7 @@ void addressed(const CanFrame& f, std::uint8_t source) {
 template <typename Msg>
 void proprietary(const CanFrame& f, const ProprietaryConfig& cfg) {
   round_trip<Msg>(
-      f,
-      [&cfg](const CanFrame& g, Msg& m, DecodeDiagnostics& d) { return decode(g, cfg, m, d); },
+      f, [&cfg](const CanFrame& g, Msg& m, DecodeDiagnostics& d) { return decode(g, cfg, m, d); },
       [&cfg](const Msg& m, CanFrame& out) { return encode(m, cfg, kReencodeSource, out); });
 }
 
@@ -88,8 +87,8 @@ void product_information(const std::uint8_t* p, std::size_t n) {
   USV_FUZZ_REQUIRE(d.total() == 1);
   if (s != DecodeStatus::kOk) return;
   // Every string is NUL-terminated within its storage.
-  for (const ProductString* str : {&m.model_id, &m.software_version, &m.model_version,
-                                   &m.serial_code}) {
+  for (const ProductString* str :
+       {&m.model_id, &m.software_version, &m.model_version, &m.serial_code}) {
     USV_FUZZ_REQUIRE(std::memchr(str->data(), 0, str->size()) != nullptr);
   }
   std::array<std::uint8_t, kProductInformationLen> b1{};
@@ -176,12 +175,15 @@ enum Decoder : std::uint8_t {
 };
 
 constexpr Pgn kPgnOf[kDecoderCount] = {
-    pgn::kVesselHeading,         pgn::kRateOfTurn,         pgn::kMagneticVariation,
-    pgn::kRudder,                pgn::kPositionRapid,      pgn::kCogSogRapid,
-    pgn::kCrossTrackError,       pgn::kHeartbeat,          pgn::kIsoAddressClaim,
-    pgn::kIsoRequest,            pgn::kIsoAcknowledgement, pgn::kPropObstacle,
-    pgn::kPropObstacleVelocity,  pgn::kPropAutopilotCommand, pgn::kPropAutopilotStatus,
-    pgn::kPropLockstepClock,     pgn::kProductInformation, pgn::kHeadingTrackControl,
+    pgn::kVesselHeading,        pgn::kRateOfTurn,
+    pgn::kMagneticVariation,    pgn::kRudder,
+    pgn::kPositionRapid,        pgn::kCogSogRapid,
+    pgn::kCrossTrackError,      pgn::kHeartbeat,
+    pgn::kIsoAddressClaim,      pgn::kIsoRequest,
+    pgn::kIsoAcknowledgement,   pgn::kPropObstacle,
+    pgn::kPropObstacleVelocity, pgn::kPropAutopilotCommand,
+    pgn::kPropAutopilotStatus,  pgn::kPropLockstepClock,
+    pgn::kProductInformation,   pgn::kHeadingTrackControl,
     pgn::kHeadingTrackControl,
 };
 }  // namespace

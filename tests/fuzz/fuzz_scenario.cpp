@@ -44,8 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       finite({sc.start.x_m, sc.start.y_m, sc.start.heading_rad, sc.start.yaw_rate_radps}));
   USV_FUZZ_REQUIRE(sc.route.waypoints.size() >= 2);
   for (const usv::sim::Waypoint& w : sc.route.waypoints) USV_FUZZ_REQUIRE(finite({w.x_m, w.y_m}));
-  USV_FUZZ_REQUIRE(finite({sc.route.datum_lat_deg, sc.route.datum_lon_deg,
-                           sc.route.acceptance_radius_m}));
+  USV_FUZZ_REQUIRE(
+      finite({sc.route.datum_lat_deg, sc.route.datum_lon_deg, sc.route.acceptance_radius_m}));
   for (const usv::sim::ObstacleSpec& o : sc.obstacles) {
     USV_FUZZ_REQUIRE(
         finite({o.x_m, o.y_m, o.diameter_m, o.safety_factor, o.eta, o.xi, o.vx_mps, o.vy_mps}));

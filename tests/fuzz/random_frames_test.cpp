@@ -149,13 +149,18 @@ class Episode {
   }
 
   // --- the hostile node ------------------------------------------------------------
-  static constexpr n2k::Pgn kRead[] = {
-      n2k::pgn::kVesselHeading,        n2k::pgn::kRateOfTurn,
-      n2k::pgn::kPositionRapid,        n2k::pgn::kCogSogRapid,
-      n2k::pgn::kRudder,               n2k::pgn::kPropObstacle,
-      n2k::pgn::kPropObstacleVelocity, n2k::pgn::kPropAutopilotCommand,
-      n2k::pgn::kIsoRequest,           n2k::pgn::kMagneticVariation,
-      n2k::pgn::kHeadingTrackControl,  n2k::pgn::kProductInformation};
+  static constexpr n2k::Pgn kRead[] = {n2k::pgn::kVesselHeading,
+                                       n2k::pgn::kRateOfTurn,
+                                       n2k::pgn::kPositionRapid,
+                                       n2k::pgn::kCogSogRapid,
+                                       n2k::pgn::kRudder,
+                                       n2k::pgn::kPropObstacle,
+                                       n2k::pgn::kPropObstacleVelocity,
+                                       n2k::pgn::kPropAutopilotCommand,
+                                       n2k::pgn::kIsoRequest,
+                                       n2k::pgn::kMagneticVariation,
+                                       n2k::pgn::kHeadingTrackControl,
+                                       n2k::pgn::kProductInformation};
 
   std::uint8_t source() {
     const std::uint32_t k = rng_.below(20);
@@ -193,8 +198,8 @@ class Episode {
         n2k::VesselHeading m;
         m.heading_rad = rng_.uniform(0.0, 6.28);
         if (rng_.chance(0.3)) m.variation_rad = rng_.uniform(-3.0, 3.0);
-        m.reference = rng_.chance(0.7) ? n2k::DirectionReference::kTrue
-                                        : n2k::DirectionReference::kMagnetic;
+        m.reference =
+            rng_.chance(0.7) ? n2k::DirectionReference::kTrue : n2k::DirectionReference::kMagnetic;
         ok = n2k::encode(m, sa, f) == n2k::EncodeStatus::kOk;
         break;
       }
@@ -285,15 +290,22 @@ class Episode {
       f.id = rng_.below(0x800);
       random_payload(f);
     } else if (k < 998) {  // ISO requests, for what we answer and for what we do not
-      static constexpr n2k::Pgn kAsked[] = {n2k::pgn::kIsoAddressClaim, n2k::pgn::kHeartbeat,
-                                            n2k::pgn::kProductInformation, n2k::pgn::kPgnList,
-                                            n2k::pgn::kConfigurationInformation, 130000};
+      static constexpr n2k::Pgn kAsked[] = {
+          n2k::pgn::kIsoAddressClaim,          n2k::pgn::kHeartbeat,
+          n2k::pgn::kProductInformation,       n2k::pgn::kPgnList,
+          n2k::pgn::kConfigurationInformation, 130000};
       const n2k::Pgn asked = kAsked[rng_.below(6)];
       f.id = id_for(n2k::pgn::kIsoRequest, source(), 6);
       if (rng_.chance(0.5)) f.id = (f.id & ~0xFF00u) | (std::uint32_t{h_.ap->address()} << 8);
       f.len = 3;
-      f.data = {static_cast<std::uint8_t>(asked & 0xFF), static_cast<std::uint8_t>(asked >> 8),
-                static_cast<std::uint8_t>(asked >> 16), 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
+      f.data = {static_cast<std::uint8_t>(asked & 0xFF),
+                static_cast<std::uint8_t>(asked >> 8),
+                static_cast<std::uint8_t>(asked >> 16),
+                0xFF,
+                0xFF,
+                0xFF,
+                0xFF,
+                0xFF};
     } else {  // an address claim with a random NAME (rare: a bus has few devices)
       f.id = id_for(n2k::pgn::kIsoAddressClaim, static_cast<std::uint8_t>(rng_.below(254)), 6);
       f.id = f.id | 0xFF00u;
@@ -424,8 +436,7 @@ class Episode {
     if (h_.ap->mode() == Mode::kTrack) {
       ++t_.ticks_track;
       const AlarmSet& a = h_.ap->alarms();
-      if (held_address && bus_up && !a.active(Alarm::kHeadingLost) &&
-          !a.active(Alarm::kRateLost)) {
+      if (held_address && bus_up && !a.active(Alarm::kHeadingLost) && !a.active(Alarm::kRateLost)) {
         ++t_.ticks_track_fresh_held;
       }
     }
@@ -454,8 +465,8 @@ TEST(RandomFrames, FirmwareKeepsItsInvariants) {
   const std::uint64_t seed = env_or("USV_RANDOM_FRAMES_SEED", 1);
   // Several lives, so start-up, claims and the early modes are hit more than once.
   constexpr std::uint64_t kEpisodes = 20;
-  std::printf("random frames: %" PRIu64 " frames, seed %" PRIu64 ", %" PRIu64 " episodes\n",
-              frames, seed, kEpisodes);
+  std::printf("random frames: %" PRIu64 " frames, seed %" PRIu64 ", %" PRIu64 " episodes\n", frames,
+              seed, kEpisodes);
   Totals t;
   for (std::uint64_t e = 0; e < kEpisodes; ++e) {
     Episode ep(seed * 1000003u + e, frames / kEpisodes, t);
@@ -467,21 +478,23 @@ TEST(RandomFrames, FirmwareKeepsItsInvariants) {
       return;
     }
   }
-  std::printf(
-      "ticks %" PRIu64 " (TRACK %" PRIu64 ", of which fresh and held %" PRIu64
-      "; address held %" PRIu64 "; bus down %" PRIu64 "), orders %" PRIu64 "\n"
-      "hostile frames %" PRIu64 ", frames taken %" PRIu64 ", rejected %" PRIu64
-      ", untrusted %" PRIu64 ", own address %" PRIu64 ", deferred ticks %" PRIu64 "\n"
-      "commands accepted %" PRIu64 ", mode changes %" PRIu64 ", heading failsafes %" PRIu64
-      ", position fallbacks %" PRIu64 ", address moves %" PRIu64 ", cannot claim %" PRIu64
-      ", bus faults %" PRIu64 ", clamped %" PRIu64 "\n"
-      "ticks in STANDBY %" PRIu64 ", HEADING_HOLD %" PRIu64 ", TRACK %" PRIu64 ", ARRIVED %" PRIu64
-      "\n",
-      t.ticks, t.ticks_track, t.ticks_track_fresh_held, t.ticks_held_address, t.ticks_bus_down,
-      t.orders, t.hostile_frames, t.delivered, t.rejected, t.untrusted, t.own_address,
-      t.deferred_ticks, t.commands_accepted, t.mode_changes, t.heading_failsafes, t.fallbacks,
-      t.address_changes, t.cannot_claim, t.bus_faults, t.clamped, t.ticks_in[0], t.ticks_in[1],
-      t.ticks_in[2], t.ticks_in[3]);
+  std::printf("ticks %" PRIu64 " (TRACK %" PRIu64 ", of which fresh and held %" PRIu64
+              "; address held %" PRIu64 "; bus down %" PRIu64 "), orders %" PRIu64
+              "\n"
+              "hostile frames %" PRIu64 ", frames taken %" PRIu64 ", rejected %" PRIu64
+              ", untrusted %" PRIu64 ", own address %" PRIu64 ", deferred ticks %" PRIu64
+              "\n"
+              "commands accepted %" PRIu64 ", mode changes %" PRIu64 ", heading failsafes %" PRIu64
+              ", position fallbacks %" PRIu64 ", address moves %" PRIu64 ", cannot claim %" PRIu64
+              ", bus faults %" PRIu64 ", clamped %" PRIu64
+              "\n"
+              "ticks in STANDBY %" PRIu64 ", HEADING_HOLD %" PRIu64 ", TRACK %" PRIu64
+              ", ARRIVED %" PRIu64 "\n",
+              t.ticks, t.ticks_track, t.ticks_track_fresh_held, t.ticks_held_address,
+              t.ticks_bus_down, t.orders, t.hostile_frames, t.delivered, t.rejected, t.untrusted,
+              t.own_address, t.deferred_ticks, t.commands_accepted, t.mode_changes,
+              t.heading_failsafes, t.fallbacks, t.address_changes, t.cannot_claim, t.bus_faults,
+              t.clamped, t.ticks_in[0], t.ticks_in[1], t.ticks_in[2], t.ticks_in[3]);
   // The run reached what it is meant to test (each bound well below what seed 1 gives).
   EXPECT_GE(t.hostile_frames, frames - frames % kEpisodes);
   EXPECT_GE(t.delivered * 2, t.hostile_frames) << "most frames must pass the acceptance filters";
