@@ -53,7 +53,9 @@ for t in "${targets[@]}"; do
   work=$ROOT/build/fuzz/run/$t
   rm -rf "$work"
   mkdir -p "$work/corpus" "$work/findings"
-  cp -r "$ROOT/tests/fuzz/corpus/$t/." "$work/corpus/"
+  if ! cp -r "$ROOT/tests/fuzz/corpus/$t/." "$work/corpus/"; then
+    echo "fuzz.sh: no seed corpus tests/fuzz/corpus/$t"; failed+=("$t"); continue
+  fi
   [[ -d $ROOT/tests/fuzz/regressions/$t ]] && cp -r "$ROOT/tests/fuzz/regressions/$t/." "$work/corpus/"
   seeds=$(ls "$work/corpus" | wc -l)
   (cd "$work" && "$bin" "$work/corpus" -max_total_time="$SECS" -seed=1 -jobs=1 -workers=1 \

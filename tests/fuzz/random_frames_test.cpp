@@ -364,9 +364,9 @@ class Episode {
     const std::uint32_t n = pause_left_ > 0 ? 0 : burst();
     for (std::uint32_t i = 0; i < n && sent_ < frames_; ++i) {
       const hal::CanFrame f = hostile();
-      // A full ring drops the frame and counts it (as a socket would): not an error here.
-      const hal::CanStatus s = h_.peer.send(f);
-      ASSERT_TRUE(s == hal::CanStatus::kOk || s == hal::CanStatus::kWouldBlock) << int(s);
+      // In a flood the autopilot's full receive ring drops and counts the frame, as a
+      // socket buffer would; the sender still sees kOk.
+      ASSERT_EQ(h_.peer.send(f), hal::CanStatus::kOk);
       ++sent_;
     }
     if (!bus_up) ++t_.ticks_bus_down;
