@@ -50,6 +50,9 @@ if(USV_TOMLPP_DIR)
   endif()
   target_include_directories(usv_tomlpp SYSTEM INTERFACE "${USV_STAGED_INCLUDE}")
   target_compile_definitions(usv_tomlpp INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
+  # Marks the fixed copy, so that objects built against the unfixed headers (whose
+  # dependency lists may name /usr/include through the old symlink) are compiled again.
+  target_compile_definitions(usv_tomlpp INTERFACE USV_TOMLPP_WHITESPACE_FIX=1)
   # toml++ 3.3 asserts (Debug: abort) or assumes (clang Release: UB) on some malformed
   # table headers instead of returning a parse error (upstream PR #301). Every TU that
   # parses TOML gets the same no-op assert, and NDEBUG is lifted there so the header never
