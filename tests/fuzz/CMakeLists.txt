@@ -28,8 +28,9 @@ if(USV_FUZZ)
   set(USV_FUZZ_LIBS_board usv_fuzz_config_loader)
   set(USV_FUZZ_LIBS_mission usv_fuzz_config_loader)
 else()
-  set(USV_FUZZ_LIBS_board usv_fw_config)
-  set(USV_FUZZ_LIBS_mission usv_fw_config usv_control)  # its header includes control/ tuning
+  # The config headers include control/'s tuning constants; usv_fw_config links it privately.
+  set(USV_FUZZ_LIBS_board usv_fw_config usv_control)
+  set(USV_FUZZ_LIBS_mission usv_fw_config usv_control)
 endif()
 if(USV_FUZZ OR NOT TARGET usv_sim)
   add_library(usv_fuzz_scenario_loader STATIC "${USV_FUZZ_SRC_ROOT}/sim_host/src/scenario.cpp")
@@ -68,12 +69,13 @@ foreach(name ${USV_FUZZ_NAMES})
   set_tests_properties(fuzz_corpus_${name} PROPERTIES LABELS unit TIMEOUT 300)
 endforeach()
 
-# A million random frames through the firmware (the autopilot tests' harness). Fewer under
-# the sanitizers and under qemu (cross builds), where a frame costs ~10 times more; the
-# seed and the count can be changed at run time (USV_RANDOM_FRAMES_SEED, USV_RANDOM_FRAMES).
+# A million random frames through the firmware (the autopilot tests' harness): about 0.6 s
+# of CPU in release, 2 s under ASan. Fewer under qemu (cross builds), where a frame costs
+# ten times more or worse; the seed and the count can be changed at run time
+# (USV_RANDOM_FRAMES_SEED, USV_RANDOM_FRAMES).
 if(NOT USV_FUZZ AND TARGET usv_firmware)
   set(_frames 1000000)
-  if(USV_SANITIZE OR CMAKE_CROSSCOMPILING)
+  if(CMAKE_CROSSCOMPILING)
     set(_frames 200000)
   endif()
   add_executable(usv_random_frames_test random_frames_test.cpp)
