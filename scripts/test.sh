@@ -22,6 +22,9 @@
 #   aarch64       the SL-20Y cross build; its unit tests under qemu-aarch64-static; the
 #                 .deb (cpack) and Debian's checker on it (lintian: no error, no warning)
 #   cortex-m4     control/ compiled for a bare-metal Cortex-M4F (size reported)
+#   fuzz          the libFuzzer targets (preset fuzz, clang 14: candump line, every NMEA
+#                 2000 decoder, fast-packet assembly, board, mission and scenario files),
+#                 30 s each from the corpus in tests/fuzz/corpus (scripts/fuzz.sh)
 # Usage: scripts/test.sh [stage ...]   (default: all stages)
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +36,7 @@ stages=("$@")
 # Eigen and GoogleTest templates) are checked by `scripts/tidy.sh` alone, or here with
 # USV_TIDY_FILES=. (both must report nothing).
 TIDY_FILES=${USV_TIDY_FILES:-'^(control|firmware|hal|sim_host|tests/support)/'}
-((${#stages[@]})) || stages=(host-release host-debug host-asan host-float aarch64 cortex-m4)
+((${#stages[@]})) || stages=(host-release host-debug host-asan host-float aarch64 cortex-m4 fuzz)
 
 "$ROOT/scripts/install-deps.sh" || { echo "test.sh: package installation failed"; exit 1; }
 
@@ -107,6 +110,8 @@ for stage in "${stages[@]}"; do
       else
         echo "test.sh: scripts/build-cortex-m4.sh missing"; ok=0
       fi ;;
+    fuzz)
+      "$ROOT/scripts/fuzz.sh" 30 || ok=0 ;;
     *) echo "test.sh: unknown stage $stage"; ok=0 ;;
   esac
   stage_secs[$stage]=$(( $(date +%s) - start ))

@@ -204,19 +204,36 @@ bool SimFrames::request_address_claim(hal::CanFrame& f) noexcept {
   USV_SIM_ENCODE(n2k::encode(r, a_.command, n2k::kGlobalAddress, f));
 }
 
-std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr,
-                              SimDevice device) noexcept {
+std::uint64_t sim_device_name(std::uint8_t address, std::uint16_t mfr, SimDevice device) noexcept {
   // (class, function) pairs of the NMEA 2000 device function list.
   std::uint8_t device_class = 60;
   std::uint8_t function = 145;
   switch (device) {
-    case SimDevice::kHeading: device_class = 40; function = 160; break;
-    case SimDevice::kRate: device_class = 60; function = 160; break;
+    case SimDevice::kHeading:
+      device_class = 40;
+      function = 160;
+      break;
+    case SimDevice::kRate:
+      device_class = 60;
+      function = 160;
+      break;
     case SimDevice::kPosition:
-    case SimDevice::kCogSog: device_class = 60; function = 145; break;
-    case SimDevice::kRudder: device_class = 40; function = 155; break;
-    case SimDevice::kPerception: device_class = 60; function = 200; break;
-    case SimDevice::kCommand: device_class = 40; function = 140; break;
+    case SimDevice::kCogSog:
+      device_class = 60;
+      function = 145;
+      break;
+    case SimDevice::kRudder:
+      device_class = 40;
+      function = 155;
+      break;
+    case SimDevice::kPerception:
+      device_class = 60;
+      function = 200;
+      break;
+    case SimDevice::kCommand:
+      device_class = 40;
+      function = 140;
+      break;
   }
   n2k::AddressClaim c;
   c.unique_number = 0x5100u + address;

@@ -442,9 +442,9 @@ class Episode {
     }
   }
 
-  // The 127245 angle has a resolution of 1e-4 rad: an order at the limit may round by
-  // half of that past it on the wire (the command itself is checked without slack).
-  static constexpr double kWireSlack_rad = 0.5e-4;
+  // No slack: the 127245 encoding rounds an order at the limit toward zero, so the wire
+  // value (1e-4 rad steps) never exceeds the limit either.
+  static constexpr double kWireSlack_rad = 0.0;
 
   Harness h_;
   Rng rng_;

@@ -375,9 +375,8 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                   b.off_heading_alarm_rad));
   USV_TRY(degrees(rd, t, "alarms", "rudder_jam_error_deg", Range{0.5, 90.0, "deg"},
                   b.rudder_jam_error_rad));
-  USV_TRY(
-      seconds(rd, t, "alarms", "rudder_jam_time_s", Range{control::tuning::kTs_s, 60.0, "s"},
-              b.rudder_jam_time_us));
+  USV_TRY(seconds(rd, t, "alarms", "rudder_jam_time_s", Range{control::tuning::kTs_s, 60.0, "s"},
+                  b.rudder_jam_time_us));
 
   // [actions]
   USV_TRY(rd.table(root, "", "actions", false, t));

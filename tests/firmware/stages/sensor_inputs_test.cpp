@@ -149,7 +149,7 @@ TEST(SensorInputs, FixBeyondTheLocalFrameIsCountedAndLogged) {
   EXPECT_EQ(t.diag.frames_rejected, 0u);
   EXPECT_EQ(t.in.values().fix_seq, 0u);
   EXPECT_EQ(t.log.lines, static_cast<int>(kLogBurstLines));  // 10 s of them: one burst
-  p.latitude_deg = 54.001;  // inside: taken
+  p.latitude_deg = 54.001;                                   // inside: taken
   t.take(SensorRole::kPosition, frame_of(p, 10), 10, 12000000);
   EXPECT_EQ(t.in.values().fix_seq, 1u);
   EXPECT_EQ(t.diag.fixes_out_of_frame, 100u);

@@ -91,7 +91,7 @@ struct AutopilotStatus {
 // PGN 65404: the simulator's lock-step clock. The autopilot runs tick `tick` with
 // now = tick * tick_period_us when this frame arrives, and answers with its 127245.
 struct LockstepClock {
-  std::uint32_t tick = 0;                // 0..0xFFFFFFFC
+  std::uint32_t tick = 0;  // 0..0xFFFFFFFC
   // 100..6553200, a multiple of 100 us. No default: the sender states its tick (the
   // simulator sends the firmware's); 0 is refused by encode().
   std::uint32_t tick_period_us = 0;  // Simulated time of this tick. Cost: O(1).
