@@ -61,7 +61,8 @@ void MagneticVariation::position(double lat_rad, double lon_rad, std::uint64_t r
   if (wmm_ok_) wmm_rad_ = d;
 }
 
-HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m) const noexcept {
+HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m,
+                                         const double* bus_variation_rad) const noexcept {
   HeadingSample h;
   const double sent = m.heading_rad ? *m.heading_rad : std::nan("");
   if (!m.reference || *m.reference == n2k::DirectionReference::kTrue) {
@@ -69,9 +70,19 @@ HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m) const noex
     return h;
   }
   const double magnetic = sent + (m.deviation_rad ? *m.deviation_rad : 0.0);
-  if (m.variation_rad) {
-    h.source = VariationSource::kFrame;
-    h.variation_rad = *m.variation_rad;
+  if (!m.variation_rad) return course_to_true(magnetic, bus_variation_rad);
+  h.source = VariationSource::kFrame;
+  h.variation_rad = *m.variation_rad;
+  h.heading_rad = control::wrap_two_pi(magnetic + h.variation_rad);
+  return h;
+}
+
+HeadingSample MagneticVariation::course_to_true(double magnetic,
+                                                const double* bus_variation_rad) const noexcept {
+  HeadingSample h;
+  if (bus_variation_rad != nullptr) {
+    h.source = VariationSource::k127258;
+    h.variation_rad = *bus_variation_rad;
   } else if (board_.has_magnetic_variation()) {
     h.source = VariationSource::kBoard;
     h.variation_rad = control::deg_to_rad(board_.magnetic_variation_deg);

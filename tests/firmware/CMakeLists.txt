@@ -18,6 +18,7 @@ if(TARGET usv_firmware)
   add_subdirectory(autopilot)
   add_subdirectory(stages)
   add_subdirectory(identify)
+  add_subdirectory(reliability)
   if(TARGET usv-autopilot AND TARGET usv_hal_socketcan AND NOT CMAKE_CROSSCOMPILING
      AND USV_BUILD_VCAN_TESTS)
     add_subdirectory(vcan)

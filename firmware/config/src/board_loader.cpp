@@ -2,6 +2,7 @@
 // order of the tables so the first message is about the first problem a reader meets.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "toml_reader.hpp"
@@ -181,11 +182,28 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(
       rd.check_keys(*t, "can", {"interface", "bitrate", "preferred_address", "manufacturer_code"}));
   USV_TRY(fixed(rd, t, "can", "interface", 1, true, b.can_interface));
-  for (char c : b.can_interface.view()) {
-    if (c == '/' || c == ' ' || c == '\t' || c == ':') {
+  {
+    // Linux's own rule (dev_valid_name), with every control character refused as well:
+    // a name the kernel could never have would fail only later, at the socket.
+    const std::string_view name = b.can_interface.view();
+    bool ok = name != "." && name != "..";
+    std::string shown;
+    for (const char c : name) {
+      const auto u = static_cast<unsigned char>(c);
+      ok = ok && u > ' ' && u < 127 && c != '/' && c != ':';
+      if (u < ' ' || u >= 127) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "\\x%02x", u);
+        shown += hex;
+      } else {
+        shown += c;
+      }
+    }
+    if (!ok) {
       return rd.fail(ConfigStatus::kOutOfRange, "can.interface", get(t, "interface"),
-                     "not a network interface name: \"" + std::string(b.can_interface.view()) +
-                         "\" (accepted: 1 to 15 bytes without '/', ':' or blanks, e.g. \"can0\")");
+                     "not a network interface name: \"" + shown +
+                         "\" (accepted: 1 to 15 printable bytes without '/', ':' or blanks, "
+                         "not \".\" or \"..\", e.g. \"can0\")");
     }
   }
   if (const toml::node* n = get(t, "bitrate"); n != nullptr) {
@@ -242,9 +260,9 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
 
   // [sources]
   USV_TRY(rd.table(root, "", "sources", true, t));
-  USV_TRY(rd.check_keys(
-      *t, "sources",
-      {"heading", "rate_of_turn", "position", "cog_sog", "rudder", "perception", "command"}));
+  USV_TRY(rd.check_keys(*t, "sources",
+                        {"heading", "rate_of_turn", "position", "cog_sog", "rudder", "perception",
+                         "command", "variation"}));
   TrustedSources& s = b.sources;
   USV_TRY(read_sources(rd, t, "heading", true, s.heading));
   USV_TRY(read_sources(rd, t, "rate_of_turn", true, s.rate_of_turn));
@@ -253,6 +271,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(read_sources(rd, t, "rudder", true, s.rudder));
   USV_TRY(read_sources(rd, t, "perception", false, s.perception));
   USV_TRY(read_sources(rd, t, "command", true, s.command));
+  USV_TRY(read_sources(rd, t, "variation", false, s.variation));
   // Trusting our own address would let a second node that claimed it steer us.
   const std::uint64_t own_name = pack_iso_name(b.iso_name);
   for (const auto& [role, list] : trusted_roles(s)) {
@@ -299,19 +318,22 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   // [timeouts]
   USV_TRY(rd.table(root, "", "timeouts", false, t));
   if (t != nullptr) {
-    USV_TRY(rd.check_keys(*t, "timeouts",
-                          {"heading_s", "rate_of_turn_s", "position_s", "speed_s",
-                           "rudder_feedback_s", "obstacle_s", "dead_reckoning_limit_s"}));
+    USV_TRY(
+        rd.check_keys(*t, "timeouts",
+                      {"heading_s", "rate_of_turn_s", "position_s", "speed_s", "rudder_feedback_s",
+                       "obstacle_s", "dead_reckoning_limit_s", "variation_s"}));
   }
   // A timeout shorter than one tick would declare every sensor stale between two ticks.
-  const Range sensor{0.08, 10.0, "s"};
-  const Range slow{0.08, 60.0, "s"};
+  const double tick_s = control::tuning::kTs_s;
+  const Range sensor{tick_s, 10.0, "s"};
+  const Range slow{tick_s, 60.0, "s"};
   USV_TRY(seconds(rd, t, "timeouts", "heading_s", sensor, b.heading_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "rate_of_turn_s", sensor, b.rate_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "position_s", slow, b.position_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "speed_s", slow, b.speed_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "rudder_feedback_s", sensor, b.rudder_feedback_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "obstacle_s", slow, b.obstacle_timeout_us));
+  USV_TRY(seconds(rd, t, "timeouts", "variation_s", slow, b.variation_timeout_us));
   USV_TRY(seconds(rd, t, "timeouts", "dead_reckoning_limit_s", Range{0.0, 120.0, "s"},
                   b.dead_reckoning_limit_us));
 
@@ -353,8 +375,8 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                   b.off_heading_alarm_rad));
   USV_TRY(degrees(rd, t, "alarms", "rudder_jam_error_deg", Range{0.5, 90.0, "deg"},
                   b.rudder_jam_error_rad));
-  USV_TRY(
-      seconds(rd, t, "alarms", "rudder_jam_time_s", Range{0.08, 60.0, "s"}, b.rudder_jam_time_us));
+  USV_TRY(seconds(rd, t, "alarms", "rudder_jam_time_s", Range{control::tuning::kTs_s, 60.0, "s"},
+                  b.rudder_jam_time_us));
 
   // [actions]
   USV_TRY(rd.table(root, "", "actions", false, t));
@@ -371,13 +393,13 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   if (t != nullptr) {
     USV_TRY(rd.check_keys(*t, "loop", {"tick_s", "realtime_priority", "watchdog", "csv_path"}));
   }
-  double tick_s = 0.08;
-  USV_TRY(rd.number(t, "loop", "tick_s", Range{0.001, 10.0, "s"}, false, tick_s));
-  if (std::fabs(tick_s - 0.08) > 1e-9) {
+  double loop_tick_s = control::tuning::kTs_s;
+  USV_TRY(rd.number(t, "loop", "tick_s", Range{0.001, 10.0, "s"}, false, loop_tick_s));
+  if (std::fabs(loop_tick_s - control::tuning::kTs_s) > 1e-9) {
     return rd.fail(ConfigStatus::kOutOfRange, "loop.tick_s", get(t, "tick_s"),
-                   "unsupported tick period " + detail::number_text(tick_s) +
-                       " s (accepted: only 0.08 s; the controller's horizons, gains and "
-                       "timeouts are built for it)");
+                   "unsupported tick period " + detail::number_text(loop_tick_s) +
+                       " s (accepted: only " + detail::number_text(control::tuning::kTs_s) +
+                       " s; the controller's horizons, gains and timeouts are built for it)");
   }
   b.tick_period_us = kTickPeriodUs;
   iv = b.realtime_priority;
@@ -403,7 +425,7 @@ ConfigStatus load_board(const std::string& path, BoardConfig& out, ConfigError& 
   err = ConfigError{};
   Reader rd(path, err);
   toml::table root;
-  USV_TRY(rd.parse_file(path, root));
+  USV_TRY(rd.parse_file(path, InputKind::kBoard, root));
   return load(rd, root, out);
 }
 

@@ -190,7 +190,7 @@ TEST(Autopilot, SensorTrustedByNameFollowsItsAddressClaims) {
 }
 
 // Two compasses, [10, 11]: while 10 delivers, 11's frames are not used (their headings are
-// 0.3 rad off, so mixing would show); 10 silent for half the heading timeout -> 11 is
+// 0.15 rad off, so mixing would show); 10 silent for half the heading timeout -> 11 is
 // used, before the heading goes stale; 10 back -> 10 again at once. Logged and counted.
 TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   Harness h(false);
@@ -200,6 +200,8 @@ TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   heading.count = 2;
   h.init();
   h.send_heading = false;  // both compasses are played here, the first one's frame first
+  // 0.15 rad (8.6 deg) apart: within the heading plausibility gate, so each switch is
+  // taken at once (a larger offset is a re-initialisation, plausibility_test.cpp).
   const auto compass = [&](std::uint8_t sa, double offset_rad) {
     n2k::VesselHeading m;
     m.heading_rad = control::wrap_two_pi(h.heading_rad + offset_rad);
@@ -217,7 +219,7 @@ TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   }
   for (int i = 0; i < 10; ++i) {
     compass(10, 0.0);
-    compass(11, 0.3);  // arrives last: mixing would leave its value
+    compass(11, 0.15);  // arrives last: mixing would leave its value
     h.tick();
     EXPECT_NEAR(used_offset(), 0.0, 1e-3);
   }
@@ -227,26 +229,26 @@ TEST(Autopilot, SecondSourceIsUsedOnlyWhileTheFirstIsSilent) {
   // The first compass stops.
   int ticks_to_failover = 0;
   for (int i = 0; i < 20 && h.ap->diagnostics().source_switches == 0; ++i) {
-    compass(11, 0.3);
+    compass(11, 0.15);
     h.tick();
     ++ticks_to_failover;
     EXPECT_FALSE(h.ap->alarms().active(Alarm::kHeadingLost));
   }
   // Half the 0.5 s timeout is 3.1 ticks of silence: the fourth tick's frame is used.
   EXPECT_EQ(ticks_to_failover, 4);
-  EXPECT_NEAR(used_offset(), 0.3, 1e-3);
+  EXPECT_NEAR(used_offset(), 0.15, 1e-3);
   EXPECT_TRUE(h.log.contains("heading: failover to source 2 of sources.heading (address 11)"));
   for (int i = 0; i < 10; ++i) {
-    compass(11, 0.3);
+    compass(11, 0.15);
     h.tick();
-    EXPECT_NEAR(used_offset(), 0.3, 1e-3);
+    EXPECT_NEAR(used_offset(), 0.15, 1e-3);
     EXPECT_FALSE(h.ap->alarms().active(Alarm::kHeadingLost));
   }
   EXPECT_EQ(h.ap->diagnostics().source_switches, 1u);
 
   // The first compass is back: used with its first frame.
   compass(10, 0.0);
-  compass(11, 0.3);
+  compass(11, 0.15);
   h.tick();
   EXPECT_NEAR(used_offset(), 0.0, 1e-3);
   EXPECT_EQ(h.ap->diagnostics().source_switches, 2u);
@@ -268,6 +270,35 @@ TEST(Autopilot, CommandFromUnauthorisedAddressIsIgnored) {
   h.command(AutopilotCommandKind::kTrack);
   h.run(1);
   EXPECT_EQ(h.ap->mode(), Mode::kTrack);
+}
+
+// A flood of untrusted commands (20 a tick for 70 s, 17,500 frames): every one counted,
+// the log gets the first 5 lines and one summary for the minute, exact.
+TEST(Autopilot, UntrustedCommandFloodIsRateLimitedInTheLog) {
+  Harness h;
+  h.run(3);
+  const std::size_t lines0 = h.log.count();
+  const int ticks = 875;  // 70 s
+  n2k::AutopilotCommand c;
+  c.command = AutopilotCommandKind::kTrack;
+  for (int k = 0; k < ticks; ++k) {
+    for (int i = 0; i < 20; ++i) {
+      c.sequence = static_cast<std::uint8_t>((k * 20 + i) % 250);
+      hal::CanFrame f;
+      ASSERT_EQ(n2k::encode(c, h.cfg, 77, f), n2k::EncodeStatus::kOk);
+      h.send_frame(f);
+    }
+    h.tick();
+  }
+  EXPECT_EQ(h.ap->diagnostics().commands_unauthorised, 20u * ticks);
+  EXPECT_EQ(h.ap->mode(), Mode::kStandby);
+  // 5 lines, then the summary once the minute from the first one is over, then 5 more.
+  EXPECT_TRUE(h.log.contains("command from untrusted address 77 ignored"));
+  char summary[96];
+  std::snprintf(summary, sizeof summary, "command from untrusted address: %d more line(s)",
+                20 * 750 - 5);  // the first minute: 750 ticks of 20 frames
+  EXPECT_TRUE(h.log.contains(summary)) << summary;
+  EXPECT_LE(h.log.count() - lines0, 2u * 5u + 1u);
 }
 
 TEST(Autopilot, EngageRefusedWithoutSensorsAndReported) {

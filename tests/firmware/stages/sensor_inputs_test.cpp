@@ -73,20 +73,22 @@ TEST(SensorInputs, TrustByNameFollowsTheClaims) {
 
 TEST(SensorInputs, SecondSourceOnlyWhileTheFirstIsSilent) {
   Inputs t;
+  // The two compasses agree within the heading gate (plausibility.hpp): a switch between
+  // sources that disagree more is a re-initialisation, tested there.
   std::uint64_t now = 1000000;
   for (int i = 0; i < 5; ++i, now += 100000) {
     t.take(SensorRole::kHeading, heading_frame(1.0, 10), 10, now);
-    t.take(SensorRole::kHeading, heading_frame(2.0, 11), 11, now + 1000);
+    t.take(SensorRole::kHeading, heading_frame(1.1, 11), 11, now + 1000);
   }
   EXPECT_EQ(t.diag.frames_standby_source, 5u);
   EXPECT_NEAR(t.in.values().heading_rad, 1.0, 1e-4);
   // The first goes quiet: its window is twice its 100 ms interval, kept within
   // [timeout / 2, timeout] = [250, 500] ms, so 11 is used once 10 is 250 ms silent.
   const std::uint64_t last10 = now - 100000;
-  t.take(SensorRole::kHeading, heading_frame(2.0, 11), 11, last10 + 200000);
+  t.take(SensorRole::kHeading, heading_frame(1.1, 11), 11, last10 + 200000);
   EXPECT_NEAR(t.in.values().heading_rad, 1.0, 1e-4);
-  t.take(SensorRole::kHeading, heading_frame(2.0, 11), 11, last10 + 260000);
-  EXPECT_NEAR(t.in.values().heading_rad, 2.0, 1e-4);
+  t.take(SensorRole::kHeading, heading_frame(1.1, 11), 11, last10 + 260000);
+  EXPECT_NEAR(t.in.values().heading_rad, 1.1, 1e-4);
   EXPECT_EQ(t.diag.source_switches, 1u);
   // Back to the first as soon as it delivers again.
   t.take(SensorRole::kHeading, heading_frame(1.0, 10), 10, last10 + 300000);
@@ -127,6 +129,30 @@ TEST(SensorInputs, PositionNeedsTheDatum) {
   EXPECT_EQ(t.in.values().fix_seq, 1u);
   EXPECT_NEAR(t.in.values().fix_x_m, 0.0, 1e-3);
   EXPECT_NEAR(t.in.values().fix_y_m, 111.3, 0.6);
+}
+
+// A fix beyond the local frame's 50 km (a wrong datum, a GNSS far away) is not silently
+// dropped: counted apart from undecodable frames and logged, at a bounded rate.
+TEST(SensorInputs, FixBeyondTheLocalFrameIsCountedAndLogged) {
+  Inputs t;
+  control::GeodeticDatum d{};
+  ASSERT_EQ(control::make_datum(control::deg_to_rad(54.0), control::deg_to_rad(10.0), 0.0, d),
+            control::GeodesyStatus::kOk);
+  t.in.set_datum(d);
+  n2k::PositionRapid p;
+  p.latitude_deg = 54.6;  // about 67 km north
+  p.longitude_deg = 10.0;
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    t.take(SensorRole::kPosition, frame_of(p, 10), 10, 1000000 + k * 100000);
+  }
+  EXPECT_EQ(t.diag.fixes_out_of_frame, 100u);
+  EXPECT_EQ(t.diag.frames_rejected, 0u);
+  EXPECT_EQ(t.in.values().fix_seq, 0u);
+  EXPECT_EQ(t.log.lines, static_cast<int>(kLogBurstLines));  // 10 s of them: one burst
+  p.latitude_deg = 54.001;                                   // inside: taken
+  t.take(SensorRole::kPosition, frame_of(p, 10), 10, 12000000);
+  EXPECT_EQ(t.in.values().fix_seq, 1u);
+  EXPECT_EQ(t.diag.fixes_out_of_frame, 100u);
 }
 
 TEST(SensorInputs, OtherRudderInstanceIgnored) {
