@@ -17,6 +17,7 @@
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/bus_scan.hpp"
 #include "usv/fw/cli.hpp"
+#include "usv/fw/identify_log.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/platform.hpp"
 #include "usv/fw/replay.hpp"
@@ -142,6 +143,10 @@ int scan_bus(const fw::CliOptions& opts, const fw::BoardConfig& board, fw::Logge
 }
 
 int run(int argc, char** argv) {
+  // --identify LOG: fit the vessel model from a recording; needs no board or mission file.
+  if (argc == 3 && std::strcmp(argv[1], "--identify") == 0) {
+    return fw::identify_main(argv[2], stdout, stderr);
+  }
   fw::CliOptions opts;
   char cli_error[256];
   switch (fw::parse_cli(argc, argv, opts, cli_error, sizeof cli_error)) {

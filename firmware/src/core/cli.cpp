@@ -20,6 +20,7 @@ void set_error(char* error, std::size_t len, const char* fmt, const char* arg) n
 
 const char* cli_usage() noexcept {
   return "usage: usv-autopilot --board FILE --mission FILE [options]\n"
+         "       usv-autopilot --identify LOG\n"
          "\n"
          "  --board FILE      board file (TOML): CAN interface, addresses, vessel, limits\n"
          "  --mission FILE    mission file (TOML): route, obstacles, controller\n"
@@ -27,6 +28,8 @@ const char* cli_usage() noexcept {
          "  --lockstep        take each tick from the simulator's clock frame, not the\n"
          "                    wall clock (host-in-the-loop runs)\n"
          "  --replay FILE     run offline on a candump -L log, time from its timestamps\n"
+         "  --identify LOG    fit K, T and the rudder offset from a candump -L log; print a\n"
+         "                    [vessel] table (exit 1 when the log cannot identify them)\n"
          "  --out DIR         (with --replay) write DIR/commands.log (candump -L of every\n"
          "                    frame the autopilot would have sent) and DIR/ticks.csv\n"
          "  --csv FILE        per-tick CSV for tuning (real-time and lock-step runs)\n"
