@@ -36,10 +36,12 @@ if(USV_FUZZ OR NOT TARGET usv_sim)
   add_library(usv_fuzz_scenario_loader STATIC "${USV_FUZZ_SRC_ROOT}/sim_host/src/scenario.cpp")
   target_include_directories(usv_fuzz_scenario_loader
                              PUBLIC "${USV_FUZZ_SRC_ROOT}/sim_host/include")
+  # The scenario loader reads its file through the firmware's bounded reader.
   if(USV_FUZZ)
-    target_link_libraries(usv_fuzz_scenario_loader PUBLIC usv_fuzz_headers)
+    target_link_libraries(usv_fuzz_scenario_loader PUBLIC usv_fuzz_headers
+                                                          usv_fuzz_config_loader)
   else()
-    target_link_libraries(usv_fuzz_scenario_loader PUBLIC usv_control)
+    target_link_libraries(usv_fuzz_scenario_loader PUBLIC usv_control usv_fw_config)
   endif()
   target_link_libraries(usv_fuzz_scenario_loader PRIVATE usv_tomlpp usv_warnings)
   set(USV_FUZZ_LIBS_scenario usv_fuzz_scenario_loader)
