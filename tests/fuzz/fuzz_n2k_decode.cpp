@@ -13,11 +13,14 @@
 //   bytes as encode(decode(x)) (the codec's fixed point: one round normalises reserved
 //   bits and resolution, a second changes nothing);
 // - parse_id/compose_id give the identifier back (reserved bit 25 aside).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 
 #include "fuzz_check.hpp"
+#include "usv/n2k/ais.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/fast_packet.hpp"
 #include "usv/n2k/messages.hpp"
@@ -151,6 +154,29 @@ void identifier(std::uint32_t raw) {
   USV_FUZZ_REQUIRE(again == (id29 & ~(1u << 25)));
 }
 
+// The AIS decoders (payloads of reassembled fast-packet messages; no encoder to round-trip
+// with): an accepted report has its values inside the ranges ais.hpp documents.
+bool in_range(const std::optional<double>& v, double lo, double hi) {
+  return !v || (std::isfinite(*v) && *v >= lo && *v <= hi);
+}
+void ais_position(const std::uint8_t* p, std::size_t n, bool class_a) {
+  DecodeDiagnostics d;
+  AisPositionReport m;
+  const DecodeStatus s =
+      class_a ? decode_class_a_position(p, n, m, d) : decode_class_b_position(p, n, m, d);
+  if (s != DecodeStatus::kOk) return;
+  USV_FUZZ_REQUIRE(in_range(m.longitude_deg, -180.0, 180.0) &&
+                   in_range(m.latitude_deg, -90.0, 90.0));
+  USV_FUZZ_REQUIRE(in_range(m.cog_rad, 0.0, 6.2832) && in_range(m.heading_rad, 0.0, 6.2832));
+  USV_FUZZ_REQUIRE(in_range(m.sog_mps, 0.0, 655.35) && in_range(m.rate_of_turn_radps, -1.1, 1.1));
+}
+template <typename Msg>
+void ais_static(const std::uint8_t* p, std::size_t n) {
+  DecodeDiagnostics d;
+  Msg m;
+  (void)decode_payload(p, n, m, d);
+}
+
 enum Decoder : std::uint8_t {
   kHeading,
   kRate,
@@ -171,6 +197,11 @@ enum Decoder : std::uint8_t {
   kProductInfo,
   kHeadingTrackPayload,
   kHeadingTrackMessage,
+  kAisClassAPosition,
+  kAisClassBPosition,
+  kAisClassAStatic,
+  kAisClassBStaticA,
+  kAisClassBStaticB,
   kDecoderCount,
 };
 
@@ -184,7 +215,9 @@ constexpr Pgn kPgnOf[kDecoderCount] = {
     pgn::kPropObstacleVelocity, pgn::kPropAutopilotCommand,
     pgn::kPropAutopilotStatus,  pgn::kPropLockstepClock,
     pgn::kProductInformation,   pgn::kHeadingTrackControl,
-    pgn::kHeadingTrackControl,
+    pgn::kHeadingTrackControl,  pgn::kAisClassAPosition,
+    pgn::kAisClassBPosition,    pgn::kAisClassAStatic,
+    pgn::kAisClassBStaticA,     pgn::kAisClassBStaticB,
 };
 }  // namespace
 
@@ -281,6 +314,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case kHeadingTrackMessage:
       heading_track_message(raw_id ? parse_id(f.id).pgn : pgn::kHeadingTrackControl, in.here(),
                             in.left());
+      break;
+    case kAisClassAPosition:
+    case kAisClassBPosition:
+      ais_position(in.here(), in.left(), which == kAisClassAPosition);
+      break;
+    case kAisClassAStatic:
+      ais_static<AisClassAStatic>(in.here(), in.left());
+      break;
+    case kAisClassBStaticA:
+      ais_static<AisClassBStaticA>(in.here(), in.left());
+      break;
+    case kAisClassBStaticB:
+      ais_static<AisClassBStaticB>(in.here(), in.left());
       break;
     case kDecoderCount:
       break;
