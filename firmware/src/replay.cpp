@@ -1,5 +1,7 @@
 #include "usv/fw/replay.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -17,6 +19,33 @@
 
 namespace usv::fw {
 namespace {
+
+// The output directory and its parents, as `mkdir -p` makes them (a replay of a sea trial
+// should not fail because DIR is new). False with a message naming the part that is not a
+// directory or cannot be made.
+bool make_directories(const std::string& dir, std::string& error) {
+  if (dir.empty()) {
+    error = "--out: empty directory name";
+    return false;
+  }
+  for (std::size_t end = 1; end <= dir.size(); ++end) {
+    if (end < dir.size() && dir[end] != '/') continue;
+    const std::string part = dir.substr(0, end);
+    struct stat st {};
+    if (::stat(part.c_str(), &st) == 0) {
+      if (!S_ISDIR(st.st_mode)) {
+        error = part + ": not a directory";
+        return false;
+      }
+      continue;
+    }
+    if (::mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) {
+      error = part + ": cannot create directory: " + std::strerror(errno);
+      return false;
+    }
+  }
+  return true;
+}
 
 // A CanBus over the loaded log: receive() hands out frames stamped at or before the
 // current tick time; send() appends a candump line to the output log.
@@ -227,6 +256,7 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
     if (own_ticks.back().slot > last_slot) last_slot = own_ticks.back().slot;
   }
 
+  if (!make_directories(out_dir, error)) return 1;
   const std::string cmd_path = std::string(out_dir) + "/commands.log";
   const std::string csv_path = std::string(out_dir) + "/ticks.csv";
   std::FILE* out = std::fopen(cmd_path.c_str(), "w");

@@ -137,6 +137,45 @@ TEST(Replay, RecordedLogReproducesTheCommands) {
   rmdir(dir.c_str());
 }
 
+// --out DIR is made when it does not exist (with its parents, as mkdir -p), and a path
+// part that is a file is a clear error, before anything is replayed.
+TEST(Replay, OutputDirectoryIsMadeWhenMissing) {
+  Harness h(false);
+  Recorder rec(h);
+  h.init();
+  rec.drain();
+  for (int i = 0; i < 20; ++i) {
+    h.tick();
+    rec.drain();
+  }
+  char dir_template[] = "/tmp/usv-replay-out-XXXXXX";
+  ASSERT_NE(mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template;
+  {
+    std::ofstream log(dir + "/trial.log");
+    for (const auto& l : rec.lines) log << l << "\n";
+  }
+  const std::string log_path = dir + "/trial.log";
+  ReplayResult rr;
+  std::string err;
+  RingLogger logger;
+  const std::string out = dir + "/new/out";
+  ASSERT_EQ(run_replay(*h.board, *h.mission, log_path.c_str(), out.c_str(), logger, rr, err), 0)
+      << err;
+  EXPECT_TRUE(std::ifstream(out + "/commands.log").good());
+  EXPECT_TRUE(std::ifstream(out + "/ticks.csv").good());
+  const std::string under_a_file = log_path + "/out";
+  EXPECT_EQ(
+      run_replay(*h.board, *h.mission, log_path.c_str(), under_a_file.c_str(), logger, rr, err), 1);
+  EXPECT_NE(err.find(log_path + ": not a directory"), std::string::npos) << err;
+  std::remove((out + "/commands.log").c_str());
+  std::remove((out + "/ticks.csv").c_str());
+  ::rmdir(out.c_str());
+  ::rmdir((dir + "/new").c_str());
+  std::remove(log_path.c_str());
+  ::rmdir(dir.c_str());
+}
+
 TEST(Replay, MissingLogIsAClearError) {
   Harness h;
   ReplayResult rr;
