@@ -14,6 +14,22 @@ void FrameRouter::flush(std::uint64_t now_us) noexcept {
   untrusted_lines_.flush(kUntrustedCommand, log_, now_us);
 }
 
+bool FrameRouter::perception_frame_ok(n2k::DecodeStatus s, std::uint8_t sa) noexcept {
+  if (s == n2k::DecodeStatus::kNotOurs) {
+    ++diag_.frames_not_ours;
+    return false;
+  }
+  if (!trusts(board_.sources.perception, sa, network_.claimer())) {
+    ++diag_.frames_untrusted;
+    return false;
+  }
+  if (s != n2k::DecodeStatus::kOk) {
+    ++diag_.frames_rejected;
+    return false;
+  }
+  return true;
+}
+
 void FrameRouter::iso_request(const hal::CanFrame& f, std::uint8_t destination,
                               std::uint64_t now_us) noexcept {
   n2k::IsoRequest r;
@@ -89,18 +105,7 @@ bool FrameRouter::route(const hal::CanFrame& f, std::uint64_t now_us, double x_m
     case n2k::pgn::kPropObstacle: {
       n2k::ObstacleDetection o;
       const n2k::DecodeStatus s = decode_obstacle(f, mfr, o, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) {
-        ++diag_.frames_not_ours;
-        return false;
-      }
-      if (!trusts(board_.sources.perception, sa, network_.claimer())) {
-        ++diag_.frames_untrusted;
-        return false;
-      }
-      if (s != n2k::DecodeStatus::kOk) {
-        ++diag_.frames_rejected;
-        return false;
-      }
+      if (!perception_frame_ok(s, sa)) return false;
       // Placed in the local frame from our own position estimate at reception.
       obstacles_.detected(o, x_m, y_m, t, diag_);
       return false;
@@ -108,18 +113,7 @@ bool FrameRouter::route(const hal::CanFrame& f, std::uint64_t now_us, double x_m
     case n2k::pgn::kPropObstacleVelocity: {
       n2k::ObstacleVelocity v;
       const n2k::DecodeStatus s = decode_obstacle_velocity(f, mfr, v, diag_.decode);
-      if (s == n2k::DecodeStatus::kNotOurs) {
-        ++diag_.frames_not_ours;
-        return false;
-      }
-      if (!trusts(board_.sources.perception, sa, network_.claimer())) {
-        ++diag_.frames_untrusted;
-        return false;
-      }
-      if (s != n2k::DecodeStatus::kOk) {
-        ++diag_.frames_rejected;
-        return false;
-      }
+      if (!perception_frame_ok(s, sa)) return false;
       obstacles_.velocity(v);
       return false;
     }

@@ -18,19 +18,7 @@
 namespace usv::fw::test {
 namespace {
 
-struct Rig {
-  BoardConfig board = two_source_board();
-  hal::ManualClock clock;
-  hal::LoopbackNetwork net{clock};
-  hal::LoopbackBus node{net, 256};
-  hal::LoopbackBus peer{net, 1024};
-  AddressClaimer claims{0x1234, 100};
-  ModeMachine modes;
-  CountingLogger log;
-  AlarmLog alarms{log, modes};
-  FirmwareDiagnostics diag;
-  BusPort port{node, claims, diag, alarms};
-  Publisher pub{board, port, claims, modes, alarms, diag};
+struct Rig : PublisherRig {
   std::vector<hal::CanFrame> got;
   void read() {
     hal::CanFrame f;

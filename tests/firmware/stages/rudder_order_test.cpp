@@ -31,25 +31,13 @@ struct Wire {
 };
 
 // A publisher with the given limit over a loopback bus; send() returns the 127245 read.
-struct Rig {
+struct Rig : PublisherRig {
   explicit Rig(double deg) : limit_deg(deg) {
     board.rudder_limit_rad = control::deg_to_rad(deg);
     (void)claims.start(0);
     claims.update(kClaimHoldOffUs);
   }
   double limit_deg;
-  BoardConfig board = two_source_board();
-  hal::ManualClock clock;
-  hal::LoopbackNetwork net{clock};
-  hal::LoopbackBus node{net, 256};
-  hal::LoopbackBus peer{net, 1024};
-  AddressClaimer claims{0x1234, 100};
-  ModeMachine modes;
-  CountingLogger log;
-  AlarmLog alarms{log, modes};
-  FirmwareDiagnostics diag;
-  BusPort port{node, claims, diag, alarms};
-  Publisher pub{board, port, claims, modes, alarms, diag};
 
   Wire send(double cmd_rad) {
     pub.rudder(cmd_rad, 1000000);

@@ -3,9 +3,17 @@
 // (addresses 10 and 11, in that order) and frames encoded from the n2k messages.
 #include <gtest/gtest.h>
 
+#include "usv/fw/address_claim.hpp"
+#include "usv/fw/alarm_log.hpp"
 #include "usv/fw/board_config.hpp"
+#include "usv/fw/bus_port.hpp"
+#include "usv/fw/diagnostics.hpp"
+#include "usv/fw/modes.hpp"
+#include "usv/fw/publisher.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_frame.hpp"
+#include "usv/hal/loopback_bus.hpp"
+#include "usv/hal/manual_clock.hpp"
 #include "usv/n2k/messages.hpp"
 
 namespace usv::fw::test {
@@ -62,6 +70,23 @@ class CountingLogger final : public Logger {
  public:
   void line(const char*) noexcept override { ++lines; }
   int lines = 0;
+};
+
+// A Publisher (with its BusPort, claimer, modes and alarms) on a loopback network, and a
+// peer node that reads what it sends: the base of the publisher and request tests.
+struct PublisherRig {
+  BoardConfig board = two_source_board();
+  hal::ManualClock clock;
+  hal::LoopbackNetwork net{clock};
+  hal::LoopbackBus node{net, 256};
+  hal::LoopbackBus peer{net, 1024};
+  AddressClaimer claims{0x1234, 100};
+  ModeMachine modes;
+  CountingLogger log;
+  AlarmLog alarms{log, modes};
+  FirmwareDiagnostics diag;
+  BusPort port{node, claims, diag, alarms};
+  Publisher pub{board, port, claims, modes, alarms, diag};
 };
 
 }  // namespace usv::fw::test

@@ -57,6 +57,9 @@ class FrameRouter {
 
  private:
   void iso_request(const hal::CanFrame& f, std::uint8_t destination, std::uint64_t now_us) noexcept;
+  // A decoded perception frame (65400/65401) from `sa`: true when it is ours, trusted and
+  // valid; otherwise counted (not ours, untrusted, rejected) and false.
+  [[nodiscard]] bool perception_frame_ok(n2k::DecodeStatus s, std::uint8_t sa) noexcept;
 
   const BoardConfig& board_;
   Network& network_;
