@@ -25,66 +25,46 @@ target_link_libraries(usv_autopilot_noalloc_test PRIVATE usv_firmware usv_hal us
 target_compile_definitions(usv_autopilot_noalloc_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}")
 gtest_discover_tests(usv_autopilot_noalloc_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
 
-# Sensor plausibility on the hostile-input reproductions (tests/data/reliability, xz in the
-# tree, decompressed into the build tree; without xz the test reports itself skipped).
-set(_nav_rel_src "${PROJECT_SOURCE_DIR}/tests/data/reliability")
-set(_nav_rel_dir "${CMAKE_CURRENT_BINARY_DIR}/reliability")
+# Tests replaying the hostile-input reproductions of tests/data/reliability (xz in the tree,
+# decompressed into the build tree; without xz the test reports itself skipped). One
+# decompression rule per log, shared by the tests that use it.
 find_program(USV_XZ NAMES xz)
-if(USV_XZ)
-  set(_nav_rel_out "")
-  foreach(_name gps_one_glitch_5km.log gps_glitch_then_standby_track.log heading_flip180.log)
+set(_rel_src "${PROJECT_SOURCE_DIR}/tests/data/reliability")
+set(_rel_dir "${CMAKE_CURRENT_BINARY_DIR}/reliability")
+# usv_reliability_replay_test(TARGET SOURCE SKIP_NAME LOG...)
+function(usv_reliability_replay_test target source skip_name)
+  if(NOT USV_XZ)
+    add_test(NAME ${skip_name} COMMAND "${CMAKE_COMMAND}" -E echo
+                                       "${skip_name} SKIPPED: xz not found (apt-get install xz-utils)")
+    set_tests_properties(${skip_name} PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED")
+    return()
+  endif()
+  set(outs "")
+  foreach(name ${ARGN})
     add_custom_command(
-      OUTPUT "${_nav_rel_dir}/${_name}"
-      COMMAND "${CMAKE_COMMAND}" -E make_directory "${_nav_rel_dir}"
-      COMMAND sh -c "\"$0\" -dc \"$1\" > \"$2\"" "${USV_XZ}" "${_nav_rel_src}/${_name}.xz"
-              "${_nav_rel_dir}/${_name}"
-      DEPENDS "${_nav_rel_src}/${_name}.xz"
-      COMMENT "Decompressing ${_name}"
-      VERBATIM)
-    list(APPEND _nav_rel_out "${_nav_rel_dir}/${_name}")
-  endforeach()
-  add_custom_target(usv_nav_reliability_data DEPENDS ${_nav_rel_out})
-  add_executable(usv_nav_replay_test nav_replay_test.cpp)
-  add_dependencies(usv_nav_replay_test usv_nav_reliability_data)
-  target_link_libraries(usv_nav_replay_test PRIVATE usv_firmware usv_hal usv_nmea2000
-                                                    usv_warnings GTest::gtest_main)
-  target_compile_definitions(usv_nav_replay_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
-                                                     USV_RELIABILITY_DIR="${_nav_rel_dir}")
-  gtest_discover_tests(usv_nav_replay_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
-else()
-  add_test(NAME nav_replay COMMAND "${CMAKE_COMMAND}" -E echo
-                                   "nav_replay SKIPPED: xz not found (apt-get install xz-utils)")
-  set_tests_properties(nav_replay PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED")
-endif()
-
-# Replay of the hostile logs in tests/data/reliability/ (decompressed at build time).
-find_program(USV_XZ_RELIABILITY NAMES xz)
-if(USV_XZ_RELIABILITY)
-  set(_rel_src "${USV_FW_SRC_ROOT}/tests/data/reliability")
-  set(_rel_dir "${CMAKE_CURRENT_BINARY_DIR}/reliability")
-  set(_rel_out "")
-  foreach(_name hidden_frame_in_comment.log noengage.log epoch_gap.log future_timestamp.log
-                far_fix.log near_fix.log)
-    add_custom_command(
-      OUTPUT "${_rel_dir}/${_name}"
+      OUTPUT "${_rel_dir}/${name}"
       COMMAND "${CMAKE_COMMAND}" -E make_directory "${_rel_dir}"
-      COMMAND sh -c "\"$0\" -dc \"$1\" > \"$2\"" "${USV_XZ_RELIABILITY}" "${_rel_src}/${_name}.xz"
-              "${_rel_dir}/${_name}"
-      DEPENDS "${_rel_src}/${_name}.xz"
-      COMMENT "Decompressing ${_name}"
+      COMMAND sh -c "\"$0\" -dc \"$1\" > \"$2\"" "${USV_XZ}" "${_rel_src}/${name}.xz"
+              "${_rel_dir}/${name}"
+      DEPENDS "${_rel_src}/${name}.xz"
+      COMMENT "Decompressing ${name}"
       VERBATIM)
-    list(APPEND _rel_out "${_rel_dir}/${_name}")
+    list(APPEND outs "${_rel_dir}/${name}")
   endforeach()
-  add_custom_target(usv_reliability_data DEPENDS ${_rel_out})
-  add_executable(usv_replay_hostile_test replay_hostile_test.cpp)
-  add_dependencies(usv_replay_hostile_test usv_reliability_data)
-  target_link_libraries(usv_replay_hostile_test PRIVATE usv_firmware usv_hal usv_nmea2000
-                                                        usv_warnings GTest::gtest_main)
-  target_compile_definitions(usv_replay_hostile_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
-                                                         USV_RELIABILITY_DIR="${_rel_dir}")
-  gtest_discover_tests(usv_replay_hostile_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
-else()
-  add_test(NAME replay_hostile COMMAND "${CMAKE_COMMAND}" -E echo
-                                       "replay_hostile SKIPPED: xz not found (apt-get install xz-utils)")
-  set_tests_properties(replay_hostile PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED")
-endif()
+  add_custom_target(${target}_data DEPENDS ${outs})
+  add_executable(${target} ${source})
+  add_dependencies(${target} ${target}_data)
+  target_link_libraries(${target} PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
+                                          GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
+                                               USV_RELIABILITY_DIR="${_rel_dir}")
+  gtest_discover_tests(${target} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
+endfunction()
+
+# Sensor plausibility.
+usv_reliability_replay_test(usv_nav_replay_test nav_replay_test.cpp nav_replay
+  gps_one_glitch_5km.log gps_glitch_then_standby_track.log heading_flip180.log)
+# Line reading and replay time.
+usv_reliability_replay_test(usv_replay_hostile_test replay_hostile_test.cpp replay_hostile
+  hidden_frame_in_comment.log noengage.log epoch_gap.log future_timestamp.log far_fix.log
+  near_fix.log)
