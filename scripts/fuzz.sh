@@ -11,7 +11,8 @@
 # target crashed, broke a check, leaked, hung (-timeout) or grew past -rss_limit_mb. The
 # input that did it is in build/fuzz/run/<target>/findings/; the line to replay it is
 # printed (commit it under tests/fuzz/regressions/<target>/ with the fix).
-# Runs are reproducible: fixed -seed, one job, one process.
+# Runs are reproducible: fixed -seed, one job, one process per target; JOBS (default: the
+# number of cores) targets run at a time.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -44,43 +45,65 @@ fi
 built=$(date +%s)
 echo "fuzz.sh: built in $((built - start)) s; ${SECS} s per target"
 
-failed=()
-for t in "${targets[@]}"; do
-  bin=$ROOT/build/fuzz/tests/fuzz/usv_fuzz_$t
-  if [[ ! -x $bin || -z ${MAX_LEN[$t]:-} ]]; then
-    echo "fuzz.sh: unknown target $t"; failed+=("$t"); continue
-  fi
-  work=$ROOT/build/fuzz/run/$t
+# One target's run; its report goes to build/fuzz/run/<target>/report and the exit status
+# to .../status, so that JOBS targets can run side by side (each is still one process with
+# a fixed seed) and the reports are printed in the order of the targets.
+run_target() {  # target
+  local t=$1 bin=$ROOT/build/fuzz/tests/fuzz/usv_fuzz_$1 work=$ROOT/build/fuzz/run/$1
   rm -rf "$work"
   mkdir -p "$work/corpus" "$work/findings"
-  if ! cp -r "$ROOT/tests/fuzz/corpus/$t/." "$work/corpus/"; then
-    echo "fuzz.sh: no seed corpus tests/fuzz/corpus/$t"; failed+=("$t"); continue
-  fi
-  [[ -d $ROOT/tests/fuzz/regressions/$t ]] && cp -r "$ROOT/tests/fuzz/regressions/$t/." "$work/corpus/"
-  seeds=$(ls "$work/corpus" | wc -l)
-  (cd "$work" && "$bin" "$work/corpus" -max_total_time="$SECS" -seed=1 -jobs=1 -workers=1 \
-     -rss_limit_mb=1024 -malloc_limit_mb=1024 -timeout=10 -max_len="${MAX_LEN[$t]}" \
-     -artifact_prefix="$work/findings/" -print_final_stats=1 >"$work/fuzz.log" 2>&1)
-  rc=$?
-  # With -jobs the run's own output goes to fuzz-0.log.
-  log=$work/fuzz-0.log
-  [[ -f $log ]] || log=$work/fuzz.log
-  execs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$log" | tail -1)
-  cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1)
-  finding=$(ls "$work/findings" 2>/dev/null | head -1)
-  if ((rc != 0)) || [[ -n $finding ]]; then
-    echo "=== fuzz target $t: FINDING (exit $rc) ==="
-    grep -E 'ERROR|SUMMARY|fuzz check failed|#[0-9]+ 0x' "$log" | head -40
-    if [[ -n $finding ]]; then
-      echo "input: $work/findings/$finding"
-      echo "replay: $bin $work/findings/$finding"
-    else
-      tail -20 "$log"
+  {
+    if ! cp -r "$ROOT/tests/fuzz/corpus/$t/." "$work/corpus/"; then
+      echo "fuzz.sh: no seed corpus tests/fuzz/corpus/$t"; return 1
     fi
-    failed+=("$t")
-  else
+    [[ -d $ROOT/tests/fuzz/regressions/$t ]] && cp -r "$ROOT/tests/fuzz/regressions/$t/." "$work/corpus/"
+    local seeds rc log execs cov finding
+    seeds=$(ls "$work/corpus" | wc -l)
+    (cd "$work" && "$bin" "$work/corpus" -max_total_time="$SECS" -seed=1 -jobs=1 -workers=1 \
+       -rss_limit_mb=1024 -malloc_limit_mb=1024 -timeout=10 -max_len="${MAX_LEN[$t]}" \
+       -artifact_prefix="$work/findings/" -print_final_stats=1 >"$work/fuzz.log" 2>&1)
+    rc=$?
+    # With -jobs the run's own output goes to fuzz-0.log.
+    log=$work/fuzz-0.log
+    [[ -f $log ]] || log=$work/fuzz.log
+    execs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$log" | tail -1)
+    cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1)
+    finding=$(ls "$work/findings" 2>/dev/null | head -1)
+    if ((rc != 0)) || [[ -n $finding ]]; then
+      echo "=== fuzz target $t: FINDING (exit $rc) ==="
+      grep -E 'ERROR|SUMMARY|fuzz check failed|#[0-9]+ 0x' "$log" | head -40
+      if [[ -n $finding ]]; then
+        echo "input: $work/findings/$finding"
+        echo "replay: $bin $work/findings/$finding"
+      else
+        tail -20 "$log"
+      fi
+      return 1
+    fi
     echo "fuzz target $t: ok, ${execs:-?} runs, ${cov:-cov: ?}, $seeds seeds -> $(ls "$work/corpus" | wc -l) inputs"
+  } >"$work.report" 2>&1
+}
+
+failed=()
+valid=()
+for t in "${targets[@]}"; do
+  if [[ ! -x $ROOT/build/fuzz/tests/fuzz/usv_fuzz_$t || -z ${MAX_LEN[$t]:-} ]]; then
+    echo "fuzz.sh: unknown target $t"; failed+=("$t")
+  else
+    valid+=("$t")
   fi
+done
+mkdir -p "$ROOT/build/fuzz/run"
+running=0
+for t in "${valid[@]}"; do
+  if ((running >= JOBS)); then wait -n; running=$((running - 1)); fi
+  (run_target "$t"; echo $? >"$ROOT/build/fuzz/run/$t.status") &
+  running=$((running + 1))
+done
+wait
+for t in "${valid[@]}"; do
+  cat "$ROOT/build/fuzz/run/$t.report"
+  [[ $(cat "$ROOT/build/fuzz/run/$t.status" 2>/dev/null) == 0 ]] || failed+=("$t")
 done
 
 end=$(date +%s)
