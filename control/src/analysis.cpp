@@ -25,7 +25,18 @@ const char* to_string(AnalysisStatus s) noexcept {
 }
 
 namespace {
+// Every eigenvalue problem here is at most 4 x 4, and all of them go through this one
+// type: each Eigen::EigenSolver instantiation costs more compile time than the rest of
+// control/ together (three of them made this the slowest file of every build).
 using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+
+// The eigenvalues of M (n x n, n <= 4) in out[0..n); false when the QR iteration fails.
+bool small_eigenvalues(const SmallMat& M, std::complex<double>* out) noexcept {
+  Eigen::EigenSolver<SmallMat> es(M, false);
+  if (es.info() != Eigen::Success) return false;
+  for (Eigen::Index i = 0; i < M.rows(); ++i) out[i] = es.eigenvalues()(i);
+  return true;
+}
 
 // Roots of a polynomial (highest degree first, leading coefficient non-zero) of degree
 // <= 4 as the eigenvalues of its companion matrix.
@@ -34,10 +45,7 @@ bool poly_roots(const double* c, int degree, std::complex<double>* roots) noexce
   SmallMat M = SmallMat::Zero(degree, degree);
   for (int i = 0; i < degree; ++i) M(0, i) = -c[i + 1] / c[0];
   for (int i = 1; i < degree; ++i) M(i, i - 1) = 1.0;
-  Eigen::EigenSolver<SmallMat> es(M, false);
-  if (es.info() != Eigen::Success) return false;
-  for (int i = 0; i < degree; ++i) roots[i] = es.eigenvalues()(i);
-  return true;
+  return small_eigenvalues(M, roots);
 }
 }  // namespace
 
@@ -102,9 +110,7 @@ AnalysisStatus closed_loop_eigenvalues(const DiscreteModel& m, const Row4& Kx,
                                        std::complex<double> (&eig)[kNx]) noexcept {
   const Eigen::Matrix4d Acl = m.A.cast<double>() - m.B.cast<double>() * Kx.cast<double>();
   if (!Acl.allFinite()) return AnalysisStatus::kEigenFailed;
-  Eigen::EigenSolver<Eigen::Matrix4d> es(Acl, false);
-  if (es.info() != Eigen::Success) return AnalysisStatus::kEigenFailed;
-  for (int i = 0; i < kNx; ++i) eig[i] = es.eigenvalues()(i);
+  if (!small_eigenvalues(SmallMat(Acl), eig)) return AnalysisStatus::kEigenFailed;
   return AnalysisStatus::kOk;
 }
 
@@ -130,12 +136,12 @@ AnalysisStatus check_closed_loop_stable(const DiscreteModel& m, const Row4& Kx,
     report.risk_mode_excluded = true;
     const Eigen::Matrix3d Acl =
         (m.A.cast<double>() - m.B.cast<double>() * Kx.cast<double>()).topLeftCorner<3, 3>();
-    Eigen::EigenSolver<Eigen::Matrix3d> es(Acl, false);
-    if (es.info() != Eigen::Success) {
+    std::complex<double> eig3[3];
+    if (!small_eigenvalues(SmallMat(Acl), eig3)) {
       report.reason = "closed-loop eigenvalues could not be computed";
       return AnalysisStatus::kEigenFailed;
     }
-    for (int i = 0; i < 3; ++i) rho = std::max(rho, std::abs(es.eigenvalues()(i)));
+    for (const auto& e : eig3) rho = std::max(rho, std::abs(e));
   } else {
     for (const auto& e : report.eigenvalues) rho = std::max(rho, std::abs(e));
   }
