@@ -569,4 +569,15 @@ template <int Np, int Nc, int NSpeeds>
   return AnalysisStatus::kOk;
 }
 
+// The compiled horizon pairs (horizons.hpp) are instantiated once, in
+// control/src/track_controller_instances.cpp: the firmware's steering, usv-mpc and the
+// closed-loop tests would each compile the whole controller again otherwise, the largest
+// part of the build's time. Other pairs and table sizes are instantiated where used.
+#define USV_CONTROL_EXTERN_TRACK_CONTROLLER(NP, NC) extern template class TrackController<NP, NC>;
+USV_CONTROL_EXTERN_TRACK_CONTROLLER(10, 10)
+USV_CONTROL_EXTERN_TRACK_CONTROLLER(20, 20)
+USV_CONTROL_EXTERN_TRACK_CONTROLLER(60, 10)
+USV_CONTROL_EXTERN_TRACK_CONTROLLER(80, 10)
+#undef USV_CONTROL_EXTERN_TRACK_CONTROLLER
+
 }  // namespace usv::control
