@@ -33,7 +33,8 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
-      supervisor_(board, alarms_, diag_, logger) {}
+      supervisor_(board, alarms_, diag_, logger),
+      identify_(board) {}
 
 Autopilot::~Autopilot() = default;
 
@@ -126,6 +127,10 @@ void Autopilot::restart_controller() noexcept {
 
 void Autopilot::report_mode(const ModeChange& ch, const char* cause,
                             std::uint64_t now_us) noexcept {
+  if (ch.changed() && ch.from == Mode::kIdentify && identify_.running()) {
+    identify_.cancel(now_us);  // another command ended the manoeuvre
+    report_identify(now_us);
+  }
   if (ch.changed()) {
     ++diag_.mode_changes;
     alarms_.request_status();
@@ -158,7 +163,19 @@ void Autopilot::handle_command(const CommandMsg& c, std::uint64_t now_us) noexce
   last_command_seq_ = c.sequence;
   // Freshness at the command's own time (frames still to be settled at the tick do not
   // count yet).
-  const ModeChange ch = modes_.command(c.command, c.heading_rad, conditions(now_us));
+  EngageConditions cond = conditions(now_us);
+  double heading_rad = c.heading_rad;
+  if (c.command == ModeCommand::kIdentify) {
+    const SensorValues& v = inputs_.values();
+    cond.rudder_feedback_ok = inputs_.fresh(SensorRole::kRudder, now_us);
+    cond.speed_ok =
+        inputs_.fresh(SensorRole::kCogSog, now_us) && v.sog_mps >= board_.identify_min_speed_mps;
+    cond.open_water = identify_clearance_m(now_us) >= 0.0;
+    cond.no_alarm = alarms_.bits() == 0;
+    heading_rad = v.heading_rad;  // the manoeuvre returns to the present heading
+  }
+  const ModeChange ch = modes_.command(c.command, heading_rad, cond);
+  if (ch.changed() && ch.to == Mode::kIdentify) identify_.start(now_us, heading_rad);
   if (ch.refused()) {
     ++diag_.commands_refused;
   } else {
@@ -193,6 +210,7 @@ void Autopilot::receive_frames(std::uint64_t now_us) noexcept { (void)drain(now_
 void Autopilot::supervise_sensors(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
   const bool steering = mode == Mode::kHeadingHold || mode == Mode::kTrack ||
+                        mode == Mode::kIdentify ||
                         (mode == Mode::kArrived && modes_.arrived_holds_heading());
   supervisor_.sensors(now_us, inputs_, steering, mode == Mode::kTrack);
 }
@@ -218,7 +236,10 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
   rec_.controller_ran = false;
   bool solver_fallback = false;
   bool control_fault = false;
-  if (!(holds || tracking)) {
+  if (mode == Mode::kIdentify) {
+    cmd = steer_identify(now_us);
+    steering_active_ = false;
+  } else if (!(holds || tracking)) {
     cmd = 0.0;  // STANDBY, ARRIVED with standby: centred
     steering_active_ = false;
   } else if (failsafe) {
@@ -279,6 +300,73 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
   rec_.steer_status = steer_->status;
   rec_.iterations =
       rec_.controller_ran ? static_cast<std::uint32_t>(steer_->track.solver_iterations) : 0;
+}
+
+double Autopilot::identify_clearance_m(std::uint64_t now_us) noexcept {
+  (void)obstacles_.fill(now_us, start_us_, nav_);
+  double margin = 1.0e300;
+  const double x = estimate_.x_m();
+  const double y = estimate_.y_m();
+  for (int i = 0; i < nav_.obstacle_count; ++i) {
+    const control::Obstacle& o = nav_.obstacles[static_cast<std::size_t>(i)];
+    const double a = static_cast<double>(o.radius_m);
+    const double edge =
+        std::hypot(static_cast<double>(o.x_m) - x, static_cast<double>(o.y_m) - y) - a;
+    const double safety =
+        std::fmax(static_cast<double>(o.lambda0) * a, board_.identify_clearance_m);
+    margin = std::fmin(margin, edge - safety);
+  }
+  return margin;
+}
+
+double Autopilot::steer_identify(std::uint64_t now_us) noexcept {
+  IdentifyInput in;
+  const SensorValues& v = inputs_.values();
+  in.heading_rad = v.heading_rad;
+  in.rate_radps = v.rate_radps;
+  in.rudder_fb_rad = v.rudder_fb_rad;
+  in.speed_mps = v.sog_mps;
+  in.heading_fresh = inputs_.fresh(SensorRole::kHeading, now_us);
+  in.rate_fresh = inputs_.fresh(SensorRole::kRateOfTurn, now_us);
+  in.rudder_fresh = inputs_.fresh(SensorRole::kRudder, now_us);
+  in.speed_fresh = inputs_.fresh(SensorRole::kCogSog, now_us);
+  in.alarm_bits = alarms_.bits();
+  in.clearance_m = identify_clearance_m(now_us);
+  const IdentifyStep st = identify_.step(now_us, in);
+  if (!st.ended) return st.rudder_order_rad;
+  report_identify(now_us);
+  const ModeChange ch = modes_.identify_ended(identify_.start_heading_rad());
+  report_mode(ch, to_string(identify_.result().outcome), now_us);
+  return guard_.last_rad();  // this tick; HEADING_HOLD steers from the next
+}
+
+void Autopilot::report_identify(std::uint64_t now_us) noexcept {
+  const IdentifyResult& r = identify_.result();
+  const control::NomotoFit& f = r.fit;
+  constexpr double kDeg = 180.0 / control::kPi;
+  if (r.outcome == IdentifyOutcome::kIdentified) {
+    log_event(log_, now_us,
+              "identify: K=%.4f/s T=%.3fs offset=%+.2fdeg speed=%.2fm/s residual=%.3fdeg/s "
+              "rel_std=%.3f (%d reversals, %.1f s)",
+              f.K_per_s, f.T_s, f.rudder_offset_rad * kDeg, r.speed_mps, f.residual_rms_degps,
+              f.rel_std, r.reversals, r.duration_s);
+    char table[1024];
+    (void)identified_vessel_table(r, board_.nominal_speed_mps, table, sizeof table);
+    log_.identified(table);
+  } else if (r.outcome == IdentifyOutcome::kAlarm) {
+    log_event(log_, now_us, "identify aborted: alarm %s (%d reversals, %.1f s)",
+              r.alarm >= 0 ? to_string(static_cast<Alarm>(r.alarm)) : "?", r.reversals,
+              r.duration_s);
+  } else if (r.outcome == IdentifyOutcome::kPoorFit && r.fitted) {
+    log_event(log_, now_us,
+              "identify aborted: poor-fit: %s (K=%.4f/s T=%.3fs residual=%.3fdeg/s rel_std=%.3f "
+              "never used)",
+              r.detail, f.K_per_s, f.T_s, f.residual_rms_degps, f.rel_std);
+  } else {
+    log_event(log_, now_us, "identify aborted: %s (%d reversals, %.1f s)", to_string(r.outcome),
+              r.reversals, r.duration_s);
+  }
+  publisher_.identify_result(r, now_us);
 }
 
 void Autopilot::supervise_output(std::uint64_t now_us) noexcept {

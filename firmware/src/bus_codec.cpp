@@ -72,6 +72,9 @@ n2k::DecodeStatus decode_command(const hal::CanFrame& f, std::uint16_t mfr, Comm
     case n2k::AutopilotCommandKind::kResume:
       out.command = ModeCommand::kResume;
       break;
+    case n2k::AutopilotCommandKind::kIdentify:
+      out.command = ModeCommand::kIdentify;
+      break;
   }
   out.heading_rad = m.heading_rad ? *m.heading_rad : std::nan("");
   out.sequence = m.sequence;
@@ -129,6 +132,10 @@ n2k::EncodeStatus encode_heading_track(const HeadingTrackMsg& m, std::uint8_t so
       break;
     case Mode::kTrack:
       h.steering_mode = n2k::SteeringMode::kTrackControl;
+      break;
+    case Mode::kIdentify:
+      // The zig-zag orders rudder angles itself: follow-up steering, in 127237's terms.
+      h.steering_mode = n2k::SteeringMode::kFollowUp;
       break;
   }
   h.turn_mode = n2k::TurnMode::kRudderLimitControlled;

@@ -174,6 +174,7 @@ int run(int argc, char** argv) {
     return 1;
   }
   if (opts.mode == fw::RunMode::kScan) return scan_bus(opts, *board, log);
+  log.set_identified_path(board->identify_output_path.c_str());
   if (fw::load_mission(opts.mission_path, *mission, err) != fw::ConfigStatus::kOk) {
     std::fprintf(stderr, "usv-autopilot: invalid mission file: %s\n", err.message.c_str());
     return 1;

@@ -71,6 +71,38 @@ void Publisher::status(const PublishInput& in, std::uint64_t now_us) noexcept {
   port_.send(f, now_us);
 }
 
+void Publisher::identify_result(const IdentifyResult& r, std::uint64_t now_us) noexcept {
+  n2k::ProprietaryConfig cfg;
+  cfg.manufacturer_code = board_.proprietary_manufacturer_code;
+  n2k::IdentifyResultPage0 p0;
+  n2k::IdentifyResultPage1 p1;
+  p0.outcome = p1.outcome = r.outcome;
+  const control::NomotoFit& f = r.fit;
+  // The fields the wire can carry; a fit beyond a field's range is sent as n/a (the log
+  // line has it).
+  const auto within = [](double v, double lo, double hi) -> std::optional<double> {
+    if (std::isfinite(v) && v >= lo && v <= hi) return v;
+    return std::nullopt;
+  };
+  if (r.fitted) {
+    p0.K_per_s = within(f.K_per_s, 0.0, 6.5532);
+    p0.T_s = within(f.T_s, 0.0, 65.532);
+    p0.rudder_offset_rad = within(f.rudder_offset_rad, -0.124, 0.124);
+    p1.residual_rms_degps = within(f.residual_rms_degps, 0.0, 65.532);
+    p1.rel_std = within(f.rel_std, 0.0, 1.26);
+  }
+  if (r.speed_mps > 0.0) p1.speed_mps = within(r.speed_mps, 0.0, 655.32);
+  hal::CanFrame f0;
+  hal::CanFrame f1;
+  if (n2k::encode(p0, cfg, claims_.address(), f0) != n2k::EncodeStatus::kOk ||
+      n2k::encode(p1, cfg, claims_.address(), f1) != n2k::EncodeStatus::kOk) {
+    ++diag_.encode_failed;
+    return;
+  }
+  port_.send(f0, now_us);
+  port_.send(f1, now_us);
+}
+
 void Publisher::heading_track(const PublishInput& in, std::uint64_t now_us) noexcept {
   HeadingTrackMsg m;
   m.mode = modes_.mode();

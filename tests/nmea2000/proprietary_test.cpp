@@ -151,13 +151,16 @@ TEST(Proprietary, AutopilotCommand) {
   hal::CanFrame f;
   EXPECT_EQ(encode(AutopilotCommand{AutopilotCommandKind::kTrack, 1, 1.0}, kOurs, 0x40, f),
             EncodeStatus::kOutOfRange);
-  EXPECT_EQ(encode(AutopilotCommand{static_cast<AutopilotCommandKind>(4), 1, std::nullopt}, kOurs,
+  EXPECT_EQ(encode(AutopilotCommand{static_cast<AutopilotCommandKind>(5), 1, std::nullopt}, kOurs,
                    0x40, f),
             EncodeStatus::kInvalidEnum);
   // Unknown command code on the wire -> reserved value; n/a command -> missing.
   ASSERT_EQ(encode(AutopilotCommand{}, kOurs, 0x40, f), EncodeStatus::kOk);
   AutopilotCommand back;
-  f.data[2] = 4;
+  f.data[2] = 4;  // identify
+  EXPECT_EQ(decode(f, kOurs, back, d), DecodeStatus::kOk);
+  EXPECT_EQ(back.command, AutopilotCommandKind::kIdentify);
+  f.data[2] = 5;
   EXPECT_EQ(decode(f, kOurs, back, d), DecodeStatus::kReservedValue);
   f.data[2] = 0xFF;
   EXPECT_EQ(decode(f, kOurs, back, d), DecodeStatus::kMissingField);
@@ -169,7 +172,7 @@ TEST(Proprietary, AutopilotStatusSaturatesCounts) {
   std::mt19937_64 rng(3);
   for (int i = 0; i < 5000; ++i) {
     AutopilotStatus m;
-    m.mode = static_cast<AutopilotMode>(rng() % 4);
+    m.mode = static_cast<AutopilotMode>(rng() % 5);
     m.fault_flags = static_cast<std::uint16_t>(rng() & fault::kAll);
     m.overrun_count = static_cast<std::uint32_t>(rng() % 100000);
     m.worst_compute_us = static_cast<std::uint32_t>(rng() % 100000);
@@ -291,6 +294,60 @@ TEST(Proprietary, RandomFramesIntoEveryDecoder) {
   random_into<AutopilotCommand>(pgn::kPropAutopilotCommand);
   random_into<AutopilotStatus>(pgn::kPropAutopilotStatus);
   random_into<LockstepClock>(pgn::kPropLockstepClock);
+}
+
+// 65405 by hand: the bits of both pages at the offsets docs/can-interface.md gives.
+TEST(Proprietary, IdentifyResultPagesLayout) {
+  DecodeDiagnostics d;
+  hal::CanFrame f;
+  IdentifyResultPage0 p0;
+  p0.outcome = IdentifyOutcome::kPoorFit;
+  p0.K_per_s = 0.6463;
+  p0.T_s = 1.0674;
+  p0.rudder_offset_rad = -0.0262;
+  ASSERT_EQ(encode(p0, kOurs, 0x23, f), EncodeStatus::kOk);
+  EXPECT_EQ((f.id >> 8) & 0x3FFFFu, 65405u);
+  EXPECT_EQ(identify_result_page(f), 0);
+  EXPECT_EQ(f.data[2], 0x60);                           // page 0, outcome 6
+  EXPECT_EQ(f.data[3] | (f.data[4] << 8), 6463);        // 1e-4 1/s
+  EXPECT_EQ(f.data[5] | (f.data[6] << 8), 1067);        // 1e-3 s
+  EXPECT_EQ(static_cast<std::int8_t>(f.data[7]), -26);  // 1e-3 rad
+  IdentifyResultPage0 b0;
+  ASSERT_EQ(decode(f, kOurs, b0, d), DecodeStatus::kOk);
+  EXPECT_EQ(b0.outcome, IdentifyOutcome::kPoorFit);
+  EXPECT_NEAR(*b0.K_per_s, 0.6463, 1e-9);
+  EXPECT_NEAR(*b0.rudder_offset_rad, -0.026, 1e-9);
+  IdentifyResultPage1 wrong;
+  EXPECT_EQ(decode(f, kOurs, wrong, d), DecodeStatus::kReservedValue);
+  // Page 1, everything n/a but the outcome.
+  IdentifyResultPage1 p1;
+  p1.outcome = IdentifyOutcome::kObstacle;
+  ASSERT_EQ(encode(p1, kOurs, 0x23, f), EncodeStatus::kOk);
+  EXPECT_EQ(identify_result_page(f), 1);
+  EXPECT_EQ(f.data[2], 0x31);
+  for (int i = 3; i < 7; ++i) EXPECT_EQ(f.data[static_cast<std::size_t>(i)], 0xFF);
+  EXPECT_EQ(f.data[7], 0xFF);
+  IdentifyResultPage1 b1;
+  ASSERT_EQ(decode(f, kOurs, b1, d), DecodeStatus::kOk);
+  EXPECT_FALSE(b1.speed_mps || b1.residual_rms_degps || b1.rel_std);
+  p1.speed_mps = 2.03;
+  p1.residual_rms_degps = 0.123;
+  p1.rel_std = 0.04;
+  ASSERT_EQ(encode(p1, kOurs, 0x23, f), EncodeStatus::kOk);
+  ASSERT_EQ(decode(f, kOurs, b1, d), DecodeStatus::kOk);
+  EXPECT_NEAR(*b1.speed_mps, 2.03, 1e-9);
+  EXPECT_NEAR(*b1.residual_rms_degps, 0.123, 1e-9);
+  EXPECT_NEAR(*b1.rel_std, 0.04, 1e-9);
+  // Refusals: an undefined outcome, a value beyond its field, another page number.
+  p1.outcome = static_cast<IdentifyOutcome>(8);
+  EXPECT_EQ(encode(p1, kOurs, 0x23, f), EncodeStatus::kInvalidEnum);
+  p0.outcome = IdentifyOutcome::kIdentified;
+  p0.rudder_offset_rad = 0.2;
+  EXPECT_EQ(encode(p0, kOurs, 0x23, f), EncodeStatus::kOutOfRange);
+  p0.rudder_offset_rad = 0.0;
+  ASSERT_EQ(encode(p0, kOurs, 0x23, f), EncodeStatus::kOk);
+  f.data[2] = static_cast<std::uint8_t>((f.data[2] & 0xF0u) | 2u);  // page 2
+  EXPECT_EQ(decode(f, kOurs, b0, d), DecodeStatus::kReservedValue);
 }
 
 }  // namespace

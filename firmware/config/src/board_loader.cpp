@@ -167,9 +167,10 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                    "a [route] table in a board file: is this a mission file? (usv-autopilot "
                    "--board BOARD.toml --mission MISSION.toml)");
   }
-  USV_TRY(rd.check_keys(root, "",
-                        {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts",
-                         "perception", "sensor_noise", "compass", "alarms", "actions", "loop"}));
+  USV_TRY(rd.check_keys(
+      root, "",
+      {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts", "perception",
+       "sensor_noise", "compass", "alarms", "actions", "loop", "identify"}));
 
   // [board]
   const toml::table* t = nullptr;
@@ -377,6 +378,31 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                   b.rudder_jam_error_rad));
   USV_TRY(seconds(rd, t, "alarms", "rudder_jam_time_s", Range{control::tuning::kTs_s, 60.0, "s"},
                   b.rudder_jam_time_us));
+
+  // [identify]: the zig-zag must fit within the rudder limit, and its heading change must
+  // be one the off-heading alarm lets it make (an alarm aborts the manoeuvre).
+  USV_TRY(rd.table(root, "", "identify", false, t));
+  if (t != nullptr) {
+    USV_TRY(rd.check_keys(*t, "identify",
+                          {"rudder_deg", "heading_change_deg", "max_duration_s", "min_speed_mps",
+                           "clearance_m", "output_path"}));
+  }
+  // The bounds in whole micro-degrees: the file's own figures, not their radian round trip.
+  const auto deg_of = [](double rad) { return std::round(rad / kDegToRad * 1e6) / 1e6; };
+  USV_TRY(degrees(rd, t, "identify", "rudder_deg", Range{2.0, deg_of(b.rudder_limit_rad), "deg"},
+                  b.identify_rudder_rad));
+  USV_TRY(degrees(rd, t, "identify", "heading_change_deg",
+                  Range{2.0, 0.5 * deg_of(b.off_heading_alarm_rad), "deg"},
+                  b.identify_heading_change_rad));
+  USV_TRY(seconds(rd, t, "identify", "max_duration_s", Range{10.0, 3600.0, "s"},
+                  b.identify_max_duration_us));
+  USV_TRY(rd.number(t, "identify", "min_speed_mps",
+                    Range{static_cast<double>(control::kMinSpeed_mps),
+                          static_cast<double>(control::kMaxSpeed_mps), "m/s"},
+                    false, b.identify_min_speed_mps));
+  USV_TRY(rd.number(t, "identify", "clearance_m", Range{0.0, 10000.0, "m"}, false,
+                    b.identify_clearance_m));
+  USV_TRY(fixed(rd, t, "identify", "output_path", 0, false, b.identify_output_path));
 
   // [actions]
   USV_TRY(rd.table(root, "", "actions", false, t));

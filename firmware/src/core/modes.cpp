@@ -16,6 +16,7 @@ ModeChange ModeMachine::command(ModeCommand cmd, double heading_rad,
   switch (cmd) {
     case ModeCommand::kStandby:
       if (mode_ == Mode::kTrack || mode_ == Mode::kHeadingHold) resume_mode_ = mode_;
+      if (mode_ == Mode::kIdentify) resume_mode_ = Mode::kHeadingHold;
       return go(Mode::kStandby, mode_ == Mode::kStandby ? ModeReason::kNone : ModeReason::kCommand);
     case ModeCommand::kHeadingHold:
       if (!std::isfinite(heading_rad)) return refuse(ModeReason::kRefusedBadHeading);
@@ -29,6 +30,19 @@ ModeChange ModeMachine::command(ModeCommand cmd, double heading_rad,
       if (!c.position_ok) return refuse(ModeReason::kRefusedNoPosition);
       if (!c.route_ok) return refuse(ModeReason::kRefusedNoRoute);
       return go(Mode::kTrack, mode_ == Mode::kTrack ? ModeReason::kNone : ModeReason::kCommand);
+    case ModeCommand::kIdentify:
+      // Checked in the order an operator fixes them; the heading to come back to is the
+      // present one (heading_rad).
+      if (mode_ == Mode::kIdentify) return refuse(ModeReason::kNone);
+      if (!c.heading_ok || !std::isfinite(heading_rad))
+        return refuse(ModeReason::kRefusedNoHeading);
+      if (!c.rudder_feedback_ok) return refuse(ModeReason::kRefusedNoRudderFeedback);
+      if (!c.speed_ok) return refuse(ModeReason::kRefusedTooSlow);
+      if (!c.open_water) return refuse(ModeReason::kRefusedNotOpenWater);
+      if (!c.no_alarm) return refuse(ModeReason::kRefusedAlarm);
+      if (mode_ == Mode::kTrack || mode_ == Mode::kHeadingHold) resume_mode_ = mode_;
+      held_heading_rad_ = heading_rad;
+      return go(Mode::kIdentify, ModeReason::kCommand);
     case ModeCommand::kResume:
       if (resume_mode_ == Mode::kTrack) {
         return command(ModeCommand::kTrack, heading_rad, c);
@@ -49,6 +63,12 @@ ModeChange ModeMachine::arrived(ArrivalBehaviour behaviour, double heading_rad) 
     held_heading_rad_ = heading_rad;
   }
   return go(Mode::kArrived, ModeReason::kArrived);
+}
+
+ModeChange ModeMachine::identify_ended(double heading_rad) noexcept {
+  if (mode_ != Mode::kIdentify) return ModeChange{mode_, mode_, ModeReason::kNone};
+  if (std::isfinite(heading_rad)) held_heading_rad_ = heading_rad;
+  return go(Mode::kHeadingHold, ModeReason::kIdentifyEnded);
 }
 
 ModeChange ModeMachine::position_fallback(double heading_rad) noexcept {

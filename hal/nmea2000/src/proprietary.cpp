@@ -17,6 +17,13 @@ constexpr Scaled kVelEastF{24, 16, true, 100.0, -32768, 32764};
 constexpr Scaled kVelNorthF{40, 16, true, 100.0, -32768, 32764};
 constexpr Scaled kCmdHeadingF{32, 16, false, 1.0e4, 0, 62832};
 constexpr std::uint32_t kCountMax = 0xFFFC;
+constexpr Scaled kIdKF{24, 16, false, 1.0e4, 0, 0xFFFC};
+constexpr Scaled kIdTF{40, 16, false, 1.0e3, 0, 0xFFFC};
+constexpr Scaled kIdOffsetF{56, 8, true, 1.0e3, -124, 124};
+constexpr Scaled kIdSpeedF{24, 16, false, 100.0, 0, 0xFFFC};
+constexpr Scaled kIdResidualF{40, 16, false, 1.0e3, 0, 0xFFFC};
+constexpr Scaled kIdRelStdF{56, 8, false, 200.0, 0, 252};
+constexpr unsigned kIdOutcomes = 8;
 constexpr std::uint32_t kPeriodUnit_us = 100;
 
 using Payload = std::array<std::uint8_t, 8>;
@@ -129,7 +136,7 @@ DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, Obstac
 // --- 65402 autopilot command ------------------------------------------------------
 EncodeStatus encode(const AutopilotCommand& m, const ProprietaryConfig& cfg, std::uint8_t source,
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
-  if (static_cast<unsigned>(m.command) > 3u) return EncodeStatus::kInvalidEnum;
+  if (static_cast<unsigned>(m.command) > 4u) return EncodeStatus::kInvalidEnum;
   if (m.heading_rad && m.command != AutopilotCommandKind::kHeadingHold) {
     return EncodeStatus::kOutOfRange;  // a heading only means something for heading hold
   }
@@ -148,7 +155,7 @@ DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, Autopi
   USV_N2K_TRY_DEC(diag, check(f, pgn::kPropAutopilotCommand, cfg));
   const std::uint8_t* d = f.data.data();
   std::optional<AutopilotCommandKind> kind;
-  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 16, 8, 4, kind));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 16, 8, 5, kind));
   if (!kind) return diag.count(DecodeStatus::kMissingField);
   std::uint64_t seq = 0;
   USV_N2K_TRY_DEC(diag, get_id(d, 24, 8, seq));
@@ -166,7 +173,7 @@ DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, Autopi
 // --- 65403 autopilot status -------------------------------------------------------
 EncodeStatus encode(const AutopilotStatus& m, const ProprietaryConfig& cfg, std::uint8_t source,
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
-  if (static_cast<unsigned>(m.mode) > 3u) return EncodeStatus::kInvalidEnum;
+  if (static_cast<unsigned>(m.mode) > 4u) return EncodeStatus::kInvalidEnum;
   if ((m.fault_flags & ~fault::kAll) != 0) return EncodeStatus::kOutOfRange;
   Payload p;
   USV_N2K_TRY_ENC(start(cfg, p));
@@ -182,7 +189,7 @@ DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, Autopi
   USV_N2K_TRY_DEC(diag, check(f, pgn::kPropAutopilotStatus, cfg));
   const std::uint8_t* d = f.data.data();
   std::optional<AutopilotMode> mode;
-  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 16, 4, 4, mode));
+  USV_N2K_TRY_DEC(diag, detail::read_enum(d, 16, 4, 5, mode));
   if (!mode) return diag.count(DecodeStatus::kMissingField);
   std::uint64_t overruns = 0;
   std::uint64_t worst = 0;
@@ -221,6 +228,92 @@ DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, Lockst
   if (period == 0) return diag.count(DecodeStatus::kOutOfRange);
   out.tick = static_cast<std::uint32_t>(tick);
   out.tick_period_us = static_cast<std::uint32_t>(period) * kPeriodUnit_us;
+  return diag.count(DecodeStatus::kOk);
+}
+
+// --- 65405 identification result -------------------------------------------------
+namespace {
+#define USV_N2K_TRY_ID(expr)                \
+  do {                                      \
+    const DecodeStatus s_ = (expr);         \
+    if (s_ != DecodeStatus::kOk) return s_; \
+  } while (0)
+
+EncodeStatus put_optional(Payload& p, const Scaled& f, const std::optional<double>& v) noexcept {
+  std::uint64_t bits = 0;
+  USV_N2K_TRY_ENC(detail::to_raw(f, v, bits));
+  put_bits(p.data(), f.off, f.len, bits);
+  return EncodeStatus::kOk;
+}
+
+EncodeStatus start_identify(const ProprietaryConfig& cfg, unsigned page, IdentifyOutcome outcome,
+                            Payload& p) noexcept {
+  if (static_cast<unsigned>(outcome) >= kIdOutcomes) return EncodeStatus::kInvalidEnum;
+  USV_N2K_TRY_ENC(start(cfg, p));
+  put_bits(p.data(), 16, 4, page);
+  put_bits(p.data(), 20, 4, static_cast<std::uint8_t>(outcome));
+  return EncodeStatus::kOk;
+}
+
+DecodeStatus read_identify(const hal::CanFrame& f, const ProprietaryConfig& cfg, unsigned page,
+                           IdentifyOutcome& outcome) noexcept {
+  USV_N2K_TRY_ID(check(f, pgn::kPropIdentifyResult, cfg));
+  if (get_bits(f.data.data(), 16, 4) != page) return DecodeStatus::kReservedValue;
+  std::optional<IdentifyOutcome> o;
+  USV_N2K_TRY_ID(detail::read_enum(f.data.data(), 20, 4, kIdOutcomes, o));
+  if (!o) return DecodeStatus::kMissingField;
+  outcome = *o;
+  return DecodeStatus::kOk;
+}
+#undef USV_N2K_TRY_ID
+}  // namespace
+
+EncodeStatus encode(const IdentifyResultPage0& m, const ProprietaryConfig& cfg, std::uint8_t source,
+                    hal::CanFrame& out, std::uint8_t prio) noexcept {
+  Payload p;
+  USV_N2K_TRY_ENC(start_identify(cfg, 0, m.outcome, p));
+  USV_N2K_TRY_ENC(put_optional(p, kIdKF, m.K_per_s));
+  USV_N2K_TRY_ENC(put_optional(p, kIdTF, m.T_s));
+  USV_N2K_TRY_ENC(put_optional(p, kIdOffsetF, m.rudder_offset_rad));
+  return finish(pgn::kPropIdentifyResult, prio, source, p, out);
+}
+
+EncodeStatus encode(const IdentifyResultPage1& m, const ProprietaryConfig& cfg, std::uint8_t source,
+                    hal::CanFrame& out, std::uint8_t prio) noexcept {
+  Payload p;
+  USV_N2K_TRY_ENC(start_identify(cfg, 1, m.outcome, p));
+  USV_N2K_TRY_ENC(put_optional(p, kIdSpeedF, m.speed_mps));
+  USV_N2K_TRY_ENC(put_optional(p, kIdResidualF, m.residual_rms_degps));
+  USV_N2K_TRY_ENC(put_optional(p, kIdRelStdF, m.rel_std));
+  return finish(pgn::kPropIdentifyResult, prio, source, p, out);
+}
+
+int identify_result_page(const hal::CanFrame& f) noexcept {
+  if (detail::check_frame(f, pgn::kPropIdentifyResult, 8, 8) != DecodeStatus::kOk) return -1;
+  return static_cast<int>(get_bits(f.data.data(), 16, 4));
+}
+
+DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, IdentifyResultPage0& out,
+                    DecodeDiagnostics& diag) noexcept {
+  IdentifyResultPage0 m;
+  USV_N2K_TRY_DEC(diag, read_identify(f, cfg, 0, m.outcome));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kIdKF, m.K_per_s));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kIdTF, m.T_s));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kIdOffsetF, m.rudder_offset_rad));
+  out = m;
+  return diag.count(DecodeStatus::kOk);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, IdentifyResultPage1& out,
+                    DecodeDiagnostics& diag) noexcept {
+  IdentifyResultPage1 m;
+  USV_N2K_TRY_DEC(diag, read_identify(f, cfg, 1, m.outcome));
+  const std::uint8_t* d = f.data.data();
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kIdSpeedF, m.speed_mps));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kIdResidualF, m.residual_rms_degps));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kIdRelStdF, m.rel_std));
+  out = m;
   return diag.count(DecodeStatus::kOk);
 }
 

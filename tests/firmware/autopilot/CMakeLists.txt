@@ -6,6 +6,7 @@ add_executable(usv_autopilot_test
   autopilot_test.cpp
   bus_scan_test.cpp
   failsafe_test.cpp
+  identify_test.cpp
   outputs_test.cpp
   product_info_test.cpp
   replay_test.cpp

@@ -37,6 +37,12 @@ class RingLogger final : public Logger {
     ++n_;
     if (echo) std::fprintf(stderr, "  [ap] %s\n", text);
   }
+  void identified(const char* vessel_table) noexcept override {
+    std::snprintf(table.data(), table.size(), "%s", vessel_table);
+    ++tables;
+  }
+  std::array<char, 1024> table{};  // the last [vessel] table handed over
+  int tables = 0;
   bool contains(const char* needle) const {
     const std::size_t first = n_ > kN ? n_ - kN : 0;
     for (std::size_t i = first; i < n_; ++i) {
@@ -100,6 +106,8 @@ class Harness {
   double x_m = 0, y_m = 0, heading_rad = control::deg_to_rad(45.0), r_radps = 0;
   double rudder_rad = 0, order_rad = 0, speed_mps = 2.0;
   bool rudder_jammed = false;
+  // The plant's own model when > 0 (else the board's): a boat the controller does not know.
+  double plant_K = 0, plant_T = 0, plant_offset_rad = 0;
 
   void integrate(double dt_s) {
     const int n = static_cast<int>(std::lround(dt_s / 0.01));
@@ -112,7 +120,9 @@ class Harness {
         if (d < -step) d = -step;
         rudder_rad += d;
       }
-      r_radps += h * (board->vessel_K_per_s * rudder_rad - r_radps) / board->vessel_T_s;
+      const double K = plant_K > 0 ? plant_K : board->vessel_K_per_s;
+      const double T = plant_T > 0 ? plant_T : board->vessel_T_s;
+      r_radps += h * (K * (rudder_rad + plant_offset_rad) - r_radps) / T;
       heading_rad = control::wrap_two_pi(heading_rad + h * r_radps);
       x_m += h * speed_mps * std::sin(heading_rad);
       y_m += h * speed_mps * std::cos(heading_rad);

@@ -690,5 +690,68 @@ TEST(BoardConfig, EnumSpellingsRoundTripThroughTheLoader) {
   }
 }
 
+// [identify]: defaults (IMO's 10/10), values in code units, and every range refused with
+// its key, the accepted range and the line.
+TEST(BoardConfig, IdentifyTableDefaultsValuesAndRanges) {
+  {
+    TomlDoc d = minimal_board();
+    BoardConfig b;
+    ConfigError e;
+    ASSERT_EQ(load(d, b, e), ConfigStatus::kOk) << e.message;
+    EXPECT_NEAR(b.identify_rudder_rad * 180.0 / 3.141592653589793, 10.0, 1e-12);
+    EXPECT_NEAR(b.identify_heading_change_rad * 180.0 / 3.141592653589793, 10.0, 1e-12);
+    EXPECT_EQ(b.identify_max_duration_us, 120000000u);
+    EXPECT_DOUBLE_EQ(b.identify_min_speed_mps, 1.0);
+    EXPECT_DOUBLE_EQ(b.identify_clearance_m, 30.0);
+    EXPECT_EQ(b.identify_output_path.view(), "");
+  }
+  {
+    TomlDoc d = minimal_board();
+    d.section("[identify]")
+        .kv("rudder_deg", "20.0")
+        .kv("heading_change_deg", "5.0")
+        .kv("max_duration_s", "90.0")
+        .kv("min_speed_mps", "1.5")
+        .kv("clearance_m", "50.0")
+        .kv("output_path", "\"/var/lib/usv/identified.toml\"");
+    BoardConfig b;
+    ConfigError e;
+    ASSERT_EQ(load(d, b, e), ConfigStatus::kOk) << e.message;
+    EXPECT_NEAR(b.identify_rudder_rad, 20.0 * 3.141592653589793 / 180.0, 1e-12);
+    EXPECT_NEAR(b.identify_heading_change_rad, 5.0 * 3.141592653589793 / 180.0, 1e-12);
+    EXPECT_EQ(b.identify_max_duration_us, 90000000u);
+    EXPECT_DOUBLE_EQ(b.identify_min_speed_mps, 1.5);
+    EXPECT_DOUBLE_EQ(b.identify_clearance_m, 50.0);
+    EXPECT_EQ(b.identify_output_path.view(), "/var/lib/usv/identified.toml");
+  }
+  struct Bad {
+    const char* key;
+    const char* value;
+    ConfigStatus status;
+    const char* accepted;
+  };
+  // The rudder angle is bounded by [rudder] limit_deg (30 by default), the heading change by
+  // half of [alarms] off_heading_deg (30 by default).
+  for (const Bad& c :
+       {Bad{"rudder_deg", "31.0", ConfigStatus::kOutOfRange, "from 2 to 30 deg"},
+        Bad{"rudder_deg", "1.0", ConfigStatus::kOutOfRange, "from 2 to 30 deg"},
+        Bad{"heading_change_deg", "16.0", ConfigStatus::kOutOfRange, "from 2 to 15 deg"},
+        Bad{"max_duration_s", "5.0", ConfigStatus::kOutOfRange, "from 10 to 3600 s"},
+        Bad{"min_speed_mps", "0.1", ConfigStatus::kOutOfRange, "m/s"},
+        Bad{"clearance_m", "-1.0", ConfigStatus::kOutOfRange, "from 0 to 10000 m"},
+        Bad{"output_path", "3", ConfigStatus::kWrongType, "expected a string"},
+        Bad{"rudder_angle", "10.0", ConfigStatus::kUnknownKey, "rudder_deg"}}) {
+    TomlDoc d = minimal_board();
+    d.section("[identify]").kv(c.key, c.value);
+    BoardConfig b;
+    ConfigError e;
+    EXPECT_EQ(load(d, b, e), c.status) << c.key << ": " << e.message;
+    EXPECT_EQ(e.key, std::string("identify.") + c.key) << e.message;
+    EXPECT_NE(e.message.find(c.accepted), std::string::npos) << e.message;
+    EXPECT_EQ(e.message.rfind("board.toml:", 0), 0u) << e.message;
+    EXPECT_GT(e.line, 0u) << e.message;
+  }
+}
+
 }  // namespace
 }  // namespace usv::fw

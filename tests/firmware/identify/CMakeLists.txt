@@ -1,6 +1,6 @@
 # Offline identification from candump logs: synthetic logs written by the test, and a real
 # recording (decompressed by tests/nmea2000) when xz is there.
-add_executable(usv_fw_identify_test identify_log_test.cpp)
+add_executable(usv_fw_identify_test identify_log_test.cpp identify_manoeuvre_test.cpp)
 target_link_libraries(usv_fw_identify_test PRIVATE usv_firmware usv_nmea2000 usv_warnings
                                                    GTest::gtest_main)
 if(TARGET usv_real_n2k_data)

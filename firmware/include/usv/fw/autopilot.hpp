@@ -35,6 +35,7 @@
 #include "usv/fw/command_guard.hpp"
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/frame_router.hpp"
+#include "usv/fw/identify_manoeuvre.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/modes.hpp"
 #include "usv/fw/nav_estimate.hpp"
@@ -131,6 +132,8 @@ class Autopilot {
   [[nodiscard]] std::uint8_t address() const noexcept { return network_.claimer().address(); }
   [[nodiscard]] ClaimState claim_state() const noexcept { return network_.claimer().state(); }
   [[nodiscard]] double last_rudder_command_rad() const noexcept { return guard_.last_rad(); }
+  // The identification manoeuvre: its last result and its counters.
+  [[nodiscard]] const IdentifyManoeuvre& identify() const noexcept { return identify_; }
 
  private:
   // Takes up to kMaxFramesPerTick frames, each through handle_frame. Returns how many.
@@ -149,6 +152,14 @@ class Autopilot {
   // The mode's rudder order through the controller (or the hold / centre actions) and the
   // command guard.
   void steer(std::uint64_t now_us) noexcept;
+  // IDENTIFY: the zig-zag's order for this tick; at its end the result is reported and
+  // the mode goes to HEADING_HOLD. O(1) (one identifier row, or its solve once).
+  [[nodiscard]] double steer_identify(std::uint64_t now_us) noexcept;
+  // The smallest margin of the obstacles (mission and detections) around the vessel:
+  // distance to the edge minus max(lambda0 * radius, [identify] clearance_m). O(obstacles).
+  [[nodiscard]] double identify_clearance_m(std::uint64_t now_us) noexcept;
+  // The result of a manoeuvre that ended: log line, 65405, the [vessel] table. O(1).
+  void report_identify(std::uint64_t now_us) noexcept;
   void publish(std::uint64_t now_us) noexcept;
   void record() noexcept;
   // The controller and the filters in front of it start afresh.
@@ -182,7 +193,8 @@ class Autopilot {
   Publisher publisher_;  // what is sent when
   FrameRouter router_;   // each received frame to its stage
 
-  Supervisor supervisor_;  // the alarms on inputs and outputs, dead reckoning
+  Supervisor supervisor_;       // the alarms on inputs and outputs, dead reckoning
+  IdentifyManoeuvre identify_;  // the IDENTIFY mode's zig-zag and fit
 
   bool steering_active_ = false;  // the controller ran last tick (else it restarts)
   std::uint8_t last_command_seq_ = 0;

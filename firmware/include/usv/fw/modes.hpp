@@ -7,11 +7,19 @@
 //   HEADING_HOLD  hold a heading with the same MPC on a virtual straight path
 //   TRACK         follow the mission route with obstacle avoidance
 //   ARRIVED       after the last waypoint: hold the final heading, or standby (board file)
+//   IDENTIFY      the identification zig-zag (IdentifyManoeuvre steers); it ends in
+//                 HEADING_HOLD on the heading it started from
 #include <cstdint>
 
 namespace usv::fw {
 
-enum class Mode : std::uint8_t { kStandby = 0, kHeadingHold = 1, kTrack = 2, kArrived = 3 };
+enum class Mode : std::uint8_t {
+  kStandby = 0,
+  kHeadingHold = 1,
+  kTrack = 2,
+  kArrived = 3,
+  kIdentify = 4
+};
 
 [[nodiscard]] constexpr const char* to_string(Mode m) noexcept {
   switch (m) {
@@ -23,11 +31,13 @@ enum class Mode : std::uint8_t { kStandby = 0, kHeadingHold = 1, kTrack = 2, kAr
       return "TRACK";
     case Mode::kArrived:
       return "ARRIVED";
+    case Mode::kIdentify:
+      return "IDENTIFY";
   }
   return "?";
 }
 
-enum class ModeCommand : std::uint8_t { kStandby, kHeadingHold, kTrack, kResume };
+enum class ModeCommand : std::uint8_t { kStandby, kHeadingHold, kTrack, kResume, kIdentify };
 
 [[nodiscard]] constexpr const char* to_string(ModeCommand c) noexcept {
   switch (c) {
@@ -39,6 +49,8 @@ enum class ModeCommand : std::uint8_t { kStandby, kHeadingHold, kTrack, kResume 
       return "track";
     case ModeCommand::kResume:
       return "resume";
+    case ModeCommand::kIdentify:
+      return "identify";
   }
   return "?";
 }
@@ -51,12 +63,18 @@ enum class ModeReason : std::uint8_t {
   kCommand,            // accepted command
   kArrived,            // last waypoint reached
   kPositionFallback,   // position stale beyond the dead-reckoning limit in TRACK
+  kIdentifyEnded,      // the identification manoeuvre ended (done or aborted: logged why)
   kRefusedNoHeading,   // engage refused: heading or rate of turn not fresh
   kRefusedNoPosition,  // TRACK refused: no fresh position
   kRefusedNoRoute,     // TRACK refused: route finished or unusable
   kRefusedBadHeading,  // HEADING_HOLD refused: heading to hold not finite
   kRefusedNothingToResume,
   kRefusedNoTrueHeading,  // TRACK refused: magnetic heading and no variation to make it true
+  // IDENTIFY refused (the manoeuvre needs all of these for its whole length):
+  kRefusedNoRudderFeedback,  // no fresh rudder position feedback
+  kRefusedTooSlow,           // speed unknown or below [identify] min_speed_mps
+  kRefusedNotOpenWater,      // an obstacle or traffic within the safety distance
+  kRefusedAlarm,             // an alarm is active
 };
 
 [[nodiscard]] constexpr const char* to_string(ModeReason r) noexcept {
@@ -69,6 +87,8 @@ enum class ModeReason : std::uint8_t {
       return "arrived";
     case ModeReason::kPositionFallback:
       return "position-lost";
+    case ModeReason::kIdentifyEnded:
+      return "identify-ended";
     case ModeReason::kRefusedNoHeading:
       return "refused:no-heading";
     case ModeReason::kRefusedNoPosition:
@@ -81,6 +101,14 @@ enum class ModeReason : std::uint8_t {
       return "refused:nothing-to-resume";
     case ModeReason::kRefusedNoTrueHeading:
       return "refused:magnetic-heading-no-variation";
+    case ModeReason::kRefusedNoRudderFeedback:
+      return "refused:no-rudder-feedback";
+    case ModeReason::kRefusedTooSlow:
+      return "refused:too-slow";
+    case ModeReason::kRefusedNotOpenWater:
+      return "refused:not-open-water";
+    case ModeReason::kRefusedAlarm:
+      return "refused:alarm-active";
   }
   return "?";
 }
@@ -101,6 +129,11 @@ struct EngageConditions {
   // The heading is true (a magnetic one with a variation to make it so): a route's bearings
   // are true, so TRACK needs it; HEADING_HOLD holds whatever reference the compass gives.
   bool heading_true = true;
+  // IDENTIFY only (the Autopilot fills them when the command is IDENTIFY):
+  bool rudder_feedback_ok = false;  // rudder position feedback fresh
+  bool speed_ok = false;            // speed fresh and at least [identify] min_speed_mps
+  bool open_water = false;          // nothing within the safety distance
+  bool no_alarm = false;            // no alarm active
 };
 
 class ModeMachine {
@@ -122,6 +155,11 @@ class ModeMachine {
 
   // Guidance reported arrival at the last waypoint (only acts in TRACK).
   ModeChange arrived(ArrivalBehaviour behaviour, double heading_rad) noexcept;
+
+  // The identification manoeuvre ended, done or aborted (only acts in IDENTIFY):
+  // HEADING_HOLD on heading_rad (the heading it started from). "resume" then re-engages
+  // what the manoeuvre interrupted, as after a standby.
+  ModeChange identify_ended(double heading_rad) noexcept;
 
   // Position stale past the dead-reckoning limit (only acts in TRACK): HEADING_HOLD on
   // heading_rad (the course being steered when the fix was lost).

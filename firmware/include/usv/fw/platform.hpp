@@ -72,9 +72,16 @@ class BitrateRefusalObserver final : public TickObserver {
 };
 
 // Writes each line to stderr with a "usv-autopilot: " prefix (journald adds the time).
+// identified(): the [vessel] table is written to the path given (the board's [identify]
+// output_path; none: not written), replacing the file, and the outcome is one line.
 class StderrLogger final : public Logger {
  public:
   void line(const char* text) noexcept override;
+  void identified(const char* vessel_table) noexcept override;
+  void set_identified_path(const char* path) noexcept { identified_path_ = path; }
+
+ private:
+  const char* identified_path_ = nullptr;
 };
 
 // Writes each line to stdout as it is (reports meant for a reader or a pipe: --scan).

@@ -19,6 +19,7 @@
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/bus_port.hpp"
 #include "usv/fw/diagnostics.hpp"
+#include "usv/fw/identify_manoeuvre.hpp"
 #include "usv/fw/modes.hpp"
 #include "usv/fw/scheduler.hpp"
 #include "usv/fw/steering.hpp"
@@ -54,6 +55,8 @@ class Publisher {
   void rudder(double cmd_rad, std::uint64_t now_us) noexcept;
   void heading_track(const PublishInput& in, std::uint64_t now_us) noexcept;
   void status(const PublishInput& in, std::uint64_t now_us) noexcept;
+  // The end of an identification manoeuvre: 65405 page 0 and page 1, once. O(1).
+  void identify_result(const IdentifyResult& r, std::uint64_t now_us) noexcept;
   // A request for the heartbeat: now, or after the claim hold-off.
   void heartbeat_requested(std::uint64_t now_us) noexcept;
   // The first heartbeat goes out with the first publish after the claim hold-off.

@@ -17,6 +17,11 @@ class Logger {
   // One complete line without the trailing newline. Must not block for long (the tick
   // calls it on state changes only). Cannot fail (a logger drops what it cannot write).
   virtual void line(const char* text) noexcept = 0;
+  // An identification manoeuvre succeeded: `vessel_table` is the board file [vessel]
+  // table to paste in (several lines). The platform's logger writes it to the board's
+  // [identify] output_path; it is never loaded. Called once per manoeuvre, from the tick
+  // that ends it. Default: nothing (the result is also logged as a line).
+  virtual void identified(const char* vessel_table) noexcept { (void)vessel_table; }
 };
 
 // Discards everything (fast simulation runs).

@@ -190,6 +190,14 @@ struct BoardConfig {
   double rudder_jam_error_rad = 0.08726646259971647;  // 5 deg between command and feedback
   std::uint64_t rudder_jam_time_us = 2000000;         // for this long
 
+  // [identify]: the IDENTIFY mode's zig-zag (docs/identification.md)
+  double identify_rudder_rad = 0.17453292519943295;          // 10 deg each side
+  double identify_heading_change_rad = 0.17453292519943295;  // 10 deg: the reversal point
+  std::uint64_t identify_max_duration_us = 120000000;        // then aborted
+  double identify_min_speed_mps = 1.0;                       // below it (1 s): aborted
+  double identify_clearance_m = 30.0;                        // open water around the boat
+  FixedString<256> identify_output_path;  // the [vessel] table written; empty = none
+
   // [actions]
   HeadingLossAction heading_loss_action = HeadingLossAction::kCentre;
   ArrivalAction arrival_action = ArrivalAction::kHoldHeading;

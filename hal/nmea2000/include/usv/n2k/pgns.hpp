@@ -34,6 +34,7 @@ inline constexpr Pgn kPropObstacleVelocity = 65401;  // 0xFF79 perception -> aut
 inline constexpr Pgn kPropAutopilotCommand = 65402;  // 0xFF7A operator -> autopilot
 inline constexpr Pgn kPropAutopilotStatus = 65403;   // 0xFF7B autopilot -> all
 inline constexpr Pgn kPropLockstepClock = 65404;     // 0xFF7C simulator -> autopilot
+inline constexpr Pgn kPropIdentifyResult = 65405;    // 0xFF7D autopilot -> all
 
 inline constexpr Pgn kProprietarySingleFirst = 65280;
 inline constexpr Pgn kProprietarySingleLast = 65535;
@@ -64,6 +65,7 @@ inline constexpr std::uint8_t kPropObstacleVelocity = 3;
 inline constexpr std::uint8_t kPropAutopilotCommand = 2;
 inline constexpr std::uint8_t kPropAutopilotStatus = 6;
 inline constexpr std::uint8_t kPropLockstepClock = 1;
+inline constexpr std::uint8_t kPropIdentifyResult = 6;
 }  // namespace priority
 
 // True for the PGNs this layer transports as fast packets. Cost: O(1).

@@ -45,6 +45,7 @@ enum class AutopilotCommandKind : std::uint8_t {
   kHeadingHold = 1,  // hold heading_rad (or the current heading if heading_rad is empty)
   kTrack = 2,        // follow the mission track from the nearest leg
   kResume = 3,       // return to the mode before the last standby / failsafe
+  kIdentify = 4,     // run the identification zig-zag from the present heading
 };
 
 // PGN 65402: command to the autopilot. `sequence` lets the autopilot ignore a repeated
@@ -59,7 +60,8 @@ enum class AutopilotMode : std::uint8_t {
   kStandby = 0,
   kHeadingHold = 1,
   kTrack = 2,
-  kArrived = 3
+  kArrived = 3,
+  kIdentify = 4
 };
 
 // Bits of AutopilotStatus::fault_flags (12 bits; set = alarm active).
@@ -100,6 +102,34 @@ struct LockstepClock {
   }
 };
 
+// How an identification manoeuvre ended (65405).
+enum class IdentifyOutcome : std::uint8_t {
+  kIdentified = 0,  // K, T, offset fitted and within the limits
+  kAlarm = 1,       // an alarm was raised during the manoeuvre
+  kSensorLost = 2,  // heading, rate of turn, rudder feedback or speed went stale
+  kObstacle = 3,    // an obstacle or traffic within the safety distance
+  kTooSlow = 4,     // speed below the minimum
+  kDurationExceeded = 5,
+  kPoorFit = 6,    // the fit refused, or its confidence too low
+  kCancelled = 7,  // another command ended the manoeuvre
+};
+
+// PGN 65405: the result of an identification manoeuvre, in two pages (one frame each,
+// page 0 then page 1, sent once when the manoeuvre ends). Fields are empty (n/a) when the
+// manoeuvre ended before a fit.
+struct IdentifyResultPage0 {
+  IdentifyOutcome outcome = IdentifyOutcome::kIdentified;
+  std::optional<double> K_per_s;            // [0, 6.5532], 1e-4 1/s
+  std::optional<double> T_s;                // [0, 65.532], 1e-3 s
+  std::optional<double> rudder_offset_rad;  // [-0.124, 0.124] (+-7.1 deg), 1e-3 rad
+};
+struct IdentifyResultPage1 {
+  IdentifyOutcome outcome = IdentifyOutcome::kIdentified;
+  std::optional<double> speed_mps;           // [0, 655.32], 0.01 m/s
+  std::optional<double> residual_rms_degps;  // [0, 65.532], 1e-3 deg/s
+  std::optional<double> rel_std;             // [0, 1.26], 0.005 (confidence: 1 sigma, relative)
+};
+
 // --- encoders: fail with kOutOfRange / kNonFinite / kInvalidEnum / kInvalidAddress
 // (manufacturer code > 2047 is kOutOfRange); `out` untouched then.
 [[nodiscard]] EncodeStatus encode(const ObstacleDetection& m, const ProprietaryConfig& cfg,
@@ -120,6 +150,13 @@ struct LockstepClock {
                                   std::uint8_t source, hal::CanFrame& out,
                                   std::uint8_t prio = priority::kPropLockstepClock) noexcept;
 
+[[nodiscard]] EncodeStatus encode(const IdentifyResultPage0& m, const ProprietaryConfig& cfg,
+                                  std::uint8_t source, hal::CanFrame& out,
+                                  std::uint8_t prio = priority::kPropIdentifyResult) noexcept;
+[[nodiscard]] EncodeStatus encode(const IdentifyResultPage1& m, const ProprietaryConfig& cfg,
+                                  std::uint8_t source, hal::CanFrame& out,
+                                  std::uint8_t prio = priority::kPropIdentifyResult) noexcept;
+
 // --- decoders: id, PGN, header (kNotOurs), then length 8, then fields. A required
 // field that is "not available" gives kMissingField.
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg,
@@ -132,5 +169,12 @@ struct LockstepClock {
                                   AutopilotStatus& out, DecodeDiagnostics& diag) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg,
                                   LockstepClock& out, DecodeDiagnostics& diag) noexcept;
+// 65405: the page field (bits 16:4) says which page a frame is (-1: not a 65405 of 8
+// bytes); a page decoder given the other page's frame returns kReservedValue.
+[[nodiscard]] int identify_result_page(const hal::CanFrame& f) noexcept;
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg,
+                                  IdentifyResultPage0& out, DecodeDiagnostics& diag) noexcept;
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg,
+                                  IdentifyResultPage1& out, DecodeDiagnostics& diag) noexcept;
 
 }  // namespace usv::n2k
