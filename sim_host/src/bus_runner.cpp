@@ -54,6 +54,8 @@ const char* mode_name(std::uint8_t m) {
       return "TRACK";
     case 3:
       return "ARRIVED";
+    case 4:
+      return "IDENTIFY";
   }
   return "UNKNOWN";
 }
@@ -88,6 +90,12 @@ class Session {
   bool wait_for_claim(std::uint32_t timeout_ms);
   void send_device_claims();
   void publish_due();
+  // [identify]: IDENTIFY from start_s until the status says so, TRACK once it has ended.
+  bool identify_command(hal::CanFrame& f) {
+    if (identified_) return !engaged_ && frames_.command_track(command_seq_, f);
+    if (identifying_ || world_.now_s() < sc_.identify.start_s) return false;
+    return frames_.command_identify(command_seq_, f);
+  }
   void record_row();
 
   const Scenario& sc_;
@@ -105,6 +113,8 @@ class Session {
   bool have_status_ = false;
   std::uint8_t mode_ = 0;
   bool engaged_ = false;
+  bool identifying_ = false;  // [identify]: the status said IDENTIFY
+  bool identified_ = false;   // ... and then another mode: TRACK is sent from then on
   std::uint16_t flags_ = 0;
   std::uint8_t command_seq_ = 0;
   std::uint64_t send_failures_ = 0;
@@ -159,6 +169,24 @@ bool Session::drain(bool want_order, std::uint32_t timeout_ms) {
           mode_ = rx.mode;
           have_status_ = true;
           if (mode_ == 2 || mode_ == 3) engaged_ = true;
+          if (mode_ == 4) identifying_ = true;
+          if (identifying_ && mode_ != 4) identified_ = true;  // the manoeuvre has ended
+          break;
+        }
+        case SimFrames::Rx::kIdentifyResult: {
+          if (!fig_.identified) fig_.identified.emplace();
+          FirmwareFigures::Identified& id = *fig_.identified;
+          id.outcome = rx.identify_outcome;
+          if (rx.identify_page == 0) {
+            id.page0 = true;
+            id.K_per_s = rx.id_a;
+            id.T_s = rx.id_b;
+            id.rudder_offset_rad = rx.id_c;
+          } else {
+            id.page1 = true;
+            id.speed_mps = rx.id_a;
+            id.fit_rms_degps = rx.id_b;
+          }
           break;
         }
         case SimFrames::Rx::kAddressClaim:
@@ -287,7 +315,12 @@ RunResult Session::run() {
   publish_due();  // t = 0
   for (std::uint32_t tick = 0;; ++tick) {
     hal::CanFrame f;
-    if (!engaged_ && frames_.command_track(command_seq_, f)) {
+    if (!sc_.identify.enabled) {
+      if (!engaged_ && frames_.command_track(command_seq_, f)) {
+        send(f);
+        command_seq_ = static_cast<std::uint8_t>(command_seq_ >= 252 ? 0 : command_seq_ + 1);
+      }
+    } else if (identify_command(f)) {
       send(f);
       command_seq_ = static_cast<std::uint8_t>(command_seq_ >= 252 ? 0 : command_seq_ + 1);
     }

@@ -161,6 +161,32 @@ bool write_metrics_json(const std::string& path, const Scenario& sc, const Metri
     }
   }
   std::fprintf(f, "],\n");
+  if (sc.identify.enabled) {
+    // The firmware's 65405 pages; null before a result (or a value the frame had as n/a).
+    static const char* const kOutcomes[] = {"identified", "alarm",    "sensor-lost",
+                                            "obstacle",   "too-slow", "duration-exceeded",
+                                            "poor-fit",   "cancelled"};
+    const auto num = [f](const char* key, double v, const char* sep) {
+      if (std::isfinite(v)) {
+        std::fprintf(f, "    \"%s\": %.6g%s\n", key, v, sep);
+      } else {
+        std::fprintf(f, "    \"%s\": null%s\n", key, sep);
+      }
+    };
+    if (m.fw.identified && m.fw.identified->page0 && m.fw.identified->page1) {
+      const FirmwareFigures::Identified& id = *m.fw.identified;
+      std::fprintf(f, "  \"identified\": {\n");
+      std::fprintf(f, "    \"outcome\": \"%s\",\n", id.outcome < 8 ? kOutcomes[id.outcome] : "?");
+      num("K", id.K_per_s, ",");
+      num("T", id.T_s, ",");
+      num("rudder_offset_deg", id.rudder_offset_rad * 180.0 / 3.141592653589793, ",");
+      num("speed_mps", id.speed_mps, ",");
+      num("fit_rms_degps", id.fit_rms_degps, "");
+      std::fprintf(f, "  },\n");
+    } else {
+      std::fprintf(f, "  \"identified\": null,\n");
+    }
+  }
   std::fprintf(f, "  \"lockstep_timeouts\": %llu,\n",
                static_cast<unsigned long long>(m.fw.lockstep_timeouts));
   std::fprintf(f, "  \"frames_rejected\": %llu\n",

@@ -45,12 +45,14 @@ PlantState plant_derivative(const PlantParams& p, const PlantState& x,
   d[kY] = p.speed_mps * c - v * s + u.current_north_mps;
   d[kPsi] = x[kR];
   if (p.model == PlantModel::kNomoto1) {
-    d[kR] = (p.K_per_s * u.rudder_rad + u.yaw_disturbance_radps - x[kR]) / p.T_s;
+    d[kR] = (p.K_per_s * (u.rudder_rad + p.rudder_offset_rad) + u.yaw_disturbance_radps - x[kR]) /
+            p.T_s;
     d[kRdot] = 0.0;
   } else {
     d[kR] = x[kRdot];
     const double forcing =
-        p.K_per_s * (u.rudder_rad + p.T3_s * u.rudder_rate_radps) + u.yaw_disturbance_radps;
+        p.K_per_s * (u.rudder_rad + p.rudder_offset_rad + p.T3_s * u.rudder_rate_radps) +
+        u.yaw_disturbance_radps;
     d[kRdot] = (forcing - x[kR] - (p.T1_s + p.T2_s) * x[kRdot]) / (p.T1_s * p.T2_s);
   }
   return d;

@@ -218,7 +218,7 @@ void load_vessel(Reader& rd, const toml::table& root, VesselSpec& v) {
   if (t == nullptr) return;
   rd.keys(t, "vessel.",
           {"K", "T", "speed_mps", "model", "rudder_limit_deg", "rudder_rate_dps",
-           "rudder_deadband_deg"});
+           "rudder_deadband_deg", "rudder_offset_deg"});
   v.K_per_s = rd.number(get(t, "K"), "vessel.K", 0.01, 10.0, std::nullopt, t);
   v.T_s = rd.number(get(t, "T"), "vessel.T", 0.01, 100.0, std::nullopt, t);
   v.speed_mps = rd.number(get(t, "speed_mps"), "vessel.speed_mps", 0.1, 5.0, std::nullopt, t);
@@ -242,6 +242,17 @@ void load_vessel(Reader& rd, const toml::table& root, VesselSpec& v) {
   v.rudder_deadband_rad =
       rd.number(get(t, "rudder_deadband_deg"), "vessel.rudder_deadband_deg", 0.0, 5.0, 0.0, t) *
       kDegToRad;
+  v.rudder_offset_rad =
+      rd.number(get(t, "rudder_offset_deg"), "vessel.rudder_offset_deg", -10.0, 10.0, 0.0, t) *
+      kDegToRad;
+}
+
+void load_identify(Reader& rd, const toml::table& root, double duration_s, IdentifySpec& s) {
+  const toml::table* t = rd.table(root, "identify", false);
+  if (t == nullptr) return;
+  rd.keys(t, "identify.", {"start_s"});
+  s.enabled = true;
+  s.start_s = rd.number(get(t, "start_s"), "identify.start_s", 0.0, duration_s, std::nullopt, t);
 }
 
 void load_start(Reader& rd, const toml::table& root, StartSpec& s) {
@@ -424,7 +435,7 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   // controller's keys); the rest is the simulator's.
   rd.keys(&root, "",
           {"name", "duration_s", "seed", "vessel", "start", "route", "obstacle", "environment",
-           "fault", "controller"});
+           "fault", "controller", "identify"});
   out.seed =
       static_cast<std::uint64_t>(rd.integer(root.get("seed"), "seed", 0, kMaxSeed, 1, &root));
   load_vessel(rd, root, out.vessel);
@@ -433,6 +444,7 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   load_obstacles(rd, root, out.obstacles);
   load_environment(rd, root, out.environment);
   load_faults(rd, root, out.duration_s, out.faults);
+  load_identify(rd, root, out.duration_s, out.identify);
   if (rd.ok()) {
     if (const toml::node* c = root.get("controller"); c != nullptr && !c->is_table()) {
       rd.fail(ScenarioStatus::kWrongType, "controller", c, "expected a table");

@@ -191,6 +191,13 @@ bool SimFrames::command_track(std::uint8_t sequence, hal::CanFrame& f) noexcept 
   USV_SIM_ENCODE(n2k::encode(c, n2k::ProprietaryConfig{a_.manufacturer_code}, a_.command, f));
 }
 
+bool SimFrames::command_identify(std::uint8_t sequence, hal::CanFrame& f) noexcept {
+  n2k::AutopilotCommand c;
+  c.command = n2k::AutopilotCommandKind::kIdentify;
+  c.sequence = sequence;
+  USV_SIM_ENCODE(n2k::encode(c, n2k::ProprietaryConfig{a_.manufacturer_code}, a_.command, f));
+}
+
 bool SimFrames::clock(std::uint32_t tick, hal::CanFrame& f) noexcept {
   n2k::LockstepClock c;
   c.tick = tick;
@@ -316,6 +323,33 @@ SimFrames::Rx SimFrames::decode(const hal::CanFrame& f) noexcept {
         rx.mode = static_cast<std::uint8_t>(s.mode);
         rx.fault_flags = s.fault_flags;
         rx.overruns = s.overrun_count;
+      } else if (st != n2k::DecodeStatus::kNotOurs) {
+        rx.kind = Rx::kRejected;
+      }
+      return rx;
+    }
+    case n2k::pgn::kPropIdentifyResult: {
+      const n2k::ProprietaryConfig cfg{a_.manufacturer_code};
+      const auto val = [](const std::optional<double>& v) { return v ? *v : std::nan(""); };
+      n2k::DecodeStatus st = n2k::DecodeStatus::kNotOurs;
+      rx.identify_page = n2k::identify_result_page(f);
+      if (rx.identify_page == 0) {
+        n2k::IdentifyResultPage0 p;
+        st = n2k::decode(f, cfg, p, decode_diag);
+        rx.identify_outcome = static_cast<std::uint8_t>(p.outcome);
+        rx.id_a = val(p.K_per_s);
+        rx.id_b = val(p.T_s);
+        rx.id_c = val(p.rudder_offset_rad);
+      } else {
+        n2k::IdentifyResultPage1 p;
+        st = n2k::decode(f, cfg, p, decode_diag);
+        rx.identify_outcome = static_cast<std::uint8_t>(p.outcome);
+        rx.id_a = val(p.speed_mps);
+        rx.id_b = val(p.residual_rms_degps);
+        rx.id_c = val(p.rel_std);
+      }
+      if (st == n2k::DecodeStatus::kOk) {
+        rx.kind = Rx::kIdentifyResult;
       } else if (st != n2k::DecodeStatus::kNotOurs) {
         rx.kind = Rx::kRejected;
       }

@@ -30,6 +30,7 @@ World::World(const Scenario& scenario, std::uint64_t step_us)
       rng_rate_(scenario.seed, 3),
       rng_position_(scenario.seed, 4),
       min_clearance_m_(std::numeric_limits<double>::infinity()) {
+  plant_.rudder_offset_rad = sc_.vessel.rudder_offset_rad;
   x_[kX] = sc_.start.x_m;
   x_[kY] = sc_.start.y_m;
   x_[kPsi] = sc_.start.heading_rad;

@@ -152,5 +152,25 @@ TEST(RudderServo, RateLimitSaturationAndDeadband) {
   EXPECT_NEAR(s.rate_radps(), -0.4, 1e-9);
 }
 
+// The nozzle offset: T r' + r = K (delta + delta0), so with the rudder at -delta0 the hull
+// goes straight and at 0 it settles into the turn K delta0; both models, RK4 at 10 ms.
+TEST(Plant, RudderOffsetShiftsTheNeutral) {
+  for (const PlantModel model : {PlantModel::kNomoto1, PlantModel::kNomoto2}) {
+    PlantParams p = make_plant_params(model, kK, kT, kU);
+    p.rudder_offset_rad = 0.03;
+    PlantInput u;
+    u.rudder_rad = -0.03;
+    const PlantState straight = run(p, PlantState{}, u, 20.0, 0.01);
+    EXPECT_NEAR(straight[kR], 0.0, 1e-12);
+    EXPECT_NEAR(straight[kPsi], 0.0, 1e-12);
+    u.rudder_rad = 0.0;
+    const PlantState turning = run(p, PlantState{}, u, 40.0, 0.01);
+    EXPECT_NEAR(turning[kR], kK * 0.03, 1e-6) << to_string(model);
+    // Without an offset the same input keeps the hull straight.
+    p.rudder_offset_rad = 0.0;
+    EXPECT_EQ(run(p, PlantState{}, u, 5.0, 0.01)[kR], 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace usv::sim

@@ -244,6 +244,40 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
       std::fabs(std::atof(m.at("max_abs_rudder_deg").c_str()) - max_rud) > 0.01) {
     F("metrics.json max_abs_rudder_deg disagrees");
   }
+  // [identify]: the firmware's identification against the plant the scenario describes
+  // (the plant's own K, T and nozzle offset): K within 10 %, T within 15 %, the offset
+  // within 0.5 deg, the speed within 0.05 m/s.
+  if (t["identify"].as_table() != nullptr) {
+    const double K = num(t["vessel"]["K"].node(), 0), T = num(t["vessel"]["T"].node(), 0);
+    const double off = num(t["vessel"]["rudder_offset_deg"].node(), 0);
+    const double U = num(t["vessel"]["speed_mps"].node(), 0);
+    const auto get_num = [&m](const char* k, double& v) {
+      if (!m.count(k) || m.at(k) == "null") return false;
+      v = std::atof(m.at(k).c_str());
+      return true;
+    };
+    double iK = 0, iT = 0, ioff = 0, iU = 0, rms = 0;
+    if (!m.count("outcome") || m.at("outcome") != "\"identified\"") {
+      F("metrics.json: identified.outcome is " +
+        (m.count("outcome") ? m.at("outcome") : std::string("missing")));
+    } else if (!get_num("K", iK) || !get_num("T", iT) || !get_num("rudder_offset_deg", ioff) ||
+               !get_num("speed_mps", iU) || !get_num("fit_rms_degps", rms)) {
+      F("metrics.json: identified lacks K, T, rudder_offset_deg, speed_mps or fit_rms_degps");
+    } else {
+      std::printf(
+          "identified: K=%.4f (plant %.4f) T=%.4f (%.4f) offset=%+.2f deg (%+.2f) "
+          "speed=%.2f m/s residual=%.3f deg/s\n",
+          iK, K, iT, T, ioff, off, iU, rms);
+      if (std::fabs(iK - K) > 0.10 * K)
+        F("identified K " + std::to_string(iK) + " vs " + std::to_string(K));
+      if (std::fabs(iT - T) > 0.15 * T)
+        F("identified T " + std::to_string(iT) + " vs " + std::to_string(T));
+      if (std::fabs(ioff - off) > 0.5) {
+        F("identified offset " + std::to_string(ioff) + " deg vs " + std::to_string(off));
+      }
+      if (std::fabs(iU - U) > 0.05) F("identified speed " + std::to_string(iU));
+    }
+  }
   // Fault scenarios.
   for (const Fault& f : faults) {
     if (f.kind == "heading_stop") {

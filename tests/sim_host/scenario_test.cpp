@@ -230,5 +230,40 @@ TEST(Scenario, FileReadIsBounded) {
   EXPECT_EQ(err.message, "/: is a directory (a scenario file must be a regular file)");
 }
 
+// [vessel] rudder_offset_deg and [identify]: defaults, values, and refusals with the key.
+TEST(Scenario, IdentifyTableAndRudderOffset) {
+  Scenario sc;
+  ScenarioError err;
+  ASSERT_EQ(load_scenario_from_string(kGood, "mem.toml", sc, err), ScenarioStatus::kOk);
+  EXPECT_FALSE(sc.identify.enabled);
+  EXPECT_EQ(sc.vessel.rudder_offset_rad, 0.0);
+  std::string s = kGood;
+  s.replace(s.find("speed_mps = 2.0"), 15, "speed_mps = 2.0\nrudder_offset_deg = -1.5");
+  s += "[identify]\nstart_s = 4.0\n";
+  ASSERT_EQ(load_scenario_from_string(s, "mem.toml", sc, err), ScenarioStatus::kOk) << err.message;
+  EXPECT_TRUE(sc.identify.enabled);
+  EXPECT_DOUBLE_EQ(sc.identify.start_s, 4.0);
+  EXPECT_NEAR(sc.vessel.rudder_offset_rad, control::deg_to_rad(-1.5), 1e-12);
+  struct Bad {
+    std::string extra;
+    ScenarioStatus status;
+    const char* key;
+  };
+  for (const Bad& b :
+       {Bad{"[identify]\nstart_s = 11.0\n", ScenarioStatus::kOutOfRange, "identify.start_s"},
+        Bad{"[identify]\n", ScenarioStatus::kMissingKey, "identify.start_s"},
+        Bad{"[identify]\nstart_s = 1.0\nrudder_deg = 5.0\n", ScenarioStatus::kUnknownKey,
+            "identify.rudder_deg"}}) {
+    ASSERT_NE(load_scenario_from_string(std::string(kGood) + b.extra, "bad.toml", sc, err),
+              ScenarioStatus::kOk);
+    EXPECT_EQ(err.status, b.status) << err.message;
+    EXPECT_EQ(err.key, b.key) << err.message;
+  }
+  std::string off = kGood;
+  off.replace(off.find("speed_mps = 2.0"), 15, "speed_mps = 2.0\nrudder_offset_deg = 12.0");
+  EXPECT_EQ(load_scenario_from_string(off, "bad.toml", sc, err), ScenarioStatus::kOutOfRange);
+  EXPECT_EQ(err.key, "vessel.rudder_offset_deg");
+}
+
 }  // namespace
 }  // namespace usv::sim

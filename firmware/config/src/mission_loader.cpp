@@ -350,7 +350,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, MissionConfig& m) {
   }
   USV_TRY(rd.check_keys(root, "",
                         {"name", "route", "obstacle", "controller", "duration_s", "seed", "vessel",
-                         "start", "environment", "fault"}));
+                         "start", "environment", "fault", "identify"}));
   USV_TRY(fixed(rd, &root, "name", m.name));
   USV_TRY(read_route(rd, root, m));
   USV_TRY(read_obstacles(rd, root, m));
@@ -359,7 +359,8 @@ ConfigStatus load(Reader& rd, const toml::table& root, MissionConfig& m) {
   const std::pair<const char*, std::uint32_t> sim_only[] = {
       {"duration_s", kSimDurationS},    {"seed", kSimSeed},
       {"vessel", kSimVessel},           {"start", kSimStart},
-      {"environment", kSimEnvironment}, {"fault", kSimFault}};
+      {"environment", kSimEnvironment}, {"fault", kSimFault},
+      {"identify", kSimIdentify}};
   for (const auto& [key, flag] : sim_only) {
     if (root.get(key) != nullptr) m.simulator_only |= flag;
   }
@@ -390,7 +391,8 @@ std::string simulator_only_note(const MissionConfig& mission, std::string_view s
   const std::pair<const char*, std::uint32_t> names[] = {
       {"duration_s", kSimDurationS},      {"seed", kSimSeed},
       {"[vessel]", kSimVessel},           {"[start]", kSimStart},
-      {"[environment]", kSimEnvironment}, {"[[fault]]", kSimFault}};
+      {"[environment]", kSimEnvironment}, {"[[fault]]", kSimFault},
+      {"[identify]", kSimIdentify}};
   std::string list;
   for (const auto& [name, flag] : names) {
     if ((mission.simulator_only & flag) == 0) continue;

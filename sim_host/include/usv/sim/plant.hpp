@@ -28,7 +28,8 @@ struct PlantParams {
   double T1_s = 0.0;
   double T2_s = 0.0;
   double T3_s = 0.0;
-  double sway_per_yaw_m = 0.0;  // c_v: sway speed (m/s) per yaw rate (rad/s)
+  double sway_per_yaw_m = 0.0;     // c_v: sway speed (m/s) per yaw rate (rad/s)
+  double rudder_offset_rad = 0.0;  // delta0: the hull turns as if the rudder were delta + delta0
 };
 
 // Parameters for a model tuned to the same K and T: for nomoto2, T1 = 1.5 T, T2 = 0.25 T,

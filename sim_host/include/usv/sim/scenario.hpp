@@ -61,6 +61,9 @@ struct VesselSpec {
   double rudder_limit_rad = 0.5235987755982988;
   double rudder_rate_radps = 0.6981317007977318;
   double rudder_deadband_rad = 0.0;
+  // The rudder's (jet nozzle's) neutral error: the plant turns as if the rudder were at
+  // angle + offset (T r' + r = K (delta + offset)); the feedback reports the angle.
+  double rudder_offset_rad = 0.0;
 };
 
 struct StartSpec {
@@ -89,6 +92,13 @@ struct EnvironmentSpec {
   double obstacle_range_m = 60.0;  // the perception node reports obstacles within this range
 };
 
+// [identify]: the simulator sends the IDENTIFY command at start_s instead of TRACK, and
+// TRACK once the manoeuvre has ended (the mode left IDENTIFY).
+struct IdentifySpec {
+  bool enabled = false;
+  double start_s = 0.0;
+};
+
 struct Scenario {
   std::string name;
   std::string path;  // where it was loaded from ("" for strings)
@@ -100,6 +110,7 @@ struct Scenario {
   std::vector<ObstacleSpec> obstacles;
   EnvironmentSpec environment;
   std::vector<FaultSpec> faults;
+  IdentifySpec identify;
 };
 
 // Seeds are 32-bit: in a scenario's `seed` and on usv-sim's command line.

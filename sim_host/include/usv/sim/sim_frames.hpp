@@ -84,6 +84,7 @@ class SimFrames {
                 hal::CanFrame& f) noexcept;
   bool obstacle_velocity(std::uint8_t id, double ve_mps, double vn_mps, hal::CanFrame& f) noexcept;
   bool command_track(std::uint8_t sequence, hal::CanFrame& f) noexcept;
+  bool command_identify(std::uint8_t sequence, hal::CanFrame& f) noexcept;
   bool clock(std::uint32_t tick, hal::CanFrame& f) noexcept;
   bool request_address_claim(hal::CanFrame& f) noexcept;
   // The address claims of the simulated devices, one per distinct address, into out[0..n);
@@ -97,7 +98,8 @@ class SimFrames {
       kRudderOrder,
       kStatus,
       kAddressClaim,
-      kClaimRequest,  // a request for 60928, global or to one of our devices: answer it
+      kClaimRequest,    // a request for 60928, global or to one of our devices: answer it
+      kIdentifyResult,  // 65405, page 0 or 1 (identify_page), fields below
       kRejected
     } kind = kOther;
     std::uint8_t source = 0;
@@ -106,6 +108,10 @@ class SimFrames {
     std::uint16_t fault_flags = 0;
     std::uint32_t overruns = 0;
     std::uint8_t device_function = 0;
+    // 65405: page 0 fills K, T, offset; page 1 speed, residual (NaN: n/a).
+    int identify_page = -1;
+    std::uint8_t identify_outcome = 0;  // n2k::IdentifyOutcome
+    double id_a = 0.0, id_b = 0.0, id_c = 0.0;
   };
   // Decodes frames from the autopilot; frames from the simulator's own addresses (a
   // loopback echo) are kOther. O(1).

@@ -51,8 +51,8 @@ enum class Discretisation : std::uint8_t {
 
 // [controller]: every key optional; the member initialisers are the firmware's defaults.
 struct ControllerConfig {
-  int Np = 60;         // prediction horizon (steps); (Np, Nc) must be a compiled pair
-  int Nc = 10;         // control horizon (steps), Nc <= Np
+  int Np = 60;  // prediction horizon (steps); (Np, Nc) must be a compiled pair
+  int Nc = 10;  // control horizon (steps), Nc <= Np
   double Ts_s = control::tuning::kTs_s;  // must equal the firmware tick
   // Q = [q_r, q_psi, q_e]: weights on r, psi_bar, e - U_sum (control/.../tuning_defaults.hpp)
   double q_r = control::tuning::kQr;
@@ -64,7 +64,7 @@ struct ControllerConfig {
   std::optional<double> K_per_s;
   std::optional<double> T_s;
   double risk_gain = 20.0;  // k_r: lateral repulsion -> U_sum rate
-  double xi_per_s = 0.15;  // decay rate of the risk state U_sum back to the path
+  double xi_per_s = 0.15;   // decay rate of the risk state U_sum back to the path
   Discretisation discretisation = Discretisation::kZoh;
 };
 
@@ -76,6 +76,7 @@ enum SimulatorOnlyFlags : std::uint32_t {
   kSimStart = 1u << 3,        // [start]
   kSimEnvironment = 1u << 4,  // [environment]
   kSimFault = 1u << 5,        // [[fault]]
+  kSimIdentify = 1u << 6,     // [identify] (the simulator's cue for the IDENTIFY command)
 };
 
 struct MissionConfig {
