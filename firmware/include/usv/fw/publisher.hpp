@@ -72,7 +72,8 @@ class Publisher {
                                                n2k::pgn::kHeadingTrackControl,
                                                n2k::pgn::kRudder,
                                                n2k::pgn::kCrossTrackError,
-                                               n2k::pgn::kPropAutopilotStatus};
+                                               n2k::pgn::kPropAutopilotStatus,
+                                               n2k::pgn::kPropIdentifyResult};
   static constexpr n2k::Pgn kReceivePgns[] = {
       n2k::pgn::kIsoRequest,           n2k::pgn::kIsoAddressClaim,  n2k::pgn::kRudder,
       n2k::pgn::kVesselHeading,        n2k::pgn::kRateOfTurn,       n2k::pgn::kPositionRapid,
