@@ -71,7 +71,9 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                                      n2k::pgn::kPropObstacleVelocity,
                                      n2k::pgn::kPropAutopilotCommand,
                                      n2k::pgn::kIsoRequest,
-                                     n2k::pgn::kIsoAddressClaim};
+                                     n2k::pgn::kIsoAddressClaim,
+                                     n2k::pgn::kSystemTime,
+                                     n2k::pgn::kGnssPositionData};
   hal::CanFilter filters[sizeof kRx / sizeof kRx[0]];
   std::size_t nf = 0;
   for (const n2k::Pgn p : kRx) {
@@ -90,16 +92,17 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
     return AutopilotStatus::kFilterRejected;
   }
   // The date the World Magnetic Model is evaluated at, for magnetic headings: the
-  // firmware's build date (the bus's own date, 126992 / 129029, is not read yet). It is
-  // within the models' range for years after a build, and the declination drifts by
-  // ~0.1 deg a year: an old build errs by that much per year.
+  // firmware's build date until a trusted source sends the bus's date (126992 / 129029,
+  // SensorInputs::take_date). It is within the models' range for years after a build,
+  // and the declination drifts by ~0.1 deg a year: an old build errs by that much per year.
   double year = std::nan("");
   const bool year_ok = decimal_year_from_build_date(__DATE__, year);
   inputs_.set_decimal_year(year);
   log_event(log_, 0,
             "magnetic variation: frame, else 127258 from sources.variation, else "
             "compass.magnetic_variation_deg%s, else "
-            "World Magnetic Model at the position fix for %s %.2f (build date)",
+            "World Magnetic Model at the position fix for %s %.2f (build date, until a trusted "
+            "126992 or 129029 gives the date)",
             board_.has_magnetic_variation() ? " (set)" : " (unset)",
             year_ok ? "date" : "no date:", year_ok ? year : 0.0);
   network_.configure();

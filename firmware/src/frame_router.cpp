@@ -74,6 +74,10 @@ bool FrameRouter::route(const hal::CanFrame& f, std::uint64_t now_us, double x_m
     ++diag_.frames_own_address;  // our own frames (TX echo, a replayed log)
     return false;
   }
+  if (SensorInputs::is_date_pgn(id.pgn)) {
+    inputs_.take_date(id.pgn, f, sa, t, diag_, log_);
+    return false;
+  }
   SensorRole role{};
   if (SensorInputs::role_of(id.pgn, role)) {
     inputs_.take(role, f, sa, t, has_receive_time, diag_, log_);

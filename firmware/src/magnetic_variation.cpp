@@ -45,19 +45,27 @@ void MagneticVariation::set_decimal_year(double year) noexcept {
   year_ = year;
   control::WmmModel model{};
   year_ok_ = control::select_wmm_model(year, model) == control::GeomagStatus::kOk;
-  wmm_ok_ = false;  // re-evaluated at the next fix for the new date
+  wmm_ok_ = false;
+  if (year_ok_ && have_fix_) evaluate();
 }
 
 void MagneticVariation::position(double lat_rad, double lon_rad, std::uint64_t rx_us) noexcept {
+  have_fix_ = true;
+  fix_lat_rad_ = lat_rad;
+  fix_lon_rad_ = lon_rad;
   if (!year_ok_) return;
   if (wmm_evaluations_ != 0 && rx_us >= wmm_at_us_ && rx_us - wmm_at_us_ < 1000000) return;
   wmm_at_us_ = rx_us;
+  evaluate();
+}
+
+void MagneticVariation::evaluate() noexcept {
   ++wmm_evaluations_;
   double d = 0;
   // Sea level: the height changes the declination by far less than the model's error.
-  wmm_ok_ =
-      control::wmm_declination_rad(lat_rad, lon_rad, 0.0, year_, d) == control::GeomagStatus::kOk &&
-      std::isfinite(d);
+  wmm_ok_ = control::wmm_declination_rad(fix_lat_rad_, fix_lon_rad_, 0.0, year_, d) ==
+                control::GeomagStatus::kOk &&
+            std::isfinite(d);
   if (wmm_ok_) wmm_rad_ = d;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "usv/control/angles.hpp"
+#include "usv/control/geomag.hpp"
 #include "usv/n2k/messages.hpp"
 #include "usv/n2k/pgns.hpp"
 
@@ -276,6 +277,82 @@ void SensorInputs::settle(std::uint64_t now_us) noexcept {
     if (r.fresh_at_tick) r.fresh.accept(now_us);
     r.fresh_at_tick = false;
   }
+}
+
+namespace {
+
+enum class DateRead : std::uint8_t { kOk, kOtherFrame, kBad };
+
+// The date (days since 1970-01-01, UTC) and seconds of the day a 126992 or the first frame
+// of a 129029 carries. Layouts (canboat's pgn.h, as its analyzer decodes the recordings in
+// tests/data/real-n2k): 126992 = SID u8, time source 4 bits + 4 reserved, date u16, time
+// u32 (1e-4 s); 129029 (fast packet, 43 bytes or more) frame 0 = sequence and frame
+// counter, total length, then SID u8, date u16 and the first three bytes of the time, whose
+// last byte is in frame 1: that date is taken at midnight, which moves the decimal year by
+// under 1/365 and the declination by under 0.001 deg. A date of 0xFFFD..0xFFFF is "not
+// available" (the Zeus3 iGPS of the can0-1 recording sends 0xFFFF before its fix).
+DateRead read_date(n2k::Pgn pgn, const hal::CanFrame& f, std::uint16_t& days,
+                   double& seconds) noexcept {
+  if (f.len != 8) return DateRead::kBad;
+  const std::uint8_t* d = f.data.data();
+  std::size_t at = 2;
+  seconds = 0.0;
+  if (pgn == n2k::pgn::kGnssPositionData) {
+    if ((d[0] & 0x1Fu) != 0) return DateRead::kOtherFrame;
+    if (d[1] < 43) return DateRead::kBad;
+    at = 3;
+  } else {
+    const std::uint32_t t =
+        static_cast<std::uint32_t>(d[4]) | static_cast<std::uint32_t>(d[5]) << 8 |
+        static_cast<std::uint32_t>(d[6]) << 16 | static_cast<std::uint32_t>(d[7]) << 24;
+    if (t < 864010000u) seconds = static_cast<double>(t) * 1e-4;  // else not available
+  }
+  days = static_cast<std::uint16_t>(d[at] | d[at + 1] << 8);
+  return days >= 0xFFFDu ? DateRead::kBad : DateRead::kOk;
+}
+
+}  // namespace
+
+void SensorInputs::take_date(n2k::Pgn pgn, const hal::CanFrame& f, std::uint8_t source,
+                             std::uint64_t rx_us, FirmwareDiagnostics& diag, Logger& log) noexcept {
+  if (!trusts(board_.sources.position, source, claims_) &&
+      !trusts(board_.sources.variation, source, claims_)) {
+    ++diag.frames_untrusted;
+    return;
+  }
+  std::uint16_t days = 0;
+  double seconds = 0.0;
+  const DateRead r = read_date(pgn, f, days, seconds);
+  if (r == DateRead::kOtherFrame) return;
+  double year = 0.0;
+  if (r != DateRead::kOk ||
+      control::decimal_year_from_days(days, seconds, year) != control::GeomagStatus::kOk) {
+    ++diag.frames_rejected;
+    return;
+  }
+  const DateSource from = pgn == n2k::pgn::kSystemTime ? DateSource::k126992 : DateSource::k129029;
+  const double in_use = variation_.decimal_year();
+  control::WmmModel model{};
+  if (control::select_wmm_model(year, model) != control::GeomagStatus::kOk) {
+    ++diag.dates_out_of_model_range;
+    if (!date_range_logged_) {
+      date_range_logged_ = true;
+      log_event(log, rx_us,
+                "magnetic variation: date %.3f from %s of address %u is outside the World "
+                "Magnetic Model's %.0f-%.0f: not used, the date stays %.3f (%s)",
+                year, to_string(from), source, control::kWmmFirstValid_year,
+                control::kWmmLastValid_year, in_use, to_string(date_source_));
+    }
+    return;
+  }
+  // A day or more: the model is evaluated again at most once a day of bus time.
+  if (std::isfinite(in_use) && std::fabs(year - in_use) < 1.0 / 366.0) return;
+  log_event(log, rx_us,
+            "magnetic variation: date %.3f (WMM%s) from %s of address %u, was %.3f (%s)", year,
+            model == control::WmmModel::kWmm2020 ? "2020" : "2025", to_string(from), source, in_use,
+            to_string(date_source_));
+  date_source_ = from;
+  variation_.set_decimal_year(year);
 }
 
 }  // namespace usv::fw

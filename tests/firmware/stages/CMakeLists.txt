@@ -1,5 +1,6 @@
 # Unit tests of the autopilot's stages, each through its own API (no Autopilot, no bus).
 add_executable(usv_fw_stages_test
+  bus_date_test.cpp
   command_guard_test.cpp
   frame_router_test.cpp
   lockstep_bus_test.cpp

@@ -125,5 +125,26 @@ TEST(FrameRouter, ClaimsAndRequestsGoToTheNetwork) {
   EXPECT_EQ(r.diag.iso_requests_answered, 1u);
 }
 
+// 126992 System Time from a trusted position source reaches the inputs' date (2021-01-01,
+// day 18628 since 1970), without counting as an unhandled PGN.
+TEST(FrameRouter, BusDateReachesTheInputs) {
+  Rig r;
+  r.inputs.set_decimal_year(2026.5);
+  hal::CanFrame f;
+  n2k::CanId id;
+  id.priority = 3;
+  id.pgn = n2k::pgn::kSystemTime;
+  id.source = 10;
+  ASSERT_EQ(n2k::compose_id(id, f.id), n2k::IdStatus::kOk);
+  f.extended = true;
+  f.len = 8;
+  f.data = {0x00, 0xF0, 18628 & 0xFF, 18628 >> 8, 0x00, 0x00, 0x00, 0x00};
+  CommandMsg c;
+  EXPECT_FALSE(r.router.route(f, 2000000, 0.0, 0.0, c));
+  EXPECT_NEAR(r.inputs.variation().decimal_year(), 2021.0, 1e-12);
+  EXPECT_EQ(r.inputs.date_source(), DateSource::k126992);
+  EXPECT_EQ(r.diag.frames_unhandled_pgn, 0u);
+}
+
 }  // namespace
 }  // namespace usv::fw::test

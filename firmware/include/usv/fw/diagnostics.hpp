@@ -75,6 +75,9 @@ struct FirmwareDiagnostics {
   std::uint64_t address_retries = 0;         // "cannot claim" left: a free address claimed again
   std::uint64_t claim_entries_aged_out = 0;  // claim-table entries of devices that did not
                                              // answer our request for 60928
+  // A date (126992 / 129029) from a trusted source outside the World Magnetic Model's
+  // years: not used, the date in use is kept.
+  std::uint64_t dates_out_of_model_range = 0;
   // Timing (filled by the runner through note_tick_timing)
   std::uint64_t overruns = 0;
   std::uint64_t skipped_ticks = 0;

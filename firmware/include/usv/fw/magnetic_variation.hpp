@@ -53,6 +53,25 @@ enum class VariationSource : std::uint8_t {
   return "?";
 }
 
+// Where the date the WMM is evaluated at came from.
+enum class DateSource : std::uint8_t {
+  kBuild = 0,   // the firmware's build date (start-up)
+  k126992 = 1,  // System Time from a trusted source
+  k129029 = 2,  // GNSS Position Data from a trusted source
+};
+
+[[nodiscard]] constexpr const char* to_string(DateSource s) noexcept {
+  switch (s) {
+    case DateSource::kBuild:
+      return "build date";
+    case DateSource::k126992:
+      return "126992 System Time";
+    case DateSource::k129029:
+      return "129029 GNSS Position Data";
+  }
+  return "?";
+}
+
 // A heading as the autopilot uses it.
 struct HeadingSample {
   double heading_rad = 0;  // [0, 2*pi): true when is_true, else magnetic (+ deviation)
@@ -70,7 +89,9 @@ class MagneticVariation {
   explicit MagneticVariation(const BoardConfig& board) noexcept : board_(board) {}
 
   // The date the WMM is evaluated at (a decimal year); NaN or out of the models' range:
-  // the WMM gives nothing.
+  // the WMM gives nothing. After a fix, the model is evaluated again at once at the last
+  // fix for the new date (a date that arrives in TRACK must not leave the heading
+  // magnetic-only until the next fix): one WMM evaluation.
   void set_decimal_year(double year) noexcept;
   [[nodiscard]] double decimal_year() const noexcept { return year_; }
 
@@ -101,6 +122,11 @@ class MagneticVariation {
   double wmm_rad_ = 0;
   std::uint64_t wmm_at_us_ = 0;
   std::uint32_t wmm_evaluations_ = 0;
+  bool have_fix_ = false;  // the last fix, for a new date
+  double fix_lat_rad_ = 0;
+  double fix_lon_rad_ = 0;
+  // The WMM at the last fix for the date in use.
+  void evaluate() noexcept;
 };
 
 }  // namespace usv::fw

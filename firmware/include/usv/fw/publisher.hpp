@@ -70,11 +70,19 @@ class Publisher {
                                                n2k::pgn::kRudder,
                                                n2k::pgn::kCrossTrackError,
                                                n2k::pgn::kPropAutopilotStatus};
-  static constexpr n2k::Pgn kReceivePgns[] = {
-      n2k::pgn::kIsoRequest,           n2k::pgn::kIsoAddressClaim,  n2k::pgn::kRudder,
-      n2k::pgn::kVesselHeading,        n2k::pgn::kRateOfTurn,       n2k::pgn::kPositionRapid,
-      n2k::pgn::kCogSogRapid,          n2k::pgn::kPropObstacle,     n2k::pgn::kPropObstacleVelocity,
-      n2k::pgn::kPropAutopilotCommand, n2k::pgn::kMagneticVariation};
+  static constexpr n2k::Pgn kReceivePgns[] = {n2k::pgn::kIsoRequest,
+                                              n2k::pgn::kIsoAddressClaim,
+                                              n2k::pgn::kRudder,
+                                              n2k::pgn::kVesselHeading,
+                                              n2k::pgn::kRateOfTurn,
+                                              n2k::pgn::kPositionRapid,
+                                              n2k::pgn::kCogSogRapid,
+                                              n2k::pgn::kPropObstacle,
+                                              n2k::pgn::kPropObstacleVelocity,
+                                              n2k::pgn::kPropAutopilotCommand,
+                                              n2k::pgn::kMagneticVariation,
+                                              n2k::pgn::kSystemTime,
+                                              n2k::pgn::kGnssPositionData};
 
   // A request for 126996, 126998 or 126464 (both lists): answered now, or with the first
   // publish after the claim hold-off (one answer however many requests came meanwhile).

@@ -108,6 +108,22 @@ class SensorInputs {
   void set_decimal_year(double year) noexcept { variation_.set_decimal_year(year); }
   [[nodiscard]] const MagneticVariation& variation() const noexcept { return variation_; }
 
+  // The bus's date for the World Magnetic Model: 126992 System Time or 129029 GNSS Position
+  // Data (its first fast-packet frame, which holds the date) from a source trusted as
+  // `position` or `variation` (the GNSS receivers and chartplotters that send these; a
+  // date from anyone else could move the variation). Used when its decimal year is in the
+  // models' range (a GNSS week roll-over or an unset clock is not) and differs from the
+  // date in use by a day or more (so the model is evaluated again at most once a day of
+  // bus time). Refusals are counted: untrusted in frames_untrusted, a date not available
+  // or a malformed frame in frames_rejected, out of range in dates_out_of_model_range.
+  // O(sources); one WMM evaluation when the date is taken. No heap.
+  [[nodiscard]] static bool is_date_pgn(n2k::Pgn pgn) noexcept {
+    return pgn == n2k::pgn::kSystemTime || pgn == n2k::pgn::kGnssPositionData;
+  }
+  void take_date(n2k::Pgn pgn, const hal::CanFrame& f, std::uint8_t source, std::uint64_t rx_us,
+                 FirmwareDiagnostics& diag, Logger& log) noexcept;
+  [[nodiscard]] DateSource date_source() const noexcept { return date_source_; }
+
   // The role whose PGN this is; false for any other PGN. O(1) (inline: every frame asks).
   [[nodiscard]] static bool role_of(n2k::Pgn pgn, SensorRole& role) noexcept {
     switch (pgn) {
@@ -207,6 +223,8 @@ class SensorInputs {
   bool logged_true_ = true;
   VariationSource logged_source_ = VariationSource::kNone;
   double logged_variation_rad_ = 0;
+  DateSource date_source_ = DateSource::kBuild;
+  bool date_range_logged_ = false;  // one log line for dates out of the models' range
 };
 
 }  // namespace usv::fw

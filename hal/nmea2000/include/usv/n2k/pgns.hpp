@@ -15,6 +15,7 @@ inline constexpr Pgn kIsoRequest = 59904;          // 0xEA00
 inline constexpr Pgn kIsoAddressClaim = 60928;     // 0xEE00
 // NMEA 2000 standard.
 inline constexpr Pgn kHeartbeat = 126993;                 // 0x1F011
+inline constexpr Pgn kSystemTime = 126992;                // 0x1F010 (read: its date)
 inline constexpr Pgn kPgnList = 126464;                   // 0x1EE00, fast packet
 inline constexpr Pgn kProductInformation = 126996;        // 0x1F014, fast packet
 inline constexpr Pgn kConfigurationInformation = 126998;  // 0x1F016, fast packet
@@ -26,6 +27,7 @@ inline constexpr Pgn kMagneticVariation = 127258;         // 0x1F11A
 inline constexpr Pgn kPositionRapid = 129025;             // 0x1F801
 inline constexpr Pgn kCogSogRapid = 129026;               // 0x1F802
 inline constexpr Pgn kCrossTrackError = 129283;           // 0x1F903
+inline constexpr Pgn kGnssPositionData = 129029;          // 0x1F805, fast packet (read: its date)
 // Proprietary single frame (ours). Every number in 65280-65535 is shared by all vendors
 // (Simrad, Raymarine, Furuno, ... each define their own meanings): the manufacturer code
 // in the payload header, not the number, is what makes a frame ours.
