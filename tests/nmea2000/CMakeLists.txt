@@ -15,6 +15,14 @@ target_link_libraries(usv_n2k_test PRIVATE usv_nmea2000 usv_nmea2000_io usv_test
                                            usv_warnings GTest::gtest_main)
 gtest_discover_tests(usv_n2k_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# 129283 as canboat's analyzer decoded the autopilot's frames (tests/data/canboat-xte).
+add_executable(usv_n2k_xte_canboat_test xte_canboat_test.cpp)
+target_compile_definitions(
+  usv_n2k_xte_canboat_test
+  PRIVATE "USV_CANBOAT_XTE_FILE=\"${PROJECT_SOURCE_DIR}/tests/data/canboat-xte/cross-current-129283.txt\"")
+target_link_libraries(usv_n2k_xte_canboat_test PRIVATE usv_nmea2000 usv_warnings GTest::gtest_main)
+gtest_discover_tests(usv_n2k_xte_canboat_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 # The decoders, the fast-packet assembler and the candump parser are fuzzed by the
 # libFuzzer targets of tests/fuzz (scripts/fuzz.sh, the CI stage "fuzz"); their corpora
 # are replayed by every build's ctest (fuzz_corpus_*).
