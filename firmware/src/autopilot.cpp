@@ -172,6 +172,16 @@ void Autopilot::handle_command(const CommandMsg& c, std::uint64_t now_us) noexce
   report_mode(ch, cause, now_us);
 }
 
+void Autopilot::operator_command(ModeCommand command, std::uint64_t now_us) noexcept {
+  CommandMsg c;
+  c.command = command;
+  c.heading_rad = inputs_.freshness(SensorRole::kHeading).ever() ? inputs_.values().heading_rad
+                                                                 : std::nan("");
+  // Never the sequence of the last command, which would be taken as its repetition.
+  c.sequence = have_command_seq_ ? static_cast<std::uint8_t>(last_command_seq_ + 1u) : 0u;
+  handle_command(c, now_us);
+}
+
 void Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
   ++rec_.frames;
   CommandMsg c;

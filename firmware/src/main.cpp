@@ -8,6 +8,7 @@
 // can.bitrate or that is not a CAN interface, or one that cannot be opened; 2 for a bad
 // command line.
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -184,7 +185,12 @@ int run(int argc, char** argv) {
   if (opts.mode == fw::RunMode::kReplay) {
     fw::ReplayResult rr;
     std::string why;
-    const int rc = fw::run_replay(*board, *mission, opts.replay_path, opts.out_dir, log, rr, why);
+    fw::ReplayEngage engage;
+    engage.engage = opts.engage;
+    engage.command = opts.engage_command;
+    engage.at_s = opts.engage_at_s;
+    const int rc =
+        fw::run_replay(*board, *mission, opts.replay_path, opts.out_dir, log, rr, why, engage);
     if (rc != 0) {
       std::fprintf(stderr, "usv-autopilot: replay: %s\n", why.c_str());
       return rc;
@@ -199,6 +205,19 @@ int run(int argc, char** argv) {
                  u(rr.frames_sent), opts.out_dir, u(rr.bad_lines), u(rr.backward_timestamps),
                  u(rr.future_timestamps), u(rr.skipped_ticks), u(rr.gaps),
                  u(rr.own_frames_off_grid));
+    if (opts.engage) {
+      if (std::isnan(rr.engaged_at_s)) {
+        std::fprintf(stderr,
+                     "usv-autopilot: replay: --engage %s never accepted (%llu refusals; the "
+                     "log says why)\n",
+                     fw::to_string(opts.engage_command), u(rr.engage_refusals));
+      } else {
+        std::fprintf(stderr,
+                     "usv-autopilot: replay: --engage %s accepted at %.2f s (%llu refusals "
+                     "before)\n",
+                     fw::to_string(opts.engage_command), rr.engaged_at_s, u(rr.engage_refusals));
+      }
+    }
     return 0;
   }
 

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -159,7 +160,8 @@ struct OwnTick {
 }  // namespace
 
 int run_replay(const BoardConfig& board, const MissionConfig& mission, const char* log_path,
-               const char* out_dir, Logger& logger, ReplayResult& result, std::string& error) {
+               const char* out_dir, Logger& logger, ReplayResult& result, std::string& error,
+               const ReplayEngage& engage) {
   result = ReplayResult{};
   std::string text;
   if (read_bounded_file(log_path, InputKind::kReplayLog, text, error) != FileReadStatus::kOk) {
@@ -285,6 +287,11 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
   std::size_t seen = 0;    // frames stamped at or before the last tick's time
   std::size_t before = 0;  // frames stamped before this tick's grid time
   std::uint64_t last_frame_us = first_us;
+  // --engage: after the tick, so the command sees that tick's sensor state, as an
+  // operator's command arriving between ticks does.
+  bool engaged = false;
+  result.engaged_at_s = std::nan("");
+  std::uint64_t engage_next_us = first_us + static_cast<std::uint64_t>(engage.at_s * 1e6);
   for (std::uint64_t k = 0; k <= last_slot; ++k) {
     std::uint64_t now = grid.at(k);
     if (seen < frames.size() && frames[seen].timestamp_us > now &&
@@ -326,6 +333,17 @@ int run_replay(const BoardConfig& board, const MissionConfig& mission, const cha
       ++seen;
     }
     ap.run_tick(now);
+    if (engage.engage && !engaged && now >= engage_next_us) {
+      const std::uint64_t refused = ap.diagnostics().commands_refused;
+      ap.operator_command(engage.command, now);
+      if (ap.diagnostics().commands_refused == refused) {
+        engaged = true;
+        result.engaged_at_s = static_cast<double>(now - first_us) * 1e-6;
+      } else {
+        ++result.engage_refusals;
+        engage_next_us = now + 1'000'000;  // again in a second of log time
+      }
+    }
     TickStart t;
     t.index = k;
     t.due_us = grid.at(k);

@@ -2,7 +2,9 @@
 
 #include <getopt.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 namespace usv::fw {
@@ -32,6 +34,12 @@ const char* cli_usage() noexcept {
          "                    [vessel] table (exit 1 when the log cannot identify them)\n"
          "  --out DIR         (with --replay) write DIR/commands.log (candump -L of every\n"
          "                    frame the autopilot would have sent) and DIR/ticks.csv\n"
+         "  --engage MODE     (with --replay) heading-hold or track: give that command, as\n"
+         "                    the operator would, at --at S seconds after the log's first\n"
+         "                    frame (default 5; again once a second while it is refused),\n"
+         "                    so commands.log shows what it would have steered in a log\n"
+         "                    recorded without it; heading-hold holds the heading then\n"
+         "  --at S            (with --engage) seconds, 0 to 1e6\n"
          "  --csv FILE        per-tick CSV for tuning (real-time and lock-step runs)\n"
          "  --check           validate both files, build the controller and run the\n"
          "                    start-up stability check, then exit; opens no CAN interface\n"
@@ -59,7 +67,8 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
       {"replay", required_argument, nullptr, 'r'}, {"out", required_argument, nullptr, 'o'},
       {"csv", required_argument, nullptr, 'x'},    {"help", no_argument, nullptr, 'h'},
       {"version", no_argument, nullptr, 'V'},      {"check", no_argument, nullptr, 'k'},
-      {"scan", no_argument, nullptr, 's'},         {nullptr, 0, nullptr, 0},
+      {"scan", no_argument, nullptr, 's'},         {"engage", required_argument, nullptr, 'e'},
+      {"at", required_argument, nullptr, 'a'},     {nullptr, 0, nullptr, 0},
   };
   optind = 0;  // full re-initialisation of getopt (glibc): parse_cli may be called again
   opterr = 0;  // we print our own messages
@@ -68,6 +77,7 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
   bool lockstep = false;
   bool check = false;
   bool scan = false;
+  bool at = false;
   for (;;) {
     int index = 0;
     const int c = getopt_long(argc, argv, ":", kLong, &index);
@@ -106,6 +116,29 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
       case 's':
         scan = true;
         break;
+      case 'e':
+        opts.engage = true;
+        if (std::strcmp(optarg, "heading-hold") == 0) {
+          opts.engage_command = ModeCommand::kHeadingHold;
+        } else if (std::strcmp(optarg, "track") == 0) {
+          opts.engage_command = ModeCommand::kTrack;
+        } else {
+          set_error(error, error_len, "--engage takes heading-hold or track, not '%s'", optarg);
+          return CliStatus::kError;
+        }
+        break;
+      case 'a': {
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(optarg, &end);
+        if (end == optarg || *end != '\0' || errno != 0 || !(v >= 0.0 && v <= 1e6)) {
+          set_error(error, error_len, "--at takes seconds from 0 to 1e6, not '%s'", optarg);
+          return CliStatus::kError;
+        }
+        opts.engage_at_s = v;
+        at = true;
+        break;
+      }
       case ':':
         set_error(error, error_len, "option %s needs a value", argv[optind - 1]);
         return CliStatus::kError;
@@ -126,7 +159,7 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
   }
   if (scan) {
     if (lockstep || check || opts.replay_path != nullptr || opts.out_dir != nullptr ||
-        opts.csv_path != nullptr) {
+        opts.csv_path != nullptr || opts.engage || at) {
       set_error(error, error_len, "%s",
                 "--scan takes only --board and --can (not --lockstep, --replay, --out, --csv "
                 "or --check)");
@@ -149,6 +182,14 @@ CliStatus parse_cli(int argc, char* const* argv, CliOptions& opts, char* error,
   }
   if (opts.replay_path == nullptr && opts.out_dir != nullptr) {
     set_error(error, error_len, "%s", "--out is only used with --replay");
+    return CliStatus::kError;
+  }
+  if (opts.engage && opts.replay_path == nullptr) {
+    set_error(error, error_len, "%s", "--engage is only used with --replay");
+    return CliStatus::kError;
+  }
+  if (at && !opts.engage) {
+    set_error(error, error_len, "%s", "--at is only used with --engage");
     return CliStatus::kError;
   }
   if (check && (lockstep || opts.replay_path != nullptr)) {

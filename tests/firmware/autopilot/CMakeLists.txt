@@ -16,6 +16,18 @@ target_compile_definitions(usv_autopilot_test PRIVATE USV_SOURCE_DIR="${USV_FW_S
                                                    USV_EXPECTED_VERSION="${PROJECT_VERSION}")
 gtest_discover_tests(usv_autopilot_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
 
+# --replay --engage on a real recording (tests/data/real-n2k, decompressed by tests/nmea2000).
+if(TARGET usv_real_n2k_data)
+  add_executable(usv_replay_engage_test replay_engage_test.cpp)
+  add_dependencies(usv_replay_engage_test usv_real_n2k_data)
+  target_link_libraries(usv_replay_engage_test PRIVATE usv_firmware usv_hal usv_nmea2000
+                                                       usv_warnings GTest::gtest_main)
+  target_compile_definitions(
+    usv_replay_engage_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
+                                   "USV_REAL_N2K_DIR=\"${CMAKE_BINARY_DIR}/tests/nmea2000/real-n2k\"")
+  gtest_discover_tests(usv_replay_engage_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
+endif()
+
 # Zero heap allocations over >= 1,000 real run_tick calls: its own binary, because the
 # counter replaces the global allocator.
 add_executable(usv_autopilot_noalloc_test noalloc_test.cpp)

@@ -107,6 +107,31 @@ TEST(Cli, ScanNeedsOnlyTheBoard) {
   EXPECT_NE(err.find("--board FILE is required"), std::string::npos) << err;
 }
 
+TEST(Cli, ReplayEngage) {
+  CliOptions o;
+  std::string err;
+  ASSERT_EQ(parse({"--board", "b", "--mission", "m", "--replay", "r", "--out", "d"}, o, err),
+            CliStatus::kRun)
+      << err;
+  EXPECT_FALSE(o.engage);
+  ASSERT_EQ(parse({"--board", "b", "--mission", "m", "--replay", "r", "--out", "d", "--engage",
+                   "heading-hold"},
+                  o, err),
+            CliStatus::kRun)
+      << err;
+  EXPECT_TRUE(o.engage);
+  EXPECT_EQ(o.engage_command, usv::fw::ModeCommand::kHeadingHold);
+  EXPECT_EQ(o.engage_at_s, 5.0);  // the default
+  ASSERT_EQ(parse({"--board", "b", "--mission", "m", "--replay", "r", "--out", "d", "--engage",
+                   "track", "--at", "12.5"},
+                  o, err),
+            CliStatus::kRun)
+      << err;
+  EXPECT_EQ(o.engage_command, usv::fw::ModeCommand::kTrack);
+  EXPECT_EQ(o.engage_at_s, 12.5);
+  EXPECT_EQ(o.mode, RunMode::kReplay);
+}
+
 TEST(Cli, HelpAndVersion) {
   CliOptions o;
   std::string err;
@@ -132,6 +157,21 @@ TEST(Cli, ErrorsNameTheProblem) {
        "exclude each other"},
       {{"--board", "b", "--mission", "m", "--replay", "r"}, "--replay needs --out"},
       {{"--board", "b", "--mission", "m", "--out", "d"}, "only used with --replay"},
+      {{"--board", "b", "--mission", "m", "--engage", "track"}, "--engage is only used with"},
+      {{"--board", "b", "--mission", "m", "--replay", "r", "--out", "d", "--engage", "auto"},
+       "--engage takes heading-hold or track, not 'auto'"},
+      {{"--board", "b", "--mission", "m", "--replay", "r", "--out", "d", "--at", "3"},
+       "--at is only used with --engage"},
+      {{"--board", "b", "--mission", "m", "--replay", "r", "--out", "d", "--engage", "track",
+        "--at", "-1"},
+       "--at takes seconds from 0 to 1e6, not '-1'"},
+      {{"--board", "b", "--mission", "m", "--replay", "r", "--out", "d", "--engage", "track",
+        "--at", "5s"},
+       "not '5s'"},
+      {{"--board", "b", "--mission", "m", "--replay", "r", "--out", "d", "--engage", "track",
+        "--at", "nan"},
+       "not 'nan'"},
+      {{"--board", "b", "--scan", "--engage", "track"}, "--scan takes only"},
   };
   for (const auto& c : cases) {
     CliOptions o;

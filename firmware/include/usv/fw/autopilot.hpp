@@ -120,6 +120,12 @@ class Autopilot {
   // Orderly stop: rudder centred (127245 angle 0), STANDBY, one last status and 127237.
   void shutdown(std::uint64_t now_us) noexcept;
 
+  // A command given by the runner as the operator's (usv-autopilot --replay --engage):
+  // decided by the mode machine as a trusted 65402 is, logged and counted the same way.
+  // kHeadingHold holds the heading in use at now_us. No heap; cannot fail (a refusal is a
+  // log line and commands_refused).
+  void operator_command(ModeCommand command, std::uint64_t now_us) noexcept;
+
   // The runner reports its timing so the status frame carries overruns / compute time.
   void note_tick_timing(const TickStats& stats) noexcept;
 

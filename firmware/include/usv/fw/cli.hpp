@@ -3,10 +3,13 @@
 // tested without starting anything.
 //
 //   usv-autopilot --board FILE --mission FILE [--can IFACE] [--lockstep]
-//                 [--replay FILE.log --out DIR] [--csv FILE] [--check] [--help] [--version]
+//                 [--replay FILE.log --out DIR [--engage heading-hold|track [--at S]]]
+//                 [--csv FILE] [--check] [--help] [--version]
 //   usv-autopilot --board FILE --scan [--can IFACE]
 #include <cstddef>
 #include <cstdint>
+
+#include "usv/fw/modes.hpp"
 
 namespace usv::fw {
 
@@ -20,6 +23,11 @@ struct CliOptions {
   const char* out_dir = nullptr;       // --out: where replay writes commands.log, ticks.csv
   const char* csv_path = nullptr;      // --csv: per-tick CSV (overrides the board file)
   RunMode mode = RunMode::kRealTime;
+  // --engage heading-hold|track (with --replay): the operator's command given at
+  // engage_at_s (--at S, seconds after the log's first frame).
+  bool engage = false;
+  ModeCommand engage_command = ModeCommand::kHeadingHold;
+  double engage_at_s = 5.0;
 };
 
 enum class CliStatus : std::uint8_t {

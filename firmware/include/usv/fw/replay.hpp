@@ -39,6 +39,7 @@
 
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/mission_config.hpp"
+#include "usv/fw/modes.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/hal/can_bus.hpp"
 #include "usv/hal/can_frame.hpp"
@@ -73,6 +74,8 @@ struct ReplayResult {
   std::uint64_t gaps = 0;           // silences whose ticks were skipped
   std::uint64_t frames_sent = 0;
   bool ticks_from_log = false;  // tick times taken from our own 127245 frames
+  double engaged_at_s = 0.0;    // --engage: accepted this long after the first frame (NaN: never)
+  std::uint64_t engage_refusals = 0;  // --engage: commands refused before (or instead of) that
 };
 
 // Runs the replay. Offline: allocates (the log and its frames are held in memory, at
@@ -81,8 +84,18 @@ struct ReplayResult {
 // `error` when the log cannot be read (missing, not a regular file, over the limit),
 // holds no frame, the outputs cannot be written, or the Autopilot refuses the
 // configuration.
+// With engage (usv-autopilot --engage): the operator's command `engage_command` is given
+// at the first tick at or after engage_at_s seconds from the log's first frame, and again
+// once a second of log time while the mode machine refuses it (each refusal logged with
+// its reason); result.engaged_at_s tells when it was accepted (NaN: never).
+struct ReplayEngage {
+  bool engage = false;
+  ModeCommand command = ModeCommand::kHeadingHold;
+  double at_s = 5.0;
+};
 int run_replay(const BoardConfig& board, const MissionConfig& mission, const char* log_path,
-               const char* out_dir, Logger& logger, ReplayResult& result, std::string& error);
+               const char* out_dir, Logger& logger, ReplayResult& result, std::string& error,
+               const ReplayEngage& engage = ReplayEngage{});
 
 // The bus run_replay() reads the log through, over frames (in log order; they must
 // outlive it): receive() hands out, in order, each frame stamped at or before the replay
