@@ -175,8 +175,8 @@ void Autopilot::handle_command(const CommandMsg& c, std::uint64_t now_us) noexce
 void Autopilot::operator_command(ModeCommand command, std::uint64_t now_us) noexcept {
   CommandMsg c;
   c.command = command;
-  c.heading_rad = inputs_.freshness(SensorRole::kHeading).ever() ? inputs_.values().heading_rad
-                                                                 : std::nan("");
+  c.heading_rad =
+      inputs_.freshness(SensorRole::kHeading).ever() ? inputs_.values().heading_rad : std::nan("");
   // Never the sequence of the last command, which would be taken as its repetition.
   c.sequence = have_command_seq_ ? static_cast<std::uint8_t>(last_command_seq_ + 1u) : 0u;
   handle_command(c, now_us);
@@ -307,7 +307,8 @@ PublishInput Autopilot::publish_input() const noexcept {
                       inputs_.freshness(SensorRole::kHeading).ever(),
                       inputs_.values().heading_rad,
                       timing_,
-                      inputs_.values().heading_true};
+                      inputs_.values().heading_true,
+                      inputs_.values().heading_reference_unknown};
 }
 
 void Autopilot::publish(std::uint64_t now_us) noexcept {
@@ -320,6 +321,7 @@ void Autopilot::record() noexcept {
   rec_.alarms = alarms_.bits();
   rec_.heading_rad = inputs_.values().heading_rad;
   rec_.heading_true = inputs_.values().heading_true;
+  rec_.heading_reference_unknown = inputs_.values().heading_reference_unknown;
   rec_.variation_rad = inputs_.values().variation_rad;
   rec_.variation_source = inputs_.values().variation_source;
   rec_.yaw_rate_radps = inputs_.values().rate_radps;

@@ -134,6 +134,8 @@ n2k::EncodeStatus encode_heading_track(const HeadingTrackMsg& m, std::uint8_t so
   h.turn_mode = n2k::TurnMode::kRudderLimitControlled;
   h.heading_reference =
       m.headings_true ? n2k::DirectionReference::kTrue : n2k::DirectionReference::kMagnetic;
+  // A compass that states no reference: 127237 states none either (not "magnetic").
+  if (m.headings_reference_unknown) h.heading_reference.reset();
   h.commanded_rudder_direction =
       m.commanded_rudder_rad > 0.0   ? n2k::RudderDirectionOrder::kToStarboard
       : m.commanded_rudder_rad < 0.0 ? n2k::RudderDirectionOrder::kToPort

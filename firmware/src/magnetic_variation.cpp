@@ -73,7 +73,13 @@ HeadingSample MagneticVariation::to_true(const n2k::VesselHeading& m,
                                          const double* bus_variation_rad) const noexcept {
   HeadingSample h;
   const double sent = m.heading_rad ? *m.heading_rad : std::nan("");
-  if (!m.reference || *m.reference == n2k::DirectionReference::kTrue) {
+  if (!m.reference) {  // neither true nor magnetic known: see the header
+    h.heading_rad = sent;
+    h.is_true = false;
+    h.reference_unknown = true;
+    return h;
+  }
+  if (*m.reference == n2k::DirectionReference::kTrue) {
     h.heading_rad = sent;  // as sent: bit for bit
     return h;
   }

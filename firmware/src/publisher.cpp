@@ -89,6 +89,7 @@ void Publisher::heading_track(const PublishInput& in, std::uint64_t now_us) noex
   m.off_track_limit_m = board_.off_track_alarm_m;
   m.vessel_heading_rad = in.heading_ever ? in.heading_rad : std::nan("");
   m.headings_true = in.heading_true;
+  m.headings_reference_unknown = in.heading_reference_unknown;
   hal::CanFrame frames[4];
   std::size_t n = 0;
   if (encode_heading_track(m, claims_.address(), fast_packet_seq_, frames, 4, n) !=

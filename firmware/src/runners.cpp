@@ -141,8 +141,11 @@ void CsvWriter::write_row(const Autopilot& ap, const TickStart& t, bool with_tim
   } else {
     std::fputs("0,0,", f_);
   }
-  std::fprintf(f_, "%s,%.4f,%s\n", r.heading_true ? "true" : "magnetic", d(r.variation_rad),
-               to_string(r.variation_source));
+  std::fprintf(f_, "%s,%.4f,%s\n",
+               r.heading_reference_unknown ? "unknown"
+               : r.heading_true            ? "true"
+                                           : "magnetic",
+               d(r.variation_rad), to_string(r.variation_source));
 }
 
 }  // namespace usv::fw

@@ -62,6 +62,8 @@ inline SensorInputs::Take SensorInputs::decode_and_store(SensorRole role, const 
       values_.heading_true = h.is_true;
       values_.variation_rad = h.variation_rad;
       values_.variation_source = h.source;
+      values_.heading_reference_unknown = h.reference_unknown;
+      heading_reference_unknown_ = h.reference_unknown;
       return Take::kFresh;
     }
     case SensorRole::kRateOfTurn: {
@@ -182,6 +184,7 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
     return;
   }
   const auto k = static_cast<std::size_t>(rank);
+  if (role == SensorRole::kHeading) note_source_heading(k, f, rx_us);
   if (!r.priority.admit(k, rx_us, r.timeout_us)) {
     ++diag.frames_standby_source;  // an earlier source of the role is delivering
     return;
@@ -210,6 +213,10 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
       return;
     case Take::kFresh:
       break;
+  }
+  if (heading_reference_unknown_) {
+    heading_reference_unknown_ = false;
+    ++diag.headings_reference_unknown;
   }
   if (cog_unconverted_) {
     cog_unconverted_ = false;
@@ -249,6 +256,7 @@ void SensorInputs::take(SensorRole role, const hal::CanFrame& f, std::uint8_t so
 void SensorInputs::log_variation(std::uint64_t rx_us, Logger& log) noexcept {
   const SensorValues& v = values_;
   const bool same = variation_logged_ && v.heading_true == logged_true_ &&
+                    v.heading_reference_unknown == logged_reference_unknown_ &&
                     v.variation_source == logged_source_ &&
                     std::fabs(v.variation_rad - logged_variation_rad_) <= control::deg_to_rad(0.1);
   if (same) return;
@@ -257,10 +265,15 @@ void SensorInputs::log_variation(std::uint64_t rx_us, Logger& log) noexcept {
   logged_true_ = v.heading_true;
   logged_source_ = v.variation_source;
   logged_variation_rad_ = v.variation_rad;
+  logged_reference_unknown_ = v.heading_reference_unknown;
   // A true heading at the first frame is the case of every simulated or true-heading
   // compass: nothing to report.
   if (first && v.heading_true && v.variation_source == VariationSource::kNone) return;
-  if (!v.heading_true) {
+  if (v.heading_reference_unknown) {
+    log_event(log, rx_us,
+              "heading: reference not available in 127250: not used as true (heading hold "
+              "only; TRACK needs a true or magnetic heading)");
+  } else if (!v.heading_true) {
     log_event(log, rx_us,
               "heading: magnetic, no variation known (no variation in the frame, no "
               "compass.magnetic_variation_deg, no position for the World Magnetic Model)");
@@ -353,6 +366,33 @@ void SensorInputs::take_date(n2k::Pgn pgn, const hal::CanFrame& f, std::uint8_t 
             to_string(date_source_));
   date_source_ = from;
   variation_.set_decimal_year(year);
+}
+
+void SensorInputs::note_source_heading(std::size_t rank, const hal::CanFrame& f,
+                                       std::uint64_t rx_us) noexcept {
+  if (rank >= source_headings_.size()) return;
+  n2k::VesselHeading m;
+  n2k::DecodeDiagnostics quiet;  // counted once, by the path that uses the frame
+  if (n2k::decode(f, m, quiet) != n2k::DecodeStatus::kOk || !m.heading_rad) return;
+  const bool bus = fresh(SensorRole::kVariation, rx_us);
+  const HeadingSample h = variation_.to_true(m, bus ? &values_.bus_variation_rad : nullptr);
+  source_headings_[rank].heading_rad = h.heading_rad;
+  source_headings_[rank].fresh.accept(rx_us);
+}
+
+double SensorInputs::heading_disagreement_rad(std::uint64_t now_us) const noexcept {
+  const std::uint64_t timeout = roles_[index(SensorRole::kHeading)].timeout_us;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < source_headings_.size(); ++i) {
+    if (!source_headings_[i].fresh.fresh(now_us, timeout)) continue;
+    for (std::size_t j = i + 1; j < source_headings_.size(); ++j) {
+      if (!source_headings_[j].fresh.fresh(now_us, timeout)) continue;
+      const double d = std::fabs(
+          control::wrap_pi(source_headings_[i].heading_rad - source_headings_[j].heading_rad));
+      worst = std::max(worst, d);
+    }
+  }
+  return worst;
 }
 
 }  // namespace usv::fw

@@ -42,6 +42,9 @@ void Supervisor::sensors(std::uint64_t now_us, const SensorInputs& in, bool stee
               within(pl.rejected_any, pl.last_rejected_us, kImplausibleAlarmHoldUs), now_us);
   alarms_.set(Alarm::kNavReinitialised,
               within(pl.reinitialised_any, pl.last_reinit_us, kReinitAlarmHoldUs), now_us);
+  const bool disagree = in.heading_disagreement_rad(now_us) > board_.heading_disagreement_rad;
+  if (disagree && !alarms_.active(Alarm::kSourceDisagreement)) ++diag_.source_disagreements;
+  alarms_.set(Alarm::kSourceDisagreement, disagree, now_us);
   alarms_.set(Alarm::kRudderFeedbackLost,
               in.freshness(SensorRole::kRudder).ever() && !in.fresh(SensorRole::kRudder, now_us),
               now_us);

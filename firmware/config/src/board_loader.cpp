@@ -365,9 +365,9 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   // [alarms]
   USV_TRY(rd.table(root, "", "alarms", false, t));
   if (t != nullptr) {
-    USV_TRY(rd.check_keys(
-        *t, "alarms",
-        {"off_track_m", "off_heading_deg", "rudder_jam_error_deg", "rudder_jam_time_s"}));
+    USV_TRY(rd.check_keys(*t, "alarms",
+                          {"off_track_m", "off_heading_deg", "rudder_jam_error_deg",
+                           "rudder_jam_time_s", "heading_disagreement_deg"}));
   }
   USV_TRY(
       rd.number(t, "alarms", "off_track_m", Range{0.5, 1000.0, "m"}, false, b.off_track_alarm_m));
@@ -375,6 +375,8 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                   b.off_heading_alarm_rad));
   USV_TRY(degrees(rd, t, "alarms", "rudder_jam_error_deg", Range{0.5, 90.0, "deg"},
                   b.rudder_jam_error_rad));
+  USV_TRY(degrees(rd, t, "alarms", "heading_disagreement_deg", Range{1.0, 180.0, "deg"},
+                  b.heading_disagreement_rad));
   USV_TRY(seconds(rd, t, "alarms", "rudder_jam_time_s", Range{control::tuning::kTs_s, 60.0, "s"},
                   b.rudder_jam_time_us));
 

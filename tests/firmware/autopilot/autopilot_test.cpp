@@ -372,6 +372,7 @@ const SensorCase kSensorCases[] = {
      [](std::optional<double> v, std::uint8_t sa, hal::CanFrame& f) {
        n2k::VesselHeading m;
        m.heading_rad = v;
+       m.reference = n2k::DirectionReference::kTrue;
        ASSERT_EQ(n2k::encode(m, sa, f), n2k::EncodeStatus::kOk);
      },
      [](const BoardConfig& b) { return b.sources.heading.address[0]; }, 1.25,
@@ -460,6 +461,7 @@ TEST(Autopilot, FreshnessByReceiveTimeOrTickTime) {
     hal::CanFrame f;
     n2k::VesselHeading hd;
     hd.heading_rad = 1.0;
+    hd.reference = n2k::DirectionReference::kTrue;
     ASSERT_EQ(n2k::encode(hd, h.board->sources.heading.address[0], f), n2k::EncodeStatus::kOk);
     h.send_frame(f);
     n2k::RateOfTurn rt;

@@ -49,8 +49,8 @@ struct EngageRun {
     ::rmdir(dir.c_str());
   }
   int replay(const ReplayEngage& e) {
-    return run_replay(board, mission, USV_REAL_N2K_DIR "/canboat-can0-1.candump.log",
-                      dir.c_str(), logger, rr, err, e);
+    return run_replay(board, mission, USV_REAL_N2K_DIR "/canboat-can0-1.candump.log", dir.c_str(),
+                      logger, rr, err, e);
   }
 };
 
@@ -81,7 +81,7 @@ TEST(ReplayEngage, HeadingHoldOnAForeignRecordingGivesFiniteInLimitOrders) {
     ++orders;
     off_centre += *m.angle_order_rad != 0.0 ? 1u : 0u;
   }
-  EXPECT_GT(orders, 600u);  // a minute at 12.5 Hz, after the claim hold-off
+  EXPECT_GT(orders, 600u);    // a minute at 12.5 Hz, after the claim hold-off
   EXPECT_GT(off_centre, 0u);  // it steered: the hold corrects the moored boat's swing
   // ticks.csv: STANDBY before 5 s, HEADING_HOLD from the engage on.
   std::ifstream csv(r.dir + "/ticks.csv");

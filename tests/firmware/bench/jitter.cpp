@@ -41,6 +41,7 @@ class SensorPlayer final : public fw::TickObserver {
     heading_ = control::wrap_two_pi(heading_ + 0.08 * rate_);
     n2k::VesselHeading h;
     h.heading_rad = heading_;
+    h.reference = n2k::DirectionReference::kTrue;
     if (n2k::encode(h, b_.sources.heading.address[0], f) == n2k::EncodeStatus::kOk)
       (void)peer_.send(f);
     n2k::RateOfTurn rt;

@@ -108,6 +108,7 @@ struct Rig {
     hal::CanFrame f;
     n2k::VesselHeading h;
     h.heading_rad = heading;
+    h.reference = n2k::DirectionReference::kTrue;
     (void)n2k::encode(h, board->sources.heading.address[0], f);
     (void)peer.send(f);
     n2k::RateOfTurn r;

@@ -78,7 +78,8 @@ TomlDoc full_board() {
       .kv("off_track_m", "12.5")
       .kv("off_heading_deg", "45")
       .kv("rudder_jam_error_deg", "7")
-      .kv("rudder_jam_time_s", "3");
+      .kv("rudder_jam_time_s", "3")
+      .kv("heading_disagreement_deg", "25");
   d.section("[actions]").kv("heading_loss", "\"hold\"").kv("arrival", "\"standby\"");
   d.section("[loop]")
       .kv("tick_s", "0.08")
@@ -138,6 +139,7 @@ TEST(BoardConfig, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_FALSE(b.has_magnetic_variation());  // unset: the World Magnetic Model is used
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 10.0);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(30), 1e-15);
+  EXPECT_NEAR(b.heading_disagreement_rad, deg(10), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(5), 1e-15);
   EXPECT_EQ(b.rudder_jam_time_us, 2000000u);
   EXPECT_EQ(b.heading_loss_action, HeadingLossAction::kCentre);
@@ -187,6 +189,7 @@ TEST(BoardConfig, FullFileValuesAreConvertedToCodeUnits) {
   EXPECT_DOUBLE_EQ(b.magnetic_variation_deg, -15.25);
   EXPECT_DOUBLE_EQ(b.off_track_alarm_m, 12.5);
   EXPECT_NEAR(b.off_heading_alarm_rad, deg(45), 1e-15);
+  EXPECT_NEAR(b.heading_disagreement_rad, deg(25), 1e-15);
   EXPECT_NEAR(b.rudder_jam_error_rad, deg(7), 1e-15);
   EXPECT_EQ(b.rudder_jam_time_us, 3000000u);
   EXPECT_EQ(b.heading_loss_action, HeadingLossAction::kHold);
@@ -425,6 +428,8 @@ const BadValue kBoardBad[] = {
      "from 0.5 to 90 deg"},
     {"[alarms]", "rudder_jam_time_s", "0.01", S::kOutOfRange, "alarms.rudder_jam_time_s",
      "from 0.08 to 60 s"},
+    {"[alarms]", "heading_disagreement_deg", "0.5", S::kOutOfRange,
+     "alarms.heading_disagreement_deg", "from 1 to 180 deg"},
     // [actions]
     {"[actions]", "heading_loss", "\"left\"", S::kUnknownValue, "actions.heading_loss",
      "unknown value \"left\" (accepted: \"centre\", \"hold\")"},

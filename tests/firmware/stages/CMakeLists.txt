@@ -3,6 +3,7 @@ add_executable(usv_fw_stages_test
   bus_date_test.cpp
   command_guard_test.cpp
   frame_router_test.cpp
+  heading_reference_test.cpp
   lockstep_bus_test.cpp
   magnetic_variation_test.cpp
   nav_estimate_test.cpp
@@ -11,6 +12,7 @@ add_executable(usv_fw_stages_test
   publisher_test.cpp
   requests_test.cpp
   rudder_order_test.cpp
+  source_disagreement_test.cpp
   sensor_inputs_test.cpp
   supervisor_test.cpp
   variation_role_test.cpp)

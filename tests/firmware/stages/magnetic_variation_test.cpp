@@ -63,10 +63,29 @@ TEST(MagneticVariation, TrueHeadingIsUsedAsSentBitForBit) {
   EXPECT_TRUE(h.is_true);
   EXPECT_EQ(h.source, VariationSource::kNone);
   EXPECT_EQ(h.variation_rad, 0.0);
-  m.reference.reset();  // reference not available: taken as true, as before
-  h = mv.to_true(m);
+  EXPECT_FALSE(h.reference_unknown);
+}
+
+// Reference "not available": neither taken as true nor made true, whatever variation the
+// frame, the board or the model offers (it may be magnetic or true: adding a variation
+// would be as wrong as not adding it).
+TEST(MagneticVariation, ReferenceNotAvailableIsNeverTrue) {
+  BoardConfig b = two_source_board();
+  b.magnetic_variation_deg = 10.0;
+  MagneticVariation mv(b);
+  mv.set_decimal_year(2026.0);
+  mv.position(0.9, 0.1, 1000000);
+  ASSERT_TRUE(mv.have_wmm());
+  n2k::VesselHeading m;
+  m.heading_rad = 1.2345;
+  m.variation_rad = 0.05;
+  const double bus = 0.04;
+  const HeadingSample h = mv.to_true(m, &bus);
+  EXPECT_FALSE(h.is_true);
+  EXPECT_TRUE(h.reference_unknown);
   EXPECT_EQ(h.heading_rad, 1.2345);
-  EXPECT_TRUE(h.is_true);
+  EXPECT_EQ(h.variation_rad, 0.0);
+  EXPECT_EQ(h.source, VariationSource::kNone);
 }
 
 TEST(MagneticVariation, FrameVariationAndDeviationFirst) {

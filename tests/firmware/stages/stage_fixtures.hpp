@@ -50,6 +50,7 @@ hal::CanFrame frame_of(const Msg& m, std::uint8_t source) {
 inline hal::CanFrame heading_frame(double rad, std::uint8_t source) {
   n2k::VesselHeading m;
   m.heading_rad = rad;
+  m.reference = n2k::DirectionReference::kTrue;
   return frame_of(m, source);
 }
 

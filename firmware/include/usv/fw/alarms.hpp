@@ -31,7 +31,11 @@ enum class Alarm : std::uint8_t {
   // Another NAME took our address (a move or "cannot claim"); cleared when the preferred
   // address is ours again. A rudder unit that listens to that address hears us no more.
   kAddressDisplaced = 17,
-  kCount = 18,
+  // Two trusted heading sources, both fresh, differ by more than [alarms]
+  // heading_disagreement_deg: one of them is wrong and nothing tells which. The first
+  // listed keeps steering.
+  kSourceDisagreement = 18,
+  kCount = 19,
 };
 
 inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCount);
@@ -74,6 +78,8 @@ inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCoun
       return "nav-reinitialised";
     case Alarm::kAddressDisplaced:
       return "address-displaced";
+    case Alarm::kSourceDisagreement:
+      return "source-disagreement";
     case Alarm::kCount:
       break;
   }

@@ -83,6 +83,7 @@ struct TickRecord {
   bool heading_true = true;
   double variation_rad = 0;
   VariationSource variation_source = VariationSource::kNone;
+  bool heading_reference_unknown = false;  // the compass sent no reference (not true)
 };
 
 class Autopilot {

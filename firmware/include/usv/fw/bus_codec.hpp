@@ -40,8 +40,9 @@ struct HeadingTrackMsg {
   double rudder_limit_rad = 0;
   double off_heading_limit_rad = 0;
   double off_track_limit_m = 0;
-  double vessel_heading_rad = 0;  // NaN = n/a
-  bool headings_true = true;      // the reference of the headings (else magnetic)
+  double vessel_heading_rad = 0;            // NaN = n/a
+  bool headings_true = true;                // the reference of the headings (else magnetic)
+  bool headings_reference_unknown = false;  // the compass sent none: the reference is n/a
 };
 
 // Decoders return kOk, kNotOurs (another manufacturer), or a rejection; counted in diag.

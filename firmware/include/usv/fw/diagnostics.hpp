@@ -78,6 +78,10 @@ struct FirmwareDiagnostics {
   // A date (126992 / 129029) from a trusted source outside the World Magnetic Model's
   // years: not used, the date in use is kept.
   std::uint64_t dates_out_of_model_range = 0;
+  // 127250 with the reference "not available": used for heading hold only, never as true.
+  std::uint64_t headings_reference_unknown = 0;
+  // The source-disagreement alarm raised (two fresh heading sources too far apart).
+  std::uint64_t source_disagreements = 0;
   // Timing (filled by the runner through note_tick_timing)
   std::uint64_t overruns = 0;
   std::uint64_t skipped_ticks = 0;

@@ -78,6 +78,7 @@ struct HeadingSample {
   bool is_true = true;
   double variation_rad = 0;  // added to the magnetic heading (0 for a true heading)
   VariationSource source = VariationSource::kNone;
+  bool reference_unknown = false;  // the frame's reference "not available" (is_true false)
 };
 
 // The decimal year of a __DATE__ string ("Mmm dd yyyy", as the compiler writes it), false
@@ -102,9 +103,13 @@ class MagneticVariation {
   // WMM evaluations so far (tests: the once-a-second bound).
   [[nodiscard]] std::uint32_t wmm_evaluations() const noexcept { return wmm_evaluations_; }
 
-  // The heading of a decoded 127250 (heading_rad present). A reference the frame does not
-  // give is taken as true, as the autopilot always has (only a frame saying "magnetic" is
-  // converted); "error" never gets here (the decoder refuses it).
+  // The heading of a decoded 127250 (heading_rad present). A reference the frame gives as
+  // "not available" is neither taken as true nor made true (is_true false, no variation,
+  // reference_unknown set): nearly every compass on a real bus is magnetic, so taking it as
+  // true would be off by the local variation, and adding a variation to a heading that may
+  // be true would make the same error the other way. Heading hold, which holds what the
+  // compass reads, works on it; TRACK and dead reckoning need a true heading. "error"
+  // never gets here (the decoder refuses it, counted in error_indicated).
   // A course over ground sent as magnetic (129026, which has no variation field): made
   // true with the same sources after the frame's field; is_true false when none is known.
   [[nodiscard]] HeadingSample course_to_true(double magnetic_rad,

@@ -33,8 +33,9 @@ struct PublishInput {
   const SteerOutput& steer;     // the controller's last output
   bool heading_ever = false;    // a heading was ever received (else none is reported)
   double heading_rad = 0;
-  const TickStats& timing;   // the runner's
-  bool heading_true = true;  // the headings' reference (magnetic: no variation known)
+  const TickStats& timing;                 // the runner's
+  bool heading_true = true;                // the headings' reference (magnetic: no variation known)
+  bool heading_reference_unknown = false;  // the compass sent no reference: 127237 says n/a
 };
 
 class Publisher {

@@ -69,6 +69,7 @@ struct SensorValues {
   double fix_x_m = 0, fix_y_m = 0;  // 129025 in the local frame (east, north)
   std::uint32_t fix_seq = 0;        // fixes taken so far (a new value: a new fix)
   double bus_variation_rad = 0;     // 127258 from the variation role, + = east
+  bool heading_reference_unknown = false;  // 127250's reference "not available" (not true)
 };
 
 // The rank (board file order) of the first entry of `list` that trusts source address
@@ -123,6 +124,12 @@ class SensorInputs {
   void take_date(n2k::Pgn pgn, const hal::CanFrame& f, std::uint8_t source, std::uint64_t rx_us,
                  FirmwareDiagnostics& diag, Logger& log) noexcept;
   [[nodiscard]] DateSource date_source() const noexcept { return date_source_; }
+
+  // The largest difference (rad, [0, pi]) between the headings of two trusted heading
+  // sources both fresh at now_us: every trusted 127250 is decoded and made true for this,
+  // the standby sources' too (only the source in use steers). 0 with fewer than two fresh
+  // sources. O(sources^2), no heap.
+  [[nodiscard]] double heading_disagreement_rad(std::uint64_t now_us) const noexcept;
 
   // The role whose PGN this is; false for any other PGN. O(1) (inline: every frame asks).
   [[nodiscard]] static bool role_of(n2k::Pgn pgn, SensorRole& role) noexcept {
@@ -224,7 +231,16 @@ class SensorInputs {
   VariationSource logged_source_ = VariationSource::kNone;
   double logged_variation_rad_ = 0;
   DateSource date_source_ = DateSource::kBuild;
-  bool date_range_logged_ = false;  // one log line for dates out of the models' range
+  bool date_range_logged_ = false;          // one log line for dates out of the models' range
+  bool heading_reference_unknown_ = false;  // the 127250 just decoded: reference n/a
+  bool logged_reference_unknown_ = false;
+  // The last heading of each trusted heading source (by rank), for the disagreement check.
+  struct SourceHeading {
+    double heading_rad = 0;
+    Freshness fresh{};
+  };
+  std::array<SourceHeading, kMaxTrustedSources> source_headings_{};
+  void note_source_heading(std::size_t rank, const hal::CanFrame& f, std::uint64_t rx_us) noexcept;
 };
 
 }  // namespace usv::fw

@@ -187,8 +187,12 @@ struct BoardConfig {
   // [alarms]
   double off_track_alarm_m = 10.0;
   double off_heading_alarm_rad = 0.5235987755982988;  // 30 deg
-  double rudder_jam_error_rad = 0.08726646259971647;  // 5 deg between command and feedback
-  std::uint64_t rudder_jam_time_us = 2000000;         // for this long
+  // Two fresh trusted heading sources further apart than this: source-disagreement. 10
+  // deg: above two good compasses' error and their variation sources' spread (about 2 deg
+  // on the recorded buses), far below the 30-150 deg of the wrong ones recorded there.
+  double heading_disagreement_rad = 0.17453292519943295;  // 10 deg
+  double rudder_jam_error_rad = 0.08726646259971647;      // 5 deg between command and feedback
+  std::uint64_t rudder_jam_time_us = 2000000;             // for this long
 
   // [actions]
   HeadingLossAction heading_loss_action = HeadingLossAction::kCentre;
