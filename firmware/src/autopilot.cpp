@@ -72,7 +72,9 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                                      n2k::pgn::kPropObstacleVelocity,
                                      n2k::pgn::kPropAutopilotCommand,
                                      n2k::pgn::kIsoRequest,
-                                     n2k::pgn::kIsoAddressClaim};
+                                     n2k::pgn::kIsoAddressClaim,
+                                     n2k::pgn::kSystemTime,
+                                     n2k::pgn::kGnssPositionData};
   hal::CanFilter filters[sizeof kRx / sizeof kRx[0]];
   std::size_t nf = 0;
   for (const n2k::Pgn p : kRx) {
@@ -91,16 +93,17 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
     return AutopilotStatus::kFilterRejected;
   }
   // The date the World Magnetic Model is evaluated at, for magnetic headings: the
-  // firmware's build date (the bus's own date, 126992 / 129029, is not read yet). It is
-  // within the models' range for years after a build, and the declination drifts by
-  // ~0.1 deg a year: an old build errs by that much per year.
+  // firmware's build date until a trusted source sends the bus's date (126992 / 129029,
+  // SensorInputs::take_date). It is within the models' range for years after a build,
+  // and the declination drifts by ~0.1 deg a year: an old build errs by that much per year.
   double year = std::nan("");
   const bool year_ok = decimal_year_from_build_date(__DATE__, year);
   inputs_.set_decimal_year(year);
   log_event(log_, 0,
             "magnetic variation: frame, else 127258 from sources.variation, else "
             "compass.magnetic_variation_deg%s, else "
-            "World Magnetic Model at the position fix for %s %.2f (build date)",
+            "World Magnetic Model at the position fix for %s %.2f (build date, until a trusted "
+            "126992 or 129029 gives the date)",
             board_.has_magnetic_variation() ? " (set)" : " (unset)",
             year_ok ? "date" : "no date:", year_ok ? year : 0.0);
   network_.configure();
@@ -184,6 +187,16 @@ void Autopilot::handle_command(const CommandMsg& c, std::uint64_t now_us) noexce
   char cause[48];
   std::snprintf(cause, sizeof cause, "cmd %s seq=%u", to_string(c.command), c.sequence);
   report_mode(ch, cause, now_us);
+}
+
+void Autopilot::operator_command(ModeCommand command, std::uint64_t now_us) noexcept {
+  CommandMsg c;
+  c.command = command;
+  c.heading_rad =
+      inputs_.freshness(SensorRole::kHeading).ever() ? inputs_.values().heading_rad : std::nan("");
+  // Never the sequence of the last command, which would be taken as its repetition.
+  c.sequence = have_command_seq_ ? static_cast<std::uint8_t>(last_command_seq_ + 1u) : 0u;
+  handle_command(c, now_us);
 }
 
 void Autopilot::handle_frame(const hal::CanFrame& f, std::uint64_t now_us) noexcept {
@@ -382,7 +395,8 @@ PublishInput Autopilot::publish_input() const noexcept {
                       inputs_.freshness(SensorRole::kHeading).ever(),
                       inputs_.values().heading_rad,
                       timing_,
-                      inputs_.values().heading_true};
+                      inputs_.values().heading_true,
+                      inputs_.values().heading_reference_unknown};
 }
 
 void Autopilot::publish(std::uint64_t now_us) noexcept {
@@ -395,6 +409,7 @@ void Autopilot::record() noexcept {
   rec_.alarms = alarms_.bits();
   rec_.heading_rad = inputs_.values().heading_rad;
   rec_.heading_true = inputs_.values().heading_true;
+  rec_.heading_reference_unknown = inputs_.values().heading_reference_unknown;
   rec_.variation_rad = inputs_.values().variation_rad;
   rec_.variation_source = inputs_.values().variation_source;
   rec_.yaw_rate_radps = inputs_.values().rate_radps;

@@ -53,12 +53,32 @@ enum class VariationSource : std::uint8_t {
   return "?";
 }
 
+// Where the date the WMM is evaluated at came from.
+enum class DateSource : std::uint8_t {
+  kBuild = 0,   // the firmware's build date (start-up)
+  k126992 = 1,  // System Time from a trusted source
+  k129029 = 2,  // GNSS Position Data from a trusted source
+};
+
+[[nodiscard]] constexpr const char* to_string(DateSource s) noexcept {
+  switch (s) {
+    case DateSource::kBuild:
+      return "build date";
+    case DateSource::k126992:
+      return "126992 System Time";
+    case DateSource::k129029:
+      return "129029 GNSS Position Data";
+  }
+  return "?";
+}
+
 // A heading as the autopilot uses it.
 struct HeadingSample {
   double heading_rad = 0;  // [0, 2*pi): true when is_true, else magnetic (+ deviation)
   bool is_true = true;
   double variation_rad = 0;  // added to the magnetic heading (0 for a true heading)
   VariationSource source = VariationSource::kNone;
+  bool reference_unknown = false;  // the frame's reference "not available" (is_true false)
 };
 
 // The decimal year of a __DATE__ string ("Mmm dd yyyy", as the compiler writes it), false
@@ -70,7 +90,9 @@ class MagneticVariation {
   explicit MagneticVariation(const BoardConfig& board) noexcept : board_(board) {}
 
   // The date the WMM is evaluated at (a decimal year); NaN or out of the models' range:
-  // the WMM gives nothing.
+  // the WMM gives nothing. After a fix, the model is evaluated again at once at the last
+  // fix for the new date (a date that arrives in TRACK must not leave the heading
+  // magnetic-only until the next fix): one WMM evaluation.
   void set_decimal_year(double year) noexcept;
   [[nodiscard]] double decimal_year() const noexcept { return year_; }
 
@@ -81,9 +103,13 @@ class MagneticVariation {
   // WMM evaluations so far (tests: the once-a-second bound).
   [[nodiscard]] std::uint32_t wmm_evaluations() const noexcept { return wmm_evaluations_; }
 
-  // The heading of a decoded 127250 (heading_rad present). A reference the frame does not
-  // give is taken as true, as the autopilot always has (only a frame saying "magnetic" is
-  // converted); "error" never gets here (the decoder refuses it).
+  // The heading of a decoded 127250 (heading_rad present). A reference the frame gives as
+  // "not available" is neither taken as true nor made true (is_true false, no variation,
+  // reference_unknown set): nearly every compass on a real bus is magnetic, so taking it as
+  // true would be off by the local variation, and adding a variation to a heading that may
+  // be true would make the same error the other way. Heading hold, which holds what the
+  // compass reads, works on it; TRACK and dead reckoning need a true heading. "error"
+  // never gets here (the decoder refuses it, counted in error_indicated).
   // A course over ground sent as magnetic (129026, which has no variation field): made
   // true with the same sources after the frame's field; is_true false when none is known.
   [[nodiscard]] HeadingSample course_to_true(double magnetic_rad,
@@ -101,6 +127,11 @@ class MagneticVariation {
   double wmm_rad_ = 0;
   std::uint64_t wmm_at_us_ = 0;
   std::uint32_t wmm_evaluations_ = 0;
+  bool have_fix_ = false;  // the last fix, for a new date
+  double fix_lat_rad_ = 0;
+  double fix_lon_rad_ = 0;
+  // The WMM at the last fix for the date in use.
+  void evaluate() noexcept;
 };
 
 }  // namespace usv::fw

@@ -34,8 +34,9 @@ struct PublishInput {
   const SteerOutput& steer;     // the controller's last output
   bool heading_ever = false;    // a heading was ever received (else none is reported)
   double heading_rad = 0;
-  const TickStats& timing;   // the runner's
-  bool heading_true = true;  // the headings' reference (magnetic: no variation known)
+  const TickStats& timing;                 // the runner's
+  bool heading_true = true;                // the headings' reference (magnetic: no variation known)
+  bool heading_reference_unknown = false;  // the compass sent no reference: 127237 says n/a
 };
 
 class Publisher {
@@ -74,11 +75,19 @@ class Publisher {
                                                n2k::pgn::kCrossTrackError,
                                                n2k::pgn::kPropAutopilotStatus,
                                                n2k::pgn::kPropIdentifyResult};
-  static constexpr n2k::Pgn kReceivePgns[] = {
-      n2k::pgn::kIsoRequest,           n2k::pgn::kIsoAddressClaim,  n2k::pgn::kRudder,
-      n2k::pgn::kVesselHeading,        n2k::pgn::kRateOfTurn,       n2k::pgn::kPositionRapid,
-      n2k::pgn::kCogSogRapid,          n2k::pgn::kPropObstacle,     n2k::pgn::kPropObstacleVelocity,
-      n2k::pgn::kPropAutopilotCommand, n2k::pgn::kMagneticVariation};
+  static constexpr n2k::Pgn kReceivePgns[] = {n2k::pgn::kIsoRequest,
+                                              n2k::pgn::kIsoAddressClaim,
+                                              n2k::pgn::kRudder,
+                                              n2k::pgn::kVesselHeading,
+                                              n2k::pgn::kRateOfTurn,
+                                              n2k::pgn::kPositionRapid,
+                                              n2k::pgn::kCogSogRapid,
+                                              n2k::pgn::kPropObstacle,
+                                              n2k::pgn::kPropObstacleVelocity,
+                                              n2k::pgn::kPropAutopilotCommand,
+                                              n2k::pgn::kMagneticVariation,
+                                              n2k::pgn::kSystemTime,
+                                              n2k::pgn::kGnssPositionData};
 
   // A request for 126996, 126998 or 126464 (both lists): answered now, or with the first
   // publish after the claim hold-off (one answer however many requests came meanwhile).
