@@ -33,7 +33,9 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
-      supervisor_(board, alarms_, diag_, logger) {}
+      supervisor_(board, alarms_, diag_, logger) {
+  router_.set_traffic(&traffic_);
+}
 
 Autopilot::~Autopilot() = default;
 
@@ -57,6 +59,7 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                             control::deg_to_rad(mission_.datum_lon_deg), 0.0,
                             datum) == control::GeodesyStatus::kOk) {
       inputs_.set_datum(datum);
+      traffic_.set_datum(datum);
     }
   }
   // Kernel-side filters: only the PGNs the autopilot reads pass (any source; trust is
@@ -70,6 +73,11 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                                      n2k::pgn::kPropObstacle,
                                      n2k::pgn::kPropObstacleVelocity,
                                      n2k::pgn::kPropAutopilotCommand,
+                                     n2k::pgn::kAisClassAPosition,
+                                     n2k::pgn::kAisClassBPosition,
+                                     n2k::pgn::kAisClassAStatic,
+                                     n2k::pgn::kAisClassBStaticA,
+                                     n2k::pgn::kAisClassBStaticB,
                                      n2k::pgn::kIsoRequest,
                                      n2k::pgn::kIsoAddressClaim};
   hal::CanFilter filters[sizeof kRx / sizeof kRx[0]];
@@ -208,6 +216,26 @@ void Autopilot::supervise_position(std::uint64_t now_us) noexcept {
   supervisor_.position_alarms(now_us, inputs_);
 }
 
+void Autopilot::track_traffic(std::uint64_t now_us) noexcept {
+  const SensorValues& v = inputs_.values();
+  OwnShip own;
+  own.valid = inputs_.datum_ok() && inputs_.freshness(SensorRole::kPosition).ever();
+  own.x_m = estimate_.x_m();
+  own.y_m = estimate_.y_m();
+  // Over ground: the GNSS course and speed while fresh, else the heading at the estimate's
+  // speed (a current makes the two differ; CPA wants the ground track).
+  const bool cog_ok = inputs_.fresh(SensorRole::kCogSog, now_us) && std::isfinite(v.cog_rad);
+  const double course = cog_ok ? v.cog_rad : v.heading_rad;
+  const double speed = cog_ok ? v.sog_mps : estimate_.speed_mps();
+  own.vx_mps = speed * std::sin(course);
+  own.vy_mps = speed * std::cos(course);
+  const double heading =
+      inputs_.fresh(SensorRole::kHeading, now_us) && v.heading_true ? v.heading_rad : course;
+  traffic_.tick(now_us, own, heading, log_);
+  diag_.ais = traffic_.table().diagnostics();
+  diag_.colreg = traffic_.colreg_diagnostics();
+}
+
 void Autopilot::steer(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
   const bool holds =
@@ -332,6 +360,7 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   supervise_sensors(now_us);           // heading / rate / speed / rudder-feedback alarms
   estimate_.advance(now_us, inputs_);  // position (fix or dead reckoning), speed
   supervise_position(now_us);          // dead-reckoning limit: TRACK -> HEADING_HOLD
+  track_traffic(now_us);               // AIS targets ranked, encounters decided
   obstacles_.expire(now_us);
   steer(now_us);             // NavEstimate -> Steering -> CommandGuard
   supervise_output(now_us);  // jam, off-track, off-heading, overrun

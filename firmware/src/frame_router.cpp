@@ -117,6 +117,19 @@ bool FrameRouter::route(const hal::CanFrame& f, std::uint64_t now_us, double x_m
       obstacles_.velocity(v);
       return false;
     }
+    case n2k::pgn::kAisClassAPosition:
+    case n2k::pgn::kAisClassBPosition:
+    case n2k::pgn::kAisClassAStatic:
+    case n2k::pgn::kAisClassBStaticA:
+    case n2k::pgn::kAisClassBStaticB:
+      if (traffic_ == nullptr) {
+        ++diag_.frames_unhandled_pgn;
+      } else if (!trusts(board_.sources.ais, sa, network_.claimer())) {
+        ++diag_.frames_untrusted;  // per frame, as every untrusted sensor frame
+      } else {
+        traffic_->frame(f, t, diag_);
+      }
+      return false;
     default:
       ++diag_.frames_unhandled_pgn;
       return false;

@@ -262,7 +262,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(rd.table(root, "", "sources", true, t));
   USV_TRY(rd.check_keys(*t, "sources",
                         {"heading", "rate_of_turn", "position", "cog_sog", "rudder", "perception",
-                         "command", "variation"}));
+                         "command", "variation", "ais"}));
   TrustedSources& s = b.sources;
   USV_TRY(read_sources(rd, t, "heading", true, s.heading));
   USV_TRY(read_sources(rd, t, "rate_of_turn", true, s.rate_of_turn));
@@ -272,6 +272,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
   USV_TRY(read_sources(rd, t, "perception", false, s.perception));
   USV_TRY(read_sources(rd, t, "command", true, s.command));
   USV_TRY(read_sources(rd, t, "variation", false, s.variation));
+  USV_TRY(read_sources(rd, t, "ais", false, s.ais));
   // Trusting our own address would let a second node that claimed it steer us.
   const std::uint64_t own_name = pack_iso_name(b.iso_name);
   for (const auto& [role, list] : trusted_roles(s)) {

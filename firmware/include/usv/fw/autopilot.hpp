@@ -46,6 +46,7 @@
 #include "usv/fw/steering.hpp"
 #include "usv/fw/supervisor.hpp"
 #include "usv/fw/telemetry.hpp"
+#include "usv/fw/traffic.hpp"
 #include "usv/hal/can_bus.hpp"
 
 namespace usv::fw {
@@ -131,6 +132,8 @@ class Autopilot {
   [[nodiscard]] std::uint8_t address() const noexcept { return network_.claimer().address(); }
   [[nodiscard]] ClaimState claim_state() const noexcept { return network_.claimer().state(); }
   [[nodiscard]] double last_rudder_command_rad() const noexcept { return guard_.last_rad(); }
+  // The other vessels (AIS) and their encounters, as of the last tick.
+  [[nodiscard]] const Traffic& traffic() const noexcept { return traffic_; }
 
  private:
   // Takes up to kMaxFramesPerTick frames, each through handle_frame. Returns how many.
@@ -145,6 +148,8 @@ class Autopilot {
   // the tick's command.
   void supervise_sensors(std::uint64_t now_us) noexcept;
   void supervise_position(std::uint64_t now_us) noexcept;
+  // The traffic stage's tick with our position and ground velocity now.
+  void track_traffic(std::uint64_t now_us) noexcept;
   void supervise_output(std::uint64_t now_us) noexcept;
   // The mode's rudder order through the controller (or the hold / centre actions) and the
   // command guard.
@@ -172,6 +177,7 @@ class Autopilot {
   SensorInputs inputs_;                 // trusted sensor values and their freshness
   NavEstimate estimate_;                // position, heading, rate, speed; the filters
   ObstacleTracks obstacles_;            // mission obstacles and detections
+  Traffic traffic_;                     // AIS targets and their COLREG encounters
   std::unique_ptr<Steering> steering_;  // the controller
   control::NavInput nav_{};             // the controller's input, filled each steering tick
   // The controller's last output: the Steering's own, or no_output_ (before the first

@@ -3,6 +3,8 @@
 // grow (never reset while the autopilot runs), so a monitor can difference snapshots.
 #include <cstdint>
 
+#include "usv/control/colreg.hpp"
+#include "usv/fw/ais_targets.hpp"
 #include "usv/n2k/status.hpp"
 
 namespace usv::fw {
@@ -32,7 +34,10 @@ struct FirmwareDiagnostics {
   std::uint64_t commands_unauthorised = 0;   // command frame from an untrusted address
   std::uint64_t commands_repeated = 0;       // same sequence number again (ignored)
   std::uint64_t obstacles_dropped_full = 0;  // detections beyond the obstacle table
-  std::uint64_t fast_packet_dropped = 0;     // (reserved: the autopilot receives none)
+  std::uint64_t fast_packet_dropped = 0;     // AIS frames the reassembly dropped (gap, orphan)
+  // Traffic (AIS): the target table's and the COLREG unit's counters, copied each tick.
+  AisTargetDiagnostics ais{};
+  control::ColregDiagnostics colreg{};
   // Transmit path
   std::uint64_t tx_frames = 0;
   std::uint64_t tx_failed = 0;             // send returned an error (down, bus-off, full)

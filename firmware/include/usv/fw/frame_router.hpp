@@ -27,6 +27,7 @@
 #include "usv/fw/publisher.hpp"
 #include "usv/fw/sensor_inputs.hpp"
 #include "usv/fw/telemetry.hpp"
+#include "usv/fw/traffic.hpp"
 #include "usv/hal/can_frame.hpp"
 
 namespace usv::fw {
@@ -52,6 +53,9 @@ class FrameRouter {
   // everything else is handled here. (x_m, y_m): our position now, for detections.
   [[nodiscard]] bool route(const hal::CanFrame& f, std::uint64_t now_us, double x_m, double y_m,
                            CommandMsg& cmd) noexcept;
+  // The stage AIS frames go to (kept: it must outlive the router). Without one they are
+  // counted as unhandled PGNs.
+  void set_traffic(Traffic* traffic) noexcept { traffic_ = traffic; }
   // Once per tick: the summary of rate-limited lines.
   void flush(std::uint64_t now_us) noexcept;
 
@@ -70,6 +74,7 @@ class FrameRouter {
   Publisher& publisher_;
   FirmwareDiagnostics& diag_;
   Logger& log_;
+  Traffic* traffic_ = nullptr;
   LineBudget untrusted_lines_;  // the log lines of untrusted commands (a flood)
 };
 

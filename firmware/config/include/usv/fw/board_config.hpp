@@ -50,7 +50,8 @@ struct IsoName {
 // holds it; a NAME trusts the address that NAME was last seen claiming, so the trust
 // follows the device when an address contention moves it and is not handed to the
 // device that takes its old address. count == 0 and name_count == 0 means "nobody":
-// every frame of that role is rejected (only allowed for the optional perception role).
+// every frame of that role is rejected (only allowed for the optional roles: perception,
+// variation, ais).
 // The rank of an entry is its place in the file's list (0 first): for the sensor roles the
 // firmware uses the first entry that delivers and fails over to the next (fw::
 // SourcePriority).
@@ -89,6 +90,7 @@ struct TrustedSources {
   SourceList perception;    // proprietary obstacle detection / velocity (optional)
   SourceList command;       // proprietary autopilot command (command station)
   SourceList variation;     // 127258 magnetic variation (optional: GNSS receivers, displays)
+  SourceList ais;           // 129038/129039/129794/129809/129810 (optional: AIS transponder)
 };
 
 // A role's key in [sources] and its list.
@@ -99,7 +101,7 @@ struct TrustedRole {
 
 // Every role, in the file's order (for checks and log lines that name the role). O(1),
 // cannot fail; the pointers are into `s`.
-[[nodiscard]] inline std::array<TrustedRole, 8> trusted_roles(const TrustedSources& s) noexcept {
+[[nodiscard]] inline std::array<TrustedRole, 9> trusted_roles(const TrustedSources& s) noexcept {
   return {{{"heading", &s.heading},
            {"rate_of_turn", &s.rate_of_turn},
            {"position", &s.position},
@@ -107,7 +109,8 @@ struct TrustedRole {
            {"rudder", &s.rudder},
            {"perception", &s.perception},
            {"command", &s.command},
-           {"variation", &s.variation}}};
+           {"variation", &s.variation},
+           {"ais", &s.ais}}};
 }
 
 // What the rudder does while heading or rate of turn is stale.

@@ -28,17 +28,7 @@
 
 namespace usv::n2k {
 
-namespace pgn {
-// Kept here while the AIS path is not wired into the autopilot; they join pgns.hpp (and
-// is_fast_packet()) when it is.
-inline constexpr Pgn kAisClassAPosition = 129038;  // 0x1F80E, fast packet
-inline constexpr Pgn kAisClassBPosition = 129039;  // 0x1F80F, fast packet
-inline constexpr Pgn kAisClassAStatic = 129794;    // 0x1FA02, fast packet
-inline constexpr Pgn kAisClassBStaticA = 129809;   // 0x1FA11, fast packet
-inline constexpr Pgn kAisClassBStaticB = 129810;   // 0x1FA12, fast packet
-}  // namespace pgn
-
-// True for the five AIS PGNs above (all sent as fast packets). Cost: O(1).
+// True for the five AIS PGNs (pgns.hpp; all sent as fast packets). Cost: O(1).
 [[nodiscard]] constexpr bool is_ais_pgn(Pgn p) noexcept {
   return p == pgn::kAisClassAPosition || p == pgn::kAisClassBPosition ||
          p == pgn::kAisClassAStatic || p == pgn::kAisClassBStaticA || p == pgn::kAisClassBStaticB;

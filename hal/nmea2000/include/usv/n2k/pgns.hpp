@@ -26,6 +26,12 @@ inline constexpr Pgn kMagneticVariation = 127258;         // 0x1F11A
 inline constexpr Pgn kPositionRapid = 129025;             // 0x1F801
 inline constexpr Pgn kCogSogRapid = 129026;               // 0x1F802
 inline constexpr Pgn kCrossTrackError = 129283;           // 0x1F903
+// AIS, from the transponder (the other vessels; usv/n2k/ais.hpp decodes them).
+inline constexpr Pgn kAisClassAPosition = 129038;  // 0x1F80E, fast packet
+inline constexpr Pgn kAisClassBPosition = 129039;  // 0x1F80F, fast packet
+inline constexpr Pgn kAisClassAStatic = 129794;    // 0x1FA02, fast packet
+inline constexpr Pgn kAisClassBStaticA = 129809;   // 0x1FA11, fast packet
+inline constexpr Pgn kAisClassBStaticB = 129810;   // 0x1FA12, fast packet
 // Proprietary single frame (ours). Every number in 65280-65535 is shared by all vendors
 // (Simrad, Raymarine, Furuno, ... each define their own meanings): the manufacturer code
 // in the payload header, not the number, is what makes a frame ours.
@@ -69,7 +75,9 @@ inline constexpr std::uint8_t kPropLockstepClock = 1;
 // True for the PGNs this layer transports as fast packets. Cost: O(1).
 [[nodiscard]] constexpr bool is_fast_packet(Pgn p) noexcept {
   return p == pgn::kHeadingTrackControl || p == pgn::kProductInformation ||
-         p == pgn::kConfigurationInformation || p == pgn::kPgnList;
+         p == pgn::kConfigurationInformation || p == pgn::kPgnList ||
+         p == pgn::kAisClassAPosition || p == pgn::kAisClassBPosition ||
+         p == pgn::kAisClassAStatic || p == pgn::kAisClassBStaticA || p == pgn::kAisClassBStaticB;
 }
 
 }  // namespace usv::n2k

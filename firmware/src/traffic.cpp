@@ -1,0 +1,180 @@
+#include "usv/fw/traffic.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "usv/control/angles.hpp"
+#include "usv/n2k/ais.hpp"
+#include "usv/n2k/pgns.hpp"
+
+namespace usv::fw {
+namespace {
+
+constexpr const char* kTrackedLine = "ais target tracked";
+constexpr const char* kEncounterLine = "colreg encounter";
+
+double deg(double rad) { return rad * 180.0 / control::kPi; }
+
+const char* side_name(int side) {
+  return side > 0 ? "starboard" : (side < 0 ? "port" : "hold");
+}
+
+}  // namespace
+
+Traffic::Traffic(const AisTargetConfig& table, const control::ColregParams& colreg) noexcept
+    : table_(table), tracker_(colreg) {}
+
+void Traffic::frame(const hal::CanFrame& f, std::uint64_t rx_us,
+                    FirmwareDiagnostics& diag) noexcept {
+  ++diag_.frames;
+  // The assembler's timeout runs on the frame's time; a lock-step frame carries none.
+  hal::CanFrame g = f;
+  g.timestamp_us = rx_us;
+  switch (fp_.accept(g, msg_)) {
+    case n2k::FastPacketStatus::kInProgress:
+      return;
+    case n2k::FastPacketStatus::kDropped:
+      ++diag_.fast_packet_drops;
+      ++diag.fast_packet_dropped;
+      return;
+    case n2k::FastPacketStatus::kComplete:
+      break;
+  }
+  ++diag_.messages;
+  ingest(msg_, diag);
+}
+
+void Traffic::ingest(const n2k::FastPacketMessage& m, FirmwareDiagnostics& diag) noexcept {
+  n2k::DecodeStatus s = n2k::DecodeStatus::kWrongPgn;
+  const std::uint64_t t = m.timestamp_us;
+  switch (m.pgn) {
+    case n2k::pgn::kAisClassAPosition:
+    case n2k::pgn::kAisClassBPosition: {
+      n2k::AisPositionReport r;
+      s = n2k::decode(m, r, diag.decode);
+      if (s == n2k::DecodeStatus::kOk) (void)table_.ingest(r, datum_, own_, t);
+      break;
+    }
+    case n2k::pgn::kAisClassAStatic: {
+      n2k::AisClassAStatic r;
+      s = n2k::decode(m, r, diag.decode);
+      if (s == n2k::DecodeStatus::kOk) (void)table_.ingest(r, t);
+      break;
+    }
+    case n2k::pgn::kAisClassBStaticA: {
+      n2k::AisClassBStaticA r;
+      s = n2k::decode(m, r, diag.decode);
+      if (s == n2k::DecodeStatus::kOk) (void)table_.ingest(r, t);
+      break;
+    }
+    case n2k::pgn::kAisClassBStaticB: {
+      n2k::AisClassBStaticB r;
+      s = n2k::decode(m, r, diag.decode);
+      if (s == n2k::DecodeStatus::kOk) (void)table_.ingest(r, t);
+      break;
+    }
+    default:
+      break;
+  }
+  if (s != n2k::DecodeStatus::kOk) {
+    ++diag_.decode_rejected;
+    ++diag.frames_rejected;
+  }
+}
+
+void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_rad,
+                   Logger& log) noexcept {
+  own_ = own;
+  if (!ticked_) {
+    ticked_ = true;
+    first_tick_us_ = now_us;
+  }
+  table_.expire(now_us);
+  n_ = table_.select(now_us, own, ranked_.data(), kMaxTracked);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const RankedTarget& r = ranked_[i];
+    control::TrafficTarget& in = inputs_[i];
+    in.id = r.mmsi;
+    in.motion = r.motion;
+    in.heading_rad = static_cast<control::Scalar>(r.heading_rad);
+    in.clearance_m = static_cast<control::Scalar>(r.domain_radius_m);
+    in.privileged = r.privileged;
+  }
+  control::OwnVessel me;
+  me.motion.x_m = static_cast<control::Scalar>(own.x_m);
+  me.motion.y_m = static_cast<control::Scalar>(own.y_m);
+  me.motion.vx_mps = static_cast<control::Scalar>(own.vx_mps);
+  me.motion.vy_mps = static_cast<control::Scalar>(own.vy_mps);
+  me.heading_rad = static_cast<control::Scalar>(own_heading_rad);
+  // Seconds from the first tick: a float Scalar keeps millisecond resolution for hours.
+  const auto now_s = static_cast<control::Scalar>(static_cast<double>(now_us - first_tick_us_) * 1e-6);
+  tracker_.step(now_s, me, inputs_.data(), static_cast<int>(n_), decisions_.data());
+  log_changes(now_us, log);
+  tracked_lines_.flush(kTrackedLine, log, now_us);
+  encounter_lines_.flush(kEncounterLine, log, now_us);
+}
+
+void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
+  char line[kLogLineMax];
+  for (std::size_t i = 0; i < n_; ++i) {
+    const std::uint32_t mmsi = ranked_[i].mmsi;
+    const control::Encounter e = decisions_[i].encounter;
+    bool known = false;
+    control::Encounter before = control::Encounter::kNone;
+    for (std::size_t k = 0; k < prev_n_; ++k) {
+      if (prev_mmsi_[k] == mmsi) {
+        known = true;
+        before = prev_encounter_[k];
+      }
+    }
+    if (!known && tracked_lines_.admit(kTrackedLine, log, now_us)) {
+      (void)format_target(line, sizeof line, ranked_[i], own_, nullptr);
+      log_event(log, now_us, "ais target %s", line);
+    }
+    if (e != before && encounter_lines_.admit(kEncounterLine, log, now_us)) {
+      if (e == control::Encounter::kNone) {
+        log_event(log, now_us, "colreg mmsi=%u %s released", mmsi, control::to_string(before));
+      } else {
+        (void)format_target(line, sizeof line, ranked_[i], own_, &decisions_[i]);
+        log_event(log, now_us, "colreg %s", line);
+      }
+    }
+  }
+  // A target no longer ranked ends its encounter (the tracker forgets it).
+  for (std::size_t k = 0; k < prev_n_; ++k) {
+    if (prev_encounter_[k] == control::Encounter::kNone) continue;
+    bool still = false;
+    for (std::size_t i = 0; i < n_ && !still; ++i) still = ranked_[i].mmsi == prev_mmsi_[k];
+    if (!still && encounter_lines_.admit(kEncounterLine, log, now_us)) {
+      log_event(log, now_us, "colreg mmsi=%u %s released (no longer tracked)", prev_mmsi_[k],
+                control::to_string(prev_encounter_[k]));
+    }
+  }
+  for (std::size_t i = 0; i < n_; ++i) {
+    prev_mmsi_[i] = ranked_[i].mmsi;
+    prev_encounter_[i] = decisions_[i].encounter;
+  }
+  prev_n_ = n_;
+}
+
+int format_target(char* buf, std::size_t len, const RankedTarget& t, const OwnShip& own,
+                  const control::ColregDecision* d) noexcept {
+  const double dx = static_cast<double>(t.motion.x_m) - own.x_m;
+  const double dy = static_cast<double>(t.motion.y_m) - own.y_m;
+  const double vx = static_cast<double>(t.motion.vx_mps);
+  const double vy = static_cast<double>(t.motion.vy_mps);
+  const double bearing = control::wrap_two_pi(std::atan2(dx, dy));
+  const double cog = control::wrap_two_pi(std::atan2(vx, vy));
+  const int w = std::snprintf(
+      buf, len, "mmsi=%u range=%.0fm bearing=%.0fdeg cog=%.0fdeg sog=%.1fm/s cpa=%.0fm tcpa=%.0fs",
+      t.mmsi, std::hypot(dx, dy), deg(bearing), deg(cog), std::hypot(vx, vy),
+      static_cast<double>(t.cpa.dcpa_m), static_cast<double>(t.cpa.tcpa_s));
+  if (d == nullptr || w < 0 || static_cast<std::size_t>(w) >= len) return w;
+  const int w2 = std::snprintf(buf + w, len - static_cast<std::size_t>(w),
+                               " encounter=%s role=%s side=%s course=%.0fdeg",
+                               control::to_string(d->encounter), to_string(d->role),
+                               side_name(d->side), deg(static_cast<double>(d->course_rad)));
+  return w2 < 0 ? w : w + w2;
+}
+
+}  // namespace usv::fw
