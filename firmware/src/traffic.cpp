@@ -170,6 +170,10 @@ int format_target(char* buf, std::size_t len, const RankedTarget& t, const OwnSh
       t.mmsi, std::hypot(dx, dy), deg(bearing), deg(cog), std::hypot(vx, vy),
       static_cast<double>(t.cpa.dcpa_m), static_cast<double>(t.cpa.tcpa_s));
   if (d == nullptr || w < 0 || static_cast<std::size_t>(w) >= len) return w;
+  if (d->encounter == control::Encounter::kNone) {
+    const int w1 = std::snprintf(buf + w, len - static_cast<std::size_t>(w), " encounter=none");
+    return w1 < 0 ? w : w + w1;
+  }
   const int w2 = std::snprintf(buf + w, len - static_cast<std::size_t>(w),
                                " encounter=%s role=%s side=%s course=%.0fdeg",
                                control::to_string(d->encounter), to_string(d->role),

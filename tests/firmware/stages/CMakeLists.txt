@@ -29,9 +29,10 @@ add_executable(usv_fw_ais_test ais_targets_test.cpp)
 target_link_libraries(usv_fw_ais_test PRIVATE usv_firmware usv_test_alloc_counter usv_warnings
                                               GTest::gtest_main)
 gtest_discover_tests(usv_fw_ais_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-# ... and fed with the AIS messages of a real recording (decompressed by tests/nmea2000).
+# ... and fed with the AIS messages of a real recording (decompressed by tests/nmea2000),
+# directly and through the frame dispatch and the traffic stage.
 if(TARGET usv_real_n2k_data)
-  target_sources(usv_fw_ais_test PRIVATE ais_targets_real_test.cpp)
+  target_sources(usv_fw_ais_test PRIVATE ais_targets_real_test.cpp traffic_real_test.cpp)
   add_dependencies(usv_fw_ais_test usv_real_n2k_data)
   target_link_libraries(usv_fw_ais_test PRIVATE usv_nmea2000_io)
   target_compile_definitions(usv_fw_ais_test PRIVATE

@@ -113,7 +113,7 @@ class Traffic {
 
 // "mmsi=257000001 range=152m bearing=12deg cog=180deg sog=2.0m/s cpa=3m tcpa=74s
 // encounter=head-on role=give-way side=starboard course=42deg" for a log line or --scan
-// (`d` may be null: no decision). Returns the characters written (as snprintf). O(1).
+// (`d` may be null: no decision; with no encounter only "encounter=none"). Returns the characters written (as snprintf). O(1).
 int format_target(char* buf, std::size_t len, const RankedTarget& t, const OwnShip& own,
                   const control::ColregDecision* d) noexcept;
 
