@@ -9,7 +9,8 @@ add_executable(usv_autopilot_test
   outputs_test.cpp
   product_info_test.cpp
   replay_test.cpp
-  sensor_noise_test.cpp)
+  sensor_noise_test.cpp
+  traffic_test.cpp)
 target_link_libraries(usv_autopilot_test PRIVATE usv_firmware usv_hal usv_nmea2000
                                                  usv_warnings GTest::gtest_main)
 target_compile_definitions(usv_autopilot_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"

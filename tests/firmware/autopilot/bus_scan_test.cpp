@@ -131,12 +131,14 @@ TEST(BusScan, RequestsListensAndReports) {
       << out.lines[2];
   EXPECT_EQ(out.lines[3].rfind("99 ", 0), 0u) << out.lines[3];
   EXPECT_NE(out.lines[3].find(" -"), std::string::npos) << out.lines[3];
-  // Not seen: the rudder's NAME, the perception node (40) and the command station (50).
-  EXPECT_EQ(missing, 3u);
+  // Not seen: the rudder's NAME, the perception node (40), the command station (50) and
+  // the AIS transponder (60).
+  EXPECT_EQ(missing, 4u);
+  EXPECT_EQ(out.count("not seen: sources.ais address 60"), 1);
   EXPECT_EQ(out.count("not seen: sources.rudder NAME"), 1);
   EXPECT_EQ(out.count("not seen: sources.perception address 40"), 1);
   EXPECT_EQ(out.count("not seen: sources.command address 50"), 1);
-  EXPECT_EQ(out.count("3 device(s) answered; 3 trusted source(s) not seen"), 1);
+  EXPECT_EQ(out.count("3 device(s) answered; 4 trusted source(s) not seen"), 1);
 }
 
 }  // namespace
