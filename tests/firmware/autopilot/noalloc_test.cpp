@@ -1,7 +1,9 @@
 // Zero heap allocations in the real run_tick over >= 1,000 ticks, covering steering in
 // TRACK and HEADING_HOLD, obstacles from perception, a heading failsafe, mode changes and
 // their log lines, status frames, ISO requests and untrusted traffic, and magnetic headings
-// made true by the World Magnetic Model at the position fixes.
+// made true by the World Magnetic Model at the position fixes, and AIS reports of a vessel
+// met head-on (reassembly, the target table, ranking, the COLREG decision, their log lines).
+#include "ais_frames.hpp"
 #include "alloc_counter.hpp"
 #include "harness.hpp"
 
@@ -41,6 +43,25 @@ TEST(NoAlloc, RunTickAllocatesNothingOver1500Ticks) {
       ASSERT_EQ(n2k::encode(bad, 99, f), n2k::EncodeStatus::kOk);
       h.send_frame(f);
     }
+    if (i % 25 == 0) {  // AIS: a vessel closing from 300 m ahead, a report every 2 s
+      AisReport a;
+      a.mmsi = 257000001;
+      const double course = control::wrap_two_pi(h.heading_rad + control::kPi);
+      const double ahead = 300.0 - 4.0 * 0.08 * (i % 500);
+      control::GeodeticPoint g;
+      ASSERT_EQ(control::local_to_geodetic(h.datum, h.x_m - ahead * std::sin(course),
+                                           h.y_m - ahead * std::cos(course), g),
+                control::GeodesyStatus::kOk);
+      a.lat_deg = control::rad_to_deg(g.lat_rad);
+      a.lon_deg = control::rad_to_deg(g.lon_rad);
+      a.cog_rad = course;
+      a.sog_mps = 2.0;
+      a.heading_rad = course;
+      for (const auto& f : class_a_frames(a, h.board->sources.ais.address[0],
+                                          static_cast<std::uint8_t>((i / 25) & 7))) {
+        h.send_frame(f);
+      }
+    }
     if (i == 400) h.send_heading = false;
     if (i == 420) h.send_heading = true;
     if (i == 700) h.command(AutopilotCommandKind::kHeadingHold, 2.0);
@@ -67,6 +88,8 @@ TEST(NoAlloc, RunTickAllocatesNothingOver1500Ticks) {
   EXPECT_GT(h.ap->diagnostics().iso_requests_answered, 100u);
   EXPECT_GT(h.ap->diagnostics().frames_untrusted, 100u);
   EXPECT_GT(h.log.count(), 5u);
+  EXPECT_EQ(h.ap->diagnostics().ais.position_reports, 60u);
+  EXPECT_GE(h.ap->diagnostics().colreg.engagements, 1u);
   EXPECT_EQ(h.ap->last_tick().variation_source, VariationSource::kWmm);
   if (!usv::test::malloc_is_hooked()) {
     std::printf("note: sanitizer build: only operator new is counted\n");
