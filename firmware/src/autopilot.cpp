@@ -17,6 +17,13 @@ void set_why(char* why, std::size_t len, const char* text) {
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
+// The target table's safety domain keeps the board's COLREG clearance between hulls.
+AisTargetConfig ais_config(const BoardConfig& board) {
+  AisTargetConfig c;
+  c.domain.min_clearance_m = board.colreg.min_cpa_m;
+  return c;
+}
+
 }  // namespace
 
 Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal::CanBus& bus,
@@ -30,6 +37,7 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       inputs_(board, network_.claimer()),
       estimate_(board),
       obstacles_(board, mission),
+      traffic_(ais_config(board), board.colreg),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),

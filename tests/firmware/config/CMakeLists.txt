@@ -1,6 +1,6 @@
 # Tests of firmware/config (board and mission files). Added by tests/firmware/CMakeLists.txt.
 add_executable(usv_fw_config_test board_config_test.cpp mission_config_test.cpp bounded_file_test.cpp
-                                  hostile_files_test.cpp)
+                                  hostile_files_test.cpp traffic_config_test.cpp)
 target_link_libraries(usv_fw_config_test PRIVATE usv_fw_config usv_control usv_warnings
                                                  GTest::gtest_main)
 target_include_directories(usv_fw_config_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

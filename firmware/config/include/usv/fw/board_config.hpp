@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "usv/control/colreg.hpp"
 #include "usv/control/tuning_defaults.hpp"
 #include "usv/fw/config_error.hpp"
 #include "usv/fw/fixed_string.hpp"
@@ -171,6 +172,9 @@ struct BoardConfig {
   // mission's own obstacles carry theirs); same meaning and range as [[obstacle]] keys.
   double perception_safety_factor = 5.0;  // lambda0: repulsion within lambda0 * a of the edge
   double perception_eta = 10.0;           // repulsive potential gain
+  // [colreg]: the collision regulations' parameters against AIS targets
+  // (control/colreg.hpp; docs/guidance-and-risk.md section 8). Checked with validate().
+  control::ColregParams colreg{};
 
   // [sensor_noise]: 1-sigma noise of the trusted sensors, for the heading / yaw-rate and
   // position Kalman filters in front of the controller (defaults: a small-boat AHRS and
