@@ -53,8 +53,8 @@ void ObstacleTracks::expire(std::uint64_t now_us) noexcept {
   }
 }
 
-int ObstacleTracks::fill(std::uint64_t now_us, std::uint64_t start_us,
-                         control::NavInput& nav) const noexcept {
+int ObstacleTracks::fill(std::uint64_t now_us, std::uint64_t start_us, control::NavInput& nav,
+                         const Traffic* traffic) const noexcept {
   constexpr auto kCap = static_cast<std::size_t>(control::kMaxObstacles);
   std::size_t n = 0;
   for (std::size_t i = 0; i < mission_.obstacle_count && n < kCap; ++i) {
@@ -68,6 +68,7 @@ int ObstacleTracks::fill(std::uint64_t now_us, std::uint64_t start_us,
     o.vy_mps = static_cast<Scalar>(m.vy_mps);
     o.lambda0 = static_cast<Scalar>(m.safety_factor);
     o.eta = static_cast<Scalar>(m.eta);
+    o.side_hint = 0;
     o.id = static_cast<std::uint32_t>(i);
   }
   for (const auto& tr : tracks_) {
@@ -81,7 +82,26 @@ int ObstacleTracks::fill(std::uint64_t now_us, std::uint64_t start_us,
     o.vy_mps = static_cast<Scalar>(tr.vy_mps);
     o.lambda0 = static_cast<Scalar>(board_.perception_safety_factor);
     o.eta = static_cast<Scalar>(board_.perception_eta);
+    o.side_hint = 0;
     o.id = kDetectionIdBase + tr.id;
+  }
+  const std::size_t targets = traffic != nullptr ? traffic->count() : 0;
+  for (std::size_t i = 0; i < targets && n < kCap; ++i) {
+    const RankedTarget& t = traffic->target(i);
+    const control::ColregDecision& d = traffic->decision(i);
+    const bool acts =
+        d.role == control::ColregRole::kGiveWay || d.role == control::ColregRole::kStandOnActing;
+    if (!acts && !(static_cast<double>(t.cpa.range_m) < t.domain_radius_m)) continue;
+    control::Obstacle& o = nav.obstacles[n++];
+    o.x_m = t.motion.x_m;
+    o.y_m = t.motion.y_m;
+    o.vx_mps = t.motion.vx_mps;
+    o.vy_mps = t.motion.vy_mps;
+    o.radius_m = static_cast<Scalar>(t.domain_radius_m);
+    o.lambda0 = static_cast<Scalar>(kAisLambda0);
+    o.eta = static_cast<Scalar>(board_.perception_eta);
+    o.side_hint = static_cast<std::int8_t>(acts ? d.side : 0);
+    o.id = kAisIdBase | t.mmsi;
   }
   assert(n <= kCap && "the controller's obstacle list is never overfilled");
   nav.obstacle_count = static_cast<int>(n);

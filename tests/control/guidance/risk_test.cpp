@@ -118,6 +118,34 @@ TEST(SideRule, ChoosesStarboardNearThePathElseAwayFromTheObstacle) {
   EXPECT_EQ(choose_side(S(-0.6), S(0.5)), +1);  // obstacle to port: pass it to starboard
 }
 
+TEST(SideRule, AHintForcesTheSideFromEngagementAndIsFollowedWhenItChanges) {
+  SideRule r;
+  r.begin_tick();
+  SideRule::Slot* s = r.find_or_add(9);
+  ASSERT_NE(s, nullptr);
+  // Offset to starboard: the free rule would pass it to port (-1); the hint says starboard.
+  EXPECT_TRUE(r.update(*s, true, true, S(2), S(0.5), 3, +1));
+  EXPECT_EQ(s->sigma, +1);
+  r.end_tick();
+  r.begin_tick();
+  s = r.find_or_add(9);
+  EXPECT_TRUE(r.update(*s, true, true, S(2), S(0.5), 3, 0));  // hint withdrawn: side held
+  EXPECT_EQ(s->sigma, +1);
+  r.end_tick();
+  r.begin_tick();
+  s = r.find_or_add(9);
+  EXPECT_TRUE(r.update(*s, true, true, S(-2), S(0.5), 3, -5));  // by its sign
+  EXPECT_EQ(s->sigma, -1);
+  r.end_tick();
+  // Without a hint, the same first offset gives the free rule's side.
+  SideRule free_rule;
+  free_rule.begin_tick();
+  SideRule::Slot* f = free_rule.find_or_add(9);
+  ASSERT_NE(f, nullptr);
+  EXPECT_TRUE(free_rule.update(*f, true, true, S(2), S(0.5), 3));
+  EXPECT_EQ(f->sigma, -1);
+}
+
 TEST(SideRule, HoldsTheSideWithHysteresisAndReleasesAfterQuietTicks) {
   SideRule r;
   r.begin_tick();

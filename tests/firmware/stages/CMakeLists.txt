@@ -12,6 +12,7 @@ add_executable(usv_fw_stages_test
   rudder_order_test.cpp
   sensor_inputs_test.cpp
   supervisor_test.cpp
+  traffic_obstacles_test.cpp
   variation_role_test.cpp)
 target_link_libraries(usv_fw_stages_test PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
                                                  GTest::gtest_main)

@@ -19,6 +19,12 @@ struct Obstacle {
   Scalar vx_mps = 0, vy_mps = 0;  // ground velocity (east, north)
   Scalar lambda0 = 5;             // safety coefficient: influence distance d0 = lambda0 * a
   Scalar eta = 10;                // repulsive potential gain (>= 0)
+  // The side to pass it on when it engages, decided elsewhere (the COLREG decision of an AIS
+  // target): 0 = free (the side rule's choose_side), +1 = alter to starboard (it passes on
+  // our port side), -1 = to port. Any other value counts by its sign. While it is non-zero
+  // it overrides the side held for the obstacle, so a decision that changes (a stand-on
+  // vessel starting to act) is followed.
+  std::int8_t side_hint = 0;
 };
 
 enum class ObstacleStatus : std::uint8_t {

@@ -198,7 +198,7 @@ class RiskModel {
       if (slot == nullptr) continue;  // cannot happen with n <= kMaxObstacles
       const bool engaged =
           sides_.update(*slot, min_gap <= d0, min_gap <= Scalar(1.2) * d0, lat_at_min,
-                        params_.side_deadband_m, params_.release_ticks);
+                        params_.side_deadband_m, params_.release_ticks, o.side_hint);
       if (!engaged) continue;
       active_[i] = true;
       sigma_[i] = slot->sigma;

@@ -7,6 +7,8 @@
 // else away from the obstacle. It is then held (hysteresis: released only after the
 // obstacle has been out of 1.2 x its influence band for `release_ticks` consecutive ticks,
 // or when its id disappears), so a noisy lateral offset cannot flip the side mid-manoeuvre.
+// An obstacle with a side hint (Obstacle::side_hint: the COLREG side of another vessel) is
+// passed on that side instead, from engagement on, whatever its offset.
 #include <array>
 #include <cstdint>
 
@@ -66,18 +68,21 @@ class SideRule {
   // Updates the side memory of one obstacle for this tick. `in_band` = the predicted motion
   // enters the influence region (gap <= d0) somewhere on the horizon; `in_release_band` = it
   // enters 1.2 d0; `lateral_offset_m` = obstacle offset from the path at its closest predicted
-  // approach. Returns true while engaged. Cost: trivial.
+  // approach; `side_hint` = the obstacle's forced side (0: none, see Obstacle::side_hint).
+  // Returns true while engaged. Cost: trivial.
   bool update(Slot& s, bool in_band, bool in_release_band, Scalar lateral_offset_m,
-              Scalar deadband_m, int release_ticks) noexcept {
+              Scalar deadband_m, int release_ticks, int side_hint = 0) noexcept {
     if (!s.engaged) {
       if (in_band) {
         s.engaged = true;
         s.sigma = choose_side(lateral_offset_m, deadband_m);
+        if (side_hint != 0) s.sigma = side_hint > 0 ? +1 : -1;
         s.quiet_ticks = 0;
         ++diag_.engagements;
       }
       return s.engaged;
     }
+    if (side_hint != 0) s.sigma = side_hint > 0 ? +1 : -1;
     if (in_release_band) {
       s.quiet_ticks = 0;
     } else if (++s.quiet_ticks >= release_ticks) {
