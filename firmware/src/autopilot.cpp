@@ -265,7 +265,8 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     if (!steering_active_) restart_controller();
     steering_active_ = true;
     estimate_.controller_input(now_us, inputs_, guard_.last_rad(), nav_);
-    rec_.obstacles = static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_, &traffic_));
+    rec_.obstacles =
+        static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_, &traffic_));
     ++diag_.controller_calls;
     const bool path_ok = tracking ? steering_->follow_route()
                                   : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),

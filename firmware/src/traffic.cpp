@@ -15,9 +15,7 @@ constexpr const char* kEncounterLine = "colreg encounter";
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
-const char* side_name(int side) {
-  return side > 0 ? "starboard" : (side < 0 ? "port" : "hold");
-}
+const char* side_name(int side) { return side > 0 ? "starboard" : (side < 0 ? "port" : "hold"); }
 
 }  // namespace
 
@@ -107,7 +105,8 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
   me.motion.vy_mps = static_cast<control::Scalar>(own.vy_mps);
   me.heading_rad = static_cast<control::Scalar>(own_heading_rad);
   // Seconds from the first tick: a float Scalar keeps millisecond resolution for hours.
-  const auto now_s = static_cast<control::Scalar>(static_cast<double>(now_us - first_tick_us_) * 1e-6);
+  const auto now_s =
+      static_cast<control::Scalar>(static_cast<double>(now_us - first_tick_us_) * 1e-6);
   tracker_.step(now_s, me, inputs_.data(), static_cast<int>(n_), decisions_.data());
   log_changes(now_us, log);
   tracked_lines_.flush(kTrackedLine, log, now_us);

@@ -215,10 +215,10 @@ ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {
                    "a [route] table in a board file: is this a mission file? (usv-autopilot "
                    "--board BOARD.toml --mission MISSION.toml)");
   }
-  USV_TRY(rd.check_keys(root, "",
-                        {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts",
-                         "perception", "sensor_noise", "compass", "alarms", "actions", "loop",
-                         "colreg"}));
+  USV_TRY(rd.check_keys(
+      root, "",
+      {"board", "can", "iso_name", "sources", "vessel", "rudder", "timeouts", "perception",
+       "sensor_noise", "compass", "alarms", "actions", "loop", "colreg"}));
 
   // [board]
   const toml::table* t = nullptr;

@@ -83,7 +83,8 @@ TEST(AutopilotTraffic, TrustedReportsAreTrackedRankedAndLogged) {
       for (const auto& f : class_a_frames(head_on(h, heading, 257000001, 400.0, t), trusted, seq)) {
         h.send_frame(f);
       }
-      for (const auto& f : class_a_frames(head_on(h, heading, 257000002, 300.0, t), untrusted, seq)) {
+      for (const auto& f :
+           class_a_frames(head_on(h, heading, 257000002, 300.0, t), untrusted, seq)) {
         h.send_frame(f);
         ++untrusted_frames;
       }
@@ -104,7 +105,7 @@ TEST(AutopilotTraffic, TrustedReportsAreTrackedRankedAndLogged) {
   // Ranked against where we are now: about 400 m less the 4 s of closing at 2 + 2 m/s (the
   // boat started at the origin a few ticks before the first report).
   const double range = std::hypot(static_cast<double>(k.motion.x_m) - ap.last_tick().x_m,
-                                   static_cast<double>(k.motion.y_m) - ap.last_tick().y_m);
+                                  static_cast<double>(k.motion.y_m) - ap.last_tick().y_m);
   EXPECT_NEAR(range, 400.0 - 4.0 * 4.0, 10.0);
   EXPECT_LT(static_cast<double>(k.cpa.dcpa_m), 20.0);
   // Head-on: give way to starboard, the decision logged and counted.

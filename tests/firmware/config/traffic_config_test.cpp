@@ -102,8 +102,8 @@ TEST(TrafficConfig, ColregKeysInFileUnits) {
 
 struct BadColreg {
   const char* text;
-  const char* key;       // named in the message
-  const char* because;   // and why
+  const char* key;      // named in the message
+  const char* because;  // and why
 };
 
 TEST(TrafficConfig, ColregOutOfRangeOrInconsistentNamesTheKeyAndLine) {

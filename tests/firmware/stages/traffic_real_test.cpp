@@ -186,8 +186,7 @@ Expected expected(const std::string& recording, std::uint8_t trusted) {
       const bool at_rest = given(r.f, "SOG") && num(r.f, "SOG") < 0.25;
       if (!(given(r.f, "COG") && given(r.f, "SOG")) && !at_rest) continue;
       e.position[mmsi] = r.f;
-    } else if ((pgn == 129794 || pgn == 129810) && given(r.f, "Length") &&
-               num(r.f, "Length") > 0) {
+    } else if ((pgn == 129794 || pgn == 129810) && given(r.f, "Length") && num(r.f, "Length") > 0) {
       e.size[mmsi] = r.f;
     }
   }
@@ -264,12 +263,13 @@ void check_recording(const std::string& recording, std::uint8_t trusted, std::ui
             std::string::npos)
       << line;
   EXPECT_NE(std::string(line).find(" encounter="), std::string::npos) << line;
-  std::printf("[traffic real] %s: %zu targets with a position, %zu with a size, %zu ranked, "
-              "%llu untrusted AIS frames, %llu stale dropped, %llu evicted\n",
-              recording.c_str(), positioned, sized, r.traffic.count(),
-              static_cast<unsigned long long>(r.diag.frames_untrusted),
-              static_cast<unsigned long long>(r.traffic.table().diagnostics().stale_dropped),
-              static_cast<unsigned long long>(r.traffic.table().diagnostics().evicted));
+  std::printf(
+      "[traffic real] %s: %zu targets with a position, %zu with a size, %zu ranked, "
+      "%llu untrusted AIS frames, %llu stale dropped, %llu evicted\n",
+      recording.c_str(), positioned, sized, r.traffic.count(),
+      static_cast<unsigned long long>(r.diag.frames_untrusted),
+      static_cast<unsigned long long>(r.traffic.table().diagnostics().stale_dropped),
+      static_cast<unsigned long long>(r.traffic.table().diagnostics().evicted));
 }
 
 TEST(TrafficRealBus, Can01TargetsMatchCanboatAndTheNrs2IsUntrusted) {
@@ -294,8 +294,8 @@ TEST(TrafficRealBus, NoAisRoleTrustsNobody) {
 }
 
 // --scan on the can0-1 bus: every frame of the recording fed to the scan (its own position
-// from the first 129025 on the bus), the report lists the AIS summary and one line per ranked target,
-// each a vessel canboat decoded, at the range and bearing of its ranked position.
+// from the first 129025 on the bus), the report lists the AIS summary and one line per ranked
+// target, each a vessel canboat decoded, at the range and bearing of its ranked position.
 TEST(TrafficRealBus, ScanListsTheRankedTargets) {
   std::ifstream in(std::string(USV_REAL_N2K_DIR) + "/canboat-can0-1.candump.log");
   ASSERT_TRUE(in.good());
@@ -329,9 +329,8 @@ TEST(TrafficRealBus, ScanListsTheRankedTargets) {
   for (std::size_t i = 0; i < tr.count(); ++i) {
     const RankedTarget& k = tr.target(i);
     EXPECT_TRUE(want.position.count(k.mmsi) != 0u) << k.mmsi;
-    const double range =
-        std::hypot(static_cast<double>(k.motion.x_m) - scan->own().x_m,
-                   static_cast<double>(k.motion.y_m) - scan->own().y_m);
+    const double range = std::hypot(static_cast<double>(k.motion.x_m) - scan->own().x_m,
+                                    static_cast<double>(k.motion.y_m) - scan->own().y_m);
     char range_text[32];
     std::snprintf(range_text, sizeof range_text, " range=%.0fm ", range);
     EXPECT_EQ(log.count("ais target mmsi=" + std::to_string(k.mmsi) + range_text), 1)

@@ -16,8 +16,8 @@
 #include "usv/fw/ais_targets.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/diagnostics.hpp"
-#include "usv/fw/traffic.hpp"
 #include "usv/fw/telemetry.hpp"
+#include "usv/fw/traffic.hpp"
 #include "usv/hal/can_bus.hpp"
 #include "usv/hal/clock.hpp"
 

@@ -37,9 +37,9 @@ namespace usv::fw {
 
 // Counters only grow.
 struct TrafficDiagnostics {
-  std::uint64_t frames = 0;            // trusted AIS frames offered
-  std::uint64_t messages = 0;          // reassembled messages
-  std::uint64_t decode_rejected = 0;   // messages that did not decode (reason: diag.decode)
+  std::uint64_t frames = 0;             // trusted AIS frames offered
+  std::uint64_t messages = 0;           // reassembled messages
+  std::uint64_t decode_rejected = 0;    // messages that did not decode (reason: diag.decode)
   std::uint64_t fast_packet_drops = 0;  // frames the assembler dropped (gap, orphan, ...)
 };
 
@@ -67,8 +67,7 @@ class Traffic {
   // encounters (own_heading_rad: compass, true). Logs a line when a target starts being
   // tracked and when an encounter is engaged or released (rate-limited). O(kCapacity x
   // kMaxTracked) plus the tracker.
-  void tick(std::uint64_t now_us, const OwnShip& own, double own_heading_rad,
-            Logger& log) noexcept;
+  void tick(std::uint64_t now_us, const OwnShip& own, double own_heading_rad, Logger& log) noexcept;
 
   // The targets ranked by the last tick, highest risk first, and their decisions.
   [[nodiscard]] std::size_t count() const noexcept { return n_; }
@@ -113,7 +112,8 @@ class Traffic {
 
 // "mmsi=257000001 range=152m bearing=12deg cog=180deg sog=2.0m/s cpa=3m tcpa=74s
 // encounter=head-on role=give-way side=starboard course=42deg" for a log line or --scan
-// (`d` may be null: no decision; with no encounter only "encounter=none"). Returns the characters written (as snprintf). O(1).
+// (`d` may be null: no decision; with no encounter only "encounter=none"). Returns the characters
+// written (as snprintf). O(1).
 int format_target(char* buf, std::size_t len, const RankedTarget& t, const OwnShip& own,
                   const control::ColregDecision* d) noexcept;
 
