@@ -17,6 +17,13 @@ void set_why(char* why, std::size_t len, const char* text) {
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
+// The target table's safety domain keeps the board's COLREG clearance between hulls.
+AisTargetConfig ais_config(const BoardConfig& board) {
+  AisTargetConfig c;
+  c.domain.min_clearance_m = board.colreg.min_cpa_m;
+  return c;
+}
+
 }  // namespace
 
 Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal::CanBus& bus,
@@ -30,11 +37,14 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       inputs_(board, network_.claimer()),
       estimate_(board),
       obstacles_(board, mission),
+      traffic_(ais_config(board), board.colreg),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
       supervisor_(board, alarms_, diag_, logger),
-      identify_(board) {}
+      identify_(board) {
+  router_.set_traffic(&traffic_);
+}
 
 Autopilot::~Autopilot() = default;
 
@@ -58,6 +68,7 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                             control::deg_to_rad(mission_.datum_lon_deg), 0.0,
                             datum) == control::GeodesyStatus::kOk) {
       inputs_.set_datum(datum);
+      traffic_.set_datum(datum);
     }
   }
   // Kernel-side filters: only the PGNs the autopilot reads pass (any source; trust is
@@ -71,6 +82,11 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                                      n2k::pgn::kPropObstacle,
                                      n2k::pgn::kPropObstacleVelocity,
                                      n2k::pgn::kPropAutopilotCommand,
+                                     n2k::pgn::kAisClassAPosition,
+                                     n2k::pgn::kAisClassBPosition,
+                                     n2k::pgn::kAisClassAStatic,
+                                     n2k::pgn::kAisClassBStaticA,
+                                     n2k::pgn::kAisClassBStaticB,
                                      n2k::pgn::kIsoRequest,
                                      n2k::pgn::kIsoAddressClaim,
                                      n2k::pgn::kSystemTime,
@@ -239,6 +255,26 @@ void Autopilot::supervise_position(std::uint64_t now_us) noexcept {
   supervisor_.position_alarms(now_us, inputs_);
 }
 
+void Autopilot::track_traffic(std::uint64_t now_us) noexcept {
+  const SensorValues& v = inputs_.values();
+  OwnShip own;
+  own.valid = inputs_.datum_ok() && inputs_.freshness(SensorRole::kPosition).ever();
+  own.x_m = estimate_.x_m();
+  own.y_m = estimate_.y_m();
+  // Over ground: the GNSS course and speed while fresh, else the heading at the estimate's
+  // speed (a current makes the two differ; CPA wants the ground track).
+  const bool cog_ok = inputs_.fresh(SensorRole::kCogSog, now_us) && std::isfinite(v.cog_rad);
+  const double course = cog_ok ? v.cog_rad : v.heading_rad;
+  const double speed = cog_ok ? v.sog_mps : estimate_.speed_mps();
+  own.vx_mps = speed * std::sin(course);
+  own.vy_mps = speed * std::cos(course);
+  const double heading =
+      inputs_.fresh(SensorRole::kHeading, now_us) && v.heading_true ? v.heading_rad : course;
+  traffic_.tick(now_us, own, heading, log_);
+  diag_.ais = traffic_.table().diagnostics();
+  diag_.colreg = traffic_.colreg_diagnostics();
+}
+
 void Autopilot::steer(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
   const bool holds =
@@ -263,7 +299,8 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     if (!steering_active_) restart_controller();
     steering_active_ = true;
     estimate_.controller_input(now_us, inputs_, guard_.last_rad(), nav_);
-    rec_.obstacles = static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_));
+    rec_.obstacles =
+        static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_, &traffic_));
     ++diag_.controller_calls;
     const bool path_ok = tracking ? steering_->follow_route()
                                   : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),
@@ -316,7 +353,7 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
 }
 
 double Autopilot::identify_clearance_m(std::uint64_t now_us) noexcept {
-  (void)obstacles_.fill(now_us, start_us_, nav_);
+  (void)obstacles_.fill(now_us, start_us_, nav_, &traffic_);
   double margin = 1.0e300;
   const double x = estimate_.x_m();
   const double y = estimate_.y_m();
@@ -435,6 +472,7 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   supervise_sensors(now_us);           // heading / rate / speed / rudder-feedback alarms
   estimate_.advance(now_us, inputs_);  // position (fix or dead reckoning), speed
   supervise_position(now_us);          // dead-reckoning limit: TRACK -> HEADING_HOLD
+  track_traffic(now_us);               // AIS targets ranked, encounters decided
   obstacles_.expire(now_us);
   steer(now_us);             // NavEstimate -> Steering -> CommandGuard
   supervise_output(now_us);  // jam, off-track, off-heading, overrun

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "usv/control/colreg.hpp"
 #include "usv/control/tuning_defaults.hpp"
 #include "usv/fw/config_error.hpp"
 #include "usv/fw/fixed_string.hpp"
@@ -50,7 +51,8 @@ struct IsoName {
 // holds it; a NAME trusts the address that NAME was last seen claiming, so the trust
 // follows the device when an address contention moves it and is not handed to the
 // device that takes its old address. count == 0 and name_count == 0 means "nobody":
-// every frame of that role is rejected (only allowed for the optional perception role).
+// every frame of that role is rejected (only allowed for the optional roles: perception,
+// variation, ais).
 // The rank of an entry is its place in the file's list (0 first): for the sensor roles the
 // firmware uses the first entry that delivers and fails over to the next (fw::
 // SourcePriority).
@@ -89,6 +91,7 @@ struct TrustedSources {
   SourceList perception;    // proprietary obstacle detection / velocity (optional)
   SourceList command;       // proprietary autopilot command (command station)
   SourceList variation;     // 127258 magnetic variation (optional: GNSS receivers, displays)
+  SourceList ais;           // 129038/129039/129794/129809/129810 (optional: AIS transponder)
 };
 
 // A role's key in [sources] and its list.
@@ -99,7 +102,7 @@ struct TrustedRole {
 
 // Every role, in the file's order (for checks and log lines that name the role). O(1),
 // cannot fail; the pointers are into `s`.
-[[nodiscard]] inline std::array<TrustedRole, 8> trusted_roles(const TrustedSources& s) noexcept {
+[[nodiscard]] inline std::array<TrustedRole, 9> trusted_roles(const TrustedSources& s) noexcept {
   return {{{"heading", &s.heading},
            {"rate_of_turn", &s.rate_of_turn},
            {"position", &s.position},
@@ -107,7 +110,8 @@ struct TrustedRole {
            {"rudder", &s.rudder},
            {"perception", &s.perception},
            {"command", &s.command},
-           {"variation", &s.variation}}};
+           {"variation", &s.variation},
+           {"ais", &s.ais}}};
 }
 
 // What the rudder does while heading or rate of turn is stale.
@@ -168,6 +172,9 @@ struct BoardConfig {
   // mission's own obstacles carry theirs); same meaning and range as [[obstacle]] keys.
   double perception_safety_factor = 5.0;  // lambda0: repulsion within lambda0 * a of the edge
   double perception_eta = 10.0;           // repulsive potential gain
+  // [colreg]: the collision regulations' parameters against AIS targets
+  // (control/colreg.hpp; docs/guidance-and-risk.md section 8). Checked with validate().
+  control::ColregParams colreg{};
 
   // [sensor_noise]: 1-sigma noise of the trusted sensors, for the heading / yaw-rate and
   // position Kalman filters in front of the controller (defaults: a small-boat AHRS and
