@@ -8,7 +8,8 @@ set(USV_SIM_CORE_SOURCES
   src/scenario.cpp
   src/path.cpp
   src/world.cpp
-  src/metrics.cpp)
+  src/metrics.cpp
+  src/traffic.cpp)
 
 set(USV_SIM_HAVE_BUS OFF)
 if(TARGET usv_hal AND TARGET usv_nmea2000 AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/bus_runner.cpp")
@@ -29,7 +30,8 @@ target_compile_definitions(usv_sim PRIVATE
   USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(USV_SIM_HAVE_BUS)
-  target_sources(usv_sim PRIVATE src/sim_frames.cpp src/bus_runner.cpp src/candump_writer.cpp)
+  target_sources(usv_sim PRIVATE src/sim_frames.cpp src/bus_runner.cpp src/candump_writer.cpp
+                                 src/ais_transponder.cpp)
   target_link_libraries(usv_sim PUBLIC usv_hal usv_nmea2000)
   target_compile_definitions(usv_sim PUBLIC USV_SIM_HAVE_BUS=1)
   if(TARGET usv_hal_socketcan)

@@ -7,6 +7,8 @@
 #include "usv/control/angles.hpp"
 #include "usv/control/tuning_defaults.hpp"
 #include "usv/n2k/proprietary.hpp"
+#include "usv/sim/ais_transponder.hpp"
+#include "usv/n2k/messages.hpp"
 #include "usv/sim/path.hpp"
 #include "usv/sim/runner.hpp"
 
@@ -75,7 +77,9 @@ class Session {
         peer_(peer),
         opt_(opt),
         world_(sc, opt.step_us),
-        frames_(a, sc.route) {}
+        frames_(a, sc.route),
+        ais_(sc.traffic, sc.route, a.ais, a.manufacturer_code),
+        ais_name_(a.ais_name) {}
 
   RunResult run();
 
@@ -98,6 +102,8 @@ class Session {
   const RunOptions& opt_;
   World world_;
   SimFrames frames_;
+  AisTransponder ais_;  // silent without [[traffic]] that has AIS
+  std::uint64_t ais_name_;
   std::unique_ptr<std::FILE, FileCloser> dump_;
   std::vector<TrajectoryRow> rows_;
   FirmwareFigures fig_;
@@ -187,6 +193,17 @@ void Session::send_device_claims() {
   std::array<hal::CanFrame, kMaxSimDevices> claims{};
   const std::size_t n = frames_.device_claims(claims);
   for (std::size_t i = 0; i < n; ++i) send(claims[i]);
+  hal::CanFrame f;
+  if (ais_.active()) {
+    if (ais_name_ != 0) {
+      if (n2k::encode(n2k::address_claim_of(ais_name_), ais_.address(), n2k::kGlobalAddress, f) ==
+          n2k::EncodeStatus::kOk) {
+        send(f);
+      }
+    } else if (ais_.claim(f)) {
+      send(f);
+    }
+  }
 }
 
 bool Session::wait_for_claim(std::uint32_t timeout_ms) {
@@ -203,6 +220,11 @@ bool Session::wait_for_claim(std::uint32_t timeout_ms) {
 void Session::publish_due() {
   const std::uint64_t t = world_.now_us();
   hal::CanFrame f;
+  if (ais_.active()) {
+    std::array<hal::CanFrame, kAisMaxFramesPerStep> ais{};
+    const std::size_t n = ais_.due(t, ais);
+    for (std::size_t i = 0; i < n; ++i) send(ais[i]);
+  }
   // Measure once per instant and in a fixed order, so noise draws are reproducible.
   if (t % kHeadingPeriodUs != 0 && t % kPositionPeriodUs != 0 && t % kCogSogPeriodUs != 0 &&
       t % kRudderPeriodUs != 0 && t % kObstaclePeriodUs != 0) {
@@ -345,12 +367,20 @@ RunResult Session::run() {
   }
   fig_.frames_rejected += frames_.decode_diag.rejected();
   if (peer_ != nullptr) peer_->collect(fig_);
-  res.metrics = compute_metrics(sc_, rows_, world_.min_clearance_m(), fig_);
+  res.metrics = compute_metrics(sc_, rows_, world_.min_clearance_m(), fig_,
+                                world_.traffic_min_clearance_m());
   res.rows = std::move(rows_);
   if (res.status == RunStatus::kOk && res.metrics.collided) {
     res.status = RunStatus::kCollision;
-    res.message =
-        "collision: minimum clearance " + std::to_string(res.metrics.min_clearance_m) + " m";
+    if (res.metrics.traffic_collided) {
+      const std::size_t i = res.metrics.traffic_collision;
+      res.message = "collision with traffic[" + std::to_string(i) + "] (MMSI " +
+                    std::to_string(sc_.traffic[i].mmsi) + "): minimum clearance to its hull " +
+                    std::to_string(res.metrics.traffic[i].min_clearance_m) + " m";
+    } else {
+      res.message =
+          "collision: minimum clearance " + std::to_string(res.metrics.min_clearance_m) + " m";
+    }
   }
   if (!opt_.out_dir.empty()) {
     dump_.reset();

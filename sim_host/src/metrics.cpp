@@ -10,7 +10,8 @@
 namespace usv::sim {
 
 Metrics compute_metrics(const Scenario& sc, const std::vector<TrajectoryRow>& rows,
-                        double step_min_clearance_m, const FirmwareFigures& fw) {
+                        double step_min_clearance_m, const FirmwareFigures& fw,
+                        const std::vector<double>& step_traffic_clearance_m) {
   Metrics m;
   m.fw = fw;
   m.has_obstacles = !sc.obstacles.empty();
@@ -80,6 +81,25 @@ Metrics compute_metrics(const Scenario& sc, const std::vector<TrajectoryRow>& ro
   m.rudder_reversals_per_min = static_cast<double>(reversals) / span_min;
   m.min_clearance_m = min_clear;
   m.collided = m.has_obstacles && min_clear < kCollisionClearance_m;
+  if (!sc.traffic.empty()) {
+    std::vector<TrackPoint> track;
+    track.reserve(rows.size());
+    for (const TrajectoryRow& r : rows) {
+      track.push_back(TrackPoint{r.t_s, r.x_m, r.y_m, r.heading_deg * 3.14159265358979323846 / 180.0});
+    }
+    for (std::size_t i = 0; i < sc.traffic.size(); ++i) {
+      TrafficEncounter e = traffic_encounter(sc.traffic[i], track);
+      if (i < step_traffic_clearance_m.size()) {
+        e.min_clearance_m = std::min(e.min_clearance_m, step_traffic_clearance_m[i]);
+      }
+      if (!m.traffic_collided && e.min_clearance_m < kCollisionClearance_m) {
+        m.traffic_collided = true;
+        m.traffic_collision = i;
+        m.collided = true;
+      }
+      m.traffic.push_back(std::move(e));
+    }
+  }
   return m;
 }
 
@@ -163,8 +183,33 @@ bool write_metrics_json(const std::string& path, const Scenario& sc, const Metri
   std::fprintf(f, "],\n");
   std::fprintf(f, "  \"lockstep_timeouts\": %llu,\n",
                static_cast<unsigned long long>(m.fw.lockstep_timeouts));
-  std::fprintf(f, "  \"frames_rejected\": %llu\n",
-               static_cast<unsigned long long>(m.fw.frames_rejected));
+  std::fprintf(f, "  \"frames_rejected\": %llu%s\n",
+               static_cast<unsigned long long>(m.fw.frames_rejected),
+               sc.traffic.empty() ? "" : ",");
+  if (!sc.traffic.empty()) {
+    std::fprintf(f, "  \"traffic\": [\n");
+    for (std::size_t i = 0; i < m.traffic.size() && i < sc.traffic.size(); ++i) {
+      const TrafficEncounter& e = m.traffic[i];
+      const TrafficSpec& v = sc.traffic[i];
+      // Port to port: each has the other on its port side at the closest point.
+      const char* side = e.target_bearing_at_cpa_deg < 0.0 ? "port" : "starboard";
+      std::fprintf(f,
+                   "    {\"mmsi\": %u, \"name\": \"%s\", \"ais_class\": \"%s\", \"ais\": %s, "
+                   "\"encounter\": \"%s\", \"min_distance_m\": %.3f, \"min_distance_t_s\": %.3f, "
+                   "\"min_clearance_m\": %.3f, \"collided\": %s, \"target_side\": \"%s\", "
+                   "\"target_bearing_at_cpa_deg\": %.2f, "
+                   "\"usv_bearing_from_target_at_cpa_deg\": %.2f, \"usv_crossed\": \"%s\", "
+                   "\"max_port_alteration_deg\": %.2f, \"max_starboard_alteration_deg\": %.2f}%s\n",
+                   static_cast<unsigned>(v.mmsi), json_escape(v.name).c_str(),
+                   v.ais_class == AisClassSpec::kA ? "A" : "B", v.ais ? "true" : "false",
+                   e.encounter.c_str(), e.min_distance_m, e.min_distance_t_s, e.min_clearance_m,
+                   e.min_clearance_m < kCollisionClearance_m ? "true" : "false", side,
+                   e.target_bearing_at_cpa_deg, e.usv_bearing_from_target_at_cpa_deg,
+                   e.crossed.c_str(), e.max_port_alteration_deg, e.max_starboard_alteration_deg,
+                   i + 1 < m.traffic.size() ? "," : "");
+    }
+    std::fprintf(f, "  ]\n");
+  }
   std::fprintf(f, "}\n");
   return std::fclose(f) == 0;
 }

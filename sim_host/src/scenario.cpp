@@ -395,6 +395,117 @@ void load_faults(Reader& rd, const toml::table& root, double duration_s,
   }
 }
 
+// [[traffic]]: other vessels, each with its AIS identity, hull and motion.
+void load_traffic(Reader& rd, const toml::table& root, double duration_s,
+                  std::vector<TrafficSpec>& out) {
+  const toml::array* a = rd.table_array(root, "traffic");
+  if (a == nullptr) return;
+  if (a->size() > kMaxTraffic) {
+    rd.fail(ScenarioStatus::kOutOfRange, "traffic", a,
+            "at most " + std::to_string(kMaxTraffic) + " vessels");
+    return;
+  }
+  for (std::size_t i = 0; i < a->size() && rd.ok(); ++i) {
+    const toml::table* t = (*a)[i].as_table();
+    const std::string k = "traffic[" + std::to_string(i) + "].";
+    rd.keys(t, k,
+            {"mmsi", "ais_class", "name", "length_m", "beam_m", "x_m", "y_m", "course_deg",
+             "speed_mps", "legs", "nav_status", "ais"});
+    TrafficSpec v;
+    // MMSIs are nine digits; 0 is no station (the firmware ignores it).
+    v.mmsi = static_cast<std::uint32_t>(
+        rd.integer(get(t, "mmsi"), k + "mmsi", 1, 999999999, std::nullopt, t));
+    for (std::size_t j = 0; j < out.size() && rd.ok(); ++j) {
+      if (out[j].mmsi == v.mmsi) {
+        rd.fail(ScenarioStatus::kOutOfRange, k + "mmsi", get(t, "mmsi"),
+                "MMSI " + std::to_string(v.mmsi) + " already used by traffic[" +
+                    std::to_string(j) + "]");
+      }
+    }
+    const std::string cls = rd.string(get(t, "ais_class"), k + "ais_class", std::nullopt, t);
+    if (rd.ok()) {
+      if (cls == "A") {
+        v.ais_class = AisClassSpec::kA;
+      } else if (cls == "B") {
+        v.ais_class = AisClassSpec::kB;
+      } else {
+        rd.fail(ScenarioStatus::kUnknownValue, k + "ais_class", get(t, "ais_class"),
+                "unknown AIS class \"" + cls + "\" (accepted: \"A\", \"B\")");
+      }
+    }
+    v.name = rd.string(get(t, "name"), k + "name", std::string{}, t);
+    if (rd.ok()) {
+      // AIS text is 6-bit ASCII: space to underscore, no lower case, 20 characters.
+      bool printable = v.name.size() <= 20;
+      for (const char c : v.name) printable = printable && c >= ' ' && c <= '_' && c != '@';
+      if (!printable) {
+        rd.fail(ScenarioStatus::kOutOfRange, k + "name", get(t, "name"),
+                "\"" + v.name +
+                    "\": up to 20 characters of AIS text (upper case A-Z, digits, space and "
+                    "!\"#$%&'()*+,-./:;<=>?[\\]^_)");
+      }
+    }
+    v.length_m = rd.number(get(t, "length_m"), k + "length_m", 1.0, 500.0, std::nullopt, t);
+    v.beam_m = rd.number(get(t, "beam_m"), k + "beam_m", 0.5, 80.0, std::nullopt, t);
+    v.x_m = rd.number(get(t, "x_m"), k + "x_m", -1e5, 1e5, std::nullopt, t);
+    v.y_m = rd.number(get(t, "y_m"), k + "y_m", -1e5, 1e5, std::nullopt, t);
+    v.course_rad =
+        rd.number(get(t, "course_deg"), k + "course_deg", 0.0, 360.0, std::nullopt, t) *
+        kDegToRad;
+    v.speed_mps = rd.number(get(t, "speed_mps"), k + "speed_mps", 0.0, 25.0, std::nullopt, t);
+    const std::string nav = rd.string(get(t, "nav_status"), k + "nav_status", "under_way", t);
+    if (rd.ok()) {
+      if (nav == "under_way") {
+        v.nav_status = TrafficNavStatus::kUnderWay;
+      } else if (nav == "at_anchor") {
+        v.nav_status = TrafficNavStatus::kAtAnchor;
+      } else if (nav == "moored") {
+        v.nav_status = TrafficNavStatus::kMoored;
+      } else {
+        rd.fail(ScenarioStatus::kUnknownValue, k + "nav_status", get(t, "nav_status"),
+                "unknown navigational status \"" + nav +
+                    "\" (accepted: \"under_way\", \"at_anchor\", \"moored\")");
+      }
+    }
+    if (const toml::node* an = get(t, "ais"); an != nullptr && rd.ok()) {
+      if (const auto* b = an->as_boolean()) {
+        v.ais = b->get();
+      } else {
+        rd.fail(ScenarioStatus::kWrongType, k + "ais", an, "expected true or false");
+      }
+    }
+    if (const toml::node* ln = get(t, "legs"); ln != nullptr && rd.ok()) {
+      const toml::array* la = ln->as_array();
+      if (la == nullptr || la->size() > 16) {
+        rd.fail(ScenarioStatus::kWrongType, k + "legs", ln,
+                "expected up to 16 legs [t_s, course_deg, speed_mps]");
+        return;
+      }
+      double last_t = 0.0;
+      for (std::size_t j = 0; j < la->size() && rd.ok(); ++j) {
+        const std::string lk = k + "legs[" + std::to_string(j) + "]";
+        const toml::array* p = (*la)[j].as_array();
+        if (p == nullptr || p->size() != 3) {
+          rd.fail(ScenarioStatus::kWrongType, lk, &(*la)[j],
+                  "expected a leg [t_s, course_deg, speed_mps]");
+          return;
+        }
+        TrafficLeg leg;
+        leg.t_s = rd.number(p->get(0), lk + "[0]", 0.0, duration_s, std::nullopt, p);
+        leg.course_rad = rd.number(p->get(1), lk + "[1]", 0.0, 360.0, std::nullopt, p) * kDegToRad;
+        leg.speed_mps = rd.number(p->get(2), lk + "[2]", 0.0, 25.0, std::nullopt, p);
+        if (rd.ok() && leg.t_s <= last_t) {
+          rd.fail(ScenarioStatus::kOutOfRange, lk + "[0]", p->get(0),
+                  "a leg starts after the previous one (and after t = 0)");
+        }
+        last_t = leg.t_s;
+        v.legs.push_back(leg);
+      }
+    }
+    out.push_back(std::move(v));
+  }
+}
+
 }  // namespace
 
 ScenarioStatus load_scenario_from_string(const std::string& text, const std::string& source_name,
@@ -424,7 +535,7 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   // controller's keys); the rest is the simulator's.
   rd.keys(&root, "",
           {"name", "duration_s", "seed", "vessel", "start", "route", "obstacle", "environment",
-           "fault", "controller"});
+           "fault", "controller", "traffic"});
   out.seed =
       static_cast<std::uint64_t>(rd.integer(root.get("seed"), "seed", 0, kMaxSeed, 1, &root));
   load_vessel(rd, root, out.vessel);
@@ -433,6 +544,7 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   load_obstacles(rd, root, out.obstacles);
   load_environment(rd, root, out.environment);
   load_faults(rd, root, out.duration_s, out.faults);
+  load_traffic(rd, root, out.duration_s, out.traffic);
   if (rd.ok()) {
     if (const toml::node* c = root.get("controller"); c != nullptr && !c->is_table()) {
       rd.fail(ScenarioStatus::kWrongType, "controller", c, "expected a table");

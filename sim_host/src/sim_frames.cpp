@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstddef>
 #include <iterator>
+#include <type_traits>
 #include <utility>
 
 #include "usv/control/angles.hpp"
@@ -15,6 +16,28 @@
 #endif
 
 namespace usv::sim {
+
+#if defined(USV_SIM_HAVE_FW_CONFIG)
+namespace {
+// The board's `ais` source role, when the firmware's board loader has one (the AIS
+// receiving side is the firmware's; the simulator builds with or without it).
+template <typename S, typename = void>
+struct HasAisRole : std::false_type {};
+template <typename S>
+struct HasAisRole<S, std::void_t<decltype(std::declval<const S&>().ais.count)>> : std::true_type {};
+
+template <typename S>
+void read_ais_role(const S& sources, SimAddresses& out) {
+  if constexpr (HasAisRole<S>::value) {
+    if (sources.ais.count > 0) out.ais = sources.ais.address[0];
+    if (sources.ais.name_count > 0) out.ais_name = sources.ais.name[0];
+  } else {
+    (void)sources;
+    (void)out;
+  }
+}
+}  // namespace
+#endif
 
 bool load_sim_addresses(const std::string& board_path, SimAddresses& out, std::string& error) {
 #if defined(USV_SIM_HAVE_FW_CONFIG)
@@ -44,6 +67,7 @@ bool load_sim_addresses(const std::string& board_path, SimAddresses& out, std::s
   out.rudder = first(b.sources.rudder, out.rudder);
   out.perception = first(b.sources.perception, out.perception);
   out.command = first(b.sources.command, out.command);
+  read_ais_role(b.sources, out);
   out.clock = out.command;
   out.manufacturer_code = b.proprietary_manufacturer_code;
   out.rudder_instance = b.rudder_instance;

@@ -5,6 +5,7 @@
 
 #include "usv/control/angles.hpp"
 #include "usv/sim/path.hpp"
+#include "usv/sim/traffic.hpp"
 
 namespace usv::sim {
 
@@ -29,7 +30,8 @@ World::World(const Scenario& scenario, std::uint64_t step_us)
       rng_heading_(scenario.seed, 2),
       rng_rate_(scenario.seed, 3),
       rng_position_(scenario.seed, 4),
-      min_clearance_m_(std::numeric_limits<double>::infinity()) {
+      min_clearance_m_(std::numeric_limits<double>::infinity()),
+      traffic_min_clearance_m_(scenario.traffic.size(), std::numeric_limits<double>::infinity()) {
   x_[kX] = sc_.start.x_m;
   x_[kY] = sc_.start.y_m;
   x_[kPsi] = sc_.start.heading_rad;
@@ -72,6 +74,11 @@ void World::update_clearance() noexcept {
   for (const ObstacleSpec& o : sc_.obstacles) {
     const double c = obstacle_clearance_m(o, now_s(), x_[kX], x_[kY]);
     if (c < min_clearance_m_) min_clearance_m_ = c;
+  }
+  for (std::size_t i = 0; i < sc_.traffic.size(); ++i) {
+    const TrafficSpec& v = sc_.traffic[i];
+    const double c = traffic_clearance_m(v, traffic_state(v, now_s()), x_[kX], x_[kY]);
+    if (c < traffic_min_clearance_m_[i]) traffic_min_clearance_m_[i] = c;
   }
 }
 

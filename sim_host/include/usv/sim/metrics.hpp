@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "usv/sim/scenario.hpp"
+#include "usv/sim/traffic.hpp"
 
 namespace usv::sim {
 
@@ -59,12 +60,19 @@ struct Metrics {
   double max_abs_rudder_deg = 0.0;
   double rudder_reversals_per_min = 0.0;
   FirmwareFigures fw;
+  // One per [[traffic]] vessel, in the scenario's order (none: no "traffic" key in the
+  // JSON). min_clearance_m there is the step-resolution one when it is smaller.
+  std::vector<TrafficEncounter> traffic;
+  std::size_t traffic_collision = 0;  // index of the first vessel hit, when collided by one
+  bool traffic_collided = false;
 };
 
 // Figures from the rows (and the world's step-resolution clearance, if smaller).
-// O(rows * obstacles). Cannot fail; empty rows give zeros.
+// O(rows * (obstacles + traffic legs)). Cannot fail; empty rows give zeros.
+// `step_traffic_clearance_m`: the world's per-vessel minimum (may be empty).
 [[nodiscard]] Metrics compute_metrics(const Scenario& sc, const std::vector<TrajectoryRow>& rows,
-                                      double step_min_clearance_m, const FirmwareFigures& fw);
+                                      double step_min_clearance_m, const FirmwareFigures& fw,
+                                      const std::vector<double>& step_traffic_clearance_m = {});
 
 // Writers. Return false (with errno set by the C library) when the file cannot be written.
 [[nodiscard]] bool write_trajectory_csv(const std::string& path,

@@ -2,7 +2,7 @@
 // Scenario files (TOML) as docs/scenarios.md describes them. The schema is a superset of
 // the firmware's mission file: the same [route], [[obstacle]] and [controller] tables, plus
 // the simulator-only top-level duration_s/seed and the [vessel], [start], [environment] and
-// [[fault]] tables. Extra keys the simulator does not know are allowed (the firmware's own
+// [[fault]] and [[traffic]] tables. Extra keys the simulator does not know are allowed (the firmware's own
 // loader is stricter); unknown enum strings, unknown fault kinds, missing required keys,
 // wrong types and out-of-range values are errors whose message names the file and key.
 //
@@ -89,6 +89,35 @@ struct EnvironmentSpec {
   double obstacle_range_m = 60.0;  // the perception node reports obstacles within this range
 };
 
+// One leg of a traffic vessel: from t_s on it steers course_rad at speed_mps (a change is
+// instantaneous: the vessel's turn is not modelled).
+struct TrafficLeg {
+  double t_s = 0.0;
+  double course_rad = 0.0;  // compass, true
+  double speed_mps = 0.0;
+};
+
+enum class AisClassSpec : std::uint8_t { kA, kB };
+enum class TrafficNavStatus : std::uint8_t { kUnderWay, kAtAnchor, kMoored };
+
+// Another vessel ([[traffic]]): a hull that moves at constant velocity between legs and
+// broadcasts AIS through the simulator's transponder (unless ais = false). The firmware
+// knows it only from the bus.
+struct TrafficSpec {
+  std::uint32_t mmsi = 0;
+  AisClassSpec ais_class = AisClassSpec::kA;
+  std::string name;          // up to 20 AIS characters (upper case, digits, space, punctuation)
+  double length_m = 0.0;
+  double beam_m = 0.0;
+  double x_m = 0.0;          // at t = 0: metres east / north of the route origin
+  double y_m = 0.0;
+  double course_rad = 0.0;   // compass, true (first leg)
+  double speed_mps = 0.0;
+  std::vector<TrafficLeg> legs;  // later legs, t_s increasing; empty = one leg
+  TrafficNavStatus nav_status = TrafficNavStatus::kUnderWay;
+  bool ais = true;  // false: a vessel without a transponder (seen by nobody on the bus)
+};
+
 struct Scenario {
   std::string name;
   std::string path;  // where it was loaded from ("" for strings)
@@ -100,7 +129,11 @@ struct Scenario {
   std::vector<ObstacleSpec> obstacles;
   EnvironmentSpec environment;
   std::vector<FaultSpec> faults;
+  std::vector<TrafficSpec> traffic;
 };
+
+// At most this many [[traffic]] vessels in one scenario.
+inline constexpr std::size_t kMaxTraffic = 64;
 
 // Seeds are 32-bit: in a scenario's `seed` and on usv-sim's command line.
 inline constexpr std::int64_t kMaxSeed = 4294967295;

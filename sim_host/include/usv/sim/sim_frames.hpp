@@ -35,6 +35,10 @@ struct SimAddresses {
   // made up from the address (sim_device_name).
   std::uint64_t heading_name = 0, rate_name = 0, position_name = 0, cog_sog_name = 0,
                 rudder_name = 0, perception_name = 0, command_name = 0;
+  // The AIS transponder (sim_host's AisTransponder), on the bus only when the scenario has
+  // [[traffic]] with AIS: the board's first `ais` source when its [sources] has that role.
+  std::uint8_t ais = 60;
+  std::uint64_t ais_name = 0;
 };
 
 // What a simulated device is, for the device class and function of its NAME.

@@ -5,6 +5,7 @@
 // integration steps, so a run repeats bit for bit for a given scenario and seed.
 #include <cstdint>
 #include <deque>
+#include <vector>
 
 #include "usv/sim/actuator.hpp"
 #include "usv/sim/plant.hpp"
@@ -58,6 +59,11 @@ class World {
   [[nodiscard]] double min_clearance_m() const noexcept { return min_clearance_m_; }
   [[nodiscard]] bool fault_active(FaultKind k) const noexcept;
   [[nodiscard]] const Scenario& scenario() const noexcept { return sc_; }
+  // Per [[traffic]] vessel, the minimum over every integration step so far of the
+  // clearance from the USV's centre to its hull (traffic_clearance_m).
+  [[nodiscard]] const std::vector<double>& traffic_min_clearance_m() const noexcept {
+    return traffic_min_clearance_m_;
+  }
   // Obstacle centre at the current time (constant velocity from t = 0).
   void obstacle_position(std::size_t i, double& x_m, double& y_m) const noexcept;
 
@@ -89,6 +95,7 @@ class World {
   std::deque<Sample> history_;  // newest at the back; length = latency steps + 1
   std::size_t latency_steps_ = 0;
   double min_clearance_m_;
+  std::vector<double> traffic_min_clearance_m_;
   // Frozen values (captured when a *_freeze window opens).
   bool heading_frozen_ = false;
   bool rate_frozen_ = false;
