@@ -8,13 +8,16 @@ add_executable(usv_sim_unit_test
   plant_test.cpp
   scenario_test.cpp
   world_test.cpp
-  metrics_test.cpp)
+  metrics_test.cpp
+  traffic_test.cpp)
 target_link_libraries(usv_sim_unit_test PRIVATE usv_sim usv_warnings GTest::gtest_main)
 if(USV_SIM_HAVE_BUS)
   target_sources(usv_sim_unit_test PRIVATE frames_test.cpp)
 endif()
 target_compile_definitions(usv_sim_unit_test PRIVATE
-  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+  USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  USV_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(NOT TARGET usv-sim OR NOT USV_SIM_HAVE_FIRMWARE)
