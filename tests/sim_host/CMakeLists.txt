@@ -12,7 +12,7 @@ add_executable(usv_sim_unit_test
   traffic_test.cpp)
 target_link_libraries(usv_sim_unit_test PRIVATE usv_sim usv_warnings GTest::gtest_main)
 if(USV_SIM_HAVE_BUS)
-  target_sources(usv_sim_unit_test PRIVATE frames_test.cpp)
+  target_sources(usv_sim_unit_test PRIVATE frames_test.cpp ais_test.cpp)
 endif()
 target_compile_definitions(usv_sim_unit_test PRIVATE
   USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
