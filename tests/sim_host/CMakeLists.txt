@@ -63,6 +63,40 @@ foreach(path ${USV_SIM_SCENARIOS})
   set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
 endforeach()
 
+# The COLREG scenarios (sim_host/scenarios/colreg, not in the golden record): other vessels
+# known to the firmware only through the simulator's AIS transponder, the behaviour judged
+# from the run by colreg_test.cpp. Those the firmware does not pass yet are registered
+# DISABLED (ctest lists them as "Not Run (Disabled)"), each with its reason below, so a
+# default ctest run stays green and the gap stays visible.
+add_executable(usv_sim_colreg_test colreg_test.cpp)
+target_link_libraries(usv_sim_colreg_test PRIVATE usv_tomlpp usv_warnings GTest::gtest)
+add_dependencies(usv_sim_colreg_test usv-sim)
+target_compile_definitions(usv_sim_colreg_test PRIVATE
+  USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
+  USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
+# Scenario -> why it cannot pass yet ("" = it passes and runs by default).
+set(USV_COLREG_WHY_DISABLED
+  "colreg-head-on=the firmware reads no AIS yet"
+  "colreg-crossing-starboard=the firmware reads no AIS yet"
+  "colreg-crossing-port-gives-way=the firmware reads no AIS yet"
+  "colreg-crossing-port-stand-on=the firmware reads no AIS yet"
+  "colreg-overtaking=the firmware reads no AIS yet"
+  "colreg-busy=the firmware reads no AIS yet")
+file(GLOB USV_COLREG_SCENARIOS CONFIGURE_DEPENDS
+     "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/*.toml")
+foreach(path ${USV_COLREG_SCENARIOS})
+  get_filename_component(name "${path}" NAME_WE)
+  add_test(NAME sim_colreg.${name} COMMAND usv_sim_colreg_test ${name})
+  set_tests_properties(sim_colreg.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
+  foreach(entry ${USV_COLREG_WHY_DISABLED})
+    if(entry MATCHES "^${name}=(.+)$")
+      set_tests_properties(sim_colreg.${name} PROPERTIES DISABLED TRUE)
+      message(STATUS "sim_colreg.${name} disabled: ${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+endforeach()
+
 # The host-sim board with the AHRS (heading and rate of turn) trusted by its ISO NAME
 # instead of by address 10. usv-sim's AHRS claims address 10 with the NAME the board gives
 # (at its start and in answer to the autopilot's request), so a run with this board only

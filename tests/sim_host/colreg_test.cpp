@@ -1,0 +1,308 @@
+// The COLREG scenarios (sim_host/scenarios/colreg): each runs through the real usv-sim in
+// lock-step with the real firmware, which knows the other vessels only from the AIS frames
+// on the bus. The behaviour is judged from the outputs with code of its own (the targets'
+// motion recomputed from the scenario file, the closest point, the side and the order of
+// passing from trajectory.csv), not with sim_host's traffic.cpp, and metrics.json must
+// agree with it.
+//   usv_sim_colreg_test SCENARIO
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// What the rules ask, as numbers (docs/scenarios.md, "COLREG scenarios"):
+constexpr double kMinCpa_m = 20.0;          // the closest approach to any vessel that matters
+constexpr double kApparentAlteration_deg = 20.0;  // rule 8: readily apparent
+constexpr double kStandOnTolerance_deg = 5.0;     // holding course: no more than this
+constexpr double kMaxSaturation = 0.25;           // rudder at its limit at most this share
+constexpr double kBackOnRoute_m = 1.0;            // |xte| at the end
+
+std::string scenario_arg;
+
+struct Leg {
+  double t, course, speed;
+};
+struct Vessel {
+  std::uint32_t mmsi = 0;
+  std::string name;
+  double x = 0, y = 0, course = 0, speed = 0, length = 0, beam = 0;
+  bool ais = true;
+  std::vector<Leg> legs;
+  // Where it is at t: dead simple stepping through the legs.
+  void at(double t, double& px, double& py, double& c) const {
+    px = x;
+    py = y;
+    c = course;
+    double v = speed, from = 0.0;
+    for (const Leg& l : legs) {
+      if (l.t > t) break;
+      px += v * std::sin(c) * (l.t - from);
+      py += v * std::cos(c) * (l.t - from);
+      c = l.course;
+      v = l.speed;
+      from = l.t;
+    }
+    px += v * std::sin(c) * (t - from);
+    py += v * std::cos(c) * (t - from);
+  }
+};
+
+struct Row {
+  double t, x, y, hdg_rad, xte, rud;
+};
+
+double num(const toml::node* n, double def = 0.0) {
+  if (n == nullptr) return def;
+  if (auto v = n->value<double>()) return *v;
+  return def;
+}
+
+double wrap180(double deg) {
+  while (deg > 180.0) deg -= 360.0;
+  while (deg <= -180.0) deg += 360.0;
+  return deg;
+}
+
+// What the run shows for one vessel.
+struct Judged {
+  double cpa_m = 1e18, cpa_t = 0;
+  double bearing_at_cpa_deg = 0;  // of the target from the USV's bow, + starboard
+  std::string crossed = "none";   // the USV crossing the target's course line
+  double port_alt_deg = 0, stbd_alt_deg = 0;  // before the CPA, from the heading at t = 0
+};
+
+Judged judge(const Vessel& v, const std::vector<Row>& rows) {
+  Judged j;
+  double prev_side = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    double tx, ty, tc;
+    v.at(r.t, tx, ty, tc);
+    const double d = std::hypot(r.x - tx, r.y - ty);
+    if (d < j.cpa_m) {
+      j.cpa_m = d;
+      j.cpa_t = r.t;
+      j.bearing_at_cpa_deg = wrap180((std::atan2(tx - r.x, ty - r.y) - r.hdg_rad) * 180.0 / kPi);
+    }
+    // Which side of the target's course line the USV is on (cross product).
+    const double side = std::sin(tc) * (r.y - ty) - std::cos(tc) * (r.x - tx);
+    if (i > 0 && j.crossed == "none" && (side > 0) != (prev_side > 0)) {
+      const double ahead = std::sin(tc) * (r.x - tx) + std::cos(tc) * (r.y - ty);
+      j.crossed = ahead > 0 ? "ahead" : "astern";
+    }
+    prev_side = side;
+  }
+  for (const Row& r : rows) {
+    if (r.t > j.cpa_t) break;
+    const double a = wrap180((r.hdg_rad - rows.front().hdg_rad) * 180.0 / kPi);
+    j.stbd_alt_deg = std::max(j.stbd_alt_deg, a);
+    j.port_alt_deg = std::max(j.port_alt_deg, -a);
+  }
+  return j;
+}
+
+// What a scenario asks of the encounter with one vessel (by MMSI).
+struct Rule {
+  std::uint32_t mmsi;
+  const char* encounter;   // metrics.json "encounter", the type at t = 0
+  double min_cpa_m;        // centre to centre
+  const char* side;        // "port" / "starboard": where the target is at the CPA; "" = any
+  const char* crossed;     // "ahead" / "astern" / "none" / "" (any but ahead: "not-ahead")
+  double min_stbd_alt_deg;  // a readily apparent alteration to starboard, 0 = none asked
+  double max_port_alt_deg;  // no turn to port beyond this before the CPA
+  double max_stbd_alt_deg;  // stand on: no alteration to starboard beyond this either
+};
+
+const std::map<std::string, std::vector<Rule>>& rules() {
+  static const std::map<std::string, std::vector<Rule>> r = {
+      // Rule 14: alter to starboard, pass port to port.
+      {"colreg-head-on",
+       {{257000001, "head_on", kMinCpa_m, "port", "", kApparentAlteration_deg,
+         kStandOnTolerance_deg, 360.0}}},
+      // Rules 15/16: give way early and substantially, pass astern, never ahead.
+      {"colreg-crossing-starboard",
+       {{257000002, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
+         kStandOnTolerance_deg, 360.0}}},
+      // Rule 17(a): the target gives way, the USV holds its course and speed.
+      {"colreg-crossing-port-gives-way",
+       {{257000003, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg}}},
+      // Rule 17(b), (c): the target does not give way; the USV acts, never by a port turn.
+      {"colreg-crossing-port-stand-on",
+       {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0}}},
+      // Rule 13: keep clear on either side.
+      {"colreg-overtaking", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0}}},
+      // The one that matters among twenty, with more vessels than the MPC's 16 slots.
+      {"colreg-busy",
+       {{257100001, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
+         kStandOnTolerance_deg, 360.0}}},
+  };
+  return r;
+}
+
+// metrics.json's "traffic" entries: one object per line, flat key: value pairs.
+std::map<std::uint32_t, std::map<std::string, std::string>> traffic_json(const std::string& path) {
+  std::map<std::uint32_t, std::map<std::string, std::string>> out;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) {
+    if (l.find("{\"mmsi\":") == std::string::npos) continue;
+    std::map<std::string, std::string> kv;
+    std::size_t p = 0;
+    while ((p = l.find('"', p)) != std::string::npos) {
+      const std::size_t q = l.find('"', p + 1);
+      const std::size_t colon = l.find(':', q);
+      if (q == std::string::npos || colon == std::string::npos) break;
+      const std::string key = l.substr(p + 1, q - p - 1);
+      std::size_t vs = colon + 1;
+      while (vs < l.size() && l[vs] == ' ') ++vs;
+      std::size_t ve = vs;
+      if (l[vs] == '"') {
+        ve = l.find('"', vs + 1);
+        kv[key] = l.substr(vs + 1, ve - vs - 1);
+        ++ve;
+      } else {
+        while (ve < l.size() && l[ve] != ',' && l[ve] != '}') ++ve;
+        kv[key] = l.substr(vs, ve - vs);
+      }
+      p = ve;
+    }
+    out[static_cast<std::uint32_t>(std::stoul(kv["mmsi"]))] = kv;
+  }
+  return out;
+}
+
+TEST(Colreg, ScenarioKeepsTheRules) {
+  ASSERT_FALSE(scenario_arg.empty()) << "pass the scenario name";
+  ASSERT_TRUE(rules().count(scenario_arg)) << "no rules for " << scenario_arg;
+  const std::string scenario = std::string(USV_COLREG_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+  const std::string out = std::string(USV_TEST_OUT_DIR) + "/colreg/" + scenario_arg;
+  const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
+                          "' --out '" + out + "' --loopback --no-plot > '" + out +
+                          "/sim.log' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  // 0: the goal reached without touching any hull (1 would be a collision, 5 the goal
+  // missed).
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)
+      << "usv-sim exit " << (WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) << "; see " << out
+      << "/sim.log";
+
+  toml::parse_result pr = toml::parse_file(scenario);
+  ASSERT_TRUE(pr) << scenario;
+  const toml::table& t = pr.table();
+  std::vector<Vessel> vessels;
+  if (const toml::array* a = t["traffic"].as_array()) {
+    for (const auto& n : *a) {
+      const toml::table& vt = *n.as_table();
+      Vessel v;
+      v.mmsi = static_cast<std::uint32_t>(vt["mmsi"].value_or(std::int64_t{0}));
+      v.x = num(vt.get("x_m"));
+      v.y = num(vt.get("y_m"));
+      v.course = num(vt.get("course_deg")) * kPi / 180.0;
+      v.speed = num(vt.get("speed_mps"));
+      v.length = num(vt.get("length_m"));
+      v.beam = num(vt.get("beam_m"));
+      v.ais = vt["ais"].value_or(true);
+      if (const toml::array* legs = vt["legs"].as_array()) {
+        for (const auto& l : *legs) {
+          const toml::array& q = *l.as_array();
+          v.legs.push_back({num(q.get(0)), num(q.get(1)) * kPi / 180.0, num(q.get(2))});
+        }
+      }
+      vessels.push_back(v);
+    }
+  }
+  ASSERT_FALSE(vessels.empty());
+  const double limit_deg = num(t["vessel"]["rudder_limit_deg"].node(), 30.0);
+
+  std::ifstream csv(out + "/trajectory.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line)) << out << "/trajectory.csv";
+  std::vector<Row> rows;
+  std::size_t saturated = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream ss(line);
+    Row r{};
+    double yaw, herr, order;
+    char c;
+    ss >> r.t >> c >> r.x >> c >> r.y >> c >> r.hdg_rad >> c >> yaw >> c >> r.xte >> c >> herr >>
+        c >> order >> c >> r.rud;
+    r.hdg_rad *= kPi / 180.0;
+    if (std::fabs(r.rud) >= limit_deg - 0.5) ++saturated;
+    rows.push_back(r);
+  }
+  ASSERT_GT(rows.size(), 100u);
+  const auto json = traffic_json(out + "/metrics.json");
+  ASSERT_EQ(json.size(), vessels.size()) << "metrics.json: one traffic entry per vessel";
+
+  // No hull touched, by any vessel (the USV is 1.05 m long; the targets are boxes).
+  for (const Vessel& v : vessels) {
+    double worst = 1e18;
+    for (const Row& r : rows) {
+      double tx, ty, tc;
+      v.at(r.t, tx, ty, tc);
+      const double along = std::fabs(std::sin(tc) * (r.x - tx) + std::cos(tc) * (r.y - ty));
+      const double across = std::fabs(std::cos(tc) * (r.x - tx) - std::sin(tc) * (r.y - ty));
+      worst = std::min(worst, std::max(along - 0.5 * v.length, across - 0.5 * v.beam));
+    }
+    EXPECT_GT(worst, 0.525) << "MMSI " << v.mmsi << " hit";
+    const Judged j = judge(v, rows);
+    // metrics.json agrees with the recomputation.
+    const auto& m = json.at(v.mmsi);
+    EXPECT_NEAR(std::atof(m.at("min_distance_m").c_str()), j.cpa_m, 2e-3) << v.mmsi;
+    EXPECT_NEAR(std::atof(m.at("min_distance_t_s").c_str()), j.cpa_t, 1e-3) << v.mmsi;
+    EXPECT_EQ(m.at("usv_crossed"), j.crossed) << v.mmsi;
+    EXPECT_EQ(m.at("target_side"), j.bearing_at_cpa_deg < 0 ? "port" : "starboard") << v.mmsi;
+    EXPECT_NEAR(std::atof(m.at("max_port_alteration_deg").c_str()), j.port_alt_deg, 0.01);
+    EXPECT_NEAR(std::atof(m.at("max_starboard_alteration_deg").c_str()), j.stbd_alt_deg, 0.01);
+    std::printf("%s: MMSI %u %s cpa=%.1f m at %.1f s, target %s (%.0f deg), crossed %s, "
+                "alteration port %.1f / starboard %.1f deg\n",
+                scenario_arg.c_str(), v.mmsi, m.at("encounter").c_str(), j.cpa_m, j.cpa_t,
+                j.bearing_at_cpa_deg < 0 ? "port" : "starboard", j.bearing_at_cpa_deg,
+                j.crossed.c_str(), j.port_alt_deg, j.stbd_alt_deg);
+  }
+  for (const Rule& rule : rules().at(scenario_arg)) {
+    const auto it = std::find_if(vessels.begin(), vessels.end(),
+                                 [&](const Vessel& v) { return v.mmsi == rule.mmsi; });
+    ASSERT_NE(it, vessels.end()) << rule.mmsi;
+    const Judged j = judge(*it, rows);
+    const std::string who = scenario_arg + " MMSI " + std::to_string(rule.mmsi) + ": ";
+    EXPECT_EQ(json.at(rule.mmsi).at("encounter"), rule.encounter) << who;
+    EXPECT_GE(j.cpa_m, rule.min_cpa_m) << who << "closest approach";
+    if (std::strlen(rule.side) > 0) {
+      EXPECT_EQ(j.bearing_at_cpa_deg < 0 ? "port" : "starboard", std::string(rule.side))
+          << who << "side at the closest point (" << j.bearing_at_cpa_deg << " deg)";
+    }
+    if (std::string(rule.crossed) == "not-ahead") {
+      EXPECT_NE(j.crossed, "ahead") << who << "crossed ahead of a give-way target";
+    } else if (std::strlen(rule.crossed) > 0) {
+      EXPECT_EQ(j.crossed, rule.crossed) << who;
+    }
+    EXPECT_GE(j.stbd_alt_deg, rule.min_stbd_alt_deg) << who << "alteration not readily apparent";
+    EXPECT_LE(j.port_alt_deg, rule.max_port_alt_deg) << who << "turned to port";
+    EXPECT_LE(j.stbd_alt_deg, rule.max_stbd_alt_deg) << who << "did not stand on";
+  }
+  EXPECT_LE(static_cast<double>(saturated) / static_cast<double>(rows.size()), kMaxSaturation)
+      << "rudder at its limit too long";
+  EXPECT_LE(std::fabs(rows.back().xte), kBackOnRoute_m) << "not back on the route at the end";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (argc > 1) scenario_arg = argv[1];
+  return RUN_ALL_TESTS();
+}
