@@ -126,10 +126,10 @@ std::size_t encode_class_a_position(const AisPositionFix& p,
   if (!position_common(b, kMsgClassA, p)) return 0;
   b.put(184, 16, 0);  // rate of turn: 0 (the legs change course at once)
   b.put(200, 4, nav_code(p.nav_status));
-  b.put(204, 2, 0);  // special manoeuvre: not available
-  b.ones(206, 2);    // reserved
-  b.put(208, 3, 0);  // spare
-  b.ones(211, 5);    // reserved
+  b.put(204, 2, 0);     // special manoeuvre: not available
+  b.ones(206, 2);       // reserved
+  b.put(208, 3, 0);     // spare
+  b.ones(211, 5);       // reserved
   b.put(216, 8, 0xFF);  // sequence ID: not available
   return kAisClassAPositionLen;
 }
@@ -138,21 +138,22 @@ std::size_t encode_class_b_position(const AisPositionFix& p,
                                     std::array<std::uint8_t, 32>& out) noexcept {
   Bits b(out.data(), kAisClassBPositionLen);
   if (!position_common(b, kMsgClassB, p)) return 0;
-  b.put(184, 8, 0);   // regional application
+  b.put(184, 8, 0);  // regional application
   b.put(192, 2, 0);
-  b.put(194, 1, 1);   // unit type: CS
-  b.put(195, 1, 0);   // no integrated display
-  b.put(196, 1, 0);   // no DSC
-  b.put(197, 1, 1);   // the whole marine band
-  b.put(198, 1, 0);   // does not handle message 22
-  b.put(199, 1, 0);   // autonomous mode
-  b.put(200, 1, 1);   // communication state: ITDMA (a CS unit)
-  b.ones(201, 7);     // reserved
+  b.put(194, 1, 1);     // unit type: CS
+  b.put(195, 1, 0);     // no integrated display
+  b.put(196, 1, 0);     // no DSC
+  b.put(197, 1, 1);     // the whole marine band
+  b.put(198, 1, 0);     // does not handle message 22
+  b.put(199, 1, 0);     // autonomous mode
+  b.put(200, 1, 1);     // communication state: ITDMA (a CS unit)
+  b.ones(201, 7);       // reserved
   b.put(208, 8, 0xFF);  // sequence ID: not available
   return kAisClassBPositionLen;
 }
 
-std::size_t encode_class_a_static(const TrafficSpec& v, std::array<std::uint8_t, 80>& out) noexcept {
+std::size_t encode_class_a_static(const TrafficSpec& v,
+                                  std::array<std::uint8_t, 80>& out) noexcept {
   Bits b(out.data(), kAisClassAStaticLen);
   if (!mmsi_ok(v.mmsi) || v.name.size() > n2k::kAisNameLen) return 0;
   b.put(0, 6, kMsgStaticA);
@@ -263,9 +264,9 @@ std::size_t AisTransponder::send(Vessel& v, Kind k, std::uint64_t t_us, std::uin
       prev_course = leg.course_rad;
     }
     v.next_position_us =
-        t_us + static_cast<std::uint64_t>(std::llround(
-                   1e6 * ais_position_interval_s(v.spec.ais_class, v.spec.nav_status,
-                                                 s.speed_mps, turning)));
+        t_us + static_cast<std::uint64_t>(
+                   std::llround(1e6 * ais_position_interval_s(v.spec.ais_class, v.spec.nav_status,
+                                                              s.speed_mps, turning)));
     control::GeodeticPoint g;
     if (!datum_ok_ ||
         control::local_to_geodetic(datum_, s.x_m, s.y_m, g) != control::GeodesyStatus::kOk) {

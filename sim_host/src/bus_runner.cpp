@@ -6,9 +6,9 @@
 
 #include "usv/control/angles.hpp"
 #include "usv/control/tuning_defaults.hpp"
+#include "usv/n2k/messages.hpp"
 #include "usv/n2k/proprietary.hpp"
 #include "usv/sim/ais_transponder.hpp"
-#include "usv/n2k/messages.hpp"
 #include "usv/sim/path.hpp"
 #include "usv/sim/runner.hpp"
 
@@ -367,8 +367,8 @@ RunResult Session::run() {
   }
   fig_.frames_rejected += frames_.decode_diag.rejected();
   if (peer_ != nullptr) peer_->collect(fig_);
-  res.metrics = compute_metrics(sc_, rows_, world_.min_clearance_m(), fig_,
-                                world_.traffic_min_clearance_m());
+  res.metrics =
+      compute_metrics(sc_, rows_, world_.min_clearance_m(), fig_, world_.traffic_min_clearance_m());
   res.rows = std::move(rows_);
   if (res.status == RunStatus::kOk && res.metrics.collided) {
     res.status = RunStatus::kCollision;

@@ -240,6 +240,13 @@ int do_run(RunArgs& a) {
       m.goal_reached ? "yes" : "no", goal_time.c_str(),
       m.has_obstacles ? std::to_string(m.min_clearance_m).c_str() : "-", m.max_abs_xte_m,
       m.rms_xte_m, m.max_abs_rudder_deg, static_cast<unsigned long long>(m.fw.lockstep_timeouts));
+  for (std::size_t i = 0; i < m.traffic.size() && i < sc.traffic.size(); ++i) {
+    const sim::TrafficEncounter& e = m.traffic[i];
+    std::printf("  traffic %u %s: %s  cpa=%.1f m at t=%.1f s  target %s  crossed %s\n",
+                static_cast<unsigned>(sc.traffic[i].mmsi), sc.traffic[i].name.c_str(),
+                e.encounter.c_str(), e.min_distance_m, e.min_distance_t_s,
+                e.target_bearing_at_cpa_deg < 0.0 ? "port" : "starboard", e.crossed.c_str());
+  }
   if (!res.message.empty()) std::fprintf(stderr, "usv-sim: %s\n", res.message.c_str());
   if (a.plot && res.status != sim::RunStatus::kOutputError) plot_run(a.out, a.scenario);
   switch (res.status) {

@@ -85,7 +85,8 @@ Metrics compute_metrics(const Scenario& sc, const std::vector<TrajectoryRow>& ro
     std::vector<TrackPoint> track;
     track.reserve(rows.size());
     for (const TrajectoryRow& r : rows) {
-      track.push_back(TrackPoint{r.t_s, r.x_m, r.y_m, r.heading_deg * 3.14159265358979323846 / 180.0});
+      track.push_back(
+          TrackPoint{r.t_s, r.x_m, r.y_m, r.heading_deg * 3.14159265358979323846 / 180.0});
     }
     for (std::size_t i = 0; i < sc.traffic.size(); ++i) {
       TrafficEncounter e = traffic_encounter(sc.traffic[i], track);

@@ -418,8 +418,8 @@ void load_traffic(Reader& rd, const toml::table& root, double duration_s,
     for (std::size_t j = 0; j < out.size() && rd.ok(); ++j) {
       if (out[j].mmsi == v.mmsi) {
         rd.fail(ScenarioStatus::kOutOfRange, k + "mmsi", get(t, "mmsi"),
-                "MMSI " + std::to_string(v.mmsi) + " already used by traffic[" +
-                    std::to_string(j) + "]");
+                "MMSI " + std::to_string(v.mmsi) + " already used by traffic[" + std::to_string(j) +
+                    "]");
       }
     }
     const std::string cls = rd.string(get(t, "ais_class"), k + "ais_class", std::nullopt, t);
@@ -450,8 +450,7 @@ void load_traffic(Reader& rd, const toml::table& root, double duration_s,
     v.x_m = rd.number(get(t, "x_m"), k + "x_m", -1e5, 1e5, std::nullopt, t);
     v.y_m = rd.number(get(t, "y_m"), k + "y_m", -1e5, 1e5, std::nullopt, t);
     v.course_rad =
-        rd.number(get(t, "course_deg"), k + "course_deg", 0.0, 360.0, std::nullopt, t) *
-        kDegToRad;
+        rd.number(get(t, "course_deg"), k + "course_deg", 0.0, 360.0, std::nullopt, t) * kDegToRad;
     v.speed_mps = rd.number(get(t, "speed_mps"), k + "speed_mps", 0.0, 25.0, std::nullopt, t);
     const std::string nav = rd.string(get(t, "nav_status"), k + "nav_status", "under_way", t);
     if (rd.ok()) {

@@ -120,11 +120,16 @@ TrafficEncounter traffic_encounter(const TrafficSpec& v, const std::vector<Track
   const double rvx = tvx - uvx;
   const double rvy = tvy - uvy;
   const double closing = -(rx * rvx + ry * rvy);  // > 0: the range shrinks
-  const double rb = control::rad_to_deg(relative_bearing(a.x_m, a.y_m, a.heading_rad, s.x_m, s.y_m));
+  const double rb =
+      control::rad_to_deg(relative_bearing(a.x_m, a.y_m, a.heading_rad, s.x_m, s.y_m));
   const double rbu =
       control::rad_to_deg(relative_bearing(s.x_m, s.y_m, s.course_rad, a.x_m, a.y_m));
   const double usv_speed = std::hypot(uvx, uvy);
-  if (closing <= 0.0) {
+  // Closest approach if both held their velocities of t = 0.
+  const double rv2 = rvx * rvx + rvy * rvy;
+  const double t_cpa = rv2 > 0.0 ? closing / rv2 : 0.0;
+  const double cpa0 = std::hypot(rx + rvx * t_cpa, ry + rvy * t_cpa);
+  if (closing <= 0.0 || cpa0 > kEncounterCpa_m) {
     e.encounter = "none";
   } else if (std::fabs(rb) <= 10.0 && std::fabs(rbu) <= 10.0) {
     e.encounter = "head_on";  // rule 14: each sees the other ahead

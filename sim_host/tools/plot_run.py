@@ -4,7 +4,9 @@
 usage: plot_run.py OUTDIR SCENARIO.toml [--out FILE.png]
 
 Left: the route, the vessel's path, each obstacle (filled, radius a) and its influence
-circle (radius a + d0, d0 = lambda0 * a, where the repulsion acts). Right, over time:
+circle (radius a + d0, d0 = lambda0 * a, where the repulsion acts); each [[traffic]]
+vessel's track (dotted), its hull where the vessel came closest to it and the line of that
+closest approach. Right, over time:
 yaw rate, heading error, cross-track error, rudder (command and actual).
 """
 import csv
@@ -24,6 +26,38 @@ import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+def traffic_at(v, t):
+    """Hull centre and course (rad) of a [[traffic]] vessel at t, as sim_host moves it."""
+    x, y = v["x_m"], v["y_m"]
+    c, spd, t0 = math.radians(v["course_deg"]), v["speed_mps"], 0.0
+    for lt, lc, ls in v.get("legs", []):
+        if lt > t:
+            break
+        x += spd * math.sin(c) * (lt - t0)
+        y += spd * math.cos(c) * (lt - t0)
+        c, spd, t0 = math.radians(lc), ls, lt
+    return x + spd * math.sin(c) * (t - t0), y + spd * math.cos(c) * (t - t0), c
+
+
+def draw_traffic(ax, sc, rows):
+    for i, v in enumerate(sc.get("traffic", [])):
+        track = [traffic_at(v, float(r["t_s"])) for r in rows]
+        ax.plot([p[0] for p in track], [p[1] for p in track], "m:", lw=1,
+                label="traffic" if i == 0 else None)
+        k = min(range(len(rows)), key=lambda j: math.hypot(float(rows[j]["x_m"]) - track[j][0],
+                                                           float(rows[j]["y_m"]) - track[j][1]))
+        x, y, c = track[k]
+        ux, uy = float(rows[k]["x_m"]), float(rows[k]["y_m"])
+        hl, hb = 0.5 * v["length_m"], 0.5 * v["beam_m"]
+        # The hull box along the course (x east, y north; compass course c).
+        corners = [(a * hl, b * hb) for a, b in ((1, 1), (1, -1), (-1, -1), (-1, 1), (1, 1))]
+        ax.plot([x + al * math.sin(c) + ac * math.cos(c) for al, ac in corners],
+                [y + al * math.cos(c) - ac * math.sin(c) for al, ac in corners], "m-", lw=1)
+        ax.plot([ux, x], [uy, y], "m-", lw=0.6)
+        ax.annotate(f"{v.get('name') or v['mmsi']}: CPA {math.hypot(ux - x, uy - y):.1f} m, "
+                    f"t={float(rows[k]['t_s']):.1f} s", (x, y), fontsize=7, color="m")
 
 
 def main(argv):
@@ -71,6 +105,7 @@ def main(argv):
                                 label="influence (a + d0)" if i == 0 else None))
         if moving:
             ax.annotate(f"t={tc:.1f} s", (cx, cy), fontsize=8)
+    draw_traffic(ax, sc, rows)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x east (m)")
     ax.set_ylabel("y north (m)")

@@ -5,6 +5,8 @@
 // data/make_ais_traffic_fixture.sh) must carry what the scenario says of each vessel: so
 // a third-party decoder reads the simulator's AIS as the scenario means it. The reporting
 // times are checked against the ITU-R M.1371 intervals worked out by hand for the fixture.
+#include "usv/n2k/ais.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -19,7 +21,6 @@
 
 #include "usv/control/angles.hpp"
 #include "usv/control/geodesy.hpp"
-#include "usv/n2k/ais.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/fast_packet.hpp"
 #include "usv/n2k/messages.hpp"
@@ -40,7 +41,8 @@ n2k::FastPacketMessage reassemble(const hal::CanFrame* frames, std::size_t n) {
   n2k::FastPacketMessage m;
   for (std::size_t i = 0; i < n; ++i) {
     const n2k::FastPacketStatus s = fp.accept(frames[i], m);
-    EXPECT_EQ(s, i + 1 == n ? n2k::FastPacketStatus::kComplete : n2k::FastPacketStatus::kInProgress);
+    EXPECT_EQ(s,
+              i + 1 == n ? n2k::FastPacketStatus::kComplete : n2k::FastPacketStatus::kInProgress);
   }
   return m;
 }
@@ -68,7 +70,8 @@ TEST(AisEncoders, PositionReportsRoundTrip) {
   p.nav_status = TrafficNavStatus::kAtAnchor;
   std::array<std::uint8_t, 32> buf{};
   for (const bool class_a : {true, false}) {
-    const std::size_t len = class_a ? encode_class_a_position(p, buf) : encode_class_b_position(p, buf);
+    const std::size_t len =
+        class_a ? encode_class_a_position(p, buf) : encode_class_b_position(p, buf);
     ASSERT_EQ(len, class_a ? 28u : 27u);
     const n2k::FastPacketMessage m =
         as_message(class_a ? n2k::pgn::kAisClassAPosition : n2k::pgn::kAisClassBPosition, buf, len);
@@ -150,7 +153,8 @@ TEST(AisEncoders, StaticDataRoundTrip) {
   ASSERT_EQ(encode_class_a_static(v, a), 76u);
   n2k::DecodeDiagnostics d;
   n2k::AisClassAStatic s;
-  ASSERT_EQ(n2k::decode(as_message(n2k::pgn::kAisClassAStatic, a, 76), s, d), n2k::DecodeStatus::kOk);
+  ASSERT_EQ(n2k::decode(as_message(n2k::pgn::kAisClassAStatic, a, 76), s, d),
+            n2k::DecodeStatus::kOk);
   EXPECT_EQ(s.message_id, 5);
   EXPECT_EQ(s.mmsi, 725000001u);
   EXPECT_EQ(std::string(s.name.data()), v.name);
@@ -377,8 +381,8 @@ TEST(AisTransponderOutput, ReportsAtTheRatesOfM1371) {
   // SLOW B, class B at 1 kn: every 3 min.
   EXPECT_EQ(times(r, n2k::pgn::kAisClassBPosition, 725000004).size(), 1u);
   // DARK has no transponder: nothing from it.
-  for (n2k::Pgn p : {n2k::pgn::kAisClassAPosition, n2k::pgn::kAisClassBPosition,
-                     n2k::pgn::kAisClassAStatic}) {
+  for (n2k::Pgn p :
+       {n2k::pgn::kAisClassAPosition, n2k::pgn::kAisClassBPosition, n2k::pgn::kAisClassAStatic}) {
     EXPECT_TRUE(times(r, p, 725000005).empty());
   }
   // Static data once at the start (every 6 min), before the vessel's first position, and
@@ -512,7 +516,8 @@ TEST(AisTransponderOutput, CanboatReadsTheScenario) {
   EXPECT_GT(positions, 15u);
   // The transponder's NAME as canboat reads it: class 60 "Navigation", function 195
   // "Automatic Identification System (AIS)", marine.
-  const n2k::AddressClaim ours = n2k::address_claim_of(AisTransponder({}, r.sc.route, 60, 2046).name());
+  const n2k::AddressClaim ours =
+      n2k::address_claim_of(AisTransponder({}, r.sc.route, 60, 2046).name());
   ASSERT_FALSE(claim.empty()) << "no claim line in the fixture";
   EXPECT_EQ(claim.at("source"), "60");
   EXPECT_EQ(claim.at("DeviceClass"), "60");

@@ -24,7 +24,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // What the rules ask, as numbers (docs/scenarios.md, "COLREG scenarios"):
-constexpr double kMinCpa_m = 20.0;          // the closest approach to any vessel that matters
+constexpr double kMinCpa_m = 20.0;                // the closest approach to any vessel that matters
 constexpr double kApparentAlteration_deg = 20.0;  // rule 8: readily apparent
 constexpr double kStandOnTolerance_deg = 5.0;     // holding course: no more than this
 constexpr double kMaxSaturation = 0.25;           // rudder at its limit at most this share
@@ -79,8 +79,8 @@ double wrap180(double deg) {
 // What the run shows for one vessel.
 struct Judged {
   double cpa_m = 1e18, cpa_t = 0;
-  double bearing_at_cpa_deg = 0;  // of the target from the USV's bow, + starboard
-  std::string crossed = "none";   // the USV crossing the target's course line
+  double bearing_at_cpa_deg = 0;              // of the target from the USV's bow, + starboard
+  std::string crossed = "none";               // the USV crossing the target's course line
   double port_alt_deg = 0, stbd_alt_deg = 0;  // before the CPA, from the heading at t = 0
 };
 
@@ -117,10 +117,10 @@ Judged judge(const Vessel& v, const std::vector<Row>& rows) {
 // What a scenario asks of the encounter with one vessel (by MMSI).
 struct Rule {
   std::uint32_t mmsi;
-  const char* encounter;   // metrics.json "encounter", the type at t = 0
-  double min_cpa_m;        // centre to centre
-  const char* side;        // "port" / "starboard": where the target is at the CPA; "" = any
-  const char* crossed;     // "ahead" / "astern" / "none" / "" (any but ahead: "not-ahead")
+  const char* encounter;    // metrics.json "encounter", the type at t = 0
+  double min_cpa_m;         // centre to centre
+  const char* side;         // "port" / "starboard": where the target is at the CPA; "" = any
+  const char* crossed;      // "ahead" / "astern" / "none" / "" (any but ahead: "not-ahead")
   double min_stbd_alt_deg;  // a readily apparent alteration to starboard, 0 = none asked
   double max_port_alt_deg;  // no turn to port beyond this before the CPA
   double max_stbd_alt_deg;  // stand on: no alteration to starboard beyond this either
@@ -190,14 +190,12 @@ TEST(Colreg, ScenarioKeepsTheRules) {
   const std::string scenario = std::string(USV_COLREG_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
   const std::string out = std::string(USV_TEST_OUT_DIR) + "/colreg/" + scenario_arg;
   const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
-                          "' --out '" + out + "' --loopback --no-plot > '" + out +
-                          "/sim.log' 2>&1";
+                          "' --out '" + out + "' --loopback --no-plot > '" + out + "/sim.log' 2>&1";
   const int rc = std::system(cmd.c_str());
   // 0: the goal reached without touching any hull (1 would be a collision, 5 the goal
   // missed).
   EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)
-      << "usv-sim exit " << (WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) << "; see " << out
-      << "/sim.log";
+      << "usv-sim exit " << (WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) << "; see " << out << "/sim.log";
 
   toml::parse_result pr = toml::parse_file(scenario);
   ASSERT_TRUE(pr) << scenario;
@@ -267,11 +265,12 @@ TEST(Colreg, ScenarioKeepsTheRules) {
     EXPECT_EQ(m.at("target_side"), j.bearing_at_cpa_deg < 0 ? "port" : "starboard") << v.mmsi;
     EXPECT_NEAR(std::atof(m.at("max_port_alteration_deg").c_str()), j.port_alt_deg, 0.01);
     EXPECT_NEAR(std::atof(m.at("max_starboard_alteration_deg").c_str()), j.stbd_alt_deg, 0.01);
-    std::printf("%s: MMSI %u %s cpa=%.1f m at %.1f s, target %s (%.0f deg), crossed %s, "
-                "alteration port %.1f / starboard %.1f deg\n",
-                scenario_arg.c_str(), v.mmsi, m.at("encounter").c_str(), j.cpa_m, j.cpa_t,
-                j.bearing_at_cpa_deg < 0 ? "port" : "starboard", j.bearing_at_cpa_deg,
-                j.crossed.c_str(), j.port_alt_deg, j.stbd_alt_deg);
+    std::printf(
+        "%s: MMSI %u %s cpa=%.1f m at %.1f s, target %s (%.0f deg), crossed %s, "
+        "alteration port %.1f / starboard %.1f deg\n",
+        scenario_arg.c_str(), v.mmsi, m.at("encounter").c_str(), j.cpa_m, j.cpa_t,
+        j.bearing_at_cpa_deg < 0 ? "port" : "starboard", j.bearing_at_cpa_deg, j.crossed.c_str(),
+        j.port_alt_deg, j.stbd_alt_deg);
   }
   for (const Rule& rule : rules().at(scenario_arg)) {
     const auto it = std::find_if(vessels.begin(), vessels.end(),

@@ -157,7 +157,8 @@ TEST(TrafficScenario, BadTablesGiveClearErrors) {
     ScenarioError err;
     EXPECT_EQ(load(std::string(kBase) + v, sc, err), c.status) << c.what << ": " << err.message;
     EXPECT_EQ(err.key, c.key) << c.what;
-    EXPECT_NE(err.message.find("traffic.toml:"), std::string::npos) << c.what << ": " << err.message;
+    EXPECT_NE(err.message.find("traffic.toml:"), std::string::npos)
+        << c.what << ": " << err.message;
     EXPECT_NE(err.message.find(c.part), std::string::npos) << c.what << ": " << err.message;
   }
 }
@@ -254,11 +255,11 @@ TEST(Traffic, PositionAlongLegs) {
 TEST(Traffic, HullClearance) {
   const TrafficSpec v = vessel(0.0, 0.0, 90.0, 0.0);  // 8 m along east-west, 3 m across
   const TrafficState s = traffic_state(v, 0.0);
-  EXPECT_NEAR(traffic_clearance_m(v, s, 10.0, 0.0), 6.0, 1e-9);    // off the bow
-  EXPECT_NEAR(traffic_clearance_m(v, s, 0.0, -5.0), 3.5, 1e-9);    // abeam
-  EXPECT_NEAR(traffic_clearance_m(v, s, 7.0, 5.5), 5.0, 1e-9);     // off a corner: 3-4-5
-  EXPECT_NEAR(traffic_clearance_m(v, s, 0.0, 0.5), -1.0, 1e-9);    // inside
-  EXPECT_NEAR(traffic_clearance_m(v, s, -3.5, 0.0), -0.5, 1e-9);   // inside, near the stern
+  EXPECT_NEAR(traffic_clearance_m(v, s, 10.0, 0.0), 6.0, 1e-9);   // off the bow
+  EXPECT_NEAR(traffic_clearance_m(v, s, 0.0, -5.0), 3.5, 1e-9);   // abeam
+  EXPECT_NEAR(traffic_clearance_m(v, s, 7.0, 5.5), 5.0, 1e-9);    // off a corner: 3-4-5
+  EXPECT_NEAR(traffic_clearance_m(v, s, 0.0, 0.5), -1.0, 1e-9);   // inside
+  EXPECT_NEAR(traffic_clearance_m(v, s, -3.5, 0.0), -0.5, 1e-9);  // inside, near the stern
 }
 
 TEST(Traffic, ReportingIntervalsOfM1371) {
@@ -317,8 +318,8 @@ TEST(Traffic, EncounterCrossingFromStarboardAstern) {
   EXPECT_NEAR(e.min_distance_t_s, 35.0, 1e-9);
   EXPECT_NEAR(e.min_distance_m, std::hypot(-30.0, 30.0), 1e-9);
   // The same target starting farther east: the USV crosses its line first, ahead of it.
-  const TrafficEncounter f = traffic_encounter(vessel(150.0, 100.0, 270.0, 2.0),
-                                               straight_north(0.0, 80.0));
+  const TrafficEncounter f =
+      traffic_encounter(vessel(150.0, 100.0, 270.0, 2.0), straight_north(0.0, 80.0));
   EXPECT_EQ(f.crossed, "ahead");
   // From the other side: crossing from port, the USV stands on.
   EXPECT_EQ(traffic_encounter(vessel(-60.0, 100.0, 90.0, 2.0), straight_north(0.0, 80.0)).encounter,
@@ -344,6 +345,10 @@ TEST(Traffic, EncounterOvertakingAndAlterations) {
   // Being overtaken: a fast target from astern.
   EXPECT_EQ(traffic_encounter(vessel(5.0, -40.0, 0.0, 4.0), straight_north(0.0, 80.0)).encounter,
             "overtaken");
+  // Passing 150 m off, on parallel courses: no encounter.
+  EXPECT_EQ(
+      traffic_encounter(vessel(150.0, 300.0, 180.0, 2.0), straight_north(0.0, 80.0)).encounter,
+      "none");
   // Opening: no encounter.
   EXPECT_EQ(traffic_encounter(vessel(0.0, -40.0, 180.0, 2.0), straight_north(0.0, 80.0)).encounter,
             "none");

@@ -77,7 +77,8 @@ class AisTransponder {
   // The frames of at most one message due at t_us (the earliest-due first; the rest wait
   // for the next call, as a VHF link takes one message per slot) into out[0..n); returns
   // n (0: nothing due). Call it at every integration step. O(vessels), no heap.
-  std::size_t due(std::uint64_t t_us, std::array<hal::CanFrame, kAisMaxFramesPerStep>& out) noexcept;
+  std::size_t due(std::uint64_t t_us,
+                  std::array<hal::CanFrame, kAisMaxFramesPerStep>& out) noexcept;
 
   std::uint64_t encode_failures = 0;
   std::uint64_t messages_sent = 0;

@@ -2,9 +2,9 @@
 // Scenario files (TOML) as docs/scenarios.md describes them. The schema is a superset of
 // the firmware's mission file: the same [route], [[obstacle]] and [controller] tables, plus
 // the simulator-only top-level duration_s/seed and the [vessel], [start], [environment] and
-// [[fault]] and [[traffic]] tables. Extra keys the simulator does not know are allowed (the firmware's own
-// loader is stricter); unknown enum strings, unknown fault kinds, missing required keys,
-// wrong types and out-of-range values are errors whose message names the file and key.
+// [[fault]] and [[traffic]] tables. Extra keys the simulator does not know are allowed (the
+// firmware's own loader is stricter); unknown enum strings, unknown fault kinds, missing required
+// keys, wrong types and out-of-range values are errors whose message names the file and key.
 //
 // Loading allocates (strings, vectors): it runs before a simulation, never inside one.
 #include <cstdint>
@@ -106,12 +106,12 @@ enum class TrafficNavStatus : std::uint8_t { kUnderWay, kAtAnchor, kMoored };
 struct TrafficSpec {
   std::uint32_t mmsi = 0;
   AisClassSpec ais_class = AisClassSpec::kA;
-  std::string name;          // up to 20 AIS characters (upper case, digits, space, punctuation)
+  std::string name;  // up to 20 AIS characters (upper case, digits, space, punctuation)
   double length_m = 0.0;
   double beam_m = 0.0;
-  double x_m = 0.0;          // at t = 0: metres east / north of the route origin
+  double x_m = 0.0;  // at t = 0: metres east / north of the route origin
   double y_m = 0.0;
-  double course_rad = 0.0;   // compass, true (first leg)
+  double course_rad = 0.0;  // compass, true (first leg)
   double speed_mps = 0.0;
   std::vector<TrafficLeg> legs;  // later legs, t_s increasing; empty = one leg
   TrafficNavStatus nav_status = TrafficNavStatus::kUnderWay;

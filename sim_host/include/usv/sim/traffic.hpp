@@ -13,8 +13,8 @@
 namespace usv::sim {
 
 struct TrafficState {
-  double x_m = 0.0;  // hull centre, east
-  double y_m = 0.0;  // north
+  double x_m = 0.0;         // hull centre, east
+  double y_m = 0.0;         // north
   double course_rad = 0.0;  // compass, true = heading (no drift modelled)
   double speed_mps = 0.0;
 };
@@ -35,8 +35,8 @@ struct TrafficState {
 //   class A under way: 0-14 kn 10 s (turning 3.33 s), 14-23 kn 6 s (2 s), > 23 kn 2 s
 //   class B: > 2 kn 30 s, <= 2 kn 180 s
 // O(1).
-[[nodiscard]] double ais_position_interval_s(AisClassSpec c, TrafficNavStatus nav,
-                                             double speed_mps, bool turning) noexcept;
+[[nodiscard]] double ais_position_interval_s(AisClassSpec c, TrafficNavStatus nav, double speed_mps,
+                                             bool turning) noexcept;
 // Static (and voyage) data, both classes: every 6 minutes.
 inline constexpr double kAisStaticInterval_s = 360.0;
 // A class A vessel counts as "changing course" for this long after a leg change.
@@ -58,12 +58,17 @@ struct TrafficEncounter {
   // starboard, relative to its heading at t = 0, before the closest point.
   double max_port_alteration_deg = 0.0;
   double max_starboard_alteration_deg = 0.0;
-  // Encounter type from the geometry at t = 0 (COLREG sectors): "head_on",
+  // Encounter type from the geometry at t = 0 (COLREG sectors), for a vessel whose closest
+  // approach, both holding their velocities of t = 0, is within kEncounterCpa_m: "head_on",
   // "crossing_starboard" (target on the USV's starboard side: the USV gives way),
   // "crossing_port" (the USV stands on), "overtaking" (the USV overtakes), "overtaken",
-  // "none" (opening or no risk).
+  // "none" (opening, or passing farther off).
   std::string encounter;
 };
+
+// A vessel that would pass farther off than this (both holding their velocities) is no
+// encounter: ten times the 10 m a small USV keeps from small craft.
+inline constexpr double kEncounterCpa_m = 100.0;
 
 struct TrackPoint {
   double t_s = 0.0;
