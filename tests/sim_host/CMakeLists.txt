@@ -17,7 +17,9 @@ endif()
 target_compile_definitions(usv_sim_unit_test PRIVATE
   USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
   USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
-  USV_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  USV_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  USV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(NOT TARGET usv-sim OR NOT USV_SIM_HAVE_FIRMWARE)

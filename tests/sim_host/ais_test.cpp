@@ -531,3 +531,34 @@ TEST(AisTransponderOutput, CanboatReadsTheScenario) {
 
 }  // namespace
 }  // namespace usv::sim
+
+namespace usv::sim {
+namespace {
+
+// The transponder sends from the board's [sources] ais address when the firmware's board
+// loader has that role (before it does, such a board is refused and the default 60 holds).
+TEST(AisTransponderOutput, AddressFromTheBoardsAisRole) {
+  std::ifstream in(std::string(USV_SOURCE_DIR) + "/boards/host-sim/board.toml");
+  ASSERT_TRUE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string board = text.str();
+  const std::string anchor = "\ncommand = [50]";
+  const auto at = board.find(anchor);
+  ASSERT_NE(at, std::string::npos);
+  board.insert(at + anchor.size(), "\nais = [61]  # the AIS transponder\n");
+  const std::string path = std::string(USV_TEST_TMP_DIR) + "/board-ais-61.toml";
+  std::ofstream(path) << board;
+  SimAddresses a;
+  EXPECT_EQ(a.ais, 60);
+  std::string error;
+  if (!load_sim_addresses(path, a, error)) {
+    ASSERT_NE(error.find("ais"), std::string::npos) << error;
+    GTEST_SKIP() << "the firmware's board loader has no ais role yet: " << error;
+  }
+  EXPECT_EQ(a.ais, 61);
+  EXPECT_EQ(a.ais_name, 0u);
+}
+
+}  // namespace
+}  // namespace usv::sim
