@@ -77,11 +77,12 @@ target_compile_definitions(usv_sim_colreg_test PRIVATE
   USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
   USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
   USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
-# Scenario -> why it cannot pass yet ("" = it passes and runs by default).
+# Scenario=why it cannot pass yet; a scenario not listed runs by default.
+# colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
+# hold its course): it guards against a COLREG unit that acts where it must stand on.
 set(USV_COLREG_WHY_DISABLED
   "colreg-head-on=the firmware reads no AIS yet"
   "colreg-crossing-starboard=the firmware reads no AIS yet"
-  "colreg-crossing-port-gives-way=the firmware reads no AIS yet"
   "colreg-crossing-port-stand-on=the firmware reads no AIS yet"
   "colreg-overtaking=the firmware reads no AIS yet"
   "colreg-busy=the firmware reads no AIS yet")
