@@ -70,8 +70,10 @@ TrafficEncounter traffic_encounter(const TrafficSpec& v, const std::vector<Track
   if (track.empty()) return e;
   e.min_distance_m = std::numeric_limits<double>::infinity();
   e.min_clearance_m = std::numeric_limits<double>::infinity();
-  double prev_lateral = 0.0;
-  bool have_prev = false;
+  // The side of the target's course line the USV was last seen on (+1 starboard of the
+  // target, -1 port, 0 not yet off the line): a crossing is a change from one side to the
+  // other, not a start on the line or a departure from it.
+  int side = 0;
   bool crossed = false;
   for (const TrackPoint& p : track) {
     const TrafficState s = traffic_state(v, p.t_s);
@@ -88,13 +90,13 @@ TrafficEncounter traffic_encounter(const TrafficSpec& v, const std::vector<Track
     const double dx = p.x_m - s.x_m;
     const double dy = p.y_m - s.y_m;
     const double lateral = dx * std::cos(s.course_rad) - dy * std::sin(s.course_rad);
-    if (!crossed && have_prev && (lateral > 0.0) != (prev_lateral > 0.0) && s.speed_mps > 0.0) {
+    const int now_side = lateral > 0.0 ? 1 : (lateral < 0.0 ? -1 : 0);
+    if (!crossed && now_side != 0 && side != 0 && now_side != side) {
       const double along = dx * std::sin(s.course_rad) + dy * std::cos(s.course_rad);
       e.crossed = along > 0.0 ? "ahead" : "astern";
       crossed = true;
     }
-    prev_lateral = lateral;
-    have_prev = true;
+    if (now_side != 0) side = now_side;
   }
   const double h0 = track.front().heading_rad;
   for (const TrackPoint& p : track) {

@@ -543,6 +543,11 @@ TEST(AisTransponderOutput, AddressFromTheBoardsAisRole) {
   std::stringstream text;
   text << in.rdbuf();
   std::string board = text.str();
+  // Whatever ais line the board has goes; ours follows the command role.
+  for (std::size_t at = board.find("\nais ="); at != std::string::npos;
+       at = board.find("\nais =")) {
+    board.erase(at + 1, board.find('\n', at + 1) - at);
+  }
   const std::string anchor = "\ncommand = [50]";
   const auto at = board.find(anchor);
   ASSERT_NE(at, std::string::npos);
@@ -553,7 +558,8 @@ TEST(AisTransponderOutput, AddressFromTheBoardsAisRole) {
   EXPECT_EQ(a.ais, 60);
   std::string error;
   if (!load_sim_addresses(path, a, error)) {
-    ASSERT_NE(error.find("ais"), std::string::npos) << error;
+    ASSERT_NE(error.find("sources.ais"), std::string::npos) << error;
+    ASSERT_NE(error.find("unknown"), std::string::npos) << error;
     GTEST_SKIP() << "the firmware's board loader has no ais role yet: " << error;
   }
   EXPECT_EQ(a.ais, 61);

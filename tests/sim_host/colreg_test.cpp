@@ -86,9 +86,8 @@ struct Judged {
 
 Judged judge(const Vessel& v, const std::vector<Row>& rows) {
   Judged j;
-  double prev_side = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const Row& r = rows[i];
+  int last_side = 0;  // the side last seen off the line: a start on it is no crossing
+  for (const Row& r : rows) {
     double tx, ty, tc;
     v.at(r.t, tx, ty, tc);
     const double d = std::hypot(r.x - tx, r.y - ty);
@@ -99,11 +98,12 @@ Judged judge(const Vessel& v, const std::vector<Row>& rows) {
     }
     // Which side of the target's course line the USV is on (cross product).
     const double side = std::sin(tc) * (r.y - ty) - std::cos(tc) * (r.x - tx);
-    if (i > 0 && j.crossed == "none" && (side > 0) != (prev_side > 0)) {
+    const int s = side > 0 ? 1 : (side < 0 ? -1 : 0);
+    if (j.crossed == "none" && s != 0 && last_side != 0 && s != last_side) {
       const double ahead = std::sin(tc) * (r.x - tx) + std::cos(tc) * (r.y - ty);
       j.crossed = ahead > 0 ? "ahead" : "astern";
     }
-    prev_side = side;
+    if (s != 0) last_side = s;
   }
   for (const Row& r : rows) {
     if (r.t > j.cpa_t) break;

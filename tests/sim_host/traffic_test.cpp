@@ -345,9 +345,13 @@ TEST(Traffic, EncounterOvertakingAndAlterations) {
     if (p.t_s >= 10.0 && p.t_s < 30.0) p.heading_rad = deg_to_rad(30.0);
     if (p.t_s >= 60.0) p.heading_rad = deg_to_rad(355.0);
     if (p.t_s >= 10.0 && p.t_s < 40.0) p.x_m = 5.0;  // passes 5 m to starboard of it
+    if (p.t_s >= 40.0) p.x_m = -1.0;                 // and crosses ahead of it to port
   }
   const TrafficEncounter e = traffic_encounter(slow, t);
   EXPECT_EQ(e.encounter, "overtaking");
+  // It started on the target's course line, left it to starboard astern of the target and
+  // crossed it ahead (leaving the line is no crossing).
+  EXPECT_EQ(e.crossed, "ahead");
   EXPECT_NEAR(e.max_starboard_alteration_deg, 30.0, 1e-9);
   EXPECT_NEAR(e.max_port_alteration_deg, 0.0, 1e-9);  // the port turn came after the CPA
   EXPECT_NEAR(e.min_distance_m, 5.0, 0.1);

@@ -52,7 +52,8 @@ struct TrafficEncounter {
   double target_bearing_at_cpa_deg = 0.0;
   double usv_bearing_from_target_at_cpa_deg = 0.0;
   // Where the USV first crossed the target's course line (the line through the target
-  // along its course, at that instant): "ahead", "astern", or "none" when it never did.
+  // along its course, at that instant) from one side to the other: "ahead", "astern", or
+  // "none" when it never did (starting on the line and leaving it is no crossing).
   std::string crossed;
   // The largest alteration of the USV's heading to port (positive degrees) and to
   // starboard, relative to its heading at t = 0, before the closest point.
