@@ -80,12 +80,26 @@ target_compile_definitions(usv_sim_colreg_test PRIVATE
 # Scenario=why it cannot pass yet; a scenario not listed runs by default.
 # colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
 # hold its course): it guards against a COLREG unit that acts where it must stand on.
-set(USV_COLREG_WHY_DISABLED
-  "colreg-head-on=the firmware reads no AIS yet"
-  "colreg-crossing-starboard=the firmware reads no AIS yet"
-  "colreg-crossing-port-stand-on=the firmware reads no AIS yet"
-  "colreg-overtaking=the firmware reads no AIS yet"
-  "colreg-busy=the firmware reads no AIS yet")
+# Whether the firmware avoids AIS targets at all: its traffic stage and the MPC obstacles'
+# COLREG side hint.
+set(_usv_fw_avoids_ais OFF)
+if(EXISTS "${PROJECT_SOURCE_DIR}/firmware/include/usv/fw/traffic.hpp")
+  file(READ "${PROJECT_SOURCE_DIR}/control/include/usv/control/obstacle.hpp" _usv_obstacle_hpp)
+  if(_usv_obstacle_hpp MATCHES "side_hint")
+    set(_usv_fw_avoids_ais ON)
+  endif()
+endif()
+if(_usv_fw_avoids_ais)
+  set(USV_COLREG_WHY_DISABLED
+    "colreg-crossing-port-stand-on=the USV acts by turning to starboard but comes within 6 m of the target (wanted: 20 m)")
+else()
+  set(USV_COLREG_WHY_DISABLED
+    "colreg-head-on=the firmware does not avoid AIS targets"
+    "colreg-crossing-starboard=the firmware does not avoid AIS targets"
+    "colreg-crossing-port-stand-on=the firmware does not avoid AIS targets"
+    "colreg-overtaking=the firmware does not avoid AIS targets"
+    "colreg-busy=the firmware does not avoid AIS targets")
+endif()
 file(GLOB USV_COLREG_SCENARIOS CONFIGURE_DEPENDS
      "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/*.toml")
 foreach(path ${USV_COLREG_SCENARIOS})
