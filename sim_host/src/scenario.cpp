@@ -530,11 +530,11 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   }
   out.duration_s =
       rd.number(root.get("duration_s"), "duration_s", 0.1, 3600.0, std::nullopt, &root);
-  // The firmware's mission loader reads route, obstacle, controller and colreg (and checks
-  // their keys); the rest is the simulator's.
+  // The firmware's mission loader reads route, obstacle and controller (and checks the
+  // controller's keys); the rest is the simulator's.
   rd.keys(&root, "",
           {"name", "duration_s", "seed", "vessel", "start", "route", "obstacle", "environment",
-           "fault", "controller", "traffic", "colreg"});
+           "fault", "controller", "traffic"});
   out.seed =
       static_cast<std::uint64_t>(rd.integer(root.get("seed"), "seed", 0, kMaxSeed, 1, &root));
   load_vessel(rd, root, out.vessel);
@@ -547,12 +547,6 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   if (rd.ok()) {
     if (const toml::node* c = root.get("controller"); c != nullptr && !c->is_table()) {
       rd.fail(ScenarioStatus::kWrongType, "controller", c, "expected a table");
-    }
-  }
-  // [colreg] (the collision-regulation parameters) is the firmware's, like [controller].
-  if (rd.ok()) {
-    if (const toml::node* c = root.get("colreg"); c != nullptr && !c->is_table()) {
-      rd.fail(ScenarioStatus::kWrongType, "colreg", c, "expected a table");
     }
   }
   return err.status;

@@ -180,17 +180,6 @@ TEST(TrafficScenario, ErrorNamesTheLineAndDuplicateMmsiIsRefused) {
   EXPECT_NE(err.message.find("[[traffic]]"), std::string::npos) << err.message;
 }
 
-// [colreg] is read by the firmware (its keys are checked there), not by the simulator.
-TEST(TrafficScenario, ColregTableIsTheFirmwares) {
-  Scenario sc;
-  ScenarioError err;
-  EXPECT_EQ(load(std::string(kBase) + kVessel + "[colreg]\nmin_cpa_m = 20.0\n", sc, err),
-            ScenarioStatus::kOk)
-      << err.message;
-  EXPECT_EQ(load("colreg = 1\n" + std::string(kBase), sc, err), ScenarioStatus::kWrongType);
-  EXPECT_EQ(err.key, "colreg");
-}
-
 TEST(TrafficScenario, AtMost64Vessels) {
   std::string text = kBase;
   for (int i = 0; i < 65; ++i) {
