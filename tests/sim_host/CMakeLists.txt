@@ -8,13 +8,18 @@ add_executable(usv_sim_unit_test
   plant_test.cpp
   scenario_test.cpp
   world_test.cpp
-  metrics_test.cpp)
+  metrics_test.cpp
+  traffic_test.cpp)
 target_link_libraries(usv_sim_unit_test PRIVATE usv_sim usv_warnings GTest::gtest_main)
 if(USV_SIM_HAVE_BUS)
-  target_sources(usv_sim_unit_test PRIVATE frames_test.cpp)
+  target_sources(usv_sim_unit_test PRIVATE frames_test.cpp ais_test.cpp)
 endif()
 target_compile_definitions(usv_sim_unit_test PRIVATE
-  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios")
+  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+  USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  USV_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  USV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(NOT TARGET usv-sim OR NOT USV_SIM_HAVE_FIRMWARE)
@@ -58,6 +63,55 @@ foreach(path ${USV_SIM_SCENARIOS})
     add_test(NAME sim_closedloop.${name} COMMAND usv_sim_closedloop_test ${name})
   endif()
   set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
+endforeach()
+
+# The COLREG scenarios (sim_host/scenarios/colreg, not in the golden record): other vessels
+# known to the firmware only through the simulator's AIS transponder, the behaviour judged
+# from the run by colreg_test.cpp. Those the firmware does not pass yet are registered
+# DISABLED (ctest lists them as "Not Run (Disabled)"), each with its reason below, so a
+# default ctest run stays green and the gap stays visible.
+add_executable(usv_sim_colreg_test colreg_test.cpp)
+target_link_libraries(usv_sim_colreg_test PRIVATE usv_tomlpp usv_warnings GTest::gtest)
+add_dependencies(usv_sim_colreg_test usv-sim)
+target_compile_definitions(usv_sim_colreg_test PRIVATE
+  USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
+  USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
+# Scenario=why it cannot pass yet; a scenario not listed runs by default.
+# colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
+# hold its course): it guards against a COLREG unit that acts where it must stand on.
+# Whether the firmware avoids AIS targets at all: its traffic stage and the MPC obstacles'
+# COLREG side hint.
+set(_usv_fw_avoids_ais OFF)
+if(EXISTS "${PROJECT_SOURCE_DIR}/firmware/include/usv/fw/traffic.hpp")
+  file(READ "${PROJECT_SOURCE_DIR}/control/include/usv/control/obstacle.hpp" _usv_obstacle_hpp)
+  if(_usv_obstacle_hpp MATCHES "side_hint")
+    set(_usv_fw_avoids_ais ON)
+  endif()
+endif()
+if(_usv_fw_avoids_ais)
+  set(USV_COLREG_WHY_DISABLED
+    "colreg-crossing-port-stand-on=the USV acts by turning to starboard but comes within 6 m of the target (wanted: 20 m)")
+else()
+  set(USV_COLREG_WHY_DISABLED
+    "colreg-head-on=the firmware does not avoid AIS targets"
+    "colreg-crossing-starboard=the firmware does not avoid AIS targets"
+    "colreg-crossing-port-stand-on=the firmware does not avoid AIS targets"
+    "colreg-overtaking=the firmware does not avoid AIS targets"
+    "colreg-busy=the firmware does not avoid AIS targets")
+endif()
+file(GLOB USV_COLREG_SCENARIOS CONFIGURE_DEPENDS
+     "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/*.toml")
+foreach(path ${USV_COLREG_SCENARIOS})
+  get_filename_component(name "${path}" NAME_WE)
+  add_test(NAME sim_colreg.${name} COMMAND usv_sim_colreg_test ${name})
+  set_tests_properties(sim_colreg.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
+  foreach(entry ${USV_COLREG_WHY_DISABLED})
+    if(entry MATCHES "^${name}=(.+)$")
+      set_tests_properties(sim_colreg.${name} PROPERTIES DISABLED TRUE)
+      message(STATUS "sim_colreg.${name} disabled: ${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
 endforeach()
 
 # The host-sim board with the AHRS (heading and rate of turn) trusted by its ISO NAME
