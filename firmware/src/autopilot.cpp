@@ -268,9 +268,17 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     rec_.obstacles =
         static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_, &traffic_));
     ++diag_.controller_calls;
-    const bool path_ok = tracking ? steering_->follow_route()
-                                  : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),
-                                                            modes_.held_heading_rad());
+    // TRACK giving way to another vessel: the avoidance leg along the COLREG course (the MPC's
+    // 4.8 s horizon and 30 m offset cap cannot make a rule 8 alteration); the route again
+    // once every encounter that asked for one is released.
+    double avoid_course = 0;
+    const bool avoiding = tracking && traffic_.avoidance_course(avoid_course);
+    const bool path_ok =
+        avoiding   ? steering_->avoid(estimate_.x_m(), estimate_.y_m(), avoid_course)
+        : tracking ? steering_->rejoin(estimate_.x_m(), estimate_.y_m())
+                   : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),
+                                             modes_.held_heading_rad());
+    rec_.avoiding = avoiding;
     if (path_ok) {
       estimate_.filter(nav_);
       steer_ = &steering_->step(nav_);

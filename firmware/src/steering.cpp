@@ -105,9 +105,29 @@ class TrackSteering final : public Steering {
 
   bool follow_route() noexcept override {
     if (path_ != Path::kRoute) {
-      if (ctrl_.set_route(route_.data(), route_count_) != control::RouteStatus::kOk) return false;
+      // Back from an avoidance leg: on the leg it was left on (from the start of the route it
+      // would turn back to the first waypoint).
+      const control::RouteStatus s =
+          path_ == Path::kAvoid ? ctrl_.set_route(route_.data(), route_count_, resume_leg_)
+                                : ctrl_.set_route(route_.data(), route_count_);
+      if (s != control::RouteStatus::kOk) return false;
       path_ = Path::kRoute;
     }
+    return true;
+  }
+
+  bool avoid(double x_m, double y_m, double course_rad) noexcept override {
+    if (path_ == Path::kAvoid && course_rad == line_heading_rad_) return true;
+    // The leg to take up again: the one in use; a rejoin keeps its own; a route not yet
+    // followed (TRACK just engaged) starts at its first.
+    if (path_ == Path::kRoute) resume_leg_ = out_.track.leg_index;
+    if (path_ == Path::kNone || path_ == Path::kLine) resume_leg_ = 0;
+    if (ctrl_.set_heading_hold(static_cast<Scalar>(x_m), static_cast<Scalar>(y_m),
+                               static_cast<Scalar>(course_rad)) != control::RouteStatus::kOk) {
+      return false;
+    }
+    path_ = Path::kAvoid;
+    line_heading_rad_ = course_rad;
     return true;
   }
 
@@ -120,6 +140,38 @@ class TrackSteering final : public Steering {
       path_ = Path::kLine;
       line_heading_rad_ = heading_rad;
     }
+    return true;
+  }
+
+  bool rejoin(double x_m, double y_m) noexcept override {
+    if (path_ != Path::kAvoid && path_ != Path::kRejoin) return follow_route();
+    // The leg left, from waypoint L to L + 1.
+    const int last = route_count_ - 2;
+    const int l = resume_leg_ < 0 ? 0 : (resume_leg_ > last ? last : resume_leg_);
+    const auto li = static_cast<std::size_t>(l);
+    const double ax = static_cast<double>(route_[li].x_m), ay = static_cast<double>(route_[li].y_m);
+    const double bx = static_cast<double>(route_[li + 1].x_m);
+    const double by = static_cast<double>(route_[li + 1].y_m);
+    const double len = std::hypot(bx - ax, by - ay);
+    const double tx = (bx - ax) / len, ty = (by - ay) / len;
+    const double along = (x_m - ax) * tx + (y_m - ay) * ty;
+    const double xte = (x_m - ax) * ty - (y_m - ay) * tx;
+    if (std::fabs(xte) <= kRejoinCapture_m) {
+      path_ = Path::kAvoid;  // so that follow_route resumes on leg L
+      return follow_route();
+    }
+    if (path_ == Path::kRejoin) return true;  // the line chosen when the rejoin began
+    double to = along + kRejoinAheadFactor * std::fabs(xte);
+    if (to > len) to = len;
+    if (to < 0) to = 0;
+    const double course = std::atan2(ax + to * tx - x_m, ay + to * ty - y_m);
+    if (ctrl_.set_heading_hold(static_cast<Scalar>(x_m), static_cast<Scalar>(y_m),
+                               static_cast<Scalar>(control::wrap_two_pi(course))) !=
+        control::RouteStatus::kOk) {
+      return false;
+    }
+    path_ = Path::kRejoin;
+    line_heading_rad_ = course;
     return true;
   }
 
@@ -149,14 +201,16 @@ class TrackSteering final : public Steering {
 
   void reset() noexcept override {
     ctrl_.reset();
-    // A held heading is re-anchored at the vessel's position on the next HEADING_HOLD tick.
+    // A held heading is re-anchored at the vessel's position on the next HEADING_HOLD tick
+    // (an avoidance leg on the next tick that still avoids).
     if (path_ == Path::kLine) path_ = Path::kNone;
+    if (path_ == Path::kRejoin) path_ = Path::kAvoid;  // a new rejoin line from where it is
   }
   [[nodiscard]] int np() const noexcept override { return Np; }
   [[nodiscard]] int nc() const noexcept override { return Nc; }
 
  private:
-  enum class Path : std::uint8_t { kNone, kRoute, kLine };
+  enum class Path : std::uint8_t { kNone, kRoute, kLine, kAvoid, kRejoin };
 
   control::TrackController<Np, Nc> ctrl_{};
   SteerOutput out_{};
@@ -164,6 +218,7 @@ class TrackSteering final : public Steering {
   int route_count_ = 0;
   Path path_ = Path::kNone;
   double line_heading_rad_ = 0;
+  int resume_leg_ = 0;  // the route's leg when an avoidance leg began
   double spectral_radius_ = 0;
 };
 

@@ -91,6 +91,13 @@ class Guidance {
     leg_ = 0;
     arrived_ = false;
   }
+  // On leg `leg` (clamped to the route's legs) and not arrived: a route taken up again where
+  // it was left (after an avoidance leg). Cost: O(1).
+  void resume_at(int leg) noexcept {
+    restart();
+    const int last = route_.leg_count() - 1;
+    leg_ = leg < 0 ? 0 : (leg > last ? (last < 0 ? 0 : last) : leg);
+  }
   void clear() noexcept {
     route_.clear();
     restart();

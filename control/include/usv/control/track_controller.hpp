@@ -252,6 +252,13 @@ class TrackController {
     if (s == RouteStatus::kOk) reset();
     return s;
   }
+  // The route taken up again on leg `first_leg` (clamped), e.g. after an avoidance leg; as
+  // set_route otherwise.
+  [[nodiscard]] RouteStatus set_route(const Waypoint* wps, int count, int first_leg) noexcept {
+    const RouteStatus s = set_route(wps, count);
+    if (s == RouteStatus::kOk) guidance_.resume_at(first_leg);
+    return s;
+  }
   // HEADING_HOLD: follow the endless line from (x, y) along `heading_rad` (compass), so a
   // cross current is compensated like on a route. Resets the controller state.
   [[nodiscard]] RouteStatus set_heading_hold(Scalar x_m, Scalar y_m, Scalar heading_rad) noexcept {

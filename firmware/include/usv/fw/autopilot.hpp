@@ -79,6 +79,7 @@ struct TickRecord {
   bool controller_ran = false;
   std::uint32_t frames = 0;     // frames taken this tick
   std::uint32_t obstacles = 0;  // obstacles given to the controller
+  bool avoiding = false;        // TRACK on an avoidance leg (a COLREG alteration)
   // The heading's reference: true, or magnetic with no variation known; the variation
   // added to the last magnetic heading and where it came from.
   bool heading_true = true;

@@ -80,6 +80,19 @@ class Steering {
   // must not be called this tick). O(waypoints), no heap.
   [[nodiscard]] virtual bool follow_route() noexcept = 0;
   [[nodiscard]] virtual bool hold_heading(double x_m, double y_m, double heading_rad) noexcept = 0;
+  // TRACK, giving way to another vessel: a temporary avoidance leg, the straight line through
+  // (x_m, y_m) along the COLREG course course_rad (re-anchored when the course changes).
+  // follow_route() afterwards takes the route up again on the leg it was left on, not from
+  // its start. Arrival is not judged on it. O(1), no heap; false when refused.
+  [[nodiscard]] virtual bool avoid(double x_m, double y_m, double course_rad) noexcept = 0;
+  // TRACK, not avoiding: the route (as follow_route()); after an avoidance leg, first a
+  // rejoin leg from (x_m, y_m) to the point of the route's leg kRejoinAheadFactor x the
+  // cross-track distance ahead (an intercept of atan(1 / factor), 27 deg), held until within
+  // kRejoinCapture_m of the route, then the route on the leg it was left on (the controller
+  // alone, 80 m off, circles at full rudder: its 30 m offset cap is not a way back). O(1).
+  [[nodiscard]] virtual bool rejoin(double x_m, double y_m) noexcept = 0;
+  static constexpr double kRejoinAheadFactor = 2.0;
+  static constexpr double kRejoinCapture_m = 5.0;
   // One controller step on the path chosen: speed-table selection, guidance, risk along
   // the predicted motion, constrained MPC. No heap. Never fails by exception; the status
   // says.

@@ -76,6 +76,21 @@ class Traffic {
     return decisions_[i];
   }
 
+  // The course of the avoidance leg (compass, true) while we give way to, or act for, a
+  // ranked vessel: the COLREG course of the most relevant such one (rank order). False when
+  // no encounter asks us to alter (none, or only stand-on ones): the route leg is kept.
+  // O(kMaxTracked).
+  [[nodiscard]] bool avoidance_course(double& course_rad) const noexcept {
+    for (std::size_t i = 0; i < n_; ++i) {
+      const control::ColregRole r = decisions_[i].role;
+      if (r == control::ColregRole::kGiveWay || r == control::ColregRole::kStandOnActing) {
+        course_rad = static_cast<double>(decisions_[i].course_rad);
+        return true;
+      }
+    }
+    return false;
+  }
+
   [[nodiscard]] const AisTargetTable& table() const noexcept { return table_; }
   [[nodiscard]] const control::ColregDiagnostics& colreg_diagnostics() const noexcept {
     return tracker_.diagnostics();
