@@ -273,11 +273,10 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     // once every encounter that asked for one is released.
     double avoid_course = 0;
     const bool avoiding = tracking && traffic_.avoidance_course(avoid_course);
-    const bool path_ok =
-        avoiding   ? steering_->avoid(estimate_.x_m(), estimate_.y_m(), avoid_course)
-        : tracking ? steering_->rejoin(estimate_.x_m(), estimate_.y_m())
-                   : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),
-                                             modes_.held_heading_rad());
+    const bool path_ok = avoiding ? steering_->avoid(estimate_.x_m(), estimate_.y_m(), avoid_course)
+                         : tracking ? steering_->rejoin(estimate_.x_m(), estimate_.y_m())
+                                    : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),
+                                                              modes_.held_heading_rad());
     rec_.avoiding = avoiding;
     if (path_ok) {
       estimate_.filter(nav_);

@@ -107,9 +107,9 @@ class TrackSteering final : public Steering {
     if (path_ != Path::kRoute) {
       // Back from an avoidance leg: on the leg it was left on (from the start of the route it
       // would turn back to the first waypoint).
-      const control::RouteStatus s =
-          path_ == Path::kAvoid ? ctrl_.set_route(route_.data(), route_count_, resume_leg_)
-                                : ctrl_.set_route(route_.data(), route_count_);
+      const control::RouteStatus s = path_ == Path::kAvoid
+                                         ? ctrl_.set_route(route_.data(), route_count_, resume_leg_)
+                                         : ctrl_.set_route(route_.data(), route_count_);
       if (s != control::RouteStatus::kOk) return false;
       path_ = Path::kRoute;
     }

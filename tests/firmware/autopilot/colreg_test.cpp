@@ -49,10 +49,10 @@ struct Trace {
   double max_heading_change_deg = -1e9;
   double min_heading_change_deg = 1e9;
   double max_abs_change_before_avoid_deg = 0;  // course held before the avoidance leg
-  double bearing_at_cpa_deg = 0;     // of the other vessel from our heading, + = starboard
-  double astern_at_cpa = 0;          // (us - it) . its velocity at the CPA: < 0 = astern of it
-  double first_avoid_range_m = -1;   // range when the avoidance leg began
-  double first_avoid_tcpa_s = -1;    // and the TCPA then (true positions and velocities)
+  double bearing_at_cpa_deg = 0;    // of the other vessel from our heading, + = starboard
+  double astern_at_cpa = 0;         // (us - it) . its velocity at the CPA: < 0 = astern of it
+  double first_avoid_range_m = -1;  // range when the avoidance leg began
+  double first_avoid_tcpa_s = -1;   // and the TCPA then (true positions and velocities)
   bool avoided = false;
   bool released = false;
   double final_xte_m = 0;
@@ -121,19 +121,21 @@ Trace run_encounter(const Vessel& start, int ticks) {
     if (std::getenv("COLREG_TRACE") != nullptr && i % 25 == 0) {
       double c = 0;
       const bool a = h.ap->traffic().avoidance_course(c);
-      std::printf("t=%5.1f hdg=%+6.1f range=%6.1f avoid=%d course=%6.1f xte=%6.1f rud=%+5.1f obs=%u st=%d\n",
-                  i * 0.08, change, range, a ? 1 : 0, c / kDeg, rec.xte_m, rec.rudder_cmd_rad / kDeg,
-                  rec.obstacles, static_cast<int>(rec.steer_status));
+      std::printf(
+          "t=%5.1f hdg=%+6.1f range=%6.1f avoid=%d course=%6.1f xte=%6.1f rud=%+5.1f obs=%u "
+          "st=%d\n",
+          i * 0.08, change, range, a ? 1 : 0, c / kDeg, rec.xte_m, rec.rudder_cmd_rad / kDeg,
+          rec.obstacles, static_cast<int>(rec.steer_status));
     }
     tr.final_xte_m = rec.xte_m;
     tr.final_leg = rec.leg;
     EXPECT_EQ(rec.mode, Mode::kTrack) << "tick " << i;
   }
-  std::printf("[colreg] min range %.1f m, heading change %+.0f..%+.0f deg, bearing at CPA "
-              "%+.0f deg, astern %.1f, avoid from %.0f m / TCPA %.0f s, final xte %.1f m\n",
-              tr.min_range_m, tr.min_heading_change_deg, tr.max_heading_change_deg,
-              tr.bearing_at_cpa_deg, tr.astern_at_cpa, tr.first_avoid_range_m,
-              tr.first_avoid_tcpa_s, tr.final_xte_m);
+  std::printf(
+      "[colreg] min range %.1f m, heading change %+.0f..%+.0f deg, bearing at CPA "
+      "%+.0f deg, astern %.1f, avoid from %.0f m / TCPA %.0f s, final xte %.1f m\n",
+      tr.min_range_m, tr.min_heading_change_deg, tr.max_heading_change_deg, tr.bearing_at_cpa_deg,
+      tr.astern_at_cpa, tr.first_avoid_range_m, tr.first_avoid_tcpa_s, tr.final_xte_m);
   return tr;
 }
 
