@@ -38,7 +38,9 @@ if ! cmake --preset fuzz >"$ROOT/build/fuzz.configure.log" 2>&1; then
   echo "fuzz.sh: configure failed"
   exit 1
 fi
-if ! cmake --build --preset fuzz -j "$JOBS" 2>&1 | grep -vE '^\[ *[0-9]+%\] (Building|Linking)'; then
+# The progress lines of make and Ninja are left out; the status is the build's, not grep's.
+cmake --build --preset fuzz -j "$JOBS" 2>&1 | grep -vE '^\[ *[0-9]+(%|/[0-9]+)\] (Building|Linking)'
+if ((PIPESTATUS[0] != 0)); then
   echo "fuzz.sh: build failed"
   exit 1
 fi

@@ -7,7 +7,9 @@
 #              usv-sim, the QEMU guest for the vcan, the plot (about a third of the
 #              download: no cross compilers, no clang, no valgrind, no lintian)
 # Why each package:
-#   cmake g++ make            build
+#   cmake ninja-build g++     build (the presets use Ninja: one graph of every object, so
+#                             both cores stay busy across targets; make for the by-hand
+#                             scripts that configure without a preset)
 #   libeigen3-dev             fixed-size linear algebra in control/
 #   libtomlplusplus-dev       board/mission/scenario files: a maintained TOML 1.0 parser
 #                             beats a hand-written one (used header-only, no exceptions)
@@ -26,7 +28,7 @@
 #   help2man lintian          the .deb's manual pages (from --help) and Debian's checker
 #   xz-utils                  the real-bus recordings in tests/data are xz-compressed
 set -euo pipefail
-want=(cmake g++ make libeigen3-dev libtomlplusplus-dev libgtest-dev libgmock-dev googletest
+want=(cmake ninja-build g++ make libeigen3-dev libtomlplusplus-dev libgtest-dev libgmock-dev googletest
       libbenchmark-dev qemu-system-x86 busybox-static cpio kmod iproute2 python3-matplotlib)
 case ${1:-} in
   --demo) ;;

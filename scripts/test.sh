@@ -69,7 +69,7 @@ build_preset() {  # preset [cmake --build args, e.g. --target T]
   local preset=$1; shift
   cmake --preset "$preset" >"$ROOT/build/$preset.configure.log" 2>&1 \
     || { cat "$ROOT/build/$preset.configure.log"; return 1; }
-  cmake --build --preset "$preset" -j "$JOBS" "$@" 2>&1 | grep -vE '^\[ *[0-9]+%\] (Building|Linking)' ; return "${PIPESTATUS[0]}"
+  cmake --build --preset "$preset" -j "$JOBS" "$@" 2>&1 | grep -vE '^\[ *[0-9]+(%|/[0-9]+)\] (Building|Linking)' ; return "${PIPESTATUS[0]}"
 }
 
 # The arm64 .deb of a finished aarch64 build, then lintian on it: any error or warning
