@@ -175,7 +175,7 @@ bool Session::drain(bool want_order, std::uint32_t timeout_ms) {
         }
         case SimFrames::Rx::kIdentifyResult: {
           if (!fig_.identified) fig_.identified.emplace();
-          FirmwareFigures::Identified& id = *fig_.identified;
+          IdentifiedFigures& id = *fig_.identified;
           id.outcome = rx.identify_outcome;
           if (rx.identify_page == 0) {
             id.page0 = true;

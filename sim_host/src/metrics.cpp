@@ -174,7 +174,7 @@ bool write_metrics_json(const std::string& path, const Scenario& sc, const Metri
       }
     };
     if (m.fw.identified && m.fw.identified->page0 && m.fw.identified->page1) {
-      const FirmwareFigures::Identified& id = *m.fw.identified;
+      const IdentifiedFigures& id = *m.fw.identified;
       std::fprintf(f, "  \"identified\": {\n");
       std::fprintf(f, "    \"outcome\": \"%s\",\n", id.outcome < 8 ? kOutcomes[id.outcome] : "?");
       num("K", id.K_per_s, ",");

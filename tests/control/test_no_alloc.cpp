@@ -28,6 +28,7 @@ void run_without_heap() {
             MpcStatus::kOk);
   testref::StateSampler s(61);
   std::vector<MpcInput<Np>> inputs;
+  inputs.reserve(400);
   for (int t = 0; t < 400; ++t)
     inputs.push_back(s.template sample<Np>(t % 2 ? 1.0 : 0.05, 0.5, true));
   const auto seq = testcfg::closed_loop_inputs(*mpc, 300);

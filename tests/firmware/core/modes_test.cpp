@@ -94,8 +94,8 @@ TEST(Modes, IdentifyRefusalsEngageAndEnd) {
   ok.rudder_feedback_ok = ok.speed_ok = ok.open_water = ok.no_alarm = true;
   struct Case {
     EngageConditions c;
-    double heading;
-    ModeReason why;
+    double heading = 0.0;
+    ModeReason why = ModeReason::kNone;
   };
   EngageConditions no_heading = ok, no_fb = ok, slow = ok, near = ok, alarm = ok, all_bad = ok;
   no_heading.heading_ok = false;
