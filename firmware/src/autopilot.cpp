@@ -17,6 +17,13 @@ void set_why(char* why, std::size_t len, const char* text) {
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
+// The target table's safety domain keeps the board's COLREG clearance between hulls.
+AisTargetConfig ais_config(const BoardConfig& board) {
+  AisTargetConfig c;
+  c.domain.min_clearance_m = board.colreg.min_cpa_m;
+  return c;
+}
+
 }  // namespace
 
 Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal::CanBus& bus,
@@ -30,10 +37,13 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       inputs_(board, network_.claimer()),
       estimate_(board),
       obstacles_(board, mission),
+      traffic_(ais_config(board), board.colreg),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
-      supervisor_(board, alarms_, diag_, logger) {}
+      supervisor_(board, alarms_, diag_, logger) {
+  router_.set_traffic(&traffic_);
+}
 
 Autopilot::~Autopilot() = default;
 
@@ -57,6 +67,7 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                             control::deg_to_rad(mission_.datum_lon_deg), 0.0,
                             datum) == control::GeodesyStatus::kOk) {
       inputs_.set_datum(datum);
+      traffic_.set_datum(datum);
     }
   }
   // Kernel-side filters: only the PGNs the autopilot reads pass (any source; trust is
@@ -70,6 +81,11 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
                                      n2k::pgn::kPropObstacle,
                                      n2k::pgn::kPropObstacleVelocity,
                                      n2k::pgn::kPropAutopilotCommand,
+                                     n2k::pgn::kAisClassAPosition,
+                                     n2k::pgn::kAisClassBPosition,
+                                     n2k::pgn::kAisClassAStatic,
+                                     n2k::pgn::kAisClassBStaticA,
+                                     n2k::pgn::kAisClassBStaticB,
                                      n2k::pgn::kIsoRequest,
                                      n2k::pgn::kIsoAddressClaim};
   hal::CanFilter filters[sizeof kRx / sizeof kRx[0]];
@@ -208,6 +224,26 @@ void Autopilot::supervise_position(std::uint64_t now_us) noexcept {
   supervisor_.position_alarms(now_us, inputs_);
 }
 
+void Autopilot::track_traffic(std::uint64_t now_us) noexcept {
+  const SensorValues& v = inputs_.values();
+  OwnShip own;
+  own.valid = inputs_.datum_ok() && inputs_.freshness(SensorRole::kPosition).ever();
+  own.x_m = estimate_.x_m();
+  own.y_m = estimate_.y_m();
+  // Over ground: the GNSS course and speed while fresh, else the heading at the estimate's
+  // speed (a current makes the two differ; CPA wants the ground track).
+  const bool cog_ok = inputs_.fresh(SensorRole::kCogSog, now_us) && std::isfinite(v.cog_rad);
+  const double course = cog_ok ? v.cog_rad : v.heading_rad;
+  const double speed = cog_ok ? v.sog_mps : estimate_.speed_mps();
+  own.vx_mps = speed * std::sin(course);
+  own.vy_mps = speed * std::cos(course);
+  const double heading =
+      inputs_.fresh(SensorRole::kHeading, now_us) && v.heading_true ? v.heading_rad : course;
+  traffic_.tick(now_us, own, heading, log_);
+  diag_.ais = traffic_.table().diagnostics();
+  diag_.colreg = traffic_.colreg_diagnostics();
+}
+
 void Autopilot::steer(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
   const bool holds =
@@ -229,11 +265,19 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     if (!steering_active_) restart_controller();
     steering_active_ = true;
     estimate_.controller_input(now_us, inputs_, guard_.last_rad(), nav_);
-    rec_.obstacles = static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_));
+    rec_.obstacles =
+        static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_, &traffic_));
     ++diag_.controller_calls;
-    const bool path_ok = tracking ? steering_->follow_route()
-                                  : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),
-                                                            modes_.held_heading_rad());
+    // TRACK giving way to another vessel: the avoidance leg along the COLREG course (the MPC's
+    // 4.8 s horizon and 30 m offset cap cannot make a rule 8 alteration); the route again
+    // once every encounter that asked for one is released.
+    double avoid_course = 0;
+    const bool avoiding = tracking && traffic_.avoidance_course(avoid_course);
+    const bool path_ok = avoiding ? steering_->avoid(estimate_.x_m(), estimate_.y_m(), avoid_course)
+                         : tracking ? steering_->rejoin(estimate_.x_m(), estimate_.y_m())
+                                    : steering_->hold_heading(estimate_.x_m(), estimate_.y_m(),
+                                                              modes_.held_heading_rad());
+    rec_.avoiding = avoiding;
     if (path_ok) {
       estimate_.filter(nav_);
       steer_ = &steering_->step(nav_);
@@ -332,6 +376,7 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   supervise_sensors(now_us);           // heading / rate / speed / rudder-feedback alarms
   estimate_.advance(now_us, inputs_);  // position (fix or dead reckoning), speed
   supervise_position(now_us);          // dead-reckoning limit: TRACK -> HEADING_HOLD
+  track_traffic(now_us);               // AIS targets ranked, encounters decided
   obstacles_.expire(now_us);
   steer(now_us);             // NavEstimate -> Steering -> CommandGuard
   supervise_output(now_us);  // jam, off-track, off-heading, overrun
