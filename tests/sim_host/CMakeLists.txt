@@ -91,8 +91,7 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/firmware/include/usv/fw/traffic.hpp")
 endif()
 if(_usv_fw_avoids_ais)
   set(USV_COLREG_WHY_DISABLED
-    "colreg-crossing-port-stand-on=the USV acts by a starboard turn and keeps 30 m from the target, but never rejoins its route (goal not reached, 41 m off it at the end)"
-    "colreg-overtaking=the USV keeps 30 m from the target but weaves behind it (rudder at its limit 39 % of the run, wanted 25 % at most)")
+    "colreg-overtaking=the USV keeps 30 m from the target but then weaves abeam and ahead of it for about 70 s (rudder at its limit 39 % of the run, wanted 25 % at most)")
 else()
   set(USV_COLREG_WHY_DISABLED
     "colreg-head-on=the firmware does not avoid AIS targets"

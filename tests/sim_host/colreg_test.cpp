@@ -124,6 +124,7 @@ struct Rule {
   double min_stbd_alt_deg;  // a readily apparent alteration to starboard, 0 = none asked
   double max_port_alt_deg;  // no turn to port beyond this before the CPA
   double max_stbd_alt_deg;  // stand on: no alteration to starboard beyond this either
+  double hold_until_s;      // stand on: no alteration beyond kStandOnTolerance_deg before this
 };
 
 const std::map<std::string, std::vector<Rule>>& rules() {
@@ -131,24 +132,26 @@ const std::map<std::string, std::vector<Rule>>& rules() {
       // Rule 14: alter to starboard, pass port to port.
       {"colreg-head-on",
        {{257000001, "head_on", kMinCpa_m, "port", "", kApparentAlteration_deg,
-         kStandOnTolerance_deg, 360.0}}},
+         kStandOnTolerance_deg, 360.0, 0.0}}},
       // Rules 15/16: give way early and substantially, pass astern, never ahead.
       {"colreg-crossing-starboard",
        {{257000002, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
-         kStandOnTolerance_deg, 360.0}}},
+         kStandOnTolerance_deg, 360.0, 0.0}}},
       // Rule 17(a): the target gives way, the USV holds its course and speed.
       {"colreg-crossing-port-gives-way",
        {{257000003, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg,
-         kStandOnTolerance_deg}}},
-      // Rule 17(b), (c): the target does not give way; the USV acts, never by a port turn.
+         kStandOnTolerance_deg, 0.0}}},
+      // Rule 17(b), (c): the target does not give way; the USV holds its course while the
+      // target can still act (to t = 15 s: 35 s before the collision it is heading for),
+      // then acts, never by a port turn.
       {"colreg-crossing-port-stand-on",
-       {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0}}},
+       {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0, 15.0}}},
       // Rule 13: keep clear on either side.
-      {"colreg-overtaking", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0}}},
+      {"colreg-overtaking", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0, 0.0}}},
       // The one that matters among twenty, with more vessels than the MPC's 16 slots.
       {"colreg-busy",
        {{257100001, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
-         kStandOnTolerance_deg, 360.0}}},
+         kStandOnTolerance_deg, 360.0, 0.0}}},
   };
   return r;
 }
@@ -292,6 +295,15 @@ TEST(Colreg, ScenarioKeepsTheRules) {
     EXPECT_GE(j.stbd_alt_deg, rule.min_stbd_alt_deg) << who << "alteration not readily apparent";
     EXPECT_LE(j.port_alt_deg, rule.max_port_alt_deg) << who << "turned to port";
     EXPECT_LE(j.stbd_alt_deg, rule.max_stbd_alt_deg) << who << "did not stand on";
+    for (const Row& r : rows) {
+      if (r.t >= rule.hold_until_s) break;
+      const double a = wrap180((r.hdg_rad - rows.front().hdg_rad) * 180.0 / kPi);
+      if (std::fabs(a) > kStandOnTolerance_deg) {
+        ADD_FAILURE() << who << "altered " << a << " deg at t = " << r.t
+                      << " s, while the give-way vessel could still act";
+        break;
+      }
+    }
   }
   EXPECT_LE(static_cast<double>(saturated) / static_cast<double>(rows.size()), kMaxSaturation)
       << "rudder at its limit too long";
