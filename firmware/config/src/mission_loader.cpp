@@ -350,7 +350,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, MissionConfig& m) {
   }
   USV_TRY(rd.check_keys(root, "",
                         {"name", "route", "obstacle", "controller", "duration_s", "seed", "vessel",
-                         "start", "environment", "fault", "identify"}));
+                         "start", "environment", "fault", "identify", "traffic"}));
   USV_TRY(fixed(rd, &root, "name", m.name));
   USV_TRY(read_route(rd, root, m));
   USV_TRY(read_obstacles(rd, root, m));
@@ -360,7 +360,7 @@ ConfigStatus load(Reader& rd, const toml::table& root, MissionConfig& m) {
       {"duration_s", kSimDurationS},    {"seed", kSimSeed},
       {"vessel", kSimVessel},           {"start", kSimStart},
       {"environment", kSimEnvironment}, {"fault", kSimFault},
-      {"identify", kSimIdentify}};
+      {"identify", kSimIdentify},       {"traffic", kSimTraffic}};
   for (const auto& [key, flag] : sim_only) {
     if (root.get(key) != nullptr) m.simulator_only |= flag;
   }
@@ -392,7 +392,7 @@ std::string simulator_only_note(const MissionConfig& mission, std::string_view s
       {"duration_s", kSimDurationS},      {"seed", kSimSeed},
       {"[vessel]", kSimVessel},           {"[start]", kSimStart},
       {"[environment]", kSimEnvironment}, {"[[fault]]", kSimFault},
-      {"[identify]", kSimIdentify}};
+      {"[identify]", kSimIdentify},       {"[[traffic]]", kSimTraffic}};
   std::string list;
   for (const auto& [name, flag] : names) {
     if ((mission.simulator_only & flag) == 0) continue;

@@ -537,6 +537,20 @@ start_s = 20.0
 end_s = 22.0
 )";
 
+// A scenario with other vessels loads as a mission: the firmware learns of them only as
+// AIS on the bus, so [[traffic]] is the simulator's and is named in the note.
+TEST(MissionConfig, ScenarioWithTrafficLoadsAndNamesIt) {
+  std::string text = kIssueScenario;
+  text +=
+      "[[traffic]]\nmmsi = 244000001\nais_class = \"A\"\nlength_m = 20.0\nbeam_m = 5.0\n"
+      "x_m = 0.0\ny_m = 200.0\ncourse_deg = 180.0\nspeed_mps = 3.0\n";
+  MissionConfig m;
+  ConfigError e;
+  ASSERT_EQ(load_mission_from_string(text, "scenario.toml", m, e), ConfigStatus::kOk) << e.message;
+  EXPECT_NE(m.simulator_only & kSimTraffic, 0u);
+  EXPECT_NE(simulator_only_note(m, "scenario.toml").find("[[traffic]]"), std::string::npos);
+}
+
 TEST(MissionConfig, ScenarioShapedFileLoadsAsAMission) {
   MissionConfig m;
   ConfigError e;

@@ -77,6 +77,7 @@ enum SimulatorOnlyFlags : std::uint32_t {
   kSimEnvironment = 1u << 4,  // [environment]
   kSimFault = 1u << 5,        // [[fault]]
   kSimIdentify = 1u << 6,     // [identify] (the simulator's cue for the IDENTIFY command)
+  kSimTraffic = 1u << 7,      // [[traffic]] (the simulator's vessels; the firmware sees AIS)
 };
 
 struct MissionConfig {

@@ -31,9 +31,9 @@ inline constexpr Pgn kGnssPositionData = 129029;          // 0x1F805, fast packe
 // AIS, from the transponder (the other vessels; usv/n2k/ais.hpp decodes them).
 inline constexpr Pgn kAisClassAPosition = 129038;  // 0x1F80E, fast packet
 inline constexpr Pgn kAisClassBPosition = 129039;  // 0x1F80F, fast packet
-inline constexpr Pgn kAisClassAStatic = 129794;    // 0x1FA02, fast packet
-inline constexpr Pgn kAisClassBStaticA = 129809;   // 0x1FA11, fast packet
-inline constexpr Pgn kAisClassBStaticB = 129810;   // 0x1FA12, fast packet
+inline constexpr Pgn kAisClassAStatic = 129794;    // 0x1FB02, fast packet
+inline constexpr Pgn kAisClassBStaticA = 129809;   // 0x1FB11, fast packet
+inline constexpr Pgn kAisClassBStaticB = 129810;   // 0x1FB12, fast packet
 // Proprietary single frame (ours). Every number in 65280-65535 is shared by all vendors
 // (Simrad, Raymarine, Furuno, ... each define their own meanings): the manufacturer code
 // in the payload header, not the number, is what makes a frame ours.
