@@ -38,10 +38,12 @@ constexpr std::uint64_t kIsoClaimHoldOffUs = 250000;  // ISO 11783-5 claim hold-
 // older than its stamp would be an unmodelled delay of 0-100 ms that beats against the tick
 // and shakes the rudder. On the boat the firmware carries each sample forward by its real
 // age from the receive timestamp instead (firmware/src/autopilot.cpp).
-constexpr std::uint64_t kHeadingPeriodUs = 40000;    // 127250 + 127251, 25 Hz
-constexpr std::uint64_t kPositionPeriodUs = 80000;   // 129025, 12.5 Hz
-constexpr std::uint64_t kCogSogPeriodUs = 250000;    // 129026, 4 Hz
-constexpr std::uint64_t kRudderPeriodUs = 100000;    // 127245 feedback, 10 Hz
+constexpr std::uint64_t kHeadingPeriodUs = 40000;   // 127250 + 127251, 25 Hz
+constexpr std::uint64_t kPositionPeriodUs = 80000;  // 129025, 12.5 Hz
+constexpr std::uint64_t kCogSogPeriodUs = 250000;   // 129026, 4 Hz
+constexpr std::uint64_t kRudderPeriodUs = 100000;   // 127245 feedback, 10 Hz
+// 127258 from the GNSS, 1 Hz: a multiple of the heading period, so no new measuring instant.
+constexpr std::uint64_t kVariationPeriodUs = 1000000;
 constexpr std::uint64_t kObstaclePeriodUs = 200000;  // 65400 (+65401), 5 Hz
 
 const char* mode_name(std::uint8_t m) {
@@ -77,7 +79,9 @@ class Session {
         peer_(peer),
         opt_(opt),
         world_(sc, opt.step_us),
-        frames_(a, sc.route) {}
+        frames_(a, sc.route) {
+    frames_.set_compass(sc.environment);
+  }
 
   RunResult run();
 
@@ -237,6 +241,11 @@ void Session::publish_due() {
     return;
   }
   const Measurements m = world_.measure();
+  // Before the heading of the same instant, so the first magnetic heading already has it.
+  if (t % kVariationPeriodUs == 0 && sc_.environment.variation_from_gnss && m.position_ok &&
+      frames_.variation(f)) {
+    send(f);
+  }
   if (t % kHeadingPeriodUs == 0) {
     if (m.heading_ok && frames_.heading(m, f)) send(f);
     if (m.rate_ok && frames_.rate(m, f)) send(f);

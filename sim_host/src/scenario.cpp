@@ -179,6 +179,17 @@ class Reader {
     return s->get();
   }
 
+  // true or false; anything else (1, "yes") is a wrong type.
+  bool boolean(const toml::node* n, const std::string& key, bool def) {
+    if (!ok() || n == nullptr) return def;
+    const auto* b = n->as_boolean();
+    if (b == nullptr) {
+      fail(ScenarioStatus::kWrongType, key, n, "expected true or false");
+      return def;
+    }
+    return b->get();
+  }
+
   const toml::table* table(const toml::table& root, const std::string& key, bool required) {
     if (!ok()) return nullptr;
     const toml::node* n = root.get(key);
@@ -340,13 +351,43 @@ void load_obstacles(Reader& rd, const toml::table& root, std::vector<ObstacleSpe
   }
 }
 
+// The simulated compass's reference and the local variation it lives with (a magnetic
+// compass sends true - variation), and who tells the autopilot that variation.
+void load_compass(Reader& rd, const toml::table* t, const std::string& k, EnvironmentSpec& e) {
+  const std::string ref =
+      rd.string(get(t, "heading_reference"), k + "heading_reference", "true", t);
+  if (rd.ok()) {
+    if (ref == "true") {
+      e.heading_magnetic = false;
+    } else if (ref == "magnetic") {
+      e.heading_magnetic = true;
+    } else {
+      rd.fail(ScenarioStatus::kUnknownValue, k + "heading_reference", get(t, "heading_reference"),
+              "unknown reference \"" + ref + "\" (accepted: \"true\", \"magnetic\")");
+    }
+  }
+  e.magnetic_variation_rad = rd.number(get(t, "magnetic_variation_deg"),
+                                       k + "magnetic_variation_deg", -180.0, 180.0, 0.0, t) *
+                             kDegToRad;
+  e.variation_in_heading =
+      rd.boolean(get(t, "variation_in_heading"), k + "variation_in_heading", false);
+  e.variation_from_gnss =
+      rd.boolean(get(t, "variation_from_gnss"), k + "variation_from_gnss", false);
+  // A variation field on a true heading would be read by no one: a mistake in the file.
+  if (rd.ok() && !e.heading_magnetic && e.variation_in_heading) {
+    rd.fail(ScenarioStatus::kOutOfRange, k + "variation_in_heading", get(t, "variation_in_heading"),
+            "needs heading_reference = \"magnetic\"");
+  }
+}
+
 void load_environment(Reader& rd, const toml::table& root, EnvironmentSpec& e) {
   const toml::table* t = rd.table(root, "environment", false);
   const std::string k = "environment.";
-  rd.keys(
-      t, k,
-      {"current_mps", "current_to_deg", "heading_noise_deg", "rate_noise_dps", "position_noise_m",
-       "wave_yaw_rate_dps", "wave_correlation_s", "sensor_latency_s", "obstacle_range_m"});
+  rd.keys(t, k,
+          {"current_mps", "current_to_deg", "heading_noise_deg", "rate_noise_dps",
+           "position_noise_m", "wave_yaw_rate_dps", "wave_correlation_s", "sensor_latency_s",
+           "obstacle_range_m", "heading_reference", "magnetic_variation_deg",
+           "variation_in_heading", "variation_from_gnss"});
   e.current_mps = rd.number(get(t, "current_mps"), k + "current_mps", 0.0, 3.0, 0.0, t);
   e.current_to_rad =
       rd.number(get(t, "current_to_deg"), k + "current_to_deg", 0.0, 360.0, 0.0, t) * kDegToRad;
@@ -366,6 +407,7 @@ void load_environment(Reader& rd, const toml::table& root, EnvironmentSpec& e) {
       rd.number(get(t, "sensor_latency_s"), k + "sensor_latency_s", 0.0, 1.0, 0.0, t);
   e.obstacle_range_m =
       rd.number(get(t, "obstacle_range_m"), k + "obstacle_range_m", 1.0, 1000.0, 60.0, t);
+  load_compass(rd, t, k, e);
 }
 
 void load_faults(Reader& rd, const toml::table& root, double duration_s,

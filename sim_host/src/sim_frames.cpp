@@ -123,9 +123,23 @@ std::uint8_t next_sid(std::uint8_t& s) {
 bool SimFrames::heading(const Measurements& m, hal::CanFrame& f) noexcept {
   n2k::VesselHeading h;
   h.sid = next_sid(sid_heading_);
-  h.heading_rad = m.heading_rad;
-  h.reference = n2k::DirectionReference::kTrue;
+  if (compass_.heading_magnetic) {
+    h.heading_rad = control::wrap_two_pi(m.heading_rad - compass_.magnetic_variation_rad);
+    h.reference = n2k::DirectionReference::kMagnetic;
+    if (compass_.variation_in_heading) h.variation_rad = compass_.magnetic_variation_rad;
+  } else {
+    h.heading_rad = m.heading_rad;
+    h.reference = n2k::DirectionReference::kTrue;
+  }
   USV_SIM_ENCODE(n2k::encode(h, a_.heading, f));
+}
+
+bool SimFrames::variation(hal::CanFrame& f) noexcept {
+  n2k::MagneticVariation v;
+  v.sid = next_sid(sid_variation_);
+  v.source = n2k::VariationSource::kManual;  // the scenario's value, not a model's
+  v.variation_rad = compass_.magnetic_variation_rad;
+  USV_SIM_ENCODE(n2k::encode(v, a_.position, f));
 }
 
 bool SimFrames::rate(const Measurements& m, hal::CanFrame& f) noexcept {

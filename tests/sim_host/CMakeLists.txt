@@ -54,6 +54,10 @@ foreach(path ${USV_SIM_SCENARIOS})
   get_filename_component(name "${path}" NAME_WE)
   if(name MATCHES "-as-published$")
     add_test(NAME sim_closedloop.${name} COMMAND usv_sim_closedloop_test ${name} --golden-only)
+  elseif(name MATCHES "^magnetic-compass-")
+    # A magnetic compass with its variation known: must steer as the true-compass run does.
+    add_test(NAME sim_closedloop.${name}
+             COMMAND usv_sim_closedloop_test ${name} --like paper-2-single-obstacle)
   else()
     add_test(NAME sim_closedloop.${name} COMMAND usv_sim_closedloop_test ${name})
   endif()
@@ -83,6 +87,23 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 add_test(NAME sim_closedloop_by_name.paper-2-single-obstacle
          COMMAND usv_sim_closedloop_test paper-2-single-obstacle ${USV_BOARD_BY_NAME})
 set_tests_properties(sim_closedloop_by_name.paper-2-single-obstacle PROPERTIES
+                     LABELS closedloop TIMEOUT 300)
+
+# Negative control of the magnetic-compass tests: the host-sim board without its
+# `[sources] variation`, so the simulated GNSS's 127258 is untrusted and the firmware takes
+# the World Magnetic Model's variation at the datum instead of the scene's 15 deg. The
+# bounds that the magnetic-compass runs meet must then be exceeded.
+set(USV_BOARD_NO_VARIATION "${CMAKE_CURRENT_BINARY_DIR}/board-no-variation.toml")
+string(REPLACE "variation = [20] " "" _usv_no_var "${_usv_board}")
+if(_usv_no_var STREQUAL _usv_board)
+  message(FATAL_ERROR "boards/host-sim/board.toml: expected 'variation = [20] ' to make the "
+                      "board without a trusted variation source")
+endif()
+file(WRITE "${USV_BOARD_NO_VARIATION}" "${_usv_no_var}")
+add_test(NAME sim_closedloop_untrusted_variation.magnetic-compass-127258
+         COMMAND usv_sim_closedloop_test magnetic-compass-127258 ${USV_BOARD_NO_VARIATION}
+                 --unlike paper-2-single-obstacle)
+set_tests_properties(sim_closedloop_untrusted_variation.magnetic-compass-127258 PROPERTIES
                      LABELS closedloop TIMEOUT 300)
 
 # The executable refuses a bad scenario file with exit 2 and a message naming file:line: key.

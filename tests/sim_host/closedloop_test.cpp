@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -21,9 +23,11 @@ namespace {
 std::string scenario_arg;  // set from argv: the scenario name
 std::string board_arg;     // optional: a board file (else usv-sim's default)
 bool golden_only = false;  // --golden-only: no thresholds (the -as-published scenarios)
+std::string like_arg;      // --like REF: must steer as scenario REF does (see below)
+bool unlike = false;       // --unlike REF: the same comparison must fail (a negative control)
 
-std::string run_scenario(const std::string& out) {
-  const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+std::string run_scenario(const std::string& out, const std::string& name = scenario_arg) {
+  const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + name + ".toml";
   const std::string board = board_arg.empty() ? "" : " --board '" + board_arg + "'";
   return "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario + "' --out '" + out +
          "' --loopback --no-plot" + board + " > '" + out + "/sim.log' 2>&1";
@@ -54,6 +58,50 @@ TEST(ClosedLoop, ScenarioMeetsThresholds) {
         scenario_arg.c_str(), s.rows, s.min_clearance_m, s.return_time_s, s.goal_time_s,
         s.max_abs_rudder_deg);
   }
+  if (!like_arg.empty()) {
+    // The same scene with another compass (magnetic, with the variation known) must give
+    // the same boat path: a variation applied with the wrong sign or not at all puts the
+    // heading 15-30 deg off, metres of cross-track and seconds of arrival. What may differ
+    // is the wire's rounding (heading and variation each at 1e-4 rad, summed), far below
+    // these bounds: arrival within 2 ticks, same-tick positions within 0.1 m, cross-track
+    // RMS within 0.02 m.
+    const std::string ref_out = out + "-like-" + like_arg;
+    ASSERT_EQ(std::system(run_scenario(ref_out, like_arg).c_str()), 0)
+        << "reference usv-sim run failed; see " << ref_out << "/sim.log";
+    usv::sim::test::CheckSummary ref;
+    const std::string ref_scenario = std::string(USV_SCENARIO_DIR) + "/" + like_arg + ".toml";
+    for (const auto& f : usv::sim::test::check_run(ref_scenario, ref_out, &ref)) {
+      ADD_FAILURE() << like_arg << ": " << f;
+    }
+    usv::sim::test::CheckSummary s;
+    (void)usv::sim::test::check_run(scenario, out, &s);
+    EXPECT_GT(s.goal_time_s, 0.0);
+    EXPECT_GT(ref.goal_time_s, 0.0);
+    if (!unlike) {
+      EXPECT_LE(std::fabs(s.goal_time_s - ref.goal_time_s), 0.16 + 1e-9)
+          << "arrival " << s.goal_time_s << " s against " << ref.goal_time_s << " s";
+    }
+    double dpos = 0, rms = 0, rms_ref = 0;
+    const auto diffs =
+        usv::sim::test::compare_alike(out + "/trajectory.csv", ref_out + "/trajectory.csv",
+                                      {0.02, 0.1, 2}, &dpos, &rms, &rms_ref);
+    if (unlike) {
+      // The control: with the variation not known (the WMM's value at the datum instead of
+      // the scene's 15 deg) the same bounds must catch the difference.
+      EXPECT_FALSE(diffs.empty()) << "steered like " << like_arg << " without the variation";
+    } else {
+      for (const auto& f : diffs)
+        ADD_FAILURE() << scenario_arg << " against " << like_arg << ": " << f;
+    }
+    std::printf(
+        "like %s: arrival %.2f s / %.2f s, xte RMS %.4f m / %.4f m, max same-tick "
+        "distance %.4f m, trajectory %s\n",
+        like_arg.c_str(), s.goal_time_s, ref.goal_time_s, rms, rms_ref, dpos,
+        usv::sim::test::compare_trajectories(out + "/trajectory.csv", ref_out + "/trajectory.csv")
+                .empty()
+            ? "identical"
+            : "not identical");
+  }
   usv::sim::test::GoldenRun run;
   run.key = scenario_arg + (board_arg.empty() ? "" : "@" + board_name);
   run.trajectory_hash = usv::sim::test::file_fnv1a64(out + "/trajectory.csv");
@@ -82,6 +130,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--golden-only") == 0) {
       golden_only = true;
+    } else if ((std::strcmp(argv[i], "--like") == 0 || std::strcmp(argv[i], "--unlike") == 0) &&
+               i + 1 < argc) {
+      unlike = std::strcmp(argv[i], "--unlike") == 0;
+      like_arg = argv[++i];
     } else if (scenario_arg.empty()) {
       scenario_arg = argv[i];
     } else {

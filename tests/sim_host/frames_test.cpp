@@ -98,6 +98,51 @@ TEST(SimFrames, SensorFramesDecodeToTheMeasurement) {
   EXPECT_EQ(fr.encode_failures, 0u);
 }
 
+// A magnetic compass sends true - variation with reference "magnetic", the variation in
+// its own field only when asked; the GNSS's 127258 carries the variation from its address.
+TEST(SimFrames, MagneticCompassAndVariation) {
+  SimAddresses a;
+  SimFrames fr(a, route());
+  EnvironmentSpec e;
+  e.heading_magnetic = true;
+  e.magnetic_variation_rad = control::deg_to_rad(15.0);
+  fr.set_compass(e);
+  Measurements m;
+  m.heading_rad = control::deg_to_rad(10.0);  // magnetic: 355 deg, across north
+  n2k::DecodeDiagnostics d;
+  hal::CanFrame f;
+  ASSERT_TRUE(fr.heading(m, f));
+  n2k::VesselHeading h;
+  ASSERT_EQ(n2k::decode(f, h, d), n2k::DecodeStatus::kOk);
+  ASSERT_TRUE(h.reference.has_value());
+  EXPECT_EQ(*h.reference, n2k::DirectionReference::kMagnetic);
+  EXPECT_NEAR(*h.heading_rad, control::deg_to_rad(355.0), 0.5e-4);
+  EXPECT_FALSE(h.variation_rad.has_value());
+
+  e.variation_in_heading = true;
+  fr.set_compass(e);
+  ASSERT_TRUE(fr.heading(m, f));
+  ASSERT_EQ(n2k::decode(f, h, d), n2k::DecodeStatus::kOk);
+  ASSERT_TRUE(h.variation_rad.has_value());
+  EXPECT_NEAR(*h.variation_rad, control::deg_to_rad(15.0), 0.5e-4);
+  EXPECT_NEAR(control::wrap_two_pi(*h.heading_rad + *h.variation_rad), m.heading_rad, 1e-4);
+
+  ASSERT_TRUE(fr.variation(f));
+  EXPECT_EQ(n2k::parse_id(f.id).source, a.position);
+  EXPECT_EQ(n2k::parse_id(f.id).pgn, n2k::pgn::kMagneticVariation);
+  n2k::MagneticVariation v;
+  ASSERT_EQ(n2k::decode(f, v, d), n2k::DecodeStatus::kOk);
+  ASSERT_TRUE(v.variation_rad.has_value());
+  EXPECT_NEAR(*v.variation_rad, control::deg_to_rad(15.0), 0.5e-4);
+
+  e.heading_magnetic = false;  // a true compass: as sent before these keys existed
+  fr.set_compass(e);
+  ASSERT_TRUE(fr.heading(m, f));
+  ASSERT_EQ(n2k::decode(f, h, d), n2k::DecodeStatus::kOk);
+  EXPECT_EQ(*h.reference, n2k::DirectionReference::kTrue);
+  EXPECT_NEAR(*h.heading_rad, m.heading_rad, 0.5e-4);
+}
+
 TEST(SimFrames, ReadsTheAutopilotsOrderAndIgnoresItsOwnFrames) {
   SimAddresses a;
   SimFrames fr(a, route());

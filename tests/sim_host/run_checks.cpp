@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -361,6 +362,64 @@ std::vector<std::string> compare_trajectories(const std::string& a, const std::s
     }
   }
   if (n < 10) fail.emplace_back("trajectories too short to compare");
+  return fail;
+}
+
+namespace {
+// x, y and xte of each row (after the documented header); false when unreadable.
+bool read_xy_xte(const std::string& path, std::vector<std::array<double, 3>>& out) {
+  std::ifstream f(path);
+  std::string line;
+  if (!f || !std::getline(f, line) || line != kHeader) return false;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    double t = 0, x = 0, y = 0, hdg = 0, r = 0, xte = 0;
+    char c = 0;
+    ss >> t >> c >> x >> c >> y >> c >> hdg >> c >> r >> c >> xte;
+    if (!ss) return false;
+    out.push_back({x, y, xte});
+  }
+  return true;
+}
+
+double rms_xte(const std::vector<std::array<double, 3>>& rows) {
+  double s = 0;
+  for (const auto& r : rows) s += r[2] * r[2];
+  return rows.empty() ? 0.0 : std::sqrt(s / static_cast<double>(rows.size()));
+}
+}  // namespace
+
+std::vector<std::string> compare_alike(const std::string& a, const std::string& b,
+                                       const Likeness& tol, double* max_dpos_m, double* rms_a_m,
+                                       double* rms_b_m) {
+  std::vector<std::string> fail;
+  std::vector<std::array<double, 3>> ra, rb;
+  if (!read_xy_xte(a, ra) || !read_xy_xte(b, rb)) {
+    fail.push_back("cannot read " + a + " or " + b);
+    return fail;
+  }
+  if (ra.size() < 10 || rb.size() < 10) fail.emplace_back("trajectories too short to compare");
+  const std::size_t diff = ra.size() > rb.size() ? ra.size() - rb.size() : rb.size() - ra.size();
+  if (diff > tol.rows_diff) {
+    fail.push_back("row counts " + std::to_string(ra.size()) + " and " + std::to_string(rb.size()) +
+                   " differ by more than " + std::to_string(tol.rows_diff));
+  }
+  double dmax = 0;
+  for (std::size_t i = 0; i < std::min(ra.size(), rb.size()); ++i) {
+    dmax = std::max(dmax, std::hypot(ra[i][0] - rb[i][0], ra[i][1] - rb[i][1]));
+  }
+  if (dmax > tol.position_m) {
+    fail.push_back("positions of one tick up to " + std::to_string(dmax) + " m apart (> " +
+                   std::to_string(tol.position_m) + " m)");
+  }
+  const double qa = rms_xte(ra), qb = rms_xte(rb);
+  if (std::fabs(qa - qb) > tol.rms_xte_m) {
+    fail.push_back("cross-track RMS " + std::to_string(qa) + " m against " + std::to_string(qb) +
+                   " m (> " + std::to_string(tol.rms_xte_m) + " m apart)");
+  }
+  if (max_dpos_m != nullptr) *max_dpos_m = dmax;
+  if (rms_a_m != nullptr) *rms_a_m = qa;
+  if (rms_b_m != nullptr) *rms_b_m = qb;
   return fail;
 }
 

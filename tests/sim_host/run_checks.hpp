@@ -26,6 +26,20 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
 // Row-by-row equality of two trajectory files (same header, same rows). Returns failures.
 std::vector<std::string> compare_trajectories(const std::string& a, const std::string& b);
 
+// Two runs of one scene that should steer alike (a magnetic compass with a known variation
+// against a true one): the RMS of each run's cross-track error (xte_m column) within
+// rms_xte_m of each other, the positions of rows of the same tick within position_m, both
+// files of equal length within rows_diff rows. The measured differences go to *max_dpos_m,
+// *rms_a_m and *rms_b_m when given. Returns failures.
+struct Likeness {
+  double rms_xte_m = 0.0;
+  double position_m = 0.0;
+  std::size_t rows_diff = 0;
+};
+std::vector<std::string> compare_alike(const std::string& a, const std::string& b,
+                                       const Likeness& tol, double* max_dpos_m = nullptr,
+                                       double* rms_a_m = nullptr, double* rms_b_m = nullptr);
+
 // FNV-1a (64 bit) of a file's bytes, as 16 lower-case hex digits; "" when it cannot be read.
 // Not a cryptographic hash: it only has to tell two runs' output files apart.
 std::string file_fnv1a64(const std::string& path);

@@ -265,5 +265,60 @@ TEST(Scenario, IdentifyTableAndRudderOffset) {
   EXPECT_EQ(err.key, "vessel.rudder_offset_deg");
 }
 
+// The compass keys of [environment]: defaults (a true compass, no variation anywhere),
+// values, and refusals with the key.
+TEST(Scenario, CompassReferenceAndVariation) {
+  Scenario sc;
+  ScenarioError err;
+  ASSERT_EQ(load_scenario_from_string(kGood, "mem.toml", sc, err), ScenarioStatus::kOk);
+  EXPECT_FALSE(sc.environment.heading_magnetic);
+  EXPECT_EQ(sc.environment.magnetic_variation_rad, 0.0);
+  EXPECT_FALSE(sc.environment.variation_in_heading);
+  EXPECT_FALSE(sc.environment.variation_from_gnss);
+  const std::string good = std::string(kGood) +
+                           "[environment]\nheading_reference = \"magnetic\"\n"
+                           "magnetic_variation_deg = -15.5\nvariation_in_heading = true\n"
+                           "variation_from_gnss = true\n";
+  ASSERT_EQ(load_scenario_from_string(good, "mem.toml", sc, err), ScenarioStatus::kOk)
+      << err.message;
+  EXPECT_TRUE(sc.environment.heading_magnetic);
+  EXPECT_NEAR(sc.environment.magnetic_variation_rad, control::deg_to_rad(-15.5), 1e-12);
+  EXPECT_TRUE(sc.environment.variation_in_heading);
+  EXPECT_TRUE(sc.environment.variation_from_gnss);
+  struct Bad {
+    std::string extra;
+    ScenarioStatus status;
+    const char* key;
+    const char* message_part;
+  };
+  for (const Bad& b : {
+           Bad{"heading_reference = \"grid\"\n", ScenarioStatus::kUnknownValue,
+               "environment.heading_reference", "\"true\", \"magnetic\""},
+           Bad{"heading_reference = true\n", ScenarioStatus::kWrongType,
+               "environment.heading_reference", "string"},
+           Bad{"magnetic_variation_deg = 180.5\n", ScenarioStatus::kOutOfRange,
+               "environment.magnetic_variation_deg", "[-180, 180]"},
+           Bad{"magnetic_variation_deg = nan\n", ScenarioStatus::kOutOfRange,
+               "environment.magnetic_variation_deg", "out of range"},
+           Bad{"heading_reference = \"magnetic\"\nvariation_in_heading = 1\n",
+               ScenarioStatus::kWrongType, "environment.variation_in_heading", "true or false"},
+           Bad{"variation_from_gnss = \"yes\"\n", ScenarioStatus::kWrongType,
+               "environment.variation_from_gnss", "true or false"},
+           Bad{"variation_in_heading = true\n", ScenarioStatus::kOutOfRange,
+               "environment.variation_in_heading", "magnetic"},
+           Bad{"magnetic_variation = 15.0\n", ScenarioStatus::kUnknownKey,
+               "environment.magnetic_variation", "magnetic_variation"},
+       }) {
+    ASSERT_NE(load_scenario_from_string(std::string(kGood) + "[environment]\n" + b.extra,
+                                        "bad.toml", sc, err),
+              ScenarioStatus::kOk)
+        << b.extra;
+    EXPECT_EQ(err.status, b.status) << err.message;
+    EXPECT_EQ(err.key, b.key) << err.message;
+    EXPECT_NE(err.message.find(b.message_part), std::string::npos) << err.message;
+    EXPECT_EQ(err.message.rfind("bad.toml:", 0), 0u) << err.message;
+  }
+}
+
 }  // namespace
 }  // namespace usv::sim

@@ -90,6 +90,13 @@ struct EnvironmentSpec {
   double wave_correlation_s = 2.0;
   double sensor_latency_s = 0.0;   // heading, rate and position all arrive this late
   double obstacle_range_m = 60.0;  // the perception node reports obstacles within this range
+  // The compass: true, or magnetic (it sends true heading - magnetic_variation_rad, the
+  // simulated local variation, + = east), with that variation in 127250's own field or not;
+  // the GNSS sends 127258 Magnetic Variation with it at 1 Hz, or not.
+  bool heading_magnetic = false;
+  double magnetic_variation_rad = 0.0;
+  bool variation_in_heading = false;
+  bool variation_from_gnss = false;
 };
 
 // [identify]: the simulator sends the IDENTIFY command at start_s instead of TRACK, and

@@ -75,7 +75,12 @@ class SimFrames {
   [[nodiscard]] bool datum_ok() const noexcept { return datum_ok_; }
   [[nodiscard]] const SimAddresses& addresses() const noexcept { return a_; }
 
+  // The compass's reference and the local variation (EnvironmentSpec's compass keys):
+  // a magnetic compass sends true - variation, with the variation field or without.
+  void set_compass(const EnvironmentSpec& e) noexcept { compass_ = e; }
   bool heading(const Measurements& m, hal::CanFrame& f) noexcept;
+  // 127258 Magnetic Variation from the GNSS's address (position), as GNSS receivers send it.
+  bool variation(hal::CanFrame& f) noexcept;
   bool rate(const Measurements& m, hal::CanFrame& f) noexcept;
   bool position(const Measurements& m, hal::CanFrame& f) noexcept;
   bool cog_sog(const Measurements& m, hal::CanFrame& f) noexcept;
@@ -125,7 +130,8 @@ class SimFrames {
   SimAddresses a_;
   control::GeodeticDatum datum_{};
   bool datum_ok_ = false;
-  std::uint8_t sid_heading_ = 0, sid_rate_ = 0, sid_cog_ = 0;
+  EnvironmentSpec compass_{};
+  std::uint8_t sid_heading_ = 0, sid_rate_ = 0, sid_cog_ = 0, sid_variation_ = 0;
 };
 
 }  // namespace usv::sim
