@@ -32,6 +32,15 @@ struct TrajectoryRow {
   std::string mode;                // from the firmware's status frame; "none" before one
 };
 
+// An IDENTIFY result as its 65405 pages gave it. At namespace scope, not nested in
+// FirmwareFigures: clang does not see a nested struct with member initializers as
+// default-constructible inside its enclosing class, so optional::emplace() would not compile.
+struct IdentifiedFigures {
+  bool page0 = false, page1 = false;
+  std::uint8_t outcome = 0;  // n2k::IdentifyOutcome
+  double K_per_s = 0, T_s = 0, rudder_offset_rad = 0, speed_mps = 0, fit_rms_degps = 0;
+};
+
 // What only the firmware knows, as far as the bus (or, in-process, its diagnostics
 // after the run) tells. Empty optionals are written as null.
 struct FirmwareFigures {
@@ -44,11 +53,7 @@ struct FirmwareFigures {
   std::uint64_t alarms_seen = 0;       // rising edges of any fault flag in status frames
   std::uint16_t fault_flags_ever = 0;  // OR of every status frame's n2k::fault bits
   // The last IDENTIFY result (65405 pages), when the scenario has an [identify] table.
-  struct Identified {
-    bool page0 = false, page1 = false;
-    std::uint8_t outcome = 0;  // n2k::IdentifyOutcome
-    double K_per_s = 0, T_s = 0, rudder_offset_rad = 0, speed_mps = 0, fit_rms_degps = 0;
-  };
+  using Identified = IdentifiedFigures;
   std::optional<Identified> identified;
 };
 
