@@ -8,15 +8,6 @@
 namespace usv::fw {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / control::kPi;
-
-// (-pi, pi]: the heading change from the start, through north as anywhere else.
-double wrap_pi(double a) noexcept {
-  a = std::fmod(a + control::kPi, 2.0 * control::kPi);
-  if (a < 0.0) a += 2.0 * control::kPi;
-  return a - control::kPi;
-}
-
 int lowest_bit(std::uint32_t bits) noexcept {
   for (int i = 0; i < 32; ++i) {
     if ((bits & (1u << static_cast<unsigned>(i))) != 0) return i;
@@ -131,8 +122,8 @@ IdentifyStep IdentifyManoeuvre::step(std::uint64_t now_us, const IdentifyInput& 
   fb_k_ = in.rudder_fb_rad;
   if (chain_ < 2) ++chain_;
   last_us_ = now_us;
-  // The zig-zag on the heading change from the start.
-  const double change = wrap_pi(in.heading_rad - psi0_rad_);
+  // The zig-zag on the heading change from the start (through north as anywhere else).
+  const double change = control::wrap_pi(in.heading_rad - psi0_rad_);
   if (order_rad_ > 0.0 && change >= board_.identify_heading_change_rad) {
     order_rad_ = -board_.identify_rudder_rad;
     ++reversals_;
@@ -172,9 +163,10 @@ std::size_t identified_vessel_table(const IdentifyResult& r, double nominal_spee
       "# that mostly runs at %.2f m/s Nomoto's similarity (K ~ U, T ~ 1/U) gives\n"
       "# K = %.4f, T = %.4f there%s.\n",
       r.reversals, r.duration_s, f.samples, f.K_per_s, r.speed_mps, f.K_std_per_s, f.T_s, f.T_std_s,
-      r.speed_mps, f.rudder_offset_rad * kRadToDeg, f.rudder_offset_std_rad * kRadToDeg,
-      -f.rudder_offset_rad * kRadToDeg, f.residual_rms_degps, f.rel_std, f.condition,
-      nominal_speed_mps, Kn, Tn, scaled ? "" : " (speed unknown: unscaled)");
+      r.speed_mps, control::rad_to_deg(f.rudder_offset_rad),
+      control::rad_to_deg(f.rudder_offset_std_rad), -control::rad_to_deg(f.rudder_offset_rad),
+      f.residual_rms_degps, f.rel_std, f.condition, nominal_speed_mps, Kn, Tn,
+      scaled ? "" : " (speed unknown: unscaled)");
   return len > 0 ? static_cast<std::size_t>(len) : 0;
 }
 

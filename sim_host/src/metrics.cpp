@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "usv/control/angles.hpp"
 #include "usv/sim/path.hpp"
 
 namespace usv::sim {
@@ -200,7 +201,7 @@ bool write_metrics_json(const std::string& path, const Scenario& sc, const Metri
       std::fprintf(f, "    \"outcome\": \"%s\",\n", id.outcome < 8 ? kOutcomes[id.outcome] : "?");
       num("K", id.K_per_s, ",");
       num("T", id.T_s, ",");
-      num("rudder_offset_deg", id.rudder_offset_rad * 180.0 / 3.141592653589793, ",");
+      num("rudder_offset_deg", control::rad_to_deg(id.rudder_offset_rad), ",");
       num("speed_mps", id.speed_mps, ",");
       num("fit_rms_degps", id.fit_rms_degps, "");
       std::fprintf(f, "  },\n");
