@@ -156,7 +156,7 @@ endif()
 file(WRITE "${USV_BOARD_NO_VARIATION}" "${_usv_no_var}")
 add_test(NAME sim_closedloop_untrusted_variation.magnetic-compass-127258
          COMMAND usv_sim_closedloop_test magnetic-compass-127258 ${USV_BOARD_NO_VARIATION}
-                 --unlike paper-2-single-obstacle)
+                 --unlike paper-2-single-obstacle --no-golden)
 set_tests_properties(sim_closedloop_untrusted_variation.magnetic-compass-127258 PROPERTIES
                      LABELS closedloop TIMEOUT 300)
 

@@ -5,7 +5,8 @@
 // compared with its golden record (golden/trajectories.txt), so a restructuring that
 // changes how the boat is steered, by one rudder frame, fails here.
 // One ctest test per scenario (see CMakeLists.txt) so they run in parallel.
-//   usv_sim_closedloop_test SCENARIO [BOARD.toml] [--golden-only]
+//   usv_sim_closedloop_test SCENARIO [BOARD.toml] [--golden-only] [--no-golden]
+//                           [--like|--unlike REF]
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -25,6 +26,10 @@ std::string board_arg;     // optional: a board file (else usv-sim's default)
 bool golden_only = false;  // --golden-only: no thresholds (the -as-published scenarios)
 std::string like_arg;      // --like REF: must steer as scenario REF does (see below)
 bool unlike = false;       // --unlike REF: the same comparison must fail (a negative control)
+// --no-golden: a run whose trajectory depends on the build date (the firmware's World
+// Magnetic Model at that date, when the bus gives none) is checked for determinism by a
+// second run instead of against a record.
+bool no_golden = false;
 
 std::string run_scenario(const std::string& out, const std::string& name = scenario_arg) {
   const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + name + ".toml";
@@ -106,21 +111,22 @@ TEST(ClosedLoop, ScenarioMeetsThresholds) {
   run.key = scenario_arg + (board_arg.empty() ? "" : "@" + board_name);
   run.trajectory_hash = usv::sim::test::file_fnv1a64(out + "/trajectory.csv");
   run.candump_hash = usv::sim::test::file_fnv1a64(out + "/candump.log");
-  std::printf("golden-line: %s\n", usv::sim::test::golden_line(run).c_str());
-#if USV_GOLDEN_APPLIES
-  // The golden record also proves determinism: a run that differed from one run to the
-  // next could not keep matching a record made by another.
-  for (const auto& f : usv::sim::test::compare_golden(USV_GOLDEN_FILE, run)) ADD_FAILURE() << f;
-#else
+  if (USV_GOLDEN_APPLIES && !no_golden) {
+    std::printf("golden-line: %s\n", usv::sim::test::golden_line(run).c_str());
+    // The golden record also proves determinism: a run that differed from one run to the
+    // next could not keep matching a record made by another.
+    for (const auto& f : usv::sim::test::compare_golden(USV_GOLDEN_FILE, run)) ADD_FAILURE() << f;
+    return;
+  }
   // The record is of x86_64 without FMA contraction; elsewhere (another rounding of the
-  // same code) at least a second run must give the identical trajectory.
+  // same code), and for a run that depends on the build date, at least a second run must
+  // give the identical trajectory.
   const std::string out2 = out + "-again";
   ASSERT_EQ(std::system(run_scenario(out2).c_str()), 0);
   for (const auto& f :
        usv::sim::test::compare_trajectories(out + "/trajectory.csv", out2 + "/trajectory.csv")) {
     ADD_FAILURE() << "not deterministic: " << f;
   }
-#endif
 }
 
 }  // namespace
@@ -130,6 +136,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--golden-only") == 0) {
       golden_only = true;
+    } else if (std::strcmp(argv[i], "--no-golden") == 0) {
+      no_golden = true;
     } else if ((std::strcmp(argv[i], "--like") == 0 || std::strcmp(argv[i], "--unlike") == 0) &&
                i + 1 < argc) {
       unlike = std::strcmp(argv[i], "--unlike") == 0;
