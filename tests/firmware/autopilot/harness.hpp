@@ -205,6 +205,16 @@ class Harness {
   void run(int n) {
     for (int i = 0; i < n; ++i) tick();
   }
+  // Room in the peer's records for a run of about n ticks, reserved before a test counts
+  // heap use, so that no growth of the test's own vectors lands inside a counted scope.
+  void reserve_records(std::size_t n) {
+    rudder_orders.reserve(n);
+    statuses.reserve(n);
+    xtes.reserve(n);
+    heading_track.reserve(n);
+    all_sent.reserve(5 * n);
+    everything.reserve(10 * n);
+  }
 
   // --- what the peer saw ------------------------------------------------------------
   void read_peer() {

@@ -74,12 +74,7 @@ TEST(IdentifyFile, TickHandsOverAndTheLoopWritesOnceAfterIt) {
   h.read_peer();
   h.plant_K = 0.6;
   h.plant_T = 1.2;
-  h.rudder_orders.reserve(4000);
-  h.statuses.reserve(4000);
-  h.xtes.reserve(4000);
-  h.heading_track.reserve(4000);
-  h.all_sent.reserve(20000);
-  h.everything.reserve(40000);
+  h.reserve_records(4000);
   h.run(5);
   h.command(AutopilotCommandKind::kIdentify);
   std::uint64_t allocations = 0;
@@ -128,6 +123,7 @@ TEST(IdentifyFile, TickHandsOverAndTheLoopWritesOnceAfterIt) {
   EXPECT_EQ(allocations, 0u);
   ASSERT_GE(handed_at, 0);
   EXPECT_EQ(h.ap->identify().result().outcome, IdentifyOutcome::kIdentified);
+  EXPECT_EQ(h.ap->mode(), Mode::kHeadingHold);
   EXPECT_FALSE(exists(path));
   EXPECT_FALSE(exists(path + ".tmp"));
   EXPECT_EQ(writer.handed_over(), 1u);

@@ -3,6 +3,8 @@
 // their log lines, status frames, ISO requests and untrusted traffic, and magnetic headings
 // made true by the World Magnetic Model at the position fixes, and AIS reports of a vessel
 // met head-on (reassembly, the target table, ranking, the COLREG decision, their log lines).
+// The IDENTIFY manoeuvre's ticks are counted in identify_file_test.cpp, with the write of
+// its result that follows them.
 #include "ais_frames.hpp"
 #include "alloc_counter.hpp"
 #include "harness.hpp"
@@ -14,11 +16,7 @@ using n2k::AutopilotCommandKind;
 
 TEST(NoAlloc, RunTickAllocatesNothingOver1500Ticks) {
   Harness h;
-  h.rudder_orders.reserve(4000);
-  h.statuses.reserve(4000);
-  h.xtes.reserve(4000);
-  h.heading_track.reserve(4000);
-  h.all_sent.reserve(20000);
+  h.reserve_records(4000);
   h.run(3);
   h.command(AutopilotCommandKind::kTrack);
   std::uint64_t allocations = 0;
@@ -94,40 +92,6 @@ TEST(NoAlloc, RunTickAllocatesNothingOver1500Ticks) {
   if (!usv::test::malloc_is_hooked()) {
     std::printf("note: sanitizer build: only operator new is counted\n");
   }
-}
-
-// IDENTIFY: the zig-zag, the identifier's rows and its solve, the result's log lines, the
-// [vessel] table and the 65405 pages, then HEADING_HOLD: nothing allocates.
-TEST(NoAlloc, IdentifyManoeuvreAllocatesNothing) {
-  Harness h(false);
-  h.mission->obstacle_count = 0;
-  h.init();
-  h.plant_K = 0.6;
-  h.plant_T = 1.2;
-  h.rudder_orders.reserve(4000);
-  h.statuses.reserve(4000);
-  h.xtes.reserve(4000);
-  h.heading_track.reserve(4000);
-  h.all_sent.reserve(20000);
-  h.everything.reserve(40000);
-  h.run(5);
-  h.command(AutopilotCommandKind::kIdentify);
-  std::uint64_t allocations = 0;
-  for (int i = 0; i < 1500; ++i) {
-    h.send_sensors();
-    h.integrate(0.08);
-    h.clock.advance_us(80000);
-    {
-      usv::test::AllocScope scope;
-      h.ap->run_tick(h.clock.now_us());
-      allocations += scope.allocations();
-    }
-    h.read_peer();
-  }
-  EXPECT_EQ(allocations, 0u);
-  EXPECT_EQ(h.ap->identify().result().outcome, IdentifyOutcome::kIdentified);
-  EXPECT_EQ(h.ap->mode(), Mode::kHeadingHold);
-  EXPECT_EQ(h.log.tables, 1);
 }
 
 }  // namespace
