@@ -9,6 +9,11 @@ if(NOT USV_SANITIZE)
   target_compile_definitions(usv_test_alloc_counter PRIVATE USV_ALLOC_HOOK_MALLOC)
 endif()
 
+# The reader of the canboat fixtures (tests/data/real-n2k), shared by the real-bus tests.
+add_library(usv_test_canboat_fixture STATIC support/canboat_fixture.cpp)
+target_include_directories(usv_test_canboat_fixture PUBLIC support)
+target_link_libraries(usv_test_canboat_fixture PRIVATE usv_warnings)
+
 # What scripts/test.sh's host-release stage builds: the executables of the tests labelled
 # vcan or bench, the only ones that stage runs (every unit and closed-loop test runs under
 # the sanitizers in host-asan and at -O2 on the board's build in aarch64; building them a

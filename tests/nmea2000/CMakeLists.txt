@@ -53,7 +53,7 @@ if(USV_XZ)
   add_dependencies(usv_n2k_real_bus_test usv_real_n2k_data)
   target_compile_definitions(usv_n2k_real_bus_test PRIVATE "USV_REAL_N2K_DIR=\"${_real_dir}\"")
   target_link_libraries(usv_n2k_real_bus_test PRIVATE usv_nmea2000 usv_nmea2000_io usv_warnings
-                                                      GTest::gtest_main)
+                                                      usv_test_canboat_fixture GTest::gtest_main)
   gtest_discover_tests(usv_n2k_real_bus_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 else()
   add_test(NAME n2k_real_bus COMMAND "${CMAKE_COMMAND}" -E echo

@@ -21,6 +21,7 @@
 #include <string>
 #include <utility>
 
+#include "canboat_fixture.hpp"
 #include "usv/n2k/ais.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_reader.hpp"
@@ -33,54 +34,16 @@
 namespace usv::n2k {
 namespace {
 
-struct CanboatMessage {
-  Pgn pgn = 0;
-  unsigned source = 0;
-  std::map<std::string, std::string> fields;
-};
-using Fixture = std::map<std::pair<std::string, std::uint64_t>, CanboatMessage>;
+using usv::test::CanboatMessage;
 
 std::string data_path(const std::string& file) {
   return std::string(USV_REAL_N2K_DIR) + "/" + file;
 }
 
-const Fixture& fixture() {
-  static const Fixture all = [] {
-    Fixture f;
-    std::ifstream in(data_path("canboat-ais-decoded.txt"));
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      std::istringstream s(line);
-      std::string rec;
-      std::uint64_t at = 0;
-      CanboatMessage c;
-      s >> rec >> at >> c.pgn >> c.source;
-      std::string kv;
-      while (s >> kv) {
-        const auto eq = kv.find('=');
-        c.fields[kv.substr(0, eq)] = kv.substr(eq + 1);
-      }
-      f.emplace(std::make_pair(rec, at), std::move(c));
-    }
-    return f;
-  }();
+const usv::test::CanboatByLine& fixture() {
+  static const usv::test::CanboatByLine all = usv::test::canboat_by_line(
+      usv::test::read_canboat_fixture(data_path("canboat-ais-decoded.txt")));
   return all;
-}
-
-// The fixture's percent-encoding undone (own reader, not shared with the production code).
-std::string unpercent(const std::string& s) {
-  if (s == "%") return "";
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size()) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
 }
 
 struct Tally {
@@ -142,7 +105,7 @@ class Checker {
     if (v == nullptr) return;
     const std::string mine(ours.data());
     // canboat shows an empty string as null.
-    const std::string theirs = *v == "-" ? std::string() : unpercent(*v);
+    const std::string theirs = *v == "-" ? std::string() : usv::test::canboat_unpercent(*v);
     if (mine != theirs) fail(key, theirs, mine);
   }
 

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "canboat_fixture.hpp"
 #include "reference_decoder.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_reader.hpp"
@@ -65,39 +66,15 @@ std::size_t pgn_index(Pgn p) {
 }
 
 // One canboat-decoded frame: its PGN, source and fields as printed ('-' = n/a).
-struct CanboatFrame {
-  Pgn pgn = 0;
-  unsigned source = 0;
-  std::map<std::string, std::string> fields;
-};
-
-using Fixture = std::map<std::pair<std::string, std::uint64_t>, CanboatFrame>;
+using CanboatFrame = usv::test::CanboatMessage;
 
 std::string data_path(const std::string& file) {
   return std::string(USV_REAL_N2K_DIR) + "/" + file;
 }
 
-const Fixture& fixture() {
-  static const Fixture all = [] {
-    Fixture f;
-    std::ifstream in(data_path("canboat-decoded.txt"));
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      std::istringstream s(line);
-      std::string rec;
-      std::uint64_t at = 0;
-      CanboatFrame c;
-      s >> rec >> at >> c.pgn >> c.source;
-      std::string kv;
-      while (s >> kv) {
-        const auto eq = kv.find('=');
-        c.fields[kv.substr(0, eq)] = kv.substr(eq + 1);
-      }
-      f.emplace(std::make_pair(rec, at), std::move(c));
-    }
-    return f;
-  }();
+const usv::test::CanboatByLine& fixture() {
+  static const usv::test::CanboatByLine all =
+      usv::test::canboat_by_line(usv::test::read_canboat_fixture(data_path("canboat-decoded.txt")));
   return all;
 }
 

@@ -33,7 +33,8 @@ if(TARGET usv_real_n2k_data)
   add_executable(usv_bus_scan_real_test bus_scan_real_test.cpp)
   add_dependencies(usv_bus_scan_real_test usv_real_n2k_data)
   target_link_libraries(usv_bus_scan_real_test PRIVATE usv_firmware usv_hal usv_nmea2000 usv_nmea2000_io
-                                                       usv_warnings GTest::gtest_main)
+                                                       usv_test_canboat_fixture usv_warnings
+                                                       GTest::gtest_main)
   target_compile_definitions(
     usv_bus_scan_real_test
     PRIVATE "USV_REAL_N2K_DIR=\"${CMAKE_BINARY_DIR}/tests/nmea2000/real-n2k\"")

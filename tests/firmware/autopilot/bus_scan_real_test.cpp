@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "canboat_fixture.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/bus_scan.hpp"
 #include "usv/n2k/candump_reader.hpp"
@@ -35,27 +36,12 @@ class Lines final : public Logger {
   std::vector<std::string> lines;
 };
 
-// The fixture's percent-encoding undone (the test's own reader).
-std::string unpercent(const std::string& s) {
-  if (s == "%") return "";
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size()) {
-      out.push_back(static_cast<char>(std::strtol(s.substr(i + 1, 2).c_str(), nullptr, 16)));
-      i += 2;
-    } else {
-      out.push_back(s[i]);
-    }
-  }
-  return out;
-}
-
 struct Decoded {
   int line = 0;
   std::map<std::string, std::string> fields;  // '-' = not available
   [[nodiscard]] std::string text(const std::string& key) const {
     const std::string& v = fields.at(key);
-    return v == "-" ? std::string() : unpercent(v);
+    return v == "-" ? std::string() : usv::test::canboat_unpercent(v);
   }
 };
 
@@ -64,22 +50,14 @@ using Fixture = std::map<std::string, std::map<std::pair<int, int>, std::vector<
 
 Fixture read_fixture() {
   Fixture fx;
-  std::ifstream in(std::string(USV_REAL_N2K_DIR) + "/canboat-product-decoded.txt");
-  EXPECT_TRUE(in.good());
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    std::string rec;
+  const std::vector<usv::test::CanboatMessage> all = usv::test::read_canboat_fixture(
+      std::string(USV_REAL_N2K_DIR) + "/canboat-product-decoded.txt");
+  EXPECT_FALSE(all.empty());
+  for (const usv::test::CanboatMessage& m : all) {
     Decoded d;
-    int pgn = 0, source = 0;
-    ss >> rec >> d.line >> pgn >> source;
-    std::string kv;
-    while (ss >> kv) {
-      const std::size_t eq = kv.find('=');
-      d.fields[kv.substr(0, eq)] = kv.substr(eq + 1);
-    }
-    fx[rec][{pgn, source}].push_back(d);
+    d.line = static_cast<int>(m.line);
+    d.fields = m.fields;
+    fx[m.recording][{static_cast<int>(m.pgn), static_cast<int>(m.source)}].push_back(d);
   }
   return fx;
 }

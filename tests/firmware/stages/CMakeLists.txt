@@ -38,7 +38,7 @@ gtest_discover_tests(usv_fw_ais_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60
 if(TARGET usv_real_n2k_data)
   target_sources(usv_fw_ais_test PRIVATE ais_targets_real_test.cpp traffic_real_test.cpp)
   add_dependencies(usv_fw_ais_test usv_real_n2k_data)
-  target_link_libraries(usv_fw_ais_test PRIVATE usv_nmea2000_io)
+  target_link_libraries(usv_fw_ais_test PRIVATE usv_nmea2000_io usv_test_canboat_fixture)
   target_compile_definitions(usv_fw_ais_test PRIVATE
     "USV_REAL_N2K_DIR=\"${CMAKE_BINARY_DIR}/tests/nmea2000/real-n2k\"")
 endif()

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "canboat_fixture.hpp"
 #include "usv/control/angles.hpp"
 #include "usv/fw/ais_targets.hpp"
 #include "usv/n2k/can_id.hpp"
@@ -42,19 +43,10 @@ struct Expected {
 // information" (transceiver 4), and the ones without a position.
 Expected from_fixture() {
   Expected e;
-  std::ifstream in(std::string(USV_REAL_N2K_DIR) + "/canboat-ais-decoded.txt");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream s(line);
-    std::string rec;
-    std::uint64_t at = 0;
-    unsigned pgn = 0, src = 0;
-    s >> rec >> at >> pgn >> src;
-    if (rec != "canboat-can0-1" || (pgn != 129038 && pgn != 129039)) continue;
-    std::map<std::string, std::string> f;
-    std::string kv;
-    while (s >> kv) f[kv.substr(0, kv.find('='))] = kv.substr(kv.find('=') + 1);
+  for (usv::test::CanboatMessage& m : usv::test::read_canboat_fixture(
+           std::string(USV_REAL_N2K_DIR) + "/canboat-ais-decoded.txt")) {
+    if (m.recording != "canboat-can0-1" || (m.pgn != 129038 && m.pgn != 129039)) continue;
+    std::map<std::string, std::string>& f = m.fields;
     ++e.reports;
     if (f["AISTransceiverinformation"] == "4") {
       ++e.own;

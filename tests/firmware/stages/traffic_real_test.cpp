@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "canboat_fixture.hpp"
 #include "stage_fixtures.hpp"
 #include "usv/control/angles.hpp"
 #include "usv/fw/bus_scan.hpp"
@@ -94,19 +95,10 @@ struct Report {
 // canboat's decode of one recording: every AIS message, in line order.
 std::vector<std::pair<unsigned, Report>> canboat(const std::string& recording) {
   std::vector<std::pair<unsigned, Report>> out;
-  std::ifstream in(std::string(USV_REAL_N2K_DIR) + "/canboat-ais-decoded.txt");
-  std::string text;
-  while (std::getline(in, text)) {
-    if (text.empty() || text[0] == '#') continue;
-    std::istringstream s(text);
-    std::string rec;
-    Report r;
-    unsigned pgn = 0;
-    s >> rec >> r.line >> pgn >> r.source;
-    if (rec != recording) continue;
-    std::string kv;
-    while (s >> kv) r.f[kv.substr(0, kv.find('='))] = kv.substr(kv.find('=') + 1);
-    out.emplace_back(pgn, std::move(r));
+  for (usv::test::CanboatMessage& m : usv::test::read_canboat_fixture(
+           std::string(USV_REAL_N2K_DIR) + "/canboat-ais-decoded.txt")) {
+    if (m.recording != recording) continue;
+    out.emplace_back(m.pgn, Report{m.line, m.source, std::move(m.fields)});
   }
   return out;
 }
