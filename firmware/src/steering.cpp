@@ -10,6 +10,7 @@
 
 #include "usv/control/analysis.hpp"
 #include "usv/control/horizons.hpp"
+#include "usv/control/rudder_hold.hpp"
 #include "usv/control/track_controller.hpp"
 
 namespace usv::fw {
@@ -100,6 +101,13 @@ class TrackSteering final : public Steering {
       return SteeringInitStatus::kUnstable;
     }
     spectral_radius_ = rep.spectral_radius;
+    control::TurnBackHoldParams hp;
+    hp.Ts_s = vm.Ts_s;
+    if (hold_.configure(hp) != control::TurnBackHoldStatus::kOk) {
+      std::snprintf(why, why_len, "turn-back hold refused its parameters (Ts %.3f s)",
+                    static_cast<double>(hp.Ts_s));
+      return SteeringInitStatus::kModelRejected;
+    }
     return SteeringInitStatus::kOk;
   }
 
@@ -179,6 +187,7 @@ class TrackSteering final : public Steering {
     assert(path_ != Path::kNone && "a path is chosen before every step");
     const control::TrackStatus st = ctrl_.step(nav, out_.track);
     out_.arrived = out_.track.arrived && path_ == Path::kRoute;
+    shape_order(st);
     switch (st) {
       case control::TrackStatus::kOk:
       case control::TrackStatus::kObstacleRejected:
@@ -201,6 +210,7 @@ class TrackSteering final : public Steering {
 
   void reset() noexcept override {
     ctrl_.reset();
+    hold_.reset();
     // A held heading is re-anchored at the vessel's position on the next HEADING_HOLD tick
     // (an avoidance leg on the next tick that still avoids).
     if (path_ == Path::kLine) path_ = Path::kNone;
@@ -210,9 +220,19 @@ class TrackSteering final : public Steering {
   [[nodiscard]] int nc() const noexcept override { return Nc; }
 
  private:
+  // The solved order through the turn-back hold (rudder_hold.hpp): sensor noise reaches
+  // the order through the MPC's gains on the filtered state, the hold keeps it from
+  // reversing the rudder. A held order (invalid input, internal error) or an uncertified
+  // one (not sent) is not a new order and does not pass through it.
+  void shape_order(control::TrackStatus st) noexcept {
+    if (st == control::TrackStatus::kOk || st == control::TrackStatus::kObstacleRejected)
+      out_.track.rudder_cmd_rad = hold_.step(out_.track.rudder_cmd_rad);
+  }
+
   enum class Path : std::uint8_t { kNone, kRoute, kLine, kAvoid, kRejoin };
 
   control::TrackController<Np, Nc> ctrl_{};
+  control::TurnBackHold hold_{};
   SteerOutput out_{};
   std::array<control::Waypoint, kMaxWaypoints> route_{};
   int route_count_ = 0;
