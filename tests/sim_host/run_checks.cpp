@@ -196,6 +196,54 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
   if (!noisy && worst_last5 > 0.5) {
     F("distance to the path in the last 5 s up to " + std::to_string(worst_last5) + " m > 0.5 m");
   }
+  // Rudder wear under sensor noise: a noisy run reverses the commanded rudder at most 30
+  // times a minute (a reversal: the order turns back by more than 0.5 deg from its last
+  // extreme), recounted here from the rows, and, outside an identification manoeuvre
+  // (whose zig-zag and the return from it are the run's second half), tracks within 0.3 m
+  // RMS over the second half.
+  const bool sensor_noise = num(t["environment"]["heading_noise_deg"].node(), 0) > 0 ||
+                            num(t["environment"]["rate_noise_dps"].node(), 0) > 0 ||
+                            num(t["environment"]["position_noise_m"].node(), 0) > 0;
+  if (sensor_noise && rows.size() > 1) {
+    constexpr double kHysteresisDeg = 0.5;
+    // Before a direction is taken the order may wander either way: the first move beyond
+    // the hysteresis from the lowest (highest) angle so far sets it, and is no reversal.
+    int direction = 0;
+    double lo = rows.front().cmd, hi = rows.front().cmd, extreme = rows.front().cmd;
+    std::size_t reversals = 0;
+    for (const Row& r : rows) {
+      const double a = r.cmd;
+      if (direction == 0) {
+        lo = std::min(lo, a);
+        hi = std::max(hi, a);
+        if (a > lo + kHysteresisDeg) direction = 1;
+        if (a < hi - kHysteresisDeg) direction = -1;
+        extreme = a;
+      } else if (direction * (a - extreme) > 0) {
+        extreme = a;
+      } else if (std::fabs(a - extreme) > kHysteresisDeg) {
+        ++reversals;
+        direction = -direction;
+        extreme = a;
+      }
+    }
+    const double minutes = (rows.back().t - rows.front().t) / 60.0;
+    const double per_min = static_cast<double>(reversals) / minutes;
+    std::printf("rudder reversals %.1f/min (recounted from the rows)\n", per_min);
+    if (per_min > 30.0) F("rudder reversals " + std::to_string(per_min) + "/min > 30 under noise");
+    if (t["identify"].as_table() == nullptr) {
+      double sq = 0;
+      std::size_t n = 0;
+      for (const Row& r : rows) {
+        if (r.t < 0.5 * t_end) continue;
+        sq += r.xte * r.xte;
+        ++n;
+      }
+      const double rms2 = std::sqrt(sq / static_cast<double>(std::max<std::size_t>(n, 1)));
+      std::printf("second-half RMS xte %.3f m\n", rms2);
+      if (rms2 > 0.3) F("second-half RMS xte " + std::to_string(rms2) + " m > 0.3 m under noise");
+    }
+  }
   // Goal.
   double goal_t = -1;
   for (const Row& r : rows) {

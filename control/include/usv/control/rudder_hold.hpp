@@ -52,9 +52,9 @@ struct TurnBackHoldParams {
 enum class TurnBackHoldStatus : std::uint8_t { kOk = 0, kBadParams };
 
 struct TurnBackHoldDiagnostics {
-  std::uint32_t held_ticks = 0;       // ticks a turn-back was held
-  std::uint32_t confirmed = 0;        // held turn-backs sent after confirm_ticks
-  std::uint32_t passed_large = 0;     // turn-backs beyond the band, sent at once
+  std::uint32_t held_ticks = 0;    // ticks a turn-back was held
+  std::uint32_t confirmed = 0;     // held turn-backs sent after confirm_ticks
+  std::uint32_t passed_large = 0;  // turn-backs beyond the band, sent at once
 };
 
 class TurnBackHold {
