@@ -1,5 +1,6 @@
 # Tests of guidance, geodesy, risk, current estimate and TrackController (guidance helper).
-#   usv_guidance_test      unit;control       geometry, fields, side rule, observer, geodesy
+#   usv_guidance_test      unit;control       geometry, fields, side rule, observer, geodesy,
+#                                              the turn-back hold on the rudder order
 #   usv_track_ctrl_test    unit;control       TrackController contract: statuses, no heap,
 #                                              risk reaching the rudder
 #   usv_heading_filter_test unit;control      HeadingFilter: discretisation, recursion and
@@ -10,7 +11,7 @@
 include(GoogleTest)
 
 add_executable(usv_guidance_test
-  geodesy_test.cpp guidance_test.cpp risk_test.cpp current_test.cpp)
+  geodesy_test.cpp guidance_test.cpp risk_test.cpp current_test.cpp rudder_hold_test.cpp)
 target_link_libraries(usv_guidance_test PRIVATE usv_control usv_warnings GTest::gtest_main)
 gtest_discover_tests(usv_guidance_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
 

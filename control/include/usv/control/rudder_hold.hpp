@@ -87,6 +87,8 @@ class TurnBackHold {
   // through unchanged (the caller's guard refuses it) and changes no state. O(1).
   [[nodiscard]] Scalar step(Scalar order_rad) noexcept {
     if (!std::isfinite(order_rad)) return order_rad;
+    // The band from the ticks before this one: a single turn-back must not widen its own.
+    const Scalar band = band_rad();
     if (have_ >= 2) {
       const Scalar d2 = order_rad - Scalar(2) * raw1_ + raw2_;
       jitter_sq_ += alpha_ * (d2 * d2 - jitter_sq_);
@@ -98,9 +100,13 @@ class TurnBackHold {
       sent_rad_ = order_rad;
       return sent_rad_;
     }
-    const Scalar band = band_rad();
     Scalar move = order_rad - sent_rad_;
-    if (std::fabs(move) < band) move *= params_.small_move_gain;
+    // The order itself when not scaled (sent + (order - sent) need not round to it).
+    Scalar target = order_rad;
+    if (std::fabs(move) < band) {
+      move *= params_.small_move_gain;
+      target = sent_rad_ + move;
+    }
     const int sign = move > Scalar(0) ? 1 : (move < Scalar(0) ? -1 : 0);
     if (sign == 0) return sent_rad_;
     if (direction_ != 0 && sign != direction_) {
@@ -116,11 +122,11 @@ class TurnBackHold {
     }
     pending_ = 0;
     direction_ = sign;
-    sent_rad_ += move;
+    sent_rad_ = target;
     return sent_rad_;
   }
 
-  // The band in use at the last tick (rad).
+  // The band the next tick will use (rad).
   [[nodiscard]] Scalar band_rad() const noexcept {
     const Scalar b = params_.band_per_jitter * std::sqrt(jitter_sq_);
     return b > params_.band_max_rad ? params_.band_max_rad : b;
