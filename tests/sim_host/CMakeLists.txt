@@ -133,8 +133,7 @@ if(_usv_board_slow MATCHES "\\[identify\\]")
 endif()
 file(WRITE "${USV_BOARD_IDENTIFY_SLOW}" "${_usv_board_slow}\n[identify]\nmin_speed_mps = 0.3\n")
 # Scenario=why it cannot pass yet (registered DISABLED, as the COLREG ones above).
-set(USV_PLANT3DOF_WHY_DISABLED
-  "slalom-3dof=the controller, whose model has no sway, weaves on this hull (drift angles up to 15 deg in a turn): still 0.55 m off the path in the last 5 s (wanted 0.5 m)")
+set(USV_PLANT3DOF_WHY_DISABLED)
 file(GLOB USV_PLANT3DOF_SCENARIOS CONFIGURE_DEPENDS
      "${PROJECT_SOURCE_DIR}/sim_host/scenarios/plant3dof/*.toml")
 foreach(path ${USV_PLANT3DOF_SCENARIOS})

@@ -196,20 +196,17 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
   if (!noisy && worst_last5 > 0.5) {
     F("distance to the path in the last 5 s up to " + std::to_string(worst_last5) + " m > 0.5 m");
   }
-  // Rudder wear under sensor noise: a noisy run reverses the commanded rudder at most
-  // kMaxReversalsPerMin times a minute (a reversal: the order turns back by more than
-  // 0.5 deg from its last extreme), recounted here from the rows, and, outside an
-  // identification manoeuvre (whose zig-zag and the return from it are the run's second
-  // half), tracks within 0.3 m RMS over the second half. The goal is 30 a minute; the
-  // turn-back hold reaches 38 in sensor-noise (153 without it), and the heavier move
-  // weight that reaches 26 costs the 3-DOF hull its return to the path
-  // (docs/guidance-and-risk.md, section 6.1): the limit guards what is reached.
+  // Rudder wear under sensor noise: a noisy run reverses the commanded rudder at most 30
+  // times a minute (a reversal: the order turns back by more than 0.5 deg from its last
+  // extreme), recounted here from the rows, and, outside an identification manoeuvre
+  // (whose zig-zag and the return from it are the run's second half), tracks within 0.3 m
+  // RMS over the second half.
   const bool sensor_noise = num(t["environment"]["heading_noise_deg"].node(), 0) > 0 ||
                             num(t["environment"]["rate_noise_dps"].node(), 0) > 0 ||
                             num(t["environment"]["position_noise_m"].node(), 0) > 0;
   if (sensor_noise && rows.size() > 1) {
     constexpr double kHysteresisDeg = 0.5;
-    constexpr double kMaxReversalsPerMin = 40.0;
+    constexpr double kMaxReversalsPerMin = 30.0;
     // Before a direction is taken the order may wander either way: the first move beyond
     // the hysteresis from the lowest (highest) angle so far sets it, and is no reversal.
     int direction = 0;
@@ -303,12 +300,15 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
   // [identify]: the firmware's identification against the plant the scenario describes
   // (the plant's own K, T and nozzle offset): K within 10 %, T within 15 %, the offset
   // within 0.5 deg, the speed within 0.05 m/s.
-  // A 3-DOF hull has no true K and T: the manoeuvre must end identified at the scenario's
-  // speed with positive K and T, and every scenario beside it that steers that plant with a
-  // [controller] model must carry what was identified (within 1 %), so that model cannot
-  // drift from what IDENTIFY measures.
-  const bool hull3dof = t["vessel"]["model"].value_or(std::string()) == "maneuvering3dof";
-  if (t["identify"].as_table() != nullptr && hull3dof) {
+  // A 3-DOF hull, or the second-order Nomoto plant (a zero and a second pole the first-order
+  // fit averages at the zig-zag's frequencies), has no true first-order K and T: the
+  // manoeuvre must end identified at the scenario's speed with positive K and T, and every
+  // scenario beside it that steers the same plant (model, speed and, when given, K and T)
+  // with a [controller] model must carry what was identified (within 1 %), so that model
+  // cannot drift from what IDENTIFY measures.
+  const std::string plant_model = t["vessel"]["model"].value_or(std::string());
+  const bool no_first_order_truth = plant_model == "maneuvering3dof" || plant_model == "nomoto2";
+  if (t["identify"].as_table() != nullptr && no_first_order_truth) {
     double iK = 0, iT = 0, iU = 0;
     const auto get_val = [&m](const char* k, double& v) {
       if (!m.count(k) || m.at(k) == "null") return false;
@@ -323,19 +323,24 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
                !(iT > 0)) {
       F("metrics.json: identified lacks a positive K, T or the speed");
     } else {
-      std::printf("identified on the 3-DOF plant: K=%.4f T=%.4f speed=%.2f m/s\n", iK, iT, iU);
+      std::printf("identified on the %s plant: K=%.4f T=%.4f speed=%.2f m/s\n", plant_model.c_str(),
+                  iK, iT, iU);
       if (std::fabs(iU - U) > 0.05) F("identified speed " + std::to_string(iU));
       std::error_code ec;
       const auto dir = std::filesystem::path(scenario_path).parent_path();
+      int steered_with_it = 0;
       for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
         if (e.path().extension() != ".toml" || e.path() == std::filesystem::path(scenario_path))
           continue;
         toml::parse_result other = toml::parse_file(e.path().string());
         if (!other) continue;
         const toml::table& o = other.table();
-        if (o["vessel"]["model"].value_or(std::string()) != "maneuvering3dof" ||
-            o["controller"].as_table() == nullptr || num(o["vessel"]["speed_mps"].node(), 0) != U)
+        if (o["vessel"]["model"].value_or(std::string()) != plant_model ||
+            o["controller"].as_table() == nullptr || num(o["vessel"]["speed_mps"].node(), 0) != U ||
+            num(o["vessel"]["K"].node(), 0) != num(t["vessel"]["K"].node(), 0) ||
+            num(o["vessel"]["T"].node(), 0) != num(t["vessel"]["T"].node(), 0))
           continue;
+        ++steered_with_it;
         const double cK = num(o["controller"]["K"].node(), 0);
         const double cT = num(o["controller"]["T"].node(), 0);
         if (std::fabs(cK - iK) > 0.01 * iK || std::fabs(cT - iT) > 0.01 * iT) {
@@ -343,6 +348,9 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
             " T=" + std::to_string(cT) + " is not what IDENTIFY measured");
         }
       }
+      std::printf("%d scenario(s) steer this plant with the identified model\n", steered_with_it);
+      if (steered_with_it == 0)
+        F("no scenario beside it steers this plant with the identified model");
     }
   } else if (t["identify"].as_table() != nullptr) {
     const double K = num(t["vessel"]["K"].node(), 0), T = num(t["vessel"]["T"].node(), 0);

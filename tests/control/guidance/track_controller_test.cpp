@@ -358,13 +358,14 @@ TEST(TrackController, StabilityCheckCoversEveryTableEntryAndNamesTheSpeed) {
   Scalar at = 0;
   EXPECT_EQ(check_speed_table_stable(*ctl, rep, at), AnalysisStatus::kOk);
   EXPECT_LT(rep.spectral_radius, 1.0);
-  // At Np = Nc = 10 the same tuning is unstable above ~4 m/s (docs/control.md): the check
+  // At Np = Nc = 10 the same tuning is not stable over the whole table (with the move weight
+  // R = 8 already at the lowest speed, 0.3 m/s; with R = 5 it was above ~4 m/s): the check
   // must fail and name the first unstable entry.
   auto ten = std::make_unique<TrackController<10, 10>>();
   ASSERT_EQ(ten->configure(default_config(2.0)), TrackConfigStatus::kOk);
   ASSERT_EQ(check_speed_table_stable(*ten, rep, at), AnalysisStatus::kUnstable);
   EXPECT_GT(rep.spectral_radius, 1.0 - 1e-9);
-  // Independently: a fresh Mpc at that speed is unstable, one spacing below it is stable.
+  // Independently: a fresh Mpc at that speed is unstable, and at every entry below it stable.
   const TrackControllerConfig c = default_config(2.0);
   auto m = std::make_unique<Mpc<10, 10>>();
   ModelParams p = c.model;
@@ -372,10 +373,14 @@ TEST(TrackController, StabilityCheckCoversEveryTableEntryAndNamesTheSpeed) {
   ASSERT_EQ(m->configure(p, c.weights, c.limits, c.output), MpcStatus::kOk);
   ClosedLoopReport r2;
   EXPECT_EQ(check_closed_loop_stable(*m, r2), AnalysisStatus::kUnstable);
-  p.speed_mps = at - ten->speed_spacing_mps();
-  ASSERT_EQ(m->configure(p, c.weights, c.limits, c.output), MpcStatus::kOk);
-  EXPECT_EQ(check_closed_loop_stable(*m, r2), AnalysisStatus::kOk) << D(at);
-  EXPECT_GT(D(at), 3.0);
+  for (int i = 0; i < ten->speed_entries(); ++i) {
+    const Scalar v = ten->speed_table(i).configured_speed_mps();
+    if (!(v < at)) break;
+    p.speed_mps = v;
+    ASSERT_EQ(m->configure(p, c.weights, c.limits, c.output), MpcStatus::kOk);
+    EXPECT_EQ(check_closed_loop_stable(*m, r2), AnalysisStatus::kOk) << D(v);
+  }
+  EXPECT_GE(D(at), D(kMinSpeed_mps) - 1e-9);
   EXPECT_LT(D(at), 5.0 + 1e-9);
 }
 

@@ -8,6 +8,15 @@
 // 0 < Ts/tau < 2 (the gain is capped at 1). d_hat is bounded by max_drift_mps and by
 // max_speed_fraction * w (a current faster than the boat cannot be compensated by heading).
 // Innovations beyond a gate (a position jump, a leg switch) are rejected and counted.
+//
+// Learned on straight running: each update is weighted by exp(-(r / turn_rate_scale)^2).
+// A hull that sways crabs outward in a turn (the 3-DOF plant: up to 15 deg between heading
+// and course), a lateral velocity the kinematics above lack; learned as if it were a
+// current, it lags the turn by tau and makes the crab angle steer the boat into a weave
+// (slalom on the 3-DOF plant: 0.55 m off the path at the end, a 28 s limit cycle). A
+// current is steady, so it is learned when the boat runs straight and kept through the
+// turns; at 2 deg/s the update weight is 1/e. A Nomoto hull has no sway: it only learns a
+// little slower while turning.
 // No heap, no I/O.
 #include <cmath>
 #include <cstdint>
@@ -24,6 +33,8 @@ struct CurrentParams {
   Scalar max_speed_fraction = Scalar(0.7);  // |d_hat| <= this * w as well
   Scalar innovation_gate_m = Scalar(1.0);   // reject one-tick prediction errors beyond this
   Scalar min_speed_mps = Scalar(0.3);       // no update below this speed (kinematics poor)
+  // Yaw rate at which an update's weight falls to 1/e (rad/s; 0: every update whole).
+  Scalar turn_rate_scale_radps = Scalar(0.0349);
 };
 
 enum class CurrentStatus : std::uint8_t { kOk = 0, kBadParams };
@@ -39,7 +50,8 @@ class CurrentEstimator {
   // Cost: trivial. Fails (params kept) on non-positive tau/Ts or negative bounds.
   [[nodiscard]] CurrentStatus configure(const CurrentParams& p, Scalar Ts_s) noexcept {
     if (!(p.time_constant_s > Scalar(0)) || !(Ts_s > Scalar(0)) || !(p.max_drift_mps >= 0) ||
-        !(p.max_speed_fraction >= 0) || !(p.innovation_gate_m > 0) || !std::isfinite(Ts_s))
+        !(p.max_speed_fraction >= 0) || !(p.innovation_gate_m > 0) || !std::isfinite(Ts_s) ||
+        !(p.turn_rate_scale_radps >= 0) || !std::isfinite(p.turn_rate_scale_radps))
       return CurrentStatus::kBadParams;
     params_ = p;
     Ts_s_ = Ts_s;
@@ -61,7 +73,8 @@ class CurrentEstimator {
   void path_changed() noexcept { have_prediction_ = false; }
 
   // One tick with the measured e (m), heading error psi_bar (rad), yaw rate (rad/s) and
-  // surge speed w (m/s); returns d_hat (m/s). Cost: one sin. Non-finite input: no update.
+  // surge speed w (m/s); returns d_hat (m/s). Cost: one sin, one exp. Non-finite input: no
+  // update.
   Scalar update(Scalar e_m, Scalar psi_bar_rad, Scalar yaw_rate_radps, Scalar speed_mps) noexcept {
     if (!params_.enabled) return drift_mps_ = 0;
     if (!std::isfinite(e_m) || !std::isfinite(psi_bar_rad) || !std::isfinite(yaw_rate_radps) ||
@@ -76,7 +89,12 @@ class CurrentEstimator {
     if (have_prediction_) {
       const Scalar innovation = e_m - e_predicted_m_;
       if (std::fabs(innovation) <= params_.innovation_gate_m) {
-        drift_mps_ += gain_ * innovation / Ts_s_;
+        Scalar weight = Scalar(1);
+        if (params_.turn_rate_scale_radps > Scalar(0)) {
+          const Scalar q = yaw_rate_radps / params_.turn_rate_scale_radps;
+          weight = std::exp(-q * q);
+        }
+        drift_mps_ += weight * gain_ * innovation / Ts_s_;
         ++diag_.updates;
       } else {
         ++diag_.innovations_rejected;

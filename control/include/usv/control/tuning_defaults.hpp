@@ -14,7 +14,7 @@ namespace usv::control::tuning {
 inline constexpr double kQr = 1.0;         // weight on yaw rate r, per step
 inline constexpr double kQpsi = 10.0;      // weight on heading error psi_bar, per step
 inline constexpr double kQe = 1.0;         // weight on e - U_sum (m), per step
-inline constexpr double kR = 5.0;          // weight on each rudder move (rad^2)
+inline constexpr double kR = 8.0;          // weight on each rudder move (rad^2)
 inline constexpr double kH = 1.0;          // risk weight: changes J, never the optimal U
 inline constexpr double kRiskGain = 20.0;  // k_r: lateral repulsion -> U_sum rate
 inline constexpr double kXi_per_s = 0.15;  // decay of U_sum back to the path
