@@ -154,6 +154,7 @@ TYPED_TEST_P(CanBusContract, FiltersAcceptExactlyTheMatchingFrames) {
       std::vector<CanFrame> got = drain(this->b, rx);
       for (const CanFrame& g : got) ASSERT_TRUE(reference(g)) << std::hex << g.id;
       std::vector<std::uint32_t> seqs;
+      seqs.reserve(got.size());
       for (const CanFrame& g : got) seqs.push_back(seq_of(g));
       std::vector<std::uint32_t> want(expected.begin(), expected.end());
       ASSERT_EQ(seqs, want);

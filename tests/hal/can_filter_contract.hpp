@@ -120,8 +120,11 @@ TYPED_TEST_P(CanFilterContract, RandomSetsMatchTheBruteForceReference) {
         return 0x3FF0000u;  // NMEA 2000 PDU1: data page + PDU format
       case 4:
         return 0x3FFFF00u;  // NMEA 2000 PDU2: data page + PDU format + specific
-      case 5:               // a few scattered bits: many frames match
-        return (rng() & rng() & rng()) & (extended ? CanFrame::kExtIdMask : CanFrame::kStdIdMask);
+      case 5: {             // a few scattered bits: many frames match
+        // Three draws in a stated order (the operands of & are unsequenced).
+        const std::uint32_t r1 = rng(), r2 = rng(), r3 = rng();
+        return (r1 & r2 & r3) & (extended ? CanFrame::kExtIdMask : CanFrame::kStdIdMask);
+      }
       default:  // any 29 bits, for standard filters too (bits above 10 included)
         return rng() & CanFrame::kExtIdMask;
     }

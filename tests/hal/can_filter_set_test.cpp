@@ -58,9 +58,11 @@ std::vector<CanFilter> random_filters(std::mt19937& gen, std::size_t count) {
       case 2:
         f.mask = f.extended ? 0x3FFFF00u : 0x7F0u;
         break;
-      case 3:
-        f.mask = rng() & rng() & width;
-        break;
+      case 3: {
+        // Two draws in a stated order (the operands of & are unsequenced).
+        const std::uint32_t a = rng(), b = rng();
+        f.mask = a & b & width;
+      } break;
       default:
         f.mask = rng() & CanFrame::kExtIdMask;
         break;

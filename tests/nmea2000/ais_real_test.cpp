@@ -223,10 +223,10 @@ DecodeStatus check(const FastPacketMessage& m, Checker& k, DecodeDiagnostics& di
 }
 
 struct Expected {
-  const char* name;
+  const char* name = nullptr;
   // Messages per PGN (129038, 129039, 129794, 129809, 129810), counted from the raw
   // candump text by the first frames (frame index 0) of each PGN, not by the assembler.
-  std::array<std::uint64_t, 5> messages;
+  std::array<std::uint64_t, 5> messages{};
 };
 constexpr std::array<Expected, 2> kRecordings = {{
     {"canboat-can0-1", {445, 76, 14, 5, 4}},

@@ -28,15 +28,15 @@ namespace usv::n2k {
 namespace {
 
 struct Canboat {
-  const char* recording;
-  std::uint8_t source;
-  int messages;
+  const char* recording = nullptr;
+  std::uint8_t source = 0;
+  int messages = 0;
   std::optional<int> version_milli;
   std::optional<int> product_code;
-  const char* model_id;
-  const char* software;
-  const char* model_version;
-  const char* serial;
+  const char* model_id = nullptr;
+  const char* software = nullptr;
+  const char* model_version = nullptr;
+  const char* serial = nullptr;
   std::optional<int> certification;
   std::optional<int> load;
 };

@@ -44,9 +44,9 @@ constexpr std::array<Pgn, 6> kPgns = {pgn::kRudder,        pgn::kVesselHeading,
 // text with a separate script (identifier bits 8..25, PDU1 destination masked), not by
 // the parser under test.
 struct Expected {
-  const char* name;
-  std::uint64_t lines;
-  std::array<std::uint64_t, kPgns.size()> frames;
+  const char* name = nullptr;
+  std::uint64_t lines = 0;
+  std::array<std::uint64_t, kPgns.size()> frames{};
 };
 constexpr std::array<Expected, 7> kRecordings = {{
     {"canboat-can0-1", 49928, {763, 1788, 2382, 384, 1632, 1393}},

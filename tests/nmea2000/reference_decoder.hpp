@@ -16,17 +16,17 @@ namespace usv::n2k::ref {
 enum class Kind { kUnsigned, kSigned, kReserved, kSpare };
 
 struct Field {
-  const char* name;
-  unsigned off;
-  unsigned len;
-  Kind kind;
-  double resolution;  // physical = raw * resolution (1 for plain integers/enums)
+  const char* name = nullptr;
+  unsigned off = 0;
+  unsigned len = 0;
+  Kind kind = Kind::kUnsigned;
+  double resolution = 1.0;  // physical = raw * resolution (1 for plain integers/enums)
 };
 
 struct Layout {
-  const char* name;
-  unsigned pgn;
-  std::size_t bytes;
+  const char* name = nullptr;
+  unsigned pgn = 0;
+  std::size_t bytes = 0;
   std::vector<Field> fields;
 };
 

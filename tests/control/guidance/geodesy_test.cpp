@@ -34,7 +34,7 @@ EnuL reference_enu(long double lat0, long double lon0, long double h0, long doub
   ecef(lat0, lon0, h0, x0, y0, z0);
   ecef(lat, lon, h, x, y, z);
   const long double dx = x - x0, dy = y - y0, dz = z - z0;
-  EnuL r;
+  EnuL r{};
   r.e = -std::sin(lon0) * dx + std::cos(lon0) * dy;
   r.n = -std::sin(lat0) * std::cos(lon0) * dx - std::sin(lat0) * std::sin(lon0) * dy +
         std::cos(lat0) * dz;
