@@ -32,9 +32,11 @@ ROOT=$PWD
 JOBS=${JOBS:-$(nproc)}
 stages=("$@")
 # Sources clang-tidy reads in CI (a regex on the path): everything that ships or runs in
-# the simulator, and the test support library. The test sources (most of the tidy time:
-# Eigen and GoogleTest templates) are checked by `scripts/tidy.sh` alone, or here with
-# USV_TIDY_FILES=. (both must report nothing).
+# the simulator, and the test support library, every time; of the other test sources, those
+# changed since the commit named in .ci/tidy-tests-clean (see tidy_test_files). Tidy over
+# every test source costs about 1,250 s of CPU (Eigen and GoogleTest templates in each file),
+# ten minutes on two cores: more than CI's budget leaves. `scripts/tidy.sh` alone checks the
+# whole tree, as does USV_TIDY_FILES=. here (both must report nothing).
 TIDY_FILES=${USV_TIDY_FILES:-'^(control|firmware|hal|sim_host|tests/support)/'}
 ((${#stages[@]})) || stages=(host-release host-debug host-asan host-float aarch64 cortex-m4 fuzz)
 
@@ -84,6 +86,47 @@ package_aarch64() {
   lintian --info --fail-on error,warning "$deb"
 }
 
+# The test sources tidy must read beyond TIDY_FILES, as a regex (empty: none): those changed
+# since the commit in .ci/tidy-tests-clean, at which scripts/tidy.sh found every test source
+# clean, and every test source that includes a changed header under tests/. All of them
+# when that commit is not in this clone's history (a shallow clone). After a clean run of
+# `scripts/tidy.sh` over the whole tree, write HEAD's hash into that file.
+tidy_test_files() {
+  local base changed=() f h
+  base=$(sed -n 's/^\([0-9a-f]\{40\}\).*/\1/p' "$ROOT/.ci/tidy-tests-clean" 2>/dev/null | head -1)
+  if [[ -z $base ]] || ! git -C "$ROOT" cat-file -e "$base^{commit}" 2>/dev/null; then
+    echo "test.sh: no clean-tidy commit in this history: every test source is checked" >&2
+    echo '^tests/'
+    return
+  fi
+  mapfile -t changed < <(git -C "$ROOT" diff --name-only "$base" HEAD -- tests |
+                         grep -E '\.(cpp|hpp|h)$' | grep -v '^tests/support/')
+  # Headers are not compiled alone: the test sources that include a changed one (directly or
+  # through other test headers) are read instead.
+  local files=() queue=() seen=" " inc rel
+  for f in "${changed[@]}"; do
+    [[ -f $ROOT/$f ]] || continue
+    if [[ $f == *.cpp ]]; then files+=("$f"); else queue+=("$f"); fi
+  done
+  while ((${#queue[@]})); do
+    f=${queue[0]}
+    queue=("${queue[@]:1}")
+    [[ $seen == *" $f "* ]] && continue
+    seen+="$f "
+    h=$(basename "$f")
+    while IFS= read -r inc; do
+      rel=${inc#"$ROOT"/}
+      if [[ $rel == *.cpp ]]; then files+=("$rel"); else queue+=("$rel"); fi
+    done < <(grep -rlE "#include \"([^\"]*/)?${h//./\\.}\"" "$ROOT/tests" \
+               --include='*.cpp' --include='*.hpp' --include='*.h')
+  done
+  ((${#files[@]})) || return 0
+  local unique
+  unique=$(printf '%s\n' "${files[@]}" | sort -u)
+  echo "test.sh: tidy also reads the $(wc -l <<<"$unique") test sources changed since ${base:0:12}" >&2
+  sed 's/[.]/\\./g; s/.*/^&$/' <<<"$unique" | paste -sd'|'
+}
+
 mkdir -p "$ROOT/build"
 for stage in "${stages[@]}"; do
   start=$(date +%s)
@@ -101,7 +144,12 @@ for stage in "${stages[@]}"; do
       cmake --preset host-debug >"$ROOT/build/host-debug.configure.log" 2>&1 \
         || { cat "$ROOT/build/host-debug.configure.log"; ok=0; }
       if ((ok)); then
-        "$ROOT/scripts/tidy.sh" "$ROOT/build/host-debug" "$TIDY_FILES" || ok=0
+        tidy_files=$TIDY_FILES
+        if [[ -z ${USV_TIDY_FILES:-} ]]; then
+          tests_re=$(tidy_test_files)
+          [[ -z $tests_re ]] || tidy_files="$TIDY_FILES|$tests_re"
+        fi
+        "$ROOT/scripts/tidy.sh" "$ROOT/build/host-debug" "$tidy_files" || ok=0
         "$ROOT/scripts/check-fw-objects.sh" "$ROOT/build/host-debug" || ok=0
       fi ;;
     cortex-m4)
