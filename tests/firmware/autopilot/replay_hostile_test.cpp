@@ -54,7 +54,7 @@ class ReplayHostile : public ::testing::Test {
     return run_replay(board, mission, log.c_str(), dir.c_str(), logger, rr, err);
   }
   std::string write_log(const std::string& text) {
-    const std::string p = dir + "/in.log";
+    std::string p = dir + "/in.log";
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
@@ -209,7 +209,7 @@ TEST_F(ReplayHostile, FutureTimestampDoesNotHoldTheClock) {
   for (std::string l; std::getline(in, l);) {
     if (l.rfind("(1000000000000.", 0) != 0) clean += l + "\n";
   }
-  const auto with_stray = r;
+  const auto& with_stray = r;
   ASSERT_EQ(replay(write_log(clean)), 0) << err;
   EXPECT_EQ(rr.bad_lines, 0u);
   const auto without = rows();
