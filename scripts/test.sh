@@ -34,7 +34,7 @@ stages=("$@")
 # Sources clang-tidy reads in CI (a regex on the path): everything that ships or runs in
 # the simulator, and the test support library, every time; of the other test sources, those
 # changed since the commit named in .ci/tidy-tests-clean (see tidy_test_files). Tidy over
-# every test source costs about 1,250 s of CPU (Eigen and GoogleTest templates in each file),
+# every test source costs about 1,300 s of CPU (Eigen and GoogleTest templates in each file),
 # ten minutes on two cores: more than CI's budget leaves. `scripts/tidy.sh` alone checks the
 # whole tree, as does USV_TIDY_FILES=. here (both must report nothing).
 TIDY_FILES=${USV_TIDY_FILES:-'^(control|firmware|hal|sim_host|tests/support)/'}
