@@ -24,6 +24,12 @@ using control::Scalar;
 // (cross-current: RMS xte 0.21 m instead of 0.16 m).
 constexpr double kDriftTimeConstantS = 10.0;
 
+// A turn onto an avoidance or rejoin line ends (the line is fixed where the vessel is) when
+// the heading is this close to the line's course, or past it.
+constexpr double kTurnDone_rad = 5.0 * control::kPi / 180.0;
+// Closer than this to the rejoin point, its line is not aimed again after the turn.
+constexpr double kReaimMin_m = 10.0;
+
 template <int Np, int Nc>
 class TrackSteering final : public Steering {
  public:
@@ -128,6 +134,7 @@ class TrackSteering final : public Steering {
     }
     path_ = Path::kAvoid;
     line_heading_rad_ = course_rad;
+    begin_turn();
     return true;
   }
 
@@ -156,7 +163,10 @@ class TrackSteering final : public Steering {
     const double tx = (bx - ax) / len, ty = (by - ay) / len;
     const double along = (x_m - ax) * tx + (y_m - ay) * ty;
     const double xte = (x_m - ax) * ty - (y_m - ay) * tx;
-    if (std::fabs(xte) <= kRejoinCapture_m) {
+    const double closing_mps =
+        last_speed_mps_ / std::sqrt(1.0 + kRejoinAheadFactor * kRejoinAheadFactor);
+    const double capture_m = std::fmax(kRejoinCaptureMin_m, closing_mps * kRejoinCaptureLead_s);
+    if (std::fabs(xte) <= capture_m) {
       path_ = Path::kAvoid;  // so that follow_route resumes on leg L
       return follow_route();
     }
@@ -164,7 +174,9 @@ class TrackSteering final : public Steering {
     double to = along + kRejoinAheadFactor * std::fabs(xte);
     if (to > len) to = len;
     if (to < 0) to = 0;
-    const double course = std::atan2(ax + to * tx - x_m, ay + to * ty - y_m);
+    rejoin_to_x_m_ = ax + to * tx;
+    rejoin_to_y_m_ = ay + to * ty;
+    const double course = std::atan2(rejoin_to_x_m_ - x_m, rejoin_to_y_m_ - y_m);
     if (ctrl_.set_heading_hold(static_cast<Scalar>(x_m), static_cast<Scalar>(y_m),
                                static_cast<Scalar>(control::wrap_two_pi(course))) !=
         control::RouteStatus::kOk) {
@@ -172,11 +184,14 @@ class TrackSteering final : public Steering {
     }
     path_ = Path::kRejoin;
     line_heading_rad_ = course;
+    begin_turn();
     return true;
   }
 
   const SteerOutput& step(const control::NavInput& nav) noexcept override {
     assert(path_ != Path::kNone && "a path is chosen before every step");
+    steer_turn(nav);
+    if (std::isfinite(nav.speed_mps)) last_speed_mps_ = static_cast<double>(nav.speed_mps);
     const control::TrackStatus st = ctrl_.step(nav, out_.track);
     out_.arrived = out_.track.arrived && path_ == Path::kRoute;
     switch (st) {
@@ -205,6 +220,7 @@ class TrackSteering final : public Steering {
     // (an avoidance leg on the next tick that still avoids).
     if (path_ == Path::kLine) path_ = Path::kNone;
     if (path_ == Path::kRejoin) path_ = Path::kAvoid;  // a new rejoin line from where it is
+    turning_ = false;
   }
   [[nodiscard]] int np() const noexcept override { return Np; }
   [[nodiscard]] int nc() const noexcept override { return Nc; }
@@ -212,13 +228,56 @@ class TrackSteering final : public Steering {
  private:
   enum class Path : std::uint8_t { kNone, kRoute, kLine, kAvoid, kRejoin };
 
+  // A new avoidance or rejoin line is anchored where the vessel is when the turn onto it
+  // begins. Kept there, the turn's advance and transfer leave the vessel metres off the line
+  // on the side it came from, and the controller's answer to that cross-track error is an
+  // intercept beyond the new course: 35 to 40 deg past it after a 60 deg turn at 1 m/s
+  // (usv-sim, colreg-head-on-1mps), a turn to port toward a vessel passed port to port. So
+  // the line follows the vessel until the turn ends and is taken from there.
+  void begin_turn() noexcept {
+    turning_ = true;
+    turn_sign_ = 0;
+  }
+  void steer_turn(const control::NavInput& nav) noexcept {
+    if (!turning_ || (path_ != Path::kAvoid && path_ != Path::kRejoin)) {
+      turning_ = false;
+      return;
+    }
+    const double err = control::wrap_pi(static_cast<double>(nav.heading_rad) - line_heading_rad_);
+    const int sign = err > 0 ? 1 : (err < 0 ? -1 : 0);
+    if (turn_sign_ == 0) turn_sign_ = sign;
+    if (std::fabs(err) <= kTurnDone_rad || sign != turn_sign_) {
+      turning_ = false;
+      // The turn carried the vessel off the line to the rejoin point: aimed at it again from
+      // here (a few degrees), or the route's end, when it is the rejoin point, is missed.
+      if (path_ == Path::kRejoin) {
+        const double dx = rejoin_to_x_m_ - static_cast<double>(nav.x_m);
+        const double dy = rejoin_to_y_m_ - static_cast<double>(nav.y_m);
+        if (std::hypot(dx, dy) > kReaimMin_m) {
+          const double course = control::wrap_two_pi(std::atan2(dx, dy));
+          if (ctrl_.move_line(nav.x_m, nav.y_m, static_cast<Scalar>(course)) ==
+              control::RouteStatus::kOk) {
+            line_heading_rad_ = course;
+          }
+        }
+      }
+      return;
+    }
+    // Non-finite input leaves the line where it is; step() then reports it.
+    (void)ctrl_.move_line(nav.x_m, nav.y_m, static_cast<Scalar>(line_heading_rad_));
+  }
+
   control::TrackController<Np, Nc> ctrl_{};
   SteerOutput out_{};
   std::array<control::Waypoint, kMaxWaypoints> route_{};
   int route_count_ = 0;
   Path path_ = Path::kNone;
   double line_heading_rad_ = 0;
-  int resume_leg_ = 0;  // the route's leg when an avoidance leg began
+  int resume_leg_ = 0;                            // the route's leg when an avoidance leg began
+  double rejoin_to_x_m_ = 0, rejoin_to_y_m_ = 0;  // the route point the rejoin leg aims at
+  double last_speed_mps_ = 0;                     // of the last step: the rejoin's capture distance
+  bool turning_ = false;  // turning onto the avoidance or rejoin line: it follows the vessel
+  int turn_sign_ = 0;     // the sign of the heading error when the turn began
   double spectral_radius_ = 0;
 };
 

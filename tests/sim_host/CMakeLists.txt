@@ -82,42 +82,39 @@ target_compile_definitions(usv_sim_colreg_test PRIVATE
   USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
   USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
   USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
+# One ctest test PREFIX.NAME (label closedloop) per scenario file NAME.toml of GLOB_DIR:
+# COMMAND followed by SCENARIO_PREFIX + NAME, and by IDENTIFY_ARG for the identify-*
+# scenarios. WHY_DISABLED: "NAME=why it cannot pass yet" entries, registered DISABLED with
+# the reason printed at configure time.
+function(usv_add_scenario_tests prefix)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "GLOB_DIR;SCENARIO_PREFIX;IDENTIFY_ARG"
+                        "COMMAND;WHY_DISABLED")
+  file(GLOB paths CONFIGURE_DEPENDS "${arg_GLOB_DIR}/*.toml")
+  foreach(path ${paths})
+    get_filename_component(name "${path}" NAME_WE)
+    set(suffix "")
+    if(name MATCHES "^identify-" AND arg_IDENTIFY_ARG)
+      set(suffix "${arg_IDENTIFY_ARG}")
+    endif()
+    add_test(NAME ${prefix}.${name} COMMAND ${arg_COMMAND} ${arg_SCENARIO_PREFIX}${name} ${suffix})
+    set_tests_properties(${prefix}.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
+    foreach(entry ${arg_WHY_DISABLED})
+      if(entry MATCHES "^${name}=(.+)$")
+        set_tests_properties(${prefix}.${name} PROPERTIES DISABLED TRUE)
+        message(STATUS "${prefix}.${name} disabled: ${CMAKE_MATCH_1}")
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+
 # Scenario=why it cannot pass yet; a scenario not listed runs by default.
 # colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
 # hold its course): it guards against a COLREG unit that acts where it must stand on.
-# Whether the firmware avoids AIS targets at all: its traffic stage and the MPC obstacles'
-# COLREG side hint.
-set(_usv_fw_avoids_ais OFF)
-if(EXISTS "${PROJECT_SOURCE_DIR}/firmware/include/usv/fw/traffic.hpp")
-  file(READ "${PROJECT_SOURCE_DIR}/control/include/usv/control/obstacle.hpp" _usv_obstacle_hpp)
-  if(_usv_obstacle_hpp MATCHES "side_hint")
-    set(_usv_fw_avoids_ais ON)
-  endif()
-endif()
-if(_usv_fw_avoids_ais)
-  set(USV_COLREG_WHY_DISABLED
-    "colreg-head-on-1mps=released once opening at 1.5 x the clearance, the rejoin's turn to port overshoots to 68 deg off the route course, and the closest approach (50 m) comes after that, so a port turn counts before it")
-else()
-  set(USV_COLREG_WHY_DISABLED
-    "colreg-head-on=the firmware does not avoid AIS targets"
-    "colreg-crossing-starboard=the firmware does not avoid AIS targets"
-    "colreg-crossing-port-stand-on=the firmware does not avoid AIS targets"
-    "colreg-overtaking=the firmware does not avoid AIS targets"
-    "colreg-busy=the firmware does not avoid AIS targets")
-endif()
-file(GLOB USV_COLREG_SCENARIOS CONFIGURE_DEPENDS
-     "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/*.toml")
-foreach(path ${USV_COLREG_SCENARIOS})
-  get_filename_component(name "${path}" NAME_WE)
-  add_test(NAME sim_colreg.${name} COMMAND usv_sim_colreg_test ${name})
-  set_tests_properties(sim_colreg.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
-  foreach(entry ${USV_COLREG_WHY_DISABLED})
-    if(entry MATCHES "^${name}=(.+)$")
-      set_tests_properties(sim_colreg.${name} PROPERTIES DISABLED TRUE)
-      message(STATUS "sim_colreg.${name} disabled: ${CMAKE_MATCH_1}")
-    endif()
-  endforeach()
-endforeach()
+set(USV_COLREG_WHY_DISABLED "")
+usv_add_scenario_tests(sim_colreg
+  GLOB_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  COMMAND usv_sim_colreg_test
+  WHY_DISABLED ${USV_COLREG_WHY_DISABLED})
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring
 # model Froude-scaled to the SL-20Y. identify-3dof runs IDENTIFY on it with a board that
@@ -135,24 +132,12 @@ file(WRITE "${USV_BOARD_IDENTIFY_SLOW}" "${_usv_board_slow}\n[identify]\nmin_spe
 # Scenario=why it cannot pass yet (registered DISABLED, as the COLREG ones above).
 set(USV_PLANT3DOF_WHY_DISABLED
   "slalom-3dof=the controller, whose model has no sway, weaves on this hull (drift angles up to 15 deg in a turn): still 0.55 m off the path in the last 5 s (wanted 0.5 m)")
-file(GLOB USV_PLANT3DOF_SCENARIOS CONFIGURE_DEPENDS
-     "${PROJECT_SOURCE_DIR}/sim_host/scenarios/plant3dof/*.toml")
-foreach(path ${USV_PLANT3DOF_SCENARIOS})
-  get_filename_component(name "${path}" NAME_WE)
-  if(name MATCHES "^identify-")
-    add_test(NAME sim_plant3dof.${name}
-             COMMAND usv_sim_closedloop_test plant3dof/${name} ${USV_BOARD_IDENTIFY_SLOW})
-  else()
-    add_test(NAME sim_plant3dof.${name} COMMAND usv_sim_closedloop_test plant3dof/${name})
-  endif()
-  set_tests_properties(sim_plant3dof.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
-  foreach(entry ${USV_PLANT3DOF_WHY_DISABLED})
-    if(entry MATCHES "^${name}=(.+)$")
-      set_tests_properties(sim_plant3dof.${name} PROPERTIES DISABLED TRUE)
-      message(STATUS "sim_plant3dof.${name} disabled: ${CMAKE_MATCH_1}")
-    endif()
-  endforeach()
-endforeach()
+usv_add_scenario_tests(sim_plant3dof
+  GLOB_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios/plant3dof"
+  SCENARIO_PREFIX "plant3dof/"
+  COMMAND usv_sim_closedloop_test
+  IDENTIFY_ARG "${USV_BOARD_IDENTIFY_SLOW}"
+  WHY_DISABLED ${USV_PLANT3DOF_WHY_DISABLED})
 
 # The host-sim board with the AHRS (heading and rate of turn) trusted by its ISO NAME
 # instead of by address 10. usv-sim's AHRS claims address 10 with the NAME the board gives

@@ -279,7 +279,17 @@ TEST(Colreg, ScenarioKeepsTheRules) {
     // metrics.json agrees with the recomputation.
     const auto& m = json.at(v.mmsi);
     EXPECT_NEAR(std::atof(m.at("min_distance_m").c_str()), j.cpa_m, 2e-3) << v.mmsi;
-    EXPECT_NEAR(std::atof(m.at("min_distance_t_s").c_str()), j.cpa_t, 1e-3) << v.mmsi;
+    // The time by the distance at it: where the approach is slow (overtaking) two rows a
+    // tick apart can both be the minimum to the trajectory's 0.1 mm.
+    const double metrics_t = std::atof(m.at("min_distance_t_s").c_str());
+    const auto at_t = std::min_element(rows.begin(), rows.end(), [&](const Row& a, const Row& b) {
+      return std::fabs(a.t - metrics_t) < std::fabs(b.t - metrics_t);
+    });
+    ASSERT_NEAR(at_t->t, metrics_t, 1e-3) << v.mmsi << ": metrics.json's CPA time is no row's";
+    double vx_m, vy_m, vc_rad;
+    v.at(at_t->t, vx_m, vy_m, vc_rad);
+    EXPECT_NEAR(std::hypot(at_t->x - vx_m, at_t->y - vy_m), j.cpa_m, 2e-3)
+        << v.mmsi << ": metrics.json's CPA time " << metrics_t << " s, the run's " << j.cpa_t;
     EXPECT_EQ(m.at("usv_crossed"), j.crossed) << v.mmsi;
     EXPECT_EQ(m.at("target_side"), j.bearing_at_cpa_deg < 0 ? "port" : "starboard") << v.mmsi;
     EXPECT_NEAR(std::atof(m.at("max_port_alteration_deg").c_str()), j.port_alt_deg, 0.01);

@@ -128,6 +128,16 @@ class TrackController {
     if (s == RouteStatus::kOk) reset();
     return s;
   }
+  // The HEADING_HOLD line moved to pass through (x, y) along `heading_rad`, the dynamic
+  // state kept (set_heading_hold resets it): for a turn onto a new line steered by heading
+  // alone, the line re-anchored at the vessel every tick until the turn ends. The drift
+  // estimate skips the tick (its one-tick prediction was made on the line before the move).
+  // Cost: one sin/cos pair. On failure (non-finite input) the line in use is kept.
+  [[nodiscard]] RouteStatus move_line(Scalar x_m, Scalar y_m, Scalar heading_rad) noexcept {
+    const RouteStatus s = guidance_.set_line(x_m, y_m, heading_rad);
+    if (s == RouteStatus::kOk) current_.path_changed();
+    return s;
+  }
   void clear_path() noexcept { guidance_.clear(); }
 
   // Forgets the dynamic state: U_sum, drift estimate, side memory, warm start, previous plan,

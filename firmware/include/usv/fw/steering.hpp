@@ -87,12 +87,17 @@ class Steering {
   [[nodiscard]] virtual bool avoid(double x_m, double y_m, double course_rad) noexcept = 0;
   // TRACK, not avoiding: the route (as follow_route()); after an avoidance leg, first a
   // rejoin leg from (x_m, y_m) to the point of the route's leg kRejoinAheadFactor x the
-  // cross-track distance ahead (an intercept of atan(1 / factor), 27 deg), held until within
-  // kRejoinCapture_m of the route, then the route on the leg it was left on (the controller
-  // alone, 80 m off, circles at full rudder: its 30 m offset cap is not a way back). O(1).
+  // cross-track distance ahead (an intercept of atan(1 / factor), 27 deg), held until the
+  // route is kRejoinCaptureLead_s away at the rejoin's closing speed (speed x sin(intercept),
+  // at least kRejoinCaptureMin_m), then the route on the leg it was left on (the controller
+  // alone, 80 m off, circles at full rudder: its 30 m offset cap is not a way back). The
+  // capture distance grows with speed because the turn onto the route does: a fixed 5 m had
+  // the controller steepen the intercept to 59 deg off the route at 1 m/s, a fixed 2 m
+  // overshot the route by 1.3 m at 4 m/s (usv-sim, colreg-head-on-1mps and -4mps). O(1).
   [[nodiscard]] virtual bool rejoin(double x_m, double y_m) noexcept = 0;
   static constexpr double kRejoinAheadFactor = 2.0;
-  static constexpr double kRejoinCapture_m = 5.0;
+  static constexpr double kRejoinCaptureLead_s = 3.0;
+  static constexpr double kRejoinCaptureMin_m = 1.0;
   // One controller step on the path chosen: speed-table selection, guidance, risk along
   // the predicted motion, constrained MPC. No heap. Never fails by exception; the status
   // says.
