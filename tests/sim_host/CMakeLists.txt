@@ -80,6 +80,7 @@ target_link_libraries(usv_sim_colreg_test PRIVATE usv_tomlpp usv_warnings GTest:
 add_dependencies(usv_sim_colreg_test usv-sim)
 target_compile_definitions(usv_sim_colreg_test PRIVATE
   USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
   USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
   USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
 # One ctest test PREFIX.NAME (label closedloop) per scenario file NAME.toml of GLOB_DIR:
@@ -115,6 +116,9 @@ usv_add_scenario_tests(sim_colreg
   GLOB_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
   COMMAND usv_sim_colreg_test
   WHY_DISABLED ${USV_COLREG_WHY_DISABLED})
+# crossing-vessel (a sim_closedloop test too) is a rule 15 encounter.
+add_test(NAME sim_colreg.crossing-vessel COMMAND usv_sim_colreg_test crossing-vessel)
+set_tests_properties(sim_colreg.crossing-vessel PROPERTIES LABELS closedloop TIMEOUT 300)
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring
 # model Froude-scaled to the SL-20Y. identify-3dof runs IDENTIFY on it with a board that

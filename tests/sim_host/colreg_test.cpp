@@ -149,6 +149,10 @@ const std::map<std::string, std::vector<Rule>>& rules() {
       {"colreg-crossing-starboard",
        {{257000002, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
          kStandOnTolerance_deg, 360.0, 0.0}}},
+      // A small vessel crossing from starboard at 1 m/s, 56 m off at the start.
+      {"crossing-vessel",
+       {{257000020, "crossing_starboard", kMinCpa_m, "", "astern", kApparentAlteration_deg,
+         kStandOnTolerance_deg, 360.0, 0.0}}},
       // The same against a class B vessel (a position report every 30 s, dead-reckoned).
       {"colreg-crossing-starboard-class-b",
        {{257000012, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
@@ -206,7 +210,11 @@ std::map<std::uint32_t, std::map<std::string, std::string>> traffic_json(const s
 TEST(Colreg, ScenarioKeepsTheRules) {
   ASSERT_FALSE(scenario_arg.empty()) << "pass the scenario name";
   ASSERT_TRUE(rules().count(scenario_arg)) << "no rules for " << scenario_arg;
-  const std::string scenario = std::string(USV_COLREG_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+  // sim_host/scenarios/colreg first, then sim_host/scenarios (crossing-vessel, which the
+  // closed-loop tests run as well).
+  std::string scenario = std::string(USV_COLREG_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+  if (!std::ifstream(scenario))
+    scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
   const std::string out = std::string(USV_TEST_OUT_DIR) + "/colreg/" + scenario_arg;
   const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
                           "' --out '" + out + "' --loopback --no-plot > '" + out + "/sim.log' 2>&1";
