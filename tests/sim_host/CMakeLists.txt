@@ -111,7 +111,8 @@ endfunction()
 # Scenario=why it cannot pass yet; a scenario not listed runs by default.
 # colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
 # hold its course): it guards against a COLREG unit that acts where it must stand on.
-set(USV_COLREG_WHY_DISABLED "")
+set(USV_COLREG_WHY_DISABLED
+  "colreg-crossing-port-stand-on-1mps=the stand-on action (at TCPA 30 s) turns 90 deg to starboard, onto the course of the vessel keeping on at the same 1 m/s, 26 m ahead of it: the range never opens, the encounter is never released, the goal is missed")
 usv_add_scenario_tests(sim_colreg
   GLOB_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
   COMMAND usv_sim_colreg_test

@@ -166,8 +166,30 @@ const std::map<std::string, std::vector<Rule>>& rules() {
       // then acts, never by a port turn.
       {"colreg-crossing-port-stand-on",
        {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0, 15.0}}},
+      {"colreg-crossing-port-gives-way-1mps",
+       {{257000003, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
+      {"colreg-crossing-port-gives-way-4mps",
+       {{257000003, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
+      // At 1 m/s the collision is 100 s ahead: held to t = 30 s (70 s before it).
+      {"colreg-crossing-port-stand-on-1mps",
+       {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0, 30.0}}},
+      // At 4 m/s with the geometry doubled, as at 2 m/s.
+      {"colreg-crossing-port-stand-on-4mps",
+       {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0, 15.0}}},
       // Rule 13: keep clear on either side.
       {"colreg-overtaking", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0, 0.0}}},
+      {"colreg-overtaking-1mps", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0, 0.0}}},
+      {"colreg-overtaking-4mps", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0, 0.0}}},
+      // Being overtaken, 40 m off: the USV stands on (rule 17(a)).
+      {"colreg-being-overtaken",
+       {{257000006, "overtaken", kMinCpa_m, "port", "none", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
+      // Rule 15 with a buoy beside the give-way leg: astern of the vessel, clear of the buoy.
+      {"colreg-crossing-starboard-obstacle",
+       {{257000002, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
+         kStandOnTolerance_deg, 360.0, 0.0}}},
       // The one that matters among twenty, with more vessels than the MPC's 16 slots.
       {"colreg-busy",
        {{257100001, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
@@ -250,6 +272,16 @@ TEST(Colreg, ScenarioKeepsTheRules) {
     }
   }
   ASSERT_FALSE(vessels.empty());
+  struct Buoy {
+    double x, y, radius;
+  };
+  std::vector<Buoy> buoys;
+  if (const toml::array* a = t["obstacle"].as_array()) {
+    for (const auto& n : *a) {
+      const toml::table& ot = *n.as_table();
+      buoys.push_back({num(ot.get("x_m")), num(ot.get("y_m")), 0.5 * num(ot.get("diameter_m"))});
+    }
+  }
   const double limit_deg = num(t["vessel"]["rudder_limit_deg"].node(), 30.0);
 
   std::ifstream csv(out + "/trajectory.csv");
@@ -338,6 +370,12 @@ TEST(Colreg, ScenarioKeepsTheRules) {
         break;
       }
     }
+  }
+  // Static obstacles: the clearance the closed-loop checks ask (run_checks.cpp).
+  for (const Buoy& b : buoys) {
+    double worst = 1e18;
+    for (const Row& r : rows) worst = std::min(worst, std::hypot(r.x - b.x, r.y - b.y) - b.radius);
+    EXPECT_GE(worst, 1.0) << "obstacle at (" << b.x << ", " << b.y << "): clearance";
   }
   EXPECT_LE(static_cast<double>(saturated) / static_cast<double>(rows.size()), kMaxSaturation)
       << "rudder at its limit too long";
