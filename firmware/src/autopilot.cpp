@@ -56,10 +56,15 @@ void set_why(char* why, std::size_t len, const char* text) {
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
-// The target table's safety domain keeps the board's COLREG clearance between hulls.
-AisTargetConfig ais_config(const BoardConfig& board) {
+// The board's [colreg] with the mission's keys in place of its own.
+control::ColregParams colreg_params(const BoardConfig& board, const MissionConfig& mission) {
+  return with_keys(board.colreg, mission.colreg);
+}
+
+// The target table's safety domain keeps the COLREG clearance between hulls.
+AisTargetConfig ais_config(const BoardConfig& board, const MissionConfig& mission) {
   AisTargetConfig c;
-  c.domain.min_clearance_m = board.colreg.min_cpa_m;
+  c.domain.min_clearance_m = colreg_params(board, mission).min_cpa_m;
   c.own_mmsi = board.own_mmsi;
   return c;
 }
@@ -77,7 +82,7 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       inputs_(board, network_.claimer()),
       estimate_(board),
       obstacles_(board, mission),
-      traffic_(ais_config(board), board.colreg),
+      traffic_(ais_config(board, mission), colreg_params(board, mission)),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
@@ -89,6 +94,20 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
 Autopilot::~Autopilot() = default;
 
 AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
+  // The mission's [colreg] keys were each checked in their range; with the board's in place
+  // of the others they must still fit together (the alteration limits).
+  const control::ColregParams colreg = colreg_params(board_, mission_);
+  if (control::validate(colreg) != control::ColregParamStatus::kOk) {
+    if (why != nullptr && why_len > 0) {
+      std::snprintf(why, why_len,
+                    "colreg: the mission's [colreg] with the board's (min_alteration_deg %.1f, "
+                    "max_alteration_deg %.1f): %s",
+                    deg(static_cast<double>(colreg.min_alteration_rad)),
+                    deg(static_cast<double>(colreg.max_alteration_rad)),
+                    control::to_string(control::validate(colreg)));
+    }
+    return AutopilotStatus::kControllerRejected;
+  }
   char reason[1024] = {};
   SteeringInitStatus s = make_steering(board_, mission_, steering_, reason, sizeof reason);
   if (s == SteeringInitStatus::kOk && !estimate_.configure(mission_, reason, sizeof reason)) {

@@ -592,11 +592,11 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   }
   out.duration_s =
       rd.number(root.get("duration_s"), "duration_s", 0.1, 3600.0, std::nullopt, &root);
-  // The firmware's mission loader reads route, obstacle and controller (and checks the
-  // controller's keys); the rest is the simulator's.
+  // The firmware's mission loader reads route, obstacle, controller and colreg (and checks
+  // the controller's and colreg's keys); the rest is the simulator's.
   rd.keys(&root, "",
           {"name", "duration_s", "seed", "vessel", "start", "route", "obstacle", "environment",
-           "fault", "controller", "identify", "traffic"});
+           "fault", "controller", "identify", "traffic", "colreg"});
   out.seed =
       static_cast<std::uint64_t>(rd.integer(root.get("seed"), "seed", 0, kMaxSeed, 1, &root));
   load_vessel(rd, root, out.vessel);
@@ -608,8 +608,10 @@ ScenarioStatus load_scenario_from_string(const std::string& text, const std::str
   load_identify(rd, root, out.duration_s, out.identify);
   load_traffic(rd, root, out.duration_s, out.traffic);
   if (rd.ok()) {
-    if (const toml::node* c = root.get("controller"); c != nullptr && !c->is_table()) {
-      rd.fail(ScenarioStatus::kWrongType, "controller", c, "expected a table");
+    for (const char* table : {"controller", "colreg"}) {
+      if (const toml::node* c = root.get(table); c != nullptr && !c->is_table()) {
+        rd.fail(ScenarioStatus::kWrongType, table, c, "expected a table");
+      }
     }
   }
   return err.status;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "colreg_reader.hpp"
 #include "toml_reader.hpp"
 #include "usv/control/model.hpp"
 #include "usv/fw/board_config.hpp"
@@ -12,7 +13,9 @@
 namespace usv::fw {
 namespace {
 
+using detail::check_colreg;
 using detail::Range;
+using detail::read_colreg_keys;
 using detail::Reader;
 
 constexpr double kDegToRad = 0.017453292519943295;
@@ -163,49 +166,12 @@ ConfigStatus fixed(Reader& rd, const toml::table* t, std::string_view prefix, st
 // [colreg]: each key in its range, then the keys together (control::validate); an
 // inconsistency names the key it is found at.
 ConfigStatus read_colreg(Reader& rd, const toml::table& root, control::ColregParams& p) {
+  ColregKeys keys;
   const toml::table* t = nullptr;
-  USV_TRY(rd.table(root, "", "colreg", false, t));
+  USV_TRY(read_colreg_keys(rd, root, keys, t));
   if (t == nullptr) return ConfigStatus::kOk;
-  USV_TRY(rd.check_keys(*t, "colreg",
-                        {"min_cpa_m", "engage_tcpa_s", "engage_cpa_factor", "head_on_sector_deg",
-                         "overtaking_sector_deg", "min_alteration_deg", "max_alteration_deg",
-                         "stand_on_act_tcpa_s", "clear_range_factor", "clear_hold_s"}));
-  using S = control::Scalar;
-  const auto plain = [&](const char* key, const Range& r, S& v) -> ConfigStatus {
-    double d = static_cast<double>(v);
-    USV_TRY(rd.number(t, "colreg", key, r, false, d));
-    v = static_cast<S>(d);
-    return ConfigStatus::kOk;
-  };
-  const auto angle = [&](const char* key, const Range& r, S& v) -> ConfigStatus {
-    double d = static_cast<double>(v) / kDegToRad;
-    USV_TRY(rd.number(t, "colreg", key, r, false, d));
-    v = static_cast<S>(d * kDegToRad);
-    return ConfigStatus::kOk;
-  };
-  USV_TRY(plain("min_cpa_m", Range{1.0, 2000.0, "m"}, p.min_cpa_m));
-  USV_TRY(plain("engage_tcpa_s", Range{5.0, 1800.0, "s"}, p.engage_tcpa_s));
-  USV_TRY(plain("engage_cpa_factor", Range{1.0, 10.0, ""}, p.engage_cpa_factor));
-  USV_TRY(angle("head_on_sector_deg", Range{1.0, 45.0, "deg"}, p.head_on_sector_rad));
-  USV_TRY(angle("overtaking_sector_deg", Range{90.0, 180.0, "deg", true, true},
-                p.overtaking_sector_rad));
-  USV_TRY(angle("min_alteration_deg", Range{5.0, 90.0, "deg"}, p.min_alteration_rad));
-  USV_TRY(angle("max_alteration_deg", Range{5.0, 180.0, "deg"}, p.max_alteration_rad));
-  USV_TRY(plain("stand_on_act_tcpa_s", Range{1.0, 600.0, "s"}, p.stand_on_act_tcpa_s));
-  USV_TRY(plain("clear_range_factor", Range{1.0, 10.0, ""}, p.clear_range_factor));
-  USV_TRY(plain("clear_hold_s", Range{0.0, 300.0, "s"}, p.clear_hold_s));
-  const control::ColregParamStatus v = control::validate(p);
-  if (v == control::ColregParamStatus::kAlterationInvalid) {
-    return rd.fail(ConfigStatus::kInconsistent, "colreg.max_alteration_deg",
-                   get(t, "max_alteration_deg") != nullptr ? get(t, "max_alteration_deg")
-                                                           : get(t, "min_alteration_deg"),
-                   "must be at least colreg.min_alteration_deg");
-  }
-  if (v != control::ColregParamStatus::kOk) {
-    return rd.fail(ConfigStatus::kInconsistent, "colreg", root.get("colreg"),
-                   control::to_string(v));
-  }
-  return ConfigStatus::kOk;
+  p = with_keys(p, keys);
+  return check_colreg(rd, root, t, p);
 }
 
 ConfigStatus load(Reader& rd, const toml::table& root, BoardConfig& b) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "colreg_reader.hpp"
 #include "toml_reader.hpp"
 #include "usv/control/geodesy.hpp"
 #include "usv/control/horizons.hpp"
@@ -341,6 +342,21 @@ ConfigStatus fixed(Reader& rd, const toml::table* t, std::string_view key, Fixed
   return ConfigStatus::kOk;
 }
 
+// [colreg]: the board's keys this mission replaces, each in the board's range. Only the two
+// alteration limits given together can be checked against each other here; with the board's
+// keys they are checked when the autopilot starts (Autopilot::init).
+ConfigStatus read_colreg(Reader& rd, const toml::table& root, MissionConfig& m) {
+  const toml::table* t = nullptr;
+  USV_TRY(detail::read_colreg_keys(rd, root, m.colreg, t));
+  const ColregKeys& k = m.colreg;
+  if (k.min_alteration_deg && k.max_alteration_deg &&
+      *k.max_alteration_deg < *k.min_alteration_deg) {
+    return rd.fail(ConfigStatus::kInconsistent, "colreg.max_alteration_deg",
+                   t->get("max_alteration_deg"), "must be at least colreg.min_alteration_deg");
+  }
+  return ConfigStatus::kOk;
+}
+
 ConfigStatus load(Reader& rd, const toml::table& root, MissionConfig& m) {
   m = MissionConfig{};
   if (root.get("board") != nullptr && root.get("route") == nullptr) {
@@ -350,11 +366,12 @@ ConfigStatus load(Reader& rd, const toml::table& root, MissionConfig& m) {
   }
   USV_TRY(rd.check_keys(root, "",
                         {"name", "route", "obstacle", "controller", "duration_s", "seed", "vessel",
-                         "start", "environment", "fault", "identify", "traffic"}));
+                         "start", "environment", "fault", "identify", "traffic", "colreg"}));
   USV_TRY(fixed(rd, &root, "name", m.name));
   USV_TRY(read_route(rd, root, m));
   USV_TRY(read_obstacles(rd, root, m));
   USV_TRY(read_controller(rd, root, m));
+  USV_TRY(read_colreg(rd, root, m));
   // The simulator validates its own tables; the firmware only notes that they were there.
   const std::pair<const char*, std::uint32_t> sim_only[] = {
       {"duration_s", kSimDurationS},    {"seed", kSimSeed},

@@ -60,8 +60,10 @@ struct Trace {
   control::Encounter encounter = control::Encounter::kNone;
 };
 
-Trace run_encounter(const Vessel& start, int ticks) {
+// `keys`: the mission's [colreg] table.
+Trace run_encounter(const Vessel& start, int ticks, const ColregKeys& keys = {}) {
   Harness h(false);
+  h.mission->colreg = keys;
   h.mission->obstacle_count = 0;  // the test's vessel only
   h.mission->waypoints[1].x_m = 600.0;
   h.mission->waypoints[1].y_m = 600.0;
@@ -154,6 +156,37 @@ TEST(ColregAutopilot, HeadOnAltersToStarboardAndPassesPortToPort) {
   EXPECT_LT(t.bearing_at_cpa_deg, 0.0);       // it passes on our port side
   EXPECT_GE(t.min_range_m, 20.0);
   back_on_route(t);
+}
+
+// The mission's [colreg] keys take the board's place: a 60 deg smallest alteration makes the
+// head-on alteration 60 deg (30 with the board's).
+TEST(ColregAutopilot, MissionColregKeysTakeTheBoardsPlace) {
+  ColregKeys keys;
+  keys.min_alteration_deg = 60.0;
+  const Trace t = run_encounter(place(300.0, 0.0, 225.0, 2.0), 2500, keys);
+  EXPECT_TRUE(t.avoided);
+  EXPECT_EQ(t.encounter, control::Encounter::kHeadOn);
+  EXPECT_GE(t.max_heading_change_deg, 55.0);
+  EXPECT_GT(t.min_heading_change_deg, -5.0);
+  back_on_route(t);
+  const Trace board = run_encounter(place(300.0, 0.0, 225.0, 2.0), 2500);
+  EXPECT_LT(board.max_heading_change_deg, 45.0);
+}
+
+// A mission key that does not fit with the board's others (each was in its range when the
+// files were read) stops the autopilot at init, saying which.
+TEST(ColregAutopilot, MissionColregInconsistentWithTheBoardRefusedAtInit) {
+  Harness h(false);
+  h.board->colreg.max_alteration_rad = control::deg_to_rad(control::Scalar(50));
+  h.mission->colreg.min_alteration_deg = 70.0;
+  Autopilot ap(*h.board, *h.mission, h.ap_bus, h.log);
+  char why[256] = {};
+  EXPECT_EQ(ap.init(why, sizeof why), AutopilotStatus::kControllerRejected);
+  EXPECT_NE(std::string(why).find("colreg"), std::string::npos) << why;
+  EXPECT_NE(std::string(why).find("max_alteration_deg 50.0"), std::string::npos) << why;
+  h.mission->colreg.min_alteration_deg = 45.0;
+  Autopilot ok(*h.board, *h.mission, h.ap_bus, h.log);
+  EXPECT_EQ(ok.init(why, sizeof why), AutopilotStatus::kOk) << why;
 }
 
 TEST(ColregAutopilot, CrossingFromStarboardGivesWayAndPassesAstern) {

@@ -10,6 +10,7 @@
 
 #include "usv/control/angles.hpp"
 #include "usv/fw/board_config.hpp"
+#include "usv/fw/mission_config.hpp"
 
 namespace usv::fw {
 namespace {
@@ -125,6 +126,63 @@ TEST(TrafficConfig, ColregOutOfRangeOrInconsistentNamesTheKeyAndLine) {
     EXPECT_NE(e.message.find(c.key), std::string::npos) << c.text << ": " << e.message;
     EXPECT_NE(e.message.find(c.because), std::string::npos) << c.text << ": " << e.message;
     EXPECT_NE(e.message.find("board.toml:"), std::string::npos) << c.text << ": " << e.message;
+  }
+}
+
+// A mission file: a route, and the [colreg] lines given.
+std::string mission_with(const std::string& colreg_lines) {
+  return "name = \"m\"\n[route]\nwaypoints_m = [[0.0, 0.0], [0.0, 100.0]]\n"
+         "datum_lat_deg = 30.25\ndatum_lon_deg = 120.15\n" +
+         colreg_lines;
+}
+
+TEST(TrafficConfig, MissionColregReplacesTheBoardsKeysOneByOne) {
+  BoardConfig b;
+  ConfigError e;
+  ASSERT_EQ(
+      load(board_with("ais = [60]", "[colreg]\nmin_cpa_m = 30.0\nclear_hold_s = 9.0\n"), b, e),
+      ConfigStatus::kOk)
+      << e.message;
+  MissionConfig m;
+  ASSERT_EQ(load_mission_from_string(mission_with(""), "mission.toml", m, e), ConfigStatus::kOk)
+      << e.message;
+  EXPECT_FALSE(m.colreg.min_cpa_m.has_value());
+  const control::ColregParams none = with_keys(b.colreg, m.colreg);
+  EXPECT_EQ(none.min_cpa_m, b.colreg.min_cpa_m);
+  EXPECT_EQ(none.clear_hold_s, b.colreg.clear_hold_s);
+  ASSERT_EQ(load_mission_from_string(
+                mission_with("[colreg]\nmin_cpa_m = 45.0\nmax_alteration_deg = 70.0\n"),
+                "mission.toml", m, e),
+            ConfigStatus::kOk)
+      << e.message;
+  const control::ColregParams p = with_keys(b.colreg, m.colreg);
+  EXPECT_NEAR(static_cast<double>(p.min_cpa_m), 45.0, 1e-5);  // the mission's
+  EXPECT_NEAR(static_cast<double>(p.max_alteration_rad), 70.0 * control::kPi / 180.0, 1e-6);
+  EXPECT_NEAR(static_cast<double>(p.clear_hold_s), 9.0, 1e-6);        // the board's
+  EXPECT_EQ(p.engage_tcpa_s, control::ColregParams{}.engage_tcpa_s);  // the default
+}
+
+TEST(TrafficConfig, MissionColregOutOfRangeNamesTheFileKeyAndLine) {
+  const BadColreg cases[] = {
+      {"min_cpa_m = 0.5", "colreg.min_cpa_m", "from 1 to 2000 m"},
+      {"head_on_sector_deg = 50.0", "colreg.head_on_sector_deg", "45"},
+      {"overtaking_sector_deg = 90.0", "colreg.overtaking_sector_deg", "90"},
+      {"clear_range_factor = 11.0", "colreg.clear_range_factor", "10"},
+      {"min_alteration_deg = 60.0\nmax_alteration_deg = 45.0", "colreg.max_alteration_deg",
+       "at least colreg.min_alteration_deg"},
+      {"min_cpa = 20.0", "colreg.min_cpa", "unknown"},
+      {"engage_tcpa_s = true", "colreg.engage_tcpa_s", "number"},
+  };
+  for (const BadColreg& c : cases) {
+    MissionConfig m;
+    ConfigError e;
+    const std::string text = mission_with(std::string("[colreg]\n") + c.text + "\n");
+    EXPECT_NE(load_mission_from_string(text, "mission.toml", m, e), ConfigStatus::kOk) << c.text;
+    EXPECT_NE(e.message.find(c.key), std::string::npos) << c.text << ": " << e.message;
+    EXPECT_NE(e.message.find(c.because), std::string::npos) << c.text << ": " << e.message;
+    // [colreg] is line 6; the key (the last one for the pair) on the lines after it.
+    EXPECT_GE(e.line, 7u) << c.text << ": " << e.message;
+    EXPECT_NE(e.message.find("mission.toml:"), std::string::npos) << c.text << ": " << e.message;
   }
 }
 

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "usv/control/tuning_defaults.hpp"
+#include "usv/fw/colreg_keys.hpp"
 #include "usv/fw/config_error.hpp"
 #include "usv/fw/fixed_string.hpp"
 
@@ -98,6 +99,9 @@ struct MissionConfig {
 
   // [controller]
   ControllerConfig controller;
+
+  // [colreg]: the keys given replace the board's (BoardConfig::colreg), key by key.
+  ColregKeys colreg;
 
   // OR of SimulatorOnlyFlags found in the file (0 for a plain mission file).
   std::uint32_t simulator_only = 0;
