@@ -243,6 +243,11 @@ class TrackSteering final : public Steering {
       turning_ = false;
       return;
     }
+    // A tick without a usable heading or position neither ends the turn nor moves the line
+    // (step() reports the input).
+    if (!std::isfinite(nav.heading_rad) || !std::isfinite(nav.x_m) || !std::isfinite(nav.y_m)) {
+      return;
+    }
     const double err = control::wrap_pi(static_cast<double>(nav.heading_rad) - line_heading_rad_);
     const int sign = err > 0 ? 1 : (err < 0 ? -1 : 0);
     if (turn_sign_ == 0) turn_sign_ = sign;
@@ -263,7 +268,7 @@ class TrackSteering final : public Steering {
       }
       return;
     }
-    // Non-finite input leaves the line where it is; step() then reports it.
+    // Finite input (checked above): the move cannot fail.
     (void)ctrl_.move_line(nav.x_m, nav.y_m, static_cast<Scalar>(line_heading_rad_));
   }
 

@@ -76,7 +76,8 @@ endforeach()
 # DISABLED (ctest lists them as "Not Run (Disabled)"), each with its reason below, so a
 # default ctest run stays green and the gap stays visible.
 add_executable(usv_sim_colreg_test colreg_test.cpp)
-target_link_libraries(usv_sim_colreg_test PRIVATE usv_tomlpp usv_warnings GTest::gtest)
+target_link_libraries(usv_sim_colreg_test PRIVATE usv_sim_run_checks usv_tomlpp usv_warnings
+                                                  GTest::gtest)
 add_dependencies(usv_sim_colreg_test usv-sim)
 target_compile_definitions(usv_sim_colreg_test PRIVATE
   USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
@@ -221,5 +222,17 @@ if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
     set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
                          RESOURCE_LOCK usv_sim_vcan_guest)
   endforeach()
-  usv_release_stage_needs(usv-sim usv-autopilot usv_sim_check_run)
+  # Two encounters the same way, judged by colreg_test's rules (hil_vcan_colreg.sh): the
+  # other vessel reaches the autopilot only as AIS frames on the real vcan.
+  foreach(name colreg-head-on colreg-crossing-starboard)
+    set(out "${USV_SIM_TEST_OUT}/hil")
+    add_test(NAME sim_hil_vcan.${name}
+      COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan_colreg.sh
+              $<TARGET_FILE:usv-sim> $<TARGET_FILE:usv-autopilot>
+              $<TARGET_FILE:usv_sim_colreg_test> ${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml
+              ${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/${name}.toml ${out})
+    set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
+                         RESOURCE_LOCK usv_sim_vcan_guest)
+  endforeach()
+  usv_release_stage_needs(usv-sim usv-autopilot usv_sim_check_run usv_sim_colreg_test)
 endif()

@@ -5,6 +5,10 @@
 // passing from trajectory.csv), not with sim_host's traffic.cpp, and metrics.json must
 // agree with it.
 //   usv_sim_colreg_test SCENARIO
+//   usv_sim_colreg_test SCENARIO --outputs DIR [--same-as OTHER_DIR]
+// The second form judges a run made elsewhere (over a real vcan, tests/sim_host/
+// hil_vcan_colreg.sh) without running it, and with --same-as requires its trajectory to be
+// the one in OTHER_DIR row by row.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <toml++/toml.h>
@@ -20,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "run_checks.hpp"
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -31,6 +37,8 @@ constexpr double kMaxSaturation = 0.25;           // rudder at its limit at most
 constexpr double kBackOnRoute_m = 1.0;            // |xte| at the end
 
 std::string scenario_arg;
+std::string outputs_arg;  // judge this run instead of making one
+std::string same_as_arg;  // and require this run's trajectory
 
 struct Leg {
   double t, course, speed;
@@ -237,14 +245,32 @@ TEST(Colreg, ScenarioKeepsTheRules) {
   std::string scenario = std::string(USV_COLREG_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
   if (!std::ifstream(scenario))
     scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
-  const std::string out = std::string(USV_TEST_OUT_DIR) + "/colreg/" + scenario_arg;
-  const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
-                          "' --out '" + out + "' --loopback --no-plot > '" + out + "/sim.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  // 0: the goal reached without touching any hull (1 would be a collision, 5 the goal
-  // missed).
-  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)
-      << "usv-sim exit " << (WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) << "; see " << out << "/sim.log";
+  const std::string out =
+      outputs_arg.empty() ? std::string(USV_TEST_OUT_DIR) + "/colreg/" + scenario_arg : outputs_arg;
+  if (outputs_arg.empty()) {
+    const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
+                            "' --out '" + out + "' --loopback --no-plot > '" + out +
+                            "/sim.log' 2>&1";
+    const int rc = std::system(cmd.c_str());
+    // 0: the goal reached without touching any hull (1 would be a collision, 5 the goal
+    // missed).
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)
+        << "usv-sim exit " << (WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) << "; see " << out
+        << "/sim.log";
+  } else {
+    // The run's exit status is its maker's to check; its goal is in metrics.json.
+    std::ifstream m(out + "/metrics.json");
+    std::stringstream text;
+    text << m.rdbuf();
+    EXPECT_NE(text.str().find("\"goal_reached\": true"), std::string::npos)
+        << out << "/metrics.json: goal not reached";
+  }
+  if (!same_as_arg.empty()) {
+    for (const std::string& f : usv::sim::test::compare_trajectories(
+             out + "/trajectory.csv", same_as_arg + "/trajectory.csv")) {
+      ADD_FAILURE() << "trajectory differs from " << same_as_arg << ": " << f;
+    }
+  }
 
   toml::parse_result pr = toml::parse_file(scenario);
   ASSERT_TRUE(pr) << scenario;
@@ -387,5 +413,19 @@ TEST(Colreg, ScenarioKeepsTheRules) {
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   if (argc > 1) scenario_arg = argv[1];
+  for (int i = 2; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--outputs") == 0) {
+      outputs_arg = argv[i + 1];
+    } else if (std::strcmp(argv[i], "--same-as") == 0) {
+      same_as_arg = argv[i + 1];
+    } else {
+      std::fprintf(stderr, "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n", argv[0]);
+      return 2;
+    }
+  }
+  if ((argc % 2) != 0 && argc > 2) {
+    std::fprintf(stderr, "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n", argv[0]);
+    return 2;
+  }
   return RUN_ALL_TESTS();
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -428,6 +429,42 @@ TEST(TrackController, HeadingHoldOnTheLineNeedsNoRudder) {
   EXPECT_NEAR(D(out.rudder_cmd_rad), 0.0, 1e-9);
   EXPECT_NEAR(D(out.psi_path_rad), deg2rad(300), 1e-5);
   EXPECT_FALSE(out.arrived);
+}
+
+// move_line moves the HEADING_HOLD line and keeps the controller's state (here the command
+// a tick with bad input holds); set_heading_hold resets it.
+TEST(TrackController, MoveLineMovesTheLineAndKeepsTheState) {
+  auto ctl = make_controller(default_config(2.0));
+  ASSERT_EQ(ctl->set_heading_hold(0, 0, 0), RouteStatus::kOk);
+  NavInput in{};
+  in.x_m = S(3);  // 3 m to starboard of the northbound line
+  in.y_m = S(10);
+  in.heading_rad = 0;
+  in.speed_mps = S(2);
+  TrackOutput out;
+  ASSERT_EQ(ctl->step(in, out), TrackStatus::kOk);
+  EXPECT_NEAR(D(out.xte_m), 3.0, 1e-5);
+  const double turning_cmd = D(out.rudder_cmd_rad);
+  ASSERT_LT(turning_cmd, -1e-3);  // to port, towards the line
+  NavInput bad = in;
+  bad.heading_rad = std::numeric_limits<Scalar>::quiet_NaN();
+
+  ASSERT_EQ(ctl->move_line(S(3), S(10), 0), RouteStatus::kOk);
+  ASSERT_EQ(ctl->step(bad, out), TrackStatus::kInvalidInput);
+  EXPECT_EQ(D(out.rudder_cmd_rad), turning_cmd);  // the state kept
+  ASSERT_EQ(ctl->step(in, out), TrackStatus::kOk);
+  EXPECT_NEAR(D(out.xte_m), 0.0, 1e-5);  // on the moved line
+  EXPECT_NEAR(D(out.path_angle_rad), 0.0, 1e-6);
+
+  EXPECT_EQ(ctl->move_line(std::numeric_limits<Scalar>::quiet_NaN(), 0, 0),
+            RouteStatus::kNonFinite);
+  in.x_m = S(5);
+  ASSERT_EQ(ctl->step(in, out), TrackStatus::kOk);
+  EXPECT_NEAR(D(out.xte_m), 2.0, 1e-5);  // the line where it was
+
+  ASSERT_EQ(ctl->set_heading_hold(S(5), S(10), 0), RouteStatus::kOk);
+  ASSERT_EQ(ctl->step(bad, out), TrackStatus::kInvalidInput);
+  EXPECT_EQ(D(out.rudder_cmd_rad), 0.0);  // reset
 }
 
 TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
