@@ -24,8 +24,8 @@ using control::Scalar;
 // (cross-current: RMS xte 0.21 m instead of 0.16 m).
 constexpr double kDriftTimeConstantS = 10.0;
 
-// A turn onto an avoidance or rejoin line ends (the line is fixed where the vessel is) when
-// the heading is this close to the line's course, or past it.
+// A turn onto a held-heading, avoidance or rejoin line ends (the line is fixed where the vessel is)
+// when the heading is this close to the line's course, or past it.
 constexpr double kTurnDone_rad = 5.0 * control::kPi / 180.0;
 // Closer than this to the rejoin point, its line is not aimed again after the turn.
 constexpr double kReaimMin_m = 10.0;
@@ -146,6 +146,7 @@ class TrackSteering final : public Steering {
       }
       path_ = Path::kLine;
       line_heading_rad_ = heading_rad;
+      begin_turn();
     }
     return true;
   }
@@ -228,18 +229,20 @@ class TrackSteering final : public Steering {
  private:
   enum class Path : std::uint8_t { kNone, kRoute, kLine, kAvoid, kRejoin };
 
-  // A new avoidance or rejoin line is anchored where the vessel is when the turn onto it
-  // begins. Kept there, the turn's advance and transfer leave the vessel metres off the line
-  // on the side it came from, and the controller's answer to that cross-track error is an
+  // A new held-heading, avoidance or rejoin line is anchored where the vessel is when the
+  // turn onto it begins. Kept there, the turn's advance and transfer leave the vessel metres off
+  // the line on the side it came from, and the controller's answer to that cross-track error is an
   // intercept beyond the new course: 35 to 40 deg past it after a 60 deg turn at 1 m/s
-  // (usv-sim, colreg-head-on-1mps), a turn to port toward a vessel passed port to port. So
-  // the line follows the vessel until the turn ends and is taken from there.
+  // (usv-sim, colreg-head-on-1mps), a turn to port toward a vessel passed port to port; 50 deg
+  // past a new held heading 55 deg away at 2 m/s (Autopilot.HeadingHoldTurnDoesNotOvershoot-
+  // TheCommandedHeading). So the line follows the vessel until the turn ends and is taken
+  // from there.
   void begin_turn() noexcept {
     turning_ = true;
     turn_sign_ = 0;
   }
   void steer_turn(const control::NavInput& nav) noexcept {
-    if (!turning_ || (path_ != Path::kAvoid && path_ != Path::kRejoin)) {
+    if (!turning_ || path_ == Path::kRoute || path_ == Path::kNone) {
       turning_ = false;
       return;
     }
@@ -281,8 +284,8 @@ class TrackSteering final : public Steering {
   int resume_leg_ = 0;                            // the route's leg when an avoidance leg began
   double rejoin_to_x_m_ = 0, rejoin_to_y_m_ = 0;  // the route point the rejoin leg aims at
   double last_speed_mps_ = 0;                     // of the last step: the rejoin's capture distance
-  bool turning_ = false;  // turning onto the avoidance or rejoin line: it follows the vessel
-  int turn_sign_ = 0;     // the sign of the heading error when the turn began
+  bool turning_ = false;                          // turning onto a new line: it follows the vessel
+  int turn_sign_ = 0;  // the sign of the heading error when the turn began
   double spectral_radius_ = 0;
 };
 

@@ -1,5 +1,7 @@
 // Modes, trust and the closed loop through the real Autopilot over a loopback bus.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "harness.hpp"
 
@@ -73,6 +75,24 @@ TEST(Autopilot, HeadingHoldTurnsToAndHoldsTheCommandedHeading) {
   h.command(AutopilotCommandKind::kResume);
   h.run(1);
   EXPECT_EQ(h.ap->mode(), Mode::kHeadingHold);
+}
+
+// A new held heading is a turn onto a new line: steered by heading until it ends, the line
+// then fixed where the vessel is, so the heading does not swing past the new course to
+// come back to a line it was carried off by the turn. 45 to 100 deg at 2 m/s.
+TEST(Autopilot, HeadingHoldTurnDoesNotOvershootTheCommandedHeading) {
+  Harness h;
+  h.run(3);
+  h.command(AutopilotCommandKind::kHeadingHold, control::deg_to_rad(100.0));
+  double max_deg = 0;
+  for (int k = 0; k < 300; ++k) {
+    h.run(1);
+    max_deg = std::max(max_deg, control::rad_to_deg(h.heading_rad));
+  }
+  std::printf("heading hold 45 -> 100 deg: at most %.1f deg\n", max_deg);
+  EXPECT_LT(max_deg, 104.0);
+  EXPECT_NEAR(control::rad_to_deg(control::wrap_pi(h.heading_rad - control::deg_to_rad(100.0))),
+              0.0, 1.0);
 }
 
 TEST(Autopilot, UntrustedSensorFramesAreIgnoredAndCounted) {

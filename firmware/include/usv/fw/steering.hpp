@@ -76,7 +76,9 @@ class Steering {
 
   // The path of this tick. TRACK: the mission route (set again when another path was in
   // use). HEADING_HOLD: a straight line through (x_m, y_m) along heading_rad, re-anchored
-  // when the held heading changes. False when the controller refuses the path (then step()
+  // when the held heading changes. A new line (held heading, avoidance or rejoin leg)
+  // follows the vessel through the turn onto it, until the heading is within 5 deg of its
+  // course or past it, and is fixed there. False when the controller refuses the path (then step()
   // must not be called this tick). O(waypoints), no heap.
   [[nodiscard]] virtual bool follow_route() noexcept = 0;
   [[nodiscard]] virtual bool hold_heading(double x_m, double y_m, double heading_rad) noexcept = 0;
