@@ -394,8 +394,8 @@ TEST(TrackController, CommandAlwaysWithinAmplitudeAndRateBoundsOnRandomInputs) {
     in.y_m = S(30 + 60 * U(rng));
     in.heading_rad = S(4 * U(rng));
     in.yaw_rate_radps = S(0.5 * U(rng));
-    in.speed_mps =
-        S(2.6 + 2.4 * std::sin(0.3 * static_cast<double>(k / 50)));  // a new speed every 50 ticks
+    const int speed_step = k / 50;  // a new speed every 50 ticks
+    in.speed_mps = S(2.6 + 2.4 * std::sin(0.3 * speed_step));
     in.rudder_prev_rad = S(deg2rad(30) * U(rng));
     in.obstacle_count = k % 3;
     for (int i = 0; i < in.obstacle_count; ++i)
