@@ -76,48 +76,51 @@ endforeach()
 # DISABLED (ctest lists them as "Not Run (Disabled)"), each with its reason below, so a
 # default ctest run stays green and the gap stays visible.
 add_executable(usv_sim_colreg_test colreg_test.cpp)
-target_link_libraries(usv_sim_colreg_test PRIVATE usv_tomlpp usv_warnings GTest::gtest)
+target_link_libraries(usv_sim_colreg_test PRIVATE usv_sim_run_checks usv_tomlpp usv_warnings
+                                                  GTest::gtest)
 add_dependencies(usv_sim_colreg_test usv-sim)
 target_compile_definitions(usv_sim_colreg_test PRIVATE
   USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
   USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
   USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
+# One ctest test PREFIX.NAME (label closedloop) per scenario file NAME.toml of GLOB_DIR:
+# COMMAND followed by SCENARIO_PREFIX + NAME, and by IDENTIFY_ARG for the identify-*
+# scenarios. WHY_DISABLED: "NAME=why it cannot pass yet" entries, registered DISABLED with
+# the reason printed at configure time.
+function(usv_add_scenario_tests prefix)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "GLOB_DIR;SCENARIO_PREFIX;IDENTIFY_ARG"
+                        "COMMAND;WHY_DISABLED")
+  file(GLOB paths CONFIGURE_DEPENDS "${arg_GLOB_DIR}/*.toml")
+  foreach(path ${paths})
+    get_filename_component(name "${path}" NAME_WE)
+    set(suffix "")
+    if(name MATCHES "^identify-" AND arg_IDENTIFY_ARG)
+      set(suffix "${arg_IDENTIFY_ARG}")
+    endif()
+    add_test(NAME ${prefix}.${name} COMMAND ${arg_COMMAND} ${arg_SCENARIO_PREFIX}${name} ${suffix})
+    set_tests_properties(${prefix}.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
+    foreach(entry ${arg_WHY_DISABLED})
+      if(entry MATCHES "^${name}=(.+)$")
+        set_tests_properties(${prefix}.${name} PROPERTIES DISABLED TRUE)
+        message(STATUS "${prefix}.${name} disabled: ${CMAKE_MATCH_1}")
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+
 # Scenario=why it cannot pass yet; a scenario not listed runs by default.
 # colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
 # hold its course): it guards against a COLREG unit that acts where it must stand on.
-# Whether the firmware avoids AIS targets at all: its traffic stage and the MPC obstacles'
-# COLREG side hint.
-set(_usv_fw_avoids_ais OFF)
-if(EXISTS "${PROJECT_SOURCE_DIR}/firmware/include/usv/fw/traffic.hpp")
-  file(READ "${PROJECT_SOURCE_DIR}/control/include/usv/control/obstacle.hpp" _usv_obstacle_hpp)
-  if(_usv_obstacle_hpp MATCHES "side_hint")
-    set(_usv_fw_avoids_ais ON)
-  endif()
-endif()
-if(_usv_fw_avoids_ais)
-  set(USV_COLREG_WHY_DISABLED
-    "colreg-head-on-1mps=released once opening at 1.5 x the clearance, the rejoin's turn to port overshoots to 68 deg off the route course, and the closest approach (50 m) comes after that, so a port turn counts before it")
-else()
-  set(USV_COLREG_WHY_DISABLED
-    "colreg-head-on=the firmware does not avoid AIS targets"
-    "colreg-crossing-starboard=the firmware does not avoid AIS targets"
-    "colreg-crossing-port-stand-on=the firmware does not avoid AIS targets"
-    "colreg-overtaking=the firmware does not avoid AIS targets"
-    "colreg-busy=the firmware does not avoid AIS targets")
-endif()
-file(GLOB USV_COLREG_SCENARIOS CONFIGURE_DEPENDS
-     "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/*.toml")
-foreach(path ${USV_COLREG_SCENARIOS})
-  get_filename_component(name "${path}" NAME_WE)
-  add_test(NAME sim_colreg.${name} COMMAND usv_sim_colreg_test ${name})
-  set_tests_properties(sim_colreg.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
-  foreach(entry ${USV_COLREG_WHY_DISABLED})
-    if(entry MATCHES "^${name}=(.+)$")
-      set_tests_properties(sim_colreg.${name} PROPERTIES DISABLED TRUE)
-      message(STATUS "sim_colreg.${name} disabled: ${CMAKE_MATCH_1}")
-    endif()
-  endforeach()
-endforeach()
+set(USV_COLREG_WHY_DISABLED
+  "colreg-crossing-port-stand-on-1mps=the stand-on action (at TCPA 30 s, range 42 m) takes the first alteration whose CPA reaches 20 m, 90 deg to starboard: the target's own course and speed, so the relative motion stops and the CPA is the present range: the range never opens, the encounter is never released, the goal is missed (the alteration search accepts a course that never resolves the encounter, and 90 deg is its limit)")
+usv_add_scenario_tests(sim_colreg
+  GLOB_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+  COMMAND usv_sim_colreg_test
+  WHY_DISABLED ${USV_COLREG_WHY_DISABLED})
+# crossing-vessel (a sim_closedloop test too) is a rule 15 encounter.
+add_test(NAME sim_colreg.crossing-vessel COMMAND usv_sim_colreg_test crossing-vessel)
+set_tests_properties(sim_colreg.crossing-vessel PROPERTIES LABELS closedloop TIMEOUT 300)
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring
 # model Froude-scaled to the SL-20Y. identify-3dof runs IDENTIFY on it with a board that
@@ -134,24 +137,12 @@ endif()
 file(WRITE "${USV_BOARD_IDENTIFY_SLOW}" "${_usv_board_slow}\n[identify]\nmin_speed_mps = 0.3\n")
 # Scenario=why it cannot pass yet (registered DISABLED, as the COLREG ones above).
 set(USV_PLANT3DOF_WHY_DISABLED)
-file(GLOB USV_PLANT3DOF_SCENARIOS CONFIGURE_DEPENDS
-     "${PROJECT_SOURCE_DIR}/sim_host/scenarios/plant3dof/*.toml")
-foreach(path ${USV_PLANT3DOF_SCENARIOS})
-  get_filename_component(name "${path}" NAME_WE)
-  if(name MATCHES "^identify-")
-    add_test(NAME sim_plant3dof.${name}
-             COMMAND usv_sim_closedloop_test plant3dof/${name} ${USV_BOARD_IDENTIFY_SLOW})
-  else()
-    add_test(NAME sim_plant3dof.${name} COMMAND usv_sim_closedloop_test plant3dof/${name})
-  endif()
-  set_tests_properties(sim_plant3dof.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
-  foreach(entry ${USV_PLANT3DOF_WHY_DISABLED})
-    if(entry MATCHES "^${name}=(.+)$")
-      set_tests_properties(sim_plant3dof.${name} PROPERTIES DISABLED TRUE)
-      message(STATUS "sim_plant3dof.${name} disabled: ${CMAKE_MATCH_1}")
-    endif()
-  endforeach()
-endforeach()
+usv_add_scenario_tests(sim_plant3dof
+  GLOB_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios/plant3dof"
+  SCENARIO_PREFIX "plant3dof/"
+  COMMAND usv_sim_closedloop_test
+  IDENTIFY_ARG "${USV_BOARD_IDENTIFY_SLOW}"
+  WHY_DISABLED ${USV_PLANT3DOF_WHY_DISABLED})
 
 # The host-sim board with the AHRS (heading and rate of turn) trusted by its ISO NAME
 # instead of by address 10. usv-sim's AHRS claims address 10 with the NAME the board gives
@@ -230,5 +221,17 @@ if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
     set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
                          RESOURCE_LOCK usv_sim_vcan_guest)
   endforeach()
-  usv_release_stage_needs(usv-sim usv-autopilot usv_sim_check_run)
+  # Two encounters the same way, judged by colreg_test's rules (hil_vcan_colreg.sh): the
+  # other vessel reaches the autopilot only as AIS frames on the real vcan.
+  foreach(name colreg-head-on colreg-crossing-starboard)
+    set(out "${USV_SIM_TEST_OUT}/hil")
+    add_test(NAME sim_hil_vcan.${name}
+      COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan_colreg.sh
+              $<TARGET_FILE:usv-sim> $<TARGET_FILE:usv-autopilot>
+              $<TARGET_FILE:usv_sim_colreg_test> ${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml
+              ${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/${name}.toml ${out})
+    set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
+                         RESOURCE_LOCK usv_sim_vcan_guest)
+  endforeach()
+  usv_release_stage_needs(usv-sim usv-autopilot usv_sim_check_run usv_sim_colreg_test)
 endif()

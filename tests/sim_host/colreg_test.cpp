@@ -5,6 +5,10 @@
 // passing from trajectory.csv), not with sim_host's traffic.cpp, and metrics.json must
 // agree with it.
 //   usv_sim_colreg_test SCENARIO
+//   usv_sim_colreg_test SCENARIO --outputs DIR [--same-as OTHER_DIR]
+// The second form judges a run made elsewhere (over a real vcan, tests/sim_host/
+// hil_vcan_colreg.sh) without running it, and with --same-as requires its trajectory to be
+// the one in OTHER_DIR row by row.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <toml++/toml.h>
@@ -20,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "run_checks.hpp"
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -31,6 +37,8 @@ constexpr double kMaxSaturation = 0.25;           // rudder at its limit at most
 constexpr double kBackOnRoute_m = 1.0;            // |xte| at the end
 
 std::string scenario_arg;
+std::string outputs_arg;  // judge this run instead of making one
+std::string same_as_arg;  // and require this run's trajectory
 
 struct Leg {
   double t, course, speed;
@@ -149,6 +157,10 @@ const std::map<std::string, std::vector<Rule>>& rules() {
       {"colreg-crossing-starboard",
        {{257000002, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
          kStandOnTolerance_deg, 360.0, 0.0}}},
+      // A small vessel crossing from starboard at 1 m/s, 56 m off at the start.
+      {"crossing-vessel",
+       {{257000020, "crossing_starboard", kMinCpa_m, "", "astern", kApparentAlteration_deg,
+         kStandOnTolerance_deg, 360.0, 0.0}}},
       // The same against a class B vessel (a position report every 30 s, dead-reckoned).
       {"colreg-crossing-starboard-class-b",
        {{257000012, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
@@ -162,8 +174,30 @@ const std::map<std::string, std::vector<Rule>>& rules() {
       // then acts, never by a port turn.
       {"colreg-crossing-port-stand-on",
        {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0, 15.0}}},
+      {"colreg-crossing-port-gives-way-1mps",
+       {{257000003, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
+      {"colreg-crossing-port-gives-way-4mps",
+       {{257000003, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
+      // At 1 m/s the collision is 100 s ahead: held to t = 30 s (70 s before it).
+      {"colreg-crossing-port-stand-on-1mps",
+       {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0, 30.0}}},
+      // At 4 m/s with the geometry doubled, as at 2 m/s.
+      {"colreg-crossing-port-stand-on-4mps",
+       {{257000004, "crossing_port", kMinCpa_m, "", "", 0.0, kStandOnTolerance_deg, 360.0, 15.0}}},
       // Rule 13: keep clear on either side.
       {"colreg-overtaking", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0, 0.0}}},
+      {"colreg-overtaking-1mps", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0, 0.0}}},
+      {"colreg-overtaking-4mps", {{257000005, "overtaking", 10.0, "", "", 0.0, 360.0, 360.0, 0.0}}},
+      // Being overtaken, 40 m off: the USV stands on (rule 17(a)).
+      {"colreg-being-overtaken",
+       {{257000006, "overtaken", kMinCpa_m, "port", "none", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
+      // Rule 15 with a buoy beside the give-way leg: astern of the vessel, clear of the buoy.
+      {"colreg-crossing-starboard-obstacle",
+       {{257000002, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
+         kStandOnTolerance_deg, 360.0, 0.0}}},
       // The one that matters among twenty, with more vessels than the MPC's 16 slots.
       {"colreg-busy",
        {{257100001, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
@@ -206,15 +240,37 @@ std::map<std::uint32_t, std::map<std::string, std::string>> traffic_json(const s
 TEST(Colreg, ScenarioKeepsTheRules) {
   ASSERT_FALSE(scenario_arg.empty()) << "pass the scenario name";
   ASSERT_TRUE(rules().count(scenario_arg)) << "no rules for " << scenario_arg;
-  const std::string scenario = std::string(USV_COLREG_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
-  const std::string out = std::string(USV_TEST_OUT_DIR) + "/colreg/" + scenario_arg;
-  const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
-                          "' --out '" + out + "' --loopback --no-plot > '" + out + "/sim.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  // 0: the goal reached without touching any hull (1 would be a collision, 5 the goal
-  // missed).
-  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)
-      << "usv-sim exit " << (WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) << "; see " << out << "/sim.log";
+  // sim_host/scenarios/colreg first, then sim_host/scenarios (crossing-vessel, which the
+  // closed-loop tests run as well).
+  std::string scenario = std::string(USV_COLREG_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+  if (!std::ifstream(scenario))
+    scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+  const std::string out =
+      outputs_arg.empty() ? std::string(USV_TEST_OUT_DIR) + "/colreg/" + scenario_arg : outputs_arg;
+  if (outputs_arg.empty()) {
+    const std::string cmd = "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario +
+                            "' --out '" + out + "' --loopback --no-plot > '" + out +
+                            "/sim.log' 2>&1";
+    const int rc = std::system(cmd.c_str());
+    // 0: the goal reached without touching any hull (1 would be a collision, 5 the goal
+    // missed).
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)
+        << "usv-sim exit " << (WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) << "; see " << out
+        << "/sim.log";
+  } else {
+    // The run's exit status is its maker's to check; its goal is in metrics.json.
+    std::ifstream m(out + "/metrics.json");
+    std::stringstream text;
+    text << m.rdbuf();
+    EXPECT_NE(text.str().find("\"goal_reached\": true"), std::string::npos)
+        << out << "/metrics.json: goal not reached";
+  }
+  if (!same_as_arg.empty()) {
+    for (const std::string& f : usv::sim::test::compare_trajectories(
+             out + "/trajectory.csv", same_as_arg + "/trajectory.csv")) {
+      ADD_FAILURE() << "trajectory differs from " << same_as_arg << ": " << f;
+    }
+  }
 
   toml::parse_result pr = toml::parse_file(scenario);
   ASSERT_TRUE(pr) << scenario;
@@ -242,6 +298,16 @@ TEST(Colreg, ScenarioKeepsTheRules) {
     }
   }
   ASSERT_FALSE(vessels.empty());
+  struct Buoy {
+    double x, y, radius;
+  };
+  std::vector<Buoy> buoys;
+  if (const toml::array* a = t["obstacle"].as_array()) {
+    for (const auto& n : *a) {
+      const toml::table& ot = *n.as_table();
+      buoys.push_back({num(ot.get("x_m")), num(ot.get("y_m")), 0.5 * num(ot.get("diameter_m"))});
+    }
+  }
   const double limit_deg = num(t["vessel"]["rudder_limit_deg"].node(), 30.0);
 
   std::ifstream csv(out + "/trajectory.csv");
@@ -279,7 +345,17 @@ TEST(Colreg, ScenarioKeepsTheRules) {
     // metrics.json agrees with the recomputation.
     const auto& m = json.at(v.mmsi);
     EXPECT_NEAR(std::atof(m.at("min_distance_m").c_str()), j.cpa_m, 2e-3) << v.mmsi;
-    EXPECT_NEAR(std::atof(m.at("min_distance_t_s").c_str()), j.cpa_t, 1e-3) << v.mmsi;
+    // The time by the distance at it: where the approach is slow (overtaking) two rows a
+    // tick apart can both be the minimum to the trajectory's 0.1 mm.
+    const double metrics_t = std::atof(m.at("min_distance_t_s").c_str());
+    const auto at_t = std::min_element(rows.begin(), rows.end(), [&](const Row& a, const Row& b) {
+      return std::fabs(a.t - metrics_t) < std::fabs(b.t - metrics_t);
+    });
+    ASSERT_NEAR(at_t->t, metrics_t, 1e-3) << v.mmsi << ": metrics.json's CPA time is no row's";
+    double vx_m, vy_m, vc_rad;
+    v.at(at_t->t, vx_m, vy_m, vc_rad);
+    EXPECT_NEAR(std::hypot(at_t->x - vx_m, at_t->y - vy_m), j.cpa_m, 2e-3)
+        << v.mmsi << ": metrics.json's CPA time " << metrics_t << " s, the run's " << j.cpa_t;
     EXPECT_EQ(m.at("usv_crossed"), j.crossed) << v.mmsi;
     EXPECT_EQ(m.at("target_side"), j.bearing_at_cpa_deg < 0 ? "port" : "starboard") << v.mmsi;
     EXPECT_NEAR(std::atof(m.at("max_port_alteration_deg").c_str()), j.port_alt_deg, 0.01);
@@ -321,6 +397,12 @@ TEST(Colreg, ScenarioKeepsTheRules) {
       }
     }
   }
+  // Static obstacles: the clearance the closed-loop checks ask (run_checks.cpp).
+  for (const Buoy& b : buoys) {
+    double worst = 1e18;
+    for (const Row& r : rows) worst = std::min(worst, std::hypot(r.x - b.x, r.y - b.y) - b.radius);
+    EXPECT_GE(worst, 1.0) << "obstacle at (" << b.x << ", " << b.y << "): clearance";
+  }
   EXPECT_LE(static_cast<double>(saturated) / static_cast<double>(rows.size()), kMaxSaturation)
       << "rudder at its limit too long";
   EXPECT_LE(std::fabs(rows.back().xte), kBackOnRoute_m) << "not back on the route at the end";
@@ -331,5 +413,19 @@ TEST(Colreg, ScenarioKeepsTheRules) {
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   if (argc > 1) scenario_arg = argv[1];
+  for (int i = 2; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--outputs") == 0) {
+      outputs_arg = argv[i + 1];
+    } else if (std::strcmp(argv[i], "--same-as") == 0) {
+      same_as_arg = argv[i + 1];
+    } else {
+      std::fprintf(stderr, "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n", argv[0]);
+      return 2;
+    }
+  }
+  if ((argc % 2) != 0 && argc > 2) {
+    std::fprintf(stderr, "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n", argv[0]);
+    return 2;
+  }
   return RUN_ALL_TESTS();
 }
