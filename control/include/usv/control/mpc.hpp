@@ -33,7 +33,7 @@
 // TrackController keeps one MpcCache per speed of its table, one MpcWorkspace and one
 // MpcPrediction (the builder's scratch).
 //
-// Storage (scalars, m = 4 Nc - 2 bounds): MpcCache O(m^2 + Nc (Np + m)), about 23 KB for
+// Storage (scalars, m = 4 Nc - 2 bounds): MpcCache O(m^2 / 4 + Nc (Np + m)), about 14 KB for
 // <60,10> in double; MpcPrediction O(3 Np (Nc + 8)), about 25 KB; MpcWorkspace O(Nc^2 + m),
 // about 4 KB. Keep them static or as members, not on small stacks.
 #include <algorithm>
@@ -264,8 +264,21 @@ class MpcCache : public detail::MpcTypes<Np, Nc> {
   MatSx Sx_ = MatSx::Zero();
   MatSp Sp_ = MatSp::Zero();
   VecNc Sd_ = VecNc::Zero();
-  MatM P_ = MatM::Zero();  // Hildreth dual matrix n_i' Hs^-1 n_j
-  Eigen::Matrix<Scalar, Nc, kM> HN_ = Eigen::Matrix<Scalar, Nc, kM>::Zero();  // Hs^-1 n_j
+  // The dual matrix n_i' Hs^-1 n_j and the columns Hs^-1 n_j, stored for the even
+  // constraints only: each odd one is the other side of the same bound (n_(2g+1) =
+  // -n_(2g)), so its rows and columns are exact negations. A quarter of the dual matrix's
+  // storage per speed, and the same bits as storing it whole.
+  static constexpr int kHalfM = kM / 2;
+  Eigen::Matrix<Scalar, kHalfM, kHalfM> P_half_ = Eigen::Matrix<Scalar, kHalfM, kHalfM>::Zero();
+  Eigen::Matrix<Scalar, Nc, kHalfM> HN_half_ = Eigen::Matrix<Scalar, Nc, kHalfM>::Zero();
+  // n_i' Hs^-1 n_j for any two constraints. Cost O(1).
+  Scalar dual_entry(int i, int j) const noexcept {
+    const Scalar v = P_half_(i >> 1, j >> 1);
+    return ((i ^ j) & 1) ? -v : v;
+  }
+  // a Hs^-1 n_j is signed_for(j, a) times this column. Cost O(1).
+  auto hn_column(int j) const noexcept { return HN_half_.col(j >> 1); }
+  static Scalar signed_for(int j, Scalar a) noexcept { return (j & 1) ? -a : a; }
   // Column prefix sums of Hs (column j+1 = sum of columns 0..j): a chain's Hs Z column in
   // one subtraction.
   Eigen::Matrix<Scalar, Nc, Nc + 1> Hcum_ = Eigen::Matrix<Scalar, Nc, Nc + 1>::Zero();

@@ -63,10 +63,10 @@ void MpcWorkspace<Np, Nc>::range_drop(int i) noexcept {
 }
 
 // Goldfarb-Idnani in range-space form. The active constraints' dual matrix
-// S = N_A' Hs^-1 N_A = Lc Lc' is read from c_->P_ and factored incrementally; adding p costs
-// two triangular solves with P(A, p) (which give both the new factor row and the
+// S = N_A' Hs^-1 N_A = Lc Lc' is read from the cache's dual matrix and factored incrementally;
+// adding p costs two triangular solves with P(A, p) (which give both the new factor row and the
 // multiplier direction r = S^-1 N_A' Hs^-1 n_p) and the primal direction
-// z = Hs^-1 n_p - Hs^-1 N_A r from the precomputed columns c_->HN_.
+// z = Hs^-1 n_p - Hs^-1 N_A r from the precomputed columns Hs^-1 n_j.
 template <int Np, int Nc>
 bool MpcWorkspace<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& iterations,
                                             const int* guess, int guess_count) noexcept {
@@ -79,16 +79,16 @@ bool MpcWorkspace<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& i
   x = u_unc;
   Scalar l[kNcU] = {}, r[kNcU] = {};
   auto solve_l = [&](int p) {  // l = Lc^-1 P(A, p), returns P(p, p) - l'l
-    for (int i = 0; i < q_; ++i) l[i] = c_->P_(active_[i], p);
+    for (int i = 0; i < q_; ++i) l[i] = c_->dual_entry(active_[i], p);
     range_forward(l);
-    return c_->P_(p, p) - detail::dot_n(l, l, q_);
+    return c_->dual_entry(p, p) - detail::dot_n(l, l, q_);
   };
 
   if (guess_count > 0) {
     for (int t = 0; t < guess_count && q_ < Nc; ++t) {
       const int g = guess[t];
       const Scalar delta = solve_l(g);
-      if (delta <= dep_tol * c_->P_(g, g)) continue;  // dependent on the ones already in
+      if (delta <= dep_tol * c_->dual_entry(g, g)) continue;  // dependent on the ones already in
       range_append(g, l, delta);
     }
     // Equality-constrained optimum on the guess; drop the most negative multiplier until
@@ -109,7 +109,7 @@ bool MpcWorkspace<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& i
       range_drop(worst);
       ++iterations;
     }
-    for (int i = 0; i < q_; ++i) x += u_[i] * c_->HN_.col(active_[i]);
+    for (int i = 0; i < q_; ++i) x += c_->signed_for(active_[i], u_[i]) * c_->hn_column(active_[i]);
   }
 
   for (;;) {
@@ -152,12 +152,13 @@ bool MpcWorkspace<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& i
       // active bounds (S dl = b_A - N_A' x): large multipliers at cond(Hs) ~ 1e5 leave
       // ~1e-10 rad otherwise. Cost O(q^2 + Nc q).
       x = u_unc;
-      for (int i = 0; i < q_; ++i) x += u_[i] * c_->HN_.col(active_[i]);
+      for (int i = 0; i < q_; ++i)
+        x += c_->signed_for(active_[i], u_[i]) * c_->hn_column(active_[i]);
       for (int i = 0; i < q_; ++i) r[i] = cb(active_[i]) - cdot(active_[i], x);
       range_forward(r);
       range_backward(r);
       for (int i = 0; i < q_; ++i) {
-        x += r[i] * c_->HN_.col(active_[i]);
+        x += c_->signed_for(active_[i], r[i]) * c_->hn_column(active_[i]);
         u_[i] = std::max(Scalar(0), u_[i] + r[i]);
       }
       return true;
@@ -181,7 +182,7 @@ bool MpcWorkspace<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& i
           }
         }
       }
-      const bool dependent = delta <= dep_tol * c_->P_(p, p);
+      const bool dependent = delta <= dep_tol * c_->dual_entry(p, p);
       if (dependent && lidx < 0) {
         ++diag_.infeasible_detected;
         return false;
@@ -191,8 +192,9 @@ bool MpcWorkspace<Np, Nc>::solve_dual_range(const VecNc& u_unc, VecNc& x, int& i
           dependent ? std::numeric_limits<Scalar>::infinity() : std::max(Scalar(0), -sp / delta);
       const Scalar t = std::min(t1, t2);
       if (!dependent) {
-        VecNc z = c_->HN_.col(p);
-        for (int i = 0; i < q_; ++i) z -= r[i] * c_->HN_.col(active_[i]);
+        VecNc z = c_->signed_for(p, Scalar(1)) * c_->hn_column(p);
+        for (int i = 0; i < q_; ++i)
+          z -= c_->signed_for(active_[i], r[i]) * c_->hn_column(active_[i]);
         x += t * z;
       }
       for (int i = 0; i < q_; ++i) u_[i] -= t * r[i];

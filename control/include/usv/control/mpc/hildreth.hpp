@@ -21,8 +21,8 @@ bool MpcWorkspace<Np, Nc>::solve_hildreth(const VecNc& u_unc, VecNc& x, int& ite
     Scalar max_change = Scalar(0), max_l = Scalar(0);
     for (int i = 0; i < m; ++i) {
       Scalar pl = Scalar(0);
-      for (int j = 0; j < m; ++j) pl += c_->P_(i, j) * lambda_(j);
-      const Scalar wi = lambda_(i) + (w0(i) - pl) / c_->P_(i, i);
+      for (int j = 0; j < m; ++j) pl += c_->dual_entry(i, j) * lambda_(j);
+      const Scalar wi = lambda_(i) + (w0(i) - pl) / c_->dual_entry(i, i);
       const Scalar nl = std::max(Scalar(0), wi);
       max_change = std::max(max_change, std::abs(nl - lambda_(i)));
       lambda_(i) = nl;

@@ -160,12 +160,13 @@ MpcStatus MpcCache<Np, Nc>::configure(const ModelParams& params, const MpcWeight
   }
 
   // The dual matrix over all constraints, P(i, j) = n_i' Hs^-1 n_j, and Hs^-1 n_j.
-  for (int i = 0; i < kM; ++i) {
+  // Even constraints only (see dual_entry).
+  for (int i = 0; i < kM; i += 2) {
     VecNc ni = VecNc::Zero(), hn;
     Base::constraint_axpy(i, Scalar(1), ni);
     hn.noalias() = Hinv_ * ni;
-    HN_.col(i) = hn;
-    for (int j = 0; j < kM; ++j) P_(i, j) = Base::constraint_dot(j, hn);
+    HN_half_.col(i >> 1) = hn;
+    for (int j = 0; j < kM; j += 2) P_half_(i >> 1, j >> 1) = Base::constraint_dot(j, hn);
   }
   h_scale_ = H_.cwiseAbs().maxCoeff();
   Hcum_.col(0).setZero();
