@@ -4,8 +4,10 @@
 # guidance, risk, MPC, encode and send): the first tick, and the mean and maximum of the
 # next N - 1 ticks of the tick bench's rig
 # (usv_fw_tick_bench --ticks), at the firmware default horizons and at Np = Nc = 10, with
-# 2 and 16 obstacles. Then the size of the aarch64 usv-autopilot if that build exists
-# (valgrind does not run the aarch64 binary under qemu-user, so its count is not taken).
+# 2 and 16 obstacles, and at the default horizons with 16 obstacles and the AIS target
+# table full (64 class A targets, 16 chosen and their encounters decided every tick).
+# Then the size of the aarch64 usv-autopilot if that build exists (valgrind does not run
+# the aarch64 binary under qemu-user, so its count is not taken).
 #
 # Usage: scripts/callgrind-tick.sh [build_dir] [ticks]
 #   build_dir  default build/host-release; must hold usv_fw_tick_bench (Release)
@@ -29,17 +31,18 @@ echo "callgrind-tick: $EXE, $TICKS ticks per case, load $(cut -d' ' -f1-3 /proc/
 # the bench dumps a profile after every tick (--dump-per-tick=1, a callgrind client
 # request), so dump k holds tick k alone. The first tick (engage to TRACK, cold solve) is
 # reported apart from the mean and maximum of ticks 2..N.
-for c in "default 2" "default 16" "10 2" "10 16"; do
+for c in "default 2" "default 16" "10 2" "10 16" "default 16 64"; do
   set -- $c
   args=(--ticks="$TICKS" --obst="$2" --dump-per-tick=1)
   [[ $1 == default ]] || args+=(--np="$1" --nc="$1")
-  d=$OUT/case.$1.$2
+  [[ -z ${3:-} ]] || args+=(--ais="$3")
+  d=$OUT/case.$1.$2.${3:-0}
   mkdir -p "$d"
   valgrind --tool=callgrind --callgrind-out-file="$d/cg" \
     --toggle-collect='usv::fw::Autopilot::run_tick*' "$EXE" "${args[@]}" >"$OUT/out" \
     2>"$OUT/log" || { cat "$OUT/out" "$OUT/log"; exit 1; }
   info=$(cat "$OUT/out")
-  label=$(sed -E 's/.*(Np=[0-9]+ Nc=[0-9]+ obstacles=[0-9]+).*/\1/' "$OUT/out")
+  label=$(sed -E 's/.*(Np=[0-9]+ Nc=[0-9]+ obstacles=[0-9]+ ais_targets=[0-9]+).*/\1/' "$OUT/out")
   stats=$(for ((k = 1; k <= TICKS; k++)); do
       awk '/^totals:/{print $2; exit}' "$d/cg.$k" 2>/dev/null || true
     done | awk 'NR == 1 { first = $1; next }

@@ -12,15 +12,20 @@
 // the index of the worst tick (max_at_tick) and the worst after the first 10 ticks
 // (max_us_after_10, cpu_max_us_after_10: without the engage and the first gain build).
 //
-// `usv_fw_tick_bench --ticks=N --np=NP --nc=NC --obst=K [--dump-per-tick=1]` runs N ticks
-// of the same rig without Google Benchmark and prints the allocation count:
+// `usv_fw_tick_bench --ticks=N --np=NP --nc=NC --obst=K [--ais=T] [--dump-per-tick=1]` runs
+// N ticks of the same rig without Google Benchmark and prints the allocation count (with
+// --ais=T, T AIS class A targets around the route fill the target table before the first
+// tick and one of them reports per tick after, round robin; the traffic stage ranks them
+// and decides the encounters of the chosen ones every tick):
 // scripts/callgrind-tick.sh runs it under callgrind (--toggle-collect on run_tick; with
 // --dump-per-tick=1 a profile dump after every tick) for the instruction count of a tick.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -42,6 +47,7 @@
 #include "usv/fw/autopilot.hpp"
 #include "usv/hal/loopback_bus.hpp"
 #include "usv/hal/manual_clock.hpp"
+#include "usv/n2k/fast_packet.hpp"
 #include "usv/n2k/messages.hpp"
 #include "usv/n2k/proprietary.hpp"
 
@@ -49,8 +55,44 @@ namespace {
 
 using namespace usv;
 
+// A class A position report (129038) from the transponder: the payload as canboat's PGN
+// database lays it out (28 bytes; the same layout as the autopilot tests' ais_frames.hpp,
+// which AisFrames.RoundTrip checks against the decoder), in fast-packet frames. The rig
+// checks that the table holds every target it sent, so a layout error fails the run.
+void send_class_a(hal::LoopbackBus& bus, std::uint8_t source, std::uint8_t seq, std::uint32_t mmsi,
+                  const control::GeodeticPoint& g, double cog_rad, double sog_mps) {
+  std::array<std::uint8_t, 28> d{};
+  const auto put = [&d](std::size_t at, std::uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i)
+      d[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+  };
+  const auto fixed = [](double v) {
+    return static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(v)));
+  };
+  d[0] = 1;  // message 1, not repeated
+  put(1, mmsi, 4);
+  put(5, fixed(control::rad_to_deg(g.lon_rad) * 1e7), 4);
+  put(9, fixed(control::rad_to_deg(g.lat_rad) * 1e7), 4);
+  d[13] = static_cast<std::uint8_t>(60u << 2);  // accuracy 0, RAIM 0, time stamp n/a
+  put(14, static_cast<std::uint64_t>(std::lround(cog_rad * 1e4)), 2);
+  put(16, static_cast<std::uint64_t>(std::lround(sog_mps * 100.0)), 2);
+  put(21, static_cast<std::uint64_t>(std::lround(cog_rad * 1e4)), 2);  // heading = COG
+  put(23, 0x7FFFu, 2);                                                 // rate of turn not available
+  d[26] = 0xFF;                                                        // reserved
+  std::array<hal::CanFrame, n2k::kFastPacketMaxFrames> frames{};
+  std::size_t n = 0;
+  if (n2k::split_fast_packet(n2k::pgn::kAisClassAPosition, 4, source, n2k::kGlobalAddress, seq,
+                             d.data(), d.size(), frames.data(), frames.size(),
+                             n) != n2k::EncodeStatus::kOk) {
+    std::fprintf(stderr, "usv_fw_tick_bench: 129038 did not split\n");
+    std::abort();
+  }
+  for (std::size_t i = 0; i < n; ++i) (void)bus.send(frames[i]);
+}
+
 struct Rig {
-  Rig(int np, int nc, int obstacles) : net(clock), ap_bus(net, 1024), peer(net, 4096) {
+  Rig(int np, int nc, int obstacles, int ais = 0)
+      : net(clock), ap_bus(net, 1024), peer(net, 4096), ais_targets(ais) {
     fw::ConfigError err;
     board = std::make_unique<fw::BoardConfig>();
     mission = std::make_unique<fw::MissionConfig>();
@@ -95,6 +137,7 @@ struct Rig {
     }
     clock.set_us(1000000);
     ap->start(clock.now_us());
+    for (int t = 0; t < ais_targets; ++t) send_ais(t);
     inject();
     n2k::AutopilotCommand c;
     c.command = n2k::AutopilotCommandKind::kTrack;
@@ -105,7 +148,20 @@ struct Rig {
     step();
   }
 
+  // Target t: on a ring of 150-400 m around the route's middle, heading across it at
+  // 2-6 m/s, so some close on us and are ranked above the others.
+  void send_ais(int t) {
+    const double a = 2.39996 * t, r = 150.0 + 4.0 * (t % 64);
+    control::GeodeticPoint g;
+    (void)control::local_to_geodetic(datum, 45.0 + r * std::sin(a), 45.0 + r * std::cos(a), g);
+    send_class_a(peer, board->sources.ais.address[0], static_cast<std::uint8_t>(ais_seq++ & 7),
+                 static_cast<std::uint32_t>(211000000 + t), g,
+                 control::wrap_two_pi(a + control::deg_to_rad(180.0 + 20.0 * (t % 5))),
+                 2.0 + 0.5 * (t % 9));
+  }
+
   void inject() {
+    if (ais_targets > 0) send_ais(ais_next++ % ais_targets);
     hal::CanFrame f;
     n2k::VesselHeading h;
     h.heading_rad = heading;
@@ -184,6 +240,7 @@ struct Rig {
   n2k::ProprietaryConfig cfg;
   control::GeodeticDatum datum;
   double x = -3.0, y = 3.0, heading = control::deg_to_rad(45.0), rate = 0, rudder = 0, order = 0;
+  int ais_targets = 0, ais_next = 0, ais_seq = 0;
 };
 
 void BM_WholeTick(benchmark::State& state) {
@@ -264,8 +321,8 @@ BENCHMARK(BM_WholeTick)
     ->Unit(benchmark::kMicrosecond);
 
 // --ticks mode (for callgrind): N whole ticks, nothing else timed or printed per tick.
-int run_ticks(int n, int np, int nc, int obstacles, bool per_tick_dumps) {
-  Rig rig(np, nc, obstacles);
+int run_ticks(int n, int np, int nc, int obstacles, int ais, bool per_tick_dumps) {
+  Rig rig(np, nc, obstacles, ais);
   std::uint64_t allocs = 0;
   for (int i = 0; i < n; ++i) {
     rig.inject();
@@ -278,10 +335,18 @@ int run_ticks(int n, int np, int nc, int obstacles, bool per_tick_dumps) {
     if (per_tick_dumps) USV_TICK_DUMP();
     rig.step();
   }
-  std::printf("ticks=%d Np=%d Nc=%d obstacles=%u mode_track=%d allocs=%llu fallbacks=%llu\n", n, np,
-              nc, static_cast<unsigned>(rig.ap->last_tick().obstacles),
-              rig.ap->mode() == fw::Mode::kTrack ? 1 : 0, static_cast<unsigned long long>(allocs),
-              static_cast<unsigned long long>(rig.ap->diagnostics().solver_fallbacks));
+  const std::size_t in_table = rig.ap->traffic().table().size();
+  std::printf(
+      "ticks=%d Np=%d Nc=%d obstacles=%u ais_targets=%zu ais_chosen=%zu mode_track=%d allocs=%llu "
+      "fallbacks=%llu\n",
+      n, np, nc, static_cast<unsigned>(rig.ap->last_tick().obstacles), in_table,
+      rig.ap->traffic().count(), rig.ap->mode() == fw::Mode::kTrack ? 1 : 0,
+      static_cast<unsigned long long>(allocs),
+      static_cast<unsigned long long>(rig.ap->diagnostics().solver_fallbacks));
+  if (ais > 0 && in_table != static_cast<std::size_t>(ais)) {
+    std::fprintf(stderr, "usv_fw_tick_bench: %zu of %d AIS targets in the table\n", in_table, ais);
+    return 1;
+  }
   return allocs == 0 ? 0 : 1;
 }
 
@@ -295,11 +360,11 @@ bool int_flag(const char* arg, const char* name, int& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int ticks = 0, np = kDefaultNp, nc = kDefaultNc, obst = 16, dumps = 0;
+  int ticks = 0, np = kDefaultNp, nc = kDefaultNc, obst = 16, ais = 0, dumps = 0;
   for (int i = 1; i < argc; ++i) {
     (void)(int_flag(argv[i], "ticks", ticks) || int_flag(argv[i], "np", np) ||
            int_flag(argv[i], "nc", nc) || int_flag(argv[i], "obst", obst) ||
-           int_flag(argv[i], "dump-per-tick", dumps));
+           int_flag(argv[i], "ais", ais) || int_flag(argv[i], "dump-per-tick", dumps));
   }
   {
     // The counter must see this allocation, or a zero below would prove nothing.
@@ -312,7 +377,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (ticks > 0) return run_ticks(ticks, np, nc, obst, dumps != 0);
+  if (ticks > 0) return run_ticks(ticks, np, nc, obst, ais, dumps != 0);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
