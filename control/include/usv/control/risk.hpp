@@ -142,7 +142,8 @@ class RiskModel {
   // Computes p_k for k = 0..Np-1 along the rollout, engaging/holding/releasing each
   // obstacle's side. p_k = sum over engaged obstacles, not yet behind the vessel, of
   // sigma_i * rho_i(d_ik), cut where the predicted U_sum would pass the clip. Cost:
-  // O(Np * n) with one sqrt per pair (Np = 60, n = 16: ~1k sqrt). Invalid obstacles are
+  // O(Np * n) with one sqrt per pair (Np = 60, n = 16: ~1k sqrt; on x86-64 with SSE2 about
+  // 50 instructions per obstacle and step, docs/performance.md). Invalid obstacles are
   // ignored and counted (kObstacleRejected); n > kMaxObstacles uses the first kMaxObstacles.
   [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,
                                    Eigen::Matrix<Scalar, Np, 1>& risk,
@@ -153,16 +154,17 @@ class RiskModel {
     if (n > kMaxObstacles) n = kMaxObstacles;
     if (obs == nullptr) n = 0;
 
-    // Predicted vessel positions in SF coordinates: along s_k, lateral e_k.
+    // Predicted vessel positions in SF coordinates: along s_k, lateral e_k; t_k = k Ts.
     s_(0) = ro.along0_m;
     e_(0) = ro.x0(2);
+    t_(0) = Scalar(0);
     Scalar psi = ro.x0(1);
     for (int k = 1; k < Np; ++k) {
       s_(k) = s_(k - 1) + ro.Ts_s * ro.speed_mps * std::cos(psi);
       e_(k) = ro.x_pred(2, k - 1);
+      t_(k) = Scalar(k) * ro.Ts_s;
       psi = ro.x_pred(1, k - 1);
     }
-
     sides_.begin_tick();
     Scalar hi = 0, lo = 0;
     int engaged_count = 0;
@@ -176,22 +178,42 @@ class RiskModel {
       }
       ++summary.obstacles_valid;
       const Scalar d0 = influence_distance_m(o);
+      // Every step at once, element by element as one step alone would be computed (the
+      // same bits), in vector operations: the obstacle's predicted centre relative to the
+      // leg start, its along-track and lateral position, and the vessel-to-edge gap.
+      dx_ = (o.x_m + o.vx_mps * t_) - ro.leg.x0_m;
+      dy_ = (o.y_m + o.vy_mps * t_) - ro.leg.y0_m;
+      so_ = dx_ * ro.leg.tx + dy_ * ro.leg.ty;  // obstacle along-track
+      co_ = dx_ * ro.leg.ty - dy_ * ro.leg.tx;  // obstacle lateral offset from the path
+      ds_.col(i) = s_ - so_;  // along-track, vessel minus obstacle (> radius: past it)
+      dy_ = e_ - co_;         // lateral, vessel minus obstacle
+      gap_.col(i) = (ds_.col(i).square() + dy_.square()).sqrt() - o.radius_m;
+      // The first step of the smallest gap: a vector minimum, then the first step equal to
+      // it. A NaN gap makes the minimum NaN, and the step-by-step search, whose comparisons
+      // skip NaN, decides.
       Scalar min_gap = Scalar(1e9), lat_at_min = 0;
-      for (int k = 0; k < Np; ++k) {
-        Scalar cx = 0, cy = 0;
-        predicted_centre(o, Scalar(k) * ro.Ts_s, cx, cy);
-        const Scalar dx = cx - ro.leg.x0_m, dy = cy - ro.leg.y0_m;
-        so_(k) = dx * ro.leg.tx + dy * ro.leg.ty;  // obstacle along-track
-        co_(k) = dx * ro.leg.ty - dy * ro.leg.tx;  // obstacle lateral offset from the path
-        const Scalar ds = s_(k) - so_(k), de = e_(k) - co_(k);
-        gap_(i, k) = std::sqrt(ds * ds + de * de) - o.radius_m;
-        behind_(i, k) = (s_(k) - so_(k)) > o.radius_m;
-        if (gap_(i, k) < min_gap) {
-          min_gap = gap_(i, k);
-          lat_at_min = co_(k);
+      const Scalar m = gap_.col(i).template minCoeff<Eigen::PropagateNaN>();
+      int k_min = -1;
+      if (m < min_gap) {
+        for (int k = 0; k < Np; ++k) {
+          if (gap_(k, i) == m) {
+            k_min = k;
+            break;
+          }
+        }
+      } else {
+        for (int k = 0; k < Np; ++k) {
+          if (gap_(k, i) < min_gap) {
+            min_gap = gap_(k, i);
+            k_min = k;
+          }
         }
       }
-      if (gap_(i, 0) < summary.current_gap_m) summary.current_gap_m = gap_(i, 0);
+      if (k_min >= 0) {
+        min_gap = gap_(k_min, i);
+        lat_at_min = co_(k_min);
+      }
+      if (gap_(0, i) < summary.current_gap_m) summary.current_gap_m = gap_(0, i);
       if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
       SideRule::Slot* slot = sides_.find_or_add(o.id);
       active_[i] = false;
@@ -224,16 +246,31 @@ class RiskModel {
     // Accumulate the pushes, then cut each step where the predicted offset would pass the
     // clip. The rollout's U_sum used risk_used; with the inputs fixed, U_sum does not feed
     // back into r, psi_bar, e, so the new U_sum is the old one plus D * cumsum(p - p_used).
+    // p_k, obstacle by obstacle: each step's sum is taken in the same order (obstacle
+    // index) as step by step, so the bits are the same, and each obstacle's constants are
+    // computed once. A step behind the vessel or out of the field adds nothing.
+    p_.setZero();
+    for (int i = 0; i < n; ++i) {
+      if (!active_[i]) continue;
+      const Obstacle& o = obs[i];
+      const Scalar r = o.radius_m, d0 = influence_distance_m(o);
+      const Scalar inv_d0 = Scalar(1) / d0, sg = Scalar(sigma_[i]);
+      const Scalar floor_m = params_.min_gap_m;
+      // Every step computed and the ones that add nothing selected away (a push of +0
+      // leaves the sum's bits as they are), so the loop has no branch to vectorise around.
+      for (int k = 0; k < Np; ++k) {
+        // As repulsive_force_magnitude(o, gap + a): the distance to the centre and back.
+        const Scalar gap = (gap_(k, i) + r) - r;
+        const Scalar g = gap < floor_m ? floor_m : gap;
+        const Scalar push = sg * (o.eta / (g * g) * (Scalar(1) / g - inv_d0));
+        const bool none = ds_(k, i) > r || gap > d0;  // past it, or out of its field
+        p_(k) += none ? Scalar(0) : push;
+      }
+    }
     Scalar cum = 0;  // sum over j < k of (p_j - p_used_j)
     const Scalar D = ro.risk_to_offset;
     for (int k = 0; k < Np; ++k) {
-      Scalar p = 0;
-      for (int i = 0; i < n; ++i) {
-        if (!active_[i] || behind_(i, k)) continue;
-        const Scalar rho =
-            repulsive_force_magnitude(obs[i], gap_(i, k) + obs[i].radius_m, params_.min_gap_m);
-        p += Scalar(sigma_[i]) * rho;
-      }
+      const Scalar p = p_(k);
       // Predicted U_sum(k+1) without and with this push.
       const Scalar base = ro.x_pred(3, k) + D * (cum - ro.risk_used(k));
       const Scalar next = base + D * p;
@@ -263,10 +300,15 @@ class RiskModel {
   RiskParams params_{};
   SideRule sides_{};
   RiskDiagnostics diag_{};
-  using VecNp = Eigen::Matrix<Scalar, Np, 1>;
-  VecNp s_ = VecNp::Zero(), e_ = VecNp::Zero(), so_ = VecNp::Zero(), co_ = VecNp::Zero();
-  Eigen::Matrix<Scalar, kMaxObstacles, Np> gap_ = decltype(gap_)::Zero();
-  Eigen::Matrix<bool, kMaxObstacles, Np> behind_ = decltype(behind_)::Constant(false);
+  // Per step of the horizon; arrays, so the per-obstacle pass is element-wise.
+  using ArrNp = Eigen::Array<Scalar, Np, 1>;
+  ArrNp s_ = ArrNp::Zero(), e_ = ArrNp::Zero(), t_ = ArrNp::Zero();
+  ArrNp dx_ = ArrNp::Zero(), dy_ = ArrNp::Zero(), so_ = ArrNp::Zero(), co_ = ArrNp::Zero();
+  ArrNp p_ = ArrNp::Zero();
+  // Vessel-to-edge gap and along-track distance past the obstacle's centre, per step (row)
+  // and obstacle (column).
+  Eigen::Array<Scalar, Np, kMaxObstacles> gap_ = decltype(gap_)::Zero();
+  Eigen::Array<Scalar, Np, kMaxObstacles> ds_ = decltype(ds_)::Zero();
   bool active_[kMaxObstacles]{};
   int sigma_[kMaxObstacles]{};
 };
