@@ -221,15 +221,15 @@ if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
     set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
                          RESOURCE_LOCK usv_sim_vcan_guest)
   endforeach()
-  # Two encounters the same way, judged by colreg_test's rules (hil_vcan_colreg.sh): the
+  # Two encounters the same way, judged by colreg_test's rules (hil_vcan.sh ... colreg): the
   # other vessel reaches the autopilot only as AIS frames on the real vcan.
   foreach(name colreg-head-on colreg-crossing-starboard)
     set(out "${USV_SIM_TEST_OUT}/hil")
     add_test(NAME sim_hil_vcan.${name}
-      COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan_colreg.sh
+      COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
               $<TARGET_FILE:usv-sim> $<TARGET_FILE:usv-autopilot>
               $<TARGET_FILE:usv_sim_colreg_test> ${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml
-              ${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/${name}.toml ${out})
+              ${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/${name}.toml ${out} colreg)
     set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
                          RESOURCE_LOCK usv_sim_vcan_guest)
   endforeach()

@@ -7,7 +7,7 @@
 //   usv_sim_colreg_test SCENARIO
 //   usv_sim_colreg_test SCENARIO --outputs DIR [--same-as OTHER_DIR]
 // The second form judges a run made elsewhere (over a real vcan, tests/sim_host/
-// hil_vcan_colreg.sh) without running it, and with --same-as requires its trajectory to be
+// hil_vcan.sh ... colreg) without running it, and with --same-as requires its trajectory to be
 // the one in OTHER_DIR row by row.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
