@@ -440,6 +440,77 @@ PassResult simulate(double own_speed, TrafficTarget t) {
   return r;
 }
 
+// The stand-on vessel's action at close quarters, in the geometry of the simulator's
+// colreg-crossing-port-stand-on-1mps: we head north at 1 m/s from the origin, an 8 x 3 m
+// vessel heads east at 1 m/s from 100 m west and 100 m north (a collision at (0, 100) after
+// 100 s), its safety domain 20 + hypot(8, 3) + 1 x 3 = 31.5 m. When TCPA falls below 30 s
+// the range is 42 m, and of the alterations to starboard up to 90 deg only 90 deg itself,
+// the target's own course and speed, keeps the domain: on it the relative motion stops, so
+// the range stays 42 m, never opens and the encounter never ends. The action must instead
+// open the range, be released once resuming north is no risk, and not act again for the
+// same vessel on the way back (no turn after turn).
+TEST(ColregClosedLoop, StandOnActionAtEqualSpeedsOpensTheRangeAndEnds) {
+  const double clearance = 20 + std::hypot(8.0, 3.0) + 1.0 * 3.0;
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t = target_at(4, -100, 100, 90, 1, clearance);
+  Scalar course = 0;
+  const Scalar dt = S(0.5);
+  double min_range = 1e9, acted_range = -1, max_stbd_deg = 0, max_port_deg = 0;
+  double released_at = -1;
+  bool altered_after_release = false;
+  for (int k = 0; k < 1200; ++k) {
+    ColregDecision d;
+    tr.step(S(k) * dt, own, &t, 1, &d);
+    const bool acting = d.role == ColregRole::kStandOnActing;
+    if (acting && acted_range < 0) {
+      acted_range = double(d.cpa.range_m);
+      // The course decided: the range must open on it (independently: relative velocity
+      // against the line of sight), not stay where it is.
+      const double cvx = std::sin(double(d.course_rad)), cvy = std::cos(double(d.course_rad));
+      const double rvx = double(t.motion.vx_mps) - cvx, rvy = double(t.motion.vy_mps) - cvy;
+      const double px = double(t.motion.x_m - own.motion.x_m),
+                   py = double(t.motion.y_m - own.motion.y_m);
+      EXPECT_GT((px * rvx + py * rvy) / std::hypot(px, py), 0.2)
+          << "the stand-on action's course does not open the range (course "
+          << double(d.course_rad) / kDeg << " deg)";
+    }
+    if (released_at < 0 && acted_range > 0 && d.encounter == Encounter::kNone)
+      released_at = double(S(k) * dt);
+    const bool altering = d.role == ColregRole::kGiveWay || acting;
+    if (altering && released_at >= 0) altered_after_release = true;
+    const Scalar want = altering ? d.course_rad : Scalar(0);
+    const Scalar err = wrap_pi(want - course);
+    const Scalar step = S(10 * kDeg) * dt;
+    course += err > step ? step : (err < -step ? -step : err);
+    if (released_at < 0) {
+      const double a = double(wrap_pi(course)) / kDeg;
+      max_stbd_deg = std::max(max_stbd_deg, a);
+      max_port_deg = std::max(max_port_deg, -a);
+    }
+    own.heading_rad = wrap_two_pi(course);
+    own.motion.vx_mps = std::sin(course);
+    own.motion.vy_mps = std::cos(course);
+    own.motion.x_m += own.motion.vx_mps * dt;
+    own.motion.y_m += own.motion.vy_mps * dt;
+    t.motion.x_m += t.motion.vx_mps * dt;
+    t.motion.y_m += t.motion.vy_mps * dt;
+    min_range =
+        std::min(min_range,
+                 double(std::hypot(own.motion.x_m - t.motion.x_m, own.motion.y_m - t.motion.y_m)));
+  }
+  ASSERT_GT(acted_range, 0.0) << "never acted";
+  EXPECT_NEAR(acted_range, 42.4, 1.5);  // TCPA 30 s at a closing speed of 1.41 m/s
+  EXPECT_GT(released_at, 0.0) << "the encounter never ended";
+  EXPECT_FALSE(altered_after_release) << "acted again for the same vessel after the release";
+  EXPECT_EQ(tr.diagnostics().stand_on_actions, 1u);
+  EXPECT_GE(min_range, 31.0);
+  EXPECT_EQ(max_port_deg, 0.0) << "turned to port for a vessel on our port side";
+  EXPECT_GT(max_stbd_deg, 90.0);  // beyond the target's own course: the range opens
+  // Back on the route's course at the end.
+  EXPECT_NEAR(double(wrap_pi(course)), 0.0, 1e-3);
+}
+
 TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
   for (const double v : {1.0, 2.0, 4.0}) {
     // Head-on, slightly to starboard (the awkward case: a starboard turn must still clear).

@@ -112,8 +112,7 @@ endfunction()
 # Scenario=why it cannot pass yet; a scenario not listed runs by default.
 # colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
 # hold its course): it guards against a COLREG unit that acts where it must stand on.
-set(USV_COLREG_WHY_DISABLED
-  "colreg-crossing-port-stand-on-1mps=the stand-on action (at TCPA 30 s, range 42 m) takes the first alteration whose CPA reaches 20 m, 90 deg to starboard: the target's own course and speed, so the relative motion stops and the CPA is the present range: the range never opens, the encounter is never released, the goal is missed (the alteration search accepts a course that never resolves the encounter, and 90 deg is its limit)")
+set(USV_COLREG_WHY_DISABLED)
 usv_add_scenario_tests(sim_colreg
   GLOB_DIR "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
   COMMAND usv_sim_colreg_test

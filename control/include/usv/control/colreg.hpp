@@ -31,7 +31,14 @@
 //   crossing, target to port: stand on (rule 17(a)(i)); when DCPA is below the clearance
 //                     and TCPA below ColregParams::stand_on_act_tcpa_s (the give-way vessel
 //                     is evidently not acting, 17(a)(ii)/(b)) act, to starboard only: never
-//                     a turn to port for a vessel on our port side (17(c));
+//                     a turn to port for a vessel on our port side (17(c)). When no
+//                     alteration up to the largest searched clears it (close quarters: at
+//                     equal speeds only a course parallel to the target's reaches the
+//                     clearance, and on it the range never opens), turn away from it, onto
+//                     the course that puts it right astern: the range opens at our full
+//                     speed, which is the action that "best aids to avoid collision" (17(b))
+//                     when speed cannot be taken off, and it is always a starboard turn for
+//                     a vessel on our port side;
 //   overtaking:       keep clear on either side (rule 13): away from the side the target
 //                     is on (starboard within a dead band about dead ahead);
 //   being overtaken:  stand on; act as in 17(b) at the same threshold, away from it;
@@ -43,8 +50,13 @@
 //                     starboard beyond the dead band).
 // Rule 8: every alteration is at least ColregParams::min_alteration_rad ("large enough to
 // be readily apparent"), made once and held until the target is past and clear, then
-// released (the caller steers back to its route). Throughout, a turn to port is never
-// chosen for a target on our port side.
+// released (the caller steers back to its route). An alteration is accepted only when it
+// resolves the encounter: the target passes at the clearance and the range then opens to
+// the release range within the engagement horizon (a course on which the relative motion
+// stops or nearly stops keeps the range but never ends the encounter). Past and clear
+// includes that resuming the course we had would not be a risk of collision again (else
+// the return to the route re-engages the same vessel, turn after turn). Throughout, a turn
+// to port is never chosen for a target on our port side.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -266,38 +278,77 @@ struct ColregDiagnostics {
   std::uint32_t invalid_targets = 0;   // non-finite target input, decided as kNone
 };
 
+// One candidate course: true when, at our present speed on `course_rad` (compass), the
+// target passes at `clearance_m` or more, for `astern` behind it, and the relative motion
+// then carries it out to the release range (clear_range_factor x clearance) within
+// engage_tcpa_s of the closest approach (at once when the range is opening now). The last
+// condition is what a course matching the target's velocity fails: its CPA is the range now,
+// which may well exceed the clearance, but the range never opens and the encounter never
+// ends. Cost: one CPA evaluation and a square root (about 30 flops, no trigonometry beyond
+// the course's sine and cosine). Cannot fail; non-finite input gives false.
+[[nodiscard]] inline bool alteration_clears(const OwnVessel& own, const TrafficTarget& t,
+                                            Scalar course_rad, Scalar clearance_m, bool astern,
+                                            const ColregParams& p) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  const Scalar tvx = t.motion.vx_mps, tvy = t.motion.vy_mps;
+  MovingPoint m = own.motion;
+  m.vx_mps = speed * std::sin(course_rad);
+  m.vy_mps = speed * std::cos(course_rad);
+  const Cpa c = compute_cpa(m, t.motion);
+  if (c.status != CpaStatus::kOk || !(c.dcpa_m >= clearance_m)) return false;
+  if (astern) {
+    // At the closest approach we are behind the target: our position relative to it has
+    // a negative component along its velocity.
+    const Scalar rx = (m.x_m + m.vx_mps * c.tcpa_s) - (t.motion.x_m + tvx * c.tcpa_s);
+    const Scalar ry = (m.y_m + m.vy_mps * c.tcpa_s) - (t.motion.y_m + tvy * c.tcpa_s);
+    if (!(rx * tvx + ry * tvy < 0)) return false;
+  }
+  // When the range reaches the release range K, opening: the later root of
+  // |p + v t| = K (p, v the target's position and velocity relative to ours); when the
+  // track never comes inside K, the closest approach itself.
+  const Scalar px = t.motion.x_m - m.x_m, py = t.motion.y_m - m.y_m;
+  const Scalar vx = tvx - m.vx_mps, vy = tvy - m.vy_mps;
+  const Scalar vv = vx * vx + vy * vy;
+  if (!(vv > kCpaMinRelativeSpeed_mps * kCpaMinRelativeSpeed_mps)) return false;
+  const Scalar k = p.clear_range_factor * clearance_m;
+  const Scalar pv = px * vx + py * vy;
+  const Scalar disc = pv * pv - vv * (px * px + py * py - k * k);
+  Scalar t_open = disc > 0 ? (std::sqrt(disc) - pv) / vv : -pv / vv;
+  if (t_open < c.tcpa_s) t_open = c.tcpa_s;
+  return t_open - c.tcpa_s <= p.engage_tcpa_s;
+}
+
 // The alteration search: the smallest alteration in [min, max] (steps of `step`) from
-// `ref_course_rad` on `side` whose CPA at our present speed reaches `clearance_m`, and for
-// `astern` also passes astern of the target. Cost: up to (max - min) / step + 1 CPA
-// evaluations (31 with the defaults). `sufficient` false: the largest alteration returned.
+// `ref_course_rad` on `side` that clears the target (alteration_clears). Cost: up to
+// (max - min) / step + 1 candidates (31 with the defaults), each about 30 flops, a sine, a
+// cosine and two square roots. `sufficient` false: the largest alteration returned.
 [[nodiscard]] inline Scalar find_alteration(const OwnVessel& own, const TrafficTarget& t,
                                             Scalar ref_course_rad, int side, Scalar clearance_m,
                                             bool astern, const ColregParams& p,
                                             bool& sufficient) noexcept {
-  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
-  const Scalar tvx = t.motion.vx_mps, tvy = t.motion.vy_mps;
   for (Scalar d = p.min_alteration_rad; d <= p.max_alteration_rad + Scalar(1e-6);
        d += p.alteration_step_rad) {
     const Scalar course = ref_course_rad + static_cast<Scalar>(side) * d;
-    MovingPoint m = own.motion;
-    m.vx_mps = speed * std::sin(course);
-    m.vy_mps = speed * std::cos(course);
-    const Cpa c = compute_cpa(m, t.motion);
-    bool ok = c.dcpa_m >= clearance_m;
-    if (ok && astern) {
-      // At the closest approach we are behind the target: our position relative to it has
-      // a negative component along its velocity.
-      const Scalar rx = (m.x_m + m.vx_mps * c.tcpa_s) - (t.motion.x_m + tvx * c.tcpa_s);
-      const Scalar ry = (m.y_m + m.vy_mps * c.tcpa_s) - (t.motion.y_m + tvy * c.tcpa_s);
-      ok = rx * tvx + ry * tvy < 0;
-    }
-    if (ok) {
+    if (alteration_clears(own, t, course, clearance_m, astern, p)) {
       sufficient = true;
       return d;
     }
   }
   sufficient = false;
   return p.max_alteration_rad;
+}
+
+// The stand-on vessel's last resort (17(b)) for a vessel on our port side: the alteration to
+// starboard from `ref_course_rad` onto the course directly away from the target, in
+// [min_alteration, 180 deg]. Cost: one atan2. Cannot fail (coincident positions give the
+// reciprocal of north, clamped as any other).
+[[nodiscard]] inline Scalar away_alteration(const OwnVessel& own, const TrafficTarget& t,
+                                            Scalar ref_course_rad, const ColregParams& p) noexcept {
+  const Scalar bearing = std::atan2(t.motion.x_m - own.motion.x_m, t.motion.y_m - own.motion.y_m);
+  const auto pi = static_cast<Scalar>(kPi);
+  Scalar a = wrap_two_pi(bearing + pi - ref_course_rad);
+  if (a > pi) a = pi;  // the target to starboard of the reference course: as far as we go
+  return a < p.min_alteration_rad ? p.min_alteration_rad : a;
 }
 
 // Per-target COLREG state over time (the hysteresis): up to Capacity targets, keyed by id.
@@ -313,7 +364,7 @@ class ColregTracker {
   // Decides for targets[0..n) at now_s (seconds, any origin, non-decreasing) into
   // out[0..n). A target not in this call's list is forgotten (its encounter released).
   // Cost: O(n x Capacity) lookups plus at most one alteration search per giving-way or
-  // acting target (31 CPA evaluations with the defaults). Failures: a target with a
+  // acting target (31 candidates with the defaults). Failures: a target with a
   // non-finite field is decided kNone and counted; n beyond Capacity is decided without
   // memory (engaged afresh each call) and counted in table_full.
   void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, int n,
@@ -436,6 +487,16 @@ class ColregTracker {
             std::atan2(t.motion.x_m - own.motion.x_m, t.motion.y_m - own.motion.y_m);
         clear = std::fabs(wrap_pi(bearing - s->ref_course_rad)) > p_.overtaking_sector_rad;
       }
+      // Altering: not clear while resuming the course we had would be a risk of collision
+      // again (the stand-on vessel that turned away from a vessel on its port side at equal
+      // speed has it abeam, opening, long before the target has crossed ahead of its route).
+      if (clear && (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing)) {
+        const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+        MovingPoint back = own.motion;
+        back.vx_mps = speed * std::sin(s->ref_course_rad);
+        back.vy_mps = speed * std::cos(s->ref_course_rad);
+        clear = !collision_risk(compute_cpa(back, t.motion), clearance, p_);
+      }
       if (!clear) {
         s->clearing = false;
       } else if (!s->clearing) {
@@ -467,10 +528,18 @@ class ColregTracker {
     d.side = s->side;
     if (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing) {
       const bool astern = s->encounter == Encounter::kCrossingGiveWay;
+      const Scalar side = static_cast<Scalar>(s->side);
       bool sufficient = true;
       const Scalar found =
           find_alteration(own, t, s->ref_course_rad, s->side, clearance, astern, p_, sufficient);
       if (found > s->alteration_rad) s->alteration_rad = found;
+      if (!sufficient && s->role == ColregRole::kStandOnActing &&
+          s->encounter == Encounter::kCrossingStandOn) {
+        const Scalar away = away_alteration(own, t, s->ref_course_rad, p_);
+        if (away > s->alteration_rad) s->alteration_rad = away;
+        sufficient = alteration_clears(own, t, s->ref_course_rad + side * s->alteration_rad,
+                                       clearance, astern, p_);
+      }
       d.alteration_rad = s->alteration_rad;
       d.alteration_sufficient = sufficient;
       if (!sufficient) ++diag_.insufficient;
