@@ -263,7 +263,8 @@ struct ColregDecision {
   // The course to steer: reference course + side x alteration (compass); our heading
   // when holding.
   Scalar course_rad = 0;
-  // False when even the largest alteration does not reach the clearance (slow down too).
+  // False when the course decided does not clear the target (alteration_clears): even the
+  // largest alteration falls short (slow down too).
   bool alteration_sufficient = true;
   Cpa cpa;  // on our present velocity
   EncounterGeometry geometry;
@@ -363,8 +364,10 @@ class ColregTracker {
 
   // Decides for targets[0..n) at now_s (seconds, any origin, non-decreasing) into
   // out[0..n). A target not in this call's list is forgotten (its encounter released).
-  // Cost: O(n x Capacity) lookups plus at most one alteration search per giving-way or
-  // acting target (31 candidates with the defaults). Failures: a target with a
+  // Cost: O(n x Capacity) lookups plus, per giving-way or acting target, one candidate
+  // evaluation while its held alteration still clears it or is the largest searched, and
+  // one alteration search (31 candidates with the defaults) otherwise: when the encounter
+  // begins, and when the held course no longer clears. Failures: a target with a
   // non-finite field is decided kNone and counted; n beyond Capacity is decided without
   // memory (engaged afresh each call) and counted in table_full.
   void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, int n,
@@ -529,10 +532,22 @@ class ColregTracker {
     if (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing) {
       const bool astern = s->encounter == Encounter::kCrossingGiveWay;
       const Scalar side = static_cast<Scalar>(s->side);
+      const Scalar held = s->alteration_rad;
       bool sufficient = true;
-      const Scalar found =
-          find_alteration(own, t, s->ref_course_rad, s->side, clearance, astern, p_, sufficient);
-      if (found > s->alteration_rad) s->alteration_rad = found;
+      // The held alteration only grows, so the search runs only when it can change it: not
+      // while the held course still clears the target (the search would return at most the
+      // held alteration), nor once it is at the largest searched (one candidate, the held
+      // one, says whether it still clears).
+      if (held > 0 &&
+          alteration_clears(own, t, s->ref_course_rad + side * held, clearance, astern, p_)) {
+        sufficient = true;
+      } else if (held > 0 && held >= p_.max_alteration_rad - Scalar(1e-6)) {
+        sufficient = false;
+      } else {
+        const Scalar found =
+            find_alteration(own, t, s->ref_course_rad, s->side, clearance, astern, p_, sufficient);
+        if (found > s->alteration_rad) s->alteration_rad = found;
+      }
       if (!sufficient && s->role == ColregRole::kStandOnActing &&
           s->encounter == Encounter::kCrossingStandOn) {
         const Scalar away = away_alteration(own, t, s->ref_course_rad, p_);
