@@ -194,6 +194,13 @@ const std::map<std::string, std::vector<Rule>>& rules() {
       {"colreg-being-overtaken",
        {{257000006, "overtaken", kMinCpa_m, "port", "none", 0.0, kStandOnTolerance_deg,
          kStandOnTolerance_deg, 0.0}}},
+      {"colreg-being-overtaken-1mps",
+       {{257000006, "overtaken", kMinCpa_m, "port", "none", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
+      // At 4 m/s, overtaken at 8 m/s 60 m off.
+      {"colreg-being-overtaken-4mps",
+       {{257000006, "overtaken", kMinCpa_m, "port", "none", 0.0, kStandOnTolerance_deg,
+         kStandOnTolerance_deg, 0.0}}},
       // Rule 15 with a buoy beside the give-way leg: astern of the vessel, clear of the buoy.
       {"colreg-crossing-starboard-obstacle",
        {{257000002, "crossing_starboard", kMinCpa_m, "", "not-ahead", kApparentAlteration_deg,
