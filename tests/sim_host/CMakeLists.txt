@@ -220,9 +220,10 @@ if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
     set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
                          RESOURCE_LOCK usv_sim_vcan_guest)
   endforeach()
-  # Two encounters the same way, judged by colreg_test's rules (hil_vcan.sh ... colreg): the
-  # other vessel reaches the autopilot only as AIS frames on the real vcan.
-  foreach(name colreg-head-on colreg-crossing-starboard)
+  # Every encounter type the same way (at 2 m/s), judged by colreg_test's rules (hil_vcan.sh
+  # ... colreg): the other vessel reaches the autopilot only as AIS frames on the real vcan.
+  foreach(name colreg-head-on colreg-crossing-starboard colreg-crossing-port-stand-on
+               colreg-crossing-port-gives-way colreg-overtaking colreg-being-overtaken)
     set(out "${USV_SIM_TEST_OUT}/hil")
     add_test(NAME sim_hil_vcan.${name}
       COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
