@@ -12,6 +12,7 @@
 #include "usv/control/horizons.hpp"
 #include "usv/control/rudder_hold.hpp"
 #include "usv/control/track_controller.hpp"
+#include "usv/control/tuning_defaults.hpp"
 
 namespace usv::fw {
 namespace {
@@ -61,6 +62,10 @@ class TrackSteering final : public Steering {
     c.guidance.acceptance_radius_m = static_cast<Scalar>(mission.acceptance_radius_m);
     c.guidance.arrival_radius_m = static_cast<Scalar>(mission.acceptance_radius_m);
     c.current.time_constant_s = static_cast<Scalar>(kDriftTimeConstantS);
+    // Far off the path the approach is the one from the capture band's edge: the MPC's answer
+    // to a larger error is a steeper intercept at full rudder that a hull slower than the
+    // model (a boat before its identified model is pasted in) overshoots into a hunt.
+    c.capture_m = static_cast<Scalar>(control::tuning::kCapture_m);
     const control::TrackConfigStatus s = ctrl_.configure(c);
     if (s != control::TrackConfigStatus::kOk) {
       if (s == control::TrackConfigStatus::kMpcRejected)

@@ -70,6 +70,18 @@ foreach(path ${USV_SIM_SCENARIOS})
   set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
 endforeach()
 
+# Every scenario with sensor noise again with seeds 1-10 (the noise and wave streams): the
+# rudder-wear and tracking limits must hold for the noise a user's boat gets, not only for
+# the shipped seed. About 0.1 s of usv-sim per seed on the host: ~1 s per scenario.
+foreach(path ${USV_SIM_SCENARIOS})
+  get_filename_component(name "${path}" NAME_WE)
+  file(READ "${path}" _usv_scenario_text)
+  if(_usv_scenario_text MATCHES "\n(heading_noise_deg|rate_noise_dps|position_noise_m) *= *[0-9.]*[1-9]")
+    add_test(NAME sim_closedloop_seeds.${name} COMMAND usv_sim_closedloop_test ${name} --seeds 1-10)
+    set_tests_properties(sim_closedloop_seeds.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
+  endif()
+endforeach()
+
 # The COLREG scenarios (sim_host/scenarios/colreg, not in the golden record): other vessels
 # known to the firmware only through the simulator's AIS transponder, the behaviour judged
 # from the run by colreg_test.cpp. Those the firmware does not pass yet are registered

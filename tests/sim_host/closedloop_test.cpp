@@ -6,7 +6,10 @@
 // changes how the boat is steered, by one rudder frame, fails here.
 // One ctest test per scenario (see CMakeLists.txt) so they run in parallel.
 //   usv_sim_closedloop_test SCENARIO [BOARD.toml] [--golden-only] [--no-golden]
-//                           [--like|--unlike REF]
+//                           [--like|--unlike REF] [--seeds A-B]
+// --seeds A-B: instead, the scenario with each seed from A to B (every random stream: the
+// sensor noise, the waves) against the same thresholds, no golden record: a user's boat
+// does not run the shipped seed, so a limit met only on it is not met.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -30,15 +33,35 @@ bool unlike = false;       // --unlike REF: the same comparison must fail (a neg
 // Magnetic Model at that date, when the bus gives none) is checked for determinism by a
 // second run instead of against a record.
 bool no_golden = false;
+int seed_first = 0, seed_last = -1;  // --seeds A-B (none: last < first)
 
-std::string run_scenario(const std::string& out, const std::string& name = scenario_arg) {
+std::string run_scenario(const std::string& out, const std::string& name = scenario_arg,
+                         int seed = -1) {
   const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + name + ".toml";
   const std::string board = board_arg.empty() ? "" : " --board '" + board_arg + "'";
+  const std::string seed_opt = seed < 0 ? "" : " --seed " + std::to_string(seed);
   return "mkdir -p '" + out + "' && '" + USV_SIM_EXE + "' run '" + scenario + "' --out '" + out +
-         "' --loopback --no-plot" + board + " > '" + out + "/sim.log' 2>&1";
+         "' --loopback --no-plot" + board + seed_opt + " > '" + out + "/sim.log' 2>&1";
+}
+
+// Every seed of --seeds meets the scenario's thresholds (run_checks.cpp, the rudder-wear
+// limits of a noisy run included); check_run prints each seed's reversal rate and xte.
+TEST(ClosedLoop, EverySeedMeetsThresholds) {
+  if (seed_last < seed_first) GTEST_SKIP() << "no --seeds given";
+  const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
+  for (int seed = seed_first; seed <= seed_last; ++seed) {
+    const std::string out =
+        std::string(USV_TEST_OUT_DIR) + "/seeds/" + scenario_arg + "/seed-" + std::to_string(seed);
+    ASSERT_EQ(std::system(run_scenario(out, scenario_arg, seed).c_str()), 0)
+        << "usv-sim failed with --seed " << seed << "; see " << out << "/sim.log";
+    std::printf("seed %d:\n", seed);
+    for (const auto& f : usv::sim::test::check_run(scenario, out))
+      ADD_FAILURE() << scenario_arg << " --seed " << seed << ": " << f;
+  }
 }
 
 TEST(ClosedLoop, ScenarioMeetsThresholds) {
+  if (seed_last >= seed_first) GTEST_SKIP() << "--seeds: EverySeedMeetsThresholds instead";
   ASSERT_FALSE(scenario_arg.empty()) << "pass the scenario name as the first argument";
   const std::string scenario = std::string(USV_SCENARIO_DIR) + "/" + scenario_arg + ".toml";
   // Another board gets its own output directory and golden key: <scenario>@<board file name>.
@@ -142,6 +165,12 @@ int main(int argc, char** argv) {
                i + 1 < argc) {
       unlike = std::strcmp(argv[i], "--unlike") == 0;
       like_arg = argv[++i];
+    } else if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%d-%d", &seed_first, &seed_last) != 2 || seed_first < 0 ||
+          seed_last < seed_first) {
+        std::fprintf(stderr, "--seeds wants A-B with 0 <= A <= B, got %s\n", argv[i]);
+        return 2;
+      }
     } else if (scenario_arg.empty()) {
       scenario_arg = argv[i];
     } else {

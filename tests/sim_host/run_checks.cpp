@@ -247,6 +247,38 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
       if (rms2 > 0.3) F("second-half RMS xte " + std::to_string(rms2) + " m > 0.3 m under noise");
     }
   }
+  // An identification run steers the route with a model the manoeuvre has just shown to be
+  // wrong (the identified one is only reported, never used): it must still settle after the
+  // manoeuvre, not hunt. Over the run's second half (the return from the zig-zag and the
+  // track after it): the order at its limit for at most 2 s at a stretch, and RMS xte at most
+  // 0.5 m (looser than the 0.3 m of a noisy run, whose second half holds no manoeuvre).
+  if (t["identify"].as_table() != nullptr) {
+    constexpr double kMaxSaturatedStretch_s = 2.0;
+    constexpr double kMaxSettledRmsXte_m = 0.5;
+    double stretch_from = -1, longest = 0, sq = 0;
+    std::size_t n = 0;
+    for (const Row& r : rows) {
+      if (r.t < 0.5 * t_end) continue;
+      sq += r.xte * r.xte;
+      ++n;
+      if (std::fabs(r.cmd) >= limit_deg - 0.01) {
+        if (stretch_from < 0) stretch_from = r.t;
+        longest = std::max(longest, r.t - stretch_from + 0.08);
+      } else {
+        stretch_from = -1;
+      }
+    }
+    const double rms2 = std::sqrt(sq / static_cast<double>(std::max<std::size_t>(n, 1)));
+    std::printf(
+        "after the manoeuvre: second-half RMS xte %.3f m, longest saturated stretch %.2f s\n", rms2,
+        longest);
+    if (longest > kMaxSaturatedStretch_s)
+      F("rudder order at its limit for " + std::to_string(longest) +
+        " s at a stretch in the second half of an identification run (hunting)");
+    if (rms2 > kMaxSettledRmsXte_m)
+      F("second-half RMS xte " + std::to_string(rms2) +
+        " m > 0.5 m after the identification manoeuvre (not settled)");
+  }
   // Goal.
   double goal_t = -1;
   for (const Row& r : rows) {

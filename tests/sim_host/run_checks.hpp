@@ -19,7 +19,11 @@ struct CheckSummary {
 // min clearance >= 1.0 m with obstacles, back within 0.5 m of the path after the last
 // obstacle (and at the end in every scenario), goal reached, rudder within its limit,
 // the exact CSV header, metrics.json consistent with the recomputation; fault scenarios:
-// heading dropout -> failsafe entered and left (TRACK again), jammed rudder -> alarm.
+// heading dropout -> failsafe entered and left (TRACK again), jammed rudder -> alarm;
+// sensor noise: at most 30 rudder reversals a minute and (outside identification) RMS xte
+// over the second half at most 0.3 m; identification: the identified model against the
+// plant, and settled after the manoeuvre (second half: no saturated stretch over 2 s, RMS
+// xte at most 0.5 m).
 std::vector<std::string> check_run(const std::string& scenario_path, const std::string& out_dir,
                                    CheckSummary* summary = nullptr);
 

@@ -473,6 +473,48 @@ TEST(TrackController, MoveLineMovesTheLineAndKeepsTheState) {
   EXPECT_EQ(D(out.rudder_cmd_rad), 0.0);  // reset
 }
 
+// The capture band: the solve sees the cross-track error bounded to +-capture_m (so a
+// fresh controller 10 m off computes what one without the band computes 4 m off, bit for
+// bit), the output reports the real error, inside the band nothing changes, and a band that
+// is negative or not finite is refused.
+TEST(TrackController, CaptureBandBoundsTheErrorTheSolveSees) {
+  TrackControllerConfig bad = default_config(2.0);
+  auto refused = std::make_unique<Ctl>();
+  bad.capture_m = S(-1);
+  EXPECT_EQ(refused->configure(bad), TrackConfigStatus::kGuidanceParams);
+  bad.capture_m = std::numeric_limits<Scalar>::quiet_NaN();
+  EXPECT_EQ(refused->configure(bad), TrackConfigStatus::kGuidanceParams);
+  EXPECT_FALSE(refused->configured());
+
+  TrackControllerConfig banded = default_config(2.0);
+  banded.capture_m = S(4);
+  const auto first_tick = [](const TrackControllerConfig& c, double x_m, TrackOutput& out,
+                             double& solve_e_m) {
+    auto ctl = std::make_unique<Ctl>();
+    ASSERT_EQ(ctl->configure(c), TrackConfigStatus::kOk);
+    ASSERT_EQ(ctl->set_heading_hold(0, 0, 0), RouteStatus::kOk);  // northbound line x = 0
+    NavInput in{};
+    in.x_m = S(x_m);
+    in.y_m = S(10);
+    in.speed_mps = S(2);
+    ASSERT_EQ(ctl->step(in, out), TrackStatus::kOk);
+    solve_e_m = D(ctl->last_input().x0(2));
+  };
+  for (const double side : {1.0, -1.0}) {
+    TrackOutput far{}, edge{}, inside_banded{}, inside_plain{};
+    double e_far = 0, e_edge = 0, e_in_banded = 0, e_in_plain = 0;
+    first_tick(banded, 10 * side, far, e_far);
+    first_tick(default_config(2.0), 4 * side, edge, e_edge);
+    EXPECT_NEAR(D(far.xte_m), 10 * side, 1e-5);  // the real error is reported
+    EXPECT_EQ(e_far, e_edge);                    // the solve sees the band's edge
+    EXPECT_EQ(D(far.rudder_cmd_rad), D(edge.rudder_cmd_rad));
+    first_tick(banded, 2 * side, inside_banded, e_in_banded);
+    first_tick(default_config(2.0), 2 * side, inside_plain, e_in_plain);
+    EXPECT_EQ(e_in_banded, e_in_plain);
+    EXPECT_EQ(D(inside_banded.rudder_cmd_rad), D(inside_plain.rudder_cmd_rad));
+  }
+}
+
 TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
   auto ctl = make_controller(default_config(2.0));
   test::Scenario sc = test::scenario3(2.0);

@@ -95,7 +95,7 @@ TEST(MissionConfig, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(c.q_r, 1.0);
   EXPECT_EQ(c.q_psi, 10.0);
   EXPECT_EQ(c.q_e, 1.0);
-  EXPECT_EQ(c.R, 8.0);
+  EXPECT_EQ(c.R, 10.0);
   EXPECT_EQ(c.H, 1.0);
   EXPECT_EQ(c.risk_gain, 20.0);
   EXPECT_EQ(c.xi_per_s, 0.15);

@@ -58,8 +58,8 @@ class TrackController {
   // Cost: speed_grid_entries(step) MpcCache::configure calls (48 by default, a few ms on the
   // host: start-up only). On failure the controller is left not configured; a model,
   // weight or limit the Mpc refuses at any grid speed gives kMpcRejected (mpc_status(),
-  // rejected_speed_mps()). The route is kept; the controller state (U_sum, drift, side
-  // memory, warm start) resets.
+  // rejected_speed_mps()); a negative or non-finite capture_m gives kGuidanceParams. The
+  // route is kept; the controller state (U_sum, drift, side memory, warm start) resets.
   [[nodiscard]] TrackConfigStatus configure(const TrackControllerConfig& c) noexcept {
     configured_ = false;
     if (c.current_mode != CurrentCompensation::kCrabAngle &&
@@ -67,6 +67,8 @@ class TrackController {
         c.current_mode != CurrentCompensation::kOff)
       return TrackConfigStatus::kBadCurrentMode;
     if (guidance_.set_params(c.guidance) != GuidanceStatus::kOk)
+      return TrackConfigStatus::kGuidanceParams;
+    if (!(c.capture_m >= Scalar(0)) || !std::isfinite(c.capture_m))
       return TrackConfigStatus::kGuidanceParams;
     if (risk_.configure(c.risk) != RiskStatus::kOk) return TrackConfigStatus::kRiskParams;
     if (current_.configure(c.current, c.model.Ts_s) != CurrentStatus::kOk)
@@ -260,6 +262,14 @@ class TrackController {
     push_port_ = rs.push_port;
     out.min_obstacle_gap_m = rs.current_gap_m;
 
+    // The solve and the risk state's integral of e see the error to the shifted path within
+    // the capture band (TrackControllerConfig::capture_m); the rollout above keeps the real
+    // one.
+    if (config_.capture_m > Scalar(0)) {
+      const Scalar cap = config_.capture_m;
+      const Scalar to_path = mi.x0(2) - mi.x0(3);
+      mi.x0(2) = mi.x0(3) + (to_path > cap ? cap : (to_path < -cap ? -cap : to_path));
+    }
     MpcSolution<Nc>& sol = solution_;
     const SolveStatus sst = workspace_.solve(solver, mi, sol);
     out.solve_status = sst;

@@ -34,6 +34,13 @@ struct TrackControllerConfig {
   RiskParams risk{};
   CurrentParams current{};
   CurrentCompensation current_mode = CurrentCompensation::kCrabAngle;
+  // Capture band (m, >= 0; 0: none): the MPC's solve is given the cross-track error to the
+  // risk-shifted path bounded to +-capture_m, so that far off the path it approaches along
+  // the intercept it takes from capture_m instead of an ever steeper one, which a hull
+  // slower than the model overshoots. The risk state's integral of e gets the same bounded
+  // error (no wind-up while far off); the drift estimate and the risk rollout (where the
+  // vessel will be) the real one. The firmware sets tuning::kCapture_m.
+  Scalar capture_m = 0;
 };
 
 // One tick of navigation data, local frame (see angles.hpp).

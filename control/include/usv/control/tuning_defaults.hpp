@@ -14,10 +14,15 @@ namespace usv::control::tuning {
 inline constexpr double kQr = 1.0;         // weight on yaw rate r, per step
 inline constexpr double kQpsi = 10.0;      // weight on heading error psi_bar, per step
 inline constexpr double kQe = 1.0;         // weight on e - U_sum (m), per step
-inline constexpr double kR = 8.0;          // weight on each rudder move (rad^2)
+inline constexpr double kR = 10.0;         // weight on each rudder move (rad^2)
 inline constexpr double kH = 1.0;          // risk weight: changes J, never the optimal U
 inline constexpr double kRiskGain = 20.0;  // k_r: lateral repulsion -> U_sum rate
 inline constexpr double kXi_per_s = 0.15;  // decay of U_sum back to the path
+// Capture band of the cross-track error the MPC is given (TrackControllerConfig::capture_m,
+// m): beyond it the approach is the one from 4 m. Without it a hull with 40 % of the
+// model's rudder authority (K/T) hunts at full rudder after an 8 m offset; with it every
+// first-order hull of K 0.4-1.1 /s, T 0.5-2 s settles (docs/guidance-and-risk.md, 6.2).
+inline constexpr double kCapture_m = 4.0;
 // The control tick: the one definition of the period. The firmware's scheduler, replay
 // grid and board check, the simulator's lock-step clock and every Ts default derive from
 // it. The controller's horizons and precomputed gains are built for this period only.
