@@ -72,7 +72,7 @@ endforeach()
 
 # Every scenario with sensor noise again with seeds 1-10 (the noise and wave streams): the
 # rudder-wear and tracking limits must hold for the noise a user's boat gets, not only for
-# the shipped seed. About 0.1 s of usv-sim per seed on the host: ~1 s per scenario.
+# the shipped seed. 0.1-0.2 s of usv-sim per seed on the host: 1.4-2.3 s per scenario.
 foreach(path ${USV_SIM_SCENARIOS})
   get_filename_component(name "${path}" NAME_WE)
   file(READ "${path}" _usv_scenario_text)
