@@ -5,69 +5,15 @@
 #include <cstdio>
 
 #include "usv/control/angles.hpp"
-#include "usv/n2k/can_id.hpp"
-#include "usv/n2k/pgns.hpp"
 
 namespace usv::fw {
 namespace {
-
-// An IDENTIFY command refused, counted by its reason. O(1).
-void count_identify_refusal(ModeReason reason, FirmwareDiagnostics& d) noexcept {
-  switch (reason) {
-    case ModeReason::kRefusedNoHeading:
-      ++d.identify_refused_no_heading;
-      break;
-    case ModeReason::kRefusedNoRudderFeedback:
-      ++d.identify_refused_no_rudder_feedback;
-      break;
-    case ModeReason::kRefusedTooSlow:
-      ++d.identify_refused_too_slow;
-      break;
-    case ModeReason::kRefusedNotOpenWater:
-      ++d.identify_refused_not_open_water;
-      break;
-    case ModeReason::kRefusedAlarm:
-      ++d.identify_refused_alarm;
-      break;
-    default:
-      ++d.identify_refused_other;
-      break;
-  }
-}
-
-// The manoeuvre's counters into the firmware's, as the traffic stage's are. O(1).
-void copy_identify_counters(const IdentifyDiagnostics& m, FirmwareDiagnostics& d) noexcept {
-  const auto ended = [&m](IdentifyOutcome o) { return m.ended[static_cast<std::size_t>(o)]; };
-  d.identify_started = m.started;
-  d.identify_identified = ended(IdentifyOutcome::kIdentified);
-  d.identify_aborted_alarm = ended(IdentifyOutcome::kAlarm);
-  d.identify_aborted_sensor_lost = ended(IdentifyOutcome::kSensorLost);
-  d.identify_aborted_obstacle = ended(IdentifyOutcome::kObstacle);
-  d.identify_aborted_too_slow = ended(IdentifyOutcome::kTooSlow);
-  d.identify_aborted_duration = ended(IdentifyOutcome::kDurationExceeded);
-  d.identify_aborted_poor_fit = ended(IdentifyOutcome::kPoorFit);
-  d.identify_cancelled = ended(IdentifyOutcome::kCancelled);
-  d.identify_chain_breaks = m.chain_breaks;
-}
 
 void set_why(char* why, std::size_t len, const char* text) {
   if (why != nullptr && len > 0) std::snprintf(why, len, "%s", text);
 }
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
-
-// The board's [colreg] with the mission's keys in place of its own.
-control::ColregParams colreg_params(const BoardConfig& board, const MissionConfig& mission) {
-  return with_keys(board.colreg, mission.colreg);
-}
-
-// The target table's safety domain keeps the COLREG clearance between hulls.
-AisTargetConfig ais_config(const BoardConfig& board, const MissionConfig& mission) {
-  AisTargetConfig c;
-  c.domain.min_clearance_m = colreg_params(board, mission).min_cpa_m;
-  c.own_mmsi = board.own_mmsi;
-  return c;
-}
 
 }  // namespace
 
@@ -82,32 +28,19 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       inputs_(board, network_.claimer()),
       estimate_(board),
       obstacles_(board, mission),
-      traffic_(ais_config(board, mission), colreg_params(board, mission)),
+      traffic_(board, mission, diag_, logger),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
       supervisor_(board, alarms_, diag_, logger),
-      identify_(board) {
-  router_.set_traffic(&traffic_);
+      identify_(board, publisher_, diag_, logger) {
+  router_.set_traffic(&traffic_.traffic());
 }
 
 Autopilot::~Autopilot() = default;
 
 AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
-  // The mission's [colreg] keys were each checked in their range; with the board's in place
-  // of the others they must still fit together (the alteration limits).
-  const control::ColregParams colreg = colreg_params(board_, mission_);
-  if (control::validate(colreg) != control::ColregParamStatus::kOk) {
-    if (why != nullptr && why_len > 0) {
-      std::snprintf(why, why_len,
-                    "colreg: the mission's [colreg] with the board's (min_alteration_deg %.1f, "
-                    "max_alteration_deg %.1f): %s",
-                    deg(static_cast<double>(colreg.min_alteration_rad)),
-                    deg(static_cast<double>(colreg.max_alteration_rad)),
-                    control::to_string(control::validate(colreg)));
-    }
-    return AutopilotStatus::kControllerRejected;
-  }
+  if (!traffic_.check(why, why_len)) return AutopilotStatus::kControllerRejected;
   char reason[1024] = {};
   SteeringInitStatus s = make_steering(board_, mission_, steering_, reason, sizeof reason);
   if (s == SteeringInitStatus::kOk && !estimate_.configure(mission_, reason, sizeof reason)) {
@@ -130,40 +63,8 @@ AutopilotStatus Autopilot::init(char* why, std::size_t why_len) {
       traffic_.set_datum(datum);
     }
   }
-  // Kernel-side filters: only the PGNs the autopilot reads pass (any source; trust is
-  // checked per frame so untrusted senders are counted). Mask covers DP+PF(+PS for PDU2).
-  static constexpr n2k::Pgn kRx[] = {n2k::pgn::kVesselHeading,
-                                     n2k::pgn::kRateOfTurn,
-                                     n2k::pgn::kPositionRapid,
-                                     n2k::pgn::kCogSogRapid,
-                                     n2k::pgn::kRudder,
-                                     n2k::pgn::kMagneticVariation,
-                                     n2k::pgn::kPropObstacle,
-                                     n2k::pgn::kPropObstacleVelocity,
-                                     n2k::pgn::kPropAutopilotCommand,
-                                     n2k::pgn::kAisClassAPosition,
-                                     n2k::pgn::kAisClassBPosition,
-                                     n2k::pgn::kAisClassAStatic,
-                                     n2k::pgn::kAisClassBStaticA,
-                                     n2k::pgn::kAisClassBStaticB,
-                                     n2k::pgn::kIsoRequest,
-                                     n2k::pgn::kIsoAddressClaim,
-                                     n2k::pgn::kSystemTime,
-                                     n2k::pgn::kGnssPositionData};
-  hal::CanFilter filters[sizeof kRx / sizeof kRx[0]];
-  std::size_t nf = 0;
-  for (const n2k::Pgn p : kRx) {
-    hal::CanFilter& f = filters[nf++];
-    f.extended = true;
-    if (n2k::is_pdu1(p)) {
-      f.id = (p & 0x3FF00u) << 8;
-      f.mask = 0x3FF0000u;  // DP + PF; any destination (checked in software)
-    } else {
-      f.id = (p & 0x3FFFFu) << 8;
-      f.mask = 0x3FFFF00u;
-    }
-  }
-  if (port_.set_filters(filters, nf) != hal::CanStatus::kOk) {
+  const ReceiveFilters filters = receive_filters();
+  if (port_.set_filters(filters.data(), filters.size()) != hal::CanStatus::kOk) {
     set_why(why, why_len, "bus refused the acceptance filters");
     return AutopilotStatus::kFilterRejected;
   }
@@ -205,10 +106,7 @@ void Autopilot::restart_controller() noexcept {
 
 void Autopilot::report_mode(const ModeChange& ch, const char* cause,
                             std::uint64_t now_us) noexcept {
-  if (ch.changed() && ch.from == Mode::kIdentify && identify_.running()) {
-    identify_.cancel(now_us);  // another command ended the manoeuvre
-    report_identify(now_us);
-  }
+  if (ch.changed() && ch.from == Mode::kIdentify) identify_.left(now_us);
   if (ch.changed()) {
     ++diag_.mode_changes;
     alarms_.request_status();
@@ -244,19 +142,14 @@ void Autopilot::handle_command(const CommandMsg& c, std::uint64_t now_us) noexce
   EngageConditions cond = conditions(now_us);
   double heading_rad = c.heading_rad;
   if (c.command == ModeCommand::kIdentify) {
-    const SensorValues& v = inputs_.values();
-    cond.rudder_feedback_ok = inputs_.fresh(SensorRole::kRudder, now_us);
-    cond.speed_ok =
-        inputs_.fresh(SensorRole::kCogSog, now_us) && v.sog_mps >= board_.identify_min_speed_mps;
-    cond.open_water = identify_clearance_m(now_us) >= 0.0;
-    cond.no_alarm = alarms_.bits() == 0;
-    heading_rad = v.heading_rad;  // the manoeuvre returns to the present heading
+    // The manoeuvre returns to the present heading.
+    heading_rad =
+        identify_.conditions(now_us, inputs_, identify_clearance_m(now_us), alarms_.bits(), cond);
   }
   const ModeChange ch = modes_.command(c.command, heading_rad, cond);
-  if (ch.changed() && ch.to == Mode::kIdentify) identify_.start(now_us, heading_rad);
+  if (c.command == ModeCommand::kIdentify) identify_.commanded(ch, now_us, heading_rad);
   if (ch.refused()) {
     ++diag_.commands_refused;
-    if (c.command == ModeCommand::kIdentify) count_identify_refusal(ch.reason, diag_);
   } else {
     ++diag_.commands_accepted;
   }
@@ -315,26 +208,6 @@ void Autopilot::supervise_position(std::uint64_t now_us) noexcept {
   supervisor_.position_alarms(now_us, inputs_);
 }
 
-void Autopilot::track_traffic(std::uint64_t now_us) noexcept {
-  const SensorValues& v = inputs_.values();
-  OwnShip own;
-  own.valid = inputs_.datum_ok() && inputs_.freshness(SensorRole::kPosition).ever();
-  own.x_m = estimate_.x_m();
-  own.y_m = estimate_.y_m();
-  // Over ground: the GNSS course and speed while fresh, else the heading at the estimate's
-  // speed (a current makes the two differ; CPA wants the ground track).
-  const bool cog_ok = inputs_.fresh(SensorRole::kCogSog, now_us) && std::isfinite(v.cog_rad);
-  const double course = cog_ok ? v.cog_rad : v.heading_rad;
-  const double speed = cog_ok ? v.sog_mps : estimate_.speed_mps();
-  own.vx_mps = speed * std::sin(course);
-  own.vy_mps = speed * std::cos(course);
-  const double heading =
-      inputs_.fresh(SensorRole::kHeading, now_us) && v.heading_true ? v.heading_rad : course;
-  traffic_.tick(now_us, own, heading, log_);
-  diag_.ais = traffic_.table().diagnostics();
-  diag_.colreg = traffic_.colreg_diagnostics();
-}
-
 void Autopilot::steer(std::uint64_t now_us) noexcept {
   const Mode mode = modes_.mode();
   const bool holds =
@@ -360,7 +233,7 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
     steering_active_ = true;
     estimate_.controller_input(now_us, inputs_, guard_.last_rad(), nav_);
     rec_.obstacles =
-        static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_, &traffic_));
+        static_cast<std::uint32_t>(obstacles_.fill(now_us, start_us_, nav_, &traffic_.traffic()));
     ++diag_.controller_calls;
     // TRACK giving way to another vessel: the avoidance leg along the COLREG course (the MPC's
     // 4.8 s horizon and 30 m offset cap cannot make a rule 8 alteration); the route again
@@ -420,70 +293,18 @@ void Autopilot::steer(std::uint64_t now_us) noexcept {
 }
 
 double Autopilot::identify_clearance_m(std::uint64_t now_us) noexcept {
-  (void)obstacles_.fill(now_us, start_us_, nav_, &traffic_);
-  double margin = 1.0e300;
-  const double x = estimate_.x_m();
-  const double y = estimate_.y_m();
-  for (int i = 0; i < nav_.obstacle_count; ++i) {
-    const control::Obstacle& o = nav_.obstacles[static_cast<std::size_t>(i)];
-    const double a = static_cast<double>(o.radius_m);
-    const double edge =
-        std::hypot(static_cast<double>(o.x_m) - x, static_cast<double>(o.y_m) - y) - a;
-    const double safety =
-        std::fmax(static_cast<double>(o.lambda0) * a, board_.identify_clearance_m);
-    margin = std::fmin(margin, edge - safety);
-  }
-  return margin;
+  (void)obstacles_.fill(now_us, start_us_, nav_, &traffic_.traffic());
+  return identify_.clearance_m(nav_, estimate_.x_m(), estimate_.y_m());
 }
 
 double Autopilot::steer_identify(std::uint64_t now_us) noexcept {
-  IdentifyInput in;
-  const SensorValues& v = inputs_.values();
-  in.heading_rad = v.heading_rad;
-  in.rate_radps = v.rate_radps;
-  in.rudder_fb_rad = v.rudder_fb_rad;
-  in.speed_mps = v.sog_mps;
-  in.heading_fresh = inputs_.fresh(SensorRole::kHeading, now_us);
-  in.rate_fresh = inputs_.fresh(SensorRole::kRateOfTurn, now_us);
-  in.rudder_fresh = inputs_.fresh(SensorRole::kRudder, now_us);
-  in.speed_fresh = inputs_.fresh(SensorRole::kCogSog, now_us);
-  in.alarm_bits = alarms_.bits();
-  in.clearance_m = identify_clearance_m(now_us);
-  const IdentifyStep st = identify_.step(now_us, in);
+  const IdentifyStep st =
+      identify_.step(now_us, inputs_, alarms_.bits(), identify_clearance_m(now_us));
   if (!st.ended) return st.rudder_order_rad;
-  report_identify(now_us);
-  const ModeChange ch = modes_.identify_ended(identify_.start_heading_rad());
-  report_mode(ch, to_string(identify_.result().outcome), now_us);
+  const IdentifyManoeuvre& m = identify_.manoeuvre();
+  const ModeChange ch = modes_.identify_ended(m.start_heading_rad());
+  report_mode(ch, to_string(m.result().outcome), now_us);
   return guard_.last_rad();  // this tick; HEADING_HOLD steers from the next
-}
-
-void Autopilot::report_identify(std::uint64_t now_us) noexcept {
-  const IdentifyResult& r = identify_.result();
-  const control::NomotoFit& f = r.fit;
-  constexpr double kDeg = 180.0 / control::kPi;
-  if (r.outcome == IdentifyOutcome::kIdentified) {
-    log_event(log_, now_us,
-              "identify: K=%.4f/s T=%.3fs offset=%+.2fdeg speed=%.2fm/s residual=%.3fdeg/s "
-              "rel_std=%.3f (%d reversals, %.1f s)",
-              f.K_per_s, f.T_s, f.rudder_offset_rad * kDeg, r.speed_mps, f.residual_rms_degps,
-              f.rel_std, r.reversals, r.duration_s);
-    char table[1024];
-    (void)identified_vessel_table(r, board_.nominal_speed_mps, table, sizeof table);
-    log_.identified(table);
-  } else if (r.outcome == IdentifyOutcome::kAlarm) {
-    log_event(log_, now_us, "identify aborted: alarm %s (%d reversals, %.1f s)",
-              r.alarm >= 0 ? to_string(static_cast<Alarm>(r.alarm)) : "?", r.reversals,
-              r.duration_s);
-  } else if (r.outcome == IdentifyOutcome::kPoorFit && r.fitted) {
-    log_event(log_, now_us,
-              "identify aborted: poor-fit: %s (K=%.4f/s T=%.3fs residual=%.3fdeg/s rel_std=%.3f "
-              "never used)",
-              r.detail, f.K_per_s, f.T_s, f.residual_rms_degps, f.rel_std);
-  } else {
-    log_event(log_, now_us, "identify aborted: %s (%d reversals, %.1f s)", to_string(r.outcome),
-              r.reversals, r.duration_s);
-  }
-  publisher_.identify_result(r, now_us);
 }
 
 void Autopilot::supervise_output(std::uint64_t now_us) noexcept {
@@ -534,15 +355,14 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   rec_.now_us = now_us;
   // BusPort -> SensorInputs, Network, ObstacleTracks (bounded: the rest waits in the queue)
   if (drain(now_us) == kMaxFramesPerTick) ++diag_.frames_deferred_ticks;
-  port_.recover_if_idle(now_us);       // an interface back up with nothing to read
-  inputs_.settle(now_us);              // frames without a receive time: fresh from now
-  supervise_sensors(now_us);           // heading / rate / speed / rudder-feedback alarms
-  estimate_.advance(now_us, inputs_);  // position (fix or dead reckoning), speed
-  supervise_position(now_us);          // dead-reckoning limit: TRACK -> HEADING_HOLD
-  track_traffic(now_us);               // AIS targets ranked, encounters decided
+  port_.recover_if_idle(now_us);              // an interface back up with nothing to read
+  inputs_.settle(now_us);                     // frames without a receive time: fresh from now
+  supervise_sensors(now_us);                  // heading / rate / speed / rudder-feedback alarms
+  estimate_.advance(now_us, inputs_);         // position (fix or dead reckoning), speed
+  supervise_position(now_us);                 // dead-reckoning limit: TRACK -> HEADING_HOLD
+  traffic_.tick(now_us, inputs_, estimate_);  // AIS targets ranked, encounters decided
   obstacles_.expire(now_us);
-  steer(now_us);  // NavEstimate -> Steering -> CommandGuard
-  copy_identify_counters(identify_.diagnostics(), diag_);
+  steer(now_us);             // NavEstimate -> Steering -> CommandGuard
   supervise_output(now_us);  // jam, off-track, off-heading, overrun
   publish(now_us);           // Network, Publisher
   alarms_.flush(now_us);     // log summaries of rate-limited lines

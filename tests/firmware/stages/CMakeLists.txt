@@ -4,18 +4,22 @@ add_executable(usv_fw_stages_test
   command_guard_test.cpp
   frame_router_test.cpp
   heading_reference_test.cpp
+  identify_mode_test.cpp
   lockstep_bus_test.cpp
   magnetic_variation_test.cpp
   nav_estimate_test.cpp
   obstacles_test.cpp
   plausibility_test.cpp
   publisher_test.cpp
+  receive_filters_test.cpp
   requests_test.cpp
   rudder_order_test.cpp
+  scan_report_test.cpp
   source_disagreement_test.cpp
   sensor_inputs_test.cpp
   supervisor_test.cpp
   traffic_obstacles_test.cpp
+  traffic_watch_test.cpp
   variation_role_test.cpp)
 target_link_libraries(usv_fw_stages_test PRIVATE usv_firmware usv_hal usv_nmea2000 usv_warnings
                                                  GTest::gtest_main)

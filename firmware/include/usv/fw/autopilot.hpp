@@ -36,18 +36,21 @@
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/frame_router.hpp"
 #include "usv/fw/identify_manoeuvre.hpp"
+#include "usv/fw/identify_mode.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/modes.hpp"
 #include "usv/fw/nav_estimate.hpp"
 #include "usv/fw/network.hpp"
 #include "usv/fw/obstacles.hpp"
 #include "usv/fw/publisher.hpp"
+#include "usv/fw/receive_filters.hpp"
 #include "usv/fw/scheduler.hpp"
 #include "usv/fw/sensor_inputs.hpp"
 #include "usv/fw/steering.hpp"
 #include "usv/fw/supervisor.hpp"
 #include "usv/fw/telemetry.hpp"
 #include "usv/fw/traffic.hpp"
+#include "usv/fw/traffic_watch.hpp"
 #include "usv/hal/can_bus.hpp"
 
 namespace usv::fw {
@@ -142,9 +145,9 @@ class Autopilot {
   [[nodiscard]] ClaimState claim_state() const noexcept { return network_.claimer().state(); }
   [[nodiscard]] double last_rudder_command_rad() const noexcept { return guard_.last_rad(); }
   // The identification manoeuvre: its last result and its counters.
-  [[nodiscard]] const IdentifyManoeuvre& identify() const noexcept { return identify_; }
+  [[nodiscard]] const IdentifyManoeuvre& identify() const noexcept { return identify_.manoeuvre(); }
   // The other vessels (AIS) and their encounters, as of the last tick.
-  [[nodiscard]] const Traffic& traffic() const noexcept { return traffic_; }
+  [[nodiscard]] const Traffic& traffic() const noexcept { return traffic_.traffic(); }
 
  private:
   // Takes up to kMaxFramesPerTick frames, each through handle_frame. Returns how many.
@@ -159,20 +162,16 @@ class Autopilot {
   // the tick's command.
   void supervise_sensors(std::uint64_t now_us) noexcept;
   void supervise_position(std::uint64_t now_us) noexcept;
-  // The traffic stage's tick with our position and ground velocity now.
-  void track_traffic(std::uint64_t now_us) noexcept;
   void supervise_output(std::uint64_t now_us) noexcept;
   // The mode's rudder order through the controller (or the hold / centre actions) and the
   // command guard.
   void steer(std::uint64_t now_us) noexcept;
-  // IDENTIFY: the zig-zag's order for this tick; at its end the result is reported and
-  // the mode goes to HEADING_HOLD. O(1) (one identifier row, or its solve once).
+  // IDENTIFY: the zig-zag's order for this tick (IdentifyMode::step); at its end the mode
+  // goes to HEADING_HOLD. O(1) (one identifier row, or its solve once).
   [[nodiscard]] double steer_identify(std::uint64_t now_us) noexcept;
-  // The smallest margin of the obstacles (mission and detections) around the vessel:
-  // distance to the edge minus max(lambda0 * radius, [identify] clearance_m). O(obstacles).
+  // IdentifyMode::clearance_m over the obstacles (mission, detections, traffic) at now_us,
+  // filled into nav_ as the controller would get them. O(obstacles).
   [[nodiscard]] double identify_clearance_m(std::uint64_t now_us) noexcept;
-  // The result of a manoeuvre that ended: log line, 65405, the [vessel] table. O(1).
-  void report_identify(std::uint64_t now_us) noexcept;
   void publish(std::uint64_t now_us) noexcept;
   void record() noexcept;
   // The controller and the filters in front of it start afresh.
@@ -196,7 +195,7 @@ class Autopilot {
   SensorInputs inputs_;                 // trusted sensor values and their freshness
   NavEstimate estimate_;                // position, heading, rate, speed; the filters
   ObstacleTracks obstacles_;            // mission obstacles and detections
-  Traffic traffic_;                     // AIS targets and their COLREG encounters
+  TrafficWatch traffic_;                // AIS targets and their COLREG encounters
   std::unique_ptr<Steering> steering_;  // the controller
   control::NavInput nav_{};             // the controller's input, filled each steering tick
   // The controller's last output: the Steering's own, or no_output_ (before the first
@@ -207,8 +206,8 @@ class Autopilot {
   Publisher publisher_;  // what is sent when
   FrameRouter router_;   // each received frame to its stage
 
-  Supervisor supervisor_;       // the alarms on inputs and outputs, dead reckoning
-  IdentifyManoeuvre identify_;  // the IDENTIFY mode's zig-zag and fit
+  Supervisor supervisor_;  // the alarms on inputs and outputs, dead reckoning
+  IdentifyMode identify_;  // the IDENTIFY mode's zig-zag, fit and report
 
   bool steering_active_ = false;  // the controller ran last tick (else it restarts)
   std::uint8_t last_command_seq_ = 0;
