@@ -21,6 +21,7 @@
 #include "usv/control/geodesy.hpp"
 #include "usv/fw/address_claim.hpp"
 #include "usv/fw/ais_targets.hpp"
+#include "usv/fw/board_config.hpp"
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/traffic.hpp"
 #include "usv/hal/can_frame.hpp"
