@@ -1,8 +1,8 @@
 #pragma once
 // The autopilot: a short pipeline of stages that each own their state, run once every
 // 0.08 s by run_tick(now_us):
-//   BusPort -> SensorInputs -> NavEstimate -> Steering (with ObstacleTracks) ->
-//   CommandGuard -> Publisher,
+//   BusPort -> SensorInputs -> NavEstimate -> TrafficWatch -> Steering (with
+//   ObstacleTracks; or IdentifyMode in IDENTIFY) -> CommandGuard -> Publisher,
 // with Network (address claims) beside the inputs and the mode machine and alarms as the
 // supervision between them (docs/architecture.md walks the path function by function). No globals,
 // no OS calls: the bus and the logger are passed in and time is an argument, so the same code runs
