@@ -10,9 +10,9 @@
 # Not checked, because they never run inside the loop:
 #   firmware/src/core/cli.cpp     command-line parsing at start-up
 #   firmware/src/replay.cpp       offline replay of a candump log file (file I/O)
-#   firmware/src/bus_scan.cpp     the --scan-bus listing, a by-hand tool
 #   firmware/src/identify_log.cpp --identify: the offline model fit of a recorded log
-# (the board and mission parsers are another target, usv_fw_config: start-up only).
+# (the board and mission parsers are another target, usv_fw_config: start-up only). The
+# --scan-bus listing (scan_*.cpp) is a by-hand tool but is checked all the same: it passes.
 # Usage: scripts/check-fw-objects.sh [BUILD_DIR]   (default build/host-debug; configured
 # with its preset when missing). Exit 0 when every object is clean.
 set -uo pipefail
@@ -35,7 +35,7 @@ python3 - "$BUILD/compile_commands.json" "$ROOT" "$OUT" <<'PY' || exit 1
 import json, os, re, shlex, sys
 db, root, out = json.load(open(sys.argv[1])), os.path.realpath(sys.argv[2]), sys.argv[3]
 targets = ("usv_fw_core", "usv_firmware")
-skip = {"firmware/src/core/cli.cpp", "firmware/src/replay.cpp", "firmware/src/bus_scan.cpp",
+skip = {"firmware/src/core/cli.cpp", "firmware/src/replay.cpp",
         "firmware/src/identify_log.cpp"}
 n = 0
 for e in db:
