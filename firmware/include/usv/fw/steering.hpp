@@ -7,7 +7,10 @@
 //
 //   std::unique_ptr<Steering> s;
 //   make_steering(board, mission, s, why, n);          // start-up: allocates, checks
-//   if (tracking ? s->follow_route() : s->hold_heading(x, y, held)) {
+//   const bool ok = avoiding   ? s->avoid(x, y, colreg_course)   // giving way
+//                   : tracking ? s->rejoin(x, y)                   // the route (or back to it)
+//                              : s->hold_heading(x, y, held);
+//   if (ok) {
 //     est.filter(nav);                                 // the navigation filters
 //     const SteerOutput& out = s->step(nav);
 //   }
