@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 namespace {
 using namespace usv::control;
@@ -331,6 +333,211 @@ TEST(RiskSequence, InvalidObstaclesAreIgnoredAndCountedAndBehindOnesDoNotPush) {
   nan_obs[0].vx_mps = S(NAN);
   EXPECT_EQ(validate(nan_obs[0]), ObstacleStatus::kNonFinite);
   EXPECT_EQ(m.configure(RiskParams{S(-1)}), RiskStatus::kBadParams);
+}
+
+// The risk sequence step by step, as it was computed before obstacles out of reach were
+// skipped and the gap passes fused: every obstacle, every step, the potential of
+// repulsive_force_magnitude. The model must give the same bits, tick after tick.
+template <int Np>
+struct StepByStepRisk {
+  RiskParams params{};
+  SideRule sides{};
+  std::uint32_t clipped = 0;
+
+  void compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,
+               Eigen::Matrix<Scalar, Np, 1>& risk, RiskSummary& summary) {
+    risk.setZero();
+    summary = RiskSummary{};
+    constexpr std::size_t kN = static_cast<std::size_t>(Np);
+    Scalar s[kN], e[kN], t[kN];
+    s[0] = ro.along0_m;
+    e[0] = ro.x0(2);
+    t[0] = 0;
+    Scalar psi = ro.x0(1);
+    for (int k = 1; k < Np; ++k) {
+      s[k] = s[k - 1] + ro.Ts_s * ro.speed_mps * std::cos(psi);
+      e[k] = ro.x_pred(2, k - 1);
+      t[k] = Scalar(k) * ro.Ts_s;
+      psi = ro.x_pred(1, k - 1);
+    }
+    static Scalar gap[kMaxObstacles][kN], ds[kMaxObstacles][kN];
+    bool active[kMaxObstacles] = {};
+    int sigma[kMaxObstacles] = {};
+    sides.begin_tick();
+    Scalar hi = 0, lo = 0;
+    int engaged_count = 0;
+    for (int i = 0; i < n; ++i) {
+      const Obstacle& o = obs[i];
+      if (validate(o) != ObstacleStatus::kOk) continue;
+      ++summary.obstacles_valid;
+      const Scalar d0 = influence_distance_m(o);
+      Scalar min_gap = Scalar(1e9), lat_at_min = 0;
+      for (int k = 0; k < Np; ++k) {
+        Scalar cx = 0, cy = 0;
+        predicted_centre(o, t[k], cx, cy);
+        const Scalar dx = cx - ro.leg.x0_m, dy = cy - ro.leg.y0_m;
+        const Scalar so = dx * ro.leg.tx + dy * ro.leg.ty;
+        const Scalar co = dx * ro.leg.ty - dy * ro.leg.tx;
+        ds[i][k] = s[k] - so;
+        const Scalar dl = e[k] - co;
+        gap[i][k] = std::sqrt(ds[i][k] * ds[i][k] + dl * dl) - o.radius_m;
+        if (gap[i][k] < min_gap) {
+          min_gap = gap[i][k];
+          lat_at_min = co;
+        }
+      }
+      if (gap[i][0] < summary.current_gap_m) summary.current_gap_m = gap[i][0];
+      if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
+      SideRule::Slot* slot = sides.find_or_add(o.id);
+      if (slot == nullptr) continue;
+      if (!sides.update(*slot, min_gap <= d0, min_gap <= Scalar(1.2) * d0, lat_at_min,
+                        params.side_deadband_m, params.release_ticks, o.side_hint))
+        continue;
+      active[i] = true;
+      sigma[i] = slot->sigma;
+      ++engaged_count;
+      if (slot->sigma > 0) {
+        const Scalar h = lat_at_min + o.radius_m + params.clearance_margin_m;
+        if (h > hi) hi = h;
+        if (h > Scalar(0)) summary.push_starboard = true;
+      } else {
+        const Scalar l = lat_at_min - o.radius_m - params.clearance_margin_m;
+        if (l < lo) lo = l;
+        if (l < Scalar(0)) summary.push_port = true;
+      }
+    }
+    sides.end_tick();
+    if (hi > params.max_offset_m) hi = params.max_offset_m;
+    if (lo < -params.max_offset_m) lo = -params.max_offset_m;
+    summary.obstacles_engaged = engaged_count;
+    summary.offset_high_m = hi;
+    summary.offset_low_m = lo;
+    if (engaged_count == 0) return;
+    Scalar cum = 0;
+    const Scalar D = ro.risk_to_offset;
+    for (int k = 0; k < Np; ++k) {
+      Scalar p = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!active[i] || ds[i][k] > obs[i].radius_m) continue;  // behind the vessel
+        p += Scalar(sigma[i]) *
+             repulsive_force_magnitude(obs[i], gap[i][k] + obs[i].radius_m, params.min_gap_m);
+      }
+      const Scalar base = ro.x_pred(3, k) + D * (cum - ro.risk_used(k));
+      const Scalar next = base + D * p;
+      Scalar p_cut = p;
+      if (D > Scalar(0)) {
+        if (p > Scalar(0) && next > hi) {
+          p_cut = (hi - base) / D;
+          if (p_cut < Scalar(0)) p_cut = 0;
+          ++clipped;
+        } else if (p < Scalar(0) && next < lo) {
+          p_cut = (lo - base) / D;
+          if (p_cut > Scalar(0)) p_cut = 0;
+          ++clipped;
+        }
+      }
+      risk(k) = p_cut;
+      cum += p_cut - ro.risk_used(k);
+    }
+  }
+};
+
+bool same_bits(Scalar a, Scalar b) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+template <int Np>
+void expect_same_as_step_by_step(unsigned seed, int ticks) {
+  std::mt19937 rng(seed);
+  const auto U = [&rng](double a, double b) {
+    return S(std::uniform_real_distribution<double>(a, b)(rng));
+  };
+  RiskParams p;
+  p.clearance_margin_m = U(0, 5);
+  p.release_ticks = 1 + static_cast<int>(rng() % 12);
+  RiskModel<Np> m;
+  ASSERT_EQ(m.configure(p), RiskStatus::kOk);
+  StepByStepRisk<Np> ref;
+  ref.params = p;
+  // A leg in any direction; obstacles scattered up to 40 m around the vessel (most out of
+  // reach of the horizon, some at its edge, some in it), moving up to 3 m/s.
+  const double dir = U(0, 6.283);
+  RiskRollout<Np> ro;
+  ro.leg.x0_m = U(-500, 500), ro.leg.y0_m = U(-500, 500);
+  ro.leg.tx = S(std::sin(dir)), ro.leg.ty = S(std::cos(dir));
+  ro.leg.length_m = 1000;
+  Obstacle obs[kMaxObstacles];
+  for (int i = 0; i < kMaxObstacles; ++i) obs[i].id = static_cast<std::uint32_t>(i + 1);
+  double along = U(0, 50);
+  int checked = 0, engaged = 0;
+  for (int tick = 0; tick < ticks; ++tick) {
+    along += 0.3;
+    const double ax = D(ro.leg.x0_m) + along * D(ro.leg.tx);
+    const double ay = D(ro.leg.y0_m) + along * D(ro.leg.ty);
+    for (int i = 0; i < kMaxObstacles; ++i) {
+      Obstacle& o = obs[i];
+      if (tick == 0 || rng() % 25 == 0) {  // a new obstacle (new id now and then)
+        if (rng() % 3 == 0) o.id += 100;
+        o.x_m = S(ax + D(U(-40, 40))), o.y_m = S(ay + D(U(-40, 40)));
+        o.radius_m = U(0.3, 3), o.lambda0 = U(1.5, 8), o.eta = U(0, 15);
+        o.vx_mps = U(-3, 3), o.vy_mps = U(-3, 3);
+        o.side_hint = static_cast<std::int8_t>(static_cast<int>(rng() % 3) - 1);
+      } else {
+        o.x_m += o.vx_mps * S(0.08), o.y_m += o.vy_mps * S(0.08);
+      }
+    }
+    if (rng() % 40 == 0) obs[rng() % kMaxObstacles].radius_m = S(-1);  // rejected
+    ro.along0_m = S(along);
+    ro.speed_mps = U(0.5, 5);
+    ro.Ts_s = S(0.08);
+    ro.x0 << U(-0.2, 0.2), U(-0.5, 0.5), U(-8, 8), U(-5, 5);
+    Scalar psi = ro.x0(1), e = ro.x0(2);
+    for (int k = 0; k < Np; ++k) {
+      psi += U(-0.03, 0.03), e += U(-0.2, 0.2);
+      ro.x_pred.col(k) << U(-0.2, 0.2), psi, e, U(-5, 5);
+      ro.risk_used(k) = U(-0.5, 0.5);
+    }
+    if (rng() % 50 == 0) ro.x_pred(2, static_cast<int>(rng() % Np)) = S(NAN);
+    ro.risk_to_offset = rng() % 4 == 0 ? S(0) : U(0, 0.5);
+    const int n = static_cast<int>(rng() % (kMaxObstacles + 1));
+
+    Eigen::Matrix<Scalar, Np, 1> got, want;
+    RiskSummary gs, ws;
+    (void)m.compute(ro, obs, n, got, gs);
+    ref.compute(ro, obs, n, want, ws);
+    for (int k = 0; k < Np; ++k)
+      ASSERT_TRUE(same_bits(got(k), want(k)))
+          << "tick " << tick << " step " << k << ": " << D(got(k)) << " vs " << D(want(k));
+    ASSERT_EQ(gs.obstacles_valid, ws.obstacles_valid) << tick;
+    ASSERT_EQ(gs.obstacles_engaged, ws.obstacles_engaged) << tick;
+    ASSERT_TRUE(same_bits(gs.offset_high_m, ws.offset_high_m)) << tick;
+    ASSERT_TRUE(same_bits(gs.offset_low_m, ws.offset_low_m)) << tick;
+    ASSERT_TRUE(same_bits(gs.min_predicted_gap_m, ws.min_predicted_gap_m))
+        << tick << ": " << D(gs.min_predicted_gap_m) << " vs " << D(ws.min_predicted_gap_m);
+    ASSERT_TRUE(same_bits(gs.current_gap_m, ws.current_gap_m)) << tick;
+    ASSERT_EQ(gs.push_starboard, ws.push_starboard) << tick;
+    ASSERT_EQ(gs.push_port, ws.push_port) << tick;
+    ASSERT_EQ(m.diagnostics().push_clipped_steps, ref.clipped) << tick;
+    for (int j = 0; j < kMaxObstacles; ++j) {
+      const SideRule::Slot &a = m.side_rule().slots()[static_cast<std::size_t>(j)],
+                           &b = ref.sides.slots()[static_cast<std::size_t>(j)];
+      ASSERT_TRUE(a.used == b.used && a.id == b.id && a.engaged == b.engaged &&
+                  a.sigma == b.sigma && a.quiet_ticks == b.quiet_ticks)
+          << tick << " slot " << j;
+    }
+    ++checked;
+    engaged += gs.obstacles_engaged;
+  }
+  EXPECT_EQ(checked, ticks);
+  // The runs must exercise engagement (and so the out-of-reach skip beside it).
+  EXPECT_GT(engaged, ticks / 4);
+}
+
+TEST(RiskSequence, GivesTheBitsOfTheStepByStepEvaluationTickAfterTick) {
+  for (unsigned seed = 1; seed <= 6; ++seed) expect_same_as_step_by_step<60>(seed, 400);
+  for (unsigned seed = 7; seed <= 9; ++seed) expect_same_as_step_by_step<10>(seed, 400);
+  for (unsigned seed = 10; seed <= 11; ++seed) expect_same_as_step_by_step<20>(seed, 300);
 }
 
 }  // namespace

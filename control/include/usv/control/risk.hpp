@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "usv/control/guidance.hpp"
 #include "usv/control/obstacle.hpp"
@@ -141,10 +142,14 @@ class RiskModel {
 
   // Computes p_k for k = 0..Np-1 along the rollout, engaging/holding/releasing each
   // obstacle's side. p_k = sum over engaged obstacles, not yet behind the vessel, of
-  // sigma_i * rho_i(d_ik), cut where the predicted U_sum would pass the clip. Cost:
-  // O(Np * n) with one sqrt per pair (Np = 60, n = 16: ~1k sqrt; on x86-64 with SSE2 about
-  // 50 instructions per obstacle and step, docs/performance.md). Invalid obstacles are
-  // ignored and counted (kObstacleRejected); n > kMaxObstacles uses the first kMaxObstacles.
+  // sigma_i * rho_i(d_ik), cut where the predicted U_sum would pass the clip. Cost, on
+  // x86-64 with SSE2 (docs/performance.md): the predicted positions, Np cosines (about
+  // 75 instructions each); per obstacle not engaged and out of reach of the horizon (its
+  // path's box farther than d0 from the box of the predicted positions) about 150
+  // instructions whatever Np; per obstacle in reach or engaged about 25 instructions a step
+  // for the gaps (one square root a step) and about 15 a step for its push. Invalid
+  // obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles uses the first
+  // kMaxObstacles. The result is the same bits as evaluating every obstacle at every step.
   [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,
                                    Eigen::Matrix<Scalar, Np, 1>& risk,
                                    RiskSummary& summary) noexcept {
@@ -165,59 +170,52 @@ class RiskModel {
       t_(k) = Scalar(k) * ro.Ts_s;
       psi = ro.x_pred(1, k - 1);
     }
+    // The box the predicted positions stay in: an obstacle whose own path over the horizon
+    // stays farther than its influence distance from the box cannot engage this tick, and
+    // (not engaged already) needs no step-by-step gaps. A NaN makes the box NaN and every
+    // test against it false: nothing is skipped.
+    const Box box{
+        s_.template minCoeff<Eigen::PropagateNaN>(), s_.template maxCoeff<Eigen::PropagateNaN>(),
+        e_.template minCoeff<Eigen::PropagateNaN>(), e_.template maxCoeff<Eigen::PropagateNaN>()};
     sides_.begin_tick();
     Scalar hi = 0, lo = 0;
     int engaged_count = 0;
     for (int i = 0; i < n; ++i) {
       const Obstacle& o = obs[i];
+      active_[i] = false;
+      skipped_[i] = false;
       if (validate(o) != ObstacleStatus::kOk) {
         ++diag_.obstacles_rejected;
         status = RiskStatus::kObstacleRejected;
-        active_[i] = false;
         continue;
       }
       ++summary.obstacles_valid;
       const Scalar d0 = influence_distance_m(o);
-      // Every step at once, element by element as one step alone would be computed (the
-      // same bits), in vector operations: the obstacle's predicted centre relative to the
-      // leg start, its along-track and lateral position, and the vessel-to-edge gap.
-      dx_ = (o.x_m + o.vx_mps * t_) - ro.leg.x0_m;
-      dy_ = (o.y_m + o.vy_mps * t_) - ro.leg.y0_m;
-      so_ = dx_ * ro.leg.tx + dy_ * ro.leg.ty;  // obstacle along-track
-      co_ = dx_ * ro.leg.ty - dy_ * ro.leg.tx;  // obstacle lateral offset from the path
-      ds_.col(i) = s_ - so_;  // along-track, vessel minus obstacle (> radius: past it)
-      dy_ = e_ - co_;         // lateral, vessel minus obstacle
-      gap_.col(i) = (ds_.col(i).square() + dy_.square()).sqrt() - o.radius_m;
-      // The first step of the smallest gap: a vector minimum, then the first step equal to
-      // it. A NaN gap makes the minimum NaN, and the step-by-step search, whose comparisons
-      // skip NaN, decides.
-      Scalar min_gap = Scalar(1e9), lat_at_min = 0;
-      const Scalar m = gap_.col(i).template minCoeff<Eigen::PropagateNaN>();
-      int k_min = -1;
-      if (m < min_gap) {
-        for (int k = 0; k < Np; ++k) {
-          if (gap_(k, i) == m) {
-            k_min = k;
-            break;
-          }
-        }
-      } else {
-        for (int k = 0; k < Np; ++k) {
-          if (gap_(k, i) < min_gap) {
-            min_gap = gap_(k, i);
-            k_min = k;
-          }
+      SideRule::Slot* slot = sides_.find_or_add(o.id);
+      if (slot == nullptr) {  // cannot happen with n <= kMaxObstacles
+        Scalar min_gap = 0, lat_at_min = 0;
+        gaps(ro, o, i, min_gap, lat_at_min);
+        if (gap_(0, i) < summary.current_gap_m) summary.current_gap_m = gap_(0, i);
+        if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
+        continue;
+      }
+      if (!slot->engaged) {
+        const Scalar lower = gap_lower_bound(ro, o, box);
+        if (lower > d0) {
+          // Out of reach: not engaged (update() with no band changes nothing), no push. Its
+          // gap now is still wanted, and its smallest gap only if it could be the smallest
+          // of all (after the loop).
+          const Scalar g0 = gap_now(ro, o);
+          if (g0 < summary.current_gap_m) summary.current_gap_m = g0;
+          skipped_[i] = true;
+          lower_[i] = lower;
+          continue;
         }
       }
-      if (k_min >= 0) {
-        min_gap = gap_(k_min, i);
-        lat_at_min = co_(k_min);
-      }
+      Scalar min_gap = 0, lat_at_min = 0;
+      gaps(ro, o, i, min_gap, lat_at_min);
       if (gap_(0, i) < summary.current_gap_m) summary.current_gap_m = gap_(0, i);
       if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
-      SideRule::Slot* slot = sides_.find_or_add(o.id);
-      active_[i] = false;
-      if (slot == nullptr) continue;  // cannot happen with n <= kMaxObstacles
       const bool engaged =
           sides_.update(*slot, min_gap <= d0, min_gap <= Scalar(1.2) * d0, lat_at_min,
                         params_.side_deadband_m, params_.release_ticks, o.side_hint);
@@ -234,6 +232,15 @@ class RiskModel {
         if (l < lo) lo = l;
         if (l < Scalar(0)) summary.push_port = true;
       }
+    }
+    // The smallest predicted gap over the skipped ones too: exactly, where the bound does
+    // not already show it larger than the smallest found (the minimum does not depend on
+    // the order it is taken in).
+    for (int i = 0; i < n; ++i) {
+      if (!skipped_[i] || lower_[i] > summary.min_predicted_gap_m) continue;
+      Scalar min_gap = 0, lat_at_min = 0;
+      gaps(ro, obs[i], i, min_gap, lat_at_min);
+      if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
     }
     sides_.end_tick();
     if (hi > params_.max_offset_m) hi = params_.max_offset_m;
@@ -257,7 +264,9 @@ class RiskModel {
       const Scalar inv_d0 = Scalar(1) / d0, sg = Scalar(sigma_[i]);
       const Scalar floor_m = params_.min_gap_m;
       // Every step computed and the ones that add nothing selected away (a push of +0
-      // leaves the sum's bits as they are), so the loop has no branch to vectorise around.
+      // leaves the sum's bits as they are). g++ 12 keeps the selection as a branch and
+      // computes the push only where it is added (one step in three here): cheaper than
+      // the vector form, which would compute all.
       for (int k = 0; k < Np; ++k) {
         // As repulsive_force_magnitude(o, gap + a): the distance to the centre and back.
         const Scalar gap = (gap_(k, i) + r) - r;
@@ -297,19 +306,121 @@ class RiskModel {
   [[nodiscard]] const SideRule& side_rule() const noexcept { return sides_; }
 
  private:
+  // Bounds of the predicted vessel positions over the horizon, SF frame.
+  struct Box {
+    Scalar s_lo, s_hi, e_lo, e_hi;
+  };
+
+  // The obstacle's centre relative to the leg start at step k, along-track and lateral,
+  // with the operations (and so the bits) of the step-by-step form.
+  static void centre_sf(const RiskRollout<Np>& ro, const Obstacle& o, Scalar t_s, Scalar& so,
+                        Scalar& co) noexcept {
+    const Scalar dx = (o.x_m + o.vx_mps * t_s) - ro.leg.x0_m;
+    const Scalar dy = (o.y_m + o.vy_mps * t_s) - ro.leg.y0_m;
+    so = dx * ro.leg.tx + dy * ro.leg.ty;
+    co = dx * ro.leg.ty - dy * ro.leg.tx;
+  }
+
+  // The vessel-to-edge gap now (step 0), as gaps() computes it. Cost: one sqrt.
+  [[nodiscard]] Scalar gap_now(const RiskRollout<Np>& ro, const Obstacle& o) const noexcept {
+    Scalar so = 0, co = 0;
+    centre_sf(ro, o, t_(0), so, co);
+    const Scalar ds = s_(0) - so, dl = e_(0) - co;
+    return std::sqrt(ds * ds + dl * dl) - o.radius_m;
+  }
+
+  // A lower bound of every step's gap: the distance from the box of the vessel's positions
+  // to the box of the obstacle's (its straight path's two ends), less the radius and a
+  // margin for rounding (1 mm, and 1024 epsilon of the coordinates' size: far above the
+  // few roundings by which a computed gap can differ from the exact one, in double and in
+  // float). Cost: a few flops, one sqrt.
+  [[nodiscard]] Scalar gap_lower_bound(const RiskRollout<Np>& ro, const Obstacle& o,
+                                       const Box& b) const noexcept {
+    Scalar so0 = 0, co0 = 0, so1 = 0, co1 = 0;
+    centre_sf(ro, o, t_(0), so0, co0);
+    centre_sf(ro, o, t_(Np - 1), so1, co1);
+    const Scalar so_lo = so0 < so1 ? so0 : so1, so_hi = so0 < so1 ? so1 : so0;
+    const Scalar co_lo = co0 < co1 ? co0 : co1, co_hi = co0 < co1 ? co1 : co0;
+    Scalar a = 0, l = 0;
+    if (so_lo - b.s_hi > a) a = so_lo - b.s_hi;
+    if (b.s_lo - so_hi > a) a = b.s_lo - so_hi;
+    if (co_lo - b.e_hi > l) l = co_lo - b.e_hi;
+    if (b.e_lo - co_hi > l) l = b.e_lo - co_hi;
+    const Scalar t_end = t_(Np - 1);
+    const Scalar size = std::fabs(o.x_m) + std::fabs(o.y_m) + std::fabs(ro.leg.x0_m) +
+                        std::fabs(ro.leg.y0_m) +
+                        (std::fabs(o.vx_mps) + std::fabs(o.vy_mps)) * t_end + std::fabs(so0) +
+                        std::fabs(so1) + std::fabs(co0) + std::fabs(co1) + std::fabs(b.s_lo) +
+                        std::fabs(b.s_hi) + std::fabs(b.e_lo) + std::fabs(b.e_hi);
+    const Scalar margin =
+        Scalar(1e-3) + Scalar(1024) * std::numeric_limits<Scalar>::epsilon() * size;
+    return std::sqrt(a * a + l * l) - o.radius_m - margin;
+  }
+
+  // Every step's gap (gap_.col(i)) and along-track distance past the centre (ds_.col(i)),
+  // the smallest gap and the obstacle's lateral offset at its first step. One fused pass
+  // over the horizon (vectorised; element by element the operations of one step alone, so
+  // the same bits), the square roots in a second. Cost: about 15 instructions a step.
+  void gaps(const RiskRollout<Np>& ro, const Obstacle& o, int i, Scalar& min_gap,
+            Scalar& lat_at_min) noexcept {
+    const Scalar ox = o.x_m, oy = o.y_m, vx = o.vx_mps, vy = o.vy_mps;
+    const Scalar x0 = ro.leg.x0_m, y0 = ro.leg.y0_m, tx = ro.leg.tx, ty = ro.leg.ty;
+    Scalar* const ds = &ds_(0, i);
+    for (int k = 0; k < Np; ++k) {
+      const Scalar dx = (ox + vx * t_(k)) - x0;
+      const Scalar dy = (oy + vy * t_(k)) - y0;
+      const Scalar so = dx * tx + dy * ty;  // obstacle along-track
+      const Scalar co = dx * ty - dy * tx;  // obstacle lateral offset from the path
+      const Scalar a = s_(k) - so;          // along-track, vessel minus obstacle
+      const Scalar l = e_(k) - co;          // lateral, vessel minus obstacle
+      ds[k] = a;
+      q_(k) = a * a + l * l;
+    }
+    gap_.col(i) = q_.sqrt() - o.radius_m;
+    // The first step of the smallest gap: a vector minimum, then the first step equal to
+    // it. A NaN gap makes the minimum NaN, and the step-by-step search, whose comparisons
+    // skip NaN, decides.
+    min_gap = Scalar(1e9);
+    lat_at_min = 0;
+    const Scalar m = gap_.col(i).template minCoeff<Eigen::PropagateNaN>();
+    int k_min = -1;
+    if (m < min_gap) {
+      for (int k = 0; k < Np; ++k) {
+        if (gap_(k, i) == m) {
+          k_min = k;
+          break;
+        }
+      }
+    } else {
+      for (int k = 0; k < Np; ++k) {
+        if (gap_(k, i) < min_gap) {
+          min_gap = gap_(k, i);
+          k_min = k;
+        }
+      }
+    }
+    if (k_min >= 0) {
+      min_gap = gap_(k_min, i);
+      Scalar so = 0;
+      centre_sf(ro, o, t_(k_min), so, lat_at_min);
+    }
+  }
+
   RiskParams params_{};
   SideRule sides_{};
   RiskDiagnostics diag_{};
   // Per step of the horizon; arrays, so the per-obstacle pass is element-wise.
   using ArrNp = Eigen::Array<Scalar, Np, 1>;
   ArrNp s_ = ArrNp::Zero(), e_ = ArrNp::Zero(), t_ = ArrNp::Zero();
-  ArrNp dx_ = ArrNp::Zero(), dy_ = ArrNp::Zero(), so_ = ArrNp::Zero(), co_ = ArrNp::Zero();
+  ArrNp q_ = ArrNp::Zero();  // squared distance to the centre, per step (scratch)
   ArrNp p_ = ArrNp::Zero();
   // Vessel-to-edge gap and along-track distance past the obstacle's centre, per step (row)
   // and obstacle (column).
   Eigen::Array<Scalar, Np, kMaxObstacles> gap_ = decltype(gap_)::Zero();
   Eigen::Array<Scalar, Np, kMaxObstacles> ds_ = decltype(ds_)::Zero();
   bool active_[kMaxObstacles]{};
+  bool skipped_[kMaxObstacles]{};  // out of reach this tick: no step-by-step gaps
+  Scalar lower_[kMaxObstacles]{};  // ... and the bound of its gaps
   int sigma_[kMaxObstacles]{};
 };
 
