@@ -262,20 +262,29 @@ class RiskModel {
       const Obstacle& o = obs[i];
       const Scalar r = o.radius_m, d0 = influence_distance_m(o);
       const Scalar inv_d0 = Scalar(1) / d0, sg = Scalar(sigma_[i]);
-      const Scalar floor_m = params_.min_gap_m;
-      // Every step computed and the ones that add nothing selected away (a push of +0
-      // leaves the sum's bits as they are). g++ 12 keeps the selection as a branch and
-      // computes the push only where it is added (one step in three here): cheaper than
-      // the vector form, which would compute all.
+      const Scalar floor_m = params_.min_gap_m, eta = o.eta;
+      const Scalar* const gap = &gap_(0, i);
+      const Scalar* const ds = &ds_(0, i);
+      // Every step computed, and the push added times 1 where it acts and times 0 where it
+      // does not (past the obstacle, or out of its field): a finite push times 0 is a zero,
+      // and adding a zero leaves the sum's bits as they are (the sum starts at +0 and is
+      // never -0). Two loops, the 0/1 factors first, so that g++ vectorises both (with the
+      // selection in one loop it computes the push only where it is added, step by step).
       for (int k = 0; k < Np; ++k) {
         // As repulsive_force_magnitude(o, gap + a): the distance to the centre and back.
-        const Scalar gap = (gap_(k, i) + r) - r;
-        const Scalar g = gap < floor_m ? floor_m : gap;
-        const Scalar push = sg * (o.eta / (g * g) * (Scalar(1) / g - inv_d0));
-        const bool none = ds_(k, i) > r || gap > d0;  // past it, or out of its field
-        p_(k) += none ? Scalar(0) : push;
+        const Scalar g_k = (gap[k] + r) - r;
+        keep_(k) = (ds[k] > r) | (g_k > d0) ? Scalar(0) : Scalar(1);
+      }
+      for (int k = 0; k < Np; ++k) {
+        const Scalar g_k = (gap[k] + r) - r;
+        const Scalar g = g_k < floor_m ? floor_m : g_k;
+        p_(k) += keep_(k) * (sg * (eta / (g * g) * (Scalar(1) / g - inv_d0)));
       }
     }
+    // A push that is not finite (a NaN rollout; a floor so small the field overflows) times
+    // 0 is NaN where nothing was to be added: then the sum is redone step by step with the
+    // selection itself.
+    if (!p_.allFinite()) push_step_by_step(obs, n);
     Scalar cum = 0;  // sum over j < k of (p_j - p_used_j)
     const Scalar D = ro.risk_to_offset;
     for (int k = 0; k < Np; ++k) {
@@ -406,6 +415,26 @@ class RiskModel {
     }
   }
 
+  // The pushes as compute() sums them, with the selection as a branch: the same bits
+  // whatever the push (also an infinite or NaN one). Cost: about 15 instructions a step.
+  void push_step_by_step(const Obstacle* obs, int n) noexcept {
+    p_.setZero();
+    for (int i = 0; i < n; ++i) {
+      if (!active_[i]) continue;
+      const Obstacle& o = obs[i];
+      const Scalar r = o.radius_m, d0 = influence_distance_m(o);
+      const Scalar inv_d0 = Scalar(1) / d0, sg = Scalar(sigma_[i]);
+      const Scalar floor_m = params_.min_gap_m;
+      for (int k = 0; k < Np; ++k) {
+        const Scalar gap = (gap_(k, i) + r) - r;
+        const Scalar g = gap < floor_m ? floor_m : gap;
+        const Scalar push = sg * (o.eta / (g * g) * (Scalar(1) / g - inv_d0));
+        const bool none = ds_(k, i) > r || gap > d0;  // past it, or out of its field
+        p_(k) += none ? Scalar(0) : push;
+      }
+    }
+  }
+
   RiskParams params_{};
   SideRule sides_{};
   RiskDiagnostics diag_{};
@@ -414,6 +443,7 @@ class RiskModel {
   ArrNp s_ = ArrNp::Zero(), e_ = ArrNp::Zero(), t_ = ArrNp::Zero();
   ArrNp q_ = ArrNp::Zero();  // squared distance to the centre, per step (scratch)
   ArrNp p_ = ArrNp::Zero();
+  ArrNp keep_ = ArrNp::Zero();  // 1 where one obstacle's push acts, else 0 (scratch)
   // Vessel-to-edge gap and along-track distance past the obstacle's centre, per step (row)
   // and obstacle (column).
   Eigen::Array<Scalar, Np, kMaxObstacles> gap_ = decltype(gap_)::Zero();
