@@ -1,6 +1,8 @@
 #include "usv/fw/ais_targets.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "usv/control/angles.hpp"
 
@@ -27,6 +29,12 @@ bool privileged(const std::optional<n2k::AisNavStatus>& s) noexcept {
   }
 }
 
+control::MovingPoint own_point(const OwnShip& own) noexcept {
+  return control::MovingPoint{
+      static_cast<control::Scalar>(own.x_m), static_cast<control::Scalar>(own.y_m),
+      static_cast<control::Scalar>(own.vx_mps), static_cast<control::Scalar>(own.vy_mps)};
+}
+
 template <std::size_t N>
 void copy_name(n2k::AisName& out, const std::array<char, N>& in) noexcept {
   out.fill('\0');
@@ -47,14 +55,72 @@ double AisTargetTable::reporting_interval_s(const AisTarget& t) noexcept {
 }
 
 control::MovingPoint AisTargetTable::predict(const AisTarget& t, std::uint64_t now_us) noexcept {
-  const double dt = seconds_between(t.report_us, now_us);
   const double vx = t.sog_mps * std::sin(t.cog_rad), vy = t.sog_mps * std::cos(t.cog_rad);
+  return predict(t, vx, vy, now_us);
+}
+
+control::MovingPoint AisTargetTable::predict(const AisTarget& t, double vx_mps, double vy_mps,
+                                             std::uint64_t now_us) noexcept {
+  const double dt = seconds_between(t.report_us, now_us);
   control::MovingPoint m;
-  m.x_m = static_cast<control::Scalar>(t.x_m + vx * dt);
-  m.y_m = static_cast<control::Scalar>(t.y_m + vy * dt);
-  m.vx_mps = static_cast<control::Scalar>(vx);
-  m.vy_mps = static_cast<control::Scalar>(vy);
+  m.x_m = static_cast<control::Scalar>(t.x_m + vx_mps * dt);
+  m.y_m = static_cast<control::Scalar>(t.y_m + vy_mps * dt);
+  m.vx_mps = static_cast<control::Scalar>(vx_mps);
+  m.vy_mps = static_cast<control::Scalar>(vy_mps);
   return m;
+}
+
+void AisTargetTable::refresh(const AisTarget& t) noexcept {
+  Derived& d = derived_[static_cast<std::size_t>(&t - t_.data())];
+  d.vx_mps = t.sog_mps * std::sin(t.cog_rad);
+  d.vy_mps = t.sog_mps * std::cos(t.cog_rad);
+  d.domain_m = domain_radius_m(t);
+  if (t.have_position) {
+    d.stale_s = cfg_.missed_reports * reporting_interval_s(t);
+    if (d.stale_s < cfg_.min_stale_s) d.stale_s = cfg_.min_stale_s;
+  } else {
+    d.stale_s = cfg_.static_only_stale_s;
+  }
+}
+
+bool AisTargetTable::approximate_risk(const control::MovingPoint& us, const control::MovingPoint& m,
+                                      double domain_m, double& risk) const noexcept {
+  using control::Scalar;
+  // compute_cpa (no horizon) with sqrt for hypot, then the same traffic_risk.
+  control::Cpa c;
+  const Scalar px = m.x_m - us.x_m, py = m.y_m - us.y_m;
+  const Scalar vx = m.vx_mps - us.vx_mps, vy = m.vy_mps - us.vy_mps;
+  if (std::isfinite(px) && std::isfinite(py) && std::isfinite(vx) && std::isfinite(vy)) {
+    // Squares far from overflow and from the subnormals, or no bound.
+    constexpr Scalar kHi = std::numeric_limits<Scalar>::max() / Scalar(16);
+    constexpr Scalar kLo = std::numeric_limits<Scalar>::min() * Scalar(1099511627776.0);  // 2^40
+    const Scalar rr = px * px + py * py;
+    if (!(rr <= kHi && rr >= kLo)) return false;
+    c.range_m = std::sqrt(rr);
+    const Scalar pv = px * vx + py * vy;
+    const Scalar vv = vx * vx + vy * vy;
+    Scalar t = 0;
+    if (vv > control::kCpaMinRelativeSpeed_mps * control::kCpaMinRelativeSpeed_mps) t = -pv / vv;
+    if (t < Scalar(0)) t = 0;
+    c.tcpa_s = t;
+    const Scalar qx = px + vx * t, qy = py + vy * t;
+    const Scalar qq = qx * qx + qy * qy;
+    if (!(qq <= kHi && qq >= kLo)) return false;
+    c.dcpa_m = std::sqrt(qq);
+  } else {
+    c.status = control::CpaStatus::kNonFinite;
+  }
+  risk = static_cast<double>(control::traffic_risk(c, static_cast<Scalar>(domain_m),
+                                                   static_cast<Scalar>(cfg_.risk_horizon_s)));
+  return std::isfinite(risk);
+}
+
+double AisTargetTable::risk_of(const control::MovingPoint& us, const control::MovingPoint& m,
+                               double domain_m, control::Cpa& cpa) const noexcept {
+  cpa = control::compute_cpa(us, m);
+  return static_cast<double>(
+      control::traffic_risk(cpa, static_cast<control::Scalar>(domain_m),
+                            static_cast<control::Scalar>(cfg_.risk_horizon_s)));
 }
 
 double AisTargetTable::domain_radius_m(const AisTarget& t) const noexcept {
@@ -71,13 +137,8 @@ double AisTargetTable::domain_radius_m(const AisTarget& t) const noexcept {
 double AisTargetTable::relevance(const AisTarget& t, const OwnShip& own,
                                  std::uint64_t now_us) const noexcept {
   if (!t.have_position || !own.valid) return -1.0;
-  const control::MovingPoint us{
-      static_cast<control::Scalar>(own.x_m), static_cast<control::Scalar>(own.y_m),
-      static_cast<control::Scalar>(own.vx_mps), static_cast<control::Scalar>(own.vy_mps)};
-  const control::Cpa c = control::compute_cpa(us, predict(t, now_us));
-  return static_cast<double>(
-      control::traffic_risk(c, static_cast<control::Scalar>(domain_radius_m(t)),
-                            static_cast<control::Scalar>(cfg_.risk_horizon_s)));
+  control::Cpa c;
+  return risk_of(own_point(own), predict(t, now_us), domain_radius_m(t), c);
 }
 
 AisTarget* AisTargetTable::find_mut(std::uint32_t mmsi) noexcept {
@@ -106,7 +167,14 @@ AisTarget* AisTargetTable::make_room(double new_relevance, bool positioned, cons
   double least_rel = 0;
   for (AisTarget& t : t_) {
     if (!t.used) return &t;
-    const double r = own != nullptr ? relevance(t, *own, now_us) : (t.have_position ? 0.0 : -1.0);
+    double r = t.have_position ? 0.0 : -1.0;
+    if (own != nullptr && own->valid && t.have_position) {
+      const Derived& d = derived_[static_cast<std::size_t>(&t - t_.data())];
+      control::Cpa c;
+      r = risk_of(own_point(*own), predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m, c);
+    } else if (own != nullptr) {
+      r = -1.0;
+    }
     // Ties: the one reported longest ago goes first.
     if (least == nullptr || r < least_rel || (r == least_rel && t.report_us < least->report_us)) {
       least = &t;
@@ -202,6 +270,7 @@ AisIngest AisTargetTable::ingest(const n2k::AisPositionReport& r,
     if (!t->have_position) result = AisIngest::kAdded;
   }
   *t = fresh;
+  refresh(*t);
   return result;
 }
 
@@ -255,6 +324,7 @@ AisIngest AisTargetTable::ingest(const n2k::AisClassAStatic& s, std::uint64_t rx
   set_size(*t, s.dimensions);
   t->ship_type = s.ship_type;
   copy_name(t->name, s.name);
+  refresh(*t);
   return result;
 }
 
@@ -264,6 +334,7 @@ AisIngest AisTargetTable::ingest(const n2k::AisClassBStaticA& s, std::uint64_t r
   if (t == nullptr) return result;
   if (!t->have_position) t->ais_class = n2k::AisClass::kB;
   copy_name(t->name, s.name);
+  refresh(*t);
   return result;
 }
 
@@ -274,20 +345,17 @@ AisIngest AisTargetTable::ingest(const n2k::AisClassBStaticB& s, std::uint64_t r
   if (!t->have_position) t->ais_class = n2k::AisClass::kB;
   set_size(*t, s.dimensions);
   t->ship_type = s.ship_type;
+  refresh(*t);
   return result;
 }
 
 void AisTargetTable::expire(std::uint64_t now_us) noexcept {
-  for (AisTarget& t : t_) {
+  for (std::size_t j = 0; j < kCapacity; ++j) {
+    AisTarget& t = t_[j];
     if (!t.used) continue;
-    double limit = cfg_.static_only_stale_s;
-    double age = seconds_between(t.static_us, now_us);
-    if (t.have_position) {
-      limit = cfg_.missed_reports * reporting_interval_s(t);
-      if (limit < cfg_.min_stale_s) limit = cfg_.min_stale_s;
-      age = seconds_between(t.report_us, now_us);
-    }
-    if (age > limit) {
+    // The limit was set with the report (refresh): the one reporting_interval_s implies.
+    const double age = seconds_between(t.have_position ? t.report_us : t.static_us, now_us);
+    if (age > derived_[j].stale_s) {
       t = AisTarget{};
       ++diag_.stale_dropped;
     }
@@ -298,35 +366,93 @@ std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, Ran
                                    std::size_t max) const noexcept {
   if (!own.valid || out == nullptr) return 0;
   if (max > kMaxSelected) max = kMaxSelected;
-  const control::MovingPoint us{
-      static_cast<control::Scalar>(own.x_m), static_cast<control::Scalar>(own.y_m),
-      static_cast<control::Scalar>(own.vx_mps), static_cast<control::Scalar>(own.vy_mps)};
-  std::size_t n = 0;
-  for (const AisTarget& t : t_) {
+  if (max == 0) return 0;
+  const control::MovingPoint us = own_point(own);
+  // First every target's risk with sqrt(x^2 + y^2) for the two hypot of its CPA: within a
+  // few ulps of the exact risk (range and miss distance within 2 ulps, the rest the same
+  // operations). A target whose approximation is below the max-th largest by more than
+  // that margin has a smaller exact risk than max others and cannot be chosen; only the
+  // others are ranked exactly. An approximation that could over- or underflow is no bound:
+  // that target is always ranked exactly.
+  std::array<double, kCapacity> approx{};
+  std::array<bool, kCapacity> bound{};
+  std::array<double, kCapacity> bounds{};  // the bounds alone, for the max-th largest
+  std::size_t n_bounds = 0;
+  for (std::size_t j = 0; j < kCapacity; ++j) {
+    const AisTarget& t = t_[j];
     if (!t.used || !t.have_position) continue;
-    RankedTarget r;
+    const Derived& d = derived_[j];
+    bound[j] = approximate_risk(us, predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m, approx[j]);
+    if (bound[j]) bounds[n_bounds++] = approx[j];
+  }
+  constexpr double kMargin =
+      256.0 * static_cast<double>(std::numeric_limits<control::Scalar>::epsilon());
+  double cut = -1.0;
+  if (n_bounds >= max) {
+    const auto kth = bounds.begin() + static_cast<std::ptrdiff_t>(max - 1);
+    std::nth_element(bounds.begin(), kth, bounds.begin() + static_cast<std::ptrdiff_t>(n_bounds),
+                     [](double a, double b) { return a > b; });
+    cut = *kth * (1.0 - kMargin);
+  }
+
+  // The chosen, ranked exactly as one stable sort of all would (higher risk first, then
+  // nearer, then table order): each candidate is written to a free place of out (or over the
+  // last-ranked one when out is full and it ranks before it), its key kept in order by
+  // insertion; out is put in that order at the end.
+  struct Key {
+    double risk;
+    control::Scalar range_m;
+    std::size_t at;  // its place in out
+  };
+  const auto before = [](double risk, control::Scalar range_m, const Key& b) {
+    if (risk != b.risk) return risk > b.risk;
+    return range_m < b.range_m;
+  };
+  std::array<Key, kMaxSelected> keys{};
+  std::size_t n = 0;
+  for (std::size_t j = 0; j < kCapacity; ++j) {
+    const AisTarget& t = t_[j];
+    if (!t.used || !t.have_position) continue;
+    if (bound[j] && approx[j] < cut) continue;
+    const Derived& d = derived_[j];
+    const control::MovingPoint motion = predict(t, d.vx_mps, d.vy_mps, now_us);
+    control::Cpa cpa;
+    const double risk = risk_of(us, motion, d.domain_m, cpa);
+    std::size_t k = n;
+    while (k > 0 && before(risk, cpa.range_m, keys[k - 1])) --k;
+    if (k >= max) continue;
+    // Its place in out: the next free one, or the one of the key pushed out.
+    const std::size_t at = n < max ? n : keys[max - 1].at;
+    const std::size_t last = n < max ? n : max - 1;
+    for (std::size_t m = last; m > k; --m) keys[m] = keys[m - 1];
+    keys[k] = Key{risk, cpa.range_m, at};
+    if (n < max) ++n;
+    RankedTarget& r = out[at];
     r.mmsi = t.mmsi;
-    r.motion = predict(t, now_us);
+    r.motion = motion;
     r.heading_rad = t.heading_rad ? *t.heading_rad : t.cog_rad;
-    r.domain_radius_m = domain_radius_m(t);
-    r.cpa = control::compute_cpa(us, r.motion);
-    r.risk = static_cast<double>(
-        control::traffic_risk(r.cpa, static_cast<control::Scalar>(r.domain_radius_m),
-                              static_cast<control::Scalar>(cfg_.risk_horizon_s)));
+    r.domain_radius_m = d.domain_m;
+    r.cpa = cpa;
+    r.risk = risk;
     r.age_s = seconds_between(t.report_us, now_us);
     r.privileged = privileged(t.nav_status);
-    // Insertion into the sorted prefix out[0..n): higher risk first, then nearer.
-    const auto before = [](const RankedTarget& a, const RankedTarget& b) {
-      if (a.risk != b.risk) return a.risk > b.risk;
-      return a.cpa.range_m < b.cpa.range_m;
-    };
-    std::size_t at = n;
-    while (at > 0 && before(r, out[at - 1])) --at;
-    if (at >= max) continue;
-    const std::size_t last = n < max ? n : max - 1;
-    for (std::size_t k = last; k > at; --k) out[k] = out[k - 1];
-    out[at] = r;
-    if (n < max) ++n;
+  }
+  // Rank i's entry is at out[keys[i].at]: follow each cycle of the permutation once.
+  std::array<bool, kMaxSelected> placed{};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (placed[i] || keys[i].at == i) continue;
+    const RankedTarget held = out[i];
+    std::size_t dst = i;
+    for (;;) {
+      const std::size_t src = keys[dst].at;
+      placed[dst] = true;
+      if (src == i) {
+        out[dst] = held;
+        break;
+      }
+      out[dst] = out[src];
+      dst = src;
+    }
   }
   return n;
 }

@@ -120,10 +120,12 @@ void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
     const control::Encounter e = decisions_[i].encounter;
     bool known = false;
     control::Encounter before = control::Encounter::kNone;
+    // An MMSI is ranked once (one table slot each): the first match is the only one.
     for (std::size_t k = 0; k < prev_n_; ++k) {
       if (prev_mmsi_[k] == mmsi) {
         known = true;
         before = prev_encounter_[k];
+        break;
       }
     }
     if (!known && tracked_lines_.admit(kTrackedLine, log, now_us)) {

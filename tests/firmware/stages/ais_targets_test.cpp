@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -292,6 +295,116 @@ TEST(AisTargets, IngestExpireAndSelectAllocateNothing) {
     (void)tab.select(i * kS, own, out, 16);
   }
   EXPECT_EQ(scope.allocations(), 0u);
+}
+
+// select() against one stable sort of every positioned target, each dead-reckoned with
+// predict() and ranked with control::compute_cpa and traffic_risk directly (what select
+// computed before it kept velocities, domains and stale limits per report and bounded the
+// risks first): the same targets in the same order, every field the same bits, tick after
+// tick of reports, static data, expiry and a full table, with ties (vessels reported at
+// the same place and speed) and max below, at and above the table's count.
+template <typename T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+TEST(AisTargets, SelectGivesWhatOneStableSortOfAllWould) {
+  std::mt19937 rng(20);
+  const auto U = [&rng](double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng);
+  };
+  AisTargetTable tab;
+  const auto d = datum();
+  int compared = 0, full_ticks = 0, tie_ticks = 0;
+  for (int tick = 1; tick <= 3000; ++tick) {
+    const std::uint64_t now = static_cast<std::uint64_t>(tick) * kS / 4;
+    const OwnShip own = own_at(U(-50, 50), U(-50, 50), U(-3, 3), U(-3, 3));
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t mmsi = 245000000u + static_cast<std::uint32_t>(rng() % 90);
+      const int kind = static_cast<int>(rng() % 10);
+      if (kind == 0) {
+        n2k::AisClassAStatic st;
+        st.mmsi = mmsi;
+        st.dimensions.length_m = U(5, 200);
+        st.dimensions.beam_m = U(2, 30);
+        (void)tab.ingest(st, now);
+      } else if (kind == 1) {
+        // Twins: two vessels reported at once at the same place, course and speed (equal
+        // risk and range, ranked in table order).
+        const double e = 100.0 * static_cast<double>(rng() % 5), n = 200.0;
+        (void)tab.ingest(report(mmsi, e, n, 90, 2), d, own_at(0, 0), now);
+        (void)tab.ingest(report(mmsi + 100, e, n, 90, 2), d, own_at(0, 0), now);
+      } else {
+        auto r = report(mmsi, U(-3000, 3000), U(-3000, 3000), U(0, 359), U(0, 12),
+                        rng() % 4 == 0 ? n2k::AisClass::kB : n2k::AisClass::kA);
+        if (rng() % 8 == 0) r.nav_status = n2k::AisNavStatus::kEngagedInFishing;
+        if (rng() % 3 == 0) r.heading_rad = U(0, 6.28);
+        (void)tab.ingest(r, d, own, now);
+      }
+    }
+    tab.expire(now);
+    full_ticks += tab.size() == AisTargetTable::kCapacity ? 1 : 0;
+
+    std::vector<RankedTarget> all;
+    for (const AisTarget& t : tab.slots()) {
+      if (!t.used || !t.have_position) continue;
+      RankedTarget r;
+      r.mmsi = t.mmsi;
+      r.motion = AisTargetTable::predict(t, now);
+      r.heading_rad = t.heading_rad ? *t.heading_rad : t.cog_rad;
+      r.domain_radius_m = tab.domain_radius_m(t);
+      const control::MovingPoint us{control::Scalar(own.x_m), control::Scalar(own.y_m),
+                                    control::Scalar(own.vx_mps), control::Scalar(own.vy_mps)};
+      r.cpa = control::compute_cpa(us, r.motion);
+      r.risk = double(control::traffic_risk(r.cpa, control::Scalar(r.domain_radius_m),
+                                            control::Scalar(tab.config().risk_horizon_s)));
+      r.age_s = double(now - t.report_us) * 1e-6;
+      const auto s = t.nav_status;
+      r.privileged = s && (*s == n2k::AisNavStatus::kEngagedInFishing ||
+                           *s == n2k::AisNavStatus::kUnderWaySailing ||
+                           *s == n2k::AisNavStatus::kNotUnderCommand ||
+                           *s == n2k::AisNavStatus::kRestrictedManoeuvrability ||
+                           *s == n2k::AisNavStatus::kConstrainedByDraught);
+      all.push_back(r);
+    }
+    std::stable_sort(all.begin(), all.end(), [](const RankedTarget& a, const RankedTarget& b) {
+      if (a.risk != b.risk) return a.risk > b.risk;
+      return a.cpa.range_m < b.cpa.range_m;
+    });
+    for (std::size_t i = 1; i < all.size(); ++i) {
+      if (all[i].risk == all[i - 1].risk && all[i].cpa.range_m == all[i - 1].cpa.range_m) {
+        ++tie_ticks;
+        break;
+      }
+    }
+    const std::size_t max = tick % 7 == 0 ? 5 : AisTargetTable::kMaxSelected;
+    RankedTarget out[AisTargetTable::kMaxSelected];
+    const std::size_t n = tab.select(now, own, out, max);
+    ASSERT_EQ(n, std::min(all.size(), max)) << tick;
+    for (std::size_t i = 0; i < n; ++i) {
+      const RankedTarget &a = out[i], &b = all[i];
+      ASSERT_EQ(a.mmsi, b.mmsi) << "tick " << tick << " rank " << i;
+      ASSERT_TRUE(same_bits(a.motion.x_m, b.motion.x_m) && same_bits(a.motion.y_m, b.motion.y_m) &&
+                  same_bits(a.motion.vx_mps, b.motion.vx_mps) &&
+                  same_bits(a.motion.vy_mps, b.motion.vy_mps))
+          << tick << " " << i;
+      ASSERT_TRUE(same_bits(a.heading_rad, b.heading_rad)) << tick << " " << i;
+      ASSERT_TRUE(same_bits(a.domain_radius_m, b.domain_radius_m)) << tick << " " << i;
+      ASSERT_TRUE(same_bits(a.cpa.tcpa_s, b.cpa.tcpa_s) && same_bits(a.cpa.dcpa_m, b.cpa.dcpa_m) &&
+                  same_bits(a.cpa.range_m, b.cpa.range_m) &&
+                  same_bits(a.cpa.range_rate_mps, b.cpa.range_rate_mps) &&
+                  a.cpa.status == b.cpa.status)
+          << tick << " " << i;
+      ASSERT_TRUE(same_bits(a.risk, b.risk)) << tick << " " << i;
+      ASSERT_TRUE(same_bits(a.age_s, b.age_s)) << tick << " " << i;
+      ASSERT_EQ(a.privileged, b.privileged) << tick << " " << i;
+      ++compared;
+    }
+  }
+  // The run must have filled the table and met ties, or it shows little.
+  EXPECT_GT(full_ticks, 1000);
+  EXPECT_GT(tie_ticks, 100);
+  EXPECT_GT(compared, 30000);
 }
 
 }  // namespace

@@ -36,7 +36,10 @@
 // both are counted.
 //
 // Cost: ingest O(kCapacity) (the MMSI lookup; a full table also ranks it), expire
-// O(kCapacity), select O(kCapacity x kMaxSelected). No heap, no OS calls, no exceptions.
+// O(kCapacity), select O(kCapacity x kMaxSelected) at worst (each target's dead reckoning
+// and CPA, two hypot, then its place among the best by insertion of a small key; on
+// x86-64 about 230 instructions a target, docs/performance.md). No heap, no OS calls, no
+// exceptions.
 // Context: one thread.
 #include <array>
 #include <cstddef>
@@ -156,13 +159,15 @@ class AisTargetTable {
 
   // The most relevant targets with a position, highest risk first (ties: nearer first),
   // at most min(max, kMaxSelected), dead-reckoned to now_us. Returns the number written.
-  // Nothing is written without own.valid. Cost: O(kCapacity x kMaxSelected).
+  // Nothing is written without own.valid. Cost: O(kCapacity x kMaxSelected) at worst, no
+  // trigonometry (see the top).
   std::size_t select(std::uint64_t now_us, const OwnShip& own, RankedTarget* out,
                      std::size_t max) const noexcept;
 
   // The M.1371 reporting interval this target's last report implies (see the top), s.
   [[nodiscard]] static double reporting_interval_s(const AisTarget& t) noexcept;
-  // Position dead-reckoned to now_us, with the target's velocity. Cost: O(1).
+  // Position dead-reckoned to now_us, with the target's velocity. Cost: O(1) (a sine and a
+  // cosine; the table keeps each target's velocity from its report instead).
   [[nodiscard]] static control::MovingPoint predict(const AisTarget& t,
                                                     std::uint64_t now_us) noexcept;
   // Its safety domain radius at its speed (size or the default). Cost: O(1).
@@ -184,9 +189,27 @@ class AisTargetTable {
   double relevance(const AisTarget& t, const OwnShip& own, std::uint64_t now_us) const noexcept;
   AisTarget* static_slot(std::uint32_t mmsi, std::uint64_t rx_us, AisIngest& result) noexcept;
   void set_size(AisTarget& t, const n2k::AisDimensions& d) const noexcept;
+  // What a slot's report implies, computed when the report (or its static data) arrives
+  // rather than every tick: its velocity, safety domain and stale limit (t in t_).
+  struct Derived {
+    double vx_mps = 0, vy_mps = 0;  // sog sin(cog), sog cos(cog)
+    double domain_m = 0;            // domain_radius_m
+    double stale_s = 0;             // expire()'s limit for its age
+  };
+  void refresh(const AisTarget& t) noexcept;
+  static control::MovingPoint predict(const AisTarget& t, double vx_mps, double vy_mps,
+                                      std::uint64_t now_us) noexcept;
+  // risk_of's value with sqrt(x^2 + y^2) for hypot: within a few ulps of it. False (no
+  // bound) where the squares could over- or underflow.
+  bool approximate_risk(const control::MovingPoint& us, const control::MovingPoint& m,
+                        double domain_m, double& risk) const noexcept;
+  // traffic_risk of `m` seen from `us` with this domain; `cpa` is its CPA.
+  double risk_of(const control::MovingPoint& us, const control::MovingPoint& m, double domain_m,
+                 control::Cpa& cpa) const noexcept;
 
   AisTargetConfig cfg_;
   std::array<AisTarget, kCapacity> t_{};
+  std::array<Derived, kCapacity> derived_{};
   AisTargetDiagnostics diag_{};
   // Own ship at the last position report: the ranking used when making room for static data.
   OwnShip last_own_{};
