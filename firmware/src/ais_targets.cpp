@@ -377,14 +377,16 @@ std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, Ran
   std::array<double, kCapacity> approx{};
   std::array<bool, kCapacity> bound{};
   std::array<double, kCapacity> bounds{};  // the bounds alone, for the max-th largest
-  std::size_t n_bounds = 0;
+  std::size_t n_bounds = 0, n_positioned = 0;
   for (std::size_t j = 0; j < kCapacity; ++j) {
     const AisTarget& t = t_[j];
     if (!t.used || !t.have_position) continue;
+    ++n_positioned;
     const Derived& d = derived_[j];
     bound[j] = approximate_risk(us, predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m, approx[j]);
     if (bound[j]) bounds[n_bounds++] = approx[j];
   }
+  if (n_positioned == 0) return 0;
   constexpr double kMargin =
       256.0 * static_cast<double>(std::numeric_limits<control::Scalar>::epsilon());
   double cut = -1.0;
