@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <random>
+#include <type_traits>
 
 namespace {
 using namespace usv::control;
@@ -442,9 +444,15 @@ struct StepByStepRisk {
   }
 };
 
+using ScalarBits = std::conditional_t<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>;
+ScalarBits bits_of(Scalar v) {
+  ScalarBits u = 0;
+  std::memcpy(&u, &v, sizeof v);
+  return u;
+}
 bool same_bits(Scalar a, Scalar b) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return bits_of(a) == bits_of(b);
 }
 
 template <int Np>

@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -304,8 +306,13 @@ TEST(AisTargets, IngestExpireAndSelectAllocateNothing) {
 // tick of reports, static data, expiry and a full table, with ties (vessels reported at
 // the same place and speed) and max below, at and above the table's count.
 template <typename T>
-bool same_bits(const T& a, const T& b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+bool same_bits(T a, T b) {
+  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+  static_assert(sizeof(Bits) == sizeof(T), "a float or a double");
+  Bits ua = 0, ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
 }
 
 TEST(AisTargets, SelectGivesWhatOneStableSortOfAllWould) {
