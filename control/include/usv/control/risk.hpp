@@ -147,7 +147,7 @@ class RiskModel {
   // 75 instructions each); per obstacle not engaged and out of reach of the horizon (its
   // path's box farther than d0 from the box of the predicted positions) about 150
   // instructions whatever Np; per obstacle in reach or engaged about 25 instructions a step
-  // for the gaps (one square root a step) and about 15 a step for its push. Invalid
+  // for the gaps (one square root a step) and about 17 a step for its push. Invalid
   // obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles uses the first
   // kMaxObstacles. The result is the same bits as evaluating every obstacle at every step.
   [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,

@@ -36,10 +36,11 @@
 // both are counted.
 //
 // Cost: ingest O(kCapacity) (the MMSI lookup; a full table also ranks it), expire
-// O(kCapacity), select O(kCapacity x kMaxSelected) at worst (each target's dead reckoning
-// and CPA, two hypot, then its place among the best by insertion of a small key; on
-// x86-64 about 230 instructions a target, docs/performance.md). No heap, no OS calls, no
-// exceptions.
+// O(kCapacity), select O(kCapacity x kMaxSelected) at worst: each target's dead reckoning
+// and a bound of its risk without hypot (on x86-64 about 160 instructions), then the exact
+// CPA (two hypot) and rank of only those the bound does not exclude (about 350 each; all
+// of them only when the risks are within rounding of each other); docs/performance.md.
+// No heap, no OS calls, no exceptions.
 // Context: one thread.
 #include <array>
 #include <cstddef>
