@@ -111,8 +111,9 @@ struct Rig {
       mission->controller.q_r = mission->controller.q_psi = mission->controller.q_e = 200.0;
       mission->controller.R = 1.0;
     }
-    // Obstacles staggered along both sides of the route ahead, all inside their influence
-    // distance over the horizon (the expensive case for the risk sequence).
+    // Obstacles staggered along both sides of the route ahead, 14 m to 53 m off: a few in
+    // reach of the horizon at a time, the rest farther along the route (docs/performance.md
+    // gives the cost when all of them are in reach and engaged).
     // Total = mission obstacles + the 2 detections the perception node sends every tick.
     const int from_mission = obstacles > 2 ? obstacles - 2 : 0;
     mission->obstacle_count = static_cast<std::size_t>(from_mission);
