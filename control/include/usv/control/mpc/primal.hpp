@@ -52,14 +52,17 @@ void MpcWorkspace<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept 
 // with amplitude bounds only, two of the cold costs take O(Nc).
 template <int Np, int Nc>
 void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                                             const VecNc* shifted, bool x_clamped) noexcept {
+                                             const VecNc* shifted, bool x_clamped,
+                                             const ClampedStart* shifted_clamped) noexcept {
   if (!x_clamped) primal_start(u_unc, x);
+  VecNc hv;  // Hs v of the last candidate costed by a product
   auto cost_of = [&](const VecNc& v) {
-    VecNc hv;
     hv.noalias() = c_->H_ * v;
     return Scalar(0.5) * v.dot(hv) + f.dot(v);
   };
   Scalar best = cost_of(x);
+  hx_ = hv;
+  hx_valid_ = true;
   const Scalar big = Scalar(4) * umax_;
   const Scalar s0 = u_unc(0) >= Scalar(0) ? big : -big;
   int last_change = Nc;
@@ -85,21 +88,33 @@ void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc,
       amp_best[k] = amp_[k];
       rt_best[k] = rt_[k];
     }
-    primal_start(t, cand);
+    if (variant == 2 && shifted_clamped != nullptr) {
+      cand = shifted_clamped->x;
+      for (int k = 0; k < Nc; ++k) {
+        amp_[k] = shifted_clamped->amp[k];
+        rt_[k] = shifted_clamped->rt[k];
+      }
+    } else {
+      primal_start(t, cand);
+    }
     Scalar c;
+    bool has_hv = true;
     if (!rate_on_ && variant < 2) {
       // Amplitude bounds only: the clamped shape is +-umax on each side of one switch, so
       // Hs cand is a combination of two column prefix sums of Hs (no product).
       const int k1 = variant == 0 ? Nc : last_change;
       const Scalar su = s0 > Scalar(0) ? umax_ : -umax_;
-      VecNc hv = su * (Scalar(2) * c_->Hcum_.col(k1) - c_->Hcum_.col(Nc));
-      c = Scalar(0.5) * cand.dot(hv) + f.dot(cand);
+      VecNc hs = su * (Scalar(2) * c_->Hcum_.col(k1) - c_->Hcum_.col(Nc));
+      c = Scalar(0.5) * cand.dot(hs) + f.dot(cand);
+      has_hv = false;
     } else {
       c = cost_of(cand);
     }
     if (c < best) {
       best = c;
       x = cand;
+      hx_valid_ = has_hv;
+      if (has_hv) hx_ = hv;
     } else {
       for (int k = 0; k < Nc; ++k) {
         amp_[k] = amp_best[k];
@@ -118,6 +133,7 @@ void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc,
 template <int Np, int Nc>
 bool MpcWorkspace<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept {
   const bool warm = c_->settings_.warm_start && prev_u_valid_;
+  hx_valid_ = false;
   VecNc shifted;
   if (warm) {
     for (int k = 0; k + 1 < Nc; ++k) shifted(k) = prev_U_(k + 1);
@@ -134,7 +150,19 @@ bool MpcWorkspace<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc
   for (int k = 0; k < Nc; ++k)
     if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
   if (5 * on_bound < 3 * Nc) return false;
-  primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, !warm);
+  if (!warm) {
+    primal_cold_start(f, u_unc, x, nullptr, true);
+    return true;
+  }
+  // Warm: x holds the shifted plan clamped, which is also primal_cold_start's last
+  // candidate; it is kept rather than clamped a second time.
+  ClampedStart sc;
+  sc.x = x;
+  for (int k = 0; k < Nc; ++k) {
+    sc.amp[k] = amp_[k];
+    sc.rt[k] = rt_[k];
+  }
+  primal_cold_start(f, u_unc, x, &shifted, false, &sc);
   return true;
 }
 
@@ -160,6 +188,7 @@ bool MpcWorkspace<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecN
   Scalar y[kNcU] = {}, dinv[kNcU] = {};
   Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
   VecNc g;                // only its pinned entries are used
+  hx_valid_ = false;      // x moves: the start's Hs x no longer applies
   for (int it = 0;; ++it) {
     int m = 0, a = 0;
     for (int k = 0; k < Nc; ++k) {
@@ -255,7 +284,12 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
   const Scalar drop_tol = (kScalarIsFloat ? Scalar(1e-5) : Scalar(1e-12)) * scale;
   const int cap = c_->cap_;  // shared with primal_block's iterations
   VecNc g;
-  g.noalias() = c_->H_ * x;
+  if (hx_valid_) {
+    g = hx_;  // the start's cost computed it: the same product, not repeated
+  } else {
+    g.noalias() = c_->H_ * x;
+  }
+  hx_valid_ = false;
   g += f;
   int start[kNcU + 1] = {}, pin[kNcU] = {};
   int free_of[kNcU] = {};            // chain -> index among free chains, or -1

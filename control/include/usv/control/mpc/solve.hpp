@@ -9,9 +9,16 @@ namespace usv::control {
 
 template <int Np, int Nc>
 Scalar MpcWorkspace<Np, Nc>::primal_violation(const VecNc& U) const noexcept {
+  // max over j of b_j - n_j' U, by move rather than by constraint index (the same
+  // differences, and a maximum does not depend on the order).
   Scalar v = Scalar(0);
-  const int m = num_constraints();
-  for (int j = 0; j < m; ++j) v = std::max(v, cb(j) - cdot(j, U));
+  for (int k = 0; k < Nc; ++k) v = std::max({v, amp_lo(k) - U(k), U(k) - amp_hi(k)});
+  if (rate_on_) {
+    for (int k = 1; k < Nc; ++k) {
+      const Scalar dv = U(k) - U(k - 1);
+      v = std::max({v, -dmax_ - dv, dv - dmax_});
+    }
+  }
   return v;
 }
 
@@ -191,12 +198,12 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
   grad += f;
   Scalar comp = Scalar(0), dual_inf = Scalar(0);
   int active = 0;
+  // An inactive constraint (lambda 0) adds nothing to any of the three terms.
   for (int j = 0; j < m; ++j) {
     const Scalar lj = lambda_(j);
-    if (lj != Scalar(0)) {
-      caxpy(j, -lj, grad);
-      ++active;
-    }
+    if (lj == Scalar(0)) continue;
+    caxpy(j, -lj, grad);
+    ++active;
     comp = std::max(comp, std::abs(lj * (cdot(j, x) - cb(j))));
     dual_inf = std::max(dual_inf, -lj);
   }
