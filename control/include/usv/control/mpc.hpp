@@ -417,6 +417,10 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   // cost (solve_primal_chains then starts its gradient from it instead of a product).
   VecNc hx_ = VecNc::Zero();
   bool hx_valid_ = false;
+  // Hs x + f of the returned point, when the chain method ended on it with a fresh
+  // gradient (the certificate then starts from it instead of the same product again).
+  VecNc grad_ = VecNc::Zero();
+  bool grad_valid_ = false;
   // --- warm-start memory (the previous solve's active set and plan) ---
   int prev_q_ = 0;
   int prev_active_[kNcU] = {};

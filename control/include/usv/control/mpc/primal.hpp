@@ -458,7 +458,13 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
       }
       // Optimal. One more Newton step from the fresh gradient (iterative refinement):
       // the accumulated steps leave ~cond(Hs) eps in the free levels otherwise.
-      if (m == 0) return true;
+      if (m == 0) {
+        // No free chain: x is final and g is Hs x + f computed from it, the certificate's
+        // gradient before its multiplier terms.
+        grad_ = g;
+        grad_valid_ = true;
+        return true;
+      }
       refining = true;
       stationary = false;
       continue;

@@ -127,6 +127,7 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
 
   int iters = 0;
   bool ok;
+  grad_valid_ = false;
   if (c_->settings_.method == SolverMethod::kHildreth) {
     ok = solve_hildreth(u_unc, x, iters);
   } else if ((c_->settings_.method == SolverMethod::kPrimalActiveSet ||
@@ -194,8 +195,13 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
   // dual feasibility), relative to the size of the linear term.
   out.primal_violation = primal_violation(x);
   VecNc grad;
-  grad.noalias() = c_->H_ * x;
-  grad += f;
+  if (grad_valid_) {
+    grad = grad_;
+  } else {
+    grad.noalias() = c_->H_ * x;
+    grad += f;
+  }
+  grad_valid_ = false;
   Scalar comp = Scalar(0), dual_inf = Scalar(0);
   int active = 0;
   // An inactive constraint (lambda 0) adds nothing to any of the three terms.
