@@ -375,8 +375,8 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   // primal_start of the shifted previous plan: the point and its working set.
   struct ClampedStart {
     VecNc x;
-    std::int8_t amp[kNcU];
-    std::int8_t rt[kNcU];
+    std::int8_t amp[kNcU] = {};
+    std::int8_t rt[kNcU] = {};
   };
   // x_clamped: x and the working set already hold primal_start(u_unc). shifted_clamped,
   // if given, holds primal_start(*shifted) (computed once for kAuto's choice).
