@@ -9,9 +9,16 @@ namespace usv::control {
 
 template <int Np, int Nc>
 Scalar MpcWorkspace<Np, Nc>::primal_violation(const VecNc& U) const noexcept {
+  // max over j of b_j - n_j' U, by move rather than by constraint index (the same
+  // differences, and a maximum does not depend on the order).
   Scalar v = Scalar(0);
-  const int m = num_constraints();
-  for (int j = 0; j < m; ++j) v = std::max(v, cb(j) - cdot(j, U));
+  for (int k = 0; k < Nc; ++k) v = std::max({v, amp_lo(k) - U(k), U(k) - amp_hi(k)});
+  if (rate_on_) {
+    for (int k = 1; k < Nc; ++k) {
+      const Scalar dv = U(k) - U(k - 1);
+      v = std::max({v, -dmax_ - dv, dv - dmax_});
+    }
+  }
   return v;
 }
 
@@ -120,6 +127,7 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
 
   int iters = 0;
   bool ok;
+  grad_valid_ = false;
   if (c_->settings_.method == SolverMethod::kHildreth) {
     ok = solve_hildreth(u_unc, x, iters);
   } else if ((c_->settings_.method == SolverMethod::kPrimalActiveSet ||
@@ -187,16 +195,21 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
   // dual feasibility), relative to the size of the linear term.
   out.primal_violation = primal_violation(x);
   VecNc grad;
-  grad.noalias() = c_->H_ * x;
-  grad += f;
+  if (grad_valid_) {
+    grad = grad_;
+  } else {
+    grad.noalias() = c_->H_ * x;
+    grad += f;
+  }
+  grad_valid_ = false;
   Scalar comp = Scalar(0), dual_inf = Scalar(0);
   int active = 0;
+  // An inactive constraint (lambda 0) adds nothing to any of the three terms.
   for (int j = 0; j < m; ++j) {
     const Scalar lj = lambda_(j);
-    if (lj != Scalar(0)) {
-      caxpy(j, -lj, grad);
-      ++active;
-    }
+    if (lj == Scalar(0)) continue;
+    caxpy(j, -lj, grad);
+    ++active;
     comp = std::max(comp, std::abs(lj * (cdot(j, x) - cb(j))));
     dual_inf = std::max(dual_inf, -lj);
   }
