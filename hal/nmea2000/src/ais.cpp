@@ -2,6 +2,7 @@
 
 #include <cctype>
 
+#include "detail_codec.hpp"
 #include "fields.hpp"
 
 // Returns the first failing field's status from a helper (counted by its caller).
@@ -14,11 +15,11 @@
 namespace usv::n2k {
 namespace {
 using detail::get_bits;
+using detail::kAngleScale;
+using detail::kLatLonScale;
+using detail::kTwoPiRaw;
 using detail::Scaled;
 
-constexpr double kAngleScale = 1.0e4;      // 1e-4 rad per bit
-constexpr std::int64_t kTwoPiRaw = 62832;  // 2*pi rounded to 1e-4 rad
-constexpr double kLatLonScale = 1.0e7;
 constexpr std::int64_t kLonRaw = 1'800'000'000;
 constexpr std::int64_t kLatRaw = 900'000'000;
 // M.1371 "not available" positions, which some transponders pass on as numbers.
@@ -28,12 +29,12 @@ constexpr std::int64_t kMaxI32Data = 0x7FFFFFFC;
 
 // Every scaled field may carry any number below its sentinels: range checks that matter
 // (latitude, longitude, angles) are done here, the others accept the whole field.
-constexpr Scaled kLonF{40, 32, true, kLatLonScale, -kMaxI32Data - 3, kMaxI32Data};
-constexpr Scaled kLatF{72, 32, true, kLatLonScale, -kMaxI32Data - 3, kMaxI32Data};
-constexpr Scaled kCogF{112, 16, false, kAngleScale, 0, 0xFFFC};
-constexpr Scaled kSogF{128, 16, false, 100.0, 0, 0xFFFC};
-constexpr Scaled kHeadingF{168, 16, false, kAngleScale, 0, kTwoPiRaw};
-constexpr Scaled kRotF{184, 16, true, 32.0e3, -32768, 32764};  // 3.125e-5 rad/s
+constexpr Scaled kAisLonF{40, 32, true, kLatLonScale, -kMaxI32Data - 3, kMaxI32Data};
+constexpr Scaled kAisLatF{72, 32, true, kLatLonScale, -kMaxI32Data - 3, kMaxI32Data};
+constexpr Scaled kAisCogF{112, 16, false, kAngleScale, 0, 0xFFFC};
+constexpr Scaled kAisSogF{128, 16, false, 100.0, 0, 0xFFFC};
+constexpr Scaled kAisHeadingF{168, 16, false, kAngleScale, 0, kTwoPiRaw};
+constexpr Scaled kAisRotF{184, 16, true, 32.0e3, -32768, 32764};  // 3.125e-5 rad/s
 
 constexpr std::size_t kClassAPositionMin = 27;  // without the sequence ID
 constexpr std::size_t kClassBPositionMin = 26;
@@ -97,9 +98,9 @@ DecodeStatus read_geo(const std::uint8_t* d, const Scaled& f, std::int64_t limit
 
 // Course over ground: the AIS "not available" 360.0 deg passed on as 2*pi reads as empty.
 DecodeStatus read_cog(const std::uint8_t* d, std::optional<double>& out) noexcept {
-  USV_N2K_TRY_DEC_PLAIN(detail::read_scaled(d, kCogF, out));
+  USV_N2K_TRY_DEC_PLAIN(detail::read_scaled(d, kAisCogF, out));
   if (!out) return DecodeStatus::kOk;
-  const auto raw = static_cast<std::int64_t>(get_bits(d, kCogF.off, kCogF.len));
+  const auto raw = static_cast<std::int64_t>(get_bits(d, kAisCogF.off, kAisCogF.len));
   if (raw == kTwoPiRaw) {
     out.reset();
     return DecodeStatus::kOk;
@@ -146,15 +147,15 @@ DecodeStatus read_position_common(const std::uint8_t* d, AisPositionReport& out)
   out.message_id = static_cast<std::uint8_t>(get_bits(d, 0, 6));
   out.repeat_indicator = static_cast<std::uint8_t>(get_bits(d, 6, 2));
   USV_N2K_TRY_DEC_PLAIN(read_mmsi(d, 8, out.mmsi));
-  USV_N2K_TRY_DEC_PLAIN(read_geo(d, kLonF, kLonRaw, kAisLonNaRaw, out.longitude_deg));
-  USV_N2K_TRY_DEC_PLAIN(read_geo(d, kLatF, kLatRaw, kAisLatNaRaw, out.latitude_deg));
+  USV_N2K_TRY_DEC_PLAIN(read_geo(d, kAisLonF, kLonRaw, kAisLonNaRaw, out.longitude_deg));
+  USV_N2K_TRY_DEC_PLAIN(read_geo(d, kAisLatF, kLatRaw, kAisLatNaRaw, out.latitude_deg));
   out.position_accuracy_high = get_bits(d, 104, 1) != 0;
   out.raim = get_bits(d, 105, 1) != 0;
   out.time_stamp = static_cast<std::uint8_t>(get_bits(d, 106, 6));
   USV_N2K_TRY_DEC_PLAIN(read_cog(d, out.cog_rad));
-  USV_N2K_TRY_DEC_PLAIN(detail::read_scaled(d, kSogF, out.sog_mps));
+  USV_N2K_TRY_DEC_PLAIN(detail::read_scaled(d, kAisSogF, out.sog_mps));
   out.transceiver = static_cast<std::uint8_t>(get_bits(d, 163, 5));
-  USV_N2K_TRY_DEC_PLAIN(detail::read_scaled(d, kHeadingF, out.heading_rad));
+  USV_N2K_TRY_DEC_PLAIN(detail::read_scaled(d, kAisHeadingF, out.heading_rad));
   return DecodeStatus::kOk;
 }
 }  // namespace
@@ -165,7 +166,7 @@ DecodeStatus decode_class_a_position(const std::uint8_t* d, std::size_t len, Ais
   out = AisPositionReport{};
   out.ais_class = AisClass::kA;
   USV_N2K_TRY_DEC(diag, read_position_common(d, out));
-  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kRotF, out.rate_of_turn_radps));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kAisRotF, out.rate_of_turn_radps));
   out.nav_status = code_or_empty<AisNavStatus>(d, len, 200, 4);
   out.special_manoeuvre = static_cast<std::uint8_t>(get_bits(d, 204, 2));
   out.sequence_id = count_or_empty<std::uint8_t>(d, len, 216, 8);

@@ -1,42 +1,35 @@
-#include <limits>
-
+#include "detail_codec.hpp"
 #include "usv/n2k/status.hpp"
 
 namespace usv::n2k {
-namespace {
-void bump(std::uint32_t& c) noexcept {
-  if (c != std::numeric_limits<std::uint32_t>::max()) ++c;
-}
-}  // namespace
-
 DecodeStatus DecodeDiagnostics::count(DecodeStatus s) noexcept {
   switch (s) {
     case DecodeStatus::kOk:
-      bump(ok);
+      detail::bump(ok);
       break;
     case DecodeStatus::kNotExtended:
-      bump(not_extended);
+      detail::bump(not_extended);
       break;
     case DecodeStatus::kWrongPgn:
-      bump(wrong_pgn);
+      detail::bump(wrong_pgn);
       break;
     case DecodeStatus::kWrongLength:
-      bump(wrong_length);
+      detail::bump(wrong_length);
       break;
     case DecodeStatus::kOutOfRange:
-      bump(out_of_range);
+      detail::bump(out_of_range);
       break;
     case DecodeStatus::kErrorIndicated:
-      bump(error_indicated);
+      detail::bump(error_indicated);
       break;
     case DecodeStatus::kReservedValue:
-      bump(reserved_value);
+      detail::bump(reserved_value);
       break;
     case DecodeStatus::kMissingField:
-      bump(missing_field);
+      detail::bump(missing_field);
       break;
     case DecodeStatus::kNotOurs:
-      bump(not_ours);
+      detail::bump(not_ours);
       break;
   }
   return s;

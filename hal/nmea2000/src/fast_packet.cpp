@@ -1,17 +1,11 @@
 #include "usv/n2k/fast_packet.hpp"
 
 #include <algorithm>
-#include <limits>
 
+#include "detail_codec.hpp"
 #include "fields.hpp"
 
 namespace usv::n2k {
-namespace {
-void bump(std::uint32_t& c) noexcept {
-  if (c != std::numeric_limits<std::uint32_t>::max()) ++c;
-}
-}  // namespace
-
 EncodeStatus split_fast_packet(Pgn pgn, std::uint8_t prio, std::uint8_t source,
                                std::uint8_t destination, std::uint8_t sequence,
                                const std::uint8_t* payload, std::size_t len, hal::CanFrame* frames,
@@ -59,7 +53,7 @@ FastPacketStatus FastPacketAssembler::complete(Slot& s, const hal::CanFrame& f,
   out.len = s.total;
   std::copy_n(s.data.begin(), s.total, out.data.begin());
   s.active = false;
-  bump(diag_.completed);
+  detail::bump(diag_.completed);
   return FastPacketStatus::kComplete;
 }
 
@@ -70,11 +64,11 @@ FastPacketStatus FastPacketAssembler::accept(const hal::CanFrame& f,
     Slot& s = slots_[i];
     if (s.active && now > s.last_us && now - s.last_us > kTimeout_us) {
       s.active = false;
-      bump(diag_.timed_out);
+      detail::bump(diag_.timed_out);
     }
   }
   if (!f.extended || f.len < 1 || f.len > 8) {
-    bump(diag_.bad_frame);
+    detail::bump(diag_.bad_frame);
     return FastPacketStatus::kDropped;
   }
   const CanId id = parse_id(f.id & hal::CanFrame::kExtIdMask);
@@ -91,24 +85,24 @@ FastPacketStatus FastPacketAssembler::accept(const hal::CanFrame& f,
     if (slot != nullptr) {
       // The open message never finished: its tail was lost.
       slot->active = false;
-      bump(diag_.restarted);
+      detail::bump(diag_.restarted);
     } else {
       for (std::size_t i = 0; i < slot_count_ && slot == nullptr; ++i) {
         if (!slots_[i].active) slot = &slots_[i];
       }
       if (slot == nullptr) {
-        bump(diag_.no_free_slot);
+        detail::bump(diag_.no_free_slot);
         return FastPacketStatus::kDropped;
       }
     }
     if (f.len < 2 || f.data[1] == 0 || f.data[1] > kFastPacketMaxPayload) {
-      bump(diag_.bad_frame);
+      detail::bump(diag_.bad_frame);
       return FastPacketStatus::kDropped;
     }
     const std::size_t total = f.data[1];
     const std::size_t take = std::min<std::size_t>(6, total);
     if (f.len < 2 + take) {
-      bump(diag_.bad_frame);
+      detail::bump(diag_.bad_frame);
       return FastPacketStatus::kDropped;
     }
     Slot& s = *slot;
@@ -128,24 +122,24 @@ FastPacketStatus FastPacketAssembler::accept(const hal::CanFrame& f,
   }
 
   if (slot == nullptr) {
-    bump(diag_.orphan);
+    detail::bump(diag_.orphan);
     return FastPacketStatus::kDropped;
   }
   Slot& s = *slot;
   if (seq != s.sequence) {
     s.active = false;
-    bump(diag_.sequence_mismatch);
+    detail::bump(diag_.sequence_mismatch);
     return FastPacketStatus::kDropped;
   }
   if (index != s.next_index) {
     s.active = false;
-    bump(diag_.out_of_order);
+    detail::bump(diag_.out_of_order);
     return FastPacketStatus::kDropped;
   }
   const std::size_t take = std::min<std::size_t>(7, s.total - s.have);
   if (f.len < 1 + take) {
     s.active = false;
-    bump(diag_.bad_frame);
+    detail::bump(diag_.bad_frame);
     return FastPacketStatus::kDropped;
   }
   std::copy_n(f.data.begin() + 1, take, s.data.begin() + static_cast<std::ptrdiff_t>(s.have));
@@ -158,37 +152,24 @@ FastPacketStatus FastPacketAssembler::accept(const hal::CanFrame& f,
 
 // --- 127237 -------------------------------------------------------------------------
 namespace {
+using detail::kAngleScale;
+using detail::put_enum;
+using detail::put_scaled;
 using detail::Scaled;
-constexpr double kAngleScale = 1.0e4;
 constexpr Scaled kCmdRudderF{24, 16, true, kAngleScale, -15708, 15708};
 constexpr Scaled kHeadingToSteerF{40, 16, false, kAngleScale, 0, 62832};
 constexpr Scaled kTrackF{56, 16, false, kAngleScale, 0, 62832};
 constexpr Scaled kRudderLimitF{72, 16, false, kAngleScale, 0, 15708};
 constexpr Scaled kOffHeadingLimitF{88, 16, false, kAngleScale, 0, 31416};
-constexpr Scaled kRadiusF{104, 16, true, 1.0, -32768, 32764};
+constexpr Scaled kRadiusOfTurnOrderF{104, 16, true, 1.0, -32768, 32764};
 constexpr Scaled kRotOrderF{120, 16, true, 32000.0, -32768, 32764};
 constexpr Scaled kOffTrackLimitF{136, 16, true, 1.0, 0, 32764};
 constexpr Scaled kVesselHeadingF{152, 16, false, kAngleScale, 0, 62832};
 
-using Payload = std::array<std::uint8_t, kHeadingTrackControlLen>;
+using HeadingTrackControlPayload = std::array<std::uint8_t, kHeadingTrackControlLen>;
 
-EncodeStatus put_scaled(Payload& p, const Scaled& f, const std::optional<double>& v) noexcept {
-  std::uint64_t bits = 0;
-  USV_N2K_TRY_ENC(detail::to_raw(f, v, bits));
-  detail::put_bits(p.data(), f.off, f.len, bits);
-  return EncodeStatus::kOk;
-}
-
-template <typename E>
-EncodeStatus put_enum(Payload& p, unsigned off, unsigned len, unsigned defined,
-                      const std::optional<E>& v) noexcept {
-  std::uint64_t bits = 0;
-  USV_N2K_TRY_ENC(detail::enum_to_raw(v, len, defined, bits));
-  detail::put_bits(p.data(), off, len, bits);
-  return EncodeStatus::kOk;
-}
-
-EncodeStatus put_flag(Payload& p, unsigned off, const std::optional<bool>& v) noexcept {
+EncodeStatus put_flag(HeadingTrackControlPayload& p, unsigned off,
+                      const std::optional<bool>& v) noexcept {
   std::optional<std::uint8_t> raw;
   if (v) raw = *v ? 1 : 0;
   return put_enum(p, off, 2, 2, raw);
@@ -203,8 +184,9 @@ DecodeStatus get_flag(const std::uint8_t* d, unsigned off, std::optional<bool>& 
 }
 }  // namespace
 
-EncodeStatus encode_payload(const HeadingTrackControl& m, Payload& out) noexcept {
-  Payload p;
+EncodeStatus encode_payload(const HeadingTrackControl& m,
+                            HeadingTrackControlPayload& out) noexcept {
+  HeadingTrackControlPayload p;
   p.fill(0xFF);
   USV_N2K_TRY_ENC(put_flag(p, 0, m.rudder_limit_exceeded));
   USV_N2K_TRY_ENC(put_flag(p, 2, m.off_heading_limit_exceeded));
@@ -219,7 +201,7 @@ EncodeStatus encode_payload(const HeadingTrackControl& m, Payload& out) noexcept
   USV_N2K_TRY_ENC(put_scaled(p, kTrackF, m.track_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kRudderLimitF, m.rudder_limit_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kOffHeadingLimitF, m.off_heading_limit_rad));
-  USV_N2K_TRY_ENC(put_scaled(p, kRadiusF, m.radius_of_turn_order_m));
+  USV_N2K_TRY_ENC(put_scaled(p, kRadiusOfTurnOrderF, m.radius_of_turn_order_m));
   USV_N2K_TRY_ENC(put_scaled(p, kRotOrderF, m.rate_of_turn_order_radps));
   USV_N2K_TRY_ENC(put_scaled(p, kOffTrackLimitF, m.off_track_limit_m));
   USV_N2K_TRY_ENC(put_scaled(p, kVesselHeadingF, m.vessel_heading_rad));
@@ -245,7 +227,7 @@ DecodeStatus decode_payload(const std::uint8_t* d, std::size_t len, HeadingTrack
   USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kTrackF, out.track_rad));
   USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kRudderLimitF, out.rudder_limit_rad));
   USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kOffHeadingLimitF, out.off_heading_limit_rad));
-  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kRadiusF, out.radius_of_turn_order_m));
+  USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kRadiusOfTurnOrderF, out.radius_of_turn_order_m));
   USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kRotOrderF, out.rate_of_turn_order_radps));
   USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kOffTrackLimitF, out.off_track_limit_m));
   USV_N2K_TRY_DEC(diag, detail::read_scaled(d, kVesselHeadingF, out.vessel_heading_rad));
@@ -255,7 +237,7 @@ DecodeStatus decode_payload(const std::uint8_t* d, std::size_t len, HeadingTrack
 EncodeStatus encode(const HeadingTrackControl& m, std::uint8_t source, std::uint8_t sequence,
                     std::array<hal::CanFrame, 4>& frames, std::size_t& count,
                     std::uint8_t prio) noexcept {
-  Payload p;
+  HeadingTrackControlPayload p;
   USV_N2K_TRY_ENC(encode_payload(m, p));
   return split_fast_packet(pgn::kHeadingTrackControl, prio, source, kGlobalAddress, sequence,
                            p.data(), p.size(), frames.data(), frames.size(), count);

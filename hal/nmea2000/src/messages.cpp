@@ -2,21 +2,26 @@
 
 #include <array>
 
+#include "detail_codec.hpp"
 #include "fields.hpp"
 
 namespace usv::n2k {
 namespace {
+using detail::finish;
+using detail::FramePayload;
 using detail::get_bits;
+using detail::kAngleScale;
+using detail::kLatLonScale;
+using detail::kTwoPiRaw;
 using detail::put_bits;
+using detail::put_enum;
+using detail::put_scaled;
 using detail::Scaled;
 
-constexpr double kAngleScale = 1.0e4;      // 1e-4 rad per bit
-constexpr std::int64_t kTwoPiRaw = 62832;  // 2*pi rounded to 1e-4 rad
 constexpr std::int64_t kPiRaw = 31416;
 constexpr std::int64_t kRudderRaw = 15708;    // pi/2
 constexpr double kRateScale = 32.0e6;         // 3.125e-8 rad/s per bit
 constexpr std::int64_t kRateRaw = 100530965;  // pi rad/s
-constexpr double kLatLonScale = 1.0e7;
 
 constexpr Scaled kHeadingF{8, 16, false, kAngleScale, 0, kTwoPiRaw};
 constexpr Scaled kDeviationF{24, 16, true, kAngleScale, -kPiRaw, kPiRaw};
@@ -31,10 +36,8 @@ constexpr Scaled kCogF{16, 16, false, kAngleScale, 0, kTwoPiRaw};
 constexpr Scaled kSogF{32, 16, false, 100.0, 0, 0xFFFC};
 constexpr Scaled kXteF{16, 32, true, 100.0, -2147483647 - 1, 0x7FFFFFFC};
 
-using Payload = std::array<std::uint8_t, 8>;
-
-Payload ones() noexcept {
-  Payload p;
+FramePayload ones() noexcept {
+  FramePayload p;
   p.fill(0xFF);
   return p;
 }
@@ -45,26 +48,11 @@ std::optional<std::uint8_t> narrow_u8(const std::optional<T>& v) noexcept {
   return static_cast<std::uint8_t>(*v);
 }
 
-EncodeStatus put_scaled(Payload& p, const Scaled& f, const std::optional<double>& v) noexcept {
-  std::uint64_t bits = 0;
-  USV_N2K_TRY_ENC(detail::to_raw(f, v, bits));
-  put_bits(p.data(), f.off, f.len, bits);
-  return EncodeStatus::kOk;
-}
-
 template <typename T>
-EncodeStatus put_uint(Payload& p, unsigned off, unsigned len, const std::optional<T>& v) noexcept {
+EncodeStatus put_uint(FramePayload& p, unsigned off, unsigned len,
+                      const std::optional<T>& v) noexcept {
   std::uint64_t bits = 0;
   USV_N2K_TRY_ENC(detail::uint_to_raw(v, len, bits));
-  put_bits(p.data(), off, len, bits);
-  return EncodeStatus::kOk;
-}
-
-template <typename E>
-EncodeStatus put_enum(Payload& p, unsigned off, unsigned len, unsigned defined,
-                      const std::optional<E>& v) noexcept {
-  std::uint64_t bits = 0;
-  USV_N2K_TRY_ENC(detail::enum_to_raw(v, len, defined, bits));
   put_bits(p.data(), off, len, bits);
   return EncodeStatus::kOk;
 }
@@ -76,17 +64,12 @@ DecodeStatus get_u8(const std::uint8_t* d, unsigned off,
   out = narrow_u8(v);
   return s;
 }
-
-EncodeStatus finish(Pgn pgn, std::uint8_t prio, std::uint8_t source, const Payload& p,
-                    hal::CanFrame& out) noexcept {
-  return detail::finish_frame(pgn, prio, source, kGlobalAddress, p.data(), 8, false, out);
-}
 }  // namespace
 
 // --- 127250 -------------------------------------------------------------------------
 EncodeStatus encode(const VesselHeading& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
   USV_N2K_TRY_ENC(put_scaled(p, kHeadingF, m.heading_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kDeviationF, m.deviation_rad));
@@ -109,7 +92,7 @@ DecodeStatus decode(const hal::CanFrame& f, VesselHeading& out, DecodeDiagnostic
 // --- 127251 -------------------------------------------------------------------------
 EncodeStatus encode(const RateOfTurn& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
   USV_N2K_TRY_ENC(put_scaled(p, kRateF, m.rate_radps));
   return finish(pgn::kRateOfTurn, prio, source, p, out);
@@ -126,7 +109,7 @@ DecodeStatus decode(const hal::CanFrame& f, RateOfTurn& out, DecodeDiagnostics& 
 // --- 127258 -------------------------------------------------------------------------
 EncodeStatus encode(const MagneticVariation& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
   USV_N2K_TRY_ENC(put_enum(p, 8, 4, 10, m.source));
   USV_N2K_TRY_ENC(put_uint(p, 16, 16, m.age_of_service_days));
@@ -151,7 +134,7 @@ DecodeStatus decode(const hal::CanFrame& f, MagneticVariation& out,
 // --- 127245 -------------------------------------------------------------------------
 EncodeStatus encode(const Rudder& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.instance));
   USV_N2K_TRY_ENC(put_enum(p, 8, 3, 3, m.direction_order));
   USV_N2K_TRY_ENC(put_scaled(p, kAngleOrderF, m.angle_order_rad));
@@ -172,7 +155,7 @@ DecodeStatus decode(const hal::CanFrame& f, Rudder& out, DecodeDiagnostics& diag
 // --- 129025 -------------------------------------------------------------------------
 EncodeStatus encode(const PositionRapid& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_scaled(p, kLatF, m.latitude_deg));
   USV_N2K_TRY_ENC(put_scaled(p, kLonF, m.longitude_deg));
   return finish(pgn::kPositionRapid, prio, source, p, out);
@@ -189,7 +172,7 @@ DecodeStatus decode(const hal::CanFrame& f, PositionRapid& out, DecodeDiagnostic
 // --- 129026 -------------------------------------------------------------------------
 EncodeStatus encode(const CogSogRapid& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
   USV_N2K_TRY_ENC(put_enum(p, 8, 2, 2, m.cog_reference));
   USV_N2K_TRY_ENC(put_scaled(p, kCogF, m.cog_rad));
@@ -210,7 +193,7 @@ DecodeStatus decode(const hal::CanFrame& f, CogSogRapid& out, DecodeDiagnostics&
 // --- 129283 -------------------------------------------------------------------------
 EncodeStatus encode(const CrossTrackError& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
   USV_N2K_TRY_ENC(put_enum(p, 8, 4, 5, m.mode));
   std::optional<std::uint8_t> term;
@@ -237,7 +220,7 @@ DecodeStatus decode(const hal::CanFrame& f, CrossTrackError& out,
 // --- 126993 -------------------------------------------------------------------------
 EncodeStatus encode(const Heartbeat& m, std::uint8_t source, hal::CanFrame& out,
                     std::uint8_t prio) noexcept {
-  Payload p = ones();
+  FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 16, m.interval_ms));
   USV_N2K_TRY_ENC(put_uint(p, 16, 8, m.sequence_counter));
   USV_N2K_TRY_ENC(put_enum(p, 24, 2, 3, m.can1_state));
@@ -301,7 +284,7 @@ EncodeStatus encode(const AddressClaim& m, std::uint8_t source, std::uint8_t des
     return EncodeStatus::kOutOfRange;
   }
   const std::uint64_t n = name_of(m);
-  Payload p{};
+  FramePayload p{};
   for (unsigned i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(n >> (8 * i));
   return detail::finish_frame(pgn::kIsoAddressClaim, prio, source, destination, p.data(), 8, true,
                               out);
@@ -349,7 +332,7 @@ EncodeStatus encode(const IsoAcknowledgement& m, std::uint8_t source, std::uint8
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
   if (m.pgn > 0x3FFFFu) return EncodeStatus::kOutOfRange;
   if (static_cast<unsigned>(m.control) > 3u) return EncodeStatus::kInvalidEnum;
-  Payload p = ones();  // bytes 2..4 reserved
+  FramePayload p = ones();  // bytes 2..4 reserved
   p[0] = static_cast<std::uint8_t>(m.control);
   p[1] = m.group_function;
   put_bits(p.data(), 40, 24, m.pgn);

@@ -2,22 +2,27 @@
 
 #include <array>
 
+#include "detail_codec.hpp"
 #include "fields.hpp"
 
 namespace usv::n2k {
 namespace {
+using detail::finish;
+using detail::FramePayload;
 using detail::get_bits;
+using detail::kAngleScale;
 using detail::put_bits;
+using detail::put_scaled;
 using detail::Scaled;
 
 constexpr Scaled kRangeF{24, 16, false, 100.0, 0, 0xFFFC};
-constexpr Scaled kBearingF{40, 16, false, 1.0e4, 0, 62832};
-constexpr Scaled kRadiusF{56, 8, false, 10.0, 0, 252};
+constexpr Scaled kBearingF{40, 16, false, kAngleScale, 0, 62832};
+constexpr Scaled kObstacleRadiusF{56, 8, false, 10.0, 0, 252};
 constexpr Scaled kVelEastF{24, 16, true, 100.0, -32768, 32764};
 constexpr Scaled kVelNorthF{40, 16, true, 100.0, -32768, 32764};
-constexpr Scaled kCmdHeadingF{32, 16, false, 1.0e4, 0, 62832};
+constexpr Scaled kCmdHeadingF{32, 16, false, kAngleScale, 0, 62832};
 constexpr std::uint32_t kCountMax = 0xFFFC;
-constexpr Scaled kIdKF{24, 16, false, 1.0e4, 0, 0xFFFC};
+constexpr Scaled kIdKF{24, 16, false, kAngleScale, 0, 0xFFFC};
 constexpr Scaled kIdTF{40, 16, false, 1.0e3, 0, 0xFFFC};
 constexpr Scaled kIdOffsetF{56, 8, true, 1.0e3, -124, 124};
 constexpr Scaled kIdSpeedF{24, 16, false, 100.0, 0, 0xFFFC};
@@ -26,9 +31,7 @@ constexpr Scaled kIdRelStdF{56, 8, false, 200.0, 0, 252};
 constexpr unsigned kIdOutcomes = 8;
 constexpr std::uint32_t kPeriodUnit_us = 100;
 
-using Payload = std::array<std::uint8_t, 8>;
-
-EncodeStatus start(const ProprietaryConfig& cfg, Payload& p) noexcept {
+EncodeStatus start(const ProprietaryConfig& cfg, FramePayload& p) noexcept {
   if (cfg.manufacturer_code > 0x7FFu) return EncodeStatus::kOutOfRange;
   p.fill(0xFF);
   put_bits(p.data(), 0, 11, cfg.manufacturer_code);
@@ -36,22 +39,10 @@ EncodeStatus start(const ProprietaryConfig& cfg, Payload& p) noexcept {
   return EncodeStatus::kOk;
 }
 
-EncodeStatus put_scaled(Payload& p, const Scaled& f, double v, bool ceil = false) noexcept {
-  std::uint64_t bits = 0;
-  USV_N2K_TRY_ENC(detail::to_raw(f, std::optional<double>{v}, bits, ceil));
-  put_bits(p.data(), f.off, f.len, bits);
-  return EncodeStatus::kOk;
-}
-
-EncodeStatus put_id(Payload& p, unsigned off, std::uint8_t v) noexcept {
+EncodeStatus put_id(FramePayload& p, unsigned off, std::uint8_t v) noexcept {
   if (v > detail::max_data(8)) return EncodeStatus::kOutOfRange;
   put_bits(p.data(), off, 8, v);
   return EncodeStatus::kOk;
-}
-
-EncodeStatus finish(Pgn pgn, std::uint8_t prio, std::uint8_t source, const Payload& p,
-                    hal::CanFrame& out) noexcept {
-  return detail::finish_frame(pgn, prio, source, kGlobalAddress, p.data(), 8, false, out);
 }
 
 // Frame checks common to all our proprietary PGNs.
@@ -88,12 +79,12 @@ DecodeStatus get_id(const std::uint8_t* d, unsigned off, unsigned len,
 // --- 65400 obstacle ---------------------------------------------------------------
 EncodeStatus encode(const ObstacleDetection& m, const ProprietaryConfig& cfg, std::uint8_t source,
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
-  Payload p;
+  FramePayload p;
   USV_N2K_TRY_ENC(start(cfg, p));
   USV_N2K_TRY_ENC(put_id(p, 16, m.obstacle_id));
   USV_N2K_TRY_ENC(put_scaled(p, kRangeF, m.range_m));
   USV_N2K_TRY_ENC(put_scaled(p, kBearingF, m.bearing_rad));
-  USV_N2K_TRY_ENC(put_scaled(p, kRadiusF, m.radius_m, /*ceil=*/true));
+  USV_N2K_TRY_ENC(put_scaled(p, kObstacleRadiusF, m.radius_m, /*ceil=*/true));
   return finish(pgn::kPropObstacle, prio, source, p, out);
 }
 
@@ -106,14 +97,14 @@ DecodeStatus decode(const hal::CanFrame& f, const ProprietaryConfig& cfg, Obstac
   out.obstacle_id = static_cast<std::uint8_t>(id);
   USV_N2K_TRY_DEC(diag, get_required(d, kRangeF, out.range_m));
   USV_N2K_TRY_DEC(diag, get_required(d, kBearingF, out.bearing_rad));
-  USV_N2K_TRY_DEC(diag, get_required(d, kRadiusF, out.radius_m));
+  USV_N2K_TRY_DEC(diag, get_required(d, kObstacleRadiusF, out.radius_m));
   return diag.count(DecodeStatus::kOk);
 }
 
 // --- 65401 obstacle velocity ------------------------------------------------------
 EncodeStatus encode(const ObstacleVelocity& m, const ProprietaryConfig& cfg, std::uint8_t source,
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
-  Payload p;
+  FramePayload p;
   USV_N2K_TRY_ENC(start(cfg, p));
   USV_N2K_TRY_ENC(put_id(p, 16, m.obstacle_id));
   USV_N2K_TRY_ENC(put_scaled(p, kVelEastF, m.velocity_east_mps));
@@ -140,7 +131,7 @@ EncodeStatus encode(const AutopilotCommand& m, const ProprietaryConfig& cfg, std
   if (m.heading_rad && m.command != AutopilotCommandKind::kHeadingHold) {
     return EncodeStatus::kOutOfRange;  // a heading only means something for heading hold
   }
-  Payload p;
+  FramePayload p;
   USV_N2K_TRY_ENC(start(cfg, p));
   put_bits(p.data(), 16, 8, static_cast<std::uint8_t>(m.command));
   USV_N2K_TRY_ENC(put_id(p, 24, m.sequence));
@@ -175,7 +166,7 @@ EncodeStatus encode(const AutopilotStatus& m, const ProprietaryConfig& cfg, std:
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
   if (static_cast<unsigned>(m.mode) > 4u) return EncodeStatus::kInvalidEnum;
   if ((m.fault_flags & ~fault::kAll) != 0) return EncodeStatus::kOutOfRange;
-  Payload p;
+  FramePayload p;
   USV_N2K_TRY_ENC(start(cfg, p));
   put_bits(p.data(), 16, 4, static_cast<std::uint8_t>(m.mode));
   put_bits(p.data(), 20, 12, m.fault_flags);
@@ -210,7 +201,7 @@ EncodeStatus encode(const LockstepClock& m, const ProprietaryConfig& cfg, std::u
       m.tick_period_us / kPeriodUnit_us > kCountMax) {
     return EncodeStatus::kOutOfRange;
   }
-  Payload p;
+  FramePayload p;
   USV_N2K_TRY_ENC(start(cfg, p));
   put_bits(p.data(), 16, 32, m.tick);
   put_bits(p.data(), 48, 16, m.tick_period_us / kPeriodUnit_us);
@@ -239,7 +230,8 @@ namespace {
     if (s_ != DecodeStatus::kOk) return s_; \
   } while (0)
 
-EncodeStatus put_optional(Payload& p, const Scaled& f, const std::optional<double>& v) noexcept {
+EncodeStatus put_optional(FramePayload& p, const Scaled& f,
+                          const std::optional<double>& v) noexcept {
   std::uint64_t bits = 0;
   USV_N2K_TRY_ENC(detail::to_raw(f, v, bits));
   put_bits(p.data(), f.off, f.len, bits);
@@ -247,7 +239,7 @@ EncodeStatus put_optional(Payload& p, const Scaled& f, const std::optional<doubl
 }
 
 EncodeStatus start_identify(const ProprietaryConfig& cfg, unsigned page, IdentifyOutcome outcome,
-                            Payload& p) noexcept {
+                            FramePayload& p) noexcept {
   if (static_cast<unsigned>(outcome) >= kIdOutcomes) return EncodeStatus::kInvalidEnum;
   USV_N2K_TRY_ENC(start(cfg, p));
   put_bits(p.data(), 16, 4, page);
@@ -270,7 +262,7 @@ DecodeStatus read_identify(const hal::CanFrame& f, const ProprietaryConfig& cfg,
 
 EncodeStatus encode(const IdentifyResultPage0& m, const ProprietaryConfig& cfg, std::uint8_t source,
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
-  Payload p;
+  FramePayload p;
   USV_N2K_TRY_ENC(start_identify(cfg, 0, m.outcome, p));
   USV_N2K_TRY_ENC(put_optional(p, kIdKF, m.K_per_s));
   USV_N2K_TRY_ENC(put_optional(p, kIdTF, m.T_s));
@@ -280,7 +272,7 @@ EncodeStatus encode(const IdentifyResultPage0& m, const ProprietaryConfig& cfg, 
 
 EncodeStatus encode(const IdentifyResultPage1& m, const ProprietaryConfig& cfg, std::uint8_t source,
                     hal::CanFrame& out, std::uint8_t prio) noexcept {
-  Payload p;
+  FramePayload p;
   USV_N2K_TRY_ENC(start_identify(cfg, 1, m.outcome, p));
   USV_N2K_TRY_ENC(put_optional(p, kIdSpeedF, m.speed_mps));
   USV_N2K_TRY_ENC(put_optional(p, kIdResidualF, m.residual_rms_degps));
