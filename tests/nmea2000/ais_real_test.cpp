@@ -22,31 +22,24 @@
 #include <utility>
 
 #include "canboat_fixture.hpp"
+#include "real_n2k_data.hpp"
 #include "usv/n2k/ais.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_reader.hpp"
 #include "usv/n2k/fast_packet.hpp"
-
-#ifndef USV_REAL_N2K_DIR
-#error "USV_REAL_N2K_DIR must name the directory of the decompressed recordings"
-#endif
 
 namespace usv::n2k {
 namespace {
 
 using usv::test::CanboatMessage;
 
-std::string data_path(const std::string& file) {
-  return std::string(USV_REAL_N2K_DIR) + "/" + file;
-}
-
-const usv::test::CanboatByLine& fixture() {
+const usv::test::CanboatByLine& ais_fixture() {
   static const usv::test::CanboatByLine all = usv::test::canboat_by_line(
-      usv::test::read_canboat_fixture(data_path("canboat-ais-decoded.txt")));
+      usv::test::read_canboat_fixture(usv::test::real_n2k_path("canboat-ais-decoded.txt")));
   return all;
 }
 
-struct Tally {
+struct AisTally {
   std::uint64_t compared = 0;
   std::uint64_t not_available = 0;
   std::uint64_t mismatches = 0;
@@ -54,7 +47,7 @@ struct Tally {
 
 class Checker {
  public:
-  Checker(const CanboatMessage& c, std::string where, Tally& t)
+  Checker(const CanboatMessage& c, std::string where, AisTally& t)
       : c_(c), where_(std::move(where)), t_(t) {}
 
   const std::string* raw(const std::string& key) {
@@ -117,7 +110,7 @@ class Checker {
 
   const CanboatMessage& c_;
   std::string where_;
-  Tally& t_;
+  AisTally& t_;
 };
 
 template <typename T>
@@ -222,13 +215,13 @@ DecodeStatus check(const FastPacketMessage& m, Checker& k, DecodeDiagnostics& di
   }
 }
 
-struct Expected {
+struct ExpectedAisRecording {
   const char* name = nullptr;
   // Messages per PGN (129038, 129039, 129794, 129809, 129810), counted from the raw
   // candump text by the first frames (frame index 0) of each PGN, not by the assembler.
   std::array<std::uint64_t, 5> messages{};
 };
-constexpr std::array<Expected, 2> kRecordings = {{
+constexpr std::array<ExpectedAisRecording, 2> kAisRecordings = {{
     {"canboat-can0-1", {445, 76, 14, 5, 4}},
     {"canboat-susteranna-actisense", {176, 39, 2, 2, 2}},
 }};
@@ -249,12 +242,13 @@ std::size_t ais_index(Pgn p) {
 }
 
 TEST(AisRealBus, EveryAisMessageDecodesAsCanboatDecodesIt) {
-  ASSERT_GT(fixture().size(), 0u) << "fixture " << data_path("canboat-ais-decoded.txt") << " empty";
+  ASSERT_GT(ais_fixture().size(), 0u)
+      << "fixture " << usv::test::real_n2k_path("canboat-ais-decoded.txt") << " empty";
   std::uint64_t matched = 0;
-  Tally tally;
+  AisTally tally;
   std::set<std::uint32_t> mmsis;
-  for (const Expected& e : kRecordings) {
-    std::ifstream in(data_path(std::string(e.name) + ".candump.log"));
+  for (const ExpectedAisRecording& e : kAisRecordings) {
+    std::ifstream in(usv::test::real_n2k_path(std::string(e.name) + ".candump.log"));
     ASSERT_TRUE(in.good()) << e.name;
     CandumpReader reader(in);
     CandumpRecord rec;
@@ -269,8 +263,8 @@ TEST(AisRealBus, EveryAisMessageDecodesAsCanboatDecodesIt) {
       FastPacketMessage m;
       if (fp.accept(rec.frame, m) != FastPacketStatus::kComplete) continue;
       const std::string where = std::string(e.name) + ":" + std::to_string(reader.line_number());
-      const auto it = fixture().find({e.name, reader.line_number()});
-      if (it == fixture().end()) {
+      const auto it = ais_fixture().find({e.name, reader.line_number()});
+      if (it == ais_fixture().end()) {
         ADD_FAILURE() << where << ": PGN " << m.pgn << " message not in the canboat fixture";
         continue;
       }
@@ -295,7 +289,7 @@ TEST(AisRealBus, EveryAisMessageDecodesAsCanboatDecodesIt) {
               << " 129039=" << per_pgn[1] << " 129794=" << per_pgn[2] << " 129809=" << per_pgn[3]
               << " 129810=" << per_pgn[4] << "; decoded ok " << diag.ok << "\n";
   }
-  EXPECT_EQ(matched, fixture().size());
+  EXPECT_EQ(matched, ais_fixture().size());
   EXPECT_EQ(tally.mismatches, 0u);
   std::cout << "[real-n2k ais] fields compared with canboat " << tally.compared << " ("
             << tally.not_available << " not available), " << mmsis.size() << " vessels\n";

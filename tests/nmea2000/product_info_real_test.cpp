@@ -14,15 +14,12 @@
 #include <string>
 #include <utility>
 
+#include "real_n2k_data.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_reader.hpp"
 #include "usv/n2k/fast_packet.hpp"
 #include "usv/n2k/messages.hpp"
 #include "usv/n2k/pgns.hpp"
-
-#ifndef USV_REAL_N2K_DIR
-#error "USV_REAL_N2K_DIR must name the directory of the decompressed recordings"
-#endif
 
 namespace usv::n2k {
 namespace {
@@ -87,7 +84,7 @@ const std::array<Canboat, 38> kCanboat = {{
 TEST(ProductInformationRealBus, EveryMessageAsCanboatDecodedIt) {
   std::map<std::uint8_t, const Canboat*> by_source;
   for (const Canboat& c : kCanboat) by_source[c.source] = &c;
-  std::ifstream in(std::string(USV_REAL_N2K_DIR) + "/canboat-can0-1.candump.log");
+  std::ifstream in(usv::test::real_n2k_path("canboat-can0-1.candump.log"));
   ASSERT_TRUE(in.good());
   CandumpReader reader(in);
   CandumpRecord rec;

@@ -23,15 +23,12 @@
 #include <vector>
 
 #include "canboat_fixture.hpp"
+#include "real_n2k_data.hpp"
 #include "reference_decoder.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_reader.hpp"
 #include "usv/n2k/messages.hpp"
 #include "usv/n2k/pgns.hpp"
-
-#ifndef USV_REAL_N2K_DIR
-#error "USV_REAL_N2K_DIR must name the directory of the decompressed recordings"
-#endif
 
 namespace usv::n2k {
 namespace {
@@ -68,13 +65,9 @@ std::size_t pgn_index(Pgn p) {
 // One canboat-decoded frame: its PGN, source and fields as printed ('-' = n/a).
 using CanboatFrame = usv::test::CanboatMessage;
 
-std::string data_path(const std::string& file) {
-  return std::string(USV_REAL_N2K_DIR) + "/" + file;
-}
-
 const usv::test::CanboatByLine& fixture() {
-  static const usv::test::CanboatByLine all =
-      usv::test::canboat_by_line(usv::test::read_canboat_fixture(data_path("canboat-decoded.txt")));
+  static const usv::test::CanboatByLine all = usv::test::canboat_by_line(
+      usv::test::read_canboat_fixture(usv::test::real_n2k_path("canboat-decoded.txt")));
   return all;
 }
 
@@ -242,8 +235,9 @@ struct RecordingResult {
 
 RecordingResult run(const Expected& e) {
   RecordingResult r;
-  std::ifstream in(data_path(std::string(e.name) + ".candump.log"));
-  EXPECT_TRUE(in.good()) << "cannot open " << data_path(std::string(e.name) + ".candump.log");
+  std::ifstream in(usv::test::real_n2k_path(std::string(e.name) + ".candump.log"));
+  EXPECT_TRUE(in.good()) << "cannot open "
+                         << usv::test::real_n2k_path(std::string(e.name) + ".candump.log");
   CandumpReader reader(in);
   CandumpRecord rec;
   for (;;) {
@@ -281,7 +275,8 @@ RecordingResult run(const Expected& e) {
 }
 
 TEST(RealBus, EveryRecordingParsesAndDecodesAsCanboatDoes) {
-  ASSERT_GT(fixture().size(), 0u) << "fixture " << data_path("canboat-decoded.txt") << " empty";
+  ASSERT_GT(fixture().size(), 0u) << "fixture " << usv::test::real_n2k_path("canboat-decoded.txt")
+                                  << " empty";
   std::array<std::uint64_t, kPgns.size()> totals{};
   std::uint64_t empty_headings = 0;
   std::uint64_t compared = 0;

@@ -10,9 +10,11 @@
 namespace usv::sim {
 namespace {
 
-constexpr double kK = 0.6463;
-constexpr double kT = 1.0674;
-constexpr double kU = 2.0;
+// Not kK/kT/kU: in a unity build this namespace is shared with the other test sources,
+// and a speed named kU would silently hide plant.hpp's state index kU in them.
+constexpr double kNomotoK_1ps = 0.6463;
+constexpr double kNomotoT_s = 1.0674;
+constexpr double kSpeed_mps = 2.0;
 
 PlantState run(const PlantParams& p, PlantState x, const PlantInput& u, double t_end, double dt) {
   const int n = static_cast<int>(std::llround(t_end / dt));
@@ -21,7 +23,8 @@ PlantState run(const PlantParams& p, PlantState x, const PlantInput& u, double t
 }
 
 TEST(Nomoto1, StepResponseMatchesClosedForm) {
-  const PlantParams p = make_plant_params(PlantModel::kNomoto1, kK, kT, kU);
+  const PlantParams p =
+      make_plant_params(PlantModel::kNomoto1, kNomotoK_1ps, kNomotoT_s, kSpeed_mps);
   PlantInput u;
   u.rudder_rad = 0.2;
   PlantState x{};
@@ -30,16 +33,17 @@ TEST(Nomoto1, StepResponseMatchesClosedForm) {
     x = plant_step(p, x, u, dt);
     const double t = i * dt;
     // T r' + r = K d, r(0) = 0  ->  r = K d (1 - e^(-t/T)), psi = K d (t - T (1 - e^(-t/T)))
-    const double r = kK * 0.2 * (1.0 - std::exp(-t / kT));
-    const double psi = kK * 0.2 * (t - kT * (1.0 - std::exp(-t / kT)));
+    const double r = kNomotoK_1ps * 0.2 * (1.0 - std::exp(-t / kNomotoT_s));
+    const double psi = kNomotoK_1ps * 0.2 * (t - kNomotoT_s * (1.0 - std::exp(-t / kNomotoT_s)));
     ASSERT_NEAR(x[kR], r, 1e-9) << "t=" << t;
     ASSERT_NEAR(x[kPsi], psi, 1e-9) << "t=" << t;
   }
 }
 
 TEST(Nomoto2, StepResponseMatchesClosedFormAndSteadyGain) {
-  const PlantParams p = make_plant_params(PlantModel::kNomoto2, kK, kT, kU);
-  EXPECT_NEAR(p.T1_s + p.T2_s - p.T3_s, kT, 1e-12);  // tuned to the same T
+  const PlantParams p =
+      make_plant_params(PlantModel::kNomoto2, kNomotoK_1ps, kNomotoT_s, kSpeed_mps);
+  EXPECT_NEAR(p.T1_s + p.T2_s - p.T3_s, kNomotoT_s, 1e-12);  // tuned to the same T
   PlantInput u;
   u.rudder_rad = -0.15;  // held (no rate term)
   PlantState x{};
@@ -49,21 +53,21 @@ TEST(Nomoto2, StepResponseMatchesClosedFormAndSteadyGain) {
     x = plant_step(p, x, u, dt);
     const double t = i * dt;
     const double r =
-        kK * u.rudder_rad *
+        kNomotoK_1ps * u.rudder_rad *
         (1.0 - T1 / (T1 - T2) * std::exp(-t / T1) + T2 / (T1 - T2) * std::exp(-t / T2));
     ASSERT_NEAR(x[kR], r, 1e-8) << "t=" << t;
   }
-  EXPECT_NEAR(x[kR], kK * u.rudder_rad, 1e-4);
+  EXPECT_NEAR(x[kR], kNomotoK_1ps * u.rudder_rad, 1e-4);
 }
 
 // Steady turn: r = K delta, so the circle's radius is U / (K delta). Measured from the
 // positions over one full circle after the transient (centroid + mean distance).
 double measured_radius(PlantModel model, double delta) {
-  const PlantParams p = make_plant_params(model, kK, kT, kU);
+  const PlantParams p = make_plant_params(model, kNomotoK_1ps, kNomotoT_s, kSpeed_mps);
   PlantInput u;
   u.rudder_rad = delta;
   PlantState x = run(p, PlantState{}, u, 30.0, 0.01);
-  const double period = 2.0 * 3.14159265358979323846 / (kK * std::fabs(delta));
+  const double period = 2.0 * 3.14159265358979323846 / (kNomotoK_1ps * std::fabs(delta));
   const int n = static_cast<int>(period / 0.01);
   double sx = 0, sy = 0;
   std::vector<std::pair<double, double>> pts;
@@ -81,7 +85,7 @@ double measured_radius(PlantModel model, double delta) {
 
 TEST(Nomoto1, TurningCircleRadiusIsSpeedOverKDelta) {
   for (double delta : {0.1, 0.3, -0.5236}) {
-    const double expected = kU / (kK * std::fabs(delta));
+    const double expected = kSpeed_mps / (kNomotoK_1ps * std::fabs(delta));
     EXPECT_NEAR(measured_radius(PlantModel::kNomoto1, delta), expected, 1e-3 * expected)
         << "delta=" << delta;
   }
@@ -90,16 +94,17 @@ TEST(Nomoto1, TurningCircleRadiusIsSpeedOverKDelta) {
 TEST(Nomoto2, TurningCircleWithSwayIsSlightlyLargerButSameTurnRate) {
   // With sway v = -c r the ground speed is sqrt(U^2 + v^2): radius = that / (K delta).
   const double delta = 0.3;
-  const double r = kK * delta;
+  const double r = kNomotoK_1ps * delta;
   const double v = 0.1 * r;
-  const double expected = std::hypot(kU, v) / r;
+  const double expected = std::hypot(kSpeed_mps, v) / r;
   EXPECT_NEAR(measured_radius(PlantModel::kNomoto2, delta), expected, 1e-3 * expected);
 }
 
 TEST(Rk4, FourthOrderConvergence) {
   // Reference: the same model at a 100x finer step. The error at t = 8 s must fall by
   // ~2^4 = 16 each time the step halves.
-  const PlantParams p = make_plant_params(PlantModel::kNomoto1, kK, kT, kU);
+  const PlantParams p =
+      make_plant_params(PlantModel::kNomoto1, kNomotoK_1ps, kNomotoT_s, kSpeed_mps);
   PlantInput u;
   u.rudder_rad = 0.4;
   PlantState x0{};
@@ -119,7 +124,8 @@ TEST(Rk4, FourthOrderConvergence) {
 }
 
 TEST(Kinematics, CurrentAddsToGroundVelocity) {
-  const PlantParams p = make_plant_params(PlantModel::kNomoto1, kK, kT, kU);
+  const PlantParams p =
+      make_plant_params(PlantModel::kNomoto1, kNomotoK_1ps, kNomotoT_s, kSpeed_mps);
   PlantInput u;
   u.current_east_mps = 0.5;  // flowing east
   PlantState x{};
@@ -156,7 +162,7 @@ TEST(RudderServo, RateLimitSaturationAndDeadband) {
 // goes straight and at 0 it settles into the turn K delta0; both models, RK4 at 10 ms.
 TEST(Plant, RudderOffsetShiftsTheNeutral) {
   for (const PlantModel model : {PlantModel::kNomoto1, PlantModel::kNomoto2}) {
-    PlantParams p = make_plant_params(model, kK, kT, kU);
+    PlantParams p = make_plant_params(model, kNomotoK_1ps, kNomotoT_s, kSpeed_mps);
     p.rudder_offset_rad = 0.03;
     PlantInput u;
     u.rudder_rad = -0.03;
@@ -165,7 +171,7 @@ TEST(Plant, RudderOffsetShiftsTheNeutral) {
     EXPECT_NEAR(straight[kPsi], 0.0, 1e-12);
     u.rudder_rad = 0.0;
     const PlantState turning = run(p, PlantState{}, u, 40.0, 0.01);
-    EXPECT_NEAR(turning[kR], kK * 0.03, 1e-6) << to_string(model);
+    EXPECT_NEAR(turning[kR], kNomotoK_1ps * 0.03, 1e-6) << to_string(model);
     // Without an offset the same input keeps the hull straight.
     p.rudder_offset_rad = 0.0;
     EXPECT_EQ(run(p, PlantState{}, u, 5.0, 0.01)[kR], 0.0);
