@@ -30,6 +30,7 @@ option(USV_BUILD_DEV_TOOLS "Build the by-hand tools under tests/ (closed-loop sw
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Warnings)
 include(Dependencies)
+include(Unity)
 
 if(USV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -11,3 +11,5 @@ target_link_libraries(usv_hal PUBLIC usv_hal_api PRIVATE usv_warnings)
 # <linux/can.h>) and the rtnetlink bit-rate query (can_bitrate.cpp).
 add_library(usv_hal_socketcan STATIC src/socketcan_bus.cpp src/can_bitrate.cpp)
 target_link_libraries(usv_hal_socketcan PUBLIC usv_hal PRIVATE usv_warnings)
+
+usv_unity_build(usv_hal usv_hal_socketcan)

@@ -56,3 +56,5 @@ if(USV_SIM_HAVE_BUS)
   target_compile_definitions(usv-sim PRIVATE USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   install(TARGETS usv-sim RUNTIME DESTINATION bin)
 endif()
+
+usv_unity_build(usv_sim)

@@ -14,3 +14,5 @@ target_link_libraries(usv_nmea2000 PUBLIC usv_hal_api PRIVATE usv_warnings)
 
 add_library(usv_nmea2000_io STATIC src/candump_reader.cpp)
 target_link_libraries(usv_nmea2000_io PUBLIC usv_nmea2000 PRIVATE usv_warnings)
+
+usv_unity_build(usv_nmea2000 usv_nmea2000_io)

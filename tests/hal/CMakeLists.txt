@@ -72,3 +72,5 @@ if(TARGET usv-autopilot AND NOT CMAKE_CROSSCOMPILING)
   usv_release_stage_needs(usv-autopilot)
   endif()  # USV_BUILD_VCAN_TESTS
 endif()
+
+usv_unity_build(usv_hal_unit_tests)

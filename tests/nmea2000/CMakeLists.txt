@@ -60,3 +60,8 @@ else()
                                      "n2k_real_bus SKIPPED: xz not found (apt-get install xz-utils)")
   set_tests_properties(n2k_real_bus PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED")
 endif()
+
+usv_unity_build(usv_n2k_test)
+if(TARGET usv_n2k_real_bus_test)
+  usv_unity_build(usv_n2k_real_bus_test)
+endif()

@@ -22,6 +22,7 @@ target_compile_definitions(usv_sim_unit_test PRIVATE
   USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   USV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+usv_unity_build(usv_sim_unit_test)
 
 if(NOT TARGET usv-sim OR NOT USV_SIM_HAVE_FIRMWARE)
   message(STATUS "tests/sim_host: usv-sim with the firmware not available; closed-loop tests skipped")
