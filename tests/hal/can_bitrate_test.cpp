@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -36,14 +37,15 @@ constexpr std::uint32_t kSeq = 77;
 
 using Bytes = std::vector<std::uint8_t>;
 
-void put16(Bytes& b, std::uint16_t v) {
-  const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-  b.insert(b.end(), p, p + 2);
+// Host byte order, as the kernel writes netlink. Byte by byte: vector::insert of a range
+// here trips a false -Wstringop-overflow of GCC 12 at -O3 once the callers are inlined
+// (the aarch64 unity build).
+void put_host_order(Bytes& b, const void* v, std::size_t n) {
+  const auto* p = static_cast<const std::uint8_t*>(v);
+  for (std::size_t i = 0; i < n; ++i) b.push_back(p[i]);
 }
-void put32(Bytes& b, std::uint32_t v) {
-  const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-  b.insert(b.end(), p, p + 4);
-}
+void put16(Bytes& b, std::uint16_t v) { put_host_order(b, &v, sizeof v); }
+void put32(Bytes& b, std::uint32_t v) { put_host_order(b, &v, sizeof v); }
 void pad4(Bytes& b) {
   while (b.size() % 4 != 0) b.push_back(0);
 }
