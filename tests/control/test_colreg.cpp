@@ -400,6 +400,9 @@ struct PassResult {
   bool passed_astern = false;  // for a crossing target: we crossed its track behind it
   bool port_to_port = false;   // for a head-on target: it passed on our port side
   Encounter encounter = Encounter::kNone;
+  int first_side = 0;       // the first side decided
+  int side_changes = 0;     // a decided side replaced by another while the encounter lasts
+  double acted_range = -1;  // the range when we first altered
 };
 
 PassResult simulate(double own_speed, TrafficTarget t) {
@@ -407,12 +410,19 @@ PassResult simulate(double own_speed, TrafficTarget t) {
   OwnVessel own = own_at(0, 0, 0, own_speed);
   Scalar course = 0;
   PassResult r;
+  int last_side = 0;
   const Scalar dt = S(0.5);
   for (int k = 0; k < 1200; ++k) {
     ColregDecision d;
     tr.step(S(k) * dt, own, &t, 1, &d);
     if (r.encounter == Encounter::kNone) r.encounter = d.encounter;
+    if (d.side != 0) {
+      if (r.first_side == 0) r.first_side = d.side;
+      if (last_side != 0 && d.side != last_side) ++r.side_changes;
+    }
+    last_side = d.encounter == Encounter::kNone ? 0 : (d.side != 0 ? d.side : last_side);
     const bool altering = d.role == ColregRole::kGiveWay || d.role == ColregRole::kStandOnActing;
+    if (altering && r.acted_range < 0) r.acted_range = double(d.cpa.range_m);
     const Scalar want = altering ? d.course_rad : Scalar(0);
     const Scalar err = wrap_pi(want - course);
     const Scalar step = S(10 * kDeg) * dt;
@@ -511,6 +521,24 @@ TEST(ColregClosedLoop, StandOnActionAtEqualSpeedsOpensTheRangeAndEnds) {
   EXPECT_NEAR(double(wrap_pi(course)), 0.0, 1e-3);
 }
 
+// A vessel overtaking us close on our starboard quarter: we head north at 2 m/s, it heads
+// north at 2.6 m/s from 15 m to starboard and 100 m astern, passing at 15 m, inside its
+// 8 x 3 m vessel's domain (20 + hypot(8, 3) + 3 x 2.6 = 36.3 m). The stand-on action
+// (at 23 m, TCPA 30 s) turns away from it, to port; half way through that turn the target
+// passes dead astern and is then on our port side. The side must stay the one chosen:
+// re-judged then, it reverses the turn into a starboard turn across its bow (the range
+// fell from 23 to 17.6 m here, 0.6 m hull to hull in usv-sim). Held, the range only opens
+// from the moment we act.
+TEST(ColregClosedLoop, TheSideChosenIsHeldWhenTheTargetPassesAstern) {
+  const PassResult r =
+      simulate(2.0, target_at(5, 15, -100, 0, 2.6, 20 + std::hypot(8.0, 3.0) + 3 * 2.6));
+  EXPECT_EQ(r.encounter, Encounter::kBeingOvertaken);
+  EXPECT_EQ(r.first_side, -1);  // away from a vessel on our starboard side
+  EXPECT_EQ(r.side_changes, 0) << "the turn side flipped mid-action";
+  ASSERT_GT(r.acted_range, 0.0) << "never acted";
+  EXPECT_GE(r.min_range, r.acted_range - 0.5) << "the action closed the range";
+}
+
 TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
   for (const double v : {1.0, 2.0, 4.0}) {
     // Head-on, slightly to starboard (the awkward case: a starboard turn must still clear).
@@ -529,6 +557,7 @@ TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
     r = simulate(v, target_at(3, 2, 100 + 0.0, 0, v / 4));
     EXPECT_EQ(r.encounter, Encounter::kOvertaking) << v;
     EXPECT_GE(r.min_range, 18.0) << "overtaking at " << v;
+    EXPECT_EQ(r.side_changes, 0) << "overtaking at " << v;
   }
 }
 

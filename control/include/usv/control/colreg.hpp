@@ -56,7 +56,8 @@
 // stops or nearly stops keeps the range but never ends the encounter). Past and clear
 // includes that resuming the course we had would not be a risk of collision again (else
 // the return to the route re-engages the same vessel, turn after turn). Throughout, a turn
-// to port is never chosen for a target on our port side.
+// to port is never chosen for a target on our port side, and the side once chosen is held
+// until the encounter ends (the turn it began is never reversed).
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -524,8 +525,12 @@ class ColregTracker {
       if (s->encounter == Encounter::kCrossingStandOn) s->side = +1;
       ++diag_.stand_on_actions;
     }
-    // Never a turn to port for a vessel on our port side (a safety net over every branch).
-    if (s->side < 0 && d.geometry.relative_bearing_rad <= 0) s->side = +1;
+    // The side is chosen once, with the geometry of that moment (engage, the stand-on
+    // action: never a turn to port for a vessel then on our port side), and held for the
+    // encounter. Re-judging it as the geometry changes reverses a turn half made: turning
+    // to port away from a vessel overtaking on our starboard quarter brings it past dead
+    // astern onto our port side, and a side re-judged then sends us back to starboard,
+    // across its bow.
     d.encounter = s->encounter;
     d.role = s->role;
     d.side = s->side;
