@@ -391,6 +391,61 @@ TEST(Colreg, NeverAPortTurnForAVesselOnOurPortSide) {
   EXPECT_GT(decided, 2000);
 }
 
+// The stand-on vessel's last resort against a faster vessel fine on the port bow: we head
+// north at 1 m/s, an 8 x 3 m vessel at 4.05 m/s on 165 deg (15 deg off reciprocal), from
+// (-62.5, 299.2), domain 20 + hypot(8, 3) + 3 x 4.05 = 40.7 m. When we act (TCPA < 30 s) no
+// alteration up to 90 deg clears it. The course that puts it right astern (168.5 deg)
+// lies near its track just ahead of it: it closes at 3 m/s to a DCPA of 12 m, where 90 deg
+// passes it at 27 m. The course decided must pass it at least as far as the best of the
+// 30-90 deg candidates, each judged independently by its own CPA (within the 0.5 m the
+// choice counts as a tie).
+TEST(Colreg, LastResortPassesAFasterVesselAtLeastAsFarAsTheBestSearchedAlteration) {
+  const double clearance = 20 + std::hypot(8.0, 3.0) + 3 * 4.05;
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t = target_at(6, -62.48, 299.17, 165, 4.05, clearance);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.role, ColregRole::kStandOn);
+  // 32 s later, both on their courses: TCPA about 29 s.
+  own.motion.y_m += 32;
+  t.motion.x_m += t.motion.vx_mps * 32;
+  t.motion.y_m += t.motion.vy_mps * 32;
+  tr.step(32, own, &t, 1, &d);
+  ASSERT_EQ(d.role, ColregRole::kStandOnActing);
+  EXPECT_EQ(d.side, +1);
+  const auto dcpa_on = [&](double course_rad) {
+    MovingPoint m = own.motion;
+    m.vx_mps = S(std::sin(course_rad));
+    m.vy_mps = S(std::cos(course_rad));
+    return double(compute_cpa(m, t.motion).dcpa_m);
+  };
+  double best = 0;
+  for (int a = 30; a <= 90; a += 2) best = std::max(best, dcpa_on(a * kDeg));
+  EXPECT_GT(best, 25.0);                   // the independent reference: 90 deg, 27 m
+  EXPECT_LT(dcpa_on(168.5 * kDeg), 15.0);  // right astern of it: near its track
+  EXPECT_GE(dcpa_on(double(d.course_rad)), best - double(kLastResortCpaTie_m) - 0.01)
+      << "course " << double(d.course_rad) / kDeg << " deg";
+  EXPECT_GE(double(d.alteration_rad), 30 * kDeg - 1e-4);
+  EXPECT_LE(double(d.alteration_rad), 170 * kDeg + 1e-4);
+  EXPECT_FALSE(d.alteration_sufficient);  // nothing reaches the 40.7 m domain
+}
+
+// However large max_alteration_rad is set (validate accepts up to 180 deg), no alteration
+// steered exceeds 170 deg: for a course 180 deg away the sign of the heading error, and so
+// the turn's direction, is left to rounding. A vessel 25 m dead ahead coming at us at
+// 2 m/s, its domain 40 m: nothing clears it, the search returns its largest.
+TEST(Colreg, NoAlterationBeyond170DegreesWhateverTheMaximum) {
+  ColregParams p;
+  p.max_alteration_rad = S(kPi);
+  ASSERT_EQ(validate(p), ColregParamStatus::kOk);
+  const ColregDecision d = decide_once(own_at(0, 0, 0, 1), target_at(7, 0, 25, 180, 2, 40), p);
+  ASSERT_EQ(d.role, ColregRole::kGiveWay);
+  EXPECT_FALSE(d.alteration_sufficient);
+  EXPECT_LE(double(d.alteration_rad), 170 * kDeg + 1e-4);
+  EXPECT_GE(double(d.alteration_rad), 160 * kDeg);
+}
+
 // Closed loop on constant-velocity kinematics: we turn towards the decided course at
 // 10 deg/s and steer back to our route course (north) once released; the target holds
 // its course. Each encounter type at 1, 2 and 4 m/s keeps the clearance (within the

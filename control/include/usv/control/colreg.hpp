@@ -34,11 +34,12 @@
 //                     a turn to port for a vessel on our port side (17(c)). When no
 //                     alteration up to the largest searched clears it (close quarters: at
 //                     equal speeds only a course parallel to the target's reaches the
-//                     clearance, and on it the range never opens), turn away from it, onto
-//                     the course that puts it right astern: the range opens at our full
-//                     speed, which is the action that "best aids to avoid collision" (17(b))
-//                     when speed cannot be taken off, and it is always a starboard turn for
-//                     a vessel on our port side;
+//                     clearance, and on it the range never opens), take the starboard
+//                     alteration, up to kMaxAlterationRad, that passes it farthest (the
+//                     range opening soonest among equals): the action that "best aids to
+//                     avoid collision" (17(b)) when speed cannot be taken off. Not the
+//                     course that puts it right astern: that opens the range only when we
+//                     outrun it;
 //   overtaking:       keep clear on either side (rule 13): away from the side the target
 //                     is on (starboard within a dead band about dead ahead);
 //   being overtaken:  stand on; act as in 17(b) at the same threshold, away from it;
@@ -61,6 +62,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "usv/control/angles.hpp"
 #include "usv/control/cpa.hpp"
@@ -114,7 +116,8 @@ struct ColregParams {
   Scalar engage_cpa_factor = Scalar(1.5);
   Scalar head_on_sector_rad = deg_to_rad(Scalar(10));        // half width
   Scalar overtaking_sector_rad = deg_to_rad(Scalar(112.5));  // from ahead
-  // Rule 8: the smallest alteration made, and the largest searched.
+  // Rule 8: the smallest alteration made, and the largest searched (at most
+  // kMaxAlterationRad, 170 deg, whatever this says).
   Scalar min_alteration_rad = deg_to_rad(Scalar(30));
   Scalar max_alteration_rad = deg_to_rad(Scalar(90));
   Scalar alteration_step_rad = deg_to_rad(Scalar(2));
@@ -320,16 +323,31 @@ struct ColregDiagnostics {
   return t_open - c.tcpa_s <= p.engage_tcpa_s;
 }
 
-// The alteration search: the smallest alteration in [min, max] (steps of `step`) from
-// `ref_course_rad` on `side` that clears the target (alteration_clears). Cost: up to
-// (max - min) / step + 1 candidates (31 with the defaults), each about 30 flops, a sine, a
-// cosine and two square roots. `sufficient` false: the largest alteration returned.
+// The largest alteration ever steered, whatever max_alteration_rad says: the controller
+// steers the heading error wrap_pi(course - heading), whose sign for a course about 180 deg
+// away depends on rounding, yaw and crab; an alteration of 180 deg to starboard can come
+// out as a turn to port. 170 deg leaves 10 deg of margin, so the turn's direction is the
+// side decided.
+inline constexpr Scalar kMaxAlterationRad = Scalar(170.0 * kPi / 180.0);
+
+// The largest alteration searched: max_alteration_rad, at most kMaxAlterationRad.
+// Cost: a compare.
+[[nodiscard]] constexpr Scalar alteration_cap_rad(const ColregParams& p) noexcept {
+  return p.max_alteration_rad < kMaxAlterationRad ? p.max_alteration_rad : kMaxAlterationRad;
+}
+
+// The alteration search: the smallest alteration in [from, cap] (steps of `step`, cap =
+// alteration_cap_rad) from `ref_course_rad` on `side` that clears the target
+// (alteration_clears). Callers pass from = max(min_alteration, the alteration held): the
+// alteration only grows. Cost: up to (cap - from) / step + 1 candidates (31 with the
+// defaults), each about 30 flops, a sine, a cosine and two square roots. `sufficient`
+// false: the largest alteration (the cap) returned.
 [[nodiscard]] inline Scalar find_alteration(const OwnVessel& own, const TrafficTarget& t,
-                                            Scalar ref_course_rad, int side, Scalar clearance_m,
-                                            bool astern, const ColregParams& p,
+                                            Scalar ref_course_rad, int side, Scalar from_rad,
+                                            Scalar clearance_m, bool astern, const ColregParams& p,
                                             bool& sufficient) noexcept {
-  for (Scalar d = p.min_alteration_rad; d <= p.max_alteration_rad + Scalar(1e-6);
-       d += p.alteration_step_rad) {
+  const Scalar cap = alteration_cap_rad(p);
+  for (Scalar d = from_rad; d <= cap + Scalar(1e-6); d += p.alteration_step_rad) {
     const Scalar course = ref_course_rad + static_cast<Scalar>(side) * d;
     if (alteration_clears(own, t, course, clearance_m, astern, p)) {
       sufficient = true;
@@ -337,20 +355,85 @@ struct ColregDiagnostics {
     }
   }
   sufficient = false;
-  return p.max_alteration_rad;
+  return cap;
 }
 
-// The stand-on vessel's last resort (17(b)) for a vessel on our port side: the alteration to
-// starboard from `ref_course_rad` onto the course directly away from the target, in
-// [min_alteration, 180 deg]. Cost: one atan2. Cannot fail (coincident positions give the
-// reciprocal of north, clamped as any other).
-[[nodiscard]] inline Scalar away_alteration(const OwnVessel& own, const TrafficTarget& t,
-                                            Scalar ref_course_rad, const ColregParams& p) noexcept {
-  const Scalar bearing = std::atan2(t.motion.x_m - own.motion.x_m, t.motion.y_m - own.motion.y_m);
-  const auto pi = static_cast<Scalar>(kPi);
-  Scalar a = wrap_two_pi(bearing + pi - ref_course_rad);
-  if (a > pi) a = pi;  // the target to starboard of the reference course: as far as we go
-  return a < p.min_alteration_rad ? p.min_alteration_rad : a;
+// DCPAs within this of each other are equal for the last resort's choice.
+inline constexpr Scalar kLastResortCpaTie_m = Scalar(0.5);
+
+// For the last resort: the candidate course's DCPA, and when the range, opening, reaches
+// the release range K = clear_range_factor x clearance (the later root of |p + v t| = K,
+// p and v the target's position and velocity relative to ours; the closest approach when
+// the track never comes inside K; infinite when the relative motion stops: on the
+// target's own course at its speed the range never opens). Cost: one CPA, a square root.
+struct LastResortCandidate {
+  Scalar dcpa_m = -1;
+  Scalar open_s = 0;
+};
+[[nodiscard]] inline LastResortCandidate last_resort_candidate(const OwnVessel& own,
+                                                               const TrafficTarget& t,
+                                                               Scalar course_rad,
+                                                               Scalar clearance_m,
+                                                               const ColregParams& p) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  MovingPoint m = own.motion;
+  m.vx_mps = speed * std::sin(course_rad);
+  m.vy_mps = speed * std::cos(course_rad);
+  const Cpa c = compute_cpa(m, t.motion);
+  LastResortCandidate r;
+  if (c.status != CpaStatus::kOk) return r;
+  r.dcpa_m = c.dcpa_m;
+  const Scalar px = t.motion.x_m - m.x_m, py = t.motion.y_m - m.y_m;
+  const Scalar vx = t.motion.vx_mps - m.vx_mps, vy = t.motion.vy_mps - m.vy_mps;
+  const Scalar vv = vx * vx + vy * vy;
+  if (!(vv > kCpaMinRelativeSpeed_mps * kCpaMinRelativeSpeed_mps)) {
+    r.open_s = std::numeric_limits<Scalar>::infinity();
+    return r;
+  }
+  const Scalar k = p.clear_range_factor * clearance_m;
+  const Scalar pv = px * vx + py * vy;
+  const Scalar disc = pv * pv - vv * (px * px + py * py - k * k);
+  r.open_s = disc > 0 ? (std::sqrt(disc) - pv) / vv : c.tcpa_s;
+  if (r.open_s < c.tcpa_s) r.open_s = c.tcpa_s;
+  return r;
+}
+
+// The stand-on vessel's last resort (17(b)) for a vessel on our port side, when no
+// alteration up to the largest searched clears it: of the starboard alterations from
+// `from_rad` (max(min_alteration, the alteration held)) up to kMaxAlterationRad (steps of
+// alteration_step_rad) from `ref_course_rad`, the one whose course at our present speed
+// passes the target farthest (largest DCPA). DCPAs within kLastResortCpaTie_m of the
+// largest are ties, broken by the soonest opening of the range to the release range
+// (last_resort_candidate), then by the smaller alteration: at close quarters every course
+// on which the range opens at once, and the target's own course too, has the range now
+// as its DCPA, and only the opening tells the action that ends the encounter from the one
+// that keeps it. Not simply the course putting the target right astern: that opens the
+// range only when we outrun it, and on a faster vessel's track just ahead of it the range
+// closes (a 4 m/s vessel fine on the bow at our 1 m/s: DCPA 12 m there, 27 m at 90 deg).
+// Cost: two passes over up to 71 candidates with the defaults (one CPA and a square root
+// each, about 35 flops, a sine, a cosine). Cannot fail; non-finite input gives `from_rad`.
+[[nodiscard]] inline Scalar last_resort_alteration(const OwnVessel& own, const TrafficTarget& t,
+                                                   Scalar ref_course_rad, Scalar from_rad,
+                                                   Scalar clearance_m,
+                                                   const ColregParams& p) noexcept {
+  const Scalar end = kMaxAlterationRad + Scalar(1e-6);
+  Scalar most = -1;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
+    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+    if (c.dcpa_m > most) most = c.dcpa_m;
+  }
+  Scalar best = from_rad, best_open = std::numeric_limits<Scalar>::infinity();
+  bool found = false;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
+    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+    if (c.dcpa_m < 0 || c.dcpa_m < most - kLastResortCpaTie_m) continue;
+    if (!found || c.open_s < best_open) {
+      best = d;
+      best_open = c.open_s;
+      found = true;
+    }
+  }
+  return best;
 }
 
 // Per-target COLREG state over time (the hysteresis): up to Capacity targets, keyed by id.
@@ -538,25 +621,27 @@ class ColregTracker {
       const bool astern = s->encounter == Encounter::kCrossingGiveWay;
       const Scalar side = static_cast<Scalar>(s->side);
       const Scalar held = s->alteration_rad;
+      const Scalar cap = alteration_cap_rad(p_);
+      // The alteration only grows: the last resort's search starts from the one held.
+      const Scalar from = held > p_.min_alteration_rad ? held : p_.min_alteration_rad;
       bool sufficient = true;
-      // The held alteration only grows, so the search runs only when it can change it: not
-      // while the held course still clears the target (the search would return at most the
-      // held alteration), nor once it is at the largest searched (one candidate, the held
-      // one, says whether it still clears).
+      // The search runs only when it can change the alteration: not while the held course
+      // still clears the target (it would return the held alteration), nor once it is at
+      // the largest searched (one candidate, the held one, says whether it still clears).
       if (held > 0 &&
           alteration_clears(own, t, s->ref_course_rad + side * held, clearance, astern, p_)) {
         sufficient = true;
-      } else if (held > 0 && held >= p_.max_alteration_rad - Scalar(1e-6)) {
+      } else if (held > 0 && held >= cap - Scalar(1e-6)) {
         sufficient = false;
       } else {
         const Scalar found =
-            find_alteration(own, t, s->ref_course_rad, s->side, clearance, astern, p_, sufficient);
+            find_alteration(own, t, s->ref_course_rad, s->side, p_.min_alteration_rad, clearance,
+                            astern, p_, sufficient);
         if (found > s->alteration_rad) s->alteration_rad = found;
       }
       if (!sufficient && s->role == ColregRole::kStandOnActing &&
           s->encounter == Encounter::kCrossingStandOn) {
-        const Scalar away = away_alteration(own, t, s->ref_course_rad, p_);
-        if (away > s->alteration_rad) s->alteration_rad = away;
+        s->alteration_rad = last_resort_alteration(own, t, s->ref_course_rad, from, clearance, p_);
         sufficient = alteration_clears(own, t, s->ref_course_rad + side * s->alteration_rad,
                                        clearance, astern, p_);
       }
