@@ -446,6 +446,59 @@ TEST(Colreg, NoAlterationBeyond170DegreesWhateverTheMaximum) {
   EXPECT_GE(double(d.alteration_rad), 160 * kDeg);
 }
 
+// alteration_sufficient says whether the course steered clears the target. A head-on
+// encounter is decided with an alteration above the minimum; the target then manoeuvres
+// onto a collision course with our altered course, where a smaller alteration (the
+// minimum) would clear it. The held alteration stays (rule 8: it only grows), so the
+// course steered does not clear: the decision must say so, and the diagnostics count it,
+// once per encounter and as a level for the latest step.
+TEST(Colreg, AlterationSufficientJudgesTheCourseSteered) {
+  const ColregParams p;
+  ColregTracker<> tr(p);
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t = target_at(8, 0, 120, 180, 3, 40);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.role, ColregRole::kGiveWay);
+  ASSERT_TRUE(d.alteration_sufficient);
+  const double held = double(d.alteration_rad);
+  ASSERT_GT(held, double(p.min_alteration_rad) + 3 * kDeg);
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 0u);
+  // The target, now 200 m away on the bearing of our altered course, heads straight for
+  // us at 0.5 m/s.
+  const double b = held;  // compass bearing of the altered course (reference course north)
+  t = target_at(8, 200 * std::sin(b), 200 * std::cos(b), b / kDeg + 180, 0.5, 40);
+  // The independent reference: the held course does not clear it, the minimum does.
+  ASSERT_FALSE(alteration_clears(own, t, S(held), S(40), false, p));
+  ASSERT_TRUE(alteration_clears(own, t, p.min_alteration_rad, S(40), false, p));
+  tr.step(1, own, &t, 1, &d);
+  EXPECT_GE(double(d.alteration_rad), held - 1e-6);  // the alteration never shrinks
+  EXPECT_EQ(bool(d.alteration_sufficient), alteration_clears(own, t, d.course_rad, S(40), false, p))
+      << "course " << double(d.course_rad) / kDeg << " deg";
+  EXPECT_EQ(tr.diagnostics().insufficient_now, d.alteration_sufficient ? 0u : 1u);
+}
+
+// A decision that does not clear is counted: as a level for the latest step (for an
+// alarm), once per encounter, and per decision. A vessel 25 m dead ahead coming at us at
+// 2 m/s, its domain 40 m: nothing clears it.
+TEST(Colreg, AnInsufficientDecisionIsCounted) {
+  ColregTracker<> tr;
+  const OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t[2] = {target_at(7, 0, 25, 180, 2, 40), target_at(9, 500, 0, 0, 1)};
+  ColregDecision d[2];
+  tr.step(0, own, t, 2, d);
+  ASSERT_FALSE(d[0].alteration_sufficient);
+  EXPECT_EQ(d[1].encounter, Encounter::kNone);
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 1u);
+  EXPECT_EQ(tr.diagnostics().insufficient_encounters, 1u);
+  tr.step(1, own, t, 2, d);
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 1u);
+  EXPECT_EQ(tr.diagnostics().insufficient_encounters, 1u);  // the same encounter
+  EXPECT_EQ(tr.diagnostics().insufficient, 2u);
+  tr.step(2, own, &t[1], 1, d);  // the close vessel gone
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 0u);
+}
+
 // Closed loop on constant-velocity kinematics: we turn towards the decided course at
 // 10 deg/s and steer back to our route course (north) once released; the target holds
 // its course. Each encounter type at 1, 2 and 4 m/s keeps the clearance (within the

@@ -268,7 +268,8 @@ struct ColregDecision {
   // when holding.
   Scalar course_rad = 0;
   // False when the course decided does not clear the target (alteration_clears): even the
-  // largest alteration falls short (slow down too).
+  // largest alteration falls short (slow down too). It judges the course steered, the
+  // alteration held, never a smaller one the search might find.
   bool alteration_sufficient = true;
   Cpa cpa;  // on our present velocity
   EncounterGeometry geometry;
@@ -278,9 +279,14 @@ struct ColregDiagnostics {
   std::uint32_t engagements = 0;       // encounters begun
   std::uint32_t releases = 0;          // encounters ended past and clear, or target gone
   std::uint32_t stand_on_actions = 0;  // stand-on vessel began to act
-  std::uint32_t insufficient = 0;      // decisions whose largest alteration fell short
-  std::uint32_t table_full = 0;        // targets decided without memory (no free slot)
-  std::uint32_t invalid_targets = 0;   // non-finite target input, decided as kNone
+  std::uint32_t insufficient = 0;      // decisions whose course does not clear the target
+  // Encounters whose decided course fell short of clearing the target at least once
+  // (counted when it first does), and the targets whose decision fell short in the latest
+  // step: a level the caller can raise an alarm on (slow down, call the other vessel).
+  std::uint32_t insufficient_encounters = 0;
+  std::uint32_t insufficient_now = 0;
+  std::uint32_t table_full = 0;       // targets decided without memory (no free slot)
+  std::uint32_t invalid_targets = 0;  // non-finite target input, decided as kNone
 };
 
 // One candidate course: true when, at our present speed on `course_rad` (compass), the
@@ -457,6 +463,7 @@ class ColregTracker {
   void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, int n,
             ColregDecision* out) noexcept {
     for (Slot& s : slots_) s.seen = false;
+    diag_.insufficient_now = 0;
     for (int i = 0; i < n; ++i) out[i] = decide(now_s, own, targets[i]);
     for (Slot& s : slots_) {
       if (s.used && !s.seen) {
@@ -480,6 +487,7 @@ class ColregTracker {
     Scalar ref_course_rad = 0;
     Scalar alteration_rad = 0;  // held: it only grows while the encounter lasts (rule 8)
     bool clearing = false;
+    bool fell_short = false;  // a decision of this encounter did not clear the target
     Scalar clear_since_s = 0;
   };
 
@@ -622,7 +630,7 @@ class ColregTracker {
       const Scalar side = static_cast<Scalar>(s->side);
       const Scalar held = s->alteration_rad;
       const Scalar cap = alteration_cap_rad(p_);
-      // The alteration only grows: the last resort's search starts from the one held.
+      // The alteration only grows: every search starts from the one held.
       const Scalar from = held > p_.min_alteration_rad ? held : p_.min_alteration_rad;
       bool sufficient = true;
       // The search runs only when it can change the alteration: not while the held course
@@ -634,10 +642,8 @@ class ColregTracker {
       } else if (held > 0 && held >= cap - Scalar(1e-6)) {
         sufficient = false;
       } else {
-        const Scalar found =
-            find_alteration(own, t, s->ref_course_rad, s->side, p_.min_alteration_rad, clearance,
-                            astern, p_, sufficient);
-        if (found > s->alteration_rad) s->alteration_rad = found;
+        s->alteration_rad = find_alteration(own, t, s->ref_course_rad, s->side, from, clearance,
+                                            astern, p_, sufficient);
       }
       if (!sufficient && s->role == ColregRole::kStandOnActing &&
           s->encounter == Encounter::kCrossingStandOn) {
@@ -647,7 +653,12 @@ class ColregTracker {
       }
       d.alteration_rad = s->alteration_rad;
       d.alteration_sufficient = sufficient;
-      if (!sufficient) ++diag_.insufficient;
+      if (!sufficient) {
+        ++diag_.insufficient;
+        ++diag_.insufficient_now;
+        if (!s->fell_short) ++diag_.insufficient_encounters;
+        s->fell_short = true;
+      }
       d.course_rad =
           wrap_two_pi(s->ref_course_rad + static_cast<Scalar>(s->side) * d.alteration_rad);
     }
