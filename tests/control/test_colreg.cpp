@@ -298,6 +298,57 @@ TEST(Colreg, ReleaseWaitsForTheClearHoldTime) {
   EXPECT_EQ(d.role, ColregRole::kNone);
 }
 
+// A target that settles on our avoidance course at our speed, 36 m off (outside its
+// 31.5 m domain, inside the 47 m release range), keeps the range where it is: the range
+// never opens. With no risk on our course nor on the course we had, the encounter must
+// still end (the review's usv-sim run held the avoidance course for ever and missed its
+// goal).
+TEST(Colreg, ATargetSteadyOnOurAvoidanceCourseIsReleased) {
+  const double clearance = 31.5;
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t = target_at(10, 0, 200, 180, 1, clearance);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.encounter, Encounter::kHeadOn);
+  const double a = double(d.course_rad);  // the avoidance course, to starboard
+  ASSERT_GT(a, 0.0);
+  ASSERT_LT(a, kPi);
+  // On the avoidance course, the target 36 m to starboard abeam, on the same course and
+  // speed. Resuming north from here moves away from it.
+  own = own_at(0, 100, a / kDeg, 1);
+  const double bx = std::sin(a + kPi / 2), by = std::cos(a + kPi / 2);
+  t = target_at(10, 36 * bx, 100 + 36 * by, a / kDeg, 1, clearance);
+  bool released = false;
+  for (int k = 1; k <= 40 && !released; ++k) {
+    const double dt = 0.5;
+    own.motion.x_m += own.motion.vx_mps * S(dt);
+    own.motion.y_m += own.motion.vy_mps * S(dt);
+    t.motion.x_m += t.motion.vx_mps * S(dt);
+    t.motion.y_m += t.motion.vy_mps * S(dt);
+    tr.step(S(k * dt), own, &t, 1, &d);
+    released = d.encounter == Encounter::kNone;
+  }
+  EXPECT_TRUE(released) << "held for ever on a steady range of 36 m";
+  EXPECT_EQ(tr.diagnostics().releases, 1u);
+}
+
+// A steady range inside the clearance is not clear: the same target 25 m off.
+TEST(Colreg, ATargetSteadyInsideTheClearanceIsNotReleased) {
+  const double clearance = 31.5;
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t = target_at(10, 0, 200, 180, 1, clearance);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  const double a = double(d.course_rad);
+  own = own_at(0, 100, a / kDeg, 1);
+  t = target_at(10, 25 * std::sin(a + kPi / 2), 100 + 25 * std::cos(a + kPi / 2), a / kDeg, 1,
+                clearance);
+  for (int k = 1; k <= 40; ++k) tr.step(S(k), own, &t, 1, &d);
+  EXPECT_NE(d.encounter, Encounter::kNone);
+}
+
 TEST(Colreg, OvertakingIsReleasedOnlyOnceTheTargetIsInTheSternSectorOfTheOldCourse) {
   ColregTracker<> tr;
   ColregDecision d;

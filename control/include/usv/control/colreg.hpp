@@ -364,6 +364,10 @@ inline constexpr Scalar kMaxAlterationRad = Scalar(170.0 * kPi / 180.0);
   return cap;
 }
 
+// Below this relative speed the relative motion has stopped: the range holds (release
+// then asks only for the range outside the clearance and no risk on either course).
+inline constexpr Scalar kSteadyRelativeSpeed_mps = Scalar(0.15);
+
 // DCPAs within this of each other are equal for the last resort's choice.
 inline constexpr Scalar kLastResortCpaTie_m = Scalar(0.5);
 
@@ -576,7 +580,19 @@ class ColregTracker {
       // abeam of it on the avoidance leg the range opens too, and the return to the route
       // closed on it again, engaging and releasing in turn (the rudder at its limit 39 % of
       // the time; abaft the beam alone still 31 %).
-      bool clear = d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance;
+      //
+      // Or the relative motion has stopped with the target outside the clearance and no
+      // risk of collision on our present velocity: a target that settles on our course at
+      // our speed keeps the range where it is, and asking for the range to open kept the
+      // encounter, and us on the avoidance course, for ever (usv-sim: a give-way vessel
+      // turning late onto our 135 deg avoidance course 36 m off; the goal missed). The
+      // tests below (stern sector, the course we had) still apply.
+      const Scalar rel_speed =
+          std::hypot(t.motion.vx_mps - own.motion.vx_mps, t.motion.vy_mps - own.motion.vy_mps);
+      const bool steady = rel_speed < kSteadyRelativeSpeed_mps && d.cpa.range_m > clearance &&
+                          !collision_risk(d.cpa, clearance, p_);
+      bool clear =
+          (d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance) || steady;
       if (clear && s->encounter == Encounter::kOvertaking) {
         const Scalar bearing =
             std::atan2(t.motion.x_m - own.motion.x_m, t.motion.y_m - own.motion.y_m);
