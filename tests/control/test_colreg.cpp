@@ -370,6 +370,29 @@ TEST(Colreg, OvertakingIsReleasedOnlyOnceTheTargetIsInTheSternSectorOfTheOldCour
   EXPECT_EQ(tr.diagnostics().releases, 1u);
 }
 
+// An overtaken vessel that speeds up beyond our speed is never brought into the stern
+// sector of our old course: the overtaking encounter must end once the range opens past
+// the release range and there is nothing left to overtake (before: held for ever).
+TEST(Colreg, AnOvertakenVesselThatOutrunsUsIsReleased) {
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t = target_at(11, 2, 100, 0, 0.5);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.encounter, Encounter::kOvertaking);
+  // It now makes 3 m/s on the same course, 60 m ahead and 10 m to starboard of us.
+  own = own_at(0, 40, 0, 2);
+  t = target_at(11, 10, 100, 0, 3);
+  bool released = false;
+  for (int k = 1; k <= 40 && !released; ++k) {
+    own.motion.y_m += own.motion.vy_mps * S(0.5);
+    t.motion.y_m += t.motion.vy_mps * S(0.5);
+    tr.step(S(k * 0.5), own, &t, 1, &d);
+    released = d.encounter == Encounter::kNone;
+  }
+  EXPECT_TRUE(released);
+}
+
 TEST(Colreg, ATargetLeavingTheListIsForgotten) {
   ColregTracker<> tr;
   const OwnVessel own = own_at(0, 0, 0, 2);

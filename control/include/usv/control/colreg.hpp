@@ -593,10 +593,24 @@ class ColregTracker {
                           !collision_risk(d.cpa, clearance, p_);
       bool clear =
           (d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance) || steady;
+      // Nor while there is still a vessel to overtake: on the course we had, at our speed,
+      // we would gain on it along its course. One that turned away or is the faster one is
+      // never brought into that stern sector, and waiting for it held the encounter for
+      // ever (the kinematic scan: most of the encounters never released).
       if (clear && s->encounter == Encounter::kOvertaking) {
         const Scalar bearing =
             std::atan2(t.motion.x_m - own.motion.x_m, t.motion.y_m - own.motion.y_m);
-        clear = std::fabs(wrap_pi(bearing - s->ref_course_rad)) > p_.overtaking_sector_rad;
+        const bool astern =
+            std::fabs(wrap_pi(bearing - s->ref_course_rad)) > p_.overtaking_sector_rad;
+        const Scalar tspeed = std::hypot(t.motion.vx_mps, t.motion.vy_mps);
+        const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+        const Scalar along = tspeed > p_.stationary_speed_mps
+                                 ? speed *
+                                       (std::sin(s->ref_course_rad) * t.motion.vx_mps +
+                                        std::cos(s->ref_course_rad) * t.motion.vy_mps) /
+                                       tspeed
+                                 : speed;
+        clear = astern || (tspeed > p_.stationary_speed_mps && along <= tspeed);
       }
       // Altering: not clear while resuming the course we had would be a risk of collision
       // again (the stand-on vessel that turned away from a vessel on its port side at equal
