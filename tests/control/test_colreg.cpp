@@ -298,6 +298,57 @@ TEST(Colreg, ReleaseWaitsForTheClearHoldTime) {
   EXPECT_EQ(d.role, ColregRole::kNone);
 }
 
+// A target that settles on our avoidance course at our speed, 36 m off (outside its
+// 31.5 m domain, inside the 47 m release range), keeps the range where it is: the range
+// never opens. With no risk on our course nor on the course we had, the encounter must
+// still end (the review's usv-sim run held the avoidance course for ever and missed its
+// goal).
+TEST(Colreg, ATargetSteadyOnOurAvoidanceCourseIsReleased) {
+  const double clearance = 31.5;
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t = target_at(10, 0, 200, 180, 1, clearance);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.encounter, Encounter::kHeadOn);
+  const double a = double(d.course_rad);  // the avoidance course, to starboard
+  ASSERT_GT(a, 0.0);
+  ASSERT_LT(a, kPi);
+  // On the avoidance course, the target 36 m to starboard abeam, on the same course and
+  // speed. Resuming north from here moves away from it.
+  own = own_at(0, 100, a / kDeg, 1);
+  const double bx = std::sin(a + kPi / 2), by = std::cos(a + kPi / 2);
+  t = target_at(10, 36 * bx, 100 + 36 * by, a / kDeg, 1, clearance);
+  bool released = false;
+  for (int k = 1; k <= 40 && !released; ++k) {
+    const double dt = 0.5;
+    own.motion.x_m += own.motion.vx_mps * S(dt);
+    own.motion.y_m += own.motion.vy_mps * S(dt);
+    t.motion.x_m += t.motion.vx_mps * S(dt);
+    t.motion.y_m += t.motion.vy_mps * S(dt);
+    tr.step(S(k * dt), own, &t, 1, &d);
+    released = d.encounter == Encounter::kNone;
+  }
+  EXPECT_TRUE(released) << "held for ever on a steady range of 36 m";
+  EXPECT_EQ(tr.diagnostics().releases, 1u);
+}
+
+// A steady range inside the clearance is not clear: the same target 25 m off.
+TEST(Colreg, ATargetSteadyInsideTheClearanceIsNotReleased) {
+  const double clearance = 31.5;
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t = target_at(10, 0, 200, 180, 1, clearance);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  const double a = double(d.course_rad);
+  own = own_at(0, 100, a / kDeg, 1);
+  t = target_at(10, 25 * std::sin(a + kPi / 2), 100 + 25 * std::cos(a + kPi / 2), a / kDeg, 1,
+                clearance);
+  for (int k = 1; k <= 40; ++k) tr.step(S(k), own, &t, 1, &d);
+  EXPECT_NE(d.encounter, Encounter::kNone);
+}
+
 TEST(Colreg, OvertakingIsReleasedOnlyOnceTheTargetIsInTheSternSectorOfTheOldCourse) {
   ColregTracker<> tr;
   ColregDecision d;
@@ -317,6 +368,29 @@ TEST(Colreg, OvertakingIsReleasedOnlyOnceTheTargetIsInTheSternSectorOfTheOldCour
   for (int i = 21; i <= 30; ++i) tr.step(S(i), own_at(43, 100, 30, 2), &astern, 1, &d);
   EXPECT_EQ(d.encounter, Encounter::kNone);
   EXPECT_EQ(tr.diagnostics().releases, 1u);
+}
+
+// An overtaken vessel that speeds up beyond our speed is never brought into the stern
+// sector of our old course: the overtaking encounter must end once the range opens past
+// the release range and there is nothing left to overtake (before: held for ever).
+TEST(Colreg, AnOvertakenVesselThatOutrunsUsIsReleased) {
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t = target_at(11, 2, 100, 0, 0.5);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.encounter, Encounter::kOvertaking);
+  // It now makes 3 m/s on the same course, 60 m ahead and 10 m to starboard of us.
+  own = own_at(0, 40, 0, 2);
+  t = target_at(11, 10, 100, 0, 3);
+  bool released = false;
+  for (int k = 1; k <= 40 && !released; ++k) {
+    own.motion.y_m += own.motion.vy_mps * S(0.5);
+    t.motion.y_m += t.motion.vy_mps * S(0.5);
+    tr.step(S(k * 0.5), own, &t, 1, &d);
+    released = d.encounter == Encounter::kNone;
+  }
+  EXPECT_TRUE(released);
 }
 
 TEST(Colreg, ATargetLeavingTheListIsForgotten) {
@@ -391,6 +465,114 @@ TEST(Colreg, NeverAPortTurnForAVesselOnOurPortSide) {
   EXPECT_GT(decided, 2000);
 }
 
+// The stand-on vessel's last resort against a faster vessel fine on the port bow: we head
+// north at 1 m/s, an 8 x 3 m vessel at 4.05 m/s on 165 deg (15 deg off reciprocal), from
+// (-62.5, 299.2), domain 20 + hypot(8, 3) + 3 x 4.05 = 40.7 m. When we act (TCPA < 30 s) no
+// alteration up to 90 deg clears it. The course that puts it right astern (168.5 deg)
+// lies near its track just ahead of it: it closes at 3 m/s to a DCPA of 12 m, where 90 deg
+// passes it at 27 m. The course decided must pass it at least as far as the best of the
+// 30-90 deg candidates, each judged independently by its own CPA (within the 0.5 m the
+// choice counts as a tie).
+TEST(Colreg, LastResortPassesAFasterVesselAtLeastAsFarAsTheBestSearchedAlteration) {
+  const double clearance = 20 + std::hypot(8.0, 3.0) + 3 * 4.05;
+  ColregTracker<> tr;
+  OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t = target_at(6, -62.48, 299.17, 165, 4.05, clearance);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.role, ColregRole::kStandOn);
+  // 32 s later, both on their courses: TCPA about 29 s.
+  own.motion.y_m += 32;
+  t.motion.x_m += t.motion.vx_mps * 32;
+  t.motion.y_m += t.motion.vy_mps * 32;
+  tr.step(32, own, &t, 1, &d);
+  ASSERT_EQ(d.role, ColregRole::kStandOnActing);
+  EXPECT_EQ(d.side, +1);
+  const auto dcpa_on = [&](double course_rad) {
+    MovingPoint m = own.motion;
+    m.vx_mps = S(std::sin(course_rad));
+    m.vy_mps = S(std::cos(course_rad));
+    return double(compute_cpa(m, t.motion).dcpa_m);
+  };
+  double best = 0;
+  for (int a = 30; a <= 90; a += 2) best = std::max(best, dcpa_on(a * kDeg));
+  EXPECT_GT(best, 25.0);                   // the independent reference: 90 deg, 27 m
+  EXPECT_LT(dcpa_on(168.5 * kDeg), 15.0);  // right astern of it: near its track
+  EXPECT_GE(dcpa_on(double(d.course_rad)), best - double(kLastResortCpaTie_m) - 0.01)
+      << "course " << double(d.course_rad) / kDeg << " deg";
+  EXPECT_GE(double(d.alteration_rad), 30 * kDeg - 1e-4);
+  EXPECT_LE(double(d.alteration_rad), 170 * kDeg + 1e-4);
+  EXPECT_FALSE(d.alteration_sufficient);  // nothing reaches the 40.7 m domain
+}
+
+// However large max_alteration_rad is set (validate accepts up to 180 deg), no alteration
+// steered exceeds 170 deg: for a course 180 deg away the sign of the heading error, and so
+// the turn's direction, is left to rounding. A vessel 25 m dead ahead coming at us at
+// 2 m/s, its domain 40 m: nothing clears it, the search returns its largest.
+TEST(Colreg, NoAlterationBeyond170DegreesWhateverTheMaximum) {
+  ColregParams p;
+  p.max_alteration_rad = S(kPi);
+  ASSERT_EQ(validate(p), ColregParamStatus::kOk);
+  const ColregDecision d = decide_once(own_at(0, 0, 0, 1), target_at(7, 0, 25, 180, 2, 40), p);
+  ASSERT_EQ(d.role, ColregRole::kGiveWay);
+  EXPECT_FALSE(d.alteration_sufficient);
+  EXPECT_LE(double(d.alteration_rad), 170 * kDeg + 1e-4);
+  EXPECT_GE(double(d.alteration_rad), 160 * kDeg);
+}
+
+// alteration_sufficient says whether the course steered clears the target. A head-on
+// encounter is decided with an alteration above the minimum; the target then manoeuvres
+// onto a collision course with our altered course, where a smaller alteration (the
+// minimum) would clear it. The held alteration stays (rule 8: it only grows), so the
+// course steered does not clear: the decision must say so, and the diagnostics count it,
+// once per encounter and as a level for the latest step.
+TEST(Colreg, AlterationSufficientJudgesTheCourseSteered) {
+  const ColregParams p;
+  ColregTracker<> tr(p);
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t = target_at(8, 0, 120, 180, 3, 40);
+  ColregDecision d;
+  tr.step(0, own, &t, 1, &d);
+  ASSERT_EQ(d.role, ColregRole::kGiveWay);
+  ASSERT_TRUE(d.alteration_sufficient);
+  const double held = double(d.alteration_rad);
+  ASSERT_GT(held, double(p.min_alteration_rad) + 3 * kDeg);
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 0u);
+  // The target, now 200 m away on the bearing of our altered course, heads straight for
+  // us at 0.5 m/s.
+  const double b = held;  // compass bearing of the altered course (reference course north)
+  t = target_at(8, 200 * std::sin(b), 200 * std::cos(b), b / kDeg + 180, 0.5, 40);
+  // The independent reference: the held course does not clear it, the minimum does.
+  ASSERT_FALSE(alteration_clears(own, t, S(held), S(40), false, p));
+  ASSERT_TRUE(alteration_clears(own, t, p.min_alteration_rad, S(40), false, p));
+  tr.step(1, own, &t, 1, &d);
+  EXPECT_GE(double(d.alteration_rad), held - 1e-6);  // the alteration never shrinks
+  EXPECT_EQ(bool(d.alteration_sufficient), alteration_clears(own, t, d.course_rad, S(40), false, p))
+      << "course " << double(d.course_rad) / kDeg << " deg";
+  EXPECT_EQ(tr.diagnostics().insufficient_now, d.alteration_sufficient ? 0u : 1u);
+}
+
+// A decision that does not clear is counted: as a level for the latest step (for an
+// alarm), once per encounter, and per decision. A vessel 25 m dead ahead coming at us at
+// 2 m/s, its domain 40 m: nothing clears it.
+TEST(Colreg, AnInsufficientDecisionIsCounted) {
+  ColregTracker<> tr;
+  const OwnVessel own = own_at(0, 0, 0, 1);
+  TrafficTarget t[2] = {target_at(7, 0, 25, 180, 2, 40), target_at(9, 500, 0, 0, 1)};
+  ColregDecision d[2];
+  tr.step(0, own, t, 2, d);
+  ASSERT_FALSE(d[0].alteration_sufficient);
+  EXPECT_EQ(d[1].encounter, Encounter::kNone);
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 1u);
+  EXPECT_EQ(tr.diagnostics().insufficient_encounters, 1u);
+  tr.step(1, own, t, 2, d);
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 1u);
+  EXPECT_EQ(tr.diagnostics().insufficient_encounters, 1u);  // the same encounter
+  EXPECT_EQ(tr.diagnostics().insufficient, 2u);
+  tr.step(2, own, &t[1], 1, d);  // the close vessel gone
+  EXPECT_EQ(tr.diagnostics().insufficient_now, 0u);
+}
+
 // Closed loop on constant-velocity kinematics: we turn towards the decided course at
 // 10 deg/s and steer back to our route course (north) once released; the target holds
 // its course. Each encounter type at 1, 2 and 4 m/s keeps the clearance (within the
@@ -400,6 +582,9 @@ struct PassResult {
   bool passed_astern = false;  // for a crossing target: we crossed its track behind it
   bool port_to_port = false;   // for a head-on target: it passed on our port side
   Encounter encounter = Encounter::kNone;
+  int first_side = 0;       // the first side decided
+  int side_changes = 0;     // a decided side replaced by another while the encounter lasts
+  double acted_range = -1;  // the range when we first altered
 };
 
 PassResult simulate(double own_speed, TrafficTarget t) {
@@ -407,12 +592,19 @@ PassResult simulate(double own_speed, TrafficTarget t) {
   OwnVessel own = own_at(0, 0, 0, own_speed);
   Scalar course = 0;
   PassResult r;
+  int last_side = 0;
   const Scalar dt = S(0.5);
   for (int k = 0; k < 1200; ++k) {
     ColregDecision d;
     tr.step(S(k) * dt, own, &t, 1, &d);
     if (r.encounter == Encounter::kNone) r.encounter = d.encounter;
+    if (d.side != 0) {
+      if (r.first_side == 0) r.first_side = d.side;
+      if (last_side != 0 && d.side != last_side) ++r.side_changes;
+    }
+    last_side = d.encounter == Encounter::kNone ? 0 : (d.side != 0 ? d.side : last_side);
     const bool altering = d.role == ColregRole::kGiveWay || d.role == ColregRole::kStandOnActing;
+    if (altering && r.acted_range < 0) r.acted_range = double(d.cpa.range_m);
     const Scalar want = altering ? d.course_rad : Scalar(0);
     const Scalar err = wrap_pi(want - course);
     const Scalar step = S(10 * kDeg) * dt;
@@ -511,6 +703,24 @@ TEST(ColregClosedLoop, StandOnActionAtEqualSpeedsOpensTheRangeAndEnds) {
   EXPECT_NEAR(double(wrap_pi(course)), 0.0, 1e-3);
 }
 
+// A vessel overtaking us close on our starboard quarter: we head north at 2 m/s, it heads
+// north at 2.6 m/s from 15 m to starboard and 100 m astern, passing at 15 m, inside its
+// 8 x 3 m vessel's domain (20 + hypot(8, 3) + 3 x 2.6 = 36.3 m). The stand-on action
+// (at 23 m, TCPA 30 s) turns away from it, to port; half way through that turn the target
+// passes dead astern and is then on our port side. The side must stay the one chosen:
+// re-judged then, it reverses the turn into a starboard turn across its bow (the range
+// fell from 23 to 17.6 m here, 0.6 m hull to hull in usv-sim). Held, the range only opens
+// from the moment we act.
+TEST(ColregClosedLoop, TheSideChosenIsHeldWhenTheTargetPassesAstern) {
+  const PassResult r =
+      simulate(2.0, target_at(5, 15, -100, 0, 2.6, 20 + std::hypot(8.0, 3.0) + 3 * 2.6));
+  EXPECT_EQ(r.encounter, Encounter::kBeingOvertaken);
+  EXPECT_EQ(r.first_side, -1);  // away from a vessel on our starboard side
+  EXPECT_EQ(r.side_changes, 0) << "the turn side flipped mid-action";
+  ASSERT_GT(r.acted_range, 0.0) << "never acted";
+  EXPECT_GE(r.min_range, r.acted_range - 0.5) << "the action closed the range";
+}
+
 TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
   for (const double v : {1.0, 2.0, 4.0}) {
     // Head-on, slightly to starboard (the awkward case: a starboard turn must still clear).
@@ -529,6 +739,7 @@ TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
     r = simulate(v, target_at(3, 2, 100 + 0.0, 0, v / 4));
     EXPECT_EQ(r.encounter, Encounter::kOvertaking) << v;
     EXPECT_GE(r.min_range, 18.0) << "overtaking at " << v;
+    EXPECT_EQ(r.side_changes, 0) << "overtaking at " << v;
   }
 }
 

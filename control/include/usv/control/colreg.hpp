@@ -34,11 +34,12 @@
 //                     a turn to port for a vessel on our port side (17(c)). When no
 //                     alteration up to the largest searched clears it (close quarters: at
 //                     equal speeds only a course parallel to the target's reaches the
-//                     clearance, and on it the range never opens), turn away from it, onto
-//                     the course that puts it right astern: the range opens at our full
-//                     speed, which is the action that "best aids to avoid collision" (17(b))
-//                     when speed cannot be taken off, and it is always a starboard turn for
-//                     a vessel on our port side;
+//                     clearance, and on it the range never opens), take the starboard
+//                     alteration, up to kMaxAlterationRad, that passes it farthest (the
+//                     range opening soonest among equals): the action that "best aids to
+//                     avoid collision" (17(b)) when speed cannot be taken off. Not the
+//                     course that puts it right astern: that opens the range only when we
+//                     outrun it;
 //   overtaking:       keep clear on either side (rule 13): away from the side the target
 //                     is on (starboard within a dead band about dead ahead);
 //   being overtaken:  stand on; act as in 17(b) at the same threshold, away from it;
@@ -56,10 +57,12 @@
 // stops or nearly stops keeps the range but never ends the encounter). Past and clear
 // includes that resuming the course we had would not be a risk of collision again (else
 // the return to the route re-engages the same vessel, turn after turn). Throughout, a turn
-// to port is never chosen for a target on our port side.
+// to port is never chosen for a target on our port side, and the side once chosen is held
+// until the encounter ends (the turn it began is never reversed).
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "usv/control/angles.hpp"
 #include "usv/control/cpa.hpp"
@@ -113,7 +116,8 @@ struct ColregParams {
   Scalar engage_cpa_factor = Scalar(1.5);
   Scalar head_on_sector_rad = deg_to_rad(Scalar(10));        // half width
   Scalar overtaking_sector_rad = deg_to_rad(Scalar(112.5));  // from ahead
-  // Rule 8: the smallest alteration made, and the largest searched.
+  // Rule 8: the smallest alteration made, and the largest searched (at most
+  // kMaxAlterationRad, 170 deg, whatever this says).
   Scalar min_alteration_rad = deg_to_rad(Scalar(30));
   Scalar max_alteration_rad = deg_to_rad(Scalar(90));
   Scalar alteration_step_rad = deg_to_rad(Scalar(2));
@@ -264,7 +268,8 @@ struct ColregDecision {
   // when holding.
   Scalar course_rad = 0;
   // False when the course decided does not clear the target (alteration_clears): even the
-  // largest alteration falls short (slow down too).
+  // largest alteration falls short (slow down too). It judges the course steered, the
+  // alteration held, never a smaller one the search might find.
   bool alteration_sufficient = true;
   Cpa cpa;  // on our present velocity
   EncounterGeometry geometry;
@@ -274,9 +279,14 @@ struct ColregDiagnostics {
   std::uint32_t engagements = 0;       // encounters begun
   std::uint32_t releases = 0;          // encounters ended past and clear, or target gone
   std::uint32_t stand_on_actions = 0;  // stand-on vessel began to act
-  std::uint32_t insufficient = 0;      // decisions whose largest alteration fell short
-  std::uint32_t table_full = 0;        // targets decided without memory (no free slot)
-  std::uint32_t invalid_targets = 0;   // non-finite target input, decided as kNone
+  std::uint32_t insufficient = 0;      // decisions whose course does not clear the target
+  // Encounters whose decided course fell short of clearing the target at least once
+  // (counted when it first does), and the targets whose decision fell short in the latest
+  // step: a level the caller can raise an alarm on (slow down, call the other vessel).
+  std::uint32_t insufficient_encounters = 0;
+  std::uint32_t insufficient_now = 0;
+  std::uint32_t table_full = 0;       // targets decided without memory (no free slot)
+  std::uint32_t invalid_targets = 0;  // non-finite target input, decided as kNone
 };
 
 // One candidate course: true when, at our present speed on `course_rad` (compass), the
@@ -319,16 +329,31 @@ struct ColregDiagnostics {
   return t_open - c.tcpa_s <= p.engage_tcpa_s;
 }
 
-// The alteration search: the smallest alteration in [min, max] (steps of `step`) from
-// `ref_course_rad` on `side` that clears the target (alteration_clears). Cost: up to
-// (max - min) / step + 1 candidates (31 with the defaults), each about 30 flops, a sine, a
-// cosine and two square roots. `sufficient` false: the largest alteration returned.
+// The largest alteration ever steered, whatever max_alteration_rad says: the controller
+// steers the heading error wrap_pi(course - heading), whose sign for a course about 180 deg
+// away depends on rounding, yaw and crab; an alteration of 180 deg to starboard can come
+// out as a turn to port. 170 deg leaves 10 deg of margin, so the turn's direction is the
+// side decided.
+inline constexpr Scalar kMaxAlterationRad = Scalar(170.0 * kPi / 180.0);
+
+// The largest alteration searched: max_alteration_rad, at most kMaxAlterationRad.
+// Cost: a compare.
+[[nodiscard]] constexpr Scalar alteration_cap_rad(const ColregParams& p) noexcept {
+  return p.max_alteration_rad < kMaxAlterationRad ? p.max_alteration_rad : kMaxAlterationRad;
+}
+
+// The alteration search: the smallest alteration in [from, cap] (steps of `step`, cap =
+// alteration_cap_rad) from `ref_course_rad` on `side` that clears the target
+// (alteration_clears). Callers pass from = max(min_alteration, the alteration held): the
+// alteration only grows. Cost: up to (cap - from) / step + 1 candidates (31 with the
+// defaults), each about 30 flops, a sine, a cosine and two square roots. `sufficient`
+// false: the largest alteration (the cap) returned.
 [[nodiscard]] inline Scalar find_alteration(const OwnVessel& own, const TrafficTarget& t,
-                                            Scalar ref_course_rad, int side, Scalar clearance_m,
-                                            bool astern, const ColregParams& p,
+                                            Scalar ref_course_rad, int side, Scalar from_rad,
+                                            Scalar clearance_m, bool astern, const ColregParams& p,
                                             bool& sufficient) noexcept {
-  for (Scalar d = p.min_alteration_rad; d <= p.max_alteration_rad + Scalar(1e-6);
-       d += p.alteration_step_rad) {
+  const Scalar cap = alteration_cap_rad(p);
+  for (Scalar d = from_rad; d <= cap + Scalar(1e-6); d += p.alteration_step_rad) {
     const Scalar course = ref_course_rad + static_cast<Scalar>(side) * d;
     if (alteration_clears(own, t, course, clearance_m, astern, p)) {
       sufficient = true;
@@ -336,20 +361,89 @@ struct ColregDiagnostics {
     }
   }
   sufficient = false;
-  return p.max_alteration_rad;
+  return cap;
 }
 
-// The stand-on vessel's last resort (17(b)) for a vessel on our port side: the alteration to
-// starboard from `ref_course_rad` onto the course directly away from the target, in
-// [min_alteration, 180 deg]. Cost: one atan2. Cannot fail (coincident positions give the
-// reciprocal of north, clamped as any other).
-[[nodiscard]] inline Scalar away_alteration(const OwnVessel& own, const TrafficTarget& t,
-                                            Scalar ref_course_rad, const ColregParams& p) noexcept {
-  const Scalar bearing = std::atan2(t.motion.x_m - own.motion.x_m, t.motion.y_m - own.motion.y_m);
-  const auto pi = static_cast<Scalar>(kPi);
-  Scalar a = wrap_two_pi(bearing + pi - ref_course_rad);
-  if (a > pi) a = pi;  // the target to starboard of the reference course: as far as we go
-  return a < p.min_alteration_rad ? p.min_alteration_rad : a;
+// Below this relative speed the relative motion has stopped: the range holds (release
+// then asks only for the range outside the clearance and no risk on either course).
+inline constexpr Scalar kSteadyRelativeSpeed_mps = Scalar(0.15);
+
+// DCPAs within this of each other are equal for the last resort's choice.
+inline constexpr Scalar kLastResortCpaTie_m = Scalar(0.5);
+
+// For the last resort: the candidate course's DCPA, and when the range, opening, reaches
+// the release range K = clear_range_factor x clearance (the later root of |p + v t| = K,
+// p and v the target's position and velocity relative to ours; the closest approach when
+// the track never comes inside K; infinite when the relative motion stops: on the
+// target's own course at its speed the range never opens). Cost: one CPA, a square root.
+struct LastResortCandidate {
+  Scalar dcpa_m = -1;
+  Scalar open_s = 0;
+};
+[[nodiscard]] inline LastResortCandidate last_resort_candidate(const OwnVessel& own,
+                                                               const TrafficTarget& t,
+                                                               Scalar course_rad,
+                                                               Scalar clearance_m,
+                                                               const ColregParams& p) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  MovingPoint m = own.motion;
+  m.vx_mps = speed * std::sin(course_rad);
+  m.vy_mps = speed * std::cos(course_rad);
+  const Cpa c = compute_cpa(m, t.motion);
+  LastResortCandidate r;
+  if (c.status != CpaStatus::kOk) return r;
+  r.dcpa_m = c.dcpa_m;
+  const Scalar px = t.motion.x_m - m.x_m, py = t.motion.y_m - m.y_m;
+  const Scalar vx = t.motion.vx_mps - m.vx_mps, vy = t.motion.vy_mps - m.vy_mps;
+  const Scalar vv = vx * vx + vy * vy;
+  if (!(vv > kCpaMinRelativeSpeed_mps * kCpaMinRelativeSpeed_mps)) {
+    r.open_s = std::numeric_limits<Scalar>::infinity();
+    return r;
+  }
+  const Scalar k = p.clear_range_factor * clearance_m;
+  const Scalar pv = px * vx + py * vy;
+  const Scalar disc = pv * pv - vv * (px * px + py * py - k * k);
+  r.open_s = disc > 0 ? (std::sqrt(disc) - pv) / vv : c.tcpa_s;
+  if (r.open_s < c.tcpa_s) r.open_s = c.tcpa_s;
+  return r;
+}
+
+// The stand-on vessel's last resort (17(b)) for a vessel on our port side, when no
+// alteration up to the largest searched clears it: of the starboard alterations from
+// `from_rad` (max(min_alteration, the alteration held)) up to kMaxAlterationRad (steps of
+// alteration_step_rad) from `ref_course_rad`, the one whose course at our present speed
+// passes the target farthest (largest DCPA). DCPAs within kLastResortCpaTie_m of the
+// largest are ties, broken by the soonest opening of the range to the release range
+// (last_resort_candidate), then by the smaller alteration: at close quarters every course
+// on which the range opens at once, and the target's own course too, has the range now
+// as its DCPA, and only the opening tells the action that ends the encounter from the one
+// that keeps it. Not simply the course putting the target right astern: that opens the
+// range only when we outrun it, and on a faster vessel's track just ahead of it the range
+// closes (a 4 m/s vessel fine on the bow at our 1 m/s: DCPA 12 m there, 27 m at 90 deg).
+// Cost: two passes over up to 71 candidates with the defaults (one CPA and a square root
+// each, about 35 flops, a sine, a cosine). Cannot fail; non-finite input gives `from_rad`.
+[[nodiscard]] inline Scalar last_resort_alteration(const OwnVessel& own, const TrafficTarget& t,
+                                                   Scalar ref_course_rad, Scalar from_rad,
+                                                   Scalar clearance_m,
+                                                   const ColregParams& p) noexcept {
+  const Scalar end = kMaxAlterationRad + Scalar(1e-6);
+  Scalar most = -1;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
+    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+    if (c.dcpa_m > most) most = c.dcpa_m;
+  }
+  Scalar best = from_rad, best_open = std::numeric_limits<Scalar>::infinity();
+  bool found = false;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
+    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+    if (c.dcpa_m < 0 || c.dcpa_m < most - kLastResortCpaTie_m) continue;
+    if (!found || c.open_s < best_open) {
+      best = d;
+      best_open = c.open_s;
+      found = true;
+    }
+  }
+  return best;
 }
 
 // Per-target COLREG state over time (the hysteresis): up to Capacity targets, keyed by id.
@@ -373,6 +467,7 @@ class ColregTracker {
   void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, int n,
             ColregDecision* out) noexcept {
     for (Slot& s : slots_) s.seen = false;
+    diag_.insufficient_now = 0;
     for (int i = 0; i < n; ++i) out[i] = decide(now_s, own, targets[i]);
     for (Slot& s : slots_) {
       if (s.used && !s.seen) {
@@ -396,6 +491,7 @@ class ColregTracker {
     Scalar ref_course_rad = 0;
     Scalar alteration_rad = 0;  // held: it only grows while the encounter lasts (rule 8)
     bool clearing = false;
+    bool fell_short = false;  // a decision of this encounter did not clear the target
     Scalar clear_since_s = 0;
   };
 
@@ -484,11 +580,37 @@ class ColregTracker {
       // abeam of it on the avoidance leg the range opens too, and the return to the route
       // closed on it again, engaging and releasing in turn (the rudder at its limit 39 % of
       // the time; abaft the beam alone still 31 %).
-      bool clear = d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance;
+      //
+      // Or the relative motion has stopped with the target outside the clearance and no
+      // risk of collision on our present velocity: a target that settles on our course at
+      // our speed keeps the range where it is, and asking for the range to open kept the
+      // encounter, and us on the avoidance course, for ever (usv-sim: a give-way vessel
+      // turning late onto our 135 deg avoidance course 36 m off; the goal missed). The
+      // tests below (stern sector, the course we had) still apply.
+      const Scalar rel_speed =
+          std::hypot(t.motion.vx_mps - own.motion.vx_mps, t.motion.vy_mps - own.motion.vy_mps);
+      const bool steady = rel_speed < kSteadyRelativeSpeed_mps && d.cpa.range_m > clearance &&
+                          !collision_risk(d.cpa, clearance, p_);
+      bool clear =
+          (d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance) || steady;
+      // Nor while there is still a vessel to overtake: on the course we had, at our speed,
+      // we would gain on it along its course. One that turned away or is the faster one is
+      // never brought into that stern sector, and waiting for it held the encounter for
+      // ever (the kinematic scan: most of the encounters never released).
       if (clear && s->encounter == Encounter::kOvertaking) {
         const Scalar bearing =
             std::atan2(t.motion.x_m - own.motion.x_m, t.motion.y_m - own.motion.y_m);
-        clear = std::fabs(wrap_pi(bearing - s->ref_course_rad)) > p_.overtaking_sector_rad;
+        const bool astern =
+            std::fabs(wrap_pi(bearing - s->ref_course_rad)) > p_.overtaking_sector_rad;
+        const Scalar tspeed = std::hypot(t.motion.vx_mps, t.motion.vy_mps);
+        const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+        const Scalar along = tspeed > p_.stationary_speed_mps
+                                 ? speed *
+                                       (std::sin(s->ref_course_rad) * t.motion.vx_mps +
+                                        std::cos(s->ref_course_rad) * t.motion.vy_mps) /
+                                       tspeed
+                                 : speed;
+        clear = astern || (tspeed > p_.stationary_speed_mps && along <= tspeed);
       }
       // Altering: not clear while resuming the course we had would be a risk of collision
       // again (the stand-on vessel that turned away from a vessel on its port side at equal
@@ -524,8 +646,12 @@ class ColregTracker {
       if (s->encounter == Encounter::kCrossingStandOn) s->side = +1;
       ++diag_.stand_on_actions;
     }
-    // Never a turn to port for a vessel on our port side (a safety net over every branch).
-    if (s->side < 0 && d.geometry.relative_bearing_rad <= 0) s->side = +1;
+    // The side is chosen once, with the geometry of that moment (engage, the stand-on
+    // action: never a turn to port for a vessel then on our port side), and held for the
+    // encounter. Re-judging it as the geometry changes reverses a turn half made: turning
+    // to port away from a vessel overtaking on our starboard quarter brings it past dead
+    // astern onto our port side, and a side re-judged then sends us back to starboard,
+    // across its bow.
     d.encounter = s->encounter;
     d.role = s->role;
     d.side = s->side;
@@ -533,31 +659,36 @@ class ColregTracker {
       const bool astern = s->encounter == Encounter::kCrossingGiveWay;
       const Scalar side = static_cast<Scalar>(s->side);
       const Scalar held = s->alteration_rad;
+      const Scalar cap = alteration_cap_rad(p_);
+      // The alteration only grows: every search starts from the one held.
+      const Scalar from = held > p_.min_alteration_rad ? held : p_.min_alteration_rad;
       bool sufficient = true;
-      // The held alteration only grows, so the search runs only when it can change it: not
-      // while the held course still clears the target (the search would return at most the
-      // held alteration), nor once it is at the largest searched (one candidate, the held
-      // one, says whether it still clears).
+      // The search runs only when it can change the alteration: not while the held course
+      // still clears the target (it would return the held alteration), nor once it is at
+      // the largest searched (one candidate, the held one, says whether it still clears).
       if (held > 0 &&
           alteration_clears(own, t, s->ref_course_rad + side * held, clearance, astern, p_)) {
         sufficient = true;
-      } else if (held > 0 && held >= p_.max_alteration_rad - Scalar(1e-6)) {
+      } else if (held > 0 && held >= cap - Scalar(1e-6)) {
         sufficient = false;
       } else {
-        const Scalar found =
-            find_alteration(own, t, s->ref_course_rad, s->side, clearance, astern, p_, sufficient);
-        if (found > s->alteration_rad) s->alteration_rad = found;
+        s->alteration_rad = find_alteration(own, t, s->ref_course_rad, s->side, from, clearance,
+                                            astern, p_, sufficient);
       }
       if (!sufficient && s->role == ColregRole::kStandOnActing &&
           s->encounter == Encounter::kCrossingStandOn) {
-        const Scalar away = away_alteration(own, t, s->ref_course_rad, p_);
-        if (away > s->alteration_rad) s->alteration_rad = away;
+        s->alteration_rad = last_resort_alteration(own, t, s->ref_course_rad, from, clearance, p_);
         sufficient = alteration_clears(own, t, s->ref_course_rad + side * s->alteration_rad,
                                        clearance, astern, p_);
       }
       d.alteration_rad = s->alteration_rad;
       d.alteration_sufficient = sufficient;
-      if (!sufficient) ++diag_.insufficient;
+      if (!sufficient) {
+        ++diag_.insufficient;
+        ++diag_.insufficient_now;
+        if (!s->fell_short) ++diag_.insufficient_encounters;
+        s->fell_short = true;
+      }
       d.course_rad =
           wrap_two_pi(s->ref_course_rad + static_cast<Scalar>(s->side) * d.alteration_rad);
     }
