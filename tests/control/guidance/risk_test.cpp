@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <type_traits>
 
@@ -450,9 +452,25 @@ ScalarBits bits_of(Scalar v) {
   std::memcpy(&u, &v, sizeof v);
   return u;
 }
-bool same_bits(Scalar a, Scalar b) {
+// Bit for bit where the build rounds every operation as written: double on x86-64 without
+// FMA (the golden records' condition). Elsewhere the compiler may fuse a*b+c into one
+// multiply-add (aarch64 does by default) differently in the fused passes and in the
+// step-by-step ones, and float carries 24 bits: there the two must agree to 4096 ulps of
+// `scale` (1e-12 relative in double, 5e-4 in float). Each step's value is a sum over the
+// obstacles' potentials, whose terms near an obstacle are far larger than the sum and are
+// added in another order by the fused passes, so the error is relative to the tick's
+// largest magnitude (the caller passes it, at least 1), not to each value: aarch64 in
+// double differs by up to about 320 ulps of a step's own value.
+#if (defined(__x86_64__) || defined(_M_X64)) && !defined(__FMA__)
+constexpr bool kExactArithmetic = sizeof(Scalar) == 8;
+#else
+constexpr bool kExactArithmetic = false;
+#endif
+bool same_value(Scalar a, Scalar b, Scalar scale) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
-  return bits_of(a) == bits_of(b);
+  if (kExactArithmetic || std::isinf(a) || std::isinf(b)) return bits_of(a) == bits_of(b);
+  scale = std::max({scale, std::abs(a), std::abs(b)});
+  return std::abs(a - b) <= Scalar(4096) * std::numeric_limits<Scalar>::epsilon() * scale;
 }
 
 template <int Np>
@@ -514,16 +532,19 @@ void expect_same_as_step_by_step(unsigned seed, int ticks) {
     RiskSummary gs, ws;
     (void)m.compute(ro, obs, n, got, gs);
     ref.compute(ro, obs, n, want, ws);
+    Scalar scale = 1;
     for (int k = 0; k < Np; ++k)
-      ASSERT_TRUE(same_bits(got(k), want(k)))
+      if (std::isfinite(want(k))) scale = std::max(scale, std::abs(want(k)));
+    for (int k = 0; k < Np; ++k)
+      ASSERT_TRUE(same_value(got(k), want(k), scale))
           << "tick " << tick << " step " << k << ": " << D(got(k)) << " vs " << D(want(k));
     ASSERT_EQ(gs.obstacles_valid, ws.obstacles_valid) << tick;
     ASSERT_EQ(gs.obstacles_engaged, ws.obstacles_engaged) << tick;
-    ASSERT_TRUE(same_bits(gs.offset_high_m, ws.offset_high_m)) << tick;
-    ASSERT_TRUE(same_bits(gs.offset_low_m, ws.offset_low_m)) << tick;
-    ASSERT_TRUE(same_bits(gs.min_predicted_gap_m, ws.min_predicted_gap_m))
+    ASSERT_TRUE(same_value(gs.offset_high_m, ws.offset_high_m, scale)) << tick;
+    ASSERT_TRUE(same_value(gs.offset_low_m, ws.offset_low_m, scale)) << tick;
+    ASSERT_TRUE(same_value(gs.min_predicted_gap_m, ws.min_predicted_gap_m, scale))
         << tick << ": " << D(gs.min_predicted_gap_m) << " vs " << D(ws.min_predicted_gap_m);
-    ASSERT_TRUE(same_bits(gs.current_gap_m, ws.current_gap_m)) << tick;
+    ASSERT_TRUE(same_value(gs.current_gap_m, ws.current_gap_m, scale)) << tick;
     ASSERT_EQ(gs.push_starboard, ws.push_starboard) << tick;
     ASSERT_EQ(gs.push_port, ws.push_port) << tick;
     ASSERT_EQ(m.diagnostics().push_clipped_steps, ref.clipped) << tick;
@@ -542,7 +563,7 @@ void expect_same_as_step_by_step(unsigned seed, int ticks) {
   EXPECT_GT(engaged, ticks / 4);
 }
 
-TEST(RiskSequence, GivesTheBitsOfTheStepByStepEvaluationTickAfterTick) {
+TEST(RiskSequence, GivesTheStepByStepEvaluationTickAfterTick) {
   for (unsigned seed = 1; seed <= 6; ++seed) expect_same_as_step_by_step<60>(seed, 400);
   for (unsigned seed = 7; seed <= 9; ++seed) expect_same_as_step_by_step<10>(seed, 400);
   for (unsigned seed = 10; seed <= 11; ++seed) expect_same_as_step_by_step<20>(seed, 300);
