@@ -11,7 +11,8 @@
 #                 host-release` after a full build still runs them all
 #   host-debug    static checks on the Debug configuration (assertions on): clang-tidy
 #                 (scripts/tidy.sh, the checks in .clang-tidy) over the project's sources
-#                 and the firmware's tick objects compiled without exceptions and RTTI
+#                 changed since the tree was last found clean (below), and the firmware's
+#                 tick objects compiled without exceptions and RTTI
 #                 (scripts/check-fw-objects.sh); no build: host-asan runs the tests with
 #                 assertions on
 #   host-asan     unit and closed-loop tests under AddressSanitizer + UBSan with
@@ -31,13 +32,15 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 JOBS=${JOBS:-$(nproc)}
 stages=("$@")
-# Sources clang-tidy reads in CI (a regex on the path): everything that ships or runs in
-# the simulator, and the test support library, every time; of the other test sources, those
-# changed since the commit named in .ci/tidy-tests-clean (see tidy_test_files). Tidy over
-# every test source costs about 1,300 s of CPU (Eigen and GoogleTest templates in each file),
-# ten minutes on two cores: more than CI's budget leaves. `scripts/tidy.sh` alone checks the
-# whole tree, as does USV_TIDY_FILES=. here (both must report nothing).
-TIDY_FILES=${USV_TIDY_FILES:-'^(control|firmware|hal|sim_host|tests/support)/'}
+# clang-tidy in CI reads the project's translation units changed since the commit named in
+# .ci/tidy-clean, where scripts/tidy.sh found the whole tree clean, and every translation
+# unit that includes a changed header, directly or through other headers (see tidy_files).
+# The whole tree costs about 1,900 s of tidy CPU, Eigen's and GoogleTest's templates in each
+# file: sixteen minutes of the two cores, more than CI's budget leaves. The whole tree is
+# read when that commit is not in this clone's history (a shallow clone), or when something
+# every file's check depends on changed since (.clang-tidy, the tidy script, the top-level
+# CMake files, cmake/, the presets). `scripts/tidy.sh` alone reads the whole tree, as does
+# USV_TIDY_FILES=. here (a regex on the path; both must report nothing).
 ((${#stages[@]})) || stages=(host-release host-debug host-asan host-float aarch64 cortex-m4 fuzz)
 
 "$ROOT/scripts/install-deps.sh" || { echo "test.sh: package installation failed"; exit 1; }
@@ -86,27 +89,31 @@ package_aarch64() {
   lintian --info --fail-on error,warning "$deb"
 }
 
-# The test sources tidy must read beyond TIDY_FILES, as a regex (empty: none): those changed
-# since the commit in .ci/tidy-tests-clean, at which scripts/tidy.sh found every test source
-# clean, and every test source that includes a changed header under tests/. All of them
-# when that commit is not in this clone's history (a shallow clone). After a clean run of
-# `scripts/tidy.sh` over the whole tree, write HEAD's hash into that file.
-tidy_test_files() {
+# The sources tidy must read, as a regex on the path for scripts/tidy.sh; empty when nothing
+# it checks changed since the clean commit. After a clean run of `scripts/tidy.sh` over the
+# whole tree, write that commit's hash as the first line of .ci/tidy-clean.
+tidy_files() {
   local base changed=() f h
-  base=$(sed -n 's/^\([0-9a-f]\{40\}\).*/\1/p' "$ROOT/.ci/tidy-tests-clean" 2>/dev/null | head -1)
+  base=$(sed -n 's/^\([0-9a-f]\{40\}\).*/\1/p' "$ROOT/.ci/tidy-clean" 2>/dev/null | head -1)
   if [[ -z $base ]] || ! git -C "$ROOT" cat-file -e "$base^{commit}" 2>/dev/null; then
-    echo "test.sh: no clean-tidy commit in this history: every test source is checked" >&2
-    echo '^tests/'
+    echo "test.sh: no clean-tidy commit in this history: the whole tree is read" >&2
+    echo '.'
     return
   fi
-  mapfile -t changed < <(git -C "$ROOT" diff --name-only "$base" HEAD -- tests |
-                         grep -E '\.(cpp|hpp|h)$' | grep -v '^tests/support/')
-  # Headers are not compiled alone: the test sources that include a changed one (directly or
-  # through other test headers) are read instead.
+  if git -C "$ROOT" diff --name-only "$base" HEAD -- .clang-tidy scripts/tidy.sh \
+       CMakeLists.txt CMakePresets.json cmake | grep -q .; then
+    echo "test.sh: the tidy configuration or the build's flags changed since ${base:0:12}: the whole tree is read" >&2
+    echo '.'
+    return
+  fi
+  mapfile -t changed < <(git -C "$ROOT" diff --name-only "$base" HEAD -- control firmware hal \
+                         sim_host tests | grep -E '\.(cpp|cc|hpp|h)$')
+  # Headers are not compiled alone: the sources that include a changed one (directly or
+  # through other headers; by file name, so a name used twice reads both) are read instead.
   local files=() queue=() seen=" " inc rel
   for f in "${changed[@]}"; do
     [[ -f $ROOT/$f ]] || continue
-    if [[ $f == *.cpp ]]; then files+=("$f"); else queue+=("$f"); fi
+    if [[ $f == *.cpp || $f == *.cc ]]; then files+=("$f"); else queue+=("$f"); fi
   done
   while ((${#queue[@]})); do
     f=${queue[0]}
@@ -116,14 +123,18 @@ tidy_test_files() {
     h=$(basename "$f")
     while IFS= read -r inc; do
       rel=${inc#"$ROOT"/}
-      if [[ $rel == *.cpp ]]; then files+=("$rel"); else queue+=("$rel"); fi
-    done < <(grep -rlE "#include \"([^\"]*/)?${h//./\\.}\"" "$ROOT/tests" \
-               --include='*.cpp' --include='*.hpp' --include='*.h')
+      if [[ $rel == *.cpp || $rel == *.cc ]]; then files+=("$rel"); else queue+=("$rel"); fi
+    done < <(grep -rlE "#include \"([^\"]*/)?${h//./\\.}\"" "$ROOT/control" "$ROOT/firmware" \
+               "$ROOT/hal" "$ROOT/sim_host" "$ROOT/tests" \
+               --include='*.cpp' --include='*.cc' --include='*.hpp' --include='*.h')
   done
-  ((${#files[@]})) || return 0
+  if ((${#files[@]} == 0)); then
+    echo "test.sh: no source tidy checks changed since ${base:0:12}, where the whole tree was clean" >&2
+    return 0
+  fi
   local unique
   unique=$(printf '%s\n' "${files[@]}" | sort -u)
-  echo "test.sh: tidy also reads the $(wc -l <<<"$unique") test sources changed since ${base:0:12}" >&2
+  echo "test.sh: tidy reads the $(wc -l <<<"$unique") sources changed since ${base:0:12} or including a changed header" >&2
   sed 's/[.]/\\./g; s/.*/^&$/' <<<"$unique" | paste -sd'|'
 }
 
@@ -144,12 +155,10 @@ for stage in "${stages[@]}"; do
       cmake --preset host-debug >"$ROOT/build/host-debug.configure.log" 2>&1 \
         || { cat "$ROOT/build/host-debug.configure.log"; ok=0; }
       if ((ok)); then
-        tidy_files=$TIDY_FILES
-        if [[ -z ${USV_TIDY_FILES:-} ]]; then
-          tests_re=$(tidy_test_files)
-          [[ -z $tests_re ]] || tidy_files="$TIDY_FILES|$tests_re"
+        tidy_re=${USV_TIDY_FILES:-$(tidy_files)}
+        if [[ -n $tidy_re ]]; then
+          TIDY_ALLOW_EMPTY=1 "$ROOT/scripts/tidy.sh" "$ROOT/build/host-debug" "$tidy_re" || ok=0
         fi
-        "$ROOT/scripts/tidy.sh" "$ROOT/build/host-debug" "$tidy_files" || ok=0
         "$ROOT/scripts/check-fw-objects.sh" "$ROOT/build/host-debug" || ok=0
       fi ;;
     cortex-m4)

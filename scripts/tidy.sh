@@ -36,7 +36,12 @@ for e in db:
     print(f)
 PY
 )
-((${#files[@]})) || { echo "tidy: no source matched"; exit 1; }
+if ((${#files[@]} == 0)); then
+  # A caller that computed the list from a diff may find that none of its files is compiled
+  # in this build (a fuzz-only source): nothing to read is then no error.
+  [[ ${TIDY_ALLOW_EMPTY:-0} == 1 ]] && { echo "tidy: no source of this build matched: nothing to read"; exit 0; }
+  echo "tidy: no source matched"; exit 1
+fi
 
 # One log per source under BUILD/tidy/ (kept: a CI log shows them), with the CPU time.
 out=${TIDY_LOG_DIR:-$BUILD/tidy}
