@@ -21,13 +21,30 @@ FLAGS=(-std=c++17 -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -fn
        -fno-rtti -Os -ffunction-sections -fdata-sections -DUSV_SCALAR_FLOAT=1 -DEIGEN_MPL2_ONLY
        -DEIGEN_NO_DEBUG -DNDEBUG -Wall -Wextra -Wconversion -Wdouble-promotion -Werror
        -isystem "$OUT/include" -I"$ROOT/control/include")
+# JOBS compiles at a time (default: every core); each one's messages go to its own log,
+# printed when it fails, so parallel output never interleaves.
+JOBS=${JOBS:-$(nproc)}
 objs=()
+pids=()
+srcs=()
 for src in "$ROOT"/control/src/*.cpp "$ROOT/control/tools/cortex_m4_probe.cpp"; do
   obj="$OUT/$(basename "${src%.cpp}").o"
   echo "build-cortex-m4: $CXX -c $(realpath --relative-to="$ROOT" "$src")"
-  "$CXX" "${FLAGS[@]}" -c "$src" -o "$obj"
+  while (($(jobs -rp | wc -l) >= JOBS)); do wait -n || true; done
+  "$CXX" "${FLAGS[@]}" -c "$src" -o "$obj" >"$obj.log" 2>&1 &
+  pids+=($!)
+  srcs+=("$src")
   objs+=("$obj")
 done
+failed=0
+for i in "${!pids[@]}"; do
+  if ! wait "${pids[$i]}"; then
+    echo "build-cortex-m4: compiling $(realpath --relative-to="$ROOT" "${srcs[$i]}") failed:"
+    cat "${objs[$i]}.log"
+    failed=1
+  fi
+done
+((failed == 0)) || exit 1
 echo "=== object sizes (arm-none-eabi-size, float, -Os) ==="
 "$SIZE" -t "${objs[@]}"
 # Link with the probe's entry points kept and everything else garbage-collected.
