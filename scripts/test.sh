@@ -33,13 +33,13 @@ ROOT=$PWD
 JOBS=${JOBS:-$(nproc)}
 stages=("$@")
 # clang-tidy in CI reads the project's translation units changed since the commit named in
-# .ci/tidy-clean, where scripts/tidy.sh found the whole tree clean, and every translation
-# unit that includes a changed header, directly or through other headers (see tidy_files).
-# The whole tree costs about 1,900 s of tidy CPU, Eigen's and GoogleTest's templates in each
-# file: sixteen minutes of the two cores, more than CI's budget leaves. The whole tree is
-# read when that commit is not in this clone's history (a shallow clone), or when something
-# every file's check depends on changed since (.clang-tidy, the tidy script, the top-level
-# CMake files, cmake/, the presets). `scripts/tidy.sh` alone reads the whole tree, as does
+# .ci/tidy-clean, where `scripts/tidy.sh --record` found the whole tree clean, every
+# translation unit that includes a changed header (directly or through other headers) and
+# every one whose compile command changed (see tidy_files). The whole tree costs about
+# 1,900 s of tidy CPU, Eigen's and GoogleTest's templates in each file: sixteen minutes of
+# the two cores, more than CI's budget leaves. The whole tree is read when that commit is not
+# in this clone's history (a shallow clone), or when .clang-tidy, the tidy scripts or
+# clang-tidy's version changed since. `scripts/tidy.sh` alone reads the whole tree, as does
 # USV_TIDY_FILES=. here (a regex on the path; both must report nothing).
 ((${#stages[@]})) || stages=(host-release host-debug host-asan host-float aarch64 cortex-m4 fuzz)
 
@@ -89,20 +89,25 @@ package_aarch64() {
   lintian --info --fail-on error,warning "$deb"
 }
 
-# The sources tidy must read, as a regex on the path for scripts/tidy.sh; empty when nothing
-# it checks changed since the clean commit. After a clean run of `scripts/tidy.sh` over the
-# whole tree, write that commit's hash as the first line of .ci/tidy-clean.
+# The sources tidy must read, as a regex on the path for scripts/tidy.sh (empty when nothing
+# it checks changed since the clean run); needs host-debug configured (its compile commands).
 tidy_files() {
-  local base changed=() f h
-  base=$(sed -n 's/^\([0-9a-f]\{40\}\).*/\1/p' "$ROOT/.ci/tidy-clean" 2>/dev/null | head -1)
+  local record=$ROOT/.ci/tidy-clean base changed=() f h version
+  base=$(sed -n '1s/^\([0-9a-f]\{40\}\)$/\1/p' "$record" 2>/dev/null)
   if [[ -z $base ]] || ! git -C "$ROOT" cat-file -e "$base^{commit}" 2>/dev/null; then
     echo "test.sh: no clean-tidy commit in this history: the whole tree is read" >&2
     echo '.'
     return
   fi
+  version=$(clang-tidy-14 --version | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -1)
+  if ! grep -qx "version $version" "$record"; then
+    echo "test.sh: .ci/tidy-clean was not recorded with clang-tidy $version: the whole tree is read" >&2
+    echo '.'
+    return
+  fi
   if git -C "$ROOT" diff --name-only "$base" HEAD -- .clang-tidy scripts/tidy.sh \
-       CMakeLists.txt CMakePresets.json cmake | grep -q .; then
-    echo "test.sh: the tidy configuration or the build's flags changed since ${base:0:12}: the whole tree is read" >&2
+       scripts/tidy-flags.py | grep -q .; then
+    echo "test.sh: .clang-tidy or the tidy scripts changed since ${base:0:12}: the whole tree is read" >&2
     echo '.'
     return
   fi
@@ -128,13 +133,19 @@ tidy_files() {
                "$ROOT/hal" "$ROOT/sim_host" "$ROOT/tests" \
                --include='*.cpp' --include='*.cc' --include='*.hpp' --include='*.h')
   done
+  # A compile command that changed (a define, an include path, a flag; a new source) can
+  # change what tidy finds in a source that did not change.
+  local flagged
+  flagged=$(comm -23 <("$ROOT/scripts/tidy-flags.py" "$ROOT/build/host-debug" "$ROOT" | sort) \
+                     <(grep -E '^[0-9a-f]{16} ' "$record" | sort) | awk '{print $2}')
+  [[ -z $flagged ]] || mapfile -t -O "${#files[@]}" files <<<"$flagged"
   if ((${#files[@]} == 0)); then
     echo "test.sh: no source tidy checks changed since ${base:0:12}, where the whole tree was clean" >&2
     return 0
   fi
   local unique
   unique=$(printf '%s\n' "${files[@]}" | sort -u)
-  echo "test.sh: tidy reads the $(wc -l <<<"$unique") sources changed since ${base:0:12} or including a changed header" >&2
+  echo "test.sh: tidy reads the $(wc -l <<<"$unique") sources changed since ${base:0:12}, including a changed header or compiled with a changed command" >&2
   sed 's/[.]/\\./g; s/.*/^&$/' <<<"$unique" | paste -sd'|'
 }
 

@@ -2,7 +2,12 @@
 # clang-tidy (the checks in .clang-tidy) over every project translation unit of a
 # build's compile_commands.json, JOBS files at a time. Compiler warnings are the build's
 # business (gcc, -Werror), so clang's own are silenced here (-w): only tidy checks count.
-# Usage: scripts/tidy.sh [BUILD_DIR] [FILE-REGEX]
+# Usage: scripts/tidy.sh [--record] [BUILD_DIR] [FILE-REGEX]
+#   --record    after a clean run over the whole tree (no FILE-REGEX) of a commit whose
+#               sources have no uncommitted change, write .ci/tidy-clean: the commit, the
+#               clang-tidy version and each source's compile-command hash
+#               (scripts/tidy-flags.py). CI's tidy then reads only what changed since
+#               (scripts/test.sh, tidy_files); commit the file.
 #   BUILD_DIR   default build/host-debug (configured with its preset when missing); a
 #               tree with assertions on, so the assert expressions are checked too
 #   FILE-REGEX  only the sources matching it (default: all of them)
@@ -10,8 +15,17 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
+RECORD=0
+if [[ ${1:-} == --record ]]; then RECORD=1; shift; fi
 BUILD=${1:-$ROOT/build/host-debug}
 FILTER=${2:-}
+if ((RECORD)); then
+  [[ -z $FILTER ]] || { echo "tidy: --record reads the whole tree: no FILE-REGEX"; exit 2; }
+  if [[ -n $(git status --porcelain -- control firmware hal sim_host tests .clang-tidy \
+             scripts/tidy.sh scripts/tidy-flags.py CMakeLists.txt CMakePresets.json cmake) ]]; then
+    echo "tidy: --record: uncommitted changes in the sources; commit them first"; exit 2
+  fi
+fi
 JOBS=${JOBS:-$(nproc)}
 TIDY=${CLANG_TIDY:-clang-tidy-14}
 command -v "$TIDY" >/dev/null || { echo "tidy: $TIDY not found (apt-get install clang-tidy)"; exit 1; }
@@ -59,4 +73,19 @@ n=$(cat "$out"/*.log | grep -E '(warning|error): .*\[[a-z0-9.,-]+\]$' | sort -u 
 nfail=$(cat "$out"/*.failed 2>/dev/null | wc -l)
 cpu=$(cat "$out"/*.cpu | awk '{s += $1} END {printf "%.0f", s}')
 echo "tidy: ${#files[@]} files, $n distinct findings, $nfail files failing, $(( $(date +%s) - start )) s (${cpu} s CPU)"
-((n == 0 && nfail == 0))
+((n == 0 && nfail == 0)) || exit 1
+if ((RECORD)); then
+  {
+    git rev-parse HEAD
+    echo "# The commit, clang-tidy's version and each translation unit's compile-command hash"
+    echo "# (scripts/tidy-flags.py) of the last clean whole-tree run of clang-tidy, written by"
+    echo "# scripts/tidy.sh --record. CI's tidy (scripts/test.sh, tidy_files) reads the sources"
+    echo "# changed since this commit, the sources including a changed header and those whose"
+    echo "# compile command changed; the whole tree when .clang-tidy, the tidy scripts or"
+    echo "# clang-tidy's version changed, or when this commit is not in the clone's history."
+    echo "version $("$TIDY" --version | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -1)"
+    "$ROOT/scripts/tidy-flags.py" "$BUILD" "$ROOT"
+  } >"$ROOT/.ci/tidy-clean.new" && mv "$ROOT/.ci/tidy-clean.new" "$ROOT/.ci/tidy-clean" \
+    || { echo "tidy: could not write .ci/tidy-clean"; exit 1; }
+  echo "tidy: recorded $(git rev-parse --short HEAD) in .ci/tidy-clean: commit it"
+fi
