@@ -99,7 +99,7 @@ tidy_files() {
     echo '.'
     return
   fi
-  version=$(clang-tidy-14 --version | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -1)
+  version=$("${CLANG_TIDY:-clang-tidy-14}" --version | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -1)
   if ! grep -qx "version $version" "$record"; then
     echo "test.sh: .ci/tidy-clean was not recorded with clang-tidy $version: the whole tree is read" >&2
     echo '.'
