@@ -5,35 +5,15 @@
 #include <limits>
 
 #include "usv/control/angles.hpp"
+#include "usv/fw/ais_risk.hpp"
 
 namespace usv::fw {
 namespace {
-constexpr double kKnot_mps = 1852.0 / 3600.0;
+using ais::own_point;
+using ais::predict;
+using ais::seconds_between;
+
 constexpr double kDegToRad = control::kPi / 180.0;
-
-double seconds_between(std::uint64_t from_us, std::uint64_t to_us) noexcept {
-  return to_us > from_us ? static_cast<double>(to_us - from_us) * 1e-6 : 0.0;
-}
-
-bool privileged(const std::optional<n2k::AisNavStatus>& s) noexcept {
-  if (!s) return false;
-  switch (*s) {
-    case n2k::AisNavStatus::kNotUnderCommand:
-    case n2k::AisNavStatus::kRestrictedManoeuvrability:
-    case n2k::AisNavStatus::kConstrainedByDraught:
-    case n2k::AisNavStatus::kEngagedInFishing:
-    case n2k::AisNavStatus::kUnderWaySailing:
-      return true;
-    default:
-      return false;
-  }
-}
-
-control::MovingPoint own_point(const OwnShip& own) noexcept {
-  return control::MovingPoint{
-      static_cast<control::Scalar>(own.x_m), static_cast<control::Scalar>(own.y_m),
-      static_cast<control::Scalar>(own.vx_mps), static_cast<control::Scalar>(own.vy_mps)};
-}
 
 template <std::size_t N>
 void copy_name(n2k::AisName& out, const std::array<char, N>& in) noexcept {
@@ -42,103 +22,17 @@ void copy_name(n2k::AisName& out, const std::array<char, N>& in) noexcept {
 }
 }  // namespace
 
-double AisTargetTable::reporting_interval_s(const AisTarget& t) noexcept {
-  if (!t.have_position) return 180.0;
-  const double sog = t.sog_mps;
-  if (t.ais_class == n2k::AisClass::kB) return sog <= 2.0 * kKnot_mps ? 180.0 : 30.0;
-  const bool at_rest = t.nav_status && (*t.nav_status == n2k::AisNavStatus::kAtAnchor ||
-                                        *t.nav_status == n2k::AisNavStatus::kMoored);
-  if (at_rest && sog <= 3.0 * kKnot_mps) return 180.0;
-  if (sog <= 14.0 * kKnot_mps) return 10.0;
-  if (sog <= 23.0 * kKnot_mps) return 6.0;
-  return 2.0;
-}
-
-control::MovingPoint AisTargetTable::predict(const AisTarget& t, std::uint64_t now_us) noexcept {
-  const double vx = t.sog_mps * std::sin(t.cog_rad), vy = t.sog_mps * std::cos(t.cog_rad);
-  return predict(t, vx, vy, now_us);
-}
-
-control::MovingPoint AisTargetTable::predict(const AisTarget& t, double vx_mps, double vy_mps,
-                                             std::uint64_t now_us) noexcept {
-  const double dt = seconds_between(t.report_us, now_us);
-  control::MovingPoint m;
-  m.x_m = static_cast<control::Scalar>(t.x_m + vx_mps * dt);
-  m.y_m = static_cast<control::Scalar>(t.y_m + vy_mps * dt);
-  m.vx_mps = static_cast<control::Scalar>(vx_mps);
-  m.vy_mps = static_cast<control::Scalar>(vy_mps);
-  return m;
-}
-
 void AisTargetTable::refresh(const AisTarget& t) noexcept {
   Derived& d = derived_[static_cast<std::size_t>(&t - t_.data())];
   d.vx_mps = t.sog_mps * std::sin(t.cog_rad);
   d.vy_mps = t.sog_mps * std::cos(t.cog_rad);
-  d.domain_m = domain_radius_m(t);
+  d.domain_m = ais::domain_radius_m(t, cfg_);
   if (t.have_position) {
-    d.stale_s = cfg_.missed_reports * reporting_interval_s(t);
+    d.stale_s = cfg_.missed_reports * ais::reporting_interval_s(t);
     if (d.stale_s < cfg_.min_stale_s) d.stale_s = cfg_.min_stale_s;
   } else {
     d.stale_s = cfg_.static_only_stale_s;
   }
-}
-
-bool AisTargetTable::approximate_risk(const control::MovingPoint& us, const control::MovingPoint& m,
-                                      double domain_m, double& risk) const noexcept {
-  using control::Scalar;
-  // compute_cpa (no horizon) with sqrt for hypot, then the same traffic_risk.
-  control::Cpa c;
-  const Scalar px = m.x_m - us.x_m, py = m.y_m - us.y_m;
-  const Scalar vx = m.vx_mps - us.vx_mps, vy = m.vy_mps - us.vy_mps;
-  if (std::isfinite(px) && std::isfinite(py) && std::isfinite(vx) && std::isfinite(vy)) {
-    // Squares far from overflow and from the subnormals, or no bound.
-    constexpr Scalar kHi = std::numeric_limits<Scalar>::max() / Scalar(16);
-    constexpr Scalar kLo = std::numeric_limits<Scalar>::min() * Scalar(1099511627776.0);  // 2^40
-    const Scalar rr = px * px + py * py;
-    if (!(rr <= kHi && rr >= kLo)) return false;
-    c.range_m = std::sqrt(rr);
-    const Scalar pv = px * vx + py * vy;
-    const Scalar vv = vx * vx + vy * vy;
-    Scalar t = 0;
-    if (vv > control::kCpaMinRelativeSpeed_mps * control::kCpaMinRelativeSpeed_mps) t = -pv / vv;
-    if (t < Scalar(0)) t = 0;
-    c.tcpa_s = t;
-    const Scalar qx = px + vx * t, qy = py + vy * t;
-    const Scalar qq = qx * qx + qy * qy;
-    if (!(qq <= kHi && qq >= kLo)) return false;
-    c.dcpa_m = std::sqrt(qq);
-  } else {
-    c.status = control::CpaStatus::kNonFinite;
-  }
-  risk = static_cast<double>(control::traffic_risk(c, static_cast<Scalar>(domain_m),
-                                                   static_cast<Scalar>(cfg_.risk_horizon_s)));
-  return std::isfinite(risk);
-}
-
-double AisTargetTable::risk_of(const control::MovingPoint& us, const control::MovingPoint& m,
-                               double domain_m, control::Cpa& cpa) const noexcept {
-  cpa = control::compute_cpa(us, m);
-  return static_cast<double>(
-      control::traffic_risk(cpa, static_cast<control::Scalar>(domain_m),
-                            static_cast<control::Scalar>(cfg_.risk_horizon_s)));
-}
-
-double AisTargetTable::domain_radius_m(const AisTarget& t) const noexcept {
-  control::HullSize h;
-  h.length_m = static_cast<control::Scalar>(t.size_known ? t.length_m : cfg_.default_length_m);
-  h.beam_m = static_cast<control::Scalar>(t.size_known ? t.beam_m : cfg_.default_beam_m);
-  h.have_offsets = t.size_known && t.have_offsets;
-  h.ref_from_bow_m = static_cast<control::Scalar>(t.ref_from_bow_m);
-  h.ref_from_starboard_m = static_cast<control::Scalar>(t.ref_from_starboard_m);
-  return static_cast<double>(
-      control::safety_domain_radius_m(h, static_cast<control::Scalar>(t.sog_mps), cfg_.domain));
-}
-
-double AisTargetTable::relevance(const AisTarget& t, const OwnShip& own,
-                                 std::uint64_t now_us) const noexcept {
-  if (!t.have_position || !own.valid) return -1.0;
-  control::Cpa c;
-  return risk_of(own_point(own), predict(t, now_us), domain_radius_m(t), c);
 }
 
 AisTarget* AisTargetTable::find_mut(std::uint32_t mmsi) noexcept {
@@ -171,7 +65,8 @@ AisTarget* AisTargetTable::make_room(double new_relevance, bool positioned, cons
     if (own != nullptr && own->valid && t.have_position) {
       const Derived& d = derived_[static_cast<std::size_t>(&t - t_.data())];
       control::Cpa c;
-      r = risk_of(own_point(*own), predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m, c);
+      r = ais::risk_of(own_point(*own), predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m,
+                       cfg_.risk_horizon_s, c);
     } else if (own != nullptr) {
       r = -1.0;
     }
@@ -253,7 +148,7 @@ AisIngest AisTargetTable::ingest(const n2k::AisPositionReport& r,
   AisIngest result = AisIngest::kUpdated;
   AisTarget* t = find_mut(r.mmsi);
   if (t == nullptr) {
-    t = make_room(relevance(fresh, own, rx_us), true, &own, rx_us);
+    t = make_room(ais::relevance(fresh, own, rx_us, cfg_), true, &own, rx_us);
     if (t == nullptr) return AisIngest::kDroppedFull;
     result = AisIngest::kAdded;
   } else {
@@ -383,7 +278,8 @@ std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, Ran
     if (!t.used || !t.have_position) continue;
     ++n_positioned;
     const Derived& d = derived_[j];
-    bound[j] = approximate_risk(us, predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m, approx[j]);
+    bound[j] = ais::approximate_risk(us, predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m,
+                                     cfg_.risk_horizon_s, approx[j]);
     if (bound[j]) bounds[n_bounds++] = approx[j];
   }
   if (n_positioned == 0) return 0;
@@ -419,7 +315,7 @@ std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, Ran
     const Derived& d = derived_[j];
     const control::MovingPoint motion = predict(t, d.vx_mps, d.vy_mps, now_us);
     control::Cpa cpa;
-    const double risk = risk_of(us, motion, d.domain_m, cpa);
+    const double risk = ais::risk_of(us, motion, d.domain_m, cfg_.risk_horizon_s, cpa);
     std::size_t k = n;
     while (k > 0 && before(risk, cpa.range_m, keys[k - 1])) --k;
     if (k >= max) continue;
@@ -437,7 +333,7 @@ std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, Ran
     r.cpa = cpa;
     r.risk = risk;
     r.age_s = seconds_between(t.report_us, now_us);
-    r.privileged = privileged(t.nav_status);
+    r.privileged = ais::privileged(t.nav_status);
   }
   // Rank i's entry is at out[keys[i].at]: follow each cycle of the permutation once.
   std::array<bool, kMaxSelected> placed{};

@@ -16,6 +16,7 @@
 
 #include "alloc_counter.hpp"
 #include "usv/control/angles.hpp"
+#include "usv/fw/ais_risk.hpp"
 
 namespace usv::fw::test {
 namespace {
@@ -69,7 +70,7 @@ TEST(AisTargets, PlacedInTheLocalFrameAndDeadReckonedAlongCogAtSog) {
   ASSERT_NE(t, nullptr);
   EXPECT_NEAR(t->x_m, 300, 2.0);
   EXPECT_NEAR(t->y_m, 400, 2.5);
-  const control::MovingPoint p = AisTargetTable::predict(*t, 25 * kS);
+  const control::MovingPoint p = ais::predict(*t, 25 * kS);
   EXPECT_NEAR(double(p.x_m), t->x_m + 2.0 * 15, 1e-6);
   EXPECT_NEAR(double(p.y_m), t->y_m, 1e-6);
   EXPECT_NEAR(double(p.vx_mps), 2.0, 1e-9);
@@ -138,7 +139,7 @@ TEST(AisTargets, StaleAfterMissedReportsAtTheM1371Rates) {
     auto r = report(244000010, 500, 500, 45, c.sog, c.cls);
     r.nav_status = c.status;
     ASSERT_EQ(tab.ingest(r, d, own, 100 * kS), AisIngest::kAdded);
-    EXPECT_EQ(AisTargetTable::reporting_interval_s(*tab.find(244000010)), c.interval_s);
+    EXPECT_EQ(ais::reporting_interval_s(*tab.find(244000010)), c.interval_s);
     const double life = std::max(3.0 * c.interval_s, 10.0);
     tab.expire(100 * kS + static_cast<std::uint64_t>((life - 0.5) * 1e6));
     EXPECT_EQ(tab.size(), 1u) << c.interval_s;
@@ -175,10 +176,11 @@ TEST(AisTargets, StaticDataBeforeAndAfterThePositionGivesTheSize) {
   EXPECT_STREQ(t->name.data(), "VLIEGER");
   // Domain: 20 m + farthest corner from the antenna (7 m to the bow / 5 m to the stern,
   // 2 m to starboard / 2 m to port) + 1 m/s x 3 s.
-  EXPECT_NEAR(tab.domain_radius_m(*t), 20 + std::hypot(7.0, 2.0) + 3, 1e-5);
+  EXPECT_NEAR(ais::domain_radius_m(*t, tab.config()), 20 + std::hypot(7.0, 2.0) + 3, 1e-5);
   // A vessel without static data gets the default 15 x 5 m, offsets unknown.
   ASSERT_EQ(tab.ingest(report(244000021, -200, 0, 0, 0.0), d, own, 7 * kS), AisIngest::kAdded);
-  EXPECT_NEAR(tab.domain_radius_m(*tab.find(244000021)), 20 + std::hypot(15.0, 5.0), 1e-5);
+  EXPECT_NEAR(ais::domain_radius_m(*tab.find(244000021), tab.config()), 20 + std::hypot(15.0, 5.0),
+              1e-5);
   // Dimensions of 0 are "not available" in M.1371: the default stays.
   n2k::AisClassAStatic s;
   s.mmsi = 244000021;
@@ -357,9 +359,9 @@ TEST(AisTargets, SelectGivesWhatOneStableSortOfAllWould) {
       if (!t.used || !t.have_position) continue;
       RankedTarget r;
       r.mmsi = t.mmsi;
-      r.motion = AisTargetTable::predict(t, now);
+      r.motion = ais::predict(t, now);
       r.heading_rad = t.heading_rad ? *t.heading_rad : t.cog_rad;
-      r.domain_radius_m = tab.domain_radius_m(t);
+      r.domain_radius_m = ais::domain_radius_m(t, tab.config());
       const control::MovingPoint us{control::Scalar(own.x_m), control::Scalar(own.y_m),
                                     control::Scalar(own.vx_mps), control::Scalar(own.vy_mps)};
       r.cpa = control::compute_cpa(us, r.motion);

@@ -2,7 +2,8 @@
 // The other vessels the AIS transponder reports: a fixed table of up to kCapacity targets
 // keyed by MMSI, filled from the decoded AIS PGNs (usv/n2k/ais.hpp), each dead-reckoned
 // from its last report, dropped when stale, and ranked by collision risk so that the most
-// relevant kMaxSelected can be handed to the COLREG unit and the controller.
+// relevant kMaxSelected can be handed to the COLREG unit and the controller. The per-target
+// functions (reporting interval, dead reckoning, safety domain, risk) are ais_risk.hpp's.
 //
 //   AisTargetTable ais(config);
 //   ais.ingest(position_report, datum, own, rx_us);   // 129038 / 129039
@@ -165,15 +166,6 @@ class AisTargetTable {
   std::size_t select(std::uint64_t now_us, const OwnShip& own, RankedTarget* out,
                      std::size_t max) const noexcept;
 
-  // The M.1371 reporting interval this target's last report implies (see the top), s.
-  [[nodiscard]] static double reporting_interval_s(const AisTarget& t) noexcept;
-  // Position dead-reckoned to now_us, with the target's velocity. Cost: O(1) (a sine and a
-  // cosine; the table keeps each target's velocity from its report instead).
-  [[nodiscard]] static control::MovingPoint predict(const AisTarget& t,
-                                                    std::uint64_t now_us) noexcept;
-  // Its safety domain radius at its speed (size or the default). Cost: O(1).
-  [[nodiscard]] double domain_radius_m(const AisTarget& t) const noexcept;
-
   [[nodiscard]] const AisTarget* find(std::uint32_t mmsi) const noexcept;
   [[nodiscard]] std::size_t size() const noexcept;
   // Every slot, for --scan and the log (skip the unused ones).
@@ -187,7 +179,6 @@ class AisTargetTable {
   // else the least relevant if below it. nullptr: refused.
   AisTarget* make_room(double relevance, bool positioned, const OwnShip* own,
                        std::uint64_t now_us) noexcept;
-  double relevance(const AisTarget& t, const OwnShip& own, std::uint64_t now_us) const noexcept;
   AisTarget* static_slot(std::uint32_t mmsi, std::uint64_t rx_us, AisIngest& result) noexcept;
   void set_size(AisTarget& t, const n2k::AisDimensions& d) const noexcept;
   // What a slot's report implies, computed when the report (or its static data) arrives
@@ -198,15 +189,6 @@ class AisTargetTable {
     double stale_s = 0;             // expire()'s limit for its age
   };
   void refresh(const AisTarget& t) noexcept;
-  static control::MovingPoint predict(const AisTarget& t, double vx_mps, double vy_mps,
-                                      std::uint64_t now_us) noexcept;
-  // risk_of's value with sqrt(x^2 + y^2) for hypot: within a few ulps of it. False (no
-  // bound) where the squares could over- or underflow.
-  bool approximate_risk(const control::MovingPoint& us, const control::MovingPoint& m,
-                        double domain_m, double& risk) const noexcept;
-  // traffic_risk of `m` seen from `us` with this domain; `cpa` is its CPA.
-  double risk_of(const control::MovingPoint& us, const control::MovingPoint& m, double domain_m,
-                 control::Cpa& cpa) const noexcept;
 
   AisTargetConfig cfg_;
   std::array<AisTarget, kCapacity> t_{};
