@@ -1,7 +1,6 @@
 #include "usv/fw/ais_risk.hpp"
 
 #include <cmath>
-#include <limits>
 
 namespace usv::fw::ais {
 namespace {
@@ -55,38 +54,6 @@ double risk_of(const control::MovingPoint& us, const control::MovingPoint& m, do
   cpa = control::compute_cpa(us, m);
   return static_cast<double>(control::traffic_risk(cpa, static_cast<control::Scalar>(domain_m),
                                                    static_cast<control::Scalar>(horizon_s)));
-}
-
-bool approximate_risk(const control::MovingPoint& us, const control::MovingPoint& m,
-                      double domain_m, double horizon_s, double& risk) noexcept {
-  using control::Scalar;
-  // compute_cpa (no horizon) with sqrt for hypot, then the same traffic_risk.
-  control::Cpa c;
-  const Scalar px = m.x_m - us.x_m, py = m.y_m - us.y_m;
-  const Scalar vx = m.vx_mps - us.vx_mps, vy = m.vy_mps - us.vy_mps;
-  if (std::isfinite(px) && std::isfinite(py) && std::isfinite(vx) && std::isfinite(vy)) {
-    // Squares far from overflow and from the subnormals, or no bound.
-    constexpr Scalar kHi = std::numeric_limits<Scalar>::max() / Scalar(16);
-    constexpr Scalar kLo = std::numeric_limits<Scalar>::min() * Scalar(1099511627776.0);  // 2^40
-    const Scalar rr = px * px + py * py;
-    if (!(rr <= kHi && rr >= kLo)) return false;
-    c.range_m = std::sqrt(rr);
-    const Scalar pv = px * vx + py * vy;
-    const Scalar vv = vx * vx + vy * vy;
-    Scalar t = 0;
-    if (vv > control::kCpaMinRelativeSpeed_mps * control::kCpaMinRelativeSpeed_mps) t = -pv / vv;
-    if (t < Scalar(0)) t = 0;
-    c.tcpa_s = t;
-    const Scalar qx = px + vx * t, qy = py + vy * t;
-    const Scalar qq = qx * qx + qy * qy;
-    if (!(qq <= kHi && qq >= kLo)) return false;
-    c.dcpa_m = std::sqrt(qq);
-  } else {
-    c.status = control::CpaStatus::kNonFinite;
-  }
-  risk = static_cast<double>(
-      control::traffic_risk(c, static_cast<Scalar>(domain_m), static_cast<Scalar>(horizon_s)));
-  return std::isfinite(risk);
 }
 
 double relevance(const AisTarget& t, const OwnShip& own, std::uint64_t now_us,

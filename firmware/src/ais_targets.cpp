@@ -1,8 +1,6 @@
 #include "usv/fw/ais_targets.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "usv/control/angles.hpp"
 #include "usv/fw/ais_risk.hpp"
@@ -33,6 +31,15 @@ void AisTargetTable::refresh(const AisTarget& t) noexcept {
   } else {
     d.stale_s = cfg_.static_only_stale_s;
   }
+  // expire()'s integer pre-test. For a <= fresh_us (< 2^53, so exact in a double),
+  // a * 1e-6 rounds to at most a * 1e-6 * (1 + 2^-52) < stale_s: the 1e-9 margin and the
+  // 2 us cover every rounding. 0 (no pre-test) for a limit not in [0, 1e9) s.
+  d.fresh_us = 0;
+  if (d.stale_s >= 0.0 && d.stale_s < 1e9) {
+    d.fresh_us = static_cast<std::uint64_t>(d.stale_s * 1e6 * (1.0 - 1e-9));
+    d.fresh_us = d.fresh_us > 2 ? d.fresh_us - 2 : 0;
+  }
+  pending_ |= 1ull << static_cast<std::size_t>(&t - t_.data());
 }
 
 AisTarget* AisTargetTable::find_mut(std::uint32_t mmsi) noexcept {
@@ -249,108 +256,108 @@ void AisTargetTable::expire(std::uint64_t now_us) noexcept {
     AisTarget& t = t_[j];
     if (!t.used) continue;
     // The limit was set with the report (refresh): the one reporting_interval_s implies.
-    const double age = seconds_between(t.have_position ? t.report_us : t.static_us, now_us);
-    if (age > derived_[j].stale_s) {
+    const std::uint64_t from = t.have_position ? t.report_us : t.static_us;
+    if (now_us > from && now_us - from <= derived_[j].fresh_us) continue;  // certainly not
+    if (seconds_between(from, now_us) > derived_[j].stale_s) {
       t = AisTarget{};
       ++diag_.stale_dropped;
     }
   }
 }
 
+void AisTargetTable::evaluate(std::size_t j, const control::MovingPoint& us,
+                              std::uint64_t now_us) noexcept {
+  const Derived& d = derived_[j];
+  Evaluated& e = eval_[j];
+  e.motion = predict(t_[j], d.vx_mps, d.vy_mps, now_us);
+  e.risk = ais::risk_of(us, e.motion, d.domain_m, cfg_.risk_horizon_s, e.cpa);
+  e.call = calls_;
+  pending_ &= ~(1ull << j);
+}
+
+std::size_t AisTargetTable::choose(std::array<std::size_t, kMaxSelected>& top) const noexcept {
+  // Higher risk first, then nearer, then table order: a total order, so the result does not
+  // depend on the order of insertion, and ties come out as one stable sort of all would
+  // give them. The last call's choice goes in first (nearly in order already): most of the
+  // others then fail the first compare, with the last-ranked one.
+  const auto before = [this](std::size_t a, std::size_t b) {
+    const Evaluated &x = eval_[a], &y = eval_[b];
+    if (x.risk != y.risk) return x.risk > y.risk;
+    if (x.cpa.range_m != y.cpa.range_m) return x.cpa.range_m < y.cpa.range_m;
+    return a < b;
+  };
+  std::size_t n = 0;
+  const auto insert = [&](std::size_t j) {
+    if (n == kMaxSelected && !before(j, top[n - 1])) return;
+    std::size_t k = n < kMaxSelected ? n++ : n - 1;
+    for (; k > 0 && before(j, top[k - 1]); --k) top[k] = top[k - 1];
+    top[k] = j;
+  };
+  for (std::size_t i = 0; i < n_chosen_; ++i) {
+    if (positioned(chosen_[i])) insert(chosen_[i]);
+  }
+  for (std::size_t j = 0; j < kCapacity; ++j) {
+    if (positioned(j) && (chosen_mask_ >> j & 1u) == 0) insert(j);
+  }
+  return n;
+}
+
 std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, RankedTarget* out,
-                                   std::size_t max) const noexcept {
+                                   std::size_t max) noexcept {
   if (!own.valid || out == nullptr) return 0;
   if (max > kMaxSelected) max = kMaxSelected;
   if (max == 0) return 0;
   const control::MovingPoint us = own_point(own);
-  // First every target's risk with sqrt(x^2 + y^2) for the two hypot of its CPA: within a
-  // few ulps of the exact risk (range and miss distance within 2 ulps, the rest the same
-  // operations). A target whose approximation is below the max-th largest by more than
-  // that margin has a smaller exact risk than max others and cannot be chosen; only the
-  // others are ranked exactly. An approximation that could over- or underflow is no bound:
-  // that target is always ranked exactly.
-  std::array<double, kCapacity> approx{};
-  std::array<bool, kCapacity> bound{};
-  std::array<double, kCapacity> bounds{};  // the bounds alone, for the max-th largest
-  std::size_t n_bounds = 0, n_positioned = 0;
-  for (std::size_t j = 0; j < kCapacity; ++j) {
-    const AisTarget& t = t_[j];
-    if (!t.used || !t.have_position) continue;
-    ++n_positioned;
-    const Derived& d = derived_[j];
-    bound[j] = ais::approximate_risk(us, predict(t, d.vx_mps, d.vy_mps, now_us), d.domain_m,
-                                     cfg_.risk_horizon_s, approx[j]);
-    if (bound[j]) bounds[n_bounds++] = approx[j];
-  }
-  if (n_positioned == 0) return 0;
-  constexpr double kMargin =
-      256.0 * static_cast<double>(std::numeric_limits<control::Scalar>::epsilon());
-  double cut = -1.0;
-  if (n_bounds >= max) {
-    const auto kth = bounds.begin() + static_cast<std::ptrdiff_t>(max - 1);
-    std::nth_element(bounds.begin(), kth, bounds.begin() + static_cast<std::ptrdiff_t>(n_bounds),
-                     [](double a, double b) { return a > b; });
-    cut = *kth * (1.0 - kMargin);
+  ++calls_;
+  // The last call's choice, what was reported since, and the sweep's slots.
+  constexpr std::uint64_t kSlots = kCapacity == 64 ? ~0ull : (1ull << kCapacity) - 1;
+  constexpr std::uint64_t kSweepBits = (1ull << kSweep) - 1;
+  const std::uint64_t sweep = ((kSweepBits << sweep_at_) & kSlots) |
+                              (sweep_at_ == 0 ? 0 : kSweepBits >> (kCapacity - sweep_at_));
+  sweep_at_ = (sweep_at_ + kSweep) % kCapacity;
+  for (std::uint64_t m = pending_ | chosen_mask_ | sweep; m != 0; m &= m - 1) {
+    const auto j = static_cast<std::size_t>(__builtin_ctzll(m));
+    if (positioned(j)) evaluate(j, us, now_us);
   }
 
-  // The chosen, ranked exactly as one stable sort of all would (higher risk first, then
-  // nearer, then table order): each candidate is written to a free place of out (or over the
-  // last-ranked one when out is full and it ranks before it), its key kept in order by
-  // insertion; out is put in that order at the end.
-  struct Key {
-    double risk;
-    control::Scalar range_m;
-    std::size_t at;  // its place in out
-  };
-  const auto before = [](double risk, control::Scalar range_m, const Key& b) {
-    if (risk != b.risk) return risk > b.risk;
-    return range_m < b.range_m;
-  };
-  std::array<Key, kMaxSelected> keys{};
-  std::size_t n = 0;
-  for (std::size_t j = 0; j < kCapacity; ++j) {
+  // A target chosen on an older key is evaluated and the choice made again; if that still
+  // chooses one on an older key, every target is evaluated (the choice then exact).
+  std::array<std::size_t, kMaxSelected> top{};
+  std::size_t n = choose(top);
+  for (int round = 0; round < 2; ++round) {
+    bool current = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (eval_[top[i]].call == calls_) continue;
+      current = false;
+      if (round == 0) evaluate(top[i], us, now_us);
+    }
+    if (current) break;
+    if (round == 1) {
+      for (std::size_t j = 0; j < kCapacity; ++j) {
+        if (positioned(j) && eval_[j].call != calls_) evaluate(j, us, now_us);
+      }
+    }
+    n = choose(top);
+  }
+
+  chosen_mask_ = 0;
+  for (std::size_t i = 0; i < n; ++i) chosen_mask_ |= 1ull << top[i];
+  chosen_ = top;
+  n_chosen_ = n;
+  if (n > max) n = max;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = top[i];
     const AisTarget& t = t_[j];
-    if (!t.used || !t.have_position) continue;
-    if (bound[j] && approx[j] < cut) continue;
-    const Derived& d = derived_[j];
-    const control::MovingPoint motion = predict(t, d.vx_mps, d.vy_mps, now_us);
-    control::Cpa cpa;
-    const double risk = ais::risk_of(us, motion, d.domain_m, cfg_.risk_horizon_s, cpa);
-    std::size_t k = n;
-    while (k > 0 && before(risk, cpa.range_m, keys[k - 1])) --k;
-    if (k >= max) continue;
-    // Its place in out: the next free one, or the one of the key pushed out.
-    const std::size_t at = n < max ? n : keys[max - 1].at;
-    const std::size_t last = n < max ? n : max - 1;
-    for (std::size_t m = last; m > k; --m) keys[m] = keys[m - 1];
-    keys[k] = Key{risk, cpa.range_m, at};
-    if (n < max) ++n;
-    RankedTarget& r = out[at];
+    const Evaluated& e = eval_[j];
+    RankedTarget& r = out[i];
     r.mmsi = t.mmsi;
-    r.motion = motion;
+    r.motion = e.motion;
     r.heading_rad = t.heading_rad ? *t.heading_rad : t.cog_rad;
-    r.domain_radius_m = d.domain_m;
-    r.cpa = cpa;
-    r.risk = risk;
+    r.domain_radius_m = derived_[j].domain_m;
+    r.cpa = e.cpa;
+    r.risk = e.risk;
     r.age_s = seconds_between(t.report_us, now_us);
     r.privileged = ais::privileged(t.nav_status);
-  }
-  // Rank i's entry is at out[keys[i].at]: follow each cycle of the permutation once.
-  std::array<bool, kMaxSelected> placed{};
-  for (std::size_t i = 0; i < n; ++i) {
-    if (placed[i] || keys[i].at == i) continue;
-    const RankedTarget held = out[i];
-    std::size_t dst = i;
-    for (;;) {
-      const std::size_t src = keys[dst].at;
-      placed[dst] = true;
-      if (src == i) {
-        out[dst] = held;
-        break;
-      }
-      out[dst] = out[src];
-      dst = src;
-    }
   }
   return n;
 }

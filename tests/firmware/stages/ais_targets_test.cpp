@@ -301,12 +301,9 @@ TEST(AisTargets, IngestExpireAndSelectAllocateNothing) {
   EXPECT_EQ(scope.allocations(), 0u);
 }
 
-// select() against one stable sort of every positioned target, each dead-reckoned with
-// predict() and ranked with control::compute_cpa and traffic_risk directly (what select
-// computed before it kept velocities, domains and stale limits per report and bounded the
-// risks first): the same targets in the same order, every field the same bits, tick after
-// tick of reports, static data, expiry and a full table, with ties (vessels reported at
-// the same place and speed) and max below, at and above the table's count.
+// select() against references computed here from the table's slots with predict(),
+// control::compute_cpa and traffic_risk directly (what select computed before it kept
+// velocities, domains and stale limits per report and amortised the ranking).
 template <typename T>
 bool same_bits(T a, T b) {
   using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
@@ -317,69 +314,242 @@ bool same_bits(T a, T b) {
   return ua == ub;
 }
 
-TEST(AisTargets, SelectGivesWhatOneStableSortOfAllWould) {
+::testing::AssertionResult same_target(const RankedTarget& a, const RankedTarget& b) {
+  if (a.mmsi != b.mmsi) return ::testing::AssertionFailure() << a.mmsi << " vs " << b.mmsi;
+  const bool same =
+      same_bits(a.motion.x_m, b.motion.x_m) && same_bits(a.motion.y_m, b.motion.y_m) &&
+      same_bits(a.motion.vx_mps, b.motion.vx_mps) && same_bits(a.motion.vy_mps, b.motion.vy_mps) &&
+      same_bits(a.heading_rad, b.heading_rad) && same_bits(a.domain_radius_m, b.domain_radius_m) &&
+      same_bits(a.cpa.tcpa_s, b.cpa.tcpa_s) && same_bits(a.cpa.dcpa_m, b.cpa.dcpa_m) &&
+      same_bits(a.cpa.range_m, b.cpa.range_m) &&
+      same_bits(a.cpa.range_rate_mps, b.cpa.range_rate_mps) && a.cpa.status == b.cpa.status &&
+      same_bits(a.risk, b.risk) && same_bits(a.age_s, b.age_s) && a.privileged == b.privileged;
+  if (!same) return ::testing::AssertionFailure() << "mmsi " << a.mmsi << ": a field differs";
+  return ::testing::AssertionSuccess();
+}
+
+// Target t of the table ranked at now_us from `own`, every field computed here.
+RankedTarget reference(const AisTargetTable& tab, const AisTarget& t, const OwnShip& own,
+                       std::uint64_t now_us) {
+  RankedTarget r;
+  r.mmsi = t.mmsi;
+  r.motion = ais::predict(t, now_us);
+  r.heading_rad = t.heading_rad ? *t.heading_rad : t.cog_rad;
+  r.domain_radius_m = ais::domain_radius_m(t, tab.config());
+  const control::MovingPoint us{control::Scalar(own.x_m), control::Scalar(own.y_m),
+                                control::Scalar(own.vx_mps), control::Scalar(own.vy_mps)};
+  r.cpa = control::compute_cpa(us, r.motion);
+  r.risk = double(control::traffic_risk(r.cpa, control::Scalar(r.domain_radius_m),
+                                        control::Scalar(tab.config().risk_horizon_s)));
+  r.age_s = now_us > t.report_us ? double(now_us - t.report_us) * 1e-6 : 0.0;
+  const auto s = t.nav_status;
+  r.privileged = s && (*s == n2k::AisNavStatus::kEngagedInFishing ||
+                       *s == n2k::AisNavStatus::kUnderWaySailing ||
+                       *s == n2k::AisNavStatus::kNotUnderCommand ||
+                       *s == n2k::AisNavStatus::kRestrictedManoeuvrability ||
+                       *s == n2k::AisNavStatus::kConstrainedByDraught);
+  return r;
+}
+
+// One stable sort of `all` (in table order) by risk, then range: the exact ranking.
+void rank(std::vector<RankedTarget>& all) {
+  std::stable_sort(all.begin(), all.end(), [](const RankedTarget& a, const RankedTarget& b) {
+    if (a.risk != b.risk) return a.risk > b.risk;
+    return a.cpa.range_m < b.cpa.range_m;
+  });
+}
+
+// Every positioned target of the table ranked exactly at now_us.
+std::vector<RankedTarget> exact_ranking(const AisTargetTable& tab, const OwnShip& own,
+                                        std::uint64_t now_us) {
+  std::vector<RankedTarget> all;
+  for (const AisTarget& t : tab.slots()) {
+    if (t.used && t.have_position) all.push_back(reference(tab, t, own, now_us));
+  }
+  rank(all);
+  return all;
+}
+
+// The amortised rule of select() (ais_targets.hpp, the top) written again from its statement,
+// over the table's slots: each slot keeps the ranking of its last evaluation; a call evaluates
+// the last call's choice, the slots reported since (the test says which) and the sweep's
+// kSweep slots; chooses kMaxSelected by one stable sort of those keys; if a chosen one's key
+// is older, evaluates those and chooses again, and if that still holds an older one,
+// evaluates all and chooses again.
+class SelectModel {
+ public:
+  static constexpr std::size_t kN = AisTargetTable::kCapacity;
+
+  // An accepted ingest (kAdded, kUpdated) of `mmsi`: its slot is evaluated at the next call.
+  void reported(const AisTargetTable& tab, std::uint32_t mmsi) {
+    for (std::size_t j = 0; j < kN; ++j) {
+      if (tab.slots()[j].used && tab.slots()[j].mmsi == mmsi) pending_[j] = true;
+    }
+  }
+
+  std::vector<RankedTarget> select(const AisTargetTable& tab, std::uint64_t now_us,
+                                   const OwnShip& own, std::size_t max) {
+    if (!own.valid || max == 0) return {};
+    max = std::min(max, AisTargetTable::kMaxSelected);
+    ++call_;
+    const auto& t = tab.slots();
+    const auto positioned = [&t](std::size_t j) { return t[j].used && t[j].have_position; };
+    const auto evaluate = [&](std::size_t j) {
+      key_[j] = reference(tab, t[j], own, now_us);
+      call_of_[j] = call_;
+      pending_[j] = false;
+    };
+    std::vector<bool> now(kN, false);
+    for (std::size_t j : chosen_) now[j] = true;
+    for (std::size_t j = 0; j < kN; ++j) now[j] = now[j] || pending_[j];
+    for (std::size_t k = 0; k < AisTargetTable::kSweep; ++k) now[(sweep_at_ + k) % kN] = true;
+    sweep_at_ = (sweep_at_ + AisTargetTable::kSweep) % kN;
+    for (std::size_t j = 0; j < kN; ++j) {
+      if (now[j] && positioned(j)) evaluate(j);
+    }
+    const auto choose = [&] {
+      std::vector<std::size_t> order;
+      for (std::size_t j = 0; j < kN; ++j) {
+        if (positioned(j)) order.push_back(j);
+      }
+      std::stable_sort(order.begin(), order.end(), [this](std::size_t a, std::size_t b) {
+        if (key_[a].risk != key_[b].risk) return key_[a].risk > key_[b].risk;
+        return key_[a].cpa.range_m < key_[b].cpa.range_m;
+      });
+      if (order.size() > AisTargetTable::kMaxSelected) order.resize(AisTargetTable::kMaxSelected);
+      return order;
+    };
+    const auto older = [&](const std::vector<std::size_t>& c) {
+      std::vector<std::size_t> o;
+      for (std::size_t j : c) {
+        if (call_of_[j] != call_) o.push_back(j);
+      }
+      return o;
+    };
+    chosen_ = choose();
+    if (!older(chosen_).empty()) {
+      ++rechosen_;
+      for (std::size_t j : older(chosen_)) evaluate(j);
+      chosen_ = choose();
+      if (!older(chosen_).empty()) {
+        ++all_evaluated_;
+        for (std::size_t j = 0; j < kN; ++j) {
+          if (positioned(j) && call_of_[j] != call_) evaluate(j);
+        }
+        chosen_ = choose();
+      }
+    }
+    std::vector<RankedTarget> out;
+    for (std::size_t i = 0; i < chosen_.size() && i < max; ++i) out.push_back(key_[chosen_[i]]);
+    return out;
+  }
+
+  int rechosen_ = 0, all_evaluated_ = 0;  // how often the run met each
+
+ private:
+  std::array<RankedTarget, kN> key_{};
+  std::array<std::uint64_t, kN> call_of_{};
+  std::array<bool, kN> pending_ = [] {
+    std::array<bool, kN> a{};
+    a.fill(true);
+    return a;
+  }();
+  std::vector<std::size_t> chosen_;
+  std::size_t sweep_at_ = 0;
+  std::uint64_t call_ = 0;
+};
+
+// The eviction rule (ais_targets.hpp, the top) written again: the positioned target of lowest
+// exact risk now (ties: reported longest ago, then table order) gives way to a positioned
+// newcomer of higher risk. Returns its MMSI, or 0 when the newcomer is refused.
+std::uint32_t expected_eviction(const AisTargetTable& tab, const OwnShip& own, std::uint64_t now_us,
+                                double newcomer_risk) {
+  const AisTarget* least = nullptr;
+  double least_risk = 0;
+  for (const AisTarget& t : tab.slots()) {
+    const double r = t.have_position ? reference(tab, t, own, now_us).risk : -1.0;
+    if (least == nullptr || r < least_risk || (r == least_risk && t.report_us < least->report_us)) {
+      least = &t;
+      least_risk = r;
+    }
+  }
+  return least != nullptr && least_risk < newcomer_risk ? least->mmsi : 0;
+}
+
+// Tick after tick of reports, static data, expiry and a full table, with ties (vessels
+// reported at the same place and speed), calls without our position, and max below, at and
+// above the table's count: select() gives what the amortised rule gives, every field the
+// same bits; what it gives is the exact ranking of now of the targets it chose; with at most
+// kMaxSelected targets it is the exact ranking of all; and a full table evicts the least
+// relevant target (or refuses the newcomer) as the exact risks of now say.
+TEST(AisTargets, SelectGivesWhatTheAmortisedRuleAndOneStableSortWould) {
   std::mt19937 rng(20);
   const auto U = [&rng](double a, double b) {
     return std::uniform_real_distribution<double>(a, b)(rng);
   };
   AisTargetTable tab;
+  SelectModel model;
   const auto d = datum();
-  int compared = 0, full_ticks = 0, tie_ticks = 0;
+  int compared = 0, full_ticks = 0, tie_ticks = 0, evictions = 0, refusals = 0, small = 0;
+  const auto position = [&](const n2k::AisPositionReport& r, const OwnShip& own,
+                            std::uint64_t now) {
+    // A new vessel the table accepts (as a table of its own does: placed by the datum, not
+    // our echo) into a full table: its risk as the table computes it decides.
+    AisTargetTable one;
+    const bool full = tab.size() == AisTargetTable::kCapacity && tab.find(r.mmsi) == nullptr &&
+                      one.ingest(r, d, own, now) == AisIngest::kAdded;
+    const std::uint32_t expect =
+        full ? expected_eviction(tab, own, now, reference(one, one.slots()[0], own, now).risk) : 0;
+    const AisTargetDiagnostics before = tab.diagnostics();
+    const AisIngest res = tab.ingest(r, d, own, now);
+    if (res == AisIngest::kAdded || res == AisIngest::kUpdated) model.reported(tab, r.mmsi);
+    if (!full) return;
+    if (expect != 0) {
+      ASSERT_EQ(res, AisIngest::kAdded);
+      ASSERT_EQ(tab.find(expect), nullptr) << expect;
+      ASSERT_EQ(tab.diagnostics().evicted, before.evicted + 1);
+      ++evictions;
+    } else {
+      ASSERT_EQ(res, AisIngest::kDroppedFull);
+      ASSERT_EQ(tab.diagnostics().refused_full, before.refused_full + 1);
+      ++refusals;
+    }
+  };
   for (int tick = 1; tick <= 3000; ++tick) {
     const std::uint64_t now = static_cast<std::uint64_t>(tick) * kS / 4;
-    const OwnShip own = own_at(U(-50, 50), U(-50, 50), U(-3, 3), U(-3, 3));
+    OwnShip own = own_at(U(-50, 50), U(-50, 50), U(-3, 3), U(-3, 3));
     for (int k = 0; k < 3; ++k) {
-      const std::uint32_t mmsi = 245000000u + static_cast<std::uint32_t>(rng() % 90);
+      // The first 300 ticks at most 16 vessels (8 and their twins), then up to 180.
+      const std::uint32_t mmsi =
+          245000000u + static_cast<std::uint32_t>(rng() % (tick <= 300 ? 8 : 90));
       const int kind = static_cast<int>(rng() % 10);
       if (kind == 0) {
         n2k::AisClassAStatic st;
         st.mmsi = mmsi;
         st.dimensions.length_m = U(5, 200);
         st.dimensions.beam_m = U(2, 30);
-        (void)tab.ingest(st, now);
+        const AisIngest res = tab.ingest(st, now);
+        if (res == AisIngest::kAdded || res == AisIngest::kUpdated) model.reported(tab, mmsi);
       } else if (kind == 1) {
         // Twins: two vessels reported at once at the same place, course and speed (equal
         // risk and range, ranked in table order).
         const double e = 100.0 * static_cast<double>(rng() % 5), n = 200.0;
-        (void)tab.ingest(report(mmsi, e, n, 90, 2), d, own_at(0, 0), now);
-        (void)tab.ingest(report(mmsi + 100, e, n, 90, 2), d, own_at(0, 0), now);
+        position(report(mmsi, e, n, 90, 2), own_at(0, 0), now);
+        position(report(mmsi + 100, e, n, 90, 2), own_at(0, 0), now);
       } else {
         auto r = report(mmsi, U(-3000, 3000), U(-3000, 3000), U(0, 359), U(0, 12),
                         rng() % 4 == 0 ? n2k::AisClass::kB : n2k::AisClass::kA);
         if (rng() % 8 == 0) r.nav_status = n2k::AisNavStatus::kEngagedInFishing;
         if (rng() % 3 == 0) r.heading_rad = U(0, 6.28);
-        (void)tab.ingest(r, d, own, now);
+        position(r, own, now);
       }
+      if (::testing::Test::HasFatalFailure()) return;
     }
     tab.expire(now);
     full_ticks += tab.size() == AisTargetTable::kCapacity ? 1 : 0;
+    if (tick % 13 == 0) own.valid = false;  // no position estimate: nothing ranked
 
-    std::vector<RankedTarget> all;
-    for (const AisTarget& t : tab.slots()) {
-      if (!t.used || !t.have_position) continue;
-      RankedTarget r;
-      r.mmsi = t.mmsi;
-      r.motion = ais::predict(t, now);
-      r.heading_rad = t.heading_rad ? *t.heading_rad : t.cog_rad;
-      r.domain_radius_m = ais::domain_radius_m(t, tab.config());
-      const control::MovingPoint us{control::Scalar(own.x_m), control::Scalar(own.y_m),
-                                    control::Scalar(own.vx_mps), control::Scalar(own.vy_mps)};
-      r.cpa = control::compute_cpa(us, r.motion);
-      r.risk = double(control::traffic_risk(r.cpa, control::Scalar(r.domain_radius_m),
-                                            control::Scalar(tab.config().risk_horizon_s)));
-      r.age_s = double(now - t.report_us) * 1e-6;
-      const auto s = t.nav_status;
-      r.privileged = s && (*s == n2k::AisNavStatus::kEngagedInFishing ||
-                           *s == n2k::AisNavStatus::kUnderWaySailing ||
-                           *s == n2k::AisNavStatus::kNotUnderCommand ||
-                           *s == n2k::AisNavStatus::kRestrictedManoeuvrability ||
-                           *s == n2k::AisNavStatus::kConstrainedByDraught);
-      all.push_back(r);
-    }
-    std::stable_sort(all.begin(), all.end(), [](const RankedTarget& a, const RankedTarget& b) {
-      if (a.risk != b.risk) return a.risk > b.risk;
-      return a.cpa.range_m < b.cpa.range_m;
-    });
+    const std::vector<RankedTarget> all = exact_ranking(tab, own, now);
     for (std::size_t i = 1; i < all.size(); ++i) {
       if (all[i].risk == all[i - 1].risk && all[i].cpa.range_m == all[i - 1].cpa.range_m) {
         ++tie_ticks;
@@ -389,31 +559,118 @@ TEST(AisTargets, SelectGivesWhatOneStableSortOfAllWould) {
     const std::size_t max = tick % 7 == 0 ? 5 : AisTargetTable::kMaxSelected;
     RankedTarget out[AisTargetTable::kMaxSelected];
     const std::size_t n = tab.select(now, own, out, max);
-    ASSERT_EQ(n, std::min(all.size(), max)) << tick;
+    const std::vector<RankedTarget> want = model.select(tab, now, own, max);
+    ASSERT_EQ(n, want.size()) << tick;
+    ASSERT_EQ(n, own.valid ? std::min(all.size(), max) : 0u) << tick;
+    std::size_t at = 0;  // out is in the exact ranking's order, every field of now
     for (std::size_t i = 0; i < n; ++i) {
-      const RankedTarget &a = out[i], &b = all[i];
-      ASSERT_EQ(a.mmsi, b.mmsi) << "tick " << tick << " rank " << i;
-      ASSERT_TRUE(same_bits(a.motion.x_m, b.motion.x_m) && same_bits(a.motion.y_m, b.motion.y_m) &&
-                  same_bits(a.motion.vx_mps, b.motion.vx_mps) &&
-                  same_bits(a.motion.vy_mps, b.motion.vy_mps))
-          << tick << " " << i;
-      ASSERT_TRUE(same_bits(a.heading_rad, b.heading_rad)) << tick << " " << i;
-      ASSERT_TRUE(same_bits(a.domain_radius_m, b.domain_radius_m)) << tick << " " << i;
-      ASSERT_TRUE(same_bits(a.cpa.tcpa_s, b.cpa.tcpa_s) && same_bits(a.cpa.dcpa_m, b.cpa.dcpa_m) &&
-                  same_bits(a.cpa.range_m, b.cpa.range_m) &&
-                  same_bits(a.cpa.range_rate_mps, b.cpa.range_rate_mps) &&
-                  a.cpa.status == b.cpa.status)
-          << tick << " " << i;
-      ASSERT_TRUE(same_bits(a.risk, b.risk)) << tick << " " << i;
-      ASSERT_TRUE(same_bits(a.age_s, b.age_s)) << tick << " " << i;
-      ASSERT_EQ(a.privileged, b.privileged) << tick << " " << i;
+      ASSERT_TRUE(same_target(out[i], want[i])) << "tick " << tick << " rank " << i;
+      while (at < all.size() && all[at].mmsi != out[i].mmsi) ++at;
+      ASSERT_LT(at, all.size()) << "tick " << tick << " rank " << i;
+      ASSERT_TRUE(same_target(out[i], all[at])) << "tick " << tick << " rank " << i;
+      if (all.size() <= AisTargetTable::kMaxSelected) {
+        ASSERT_EQ(at, i) << tick;
+      }
       ++compared;
     }
+    small += all.size() <= AisTargetTable::kMaxSelected && n > 0 ? 1 : 0;
   }
-  // The run must have filled the table and met ties, or it shows little.
+  // The run must have filled the table, met ties, evictions, refusals, choices made again
+  // and small tables, or it shows little.
   EXPECT_GT(full_ticks, 1000);
   EXPECT_GT(tie_ticks, 100);
   EXPECT_GT(compared, 30000);
+  EXPECT_GT(evictions, 50);
+  EXPECT_GT(refusals, 50);
+  EXPECT_GT(model.rechosen_, 10);
+  EXPECT_GT(small, 200);
+}
+
+// A full table of low-risk vessels at rest 2-8 km away (the 16 nearest chosen), then, at
+// every phase of the sweep, a report moves one of the others onto a collision course 300 m
+// ahead, or a new vessel appears there: it is ranked first by the very next select(), with
+// the position of its new report. Without the evaluation of what was reported since the
+// last call, it waits for the sweep (up to kReevaluateCalls calls) and this fails.
+TEST(AisTargets, ANewReportOfADangerousVesselIsChosenAtTheNextCall) {
+  AisTargetTable tab;
+  const auto d = datum();
+  const OwnShip own = own_at(0, 0, 0, 2);
+  std::uint64_t now = kS;
+  const auto far = [](std::uint32_t i) {
+    return report(244800000 + i, 2000 + 100.0 * i, 0, std::nullopt, 0.0);
+  };
+  for (std::uint32_t i = 0; i < AisTargetTable::kCapacity; ++i) {
+    ASSERT_EQ(tab.ingest(far(i), d, own, now), AisIngest::kAdded);
+  }
+  RankedTarget out[AisTargetTable::kMaxSelected];
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(tab.select(now, own, out, 16), 16u);
+    now += 80'000;
+  }
+  for (std::uint32_t trial = 0; trial < 2 * AisTargetTable::kCapacity; ++trial) {
+    const std::uint32_t i = 16 + trial % 47;  // never among the 16 nearest, nor the farthest
+    const bool fresh = trial % 5 == 4;        // a new vessel, displacing the farthest
+    const std::uint32_t mmsi = fresh ? 244900000 + trial : 244800000 + i;
+    if (fresh) {
+      ASSERT_EQ(tab.ingest(report(mmsi, 0, 300, 180, 3), d, own, now), AisIngest::kAdded);
+    } else {
+      ASSERT_EQ(tab.ingest(report(mmsi, 0, 300, 180, 3), d, own, now), AisIngest::kUpdated);
+    }
+    ASSERT_EQ(tab.select(now, own, out, 16), 16u);
+    EXPECT_EQ(out[0].mmsi, mmsi) << "trial " << trial;
+    EXPECT_GT(out[0].risk, 0.4) << "trial " << trial;
+    EXPECT_NEAR(double(out[0].cpa.range_m), 300, 3) << "trial " << trial;
+    now += 80'000;
+    // Back where it was, or a newcomer the farthest of all (the next one displaces it), and
+    // out of the choice again by the next call.
+    const auto back = fresh ? report(mmsi, 9000.0 + trial, 0, std::nullopt, 0.0) : far(i);
+    ASSERT_EQ(tab.ingest(back, d, own, now), AisIngest::kUpdated);
+    ASSERT_EQ(tab.select(now, own, out, 16), 16u);
+    for (const RankedTarget& r : out) EXPECT_NE(r.mmsi, mmsi) << "trial " << trial;
+    now += 80'000;
+  }
+}
+
+// Vessels at rest 100-415 m around us, our own vessel at rest (the 16 nearest chosen); then
+// we get under way towards the far side, where the vessels become the dangerous ones without
+// a report. Within kReevaluateCalls calls, and from then on, select() gives the exact ranking
+// (one stable sort of all); without the sweep those vessels are never evaluated again.
+TEST(AisTargets, EveryTargetIsEvaluatedWithinTheSweepBound) {
+  AisTargetTable tab;
+  const auto d = datum();
+  const OwnShip at_rest = own_at(0, 0);
+  std::uint64_t now = kS;
+  for (std::uint32_t i = 0; i < AisTargetTable::kCapacity; ++i) {
+    const double a = 2.39996 * i, r = 100.0 + 5.0 * i;
+    ASSERT_EQ(tab.ingest(report(244950000 + i, r * std::sin(a), r * std::cos(a), std::nullopt, 0.0),
+                         d, at_rest, now),
+              AisIngest::kAdded);
+  }
+  RankedTarget out[AisTargetTable::kMaxSelected];
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(tab.select(now, at_rest, out, 16), 16u);
+    now += 80'000;
+  }
+  // Towards the farthest vessel at 5 m/s (its neighbours in bearing come close too).
+  const double a = 2.39996 * 63;
+  const OwnShip moving = own_at(0, 0, 5 * std::sin(a), 5 * std::cos(a));
+  int differed = 0;
+  for (std::size_t call = 1; call <= 3 * AisTargetTable::kReevaluateCalls; ++call) {
+    const std::size_t n = tab.select(now, moving, out, 16);
+    const std::vector<RankedTarget> all = exact_ranking(tab, moving, now);
+    ASSERT_EQ(n, 16u);
+    bool same = true;
+    for (std::size_t i = 0; i < n; ++i) same = same && same_target(out[i], all[i]);
+    if (call >= AisTargetTable::kReevaluateCalls) {
+      EXPECT_TRUE(same) << "call " << call;
+    } else {
+      differed += same ? 0 : 1;
+    }
+    now += 80'000;
+  }
+  // The vessels ahead rose in the ranking: the exact one differs from the last choice at
+  // first (or this test shows nothing).
+  EXPECT_GT(differed, 0);
 }
 
 }  // namespace

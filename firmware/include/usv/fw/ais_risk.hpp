@@ -66,13 +66,6 @@ namespace usv::fw::ais {
 [[nodiscard]] double risk_of(const control::MovingPoint& us, const control::MovingPoint& m,
                              double domain_m, double horizon_s, control::Cpa& cpa) noexcept;
 
-// risk_of's value with sqrt(x^2 + y^2) for the two hypot: within a few ulps of it (range and
-// miss distance within 2 ulps, the rest the same operations; a non-finite input gives what
-// risk_of gives it). False, no bound, where the squares could over- or underflow (risk not
-// written) or the risk is not finite. O(1), no hypot.
-[[nodiscard]] bool approximate_risk(const control::MovingPoint& us, const control::MovingPoint& m,
-                                    double domain_m, double horizon_s, double& risk) noexcept;
-
 // The relevance that decides which target a full table evicts: t's risk_of dead-reckoned to
 // now_us, or -1 for a target without a position or without our own position. O(1): a sine,
 // a cosine and three or four hypot.

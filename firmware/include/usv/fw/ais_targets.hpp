@@ -9,7 +9,7 @@
 //   ais.ingest(position_report, datum, own, rx_us);   // 129038 / 129039
 //   ais.ingest(static_a, rx_us);                      // 129794, 129809, 129810
 //   ais.expire(now_us);                               // each tick
-//   n = ais.select(now_us, own, out, kMaxSelected);   // ranked, dead-reckoned to now_us
+//   n = ais.select(now_us, own, out, kMaxSelected);   // each tick: ranked, dead-reckoned
 //
 // Positions are stored in the local frame (x east, y north) of the datum given with each
 // report. Dead reckoning is a straight line along the reported COG at the reported SOG
@@ -36,12 +36,33 @@
 // targets known only from static data first) if it is more relevant, else it is refused;
 // both are counted.
 //
-// Cost: ingest O(kCapacity) (the MMSI lookup; a full table also ranks it), expire
-// O(kCapacity), select O(kCapacity x kMaxSelected) at worst: each target's dead reckoning
-// and a bound of its risk without hypot (on x86-64 about 160 instructions), then the exact
-// CPA (two hypot) and rank of only those the bound does not exclude (about 350 each; all
-// of them only when the risks are within rounding of each other); docs/performance.md.
-// No heap, no OS calls, no exceptions.
+// The ranking is amortised: reports come every 2-10 s (class A) or 30 s-3 min (class B),
+// a tick every 80 ms, so select() does not evaluate every target every call. It evaluates
+// exactly (dead reckoning to now, control::compute_cpa, traffic_risk) the targets the last
+// call chose, every target reported (or given static data) since its last evaluation, and
+// a sweep of kSweep table slots, round robin; the others keep the risk and range of their
+// last evaluation. The kMaxSelected with the highest of these keys are chosen; a chosen one
+// whose key is not of this call is then evaluated and the choice made again, and if that
+// still chooses one not evaluated, every target is evaluated (the choice then exact). So:
+//   - a target reported since the last call is ranked with its new report at once: a new
+//     report of a close, dangerous vessel is chosen (and its encounter decided) in the tick
+//     the report arrives in;
+//   - every target is evaluated at least once every kReevaluateCalls calls (the sweep),
+//     whatever else happens: a target that becomes dangerous without a report (our own
+//     course changed, or it closes on us) is chosen within kReevaluateCalls ticks;
+//   - the chosen are evaluated every call: their positions, CPAs and risks, and their order
+//     (highest risk first, then nearer, then table order), are those of now;
+//   - with at most kMaxSelected targets in the table every one is chosen every call: the
+//     result is then exactly one stable sort of all by risk and range.
+// Nothing is dropped: a target not chosen stays in the table, and is counted when expire()
+// or a more relevant newcomer drops it (the newcomer's relevance and the eviction compare
+// exact risks of every target now, not the amortised keys).
+//
+// Cost: ingest O(kCapacity) (the MMSI lookup; a full table also ranks every target exactly
+// when a new vessel arrives), expire O(kCapacity), select O(kCapacity x kMaxSelected)
+// compares plus, typically, kMaxSelected + kSweep + the reports since the last call exact
+// evaluations (about 260 instructions each on x86-64: two hypot), at most kCapacity of
+// them; docs/performance.md. No heap, no OS calls, no exceptions.
 // Context: one thread.
 #include <array>
 #include <cstddef>
@@ -143,6 +164,11 @@ class AisTargetTable {
  public:
   static constexpr std::size_t kCapacity = 64;
   static constexpr std::size_t kMaxSelected = 16;
+  // select()'s round-robin sweep: slots evaluated per call, and so the calls within which
+  // every target is evaluated at least once (8 ticks, 0.64 s at the 80 ms tick).
+  static constexpr std::size_t kSweep = 8;
+  static constexpr std::size_t kReevaluateCalls = kCapacity / kSweep;
+  static_assert(kCapacity % kSweep == 0, "the sweep visits every slot in whole calls");
 
   explicit AisTargetTable(const AisTargetConfig& cfg = AisTargetConfig{}) noexcept : cfg_(cfg) {}
 
@@ -159,12 +185,14 @@ class AisTargetTable {
   // Drops the stale targets (see the top). Cost: O(kCapacity).
   void expire(std::uint64_t now_us) noexcept;
 
-  // The most relevant targets with a position, highest risk first (ties: nearer first),
-  // at most min(max, kMaxSelected), dead-reckoned to now_us. Returns the number written.
-  // Nothing is written without own.valid. Cost: O(kCapacity x kMaxSelected) at worst, no
-  // trigonometry (see the top).
+  // The most relevant targets with a position, highest risk first (ties: nearer first,
+  // then table order), at most min(max, kMaxSelected), dead-reckoned to now_us, their CPA
+  // and risk against `own` now: the first of the kMaxSelected the amortised ranking chooses
+  // (see the top). Returns the number written. Call once per tick (each call advances the
+  // sweep). Nothing is written or evaluated without own.valid, a null `out` or max 0. Cost:
+  // see the top; no trigonometry.
   std::size_t select(std::uint64_t now_us, const OwnShip& own, RankedTarget* out,
-                     std::size_t max) const noexcept;
+                     std::size_t max) noexcept;
 
   [[nodiscard]] const AisTarget* find(std::uint32_t mmsi) const noexcept;
   [[nodiscard]] std::size_t size() const noexcept;
@@ -187,12 +215,34 @@ class AisTargetTable {
     double vx_mps = 0, vy_mps = 0;  // sog sin(cog), sog cos(cog)
     double domain_m = 0;            // domain_radius_m
     double stale_s = 0;             // expire()'s limit for its age
+    std::uint64_t fresh_us = 0;     // an age up to this is below stale_s for certain
   };
   void refresh(const AisTarget& t) noexcept;
+  // A slot's last exact evaluation by select(): its key for the choice, and what it hands on.
+  struct Evaluated {
+    control::MovingPoint motion;  // dead-reckoned to that call's time
+    control::Cpa cpa;
+    double risk = 0;
+    std::uint64_t call = 0;  // the select() call that made it (0: none)
+  };
+  static_assert(kCapacity <= 64, "one bit a slot in the masks below");
+  [[nodiscard]] bool positioned(std::size_t j) const noexcept {
+    return t_[j].used && t_[j].have_position;
+  }
+  void evaluate(std::size_t j, const control::MovingPoint& us, std::uint64_t now_us) noexcept;
+  // The slots of the kMaxSelected highest keys, in rank order; returns how many.
+  std::size_t choose(std::array<std::size_t, kMaxSelected>& top) const noexcept;
 
   AisTargetConfig cfg_;
   std::array<AisTarget, kCapacity> t_{};
   std::array<Derived, kCapacity> derived_{};
+  std::array<Evaluated, kCapacity> eval_{};
+  std::uint64_t calls_ = 0;        // select() calls that evaluated
+  std::uint64_t pending_ = ~0ull;  // bit j: slot j reported (or static data) since evaluated
+  std::uint64_t chosen_mask_ = 0;  // bit j: slot j among the last call's choice
+  std::array<std::size_t, kMaxSelected> chosen_{};  // that choice, in rank order
+  std::size_t n_chosen_ = 0;
+  std::size_t sweep_at_ = 0;  // the first slot of the next call's sweep
   AisTargetDiagnostics diag_{};
   // Own ship at the last position report: the ranking used when making room for static data.
   OwnShip last_own_{};
