@@ -272,7 +272,6 @@ void AisTargetTable::evaluate(std::size_t j, const control::MovingPoint& us,
   e.motion = predict(t_[j], d.vx_mps, d.vy_mps, now_us);
   e.risk = ais::risk_of(us, e.motion, d.domain_m, cfg_.risk_horizon_s, e.cpa);
   e.call = calls_;
-  pending_ &= ~(1ull << j);
 }
 
 std::size_t AisTargetTable::choose(std::array<std::size_t, kMaxSelected>& top) const noexcept {
@@ -315,10 +314,19 @@ std::size_t AisTargetTable::select(std::uint64_t now_us, const OwnShip& own, Ran
   const std::uint64_t sweep = ((kSweepBits << sweep_at_) & kSlots) |
                               (sweep_at_ == 0 ? 0 : kSweepBits >> (kCapacity - sweep_at_));
   sweep_at_ = (sweep_at_ + kSweep) % kCapacity;
+  std::size_t evaluated = 0;
   for (std::uint64_t m = pending_ | chosen_mask_ | sweep; m != 0; m &= m - 1) {
     const auto j = static_cast<std::size_t>(__builtin_ctzll(m));
-    if (positioned(j)) evaluate(j, us, now_us);
+    if (positioned(j)) {
+      evaluate(j, us, now_us);
+      ++evaluated;
+    }
   }
+  // Static data alone: its position report will mark it again.
+  pending_ = 0;
+  // A positioned target is chosen, or was reported since the last call, unless that call
+  // chose kMaxSelected: none evaluated and none chosen is an empty table.
+  if (evaluated == 0 && n_chosen_ == 0) return 0;
 
   // A target chosen on an older key is evaluated and the choice made again; if that still
   // chooses one on an older key, every target is evaluated (the choice then exact).

@@ -238,7 +238,7 @@ class AisTargetTable {
   std::array<Derived, kCapacity> derived_{};
   std::array<Evaluated, kCapacity> eval_{};
   std::uint64_t calls_ = 0;        // select() calls that evaluated
-  std::uint64_t pending_ = ~0ull;  // bit j: slot j reported (or static data) since evaluated
+  std::uint64_t pending_ = 0;      // bit j: slot j reported (or static data) since evaluated
   std::uint64_t chosen_mask_ = 0;  // bit j: slot j among the last call's choice
   std::array<std::size_t, kMaxSelected> chosen_{};  // that choice, in rank order
   std::size_t n_chosen_ = 0;
