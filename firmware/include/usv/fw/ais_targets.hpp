@@ -61,7 +61,7 @@
 // Cost: ingest O(kCapacity) (the MMSI lookup; a full table also ranks every target exactly
 // when a new vessel arrives), expire O(kCapacity), select O(kCapacity x kMaxSelected)
 // compares plus, typically, kMaxSelected + kSweep + the reports since the last call exact
-// evaluations (about 260 instructions each on x86-64: two hypot), at most kCapacity of
+// evaluations (about 270 instructions each on x86-64: two hypot), at most kCapacity of
 // them; docs/performance.md. No heap, no OS calls, no exceptions.
 // Context: one thread.
 #include <array>
