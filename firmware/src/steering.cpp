@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <new>
 
 #include "usv/control/analysis.hpp"
@@ -166,40 +167,35 @@ class TrackSteering final : public Steering {
 
   bool rejoin(double x_m, double y_m) noexcept override {
     if (path_ != Path::kAvoid && path_ != Path::kRejoin) return follow_route();
-    // The leg left, from waypoint L to L + 1.
-    const int last = route_count_ - 2;
-    const int l = resume_leg_ < 0 ? 0 : (resume_leg_ > last ? last : resume_leg_);
-    const auto li = static_cast<std::size_t>(l);
-    const double ax = static_cast<double>(route_[li].x_m), ay = static_cast<double>(route_[li].y_m);
-    const double bx = static_cast<double>(route_[li + 1].x_m);
-    const double by = static_cast<double>(route_[li + 1].y_m);
-    const double len = std::hypot(bx - ax, by - ay);
-    const double tx = (bx - ax) / len, ty = (by - ay) / len;
-    const double along = (x_m - ax) * tx + (y_m - ay) * ty;
-    const double xte = (x_m - ax) * ty - (y_m - ay) * tx;
-    const double closing_mps =
-        last_speed_mps_ / std::sqrt(1.0 + kRejoinAheadFactor * kRejoinAheadFactor);
-    const double capture_m = std::fmax(kRejoinCaptureMin_m, closing_mps * kRejoinCaptureLead_s);
-    if (std::fabs(xte) <= capture_m) {
+    const RejoinPlan r = plan_rejoin(x_m, y_m);
+    if (r.captured) {
       path_ = Path::kAvoid;  // so that follow_route resumes on leg L
       return follow_route();
     }
     if (path_ == Path::kRejoin) return true;  // the line chosen when the rejoin began
-    double to = along + kRejoinAheadFactor * std::fabs(xte);
-    if (to > len) to = len;
-    if (to < 0) to = 0;
-    rejoin_to_x_m_ = ax + to * tx;
-    rejoin_to_y_m_ = ay + to * ty;
-    const double course = std::atan2(rejoin_to_x_m_ - x_m, rejoin_to_y_m_ - y_m);
+    rejoin_to_x_m_ = r.to_x_m;
+    rejoin_to_y_m_ = r.to_y_m;
     if (ctrl_.set_heading_hold(static_cast<Scalar>(x_m), static_cast<Scalar>(y_m),
-                               static_cast<Scalar>(control::wrap_two_pi(course))) !=
+                               static_cast<Scalar>(control::wrap_two_pi(r.course_rad))) !=
         control::RouteStatus::kOk) {
       return false;
     }
     path_ = Path::kRejoin;
-    line_heading_rad_ = course;
+    line_heading_rad_ = r.course_rad;
     begin_turn();
     return true;
+  }
+
+  double rejoin_course_rad(double x_m, double y_m) const noexcept override {
+    if (path_ == Path::kRoute) return leg_course_rad(out_.track.leg_index);
+    if (path_ != Path::kAvoid && path_ != Path::kRejoin) {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    // rejoin()'s own decisions, in its order.
+    const RejoinPlan r = plan_rejoin(x_m, y_m);
+    if (r.captured) return r.leg_course_rad;
+    if (path_ == Path::kRejoin) return control::wrap_two_pi(line_heading_rad_);
+    return control::wrap_two_pi(r.course_rad);
   }
 
   const SteerOutput& step(const control::NavInput& nav) noexcept override {
@@ -252,6 +248,53 @@ class TrackSteering final : public Steering {
   }
 
   enum class Path : std::uint8_t { kNone, kRoute, kLine, kAvoid, kRejoin };
+
+  // The rejoin from (x_m, y_m) to the leg left (from waypoint L to L + 1): captured when the
+  // route is within the capture distance (then the route is taken up again), else the point
+  // kRejoinAheadFactor x |xte| ahead on the leg and the course to it. rejoin() and
+  // rejoin_course_rad() both decide by it, so the course judged is the one steered.
+  struct RejoinPlan {
+    bool captured = false;
+    double to_x_m = 0, to_y_m = 0;
+    double course_rad = 0;      // to (to_x_m, to_y_m), atan2 range
+    double leg_course_rad = 0;  // the leg's, [0, 2 pi)
+  };
+  [[nodiscard]] int clamped_leg(int leg) const noexcept {
+    const int last = route_count_ - 2;
+    return leg < 0 ? 0 : (leg > last ? last : leg);
+  }
+  [[nodiscard]] double leg_course_rad(int leg) const noexcept {
+    const auto li = static_cast<std::size_t>(clamped_leg(leg));
+    const double dx = static_cast<double>(route_[li + 1].x_m - route_[li].x_m);
+    const double dy = static_cast<double>(route_[li + 1].y_m - route_[li].y_m);
+    return control::wrap_two_pi(std::atan2(dx, dy));
+  }
+  [[nodiscard]] RejoinPlan plan_rejoin(double x_m, double y_m) const noexcept {
+    const auto li = static_cast<std::size_t>(clamped_leg(resume_leg_));
+    const double ax = static_cast<double>(route_[li].x_m), ay = static_cast<double>(route_[li].y_m);
+    const double bx = static_cast<double>(route_[li + 1].x_m);
+    const double by = static_cast<double>(route_[li + 1].y_m);
+    const double len = std::hypot(bx - ax, by - ay);
+    const double tx = (bx - ax) / len, ty = (by - ay) / len;
+    const double along = (x_m - ax) * tx + (y_m - ay) * ty;
+    const double xte = (x_m - ax) * ty - (y_m - ay) * tx;
+    const double closing_mps =
+        last_speed_mps_ / std::sqrt(1.0 + kRejoinAheadFactor * kRejoinAheadFactor);
+    const double capture_m = std::fmax(kRejoinCaptureMin_m, closing_mps * kRejoinCaptureLead_s);
+    RejoinPlan r;
+    r.leg_course_rad = control::wrap_two_pi(std::atan2(tx, ty));
+    if (std::fabs(xte) <= capture_m) {
+      r.captured = true;
+      return r;
+    }
+    double to = along + kRejoinAheadFactor * std::fabs(xte);
+    if (to > len) to = len;
+    if (to < 0) to = 0;
+    r.to_x_m = ax + to * tx;
+    r.to_y_m = ay + to * ty;
+    r.course_rad = std::atan2(r.to_x_m - x_m, r.to_y_m - y_m);
+    return r;
+  }
 
   // A new held-heading, avoidance or rejoin line is anchored where the vessel is when the
   // turn onto it begins. Kept there, the turn's advance and transfer leave the vessel metres off

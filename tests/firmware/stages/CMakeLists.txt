@@ -16,6 +16,7 @@ add_executable(usv_fw_stages_test
   rudder_order_test.cpp
   scan_report_test.cpp
   source_disagreement_test.cpp
+  steering_rejoin_test.cpp
   sensor_inputs_test.cpp
   supervisor_test.cpp
   traffic_obstacles_test.cpp

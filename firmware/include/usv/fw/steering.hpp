@@ -100,6 +100,14 @@ class Steering {
   // the controller steepen the intercept to 59 deg off the route at 1 m/s, a fixed 2 m
   // overshot the route by 1.3 m at 4 m/s (usv-sim, colreg-head-on-1mps and -4mps). O(1).
   [[nodiscard]] virtual bool rejoin(double x_m, double y_m) noexcept = 0;
+  // The course (compass, true, [0, 2 pi)) that rejoin(x_m, y_m) would steer if it were
+  // called now, without changing anything: after an avoidance leg the rejoin leg's (the line
+  // chosen when the rejoin began, or the one a rejoin from (x_m, y_m) would choose), or the
+  // route leg's once the route is within the capture distance; on the route, the course of
+  // the leg in use. The COLREG release is judged on it: the rejoin leg after a starboard
+  // avoidance points back towards the vessel passed. NaN when no route path is in use
+  // (heading hold, or before the first path). O(1), cannot fail.
+  [[nodiscard]] virtual double rejoin_course_rad(double x_m, double y_m) const noexcept = 0;
   static constexpr double kRejoinAheadFactor = 2.0;
   static constexpr double kRejoinCaptureLead_s = 3.0;
   static constexpr double kRejoinCaptureMin_m = 1.0;
