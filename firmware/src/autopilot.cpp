@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "usv/control/angles.hpp"
 
@@ -28,7 +29,7 @@ Autopilot::Autopilot(const BoardConfig& board, const MissionConfig& mission, hal
       inputs_(board, network_.claimer()),
       estimate_(board),
       obstacles_(board, mission),
-      traffic_(board, mission, diag_, logger),
+      traffic_(board, mission, diag_, logger, alarms_),
       guard_(board),
       publisher_(board, port_, network_.claimer(), modes_, alarms_, diag_),
       router_(board, network_, port_, alarms_, inputs_, obstacles_, publisher_, diag_, logger),
@@ -355,12 +356,18 @@ void Autopilot::run_tick(std::uint64_t now_us) noexcept {
   rec_.now_us = now_us;
   // BusPort -> SensorInputs, Network, ObstacleTracks (bounded: the rest waits in the queue)
   if (drain(now_us) == kMaxFramesPerTick) ++diag_.frames_deferred_ticks;
-  port_.recover_if_idle(now_us);              // an interface back up with nothing to read
-  inputs_.settle(now_us);                     // frames without a receive time: fresh from now
-  supervise_sensors(now_us);                  // heading / rate / speed / rudder-feedback alarms
-  estimate_.advance(now_us, inputs_);         // position (fix or dead reckoning), speed
-  supervise_position(now_us);                 // dead-reckoning limit: TRACK -> HEADING_HOLD
-  traffic_.tick(now_us, inputs_, estimate_);  // AIS targets ranked, encounters decided
+  port_.recover_if_idle(now_us);       // an interface back up with nothing to read
+  inputs_.settle(now_us);              // frames without a receive time: fresh from now
+  supervise_sensors(now_us);           // heading / rate / speed / rudder-feedback alarms
+  estimate_.advance(now_us, inputs_);  // position (fix or dead reckoning), speed
+  supervise_position(now_us);          // dead-reckoning limit: TRACK -> HEADING_HOLD
+  // The course steered once no encounter asks for an alteration (after one, the rejoin leg):
+  // an alteration is released only while that course is no risk. None outside TRACK.
+  const double resume_course_rad =
+      modes_.mode() == Mode::kTrack && steering_
+          ? steering_->rejoin_course_rad(estimate_.x_m(), estimate_.y_m())
+          : std::numeric_limits<double>::quiet_NaN();
+  traffic_.tick(now_us, inputs_, estimate_, resume_course_rad);  // encounters decided
   obstacles_.expire(now_us);
   steer(now_us);             // NavEstimate -> Steering -> CommandGuard
   supervise_output(now_us);  // jam, off-track, off-heading, overrun

@@ -12,6 +12,7 @@ namespace {
 
 constexpr const char* kTrackedLine = "ais target tracked";
 constexpr const char* kEncounterLine = "colreg encounter";
+constexpr const char* kInsufficientLine = "colreg insufficient";
 
 double deg(double rad) { return rad * 180.0 / control::kPi; }
 
@@ -80,8 +81,8 @@ void Traffic::ingest(const n2k::FastPacketMessage& m, FirmwareDiagnostics& diag)
   }
 }
 
-void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_rad,
-                   Logger& log) noexcept {
+void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_rad, Logger& log,
+                   double resume_course_rad) noexcept {
   own_ = own;
   if (!ticked_) {
     ticked_ = true;
@@ -107,10 +108,12 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
   // Seconds from the first tick: a float Scalar keeps millisecond resolution for hours.
   const auto now_s =
       static_cast<control::Scalar>(static_cast<double>(now_us - first_tick_us_) * 1e-6);
-  tracker_.step(now_s, me, inputs_.data(), static_cast<int>(n_), decisions_.data());
+  tracker_.step(now_s, me, inputs_.data(), static_cast<int>(n_), decisions_.data(),
+                static_cast<control::Scalar>(resume_course_rad));
   log_changes(now_us, log);
   tracked_lines_.flush(kTrackedLine, log, now_us);
   encounter_lines_.flush(kEncounterLine, log, now_us);
+  insufficient_lines_.flush(kInsufficientLine, log, now_us);
 }
 
 void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
@@ -119,18 +122,26 @@ void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
     const std::uint32_t mmsi = ranked_[i].mmsi;
     const control::Encounter e = decisions_[i].encounter;
     bool known = false;
+    bool was_short = false;
     control::Encounter before = control::Encounter::kNone;
     // An MMSI is ranked once (one table slot each): the first match is the only one.
     for (std::size_t k = 0; k < prev_n_; ++k) {
       if (prev_mmsi_[k] == mmsi) {
         known = true;
         before = prev_encounter_[k];
+        was_short = prev_short_[k];
         break;
       }
     }
     if (!known && tracked_lines_.admit(kTrackedLine, log, now_us)) {
       (void)format_target(line, sizeof line, ranked_[i], own_, nullptr);
       log_event(log, now_us, "ais target %s", line);
+    }
+    // A decision that stops clearing its target, once each time it does (a new encounter's
+    // too): what is steered, the CPA there, and that no alteration searched does better.
+    const bool short_now = e != control::Encounter::kNone && !decisions_[i].alteration_sufficient;
+    if (short_now && !was_short && insufficient_lines_.admit(kInsufficientLine, log, now_us)) {
+      log_insufficient(now_us, i, log);
     }
     if (e != before && encounter_lines_.admit(kEncounterLine, log, now_us)) {
       if (e == control::Encounter::kNone) {
@@ -154,8 +165,30 @@ void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
   for (std::size_t i = 0; i < n_; ++i) {
     prev_mmsi_[i] = ranked_[i].mmsi;
     prev_encounter_[i] = decisions_[i].encounter;
+    prev_short_[i] = decisions_[i].encounter != control::Encounter::kNone &&
+                     !decisions_[i].alteration_sufficient;
   }
   prev_n_ = n_;
+}
+
+void Traffic::log_insufficient(std::uint64_t now_us, std::size_t i, Logger& log) const noexcept {
+  const control::ColregDecision& d = decisions_[i];
+  // The CPA on the course steered, at our present speed (the decision's own is on our
+  // present velocity, before the turn).
+  const double speed = std::hypot(own_.vx_mps, own_.vy_mps);
+  const double course = static_cast<double>(d.course_rad);
+  control::MovingPoint m;
+  m.x_m = static_cast<control::Scalar>(own_.x_m);
+  m.y_m = static_cast<control::Scalar>(own_.y_m);
+  m.vx_mps = static_cast<control::Scalar>(speed * std::sin(course));
+  m.vy_mps = static_cast<control::Scalar>(speed * std::cos(course));
+  const control::Cpa c = control::compute_cpa(m, ranked_[i].motion);
+  log_event(log, now_us,
+            "colreg: no alteration clears mmsi=%u %s cpa=%.0fm tcpa=%.0fs: steering %.0fdeg "
+            "(%s %.0fdeg), alarm colreg-insufficient",
+            ranked_[i].mmsi, control::to_string(d.encounter), static_cast<double>(c.dcpa_m),
+            static_cast<double>(c.tcpa_s), deg(course), side_name(d.side),
+            deg(static_cast<double>(d.alteration_rad)));
 }
 
 int format_target(char* buf, std::size_t len, const RankedTarget& t, const OwnShip& own,

@@ -31,11 +31,12 @@ AisTargetConfig ais_config(const BoardConfig& board, const control::ColregParams
 }
 
 TrafficWatch::TrafficWatch(const BoardConfig& board, const MissionConfig& mission,
-                           FirmwareDiagnostics& diag, Logger& log) noexcept
+                           FirmwareDiagnostics& diag, Logger& log, AlarmLog& alarms) noexcept
     : colreg_(with_keys(board.colreg, mission.colreg)),
       traffic_(ais_config(board, colreg_), colreg_),
       diag_(diag),
-      log_(log) {}
+      log_(log),
+      alarms_(alarms) {}
 
 bool TrafficWatch::check(char* why, std::size_t why_len) const noexcept {
   const control::ColregParamStatus s = control::validate(colreg_);
@@ -51,12 +52,13 @@ bool TrafficWatch::check(char* why, std::size_t why_len) const noexcept {
   return false;
 }
 
-void TrafficWatch::tick(std::uint64_t now_us, const SensorInputs& in,
-                        const NavEstimate& estimate) noexcept {
+void TrafficWatch::tick(std::uint64_t now_us, const SensorInputs& in, const NavEstimate& estimate,
+                        double resume_course_rad) noexcept {
   const OwnShipNow s = own_ship(now_us, in, estimate);
-  traffic_.tick(now_us, s.own, s.heading_rad, log_);
+  traffic_.tick(now_us, s.own, s.heading_rad, log_, resume_course_rad);
   diag_.ais = traffic_.table().diagnostics();
   diag_.colreg = traffic_.colreg_diagnostics();
+  alarms_.set(Alarm::kColregInsufficient, diag_.colreg.insufficient_now > 0, now_us);
 }
 
 }  // namespace usv::fw

@@ -711,6 +711,66 @@ TEST(ColregClosedLoop, StandOnActionAtEqualSpeedsOpensTheRangeAndEnds) {
 // re-judged then, it reverses the turn into a starboard turn across its bow (the range
 // fell from 23 to 17.6 m here, 0.6 m hull to hull in usv-sim). Held, the range only opens
 // from the moment we act.
+// The way back after an alteration is not the course we had: the caller rejoins its route
+// on a leg aimed kRejoinAhead x the cross-track distance ahead (the firmware's Steering),
+// which after a starboard alteration points back towards the vessel passed. A kinematic
+// run of the usv-sim reproduction (us 0.75 m/s north on the route x = 0, a vessel from port
+// at 0.35 m/s on 60 deg): the decided course is steered while altering, the rejoin leg
+// otherwise, and the rejoin's course is passed as the resume course. Every release of an
+// encounter we altered for must leave that course free of a risk of collision; judged on the
+// course we had instead (no resume course), a release comes while the rejoin leg is one.
+struct RejoinRun {
+  int altering_releases = 0;
+  int released_into_risk = 0;  // releases with the rejoin course a risk of collision
+  int engagements = 0;
+};
+RejoinRun run_with_rejoin(bool pass_resume_course) {
+  constexpr double kRejoinAhead = 2.0, kSpeed = 0.75, kDt = 0.5;
+  const ColregParams p;
+  ColregTracker<> tr(p);
+  double x = 0, y = 0;
+  TrafficTarget t = target_at(7, -8.14, 61.3, 60, 0.35, 25);  // a 25 m domain: it acts
+  const auto rejoin_course = [&](double px, double py) {
+    if (std::fabs(px) <= 1.0) return 0.0;  // on the route: its course
+    return std::atan2(-px, std::fmin(198.0, py + kRejoinAhead * std::fabs(px)) - py);
+  };
+  RejoinRun r;
+  bool altering = false;
+  double course = 0;
+  for (int k = 0; k < 2000 && y < 198; ++k) {
+    const double now = k * kDt;
+    const double back = rejoin_course(x, y);
+    OwnVessel own = own_at(x, y, course / kDeg, kSpeed);
+    ColregDecision d;
+    tr.step(S(now), own, &t, 1, &d,
+            pass_resume_course ? S(wrap_two_pi(back)) : std::numeric_limits<Scalar>::quiet_NaN());
+    const bool alter_now = d.role == ColregRole::kGiveWay || d.role == ColregRole::kStandOnActing;
+    if (altering && d.encounter == Encounter::kNone) {
+      ++r.altering_releases;
+      const OwnVessel b = own_at(x, y, back / kDeg, kSpeed);
+      if (collision_risk(compute_cpa(b.motion, t.motion), S(25), p)) ++r.released_into_risk;
+    }
+    altering = alter_now;
+    course = alter_now ? static_cast<double>(d.course_rad) : back;
+    x += kSpeed * std::sin(course) * kDt;
+    y += kSpeed * std::cos(course) * kDt;
+    t.motion.x_m += t.motion.vx_mps * S(kDt);
+    t.motion.y_m += t.motion.vy_mps * S(kDt);
+  }
+  r.engagements = static_cast<int>(tr.diagnostics().engagements);
+  return r;
+}
+
+TEST(Colreg, ReleaseIsRefusedWhileTheRejoinCourseIsARisk) {
+  const RejoinRun judged_on_rejoin = run_with_rejoin(true);
+  EXPECT_GE(judged_on_rejoin.altering_releases, 1);
+  EXPECT_EQ(judged_on_rejoin.released_into_risk, 0);
+  // The geometry does exercise it: judged on the course we had, the stand-on vessel's
+  // alteration is released while the rejoin leg closes on the vessel passed.
+  const RejoinRun judged_on_course_had = run_with_rejoin(false);
+  EXPECT_GE(judged_on_course_had.released_into_risk, 1);
+}
+
 TEST(ColregClosedLoop, TheSideChosenIsHeldWhenTheTargetPassesAstern) {
   const PassResult r =
       simulate(2.0, target_at(5, 15, -100, 0, 2.6, 20 + std::hypot(8.0, 3.0) + 3 * 2.6));

@@ -8,10 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
+#include "../autopilot/ais_frames.hpp"
 #include "stage_fixtures.hpp"
 #include "usv/control/angles.hpp"
+#include "usv/control/geodesy.hpp"
 
 namespace usv::fw::test {
 namespace {
@@ -26,6 +29,8 @@ struct Rig {
   NavEstimate est{board};
   FirmwareDiagnostics diag;
   CountingLogger log;
+  ModeMachine modes;
+  AlarmLog alarms{log, modes};
   void take(SensorRole r, const hal::CanFrame& f, std::uint64_t t) {
     in.take(r, f, 10, t, true, diag, log);
   }
@@ -110,7 +115,7 @@ TEST(TrafficWatch, PositionFromTheEstimateOnceADatumAndAFixAreHad) {
 TEST(TrafficWatch, MissionKeysReplaceTheBoardsAndMustFitWithThem) {
   Rig r;
   {
-    TrafficWatch w(r.board, r.mission, r.diag, r.log);
+    TrafficWatch w(r.board, r.mission, r.diag, r.log, r.alarms);
     char why[256] = "untouched";
     EXPECT_TRUE(w.check(why, sizeof why));
     EXPECT_STREQ(why, "untouched");
@@ -119,7 +124,7 @@ TEST(TrafficWatch, MissionKeysReplaceTheBoardsAndMustFitWithThem) {
   r.mission.colreg.min_alteration_deg =
       control::rad_to_deg(static_cast<double>(r.board.colreg.max_alteration_rad)) + 10.0;
   r.mission.colreg.min_cpa_m = 42.0;
-  TrafficWatch w(r.board, r.mission, r.diag, r.log);
+  TrafficWatch w(r.board, r.mission, r.diag, r.log, r.alarms);
   EXPECT_FLOAT_EQ(static_cast<float>(w.colreg().min_cpa_m), 42.0f);
   char why[256] = "";
   EXPECT_FALSE(w.check(why, sizeof why));
@@ -139,13 +144,101 @@ TEST(TrafficWatch, TargetTableKeepsTheColregClearanceAndKnowsOurMmsi) {
 
 TEST(TrafficWatch, TickCopiesTheCountersIntoTheDiagnostics) {
   Rig r;
-  TrafficWatch w(r.board, r.mission, r.diag, r.log);
+  TrafficWatch w(r.board, r.mission, r.diag, r.log, r.alarms);
   r.diag.ais.position_reports = 99;  // stale: the tick overwrites it with the table's
   w.tick(10000000, r.in, r.est);
   EXPECT_EQ(r.diag.ais.position_reports, w.traffic().table().diagnostics().position_reports);
   EXPECT_EQ(r.diag.ais.position_reports, 0u);
   double course = 0;
   EXPECT_FALSE(w.avoidance_course(course));  // nobody to give way to
+}
+
+// Keeps the lines that mention `what`.
+class Lines final : public Logger {
+ public:
+  explicit Lines(const char* what) : what_(what) {}
+  void line(const char* text) noexcept override {
+    if (std::strstr(text, what_) != nullptr) {
+      ++count;
+      std::snprintf(last, sizeof last, "%s", text);
+    }
+  }
+  int count = 0;
+  char last[kLogLineMax] = {};
+
+ private:
+  const char* what_;
+};
+
+// A vessel 25 m dead ahead, coming at us at 3 m/s while we make 2 m/s: head-on, give way to
+// starboard, but no alteration up to 90 deg passes it at the clearance (on 90 deg it passes
+// about 14 m off). The decision must not be silent: one log line with the CPA on the course
+// steered, and the colreg-insufficient alarm until no decision falls short (here the target
+// goes stale and is dropped).
+TEST(TrafficWatch, AnInsufficientDecisionIsLoggedAndRaisesTheAlarmUntilNoneIs) {
+  Rig r;
+  Lines lines("no alteration clears");
+  ModeMachine modes;
+  AlarmLog alarms{lines, modes};
+  TrafficWatch w(r.board, r.mission, r.diag, lines, alarms);
+  control::GeodeticDatum datum{};
+  ASSERT_EQ(control::make_datum(54.0 * kPi / 180.0, 10.0 * kPi / 180.0, 0.0, datum),
+            control::GeodesyStatus::kOk);
+  r.in.set_datum(datum);
+  w.set_datum(datum);
+  std::uint64_t t = 10000000;
+  const auto own_frames = [&]() {
+    n2k::PositionRapid p;
+    p.latitude_deg = 54.0;
+    p.longitude_deg = 10.0;
+    r.take(SensorRole::kPosition, frame_of(p, 10), t);
+    r.take(SensorRole::kCogSog, cog_sog_frame(0.0, 2.0, 10), t);
+    r.take(SensorRole::kHeading, heading_frame(0.0, 10), t);
+    r.est.advance(t, r.in);
+  };
+  own_frames();
+  control::GeodeticPoint g;
+  ASSERT_EQ(control::local_to_geodetic(datum, 0.0, 25.0, g), control::GeodesyStatus::kOk);
+  AisReport rep;
+  rep.mmsi = 257000009;
+  rep.lat_deg = control::rad_to_deg(g.lat_rad);
+  rep.lon_deg = control::rad_to_deg(g.lon_rad);
+  rep.cog_rad = kPi;
+  rep.sog_mps = 3.0;
+  rep.heading_rad = kPi;
+  for (const auto& f : class_a_frames(rep, 60, 0)) w.traffic().frame(f, t, r.diag);
+  w.tick(t, r.in, r.est);
+  ASSERT_EQ(w.traffic().count(), 1u);
+  const control::ColregDecision& d = w.traffic().decision(0);
+  EXPECT_EQ(d.encounter, control::Encounter::kHeadOn);
+  EXPECT_FALSE(d.alteration_sufficient);
+  EXPECT_TRUE(alarms.active(Alarm::kColregInsufficient));
+  EXPECT_EQ(r.diag.colreg.insufficient_now, 1u);
+  ASSERT_EQ(lines.count, 1);
+  EXPECT_NE(std::strstr(lines.last, "mmsi=257000009 head-on"), nullptr) << lines.last;
+  // The CPA on the course steered (90 deg to starboard, at our 2 m/s), computed here.
+  const double rx = 0.0 - 2.0, ry = -3.0;  // its velocity relative to ours
+  const double tc = -(25.0 * ry) / (rx * rx + ry * ry);
+  const double cpa = std::hypot(rx * tc, 25.0 + ry * tc);
+  char want[32];
+  std::snprintf(want, sizeof want, "cpa=%.0fm", cpa);
+  EXPECT_NE(std::strstr(lines.last, want), nullptr) << lines.last << " want " << want;
+  EXPECT_NE(std::strstr(lines.last, "steering 90deg (starboard 90deg)"), nullptr) << lines.last;
+  // Still short the next tick: the alarm stays, no second line.
+  t += 100000;
+  own_frames();
+  w.tick(t, r.in, r.est);
+  EXPECT_TRUE(alarms.active(Alarm::kColregInsufficient));
+  EXPECT_EQ(lines.count, 1);
+  // No report for a minute: the target is dropped, no decision falls short, cleared.
+  t += 60000000;
+  own_frames();
+  w.tick(t, r.in, r.est);
+  EXPECT_EQ(w.traffic().count(), 0u);
+  EXPECT_EQ(r.diag.colreg.insufficient_now, 0u);
+  EXPECT_FALSE(alarms.active(Alarm::kColregInsufficient));
+  EXPECT_EQ(alarms.alarms().raised_count(Alarm::kColregInsufficient), 1u);
+  EXPECT_STREQ(to_string(Alarm::kColregInsufficient), "colreg-insufficient");
 }
 
 }  // namespace

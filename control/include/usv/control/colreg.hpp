@@ -464,8 +464,18 @@ class ColregTracker {
   // begins, and when the held course no longer clears. Failures: a target with a
   // non-finite field is decided kNone and counted; n beyond Capacity is decided without
   // memory (engaged afresh each call) and counted in table_full.
+  //
+  // resume_course_rad (compass): the course that will be steered once an alteration is
+  // released (the caller's way back to its route, e.g. a rejoin leg aimed ahead on it). An
+  // encounter we altered for is released only while that course is no risk of collision
+  // with the target: after a starboard alteration the way back points towards the vessel
+  // passed, and judging the course we had instead released a slow vessel from port that the
+  // rejoin then engaged again (usv-sim: act, release, act again, the goal missed). Not
+  // finite: the course we had when the encounter began is judged (a caller that resumes it).
   void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, int n,
-            ColregDecision* out) noexcept {
+            ColregDecision* out,
+            Scalar resume_course_rad = std::numeric_limits<Scalar>::quiet_NaN()) noexcept {
+    resume_course_rad_ = resume_course_rad;
     for (Slot& s : slots_) s.seen = false;
     diag_.insufficient_now = 0;
     for (int i = 0; i < n; ++i) out[i] = decide(now_s, own, targets[i]);
@@ -612,14 +622,18 @@ class ColregTracker {
                                  : speed;
         clear = astern || (tspeed > p_.stationary_speed_mps && along <= tspeed);
       }
-      // Altering: not clear while resuming the course we had would be a risk of collision
-      // again (the stand-on vessel that turned away from a vessel on its port side at equal
-      // speed has it abeam, opening, long before the target has crossed ahead of its route).
+      // Altering: not clear while the course steered after the release (resume_course_rad,
+      // else the course we had) would be a risk of collision again (the stand-on vessel that
+      // turned away from a vessel on its port side at equal speed has it abeam, opening, long
+      // before the target has crossed ahead of its route; the rejoin leg after a starboard
+      // alteration points back towards it). The alteration is kept meanwhile.
       if (clear && (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing)) {
         const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+        const Scalar back_course =
+            std::isfinite(resume_course_rad_) ? resume_course_rad_ : s->ref_course_rad;
         MovingPoint back = own.motion;
-        back.vx_mps = speed * std::sin(s->ref_course_rad);
-        back.vy_mps = speed * std::cos(s->ref_course_rad);
+        back.vx_mps = speed * std::sin(back_course);
+        back.vy_mps = speed * std::cos(back_course);
         clear = !collision_risk(compute_cpa(back, t.motion), clearance, p_);
       }
       if (!clear) {
@@ -696,6 +710,7 @@ class ColregTracker {
   }
 
   ColregParams p_;
+  Scalar resume_course_rad_ = 0;  // of the step in progress
   std::array<Slot, static_cast<std::size_t>(Capacity)> slots_{};
   ColregDiagnostics diag_{};
 };

@@ -35,7 +35,11 @@ enum class Alarm : std::uint8_t {
   // heading_disagreement_deg: one of them is wrong and nothing tells which. The first
   // listed keeps steering.
   kSourceDisagreement = 18,
-  kCount = 19,
+  // A COLREG decision whose course does not clear its target: no alteration searched passes
+  // it at the clearance (the course steered is the largest one, or the stand-on vessel's
+  // last resort). Cleared when every decision clears again (or the encounter ends).
+  kColregInsufficient = 19,
+  kCount = 20,
 };
 
 inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCount);
@@ -80,6 +84,8 @@ inline constexpr std::size_t kAlarmCount = static_cast<std::size_t>(Alarm::kCoun
       return "address-displaced";
     case Alarm::kSourceDisagreement:
       return "source-disagreement";
+    case Alarm::kColregInsufficient:
+      return "colreg-insufficient";
     case Alarm::kCount:
       break;
   }

@@ -23,6 +23,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "usv/control/colreg.hpp"
 #include "usv/control/geodesy.hpp"
@@ -64,10 +65,14 @@ class Traffic {
   void frame(const hal::CanFrame& f, std::uint64_t rx_us, FirmwareDiagnostics& diag) noexcept;
 
   // Once per tick after the navigation estimate: expire, rank against `own`, decide the
-  // encounters (own_heading_rad: compass, true). Logs a line when a target starts being
-  // tracked and when an encounter is engaged or released (rate-limited). O(kCapacity x
-  // kMaxTracked) plus the tracker.
-  void tick(std::uint64_t now_us, const OwnShip& own, double own_heading_rad, Logger& log) noexcept;
+  // encounters (own_heading_rad: compass, true; resume_course_rad: the course steered once
+  // no encounter asks for an alteration, Steering::rejoin_course_rad, judged before an
+  // alteration is released; NaN: the course we had when the encounter began). Logs a line
+  // when a target starts being tracked and when an encounter is engaged or released
+  // (rate-limited), and when a decision stops clearing its target ("colreg: no alteration
+  // clears mmsi=... cpa=...m ...", rate-limited). O(kCapacity x kMaxTracked) plus the tracker.
+  void tick(std::uint64_t now_us, const OwnShip& own, double own_heading_rad, Logger& log,
+            double resume_course_rad = std::numeric_limits<double>::quiet_NaN()) noexcept;
 
   // The targets ranked by the last tick, highest risk first, and their decisions.
   [[nodiscard]] std::size_t count() const noexcept { return n_; }
@@ -103,6 +108,7 @@ class Traffic {
  private:
   void ingest(const n2k::FastPacketMessage& m, FirmwareDiagnostics& diag) noexcept;
   void log_changes(std::uint64_t now_us, Logger& log) noexcept;
+  void log_insufficient(std::uint64_t now_us, std::size_t i, Logger& log) const noexcept;
 
   AisTargetTable table_;
   Tracker tracker_;
@@ -119,9 +125,11 @@ class Traffic {
   // The last tick's targets and encounters, for the log lines of changes.
   std::array<std::uint32_t, kMaxTracked> prev_mmsi_{};
   std::array<control::Encounter, kMaxTracked> prev_encounter_{};
+  std::array<bool, kMaxTracked> prev_short_{};  // its decision did not clear it
   std::size_t prev_n_ = 0;
   LineBudget tracked_lines_{10};
   LineBudget encounter_lines_{20};
+  LineBudget insufficient_lines_{10};
   TrafficDiagnostics diag_{};
 };
 

@@ -5,23 +5,28 @@
 // hulls; our own MMSI, so our transponder's echo is no target), and each tick gives the
 // stage our own ship from the upstream stages' state: the position estimate, the ground
 // velocity and the heading the encounters are judged by. It copies the stage's counters
-// into the firmware's diagnostics.
+// into the firmware's diagnostics, and raises the colreg-insufficient alarm while a decided
+// course does not clear its target (no alteration searched does: the course steered is the
+// largest one, or the stand-on vessel's last resort; slowing down is left to the operator).
 //
-//   TrafficWatch watch(board, mission, diag, log);
+//   TrafficWatch watch(board, mission, diag, log, alarms);
 //   if (!watch.check(why, sizeof why)) refuse();     // init: [colreg] of board and mission
 //   watch.set_datum(datum);
-//   watch.tick(now_us, inputs, estimate);            // each tick, after NavEstimate::advance
+//   watch.tick(now_us, inputs, estimate, resume);    // each tick, after NavEstimate::advance
+//                                                    // (resume: Steering::rejoin_course_rad)
 //   if (watch.avoidance_course(course)) ...          // TRACK gives way on this course
 //
-// Owns the Traffic stage and the COLREG parameters; keeps references to the diagnostics
-// and the logger (both must outlive it). No heap; nothing fails after check().
+// Owns the Traffic stage and the COLREG parameters; keeps references to the diagnostics,
+// the logger and the alarms (all must outlive it). No heap; nothing fails after check().
 // Cost: tick() is Traffic::tick's plus O(1).
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "usv/control/colreg.hpp"
 #include "usv/control/geodesy.hpp"
 #include "usv/fw/ais_targets.hpp"
+#include "usv/fw/alarm_log.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/diagnostics.hpp"
 #include "usv/fw/mission_config.hpp"
@@ -53,7 +58,7 @@ struct OwnShipNow {
 class TrafficWatch {
  public:
   TrafficWatch(const BoardConfig& board, const MissionConfig& mission, FirmwareDiagnostics& diag,
-               Logger& log) noexcept;
+               Logger& log, AlarmLog& alarms) noexcept;
 
   // The loaders checked each key of board and mission in its range; with the board's keys in
   // place of the ones the mission does not give they must still fit together
@@ -63,9 +68,12 @@ class TrafficWatch {
 
   void set_datum(const control::GeodeticDatum& datum) noexcept { traffic_.set_datum(datum); }
 
-  // Once per tick after the navigation estimate: the stage's tick with own_ship(now_us, ...),
-  // then its counters into diag.ais / diag.colreg.
-  void tick(std::uint64_t now_us, const SensorInputs& in, const NavEstimate& estimate) noexcept;
+  // Once per tick after the navigation estimate: the stage's tick with own_ship(now_us, ...)
+  // and resume_course_rad (Traffic::tick: the course steered after a release, NaN: the
+  // course had), then its counters into diag.ais / diag.colreg and the colreg-insufficient
+  // alarm: raised while any decision's course does not clear its target, cleared when none.
+  void tick(std::uint64_t now_us, const SensorInputs& in, const NavEstimate& estimate,
+            double resume_course_rad = std::numeric_limits<double>::quiet_NaN()) noexcept;
 
   // Traffic::avoidance_course: the COLREG course while an encounter asks us to alter.
   [[nodiscard]] bool avoidance_course(double& course_rad) const noexcept {
@@ -82,6 +90,7 @@ class TrafficWatch {
   Traffic traffic_;
   FirmwareDiagnostics& diag_;
   Logger& log_;
+  AlarmLog& alarms_;
 };
 
 }  // namespace usv::fw
