@@ -1,0 +1,174 @@
+#pragma once
+// The COLREG alteration search, pure functions of one moment: whether a candidate course
+// clears a target (rule 8: it passes at the clearance and the range then opens), the
+// smallest alteration on a side that does, and the stand-on vessel's last resort (17(b))
+// when none does. The tracker (colreg.hpp) decides when they run. No I/O, no heap, no
+// state.
+#include <cmath>
+#include <limits>
+
+#include "usv/control/angles.hpp"
+#include "usv/control/colreg_encounter.hpp"
+#include "usv/control/cpa.hpp"
+#include "usv/control/scalar.hpp"
+
+namespace usv::control {
+
+// One candidate course: true when, at our present speed on `course_rad` (compass), the
+// target passes at `clearance_m` or more, for `astern` behind it, and the relative motion
+// then carries it out to the release range (clear_range_factor x clearance) within
+// engage_tcpa_s of the closest approach (at once when the range is opening now). The last
+// condition is what a course matching the target's velocity fails: its CPA is the range now,
+// which may well exceed the clearance, but the range never opens and the encounter never
+// ends. Cost: one CPA evaluation and a square root (about 30 flops, no trigonometry beyond
+// the course's sine and cosine). Cannot fail; non-finite input gives false.
+[[nodiscard]] inline bool alteration_clears(const OwnVessel& own, const TrafficTarget& t,
+                                            Scalar course_rad, Scalar clearance_m, bool astern,
+                                            const ColregParams& p) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  const Scalar tvx = t.motion.vx_mps, tvy = t.motion.vy_mps;
+  MovingPoint m = own.motion;
+  m.vx_mps = speed * std::sin(course_rad);
+  m.vy_mps = speed * std::cos(course_rad);
+  const Cpa c = compute_cpa(m, t.motion);
+  if (c.status != CpaStatus::kOk || !(c.dcpa_m >= clearance_m)) return false;
+  if (astern) {
+    // At the closest approach we are behind the target: our position relative to it has
+    // a negative component along its velocity.
+    const Scalar rx = (m.x_m + m.vx_mps * c.tcpa_s) - (t.motion.x_m + tvx * c.tcpa_s);
+    const Scalar ry = (m.y_m + m.vy_mps * c.tcpa_s) - (t.motion.y_m + tvy * c.tcpa_s);
+    if (!(rx * tvx + ry * tvy < 0)) return false;
+  }
+  // When the range reaches the release range K, opening: the later root of
+  // |p + v t| = K (p, v the target's position and velocity relative to ours); when the
+  // track never comes inside K, the closest approach itself.
+  const Scalar px = t.motion.x_m - m.x_m, py = t.motion.y_m - m.y_m;
+  const Scalar vx = tvx - m.vx_mps, vy = tvy - m.vy_mps;
+  const Scalar vv = vx * vx + vy * vy;
+  if (!(vv > kCpaMinRelativeSpeed_mps * kCpaMinRelativeSpeed_mps)) return false;
+  const Scalar k = p.clear_range_factor * clearance_m;
+  const Scalar pv = px * vx + py * vy;
+  const Scalar disc = pv * pv - vv * (px * px + py * py - k * k);
+  Scalar t_open = disc > 0 ? (std::sqrt(disc) - pv) / vv : -pv / vv;
+  if (t_open < c.tcpa_s) t_open = c.tcpa_s;
+  return t_open - c.tcpa_s <= p.engage_tcpa_s;
+}
+
+// The largest alteration ever steered, whatever max_alteration_rad says: the controller
+// steers the heading error wrap_pi(course - heading), whose sign for a course about 180 deg
+// away depends on rounding, yaw and crab; an alteration of 180 deg to starboard can come
+// out as a turn to port. 170 deg leaves 10 deg of margin, so the turn's direction is the
+// side decided.
+inline constexpr Scalar kMaxAlterationRad = Scalar(170.0 * kPi / 180.0);
+
+// The largest alteration searched: max_alteration_rad, at most kMaxAlterationRad.
+// Cost: a compare.
+[[nodiscard]] constexpr Scalar alteration_cap_rad(const ColregParams& p) noexcept {
+  return p.max_alteration_rad < kMaxAlterationRad ? p.max_alteration_rad : kMaxAlterationRad;
+}
+
+// The alteration search: the smallest alteration in [from, cap] (steps of `step`, cap =
+// alteration_cap_rad) from `ref_course_rad` on `side` that clears the target
+// (alteration_clears). Callers pass from = max(min_alteration, the alteration held): the
+// alteration only grows. Cost: up to (cap - from) / step + 1 candidates (31 with the
+// defaults), each about 30 flops, a sine, a cosine and two square roots. `sufficient`
+// false: the largest alteration (the cap) returned.
+[[nodiscard]] inline Scalar find_alteration(const OwnVessel& own, const TrafficTarget& t,
+                                            Scalar ref_course_rad, int side, Scalar from_rad,
+                                            Scalar clearance_m, bool astern, const ColregParams& p,
+                                            bool& sufficient) noexcept {
+  const Scalar cap = alteration_cap_rad(p);
+  for (Scalar d = from_rad; d <= cap + Scalar(1e-6); d += p.alteration_step_rad) {
+    const Scalar course = ref_course_rad + static_cast<Scalar>(side) * d;
+    if (alteration_clears(own, t, course, clearance_m, astern, p)) {
+      sufficient = true;
+      return d;
+    }
+  }
+  sufficient = false;
+  return cap;
+}
+
+// Below this relative speed the relative motion has stopped: the range holds (release
+// then asks only for the range outside the clearance and no risk on either course).
+inline constexpr Scalar kSteadyRelativeSpeed_mps = Scalar(0.15);
+
+// DCPAs within this of each other are equal for the last resort's choice.
+inline constexpr Scalar kLastResortCpaTie_m = Scalar(0.5);
+
+// For the last resort: the candidate course's DCPA, and when the range, opening, reaches
+// the release range K = clear_range_factor x clearance (the later root of |p + v t| = K,
+// p and v the target's position and velocity relative to ours; the closest approach when
+// the track never comes inside K; infinite when the relative motion stops: on the
+// target's own course at its speed the range never opens). Cost: one CPA, a square root.
+struct LastResortCandidate {
+  Scalar dcpa_m = -1;
+  Scalar open_s = 0;
+};
+[[nodiscard]] inline LastResortCandidate last_resort_candidate(const OwnVessel& own,
+                                                               const TrafficTarget& t,
+                                                               Scalar course_rad,
+                                                               Scalar clearance_m,
+                                                               const ColregParams& p) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  MovingPoint m = own.motion;
+  m.vx_mps = speed * std::sin(course_rad);
+  m.vy_mps = speed * std::cos(course_rad);
+  const Cpa c = compute_cpa(m, t.motion);
+  LastResortCandidate r;
+  if (c.status != CpaStatus::kOk) return r;
+  r.dcpa_m = c.dcpa_m;
+  const Scalar px = t.motion.x_m - m.x_m, py = t.motion.y_m - m.y_m;
+  const Scalar vx = t.motion.vx_mps - m.vx_mps, vy = t.motion.vy_mps - m.vy_mps;
+  const Scalar vv = vx * vx + vy * vy;
+  if (!(vv > kCpaMinRelativeSpeed_mps * kCpaMinRelativeSpeed_mps)) {
+    r.open_s = std::numeric_limits<Scalar>::infinity();
+    return r;
+  }
+  const Scalar k = p.clear_range_factor * clearance_m;
+  const Scalar pv = px * vx + py * vy;
+  const Scalar disc = pv * pv - vv * (px * px + py * py - k * k);
+  r.open_s = disc > 0 ? (std::sqrt(disc) - pv) / vv : c.tcpa_s;
+  if (r.open_s < c.tcpa_s) r.open_s = c.tcpa_s;
+  return r;
+}
+
+// The stand-on vessel's last resort (17(b)) for a vessel on our port side, when no
+// alteration up to the largest searched clears it: of the starboard alterations from
+// `from_rad` (max(min_alteration, the alteration held)) up to kMaxAlterationRad (steps of
+// alteration_step_rad) from `ref_course_rad`, the one whose course at our present speed
+// passes the target farthest (largest DCPA). DCPAs within kLastResortCpaTie_m of the
+// largest are ties, broken by the soonest opening of the range to the release range
+// (last_resort_candidate), then by the smaller alteration: at close quarters every course
+// on which the range opens at once, and the target's own course too, has the range now
+// as its DCPA, and only the opening tells the action that ends the encounter from the one
+// that keeps it. Not simply the course putting the target right astern: that opens the
+// range only when we outrun it, and on a faster vessel's track just ahead of it the range
+// closes (a 4 m/s vessel fine on the bow at our 1 m/s: DCPA 12 m there, 27 m at 90 deg).
+// Cost: two passes over up to 71 candidates with the defaults (one CPA and a square root
+// each, about 35 flops, a sine, a cosine). Cannot fail; non-finite input gives `from_rad`.
+[[nodiscard]] inline Scalar last_resort_alteration(const OwnVessel& own, const TrafficTarget& t,
+                                                   Scalar ref_course_rad, Scalar from_rad,
+                                                   Scalar clearance_m,
+                                                   const ColregParams& p) noexcept {
+  const Scalar end = kMaxAlterationRad + Scalar(1e-6);
+  Scalar most = -1;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
+    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+    if (c.dcpa_m > most) most = c.dcpa_m;
+  }
+  Scalar best = from_rad, best_open = std::numeric_limits<Scalar>::infinity();
+  bool found = false;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
+    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+    if (c.dcpa_m < 0 || c.dcpa_m < most - kLastResortCpaTie_m) continue;
+    if (!found || c.open_s < best_open) {
+      best = d;
+      best_open = c.open_s;
+      found = true;
+    }
+  }
+  return best;
+}
+
+}  // namespace usv::control
