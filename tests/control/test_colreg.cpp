@@ -509,6 +509,56 @@ TEST(Colreg, LastResortPassesAFasterVesselAtLeastAsFarAsTheBestSearchedAlteratio
 // steered exceeds 170 deg: for a course 180 deg away the sign of the heading error, and so
 // the turn's direction, is left to rounding. A vessel 25 m dead ahead coming at us at
 // 2 m/s, its domain 40 m: nothing clears it, the search returns its largest.
+// The last resort evaluates each candidate once and keeps kLastResortKept of them for its
+// choice; the choice must be the one of evaluating every candidate afresh for both passes
+// (the reference below, from last_resort_candidate alone), bit for bit, also with a step
+// fine enough that candidates beyond those kept are evaluated again.
+Scalar last_resort_reference(const OwnVessel& own, const TrafficTarget& t, Scalar ref, Scalar from,
+                             Scalar clearance, const ColregParams& p) {
+  const Scalar end = kMaxAlterationRad + S(1e-6);
+  Scalar most = -1;
+  for (Scalar d = from; d <= end; d += p.alteration_step_rad) {
+    const Scalar c = last_resort_candidate(own, t, ref + d, clearance, p).dcpa_m;
+    if (c > most) most = c;
+  }
+  Scalar best = from, best_open = std::numeric_limits<Scalar>::infinity();
+  bool found = false;
+  for (Scalar d = from; d <= end; d += p.alteration_step_rad) {
+    const LastResortCandidate c = last_resort_candidate(own, t, ref + d, clearance, p);
+    if (c.dcpa_m < 0 || c.dcpa_m < most - kLastResortCpaTie_m) continue;
+    if (!found || c.open_s < best_open) {
+      best = d;
+      best_open = c.open_s;
+      found = true;
+    }
+  }
+  return best;
+}
+
+TEST(Colreg, LastResortChoosesAsIfEveryCandidateWereEvaluatedTwice) {
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  const auto u = [&state]() {  // uniform in [-1, 1), a fixed sequence
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / static_cast<double>(1ull << 52) - 1.0;
+  };
+  int differing = 0, beyond_kept = 0;
+  for (int k = 0; k < 4000; ++k) {
+    ColregParams p;
+    if (k % 4 == 0) p.alteration_step_rad = S(0.5 * kDeg);  // 281 candidates from 30 deg
+    const OwnVessel own = own_at(100 * u(), 100 * u(), 180 * u(), 0.5 + 2 * std::fabs(u()));
+    TrafficTarget t = target_at(1, 100 * u(), 100 * u(), 180 * u(), 4 * std::fabs(u()), 20);
+    if (k % 9 == 0) t.motion.vx_mps = own.motion.vx_mps, t.motion.vy_mps = own.motion.vy_mps;
+    const Scalar ref = S(3 * u()), from = S((30 + 60 * std::fabs(u())) * kDeg);
+    const Scalar clearance = S(20 + 20 * std::fabs(u()));
+    const Scalar got = last_resort_alteration(own, t, ref, from, clearance, p);
+    const Scalar want = last_resort_reference(own, t, ref, from, clearance, p);
+    if (!(got == want)) ++differing;
+    if ((kMaxAlterationRad - from) / p.alteration_step_rad > S(kLastResortKept)) ++beyond_kept;
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(beyond_kept, 100);  // the recomputed candidates are exercised
+}
+
 TEST(Colreg, NoAlterationBeyond170DegreesWhateverTheMaximum) {
   ColregParams p;
   p.max_alteration_rad = S(kPi);

@@ -4,7 +4,9 @@
 // smallest alteration on a side that does, and the stand-on vessel's last resort (17(b))
 // when none does. The tracker (colreg.hpp) decides when they run. No I/O, no heap, no
 // state.
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "usv/control/angles.hpp"
@@ -105,15 +107,15 @@ struct LastResortCandidate {
   Scalar dcpa_m = -1;
   Scalar open_s = 0;
 };
-[[nodiscard]] inline LastResortCandidate last_resort_candidate(const OwnVessel& own,
-                                                               const TrafficTarget& t,
-                                                               Scalar course_rad,
-                                                               Scalar clearance_m,
-                                                               const ColregParams& p) noexcept {
-  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+namespace detail {
+// last_resort_candidate at our speed `speed_mps` (the hypot of our velocity, computed once
+// per search by the caller).
+[[nodiscard]] inline LastResortCandidate last_resort_candidate_at(
+    const OwnVessel& own, Scalar speed_mps, const TrafficTarget& t, Scalar course_rad,
+    Scalar clearance_m, const ColregParams& p) noexcept {
   MovingPoint m = own.motion;
-  m.vx_mps = speed * std::sin(course_rad);
-  m.vy_mps = speed * std::cos(course_rad);
+  m.vx_mps = speed_mps * std::sin(course_rad);
+  m.vy_mps = speed_mps * std::cos(course_rad);
   const Cpa c = compute_cpa(m, t.motion);
   LastResortCandidate r;
   if (c.status != CpaStatus::kOk) return r;
@@ -132,6 +134,20 @@ struct LastResortCandidate {
   if (r.open_s < c.tcpa_s) r.open_s = c.tcpa_s;
   return r;
 }
+}  // namespace detail
+
+[[nodiscard]] inline LastResortCandidate last_resort_candidate(const OwnVessel& own,
+                                                               const TrafficTarget& t,
+                                                               Scalar course_rad,
+                                                               Scalar clearance_m,
+                                                               const ColregParams& p) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  return detail::last_resort_candidate_at(own, speed, t, course_rad, clearance_m, p);
+}
+
+// Candidates the last resort keeps from its first pass for its second (the defaults have
+// 71; a finer alteration_step_rad evaluates those beyond again, to the same values).
+inline constexpr int kLastResortKept = 96;
 
 // The stand-on vessel's last resort (17(b)) for a vessel on our port side, when no
 // alteration up to the largest searched clears it: of the starboard alterations from
@@ -145,22 +161,32 @@ struct LastResortCandidate {
 // that keeps it. Not simply the course putting the target right astern: that opens the
 // range only when we outrun it, and on a faster vessel's track just ahead of it the range
 // closes (a 4 m/s vessel fine on the bow at our 1 m/s: DCPA 12 m there, 27 m at 90 deg).
-// Cost: two passes over up to 71 candidates with the defaults (one CPA and a square root
-// each, about 35 flops, a sine, a cosine). Cannot fail; non-finite input gives `from_rad`.
+// Cost: up to 71 candidates with the defaults (one CPA and a square root each, about 35
+// flops, a sine, a cosine), each evaluated once and kept for the choice (kLastResortKept of
+// them, on the stack). Cannot fail; non-finite input gives `from_rad`.
 [[nodiscard]] inline Scalar last_resort_alteration(const OwnVessel& own, const TrafficTarget& t,
                                                    Scalar ref_course_rad, Scalar from_rad,
                                                    Scalar clearance_m,
                                                    const ColregParams& p) noexcept {
   const Scalar end = kMaxAlterationRad + Scalar(1e-6);
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  std::array<LastResortCandidate, kLastResortKept> kept{};
   Scalar most = -1;
-  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
-    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+  int i = 0;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad, ++i) {
+    const LastResortCandidate c =
+        detail::last_resort_candidate_at(own, speed, t, ref_course_rad + d, clearance_m, p);
+    if (i < kLastResortKept) kept[static_cast<std::size_t>(i)] = c;
     if (c.dcpa_m > most) most = c.dcpa_m;
   }
   Scalar best = from_rad, best_open = std::numeric_limits<Scalar>::infinity();
   bool found = false;
-  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad) {
-    const LastResortCandidate c = last_resort_candidate(own, t, ref_course_rad + d, clearance_m, p);
+  i = 0;
+  for (Scalar d = from_rad; d <= end; d += p.alteration_step_rad, ++i) {
+    const LastResortCandidate c =
+        i < kLastResortKept
+            ? kept[static_cast<std::size_t>(i)]
+            : detail::last_resort_candidate_at(own, speed, t, ref_course_rad + d, clearance_m, p);
     if (c.dcpa_m < 0 || c.dcpa_m < most - kLastResortCpaTie_m) continue;
     if (!found || c.open_s < best_open) {
       best = d;
