@@ -773,6 +773,9 @@ struct RejoinRun {
   int altering_releases = 0;
   int released_into_risk = 0;  // releases with the rejoin course a risk of collision
   int engagements = 0;
+  bool rejoined = false;   // back on the route and at its end
+  double min_range = 1e9;  // centre to centre, metres
+  double max_off_m = 0;    // the farthest from the route
 };
 RejoinRun run_with_rejoin(bool pass_resume_course) {
   constexpr double kRejoinAhead = 2.0, kSpeed = 0.75, kDt = 0.5;
@@ -806,7 +809,11 @@ RejoinRun run_with_rejoin(bool pass_resume_course) {
     y += kSpeed * std::cos(course) * kDt;
     t.motion.x_m += t.motion.vx_mps * S(kDt);
     t.motion.y_m += t.motion.vy_mps * S(kDt);
+    r.min_range = std::fmin(r.min_range, std::hypot(static_cast<double>(t.motion.x_m) - x,
+                                                    static_cast<double>(t.motion.y_m) - y));
+    r.max_off_m = std::fmax(r.max_off_m, std::fabs(x));
   }
+  r.rejoined = y >= 198 && std::fabs(x) < 5;
   r.engagements = static_cast<int>(tr.diagnostics().engagements);
   return r;
 }
@@ -819,6 +826,18 @@ TEST(Colreg, ReleaseIsRefusedWhileTheRejoinCourseIsARisk) {
   // alteration is released while the rejoin leg closes on the vessel passed.
   const RejoinRun judged_on_course_had = run_with_rejoin(false);
   EXPECT_GE(judged_on_course_had.released_into_risk, 1);
+}
+
+// Once past, the way back (the rejoin leg) crosses the slow vessel's track close ahead of
+// it: holding the alteration until that stops being a risk within the engagement horizon
+// took the boat 210 m off its route and then engaged the vessel again. The return steers
+// the course nearest the way back that passes the vessel, from as soon as it is past.
+TEST(Colreg, TheReturnPassesTheVesselPassedAndRejoinsWithoutEngagingItAgain) {
+  const RejoinRun r = run_with_rejoin(true);
+  EXPECT_EQ(r.engagements, 1) << "the vessel passed was engaged again";
+  EXPECT_TRUE(r.rejoined) << "not back on the route by its end";
+  EXPECT_GE(r.min_range, 25.0) << "inside the vessel's domain";
+  EXPECT_LT(r.max_off_m, 100.0) << "the return took the boat far from its route";
 }
 
 TEST(ColregClosedLoop, TheSideChosenIsHeldWhenTheTargetPassesAstern) {

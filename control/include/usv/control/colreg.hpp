@@ -75,6 +75,9 @@ struct ColregDecision {
   // largest alteration falls short (slow down too). It judges the course steered, the
   // alteration held, never a smaller one the search might find.
   bool alteration_sufficient = true;
+  // Past the target on the way back to the route: course_rad is the return course, the
+  // nearest to the way back that is no risk of collision with this target.
+  bool returning = false;
   Cpa cpa;  // on our present velocity
   EncounterGeometry geometry;
 };
@@ -150,6 +153,28 @@ class ColregTracker {
     bool clearing = false;
     bool fell_short = false;  // a decision of this encounter did not clear the target
     Scalar clear_since_s = 0;
+    // Past the target, on the way back: the course steered instead of the alteration, the
+    // nearest to the way back that is no risk of collision with the target (return_course).
+    bool returning = false;
+    Scalar return_course_rad = 0;
+    // The way round from the way back towards the alteration that the return searches
+    // (+1 clockwise, -1 anticlockwise), chosen when the return begins and held: the way back
+    // (a rejoin leg) swings from one side of the route to the other as the boat crosses it,
+    // and a direction chosen afresh each time (the shorter arc) sent the return course
+    // from west to east and back, the boat turning circles.
+    int return_dir = 0;
+    // Steering the way back itself: it is then left only when its DCPA falls under the
+    // clearance, not under the engagement's engage_cpa_factor x clearance that let us onto
+    // it (at the margin, turning onto the way back and off it again alternated every few
+    // seconds: the relative geometry moves as the boat turns).
+    bool on_way_back = false;
+    // Past (the test of the range opening, above) since past_since_s: the return begins
+    // only once that has held for clear_hold_s, when the alteration used to be released. Begun
+    // at once, the turn back to port after a head-on passing started before the closest
+    // approach, with the vessel still on our port bow.
+    bool past = false;
+    Scalar past_since_s = 0;
+    Scalar way_back_since_s = 0;  // on the way back since
   };
 
   Slot* slot_for(std::uint32_t id) noexcept {
@@ -269,19 +294,61 @@ class ColregTracker {
                                  : speed;
         clear = astern || (tspeed > p_.stationary_speed_mps && along <= tspeed);
       }
-      // Altering: not clear while the course steered after the release (resume_course_rad,
-      // else the course we had) would be a risk of collision again (the stand-on vessel that
-      // turned away from a vessel on its port side at equal speed has it abeam, opening, long
-      // before the target has crossed ahead of its route; the rejoin leg after a starboard
-      // alteration points back towards it). The alteration is kept meanwhile.
-      if (clear && (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing)) {
-        const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+      // Altering: not released while the course steered after the release
+      // (resume_course_rad, else the course we had) would be a risk of collision again (the
+      // stand-on vessel that turned away from a vessel on its port side at equal speed has
+      // it abeam, opening, long before the target has crossed ahead of its route; the rejoin
+      // leg after a starboard alteration points back towards it).
+      //
+      // While that way back is a risk, the course steered is the nearest to it that is not,
+      // between it and the alteration (return_course): the return begins once the target
+      // has been past for clear_hold_s (when the alteration used to be released), and
+      // passes it at the clearance (astern of it, or ahead at the clearance) instead of
+      // holding the alteration until the way back's closest approach leaves the engagement
+      // horizon and then crossing its track close ahead of it (usv-sim: 9 of the review's
+      // 92 runs missed their goal that way and now reach it). Once begun, the return lasts
+      // while such a course exists (turning back closes the range on the target passed,
+      // which the test above would read as not clear).
+      const bool altering =
+          s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing;
+      if (!clear) {
+        s->past = false;
+      } else if (!s->past) {
+        s->past = true;
+        s->past_since_s = now_s;
+      }
+      const bool past_held = s->past && now_s - s->past_since_s >= p_.clear_hold_s;
+      if (altering && !past_held && !s->returning) clear = false;  // the alteration is held
+      if (altering && (past_held || s->returning)) {
         const Scalar back_course =
             std::isfinite(resume_course_rad_) ? resume_course_rad_ : s->ref_course_rad;
-        MovingPoint back = own.motion;
-        back.vx_mps = speed * std::sin(back_course);
-        back.vy_mps = speed * std::cos(back_course);
-        clear = !collision_risk(compute_cpa(back, t.motion), clearance, p_);
+        const Scalar avoid = s->ref_course_rad + static_cast<Scalar>(s->side) * s->alteration_rad;
+        if (!s->returning) s->return_dir = wrap_pi(avoid - back_course) < 0 ? -1 : +1;
+        const Scalar factor = s->on_way_back ? Scalar(1) : p_.engage_cpa_factor;
+        const bool was_on_way_back = s->on_way_back;
+        s->on_way_back = !way_back_risk(own, t, back_course, clearance, factor);
+        // On it from the first step of the return: counted from being past.
+        if (s->on_way_back && !was_on_way_back)
+          s->way_back_since_s = s->returning ? now_s : s->past_since_s;
+        if (s->on_way_back) {
+          // Released once our own motion is no risk either (still turning onto the way
+          // back, the bow can sweep across the target), clear_hold_s after the later of
+          // being past and being on the way back: a way back clear from the start is
+          // released when the alteration used to be.
+          clear = !collision_risk(d.cpa, clearance, p_);
+          if (clear && !s->clearing) {
+            s->clearing = true;
+            s->clear_since_s =
+                s->past_since_s > s->way_back_since_s ? s->past_since_s : s->way_back_since_s;
+          }
+          s->returning = true;
+          s->return_course_rad = wrap_two_pi(back_course);
+        } else {
+          clear = false;
+          const Scalar c = return_course(own, t, back_course, avoid, s->return_dir, clearance, p_);
+          s->returning = std::isfinite(c);
+          if (s->returning) s->return_course_rad = c;
+        }
       }
       if (!clear) {
         s->clearing = false;
@@ -316,7 +383,13 @@ class ColregTracker {
     d.encounter = s->encounter;
     d.role = s->role;
     d.side = s->side;
-    if (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing) {
+    if (s->returning &&
+        (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing)) {
+      d.alteration_rad = s->alteration_rad;
+      d.alteration_sufficient = true;  // the return course is no risk by its choice
+      d.returning = true;
+      d.course_rad = s->return_course_rad;
+    } else if (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing) {
       const bool astern = s->encounter == Encounter::kCrossingGiveWay;
       const Scalar side = static_cast<Scalar>(s->side);
       const Scalar held = s->alteration_rad;

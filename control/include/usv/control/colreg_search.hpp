@@ -197,4 +197,69 @@ inline constexpr int kLastResortKept = 96;
   return best;
 }
 
+// The way back after an alteration (the caller's course back to its route), and the
+// return course steered while it is a risk.
+
+// Half our speed (kSteadyRelativeSpeed_mps at least): the relative speed a return course
+// must give (moves_relative).
+inline constexpr Scalar kWayBackRelativeSpeed = Scalar(0.5);
+// The step of the return course's search.
+inline constexpr Scalar kWayBackStepRad = Scalar(5.0 * 3.14159265358979323846 / 180.0);
+
+// The way back's risk: the target is a risk on `course_rad` at our speed when the range
+// closes to a DCPA under factor x clearance_m at any time ahead, not only within
+// engage_tcpa_s: the way back is steered until the route is reached, and judging it within
+// the engagement horizon alone released a slow vessel whose track the rejoin leg then
+// crossed close ahead of it, two minutes later (usv-sim: act, release 210 m off the
+// route, engage again 10 s later, the goal missed). A non-finite input is a risk.
+// Cost: one CPA.
+[[nodiscard]] inline bool way_back_risk(const OwnVessel& own, const TrafficTarget& t,
+                                        Scalar course_rad, Scalar clearance_m,
+                                        Scalar factor) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  MovingPoint m = own.motion;
+  m.vx_mps = speed * std::sin(course_rad);
+  m.vy_mps = speed * std::cos(course_rad);
+  const Cpa c = compute_cpa(m, t.motion);
+  if (c.status != CpaStatus::kOk) return true;
+  return c.range_rate_mps < 0 && c.dcpa_m < factor * clearance_m;
+}
+
+// True when on `course_rad` at our speed the relative motion is at least
+// kWayBackRelativeSpeed x our speed (kSteadyRelativeSpeed_mps at least): on a return course
+// where it stops or nearly stops (a vessel of our speed abeam, on a course a few degrees
+// from ours) the way back stays a risk for minutes, the boat running beside the target
+// away from its route (usv-sim: the range opening at 0.17 m/s for 150 s and the goal
+// missed; with no bound at all, for ever). Cost: a sine, a cosine and two hypot.
+[[nodiscard]] inline bool moves_relative(const OwnVessel& own, const TrafficTarget& t,
+                                         Scalar course_rad) noexcept {
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  const Scalar need = speed * kWayBackRelativeSpeed > kSteadyRelativeSpeed_mps
+                          ? speed * kWayBackRelativeSpeed
+                          : kSteadyRelativeSpeed_mps;
+  return std::hypot(t.motion.vx_mps - speed * std::sin(course_rad),
+                    t.motion.vy_mps - speed * std::cos(course_rad)) >= need;
+}
+
+// The return course: the course nearest `back_course_rad` on the arc from it to
+// `avoid_course_rad` going round in `dir_sign` (+1 clockwise, -1 anticlockwise), in steps
+// of kWayBackStepRad, that is no way-back risk at p.engage_cpa_factor and moves relative
+// to the target; else the avoidance course if it is no way-back risk; else NaN.
+// Cost: at most 2 pi / kWayBackStepRad + 1 CPAs (73).
+[[nodiscard]] inline Scalar return_course(const OwnVessel& own, const TrafficTarget& t,
+                                          Scalar back_course_rad, Scalar avoid_course_rad,
+                                          int dir_sign, Scalar clearance_m,
+                                          const ColregParams& p) noexcept {
+  const Scalar dir = dir_sign < 0 ? Scalar(-1) : Scalar(1);
+  const Scalar span = wrap_two_pi(dir * (avoid_course_rad - back_course_rad));
+  for (Scalar off = 0; off < span; off += kWayBackStepRad) {
+    const Scalar c = wrap_two_pi(back_course_rad + dir * off);
+    if (!way_back_risk(own, t, c, clearance_m, p.engage_cpa_factor) && moves_relative(own, t, c))
+      return c;
+  }
+  if (!way_back_risk(own, t, avoid_course_rad, clearance_m, p.engage_cpa_factor))
+    return wrap_two_pi(avoid_course_rad);
+  return std::numeric_limits<Scalar>::quiet_NaN();
+}
+
 }  // namespace usv::control
