@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -412,6 +413,135 @@ void check_small_factors() {
 TEST(SolverKernels, SmallFactorsAgreeWithLongDoubleAtEverySize) {
   check_small_factors<10>();
   check_small_factors<20>();
+}
+
+// One factor serving two right-hand sides (the chain method's refinement step reuses
+// the factor of the step before it) gives the bits of factoring afresh for each.
+template <int Ld>
+void check_factor_reuse() {
+  constexpr auto kLdU = static_cast<std::size_t>(Ld);
+  std::mt19937 rng(11u + static_cast<unsigned>(Ld));
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int m = 1; m <= Ld; ++m) {
+    Scalar a[kLdU * kLdU], spd[kLdU * kLdU] = {};
+    for (int i = 0; i < m * m; ++i) a[i] = static_cast<Scalar>(uni(rng));
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j <= i; ++j) {
+        Scalar v = i == j ? Scalar(1) : Scalar(0);
+        for (int k = 0; k < m; ++k) v += a[i * m + k] * a[j * m + k];
+        spd[i * Ld + j] = v;
+      }
+    Scalar b1[kLdU], b2[kLdU];
+    for (int i = 0; i < m; ++i) {
+      b1[i] = static_cast<Scalar>(uni(rng));
+      b2[i] = static_cast<Scalar>(uni(rng));
+    }
+    Scalar L[kLdU * kLdU], dinv[kLdU], x1[kLdU], x2[kLdU];
+    std::copy(spd, spd + Ld * Ld, L);
+    std::copy(b1, b1 + m, x1);
+    std::copy(b2, b2 + m, x2);
+    ASSERT_TRUE(detail::chol_factor<Ld>(L, m, dinv));
+    detail::chol_solve<Ld>(L, m, dinv, x1);
+    detail::chol_solve<Ld>(L, m, dinv, x2);
+    for (const Scalar* b : {b1, b2}) {
+      Scalar L2[kLdU * kLdU], d2[kLdU], y[kLdU];
+      std::copy(spd, spd + Ld * Ld, L2);
+      std::copy(b, b + m, y);
+      ASSERT_TRUE(detail::chol_and_solve<Ld>(L2, m, d2, y));
+      const Scalar* x = b == b1 ? x1 : x2;
+      for (int i = 0; i < m; ++i)
+        EXPECT_EQ(x[i], y[i]) << "Ld " << Ld << " m " << m << " entry " << i;
+    }
+  }
+}
+
+TEST(SolverKernels, OneFactorForTwoSolvesGivesTheBitsOfTwoFactors) {
+  check_factor_reuse<10>();
+  check_factor_reuse<20>();
+}
+
+// detail::matvec against Eigen's own product: the same bits where the build rounds as
+// written (x86-64 without FMA, the golden records' condition), and within a few ulps of
+// the largest term elsewhere (a target that fuses multiply-adds may fuse the two
+// differently).
+template <int R, int C>
+void check_matvec(std::mt19937& rng) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::Matrix<Scalar, R, C> A;
+    Eigen::Matrix<Scalar, C, 1> x;
+    for (int i = 0; i < R * C; ++i)
+      A(i) = static_cast<Scalar>(uni(rng) * std::pow(10.0, trial % 7 - 3));
+    for (int j = 0; j < C; ++j) x(j) = static_cast<Scalar>(uni(rng));
+    if (trial % 10 == 9) x(trial % C) = Scalar(0);
+    Eigen::Matrix<Scalar, R, 1> ref, y;
+    ref.noalias() = A * x;
+    detail::matvec(A, x, y);
+#if defined(__x86_64__) && !defined(__FMA__)
+    constexpr bool kBits = !kScalarIsFloat;
+#else
+    constexpr bool kBits = false;
+#endif
+    const double big = static_cast<double>((A.cwiseAbs() * x.cwiseAbs()).maxCoeff());
+    for (int i = 0; i < R; ++i) {
+      if (kBits)
+        EXPECT_EQ(y(i), ref(i)) << R << "x" << C << " trial " << trial << " row " << i;
+      else
+        EXPECT_NEAR(static_cast<double>(y(i)), static_cast<double>(ref(i)),
+                    8.0 * C * static_cast<double>(std::numeric_limits<Scalar>::epsilon()) * big)
+            << R << "x" << C << " trial " << trial << " row " << i;
+    }
+  }
+}
+
+TEST(SolverKernels, MatrixVectorProductGivesEigensResult) {
+  std::mt19937 rng(5u);
+  check_matvec<20, 20>(rng);  // the Hessian and its inverse at 20/20
+  check_matvec<10, 10>(rng);
+  check_matvec<20, 4>(rng);   // the state map
+  check_matvec<10, 4>(rng);   // (Eigen's coefficient-wise product at this size)
+  check_matvec<10, 60>(rng);  // the risk map at 60/10
+  check_matvec<10, 80>(rng);
+}
+
+// The finiteness test of the inputs finds an infinity or NaN in any position, and passes
+// finite values of any size; the linear term skips the risk product only when every risk
+// entry is zero (a subnormal one is kept, a NaN one reaches f).
+TEST(SolverKernels, NonFiniteAndNonzeroRiskAreFoundInAnyPosition) {
+  Eigen::Matrix<Scalar, 60, 1> r = Eigen::Matrix<Scalar, 60, 1>::Zero();
+  EXPECT_TRUE(detail::all_finite(r));
+  r(7) = std::numeric_limits<Scalar>::max();
+  r(8) = -std::numeric_limits<Scalar>::max();
+  r(9) = std::numeric_limits<Scalar>::denorm_min();
+  EXPECT_TRUE(detail::all_finite(r));
+  for (int k = 0; k < 60; ++k) {
+    for (const Scalar bad :
+         {std::numeric_limits<Scalar>::infinity(), -std::numeric_limits<Scalar>::infinity(),
+          std::numeric_limits<Scalar>::quiet_NaN()}) {
+      Eigen::Matrix<Scalar, 60, 1> v = r;
+      v(k) = bad;
+      EXPECT_FALSE(detail::all_finite(v)) << "entry " << k << " value " << bad;
+    }
+  }
+  auto mpc = std::make_unique<Mpc<60, 10>>();
+  ASSERT_EQ(mpc->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true)),
+            MpcStatus::kOk);
+  MpcInput<60> in{};
+  in.x0 << Scalar(0.01), Scalar(0.1), Scalar(2), Scalar(0);
+  Mpc<60, 10>::VecNc f0, f;
+  mpc->linear_term(in, f0);
+  for (const int k : {0, 31, 59}) {
+    MpcInput<60> one = in;
+    one.risk(k) = Scalar(1);
+    mpc->linear_term(one, f);
+    Mpc<60, 10>::VecNc expect = f0 + mpc->linear_risk().col(k);
+    EXPECT_LT((f - expect).cwiseAbs().maxCoeff(),
+              testref::tol(1e-12, 1e-4) * (1 + expect.cwiseAbs().maxCoeff()))
+        << "risk entry " << k;
+    one.risk(k) = -std::numeric_limits<Scalar>::quiet_NaN();
+    mpc->linear_term(one, f);
+    EXPECT_FALSE(detail::all_finite(f)) << "NaN risk entry " << k;
+  }
 }
 
 // Exhaustive enumeration over 3^7 active sets for Nc = 4 with both bounds.

@@ -44,6 +44,7 @@
 #include <utility>
 
 #include "usv/control/model.hpp"
+#include "usv/control/mpc/kernels.hpp"
 #include "usv/control/mpc_types.hpp"
 #include "usv/control/scalar.hpp"
 
@@ -214,8 +215,14 @@ class MpcCache : public detail::MpcTypes<Np, Nc> {
   // risk product (Nc x Np, the largest part at long horizons) is skipped when the risk
   // sequence is zero, as it is with no obstacle in range.
   void linear_term(const MpcInput<Np>& in, VecNc& f) const noexcept {
-    f.noalias() = Sx_ * in.x0;
-    if ((in.risk.array() != Scalar(0)).any()) f.noalias() += Sp_ * in.risk;
+    detail::matvec(Sx_, in.x0, f);
+    // Any nonzero (or NaN) entry: a sum of magnitudes is zero only if every one is (it
+    // cannot round to zero), and one vectorised sum is cheaper than a test per entry.
+    if (in.risk.cwiseAbs().sum() != Scalar(0)) {
+      VecNc fp;
+      detail::matvec(Sp_, in.risk, fp);
+      f += fp;
+    }
     f += Sd_ * in.drift_mps;
   }
 

@@ -2,7 +2,8 @@
 // Built outside CMake by build.sh (it needs DAQP's C sources, which are not in this repository).
 //
 // Usage:
-//   harness time [rounds]                -> all sets (a)-(e), round robin, 15 rounds default
+//   harness time [rounds] [sets]         -> sets (a)-(f), round robin, 15 rounds default;
+//                                            sets: letters of the sets to run (default all)
 //   harness cg daqp|ours SET RATE PAIR   -> one solve per state bracketed by callgrind requests
 //                                            (SET 0 saturated, 1 mix, 2 closed loop; RATE 0/1;
 //                                             PAIR 20/20 | 60/10)
@@ -294,6 +295,8 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "time";
   if (mode == "time") {
     const int rounds = argc > 2 ? std::atoi(argv[2]) : 15;
+    const std::string sets = argc > 3 ? argv[3] : "abcdef";
+    auto want = [&](char c) { return sets.find(c) != std::string::npos; };
     {
       DaqpGlueSettings s{};
       SetData<20, 20> d(1, true);
@@ -311,12 +314,16 @@ int main(int argc, char** argv) {
     std::printf(
         "rounds %d; figures: median / p99 / max over 1000 states of each state's fastest time\n",
         rounds);
-    time_set<20, 20>("(a) 20/20 mix, rate bound", benchsets::kMix, true, rounds);
-    time_set<20, 20>("(b) 20/20 mix, amplitude only", benchsets::kMix, false, rounds);
-    time_set<20, 20>("(c) 20/20 saturated, amplitude only", benchsets::kSaturated, false, rounds);
-    time_set<60, 10>("(d) 60/10 mix, rate bound", benchsets::kMix, true, rounds);
-    time_set<20, 20>("(e) 20/20 closed loop (warm), rate", benchsets::kClosedLoop, true, rounds);
-    time_set<60, 10>("(f) 60/10 closed loop (warm), rate", benchsets::kClosedLoop, true, rounds);
+    if (want('a')) time_set<20, 20>("(a) 20/20 mix, rate bound", benchsets::kMix, true, rounds);
+    if (want('b'))
+      time_set<20, 20>("(b) 20/20 mix, amplitude only", benchsets::kMix, false, rounds);
+    if (want('c'))
+      time_set<20, 20>("(c) 20/20 saturated, amplitude only", benchsets::kSaturated, false, rounds);
+    if (want('d')) time_set<60, 10>("(d) 60/10 mix, rate bound", benchsets::kMix, true, rounds);
+    if (want('e'))
+      time_set<20, 20>("(e) 20/20 closed loop (warm), rate", benchsets::kClosedLoop, true, rounds);
+    if (want('f'))
+      time_set<60, 10>("(f) 60/10 closed loop (warm), rate", benchsets::kClosedLoop, true, rounds);
     return 0;
   }
   if (mode == "cg" && argc == 6) {
@@ -327,6 +334,7 @@ int main(int argc, char** argv) {
     if (pair == "20/20") return cg_set<20, 20>(daqp, set, rate);
     if (pair == "60/10") return cg_set<60, 10>(daqp, set, rate);
   }
-  std::fprintf(stderr, "usage: harness time [rounds] | harness cg daqp|ours SET RATE PAIR\n");
+  std::fprintf(stderr,
+               "usage: harness time [rounds] [sets] | harness cg daqp|ours SET RATE PAIR\n");
   return 2;
 }

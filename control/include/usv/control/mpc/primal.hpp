@@ -57,7 +57,7 @@ void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc,
   if (!x_clamped) primal_start(u_unc, x);
   VecNc hv;  // Hs v of the last candidate costed by a product
   auto cost_of = [&](const VecNc& v) {
-    hv.noalias() = c_->H_ * v;
+    detail::matvec(c_->H_, v, hv);
     return Scalar(0.5) * v.dot(hv) + f.dot(v);
   };
   Scalar best = cost_of(x);
@@ -287,7 +287,7 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
   if (hx_valid_) {
     g = hx_;  // the start's cost computed it: the same product, not repeated
   } else {
-    g.noalias() = c_->H_ * x;
+    detail::matvec(c_->H_, x, g);
   }
   hx_valid_ = false;
   g += f;
@@ -301,11 +301,16 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
   // start it has just been computed from x, so a start point that is already optimal is
   // confirmed without a second product.
   bool stationary = false, refining = false, fresh = true;
+  // changed: the working set differs from the one the chains (and the factor, if
+  // factored) were built for. The refinement step keeps the working set, so it reuses
+  // the chains and the factor of the step before it.
+  bool changed = true, factored = false;
   int nch = 0, m = 0;
-  for (bool changed = true;; changed = !stationary) {
-    // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1. A pass that finds
-    // a stationary point changes no bound: the next pass keeps the chains.
+  for (;;) {
+    // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1.
     if (changed) {
+      changed = false;
+      factored = false;
       nch = 0;
       m = 0;
       for (int k = 0; k < Nc; ++k) {
@@ -333,21 +338,25 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
       // Newton step on the free chains' levels: Hr dt = -Z' g, Hr = Z' Hs Z. A chain's
       // column of Hs Z is a difference of two column prefix sums of Hs.
       for (int i = 0; i < m; ++i) {
-        HZ_.col(i) = c_->Hcum_.col(fe[i]) - c_->Hcum_.col(fa[i]);
         Scalar sg = g(fa[i]);
         for (int k = fa[i] + 1; k < fe[i]; ++k) sg += g(k);
         gr[i] = -sg;
       }
-      for (int i = 0; i < m; ++i) {
-        const Scalar* hz = &HZ_(0, i);
-        for (int j = 0; j <= i; ++j) {
-          Scalar sh = hz[fa[j]];
-          for (int k = fa[j] + 1; k < fe[j]; ++k) sh += hz[k];
-          L[i * Nc + j] = sh;  // lower triangle, row i
+      if (!factored) {
+        for (int i = 0; i < m; ++i) HZ_.col(i) = c_->Hcum_.col(fe[i]) - c_->Hcum_.col(fa[i]);
+        for (int i = 0; i < m; ++i) {
+          const Scalar* hz = &HZ_(0, i);
+          for (int j = 0; j <= i; ++j) {
+            Scalar sh = hz[fa[j]];
+            for (int k = fa[j] + 1; k < fe[j]; ++k) sh += hz[k];
+            L[i * Nc + j] = sh;  // lower triangle, row i
+          }
         }
+        if (!detail::chol_factor<Nc>(L, m, dinv)) return false;  // cannot happen: Hs > 0
+        factored = true;
       }
       for (int i = 0; i < m; ++i) dt[i] = gr[i];
-      if (!detail::chol_and_solve<Nc>(L, m, dinv, dt)) return false;  // cannot happen: Hs > 0
+      detail::chol_solve<Nc>(L, m, dinv, dt);
       // Ratio test over the bounds the step can reach: amplitude bounds of moving moves,
       // rate bounds across chain boundaries.
       Scalar alpha = Scalar(1);
@@ -383,12 +392,19 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
           }
         }
       }
+      if (refining) {
+        // The last step: x only (the certificate computes its own gradient).
+        for (int i = 0; i < m; ++i) {
+          const Scalar s = alpha * dt[i];
+          for (int k = fa[i]; k < fe[i]; ++k) x(k) += s;
+        }
+        return true;
+      }
       for (int i = 0; i < m; ++i) {
         const Scalar s = alpha * dt[i];
         for (int k = fa[i]; k < fe[i]; ++k) x(k) += s;
         g += s * HZ_.col(i);
       }
-      if (refining) return true;
       fresh = false;
       if (block >= 0) {
         if (iterations >= cap) return false;
@@ -405,6 +421,7 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
         } else {
           rt_[block - Nc] = static_cast<std::int8_t>(block_side);
         }
+        changed = true;
         continue;
       }
       stationary = true;
@@ -451,7 +468,7 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
     if (worst_k < 0) {
       if (!fresh) {
         // Confirm on the gradient recomputed from x (then nothing has drifted).
-        g.noalias() = c_->H_ * x;
+        detail::matvec(c_->H_, x, g);
         g += f;
         fresh = true;
         continue;
@@ -476,6 +493,7 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
     else
       rt_[worst_k - Nc] = 0;
     stationary = false;
+    changed = true;
   }
 }
 

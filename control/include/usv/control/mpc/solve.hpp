@@ -122,7 +122,8 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
 
   VecNc f, u_unc, x;
   c_->linear_term(in, f);
-  u_unc.noalias() = -(c_->Hinv_ * f);
+  detail::matvec(c_->Hinv_, f, u_unc);
+  u_unc = -u_unc;
   out.u0_unconstrained_rad = u_unc(0);
 
   int iters = 0;
@@ -198,7 +199,7 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
   if (grad_valid_) {
     grad = grad_;
   } else {
-    grad.noalias() = c_->H_ * x;
+    detail::matvec(c_->H_, x, grad);
     grad += f;
   }
   grad_valid_ = false;
