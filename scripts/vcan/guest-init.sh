@@ -59,11 +59,12 @@ while [ "$i" -lt "$NRW" ]; do
   i=$((i + 1))
 done
 
+# busybox's ip, not the host's over 9p: no binary and libraries to fetch from the share.
 for ifc in vcan0 vcan1; do
-  chroot /host ip link add dev $ifc type vcan || fail "ip link add $ifc"
-  chroot /host ip link set up dev $ifc || fail "ip link set up $ifc"
+  ip link add dev $ifc type vcan || fail "ip link add $ifc"
+  ip link set up dev $ifc || fail "ip link set up $ifc"
 done
-chroot /host ip link set up dev lo 2>/dev/null
+ip link set up dev lo 2>/dev/null
 
 # The output ttys stay open for the whole run: every last close and re-open of an 8250
 # port re-initialises the UART, which loses bytes. Raw mode: no CR insertion, no echo.

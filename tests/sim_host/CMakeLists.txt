@@ -213,38 +213,54 @@ add_test(NAME sim_cli.hostile_args
 set_tests_properties(sim_cli.hostile_args PROPERTIES LABELS unit TIMEOUT 300)
 
 # Host-in-the-loop: usv-autopilot and usv-sim as two processes over a real vcan, the
-# three paper scenarios; trajectory must equal the loopback run's.
+# three paper scenarios and every COLREG encounter type; trajectory must equal the loopback
+# run's. All of them run in ONE scripts/vcan-run guest (sim_hil_vcan.guest, a fixture:
+# where the vcan is a QEMU guest, each boot costs seconds of emulated CPU), two at a time,
+# each on its own vcan; each scenario keeps its own test, sim_hil_vcan.NAME, which prints
+# that scenario's output and fails on its result alone. One scenario by hand:
+# scripts/vcan-run --rw OUT -- tests/sim_host/hil_vcan.sh SIM AUTOPILOT JUDGE BOARD SCENARIO OUT
 if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
    AND EXISTS "${USV_VCAN_RUN}")
+  set(out "${USV_SIM_TEST_OUT}/hil")
+  file(MAKE_DIRECTORY "${out}")  # --rw needs it to exist before the guest boots
+  set(hil_list "")
+  set(hil_names "")
   # paper-2 runs with the AHRS trusted by NAME: the claims cross the real vcan between
   # two processes (the simulator's start-up claims, and its answer to the request the
   # autopilot sends from the null address as it starts).
   foreach(name paper-1-target-point paper-2-single-obstacle paper-3-two-obstacles)
-    set(out "${USV_SIM_TEST_OUT}/hil")
-    file(MAKE_DIRECTORY "${out}")  # --rw needs it to exist before the guest boots
     set(board "${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml")
     if(name STREQUAL "paper-2-single-obstacle")
       set(board "${USV_BOARD_BY_NAME}")
     endif()
-    add_test(NAME sim_hil_vcan.${name}
-      COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
-              $<TARGET_FILE:usv-sim> $<TARGET_FILE:usv-autopilot> $<TARGET_FILE:usv_sim_check_run>
-              ${board} ${PROJECT_SOURCE_DIR}/sim_host/scenarios/${name}.toml ${out})
-    set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
-                         RESOURCE_LOCK usv_sim_vcan_guest)
+    string(APPEND hil_list "${name}\t$<TARGET_FILE:usv-sim>\t$<TARGET_FILE:usv-autopilot>\t"
+           "$<TARGET_FILE:usv_sim_check_run>\t${board}\t"
+           "${PROJECT_SOURCE_DIR}/sim_host/scenarios/${name}.toml\t${out}\n")
+    list(APPEND hil_names ${name})
   endforeach()
   # Every encounter type the same way (at 2 m/s), judged by colreg_test's rules (hil_vcan.sh
   # ... colreg): the other vessel reaches the autopilot only as AIS frames on the real vcan.
   foreach(name colreg-head-on colreg-crossing-starboard colreg-crossing-port-stand-on
                colreg-crossing-port-gives-way colreg-overtaking colreg-being-overtaken)
-    set(out "${USV_SIM_TEST_OUT}/hil")
+    string(APPEND hil_list "${name}\t$<TARGET_FILE:usv-sim>\t$<TARGET_FILE:usv-autopilot>\t"
+           "$<TARGET_FILE:usv_sim_colreg_test>\t${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml\t"
+           "${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/${name}.toml\t${out}\tcolreg\n")
+    list(APPEND hil_names ${name})
+  endforeach()
+  file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/hil_vcan_scenarios.tsv" CONTENT "${hil_list}")
+  add_test(NAME sim_hil_vcan.guest
+    COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh --guest ${USV_VCAN_RUN}
+            ${CMAKE_CURRENT_BINARY_DIR}/hil_vcan_scenarios.tsv ${out})
+  # The guest limit sits below ctest's, so a hung guest reports itself.
+  # COST: the longest vcan test, started first when ctest has no timings yet (a clean CI
+  # clone), so the short ones fill the other slot around it.
+  set_tests_properties(sim_hil_vcan.guest PROPERTIES LABELS vcan TIMEOUT 1800 COST 10000
+                       ENVIRONMENT "USV_VCAN_TIMEOUT_S=1740" FIXTURES_SETUP usv_sim_hil_vcan)
+  foreach(name IN LISTS hil_names)
     add_test(NAME sim_hil_vcan.${name}
-      COMMAND ${USV_VCAN_RUN} --rw ${out} -- /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh
-              $<TARGET_FILE:usv-sim> $<TARGET_FILE:usv-autopilot>
-              $<TARGET_FILE:usv_sim_colreg_test> ${PROJECT_SOURCE_DIR}/boards/host-sim/board.toml
-              ${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg/${name}.toml ${out} colreg)
-    set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 900
-                         RESOURCE_LOCK usv_sim_vcan_guest)
+      COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_vcan.sh --result ${out} ${name})
+    set_tests_properties(sim_hil_vcan.${name} PROPERTIES LABELS vcan TIMEOUT 60
+                         FIXTURES_REQUIRED usv_sim_hil_vcan)
   endforeach()
   usv_release_stage_needs(usv-sim usv-autopilot usv_sim_check_run usv_sim_colreg_test)
 endif()
