@@ -66,7 +66,7 @@ case ${1:-} in
       mkdir "$out/results/$name.claim" 2>/dev/null || continue
       start=$(date +%s)
       r=0
-      USV_HIL_CAN=$1 /bin/sh "$0" "$sim" "$ap" "$judge" "$board" "$scenario" "$sout" $mode \
+      USV_HIL_CAN=$1 /bin/sh "$0" "$sim" "$ap" "$judge" "$board" "$scenario" "$sout" ${mode:+"$mode"} \
         >"$out/results/$name.log" 2>&1 </dev/null || r=$?
       echo $(($(date +%s) - start)) >"$out/results/$name.secs"
       echo "$r" >"$out/results/$name.rc"
