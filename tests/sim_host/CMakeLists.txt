@@ -215,9 +215,9 @@ set_tests_properties(sim_cli.hostile_args PROPERTIES LABELS unit TIMEOUT 300)
 # Host-in-the-loop: usv-autopilot and usv-sim as two processes over a real vcan, the
 # three paper scenarios and every COLREG encounter type; trajectory must equal the loopback
 # run's. All of them run in ONE scripts/vcan-run guest (sim_hil_vcan.guest, a fixture:
-# where the vcan is a QEMU guest, each boot costs seconds of emulated CPU), two at a time,
-# each on its own vcan; each scenario keeps its own test, sim_hil_vcan.NAME, which prints
-# that scenario's output and fails on its result alone. One scenario by hand:
+# where the vcan is a QEMU guest, each boot costs seconds of emulated CPU), one after the
+# other; each scenario keeps its own test, sim_hil_vcan.NAME, which prints that scenario's
+# output and fails on its result alone. One scenario by hand:
 # scripts/vcan-run --rw OUT -- tests/sim_host/hil_vcan.sh SIM AUTOPILOT JUDGE BOARD SCENARIO OUT
 if(NOT CMAKE_CROSSCOMPILING AND USV_BUILD_VCAN_TESTS AND TARGET usv-autopilot
    AND EXISTS "${USV_VCAN_RUN}")

@@ -17,9 +17,12 @@
 #       verdicts belong to the per-scenario checks below.
 #   hil_vcan.sh --batch LIST OUTDIR            inside the guest: each line of LIST (tab-
 #       separated: NAME, then the arguments of the one-scenario form) runs as above with
-#       its output in OUTDIR/results/NAME.log and its exit status in NAME.rc. Up to
-#       $USV_HIL_JOBS (default 2, at most the CPUs) run at once, each on its own vcan
-#       (vcan0, vcan1), so two runs never share a bus.
+#       its output in OUTDIR/results/NAME.log and its exit status in NAME.rc, one after
+#       the other. USV_HIL_JOBS=2 runs two at once, each on its own vcan (vcan0, vcan1),
+#       at most one per CPU; not the default: in one run of 9 (load 12) the autopilot's
+#       first mode report crossed the vcan one tick earlier than over the loopback
+#       (colreg-overtaking, the trajectory's mode column at t = 0.48 s), a start-up race
+#       that two runs sharing the guest's two CPUs made likelier.
 #   hil_vcan.sh --result OUTDIR NAME           prints NAME's log and exits with its status
 #       (1 with a message if the batch left no result for NAME).
 set -eu
@@ -52,7 +55,7 @@ case ${1:-} in
   ;;
 --batch)
   list=$2 out=$3
-  jobs=${USV_HIL_JOBS:-2}
+  jobs=${USV_HIL_JOBS:-1}
   cpus=$(nproc 2>/dev/null || echo 1)
   [ "$jobs" -le "$cpus" ] || jobs=$cpus
   [ "$jobs" -le 2 ] || jobs=2  # one vcan each: vcan0 and vcan1
