@@ -22,7 +22,8 @@
 #       at most one per CPU; not the default: in one run of 9 (load 12) the autopilot's
 #       first mode report crossed the vcan one tick earlier than over the loopback
 #       (colreg-overtaking, the trajectory's mode column at t = 0.48 s), a start-up race
-#       that two runs sharing the guest's two CPUs made likelier.
+#       that two runs sharing the guest's two CPUs presumably make likelier (alone, 9 of 9
+#       passed in each of the other runs).
 #   hil_vcan.sh --result OUTDIR NAME           prints NAME's log and exits with its status
 #       (1 with a message if the batch left no result for NAME).
 set -eu
