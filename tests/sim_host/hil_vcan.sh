@@ -22,8 +22,8 @@
 #       at most one per CPU; not the default: in one run of 9 (load 12) the autopilot's
 #       first mode report crossed the vcan one tick earlier than over the loopback
 #       (colreg-overtaking, the trajectory's mode column at t = 0.48 s), a start-up race
-#       that two runs sharing the guest's two CPUs presumably make likelier (alone, 9 of 9
-#       passed in each of the other runs).
+#       that two runs sharing the guest's two CPUs presumably make likelier (9 of 9 passed
+#       in 3 other runs two at a time, in 2 one at a time, and in 2 one a guest).
 #   hil_vcan.sh --result OUTDIR NAME           prints NAME's log and exits with its status
 #       (1 with a message if the batch left no result for NAME).
 set -eu
