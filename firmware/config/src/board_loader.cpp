@@ -15,11 +15,12 @@ namespace usv::fw {
 namespace {
 
 using detail::check_colreg;
+using detail::get;
+using detail::kDegToRad;
 using detail::Range;
 using detail::read_colreg_keys;
 using detail::Reader;
 
-constexpr double kDegToRad = 0.017453292519943295;
 constexpr std::int64_t kAddrMax = kMaxClaimableAddress;
 
 std::uint64_t seconds_to_us(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e6)); }
@@ -38,10 +39,6 @@ ConfigStatus degrees(Reader& rd, const toml::table* t, std::string_view prefix,
   USV_TRY(rd.number(t, prefix, key, r, false, d));
   out_rad = d * kDegToRad;
   return ConfigStatus::kOk;
-}
-
-const toml::node* get(const toml::table* t, std::string_view key) {
-  return t == nullptr ? nullptr : t->get(key);
 }
 
 template <std::size_t N>

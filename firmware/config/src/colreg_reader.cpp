@@ -5,10 +5,6 @@
 namespace usv::fw::detail {
 namespace {
 
-const toml::node* get(const toml::table* t, std::string_view key) {
-  return t == nullptr ? nullptr : t->get(key);
-}
-
 ConfigStatus key(Reader& rd, const toml::table* t, const char* name, const Range& r,
                  std::optional<double>& out) {
   if (get(t, name) == nullptr) return ConfigStatus::kOk;

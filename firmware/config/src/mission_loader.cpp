@@ -16,6 +16,7 @@
 namespace usv::fw {
 namespace {
 
+using detail::get;
 using detail::Range;
 using detail::Reader;
 
@@ -23,10 +24,6 @@ using detail::kMaxLocal_m;
 // The widest repulsion band an obstacle may have: beyond a kilometre it would push a
 // small boat's whole route, far outside any horizon the controller looks over.
 constexpr double kMaxInfluence_m = 1000.0;
-
-const toml::node* get(const toml::table* t, std::string_view key) {
-  return t == nullptr ? nullptr : t->get(key);
-}
 
 // The documented defaults of ControllerConfig are the control core's.
 static_assert(ControllerConfig{}.Np == control::kDefaultNp, "default Np drifted from horizons.hpp");

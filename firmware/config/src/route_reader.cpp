@@ -3,16 +3,11 @@
 #include <cmath>
 #include <string>
 
+#include "usv/control/angles.hpp"
 #include "usv/control/geodesy.hpp"
 
 namespace usv::fw::detail {
 namespace {
-
-constexpr double kDegToRad = 0.017453292519943295;
-
-const toml::node* get(const toml::table* t, std::string_view key) {
-  return t == nullptr ? nullptr : t->get(key);
-}
 
 // An array of 2-element numeric arrays, each element in its range.
 ConfigStatus read_pairs(Reader& rd, const toml::node& n, const std::string& key, const Range& first,
@@ -107,8 +102,9 @@ ConfigStatus read_route(Reader& rd, const toml::table& root, MissionConfig& m) {
     }
   }
   control::GeodeticDatum datum{};
-  if (control::make_datum(m.datum_lat_deg * kDegToRad, m.datum_lon_deg * kDegToRad, 0.0, datum) !=
-      control::GeodesyStatus::kOk) {
+  if (control::make_datum(control::deg_to_rad(m.datum_lat_deg),
+                          control::deg_to_rad(m.datum_lon_deg), 0.0,
+                          datum) != control::GeodesyStatus::kOk) {
     return rd.fail(
         ConfigStatus::kOutOfRange, "route.datum_lat_deg", get(t, "datum_lat_deg"),
         "cannot build a local frame at this datum (accepted: " + detail::range_text(lat_r) + ")");
@@ -127,8 +123,9 @@ ConfigStatus read_route(Reader& rd, const toml::table& root, MissionConfig& m) {
       ok =
           control::local_to_geodetic(datum, pts[i][0], pts[i][1], g) == control::GeodesyStatus::kOk;
     } else {
-      ok = control::geodetic_to_local(datum, pts[i][0] * kDegToRad, pts[i][1] * kDegToRad, p) ==
-           control::GeodesyStatus::kOk;
+      ok = control::geodetic_to_local(datum, control::deg_to_rad(pts[i][0]),
+                                      control::deg_to_rad(pts[i][1]),
+                                      p) == control::GeodesyStatus::kOk;
     }
     if (!ok) {
       const std::string km = detail::number_text(control::kGeodesyMaxRange_m / 1000.0);

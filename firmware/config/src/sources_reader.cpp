@@ -7,10 +7,6 @@ namespace {
 
 constexpr std::int64_t kAddrMax = kMaxClaimableAddress;
 
-const toml::node* get(const toml::table* t, std::string_view key) {
-  return t == nullptr ? nullptr : t->get(key);
-}
-
 // A NAME as written in the board file: 16 hexadecimal digits, optionally after "0x" (the
 // 64-bit value of PGN 60928's data, as the autopilot's log prints it). Exactly 16, so a
 // digit lost in copying is an error rather than another device's NAME.

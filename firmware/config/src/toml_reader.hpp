@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 
+#include "usv/control/angles.hpp"
 #include "usv/fw/bounded_file.hpp"
 #include "usv/fw/config_error.hpp"
 
@@ -29,6 +30,16 @@
   } while (false)
 
 namespace usv::fw::detail {
+
+// Degrees to radians as one factor, for the loaders that also divide by it (a file's
+// figure back from its radian default); the same value as control::deg_to_rad(1.0).
+inline constexpr double kDegToRad = control::deg_to_rad(1.0);
+
+// The node at `key` of table `t`, nullptr when the table (an absent optional one) or the key
+// is missing: where a message points when the key's value is wrong.
+[[nodiscard]] inline const toml::node* get(const toml::table* t, std::string_view key) {
+  return t == nullptr ? nullptr : t->get(key);
+}
 
 // A closed or half-open interval of accepted numbers and its unit for messages.
 struct Range {
