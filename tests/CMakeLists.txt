@@ -2,6 +2,10 @@
 # Labels: unit (fast, no OS resources), vcan (needs a real kernel vcan: run through
 # scripts/vcan-run), closedloop (simulation-level), bench (benchmarks, smoke-run only).
 
+# Header-only helpers shared by test files (support/*.hpp): one copy, so that the unity
+# builds (cmake/Unity.cmake) never see two files define the same helper.
+include_directories(support)
+
 # Heap-allocation counter linked into the no-allocation tests.
 add_library(usv_test_alloc_counter STATIC support/alloc_counter.cpp)
 target_include_directories(usv_test_alloc_counter PUBLIC support)

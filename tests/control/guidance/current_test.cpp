@@ -4,13 +4,14 @@
 
 #include <cmath>
 
+#include "scalar_cast.hpp"
 #include "usv/control/current_estimator.hpp"
 
 namespace {
 using namespace usv::control;
 
-Scalar S(double v) { return static_cast<Scalar>(v); }
-double D(Scalar v) { return static_cast<double>(v); }
+using usv::control::test::D;
+using usv::control::test::S;
 
 // e' = w sin(psi_bar) + d with psi_bar = A sin(om t) (a weaving vessel), integrated with
 // 200 substeps per tick.

@@ -7,14 +7,16 @@
 
 #include <cmath>
 
+#include "scalar_cast.hpp"
+
 namespace {
 using namespace usv::control;
 
 constexpr double kPiD = 3.14159265358979323846;
 const double kTol = kScalarIsFloat ? 2e-5 : 1e-12;
 
-Scalar S(double v) { return static_cast<Scalar>(v); }
-double D(Scalar v) { return static_cast<double>(v); }
+using usv::control::test::D;
+using usv::control::test::S;
 Scalar rad(double d) { return S(d * kPiD / 180.0); }
 
 TEST(Guidance, ProjectionOnAnEastboundLeg) {

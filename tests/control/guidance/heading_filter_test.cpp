@@ -14,14 +14,15 @@
 
 #include "alloc_counter.hpp"
 #include "closed_loop_harness.hpp"
+#include "scalar_cast.hpp"
 
 namespace {
 using namespace usv::control;
 using usv::control::test::deg2rad;
 using LD = long double;
 
-Scalar S(double v) { return static_cast<Scalar>(v); }
-double D(Scalar v) { return static_cast<double>(v); }
+using usv::control::test::D;
+using usv::control::test::S;
 // "Taken as measured": exact up to the Scalar's rounding of the wrap.
 constexpr double kExact = kScalarIsFloat ? 1e-6 : 1e-12;
 

@@ -12,11 +12,13 @@
 #include <random>
 #include <type_traits>
 
+#include "scalar_cast.hpp"
+
 namespace {
 using namespace usv::control;
 
-Scalar S(double v) { return static_cast<Scalar>(v); }
-double D(Scalar v) { return static_cast<double>(v); }
+using usv::control::test::D;
+using usv::control::test::S;
 // Near the obstacle edge rho ~ 1/gap^3 amplifies the float rounding of the predicted
 // positions (accumulated along the horizon): 1e-3 relative in float, 1e-5 in double.
 const double kRelTol = kScalarIsFloat ? 1e-3 : 1e-5;

@@ -13,6 +13,7 @@
 
 #include "alloc_counter.hpp"
 #include "closed_loop_harness.hpp"
+#include "scalar_cast.hpp"
 
 namespace {
 using namespace usv::control;
@@ -21,8 +22,8 @@ using usv::control::test::deg2rad;
 
 using Ctl = TrackController<60, 10>;
 
-Scalar S(double v) { return static_cast<Scalar>(v); }
-double D(Scalar v) { return static_cast<double>(v); }
+using usv::control::test::D;
+using usv::control::test::S;
 // Grid speeds are computed in Scalar: compare them to decimal speeds within its rounding.
 constexpr double kSpeedTol = kScalarIsFloat ? 1e-6 : 1e-9;
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "canboat_fixture.hpp"
+#include "capture_logger.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/bus_scan.hpp"
 #include "usv/n2k/candump_reader.hpp"
@@ -30,11 +31,7 @@
 namespace usv::fw {
 namespace {
 
-class Lines final : public Logger {
- public:
-  void line(const char* text) noexcept override { lines.emplace_back(text); }
-  std::vector<std::string> lines;
-};
+using test::Lines;
 
 struct Decoded {
   int line = 0;

@@ -17,7 +17,9 @@
 #include <vector>
 
 #include "ais_frames.hpp"
+#include "capture_logger.hpp"
 #include "harness.hpp"
+#include "scan_devices.hpp"
 #include "usv/hal/loopback_bus.hpp"
 #include "usv/hal/manual_clock.hpp"
 #include "usv/n2k/can_id.hpp"
@@ -26,28 +28,6 @@
 
 namespace usv::fw::test {
 namespace {
-
-class Lines final : public Logger {
- public:
-  void line(const char* text) noexcept override { lines.emplace_back(text); }
-  [[nodiscard]] int count(const std::string& needle) const {
-    int n = 0;
-    for (const auto& l : lines) n += l.find(needle) != std::string::npos ? 1 : 0;
-    return n;
-  }
-  std::vector<std::string> lines;
-};
-
-n2k::AddressClaim device(std::uint32_t unique, std::uint8_t function, std::uint8_t cls) {
-  n2k::AddressClaim c;
-  c.unique_number = unique;
-  c.manufacturer_code = 1857;
-  c.device_function = function;
-  c.device_class = cls;
-  c.industry_group = 4;
-  c.arbitrary_address_capable = true;
-  return c;
-}
 
 hal::CanFrame claim_frame(const n2k::AddressClaim& c, std::uint8_t sa) {
   hal::CanFrame f;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "capture_logger.hpp"
 #include "usv/fw/board_config.hpp"
 #include "usv/fw/mission_config.hpp"
 #include "usv/fw/replay.hpp"
@@ -21,16 +22,7 @@
 namespace usv::fw::test {
 namespace {
 
-class AllLines final : public Logger {
- public:
-  void line(const char* text) noexcept override { lines.emplace_back(text); }
-  [[nodiscard]] int count(const std::string& needle) const {
-    int n = 0;
-    for (const auto& l : lines) n += l.find(needle) != std::string::npos ? 1 : 0;
-    return n;
-  }
-  std::vector<std::string> lines;
-};
+using AllLines = Lines;
 
 std::vector<std::string> read_lines(const std::string& path) {
   std::vector<std::string> out;

@@ -12,17 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "capture_logger.hpp"
 #include "usv/fw/alarm_log.hpp"
 #include "usv/fw/modes.hpp"
 
 namespace usv::fw {
 namespace {
 
-class CaptureLogger final : public Logger {
- public:
-  void line(const char* text) noexcept override { lines.emplace_back(text); }
-  std::vector<std::string> lines;
-};
+using CaptureLogger = test::Lines;
 
 // The summaries' "N more line(s)" counts, in order.
 std::vector<unsigned long long> summary_counts(const std::vector<std::string>& lines,

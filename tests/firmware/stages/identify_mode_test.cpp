@@ -11,18 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "capture_logger.hpp"
 #include "stage_fixtures.hpp"
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/pgns.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::identify_mode_test {
 namespace {
-
-class Lines final : public Logger {
- public:
-  void line(const char* text) noexcept override { lines.emplace_back(text); }
-  std::vector<std::string> lines;
-};
 
 struct Rig : PublisherRig {
   Lines lines;
@@ -150,4 +145,4 @@ TEST(IdentifyMode, AStepOnLostSensorsEndsAndReports) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::identify_mode_test

@@ -10,31 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "capture_logger.hpp"
+#include "scan_devices.hpp"
 #include "usv/n2k/messages.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::scan_report_test {
 namespace {
-
-class Lines final : public Logger {
- public:
-  void line(const char* text) noexcept override { lines.emplace_back(text); }
-  [[nodiscard]] int count(const std::string& needle) const {
-    int n = 0;
-    for (const auto& l : lines) n += l.find(needle) != std::string::npos ? 1 : 0;
-    return n;
-  }
-  std::vector<std::string> lines;
-};
-
-std::uint64_t name_of(std::uint32_t unique) {
-  n2k::AddressClaim c;
-  c.unique_number = unique;
-  c.manufacturer_code = 1857;
-  c.device_function = 140;
-  c.device_class = 60;
-  c.industry_group = 4;
-  return n2k::name_of(c);
-}
 
 // A scan that heard one claim: `name` at `address`.
 std::unique_ptr<BusScan> one_device(std::uint64_t name, std::uint8_t address) {
@@ -121,4 +102,4 @@ TEST(ScanReport, AScanThatCouldNotClaimAskedNobody) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::scan_report_test

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "canboat_fixture.hpp"
+#include "capture_logger.hpp"
 #include "stage_fixtures.hpp"
 #include "usv/control/angles.hpp"
 #include "usv/fw/bus_scan.hpp"
@@ -38,7 +39,7 @@
 #error "USV_REAL_N2K_DIR must name the directory of the decompressed recordings"
 #endif
 
-namespace usv::fw::test {
+namespace usv::fw::test::traffic_real_test {
 namespace {
 
 constexpr double kDeg = control::kPi / 180.0;
@@ -47,16 +48,7 @@ constexpr double kDeg = control::kPi / 180.0;
 constexpr std::uint64_t kUsPerLine = 1000;
 constexpr std::uint64_t kTickUs = 80000;
 
-class LinesLogger final : public Logger {
- public:
-  void line(const char* text) noexcept override { lines.emplace_back(text); }
-  [[nodiscard]] int count(const std::string& needle) const {
-    int n = 0;
-    for (const auto& l : lines) n += l.find(needle) != std::string::npos ? 1 : 0;
-    return n;
-  }
-  std::vector<std::string> lines;
-};
+using LinesLogger = Lines;
 
 struct Rig {
   explicit Rig(std::uint8_t ais_address) {
@@ -339,4 +331,4 @@ TEST(TrafficRealBus, ScanListsTheRankedTargets) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::traffic_real_test
