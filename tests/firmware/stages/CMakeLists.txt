@@ -46,3 +46,7 @@ if(TARGET usv_real_n2k_data)
   target_compile_definitions(usv_fw_ais_test PRIVATE
     "USV_REAL_N2K_DIR=\"${CMAKE_BINARY_DIR}/tests/nmea2000/real-n2k\"")
 endif()
+
+# Each file's fixtures (a Rig of its own in most) are in a namespace named after the file,
+# so that a batch of the unity build never sees two of them in one scope.
+usv_unity_build(usv_fw_stages_test usv_fw_ais_test)

@@ -24,7 +24,7 @@
 #error "USV_REAL_N2K_DIR must name the directory of the decompressed recordings"
 #endif
 
-namespace usv::fw::test {
+namespace usv::fw::test::ais_targets_real_test {
 namespace {
 
 constexpr double kDeg = control::kPi / 180.0;
@@ -134,4 +134,4 @@ TEST(AisTargetsRealBus, Can01RecordingFillsTheTable) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::ais_targets_real_test

@@ -17,7 +17,7 @@
 #include "alloc_counter.hpp"
 #include "usv/control/angles.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::ais_targets_test {
 namespace {
 
 constexpr double kDeg = control::kPi / 180.0;
@@ -415,4 +415,4 @@ TEST(AisTargets, SelectGivesWhatOneStableSortOfAllWould) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::ais_targets_test

@@ -21,7 +21,7 @@
 #include "usv/n2k/candump_log.hpp"
 #include "usv/n2k/pgns.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::bus_date_test {
 namespace {
 
 using control::deg_to_rad;
@@ -248,4 +248,4 @@ TEST(BusDate, RealBusDateGivesTheRecordingsVariation) {
 #endif
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::bus_date_test

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace usv::fw::test {
+namespace usv::fw::test::command_guard_test {
 namespace {
 
 struct Guard {
@@ -82,4 +82,4 @@ TEST(CommandGuard, HeadingLossActionHoldsOrCentres) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::command_guard_test

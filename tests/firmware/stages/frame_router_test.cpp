@@ -16,7 +16,7 @@
 #include "usv/n2k/pgns.hpp"
 #include "usv/n2k/proprietary.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::frame_router_test {
 namespace {
 
 struct Rig {
@@ -147,4 +147,4 @@ TEST(FrameRouter, BusDateReachesTheInputs) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::frame_router_test

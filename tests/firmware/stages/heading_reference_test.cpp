@@ -11,7 +11,7 @@
 #include "usv/fw/supervisor.hpp"
 #include "usv/n2k/candump_log.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::heading_reference_test {
 namespace {
 
 struct Inputs {
@@ -104,4 +104,4 @@ TEST(HeadingReference, UnknownReferenceWhileSteeringOnATrueHeadingIsAHeadingLoss
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::heading_reference_test

@@ -11,7 +11,7 @@
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/proprietary.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::lockstep_bus_test {
 namespace {
 
 constexpr std::uint16_t kMfr = 1851;
@@ -95,4 +95,4 @@ TEST(LockstepBus, ClockFilterAddedToTheCallersSet) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::lockstep_bus_test

@@ -17,18 +17,11 @@
 #include "usv/fw/supervisor.hpp"
 #include "usv/n2k/candump_log.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::magnetic_variation_test {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using control::kPi;
 double deg(double d) { return d * kPi / 180.0; }
-
-n2k::VesselHeading magnetic(double heading_rad) {
-  n2k::VesselHeading m;
-  m.heading_rad = heading_rad;
-  m.reference = n2k::DirectionReference::kMagnetic;
-  return m;
-}
 
 // Amsterdam, where the recorded B&G boat is moored.
 constexpr double kLatDeg = 52.37, kLonDeg = 4.90;
@@ -292,4 +285,4 @@ TEST(TrueHeadingAlarm, MagneticWithoutVariationRaisesItAndTrackIsRefused) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::magnetic_variation_test

@@ -10,7 +10,7 @@
 #include "stage_fixtures.hpp"
 #include "usv/control/angles.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::nav_estimate_test {
 namespace {
 
 constexpr double kPi = control::kPi;
@@ -153,4 +153,4 @@ TEST(NavEstimate, UnconfiguredFilterPassesTheRawSampleOn) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::nav_estimate_test

@@ -9,7 +9,7 @@
 
 #include "usv/control/angles.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::obstacles_test {
 namespace {
 
 constexpr double kPi = control::kPi;
@@ -106,4 +106,4 @@ TEST(ObstacleTracks, FullTableDropsAndCounts) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::obstacles_test

@@ -12,7 +12,7 @@
 #include "usv/fw/nav_estimate.hpp"
 #include "usv/fw/supervisor.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::plausibility_test {
 namespace {
 
 using control::deg_to_rad;
@@ -256,4 +256,4 @@ TEST(NavEstimatePlausibility, RefusedSamplesFromTheFirstSourceLetTheSecondTakeOv
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::plausibility_test

@@ -13,7 +13,7 @@
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/pgns.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::publisher_test {
 namespace {
 
 struct Rig : PublisherRig {
@@ -88,4 +88,4 @@ TEST(Publisher, RudderOrderAsGiven) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::publisher_test

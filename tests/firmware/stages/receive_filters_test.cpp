@@ -8,7 +8,7 @@
 #include "usv/hal/can_filter_set.hpp"
 #include "usv/n2k/can_id.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::receive_filters_test {
 namespace {
 
 hal::CanFrame frame(n2k::Pgn pgn, std::uint8_t source, std::uint8_t destination) {
@@ -71,4 +71,4 @@ TEST(ReceiveFilters, OneFilterPerPgnInItsOrder) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::receive_filters_test

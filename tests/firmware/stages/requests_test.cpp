@@ -15,7 +15,7 @@
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/fast_packet.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::requests_test {
 namespace {
 
 struct Rig : PublisherRig {
@@ -97,4 +97,4 @@ TEST(NetworkNack, ToTheRequesterFromOurAddressHeldBackDuringTheHoldOff) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::requests_test

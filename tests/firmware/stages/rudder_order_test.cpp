@@ -21,7 +21,7 @@
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/pgns.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::rudder_order_test {
 namespace {
 
 struct Wire {
@@ -130,4 +130,4 @@ TEST(RudderOrder, LimitStepsAgreeWithTheDecodersProduct) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::rudder_order_test

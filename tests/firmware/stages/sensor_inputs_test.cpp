@@ -7,7 +7,7 @@
 #include "stage_fixtures.hpp"
 #include "usv/control/angles.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::sensor_inputs_test {
 namespace {
 
 struct Inputs {
@@ -179,4 +179,4 @@ TEST(SensorInputs, MissingFieldRejected) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::sensor_inputs_test

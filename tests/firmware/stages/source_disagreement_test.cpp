@@ -17,7 +17,7 @@
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_log.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::source_disagreement_test {
 namespace {
 
 using control::deg_to_rad;
@@ -152,4 +152,4 @@ TEST(SourceDisagreement, RealBusTwoCompassesThatDisagree) {
 #endif
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::source_disagreement_test

@@ -54,6 +54,19 @@ inline hal::CanFrame heading_frame(double rad, std::uint8_t source) {
   return frame_of(m, source);
 }
 
+// A magnetic heading without the variation field: it stays magnetic unless a variation is
+// known from elsewhere (the board, PGN 127258 or the WMM).
+inline n2k::VesselHeading magnetic(double heading_rad) {
+  n2k::VesselHeading m;
+  m.heading_rad = heading_rad;
+  m.reference = n2k::DirectionReference::kMagnetic;
+  return m;
+}
+
+inline hal::CanFrame magnetic_heading_frame(double rad, std::uint8_t source) {
+  return frame_of(magnetic(rad), source);
+}
+
 inline hal::CanFrame rate_frame(double radps, std::uint8_t source) {
   n2k::RateOfTurn m;
   m.rate_radps = radps;

@@ -6,7 +6,7 @@
 
 #include "stage_fixtures.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::supervisor_test {
 namespace {
 
 struct Rig {
@@ -43,13 +43,6 @@ TEST(Supervisor, HeadingLossIsTheFailsafeOnlyWhileSteering) {
   r.sup.sensors(1080001 + r.board.heading_timeout_us, r.in, false);
   EXPECT_TRUE(r.alarms.active(Alarm::kHeadingLost));
   EXPECT_EQ(r.diag.heading_failsafe_entries, 1u);  // not steering: no failsafe entry
-}
-
-hal::CanFrame magnetic_heading_frame(double rad, std::uint8_t source) {
-  n2k::VesselHeading m;
-  m.heading_rad = rad;
-  m.reference = n2k::DirectionReference::kMagnetic;  // no variation field
-  return frame_of(m, source);
 }
 
 // The rig has no board variation and no WMM date: a magnetic heading stays magnetic.
@@ -170,4 +163,4 @@ TEST(Supervisor, RudderJamAfterItsHoldTime) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::supervisor_test

@@ -16,7 +16,7 @@
 #include "usv/fw/obstacles.hpp"
 #include "usv/fw/traffic.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::traffic_obstacles_test {
 namespace {
 
 constexpr double kDeg = control::kPi / 180.0;
@@ -156,4 +156,4 @@ TEST(TrafficObstacles, MissionObstaclesKeepTheirSlotsAndHintsAreReset) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::traffic_obstacles_test

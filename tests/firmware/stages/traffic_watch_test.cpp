@@ -13,7 +13,7 @@
 #include "stage_fixtures.hpp"
 #include "usv/control/angles.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::traffic_watch_test {
 namespace {
 
 constexpr double kPi = control::kPi;
@@ -30,13 +30,6 @@ struct Rig {
     in.take(r, f, 10, t, true, diag, log);
   }
 };
-
-hal::CanFrame magnetic_heading_frame(double rad, std::uint8_t source) {
-  n2k::VesselHeading m;
-  m.heading_rad = rad;
-  m.reference = n2k::DirectionReference::kMagnetic;  // no variation: stays magnetic
-  return frame_of(m, source);
-}
 
 TEST(TrafficWatch, GroundVelocityFromAFreshCogSog) {
   Rig r;
@@ -149,4 +142,4 @@ TEST(TrafficWatch, TickCopiesTheCountersIntoTheDiagnostics) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::traffic_watch_test

@@ -17,17 +17,10 @@
 #include "usv/n2k/can_id.hpp"
 #include "usv/n2k/candump_log.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::variation_role_test {
 namespace {
 
 using control::deg_to_rad;
-
-n2k::VesselHeading magnetic(double heading_rad) {
-  n2k::VesselHeading m;
-  m.heading_rad = heading_rad;
-  m.reference = n2k::DirectionReference::kMagnetic;
-  return m;
-}
 
 hal::CanFrame variation_frame(double rad, std::uint8_t source) {
   n2k::MagneticVariation v;
@@ -268,4 +261,4 @@ TEST(MagneticCog, RealBusZg100CourseMadeTrueBy127258) {
 #endif
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::variation_role_test
