@@ -16,7 +16,7 @@
 #include "usv/control/horizons.hpp"
 #include "usv/control/model.hpp"
 
-namespace usv::fw {
+namespace usv::fw::mission_config_test {
 namespace {
 
 using test::TomlDoc;
@@ -620,9 +620,9 @@ TEST(MissionConfig, BoardFileGivenAsMissionIsNamedAsSuch) {
 }
 
 }  // namespace
-}  // namespace usv::fw
+}  // namespace usv::fw::mission_config_test
 
-namespace usv::fw {
+namespace usv::fw::mission_config_test {
 namespace {
 
 // Byte-level corruption of valid files (deterministic): the loaders either accept the
@@ -673,4 +673,4 @@ TEST(ConfigRobustness, CorruptedFilesAreAcceptedOrRefusedCleanly) {
 }
 
 }  // namespace
-}  // namespace usv::fw
+}  // namespace usv::fw::mission_config_test
