@@ -11,6 +11,7 @@ file(GLOB USV_FW_CORE_TESTS CONFIGURE_DEPENDS core/*_test.cpp)
 if(USV_FW_CORE_TESTS)
 add_executable(usv_fw_core_test ${USV_FW_CORE_TESTS})
 target_link_libraries(usv_fw_core_test PRIVATE usv_fw_core usv_warnings GTest::gtest_main)
+usv_unity_build(usv_fw_core_test)
 gtest_discover_tests(usv_fw_core_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 

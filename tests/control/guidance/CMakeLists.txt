@@ -14,6 +14,7 @@ add_executable(usv_guidance_test
   geodesy_test.cpp guidance_test.cpp risk_test.cpp current_test.cpp rudder_hold_test.cpp)
 target_link_libraries(usv_guidance_test PRIVATE usv_control usv_warnings GTest::gtest_main)
 gtest_discover_tests(usv_guidance_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
+usv_unity_build(usv_guidance_test)
 
 if(EXISTS "${PROJECT_SOURCE_DIR}/control/include/usv/control/mpc.hpp"
    AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_test.cpp")
