@@ -4,6 +4,7 @@ add_executable(usv_fw_config_test board_config_test.cpp mission_config_test.cpp 
 target_link_libraries(usv_fw_config_test PRIVATE usv_fw_config usv_control usv_warnings
                                                  GTest::gtest_main)
 target_include_directories(usv_fw_config_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+usv_unity_build(usv_fw_config_test)
 # The shipped boards/ and sim_host/scenarios/ files are read from the source tree.
 get_filename_component(USV_FW_CONFIG_SRC_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 target_compile_definitions(usv_fw_config_test PRIVATE USV_SOURCE_DIR="${USV_FW_CONFIG_SRC_ROOT}")
