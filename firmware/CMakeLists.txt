@@ -16,6 +16,7 @@ endif()
 add_library(usv_fw_core STATIC ${USV_FW_CORE_SOURCES})
 target_include_directories(usv_fw_core PUBLIC include)
 target_link_libraries(usv_fw_core PUBLIC usv_hal_api usv_control PRIVATE usv_warnings)
+usv_unity_build(usv_fw_core)
 
 set(USV_FW_DEPS usv_control usv_hal usv_nmea2000 usv_fw_config)
 set(USV_FW_DEPS_OK ON)
@@ -45,6 +46,9 @@ if(USV_FW_DEPS_OK)
   target_precompile_headers(usv_firmware PRIVATE <algorithm> <array> <cmath> <cstdint>
                             <cstdio> <cstring> <string> <usv/fw/runners.hpp>
                             <usv/fw/replay.hpp>)
+  # steering.cpp instantiates the track controllers: code generation, which a batch does
+  # not shorten (cmake/Unity.cmake).
+  usv_unity_build(usv_firmware ALONE src/steering.cpp)
 
   add_executable(usv-autopilot src/main.cpp src/platform_linux.cpp)
   target_link_libraries(usv-autopilot PRIVATE usv_firmware usv_hal_socketcan usv_warnings
@@ -52,4 +56,5 @@ if(USV_FW_DEPS_OK)
   target_compile_definitions(usv-autopilot PRIVATE
     USV_VERSION="${PROJECT_VERSION}")
   install(TARGETS usv-autopilot RUNTIME DESTINATION bin)
+  usv_unity_build(usv-autopilot)
 endif()

@@ -18,6 +18,7 @@ target_link_libraries(usv_autopilot_test PRIVATE usv_firmware usv_hal usv_nmea20
 target_compile_definitions(usv_autopilot_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"
                                                    USV_EXPECTED_VERSION="${PROJECT_VERSION}")
 gtest_discover_tests(usv_autopilot_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 120)
+usv_unity_build(usv_autopilot_test)
 
 # --replay --engage on a real recording (tests/data/real-n2k, decompressed by tests/nmea2000).
 if(TARGET usv_real_n2k_data)

@@ -9,6 +9,7 @@ if(TARGET usv_real_n2k_data)
     "USV_REAL_N2K_DIR=\"${CMAKE_BINARY_DIR}/tests/nmea2000/real-n2k\"")
 endif()
 gtest_discover_tests(usv_fw_identify_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+usv_unity_build(usv_fw_identify_test)
 
 # The command line: usv-autopilot --identify on the real recording without a speed refuses
 # with the reason and exit status 1 (0: a [vessel] table, 2: an unreadable file). The
