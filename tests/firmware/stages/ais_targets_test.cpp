@@ -18,7 +18,7 @@
 #include "usv/control/angles.hpp"
 #include "usv/fw/ais_risk.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::ais_targets_test {
 namespace {
 
 constexpr double kDeg = control::kPi / 180.0;
@@ -674,4 +674,4 @@ TEST(AisTargets, EveryTargetIsEvaluatedWithinTheSweepBound) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::ais_targets_test

@@ -16,7 +16,7 @@
 #include "usv/control/angles.hpp"
 #include "usv/control/geodesy.hpp"
 
-namespace usv::fw::test {
+namespace usv::fw::test::traffic_watch_test {
 namespace {
 
 constexpr double kPi = control::kPi;
@@ -35,13 +35,6 @@ struct Rig {
     in.take(r, f, 10, t, true, diag, log);
   }
 };
-
-hal::CanFrame magnetic_heading_frame(double rad, std::uint8_t source) {
-  n2k::VesselHeading m;
-  m.heading_rad = rad;
-  m.reference = n2k::DirectionReference::kMagnetic;  // no variation: stays magnetic
-  return frame_of(m, source);
-}
 
 TEST(TrafficWatch, GroundVelocityFromAFreshCogSog) {
   Rig r;
@@ -242,4 +235,4 @@ TEST(TrafficWatch, AnInsufficientDecisionIsLoggedAndRaisesTheAlarmUntilNoneIs) {
 }
 
 }  // namespace
-}  // namespace usv::fw::test
+}  // namespace usv::fw::test::traffic_watch_test
