@@ -167,7 +167,11 @@ for stage in "${stages[@]}"; do
         || { cat "$ROOT/build/host-debug.configure.log"; ok=0; }
       if ((ok)); then
         tidy_re=${USV_TIDY_FILES:-$(tidy_files)}
-        if [[ -n $tidy_re ]]; then
+        if [[ $tidy_re == . && -z ${USV_TIDY_FILES:-} ]]; then
+          # The whole tree: when it is clean, the record is written (.ci/tidy-clean in this
+          # clone; committing it lets the next run read only what changes after it).
+          "$ROOT/scripts/tidy.sh" --record "$ROOT/build/host-debug" || ok=0
+        elif [[ -n $tidy_re ]]; then
           TIDY_ALLOW_EMPTY=1 "$ROOT/scripts/tidy.sh" "$ROOT/build/host-debug" "$tidy_re" || ok=0
         fi
         "$ROOT/scripts/check-fw-objects.sh" "$ROOT/build/host-debug" || ok=0
