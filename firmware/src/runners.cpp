@@ -74,7 +74,10 @@ RunSummary run_lockstep(Autopilot& ap, LockstepBus& bus, hal::MonotonicClock& cl
       stats.last_compute_us = end - begin;
       if (stats.last_compute_us > stats.max_compute_us)
         stats.max_compute_us = stats.last_compute_us;
-      if (stats.last_compute_us > kTickPeriodUs) ++stats.overruns;
+      // No overruns here: the simulator waits for every tick, so a tick's time on this host
+      // (an emulated guest, a loaded machine) is no deadline missed on the water. Counted, it
+      // would raise the overrun alarm and send a status when the host is slow, not when the
+      // simulated run asks for one, and a run would differ from the same run in-process.
       ap.note_tick_timing(stats);
       TickStart t;
       t.index = c.tick;

@@ -21,9 +21,10 @@
 #       the other. USV_HIL_JOBS=2 runs two at once, each on its own vcan (vcan0, vcan1),
 #       at most one per CPU; not the default: in one run of 9 (load 12) the autopilot's
 #       first mode report crossed the vcan one tick earlier than over the loopback
-#       (colreg-overtaking, the trajectory's mode column at t = 0.48 s), a start-up race
-#       that two runs sharing the guest's two CPUs presumably make likelier (9 of 9 passed
-#       in 3 other runs two at a time, in 2 one at a time, and in 2 one a guest).
+#       (colreg-overtaking, the trajectory's mode column at t = 0.48 s). The cause, found
+#       later: a tick that took the starved guest over 80 ms counted as an overrun, whose
+#       alarm sent a status frame early; the lock-step runner no longer counts overruns
+#       (test LockstepRunner.*). Two at a time has not been measured since.
 #   hil_vcan.sh --result OUTDIR NAME           prints NAME's log and exits with its status
 #       (1 with a message if the batch left no result for NAME).
 set -eu

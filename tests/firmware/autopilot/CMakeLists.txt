@@ -12,7 +12,8 @@ add_executable(usv_autopilot_test
   replay_test.cpp
   sensor_noise_test.cpp
   traffic_test.cpp
-  colreg_test.cpp)
+  colreg_test.cpp
+  lockstep_runner_test.cpp)
 target_link_libraries(usv_autopilot_test PRIVATE usv_firmware usv_hal usv_nmea2000
                                                  usv_warnings GTest::gtest_main)
 target_compile_definitions(usv_autopilot_test PRIVATE USV_SOURCE_DIR="${USV_FW_SRC_ROOT}"

@@ -3,7 +3,8 @@
 //   run_realtime  absolute deadlines on the monotonic clock (tick n at start + n * 80 ms),
 //                 overruns and skipped ticks counted (TickScheduler)
 //   run_lockstep  one tick per simulator clock frame (LockstepBus); now = the clock
-//                 frame's time
+//                 frame's time; compute times measured, no overruns (no deadline: the
+//                 simulator waits for each tick)
 //   run_replay    (replay.hpp) offline on a candump -L log
 // The runners block until `stop` becomes non-zero (a signal handler sets it) and then
 // call Autopilot::shutdown. No heap inside the loops; the observer is called after every
