@@ -1,13 +1,20 @@
 // Guidance geometry on hand-computed cases: projection, signs, wrap-around at +-pi, leg
 // switching (acceptance radius and passing the end), arrival, the heading-hold line and
-// the route's error values.
+// the route's error values; the angle wrap's shortcut against std::fmod, bit for bit.
 #include "usv/control/guidance.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <type_traits>
+#include <vector>
 
 #include "scalar_cast.hpp"
+#include "usv/control/angles.hpp"
 
 namespace {
 using namespace usv::control;
@@ -18,6 +25,77 @@ const double kTol = kScalarIsFloat ? 2e-5 : 1e-12;
 using usv::control::test::D;
 using usv::control::test::S;
 Scalar rad(double d) { return S(d * kPiD / 180.0); }
+
+// fmod_two_pi skips std::fmod for |a| < 4 pi; wrap_pi and wrap_two_pi use it. Each must
+// give std::fmod's bits (and the wraps those of their std::fmod form) for every input: the
+// boundaries +-2 pi and +-4 pi and their neighbours, +-0, random angles out to +-40 pi,
+// large values, infinities and NaN. In double and in float.
+template <typename T>
+std::vector<T> wrap_samples() {
+  const T two_pi = static_cast<T>(2.0 * kPiD);
+  const T inf = std::numeric_limits<T>::infinity();
+  std::vector<T> v = {T(0),
+                      -T(0),
+                      inf,
+                      -inf,
+                      std::numeric_limits<T>::quiet_NaN(),
+                      T(1e30),
+                      T(-1e30),
+                      std::numeric_limits<T>::denorm_min(),
+                      static_cast<T>(kPiD)};
+  for (const T edge :
+       {two_pi, two_pi + two_pi, static_cast<T>(kPiD), T(3) * static_cast<T>(kPiD)}) {
+    for (const T e : {edge, -edge}) {
+      T lo = e, hi = e;
+      for (int k = 0; k < 4; ++k) {
+        v.push_back(lo);
+        v.push_back(hi);
+        lo = std::nextafter(lo, -inf);
+        hi = std::nextafter(hi, inf);
+      }
+    }
+  }
+  std::mt19937 rng(20261221);
+  std::uniform_real_distribution<double> u(-40 * kPiD, 40 * kPiD);
+  for (int k = 0; k < 20000; ++k) v.push_back(static_cast<T>(u(rng)));
+  return v;
+}
+
+template <typename T>
+bool same_bits(T a, T b) {
+  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+  static_assert(sizeof(Bits) == sizeof(T), "a float or a double");
+  Bits ua = 0, ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
+}
+
+template <typename T>
+void expect_wraps_as_fmod() {
+  const T two_pi = static_cast<T>(2.0 * kPiD), pi = static_cast<T>(kPiD);
+  int checked = 0;
+  for (const T a : wrap_samples<T>()) {
+    const T f = std::fmod(a, two_pi);
+    EXPECT_TRUE(same_bits(fmod_two_pi(a), f) || (std::isnan(f) && std::isnan(fmod_two_pi(a)))) << a;
+    T w = std::fmod(a + pi, two_pi);
+    if (w <= T(0)) w += two_pi;
+    w -= pi;
+    EXPECT_TRUE(same_bits(wrap_pi(a), w) || (std::isnan(w) && std::isnan(wrap_pi(a)))) << a;
+    T w2 = f;
+    if (w2 < T(0)) w2 += two_pi;
+    if (w2 >= two_pi) w2 -= two_pi;
+    EXPECT_TRUE(same_bits(wrap_two_pi(a), w2) || (std::isnan(w2) && std::isnan(wrap_two_pi(a))))
+        << a;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20000);
+}
+
+TEST(Angles, WrapsGiveStdFmodsBitsInDoubleAndFloat) {
+  expect_wraps_as_fmod<double>();
+  expect_wraps_as_fmod<float>();
+}
 
 TEST(Guidance, ProjectionOnAnEastboundLeg) {
   Leg l;

@@ -23,20 +23,39 @@ template <typename S>
   return rad * static_cast<S>(180.0 / kPi);
 }
 
-// Wrap to (-pi, pi]. Cost: one fmod. Finite input gives finite output; NaN stays NaN.
+// std::fmod(a, 2 pi) (2 pi rounded to S), the same bits for every input, without the call
+// for the angles met in practice: for |a| < 2 pi fmod returns a itself, and for
+// 2 pi <= |a| < 4 pi it returns +-(|a| - 2 pi) (the sign of a, also for a zero result),
+// which the subtraction gives exactly (its operands are within a factor of two of each
+// other: Sterbenz's lemma). Elsewhere, and for NaN and infinities, std::fmod. Cost: two
+// compares, or one fmod.
+template <typename S>
+[[nodiscard]] S fmod_two_pi(S a) noexcept {
+  const S two_pi = static_cast<S>(2.0 * kPi);
+  const S m = std::fabs(a);
+  if (m < two_pi) return a;
+  if (m < two_pi + two_pi) {
+    const S r = m - two_pi;  // for a = -2 pi, -0 as fmod's (the sign of a)
+    return a > S(0) ? r : -r;
+  }
+  return std::fmod(a, two_pi);
+}
+
+// Wrap to (-pi, pi]. Cost: a few compares (one fmod beyond 3 pi). Finite input gives
+// finite output; NaN stays NaN.
 template <typename S>
 [[nodiscard]] S wrap_pi(S a) noexcept {
   const S two_pi = static_cast<S>(2.0 * kPi);
-  S w = std::fmod(a + static_cast<S>(kPi), two_pi);
+  S w = fmod_two_pi(a + static_cast<S>(kPi));
   if (w <= S(0)) w += two_pi;
   return w - static_cast<S>(kPi);
 }
 
-// Wrap to [0, 2 pi): compass headings on the bus.
+// Wrap to [0, 2 pi): compass headings on the bus. Cost as wrap_pi.
 template <typename S>
 [[nodiscard]] S wrap_two_pi(S a) noexcept {
   const S two_pi = static_cast<S>(2.0 * kPi);
-  S w = std::fmod(a, two_pi);
+  S w = fmod_two_pi(a);
   if (w < S(0)) w += two_pi;
   if (w >= two_pi) w -= two_pi;
   return w;
@@ -50,8 +69,12 @@ template <typename S>
 
 // Unit velocity direction of a compass heading in the local (east, north) frame.
 template <typename S>
-[[nodiscard]] S east_component(S heading_rad) noexcept { return std::sin(heading_rad); }
+[[nodiscard]] S east_component(S heading_rad) noexcept {
+  return std::sin(heading_rad);
+}
 template <typename S>
-[[nodiscard]] S north_component(S heading_rad) noexcept { return std::cos(heading_rad); }
+[[nodiscard]] S north_component(S heading_rad) noexcept {
+  return std::cos(heading_rad);
+}
 
 }  // namespace usv::control
