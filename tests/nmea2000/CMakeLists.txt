@@ -10,7 +10,10 @@ add_executable(usv_n2k_test
   magnetic_variation_test.cpp
   product_info_test.cpp
   no_alloc_test.cpp
-  ais_test.cpp)
+  ais_test.cpp
+  fields_test.cpp)
+# fields_test.cpp reads the codecs' private bit-field helpers.
+target_include_directories(usv_n2k_test PRIVATE ${PROJECT_SOURCE_DIR}/hal/nmea2000/src)
 target_link_libraries(usv_n2k_test PRIVATE usv_nmea2000 usv_nmea2000_io usv_test_alloc_counter
                                            usv_warnings GTest::gtest_main)
 gtest_discover_tests(usv_n2k_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -14,25 +14,33 @@
 namespace usv::n2k::detail {
 
 // Reads `len` (1..64) bits at bit offset `off`, LSB first. Caller guarantees the range
-// lies inside the buffer.
+// lies inside the buffer (only the bytes holding those bits are read). A byte at a time:
+// the fields are byte-aligned or nearly so, and a bit at a time made decoding a 32-bit
+// field cost about 200 instructions.
 inline std::uint64_t get_bits(const std::uint8_t* d, unsigned off, unsigned len) noexcept {
-  std::uint64_t v = 0;
-  for (unsigned i = 0; i < len; ++i) {
-    const unsigned b = off + i;
-    if ((d[b >> 3] >> (b & 7u)) & 1u) v |= std::uint64_t{1} << i;
-  }
-  return v;
+  const std::uint8_t* p = d + (off >> 3);
+  const unsigned shift = off & 7u;
+  std::uint64_t v = static_cast<std::uint64_t>(*p >> shift);
+  // got < len <= 64 before each shift: no shift by 64 or more.
+  for (unsigned got = 8u - shift; got < len; got += 8u) v |= std::uint64_t{*++p} << got;
+  return len >= 64 ? v : v & ((std::uint64_t{1} << len) - 1u);
 }
 
+// Writes the low `len` (1..64) bits of v at bit offset `off`, LSB first, keeping the
+// other bits of the bytes it touches. A byte at a time, as get_bits.
 inline void put_bits(std::uint8_t* d, unsigned off, unsigned len, std::uint64_t v) noexcept {
-  for (unsigned i = 0; i < len; ++i) {
-    const unsigned b = off + i;
-    const auto mask = static_cast<std::uint8_t>(1u << (b & 7u));
-    if ((v >> i) & 1u) {
-      d[b >> 3] = static_cast<std::uint8_t>(d[b >> 3] | mask);
-    } else {
-      d[b >> 3] = static_cast<std::uint8_t>(d[b >> 3] & static_cast<std::uint8_t>(~mask));
-    }
+  std::uint8_t* p = d + (off >> 3);
+  unsigned shift = off & 7u;
+  for (unsigned done = 0; done < len; ++p) {
+    const unsigned room = 8u - shift;
+    const unsigned n = len - done < room ? len - done : room;
+    const auto field = static_cast<unsigned>((1u << n) - 1u);
+    const auto mask = static_cast<std::uint8_t>(field << shift);
+    const auto bits =
+        static_cast<std::uint8_t>((static_cast<unsigned>(v >> done) & field) << shift);
+    *p = static_cast<std::uint8_t>((*p & static_cast<std::uint8_t>(~mask)) | bits);
+    done += n;
+    shift = 0;
   }
 }
 
