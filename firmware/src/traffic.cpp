@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "usv/control/angles.hpp"
+#include "usv/fw/ais_risk.hpp"
 #include "usv/n2k/ais.hpp"
 #include "usv/n2k/pgns.hpp"
 
@@ -98,17 +99,18 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
     in.heading_rad = static_cast<control::Scalar>(r.heading_rad);
     in.clearance_m = static_cast<control::Scalar>(r.domain_radius_m);
     in.privileged = r.privileged;
+    // The ranking's CPA is compute_cpa of this motion against our own point of this tick
+    // (select() evaluates every target it hands on, at now_us, against own_point(own), as
+    // `me.motion` below is): the tracker takes it instead of computing it again.
+    cpas_[i] = r.cpa;
   }
   control::OwnVessel me;
-  me.motion.x_m = static_cast<control::Scalar>(own.x_m);
-  me.motion.y_m = static_cast<control::Scalar>(own.y_m);
-  me.motion.vx_mps = static_cast<control::Scalar>(own.vx_mps);
-  me.motion.vy_mps = static_cast<control::Scalar>(own.vy_mps);
+  me.motion = ais::own_point(own);  // the point select() ranked against
   me.heading_rad = static_cast<control::Scalar>(own_heading_rad);
   // Seconds from the first tick: a float Scalar keeps millisecond resolution for hours.
   const auto now_s =
       static_cast<control::Scalar>(static_cast<double>(now_us - first_tick_us_) * 1e-6);
-  tracker_.step(now_s, me, inputs_.data(), static_cast<int>(n_), decisions_.data(),
+  tracker_.step(now_s, me, inputs_.data(), cpas_.data(), static_cast<int>(n_), decisions_.data(),
                 static_cast<control::Scalar>(resume_course_rad));
   log_changes(now_us, log);
   tracked_lines_.flush(kTrackedLine, log, now_us);

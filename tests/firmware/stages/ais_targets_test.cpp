@@ -562,7 +562,10 @@ TEST(AisTargets, SelectGivesWhatTheAmortisedRuleAndOneStableSortWould) {
     const std::vector<RankedTarget> want = model.select(tab, now, own, max);
     ASSERT_EQ(n, want.size()) << tick;
     ASSERT_EQ(n, own.valid ? std::min(all.size(), max) : 0u) << tick;
-    std::size_t at = 0;  // out is in the exact ranking's order, every field of now
+    // out is in the exact ranking's order, every field of now: its CPA is compute_cpa
+    // against own_point(own) of this call, bit for bit, which Traffic hands to the COLREG
+    // tracker in place of computing it again.
+    std::size_t at = 0;
     for (std::size_t i = 0; i < n; ++i) {
       ASSERT_TRUE(same_target(out[i], want[i])) << "tick " << tick << " rank " << i;
       while (at < all.size() && all[at].mmsi != out[i].mmsi) ++at;

@@ -125,10 +125,23 @@ class ColregTracker {
   void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, int n,
             ColregDecision* out,
             Scalar resume_course_rad = std::numeric_limits<Scalar>::quiet_NaN()) noexcept {
+    step(now_s, own, targets, nullptr, n, out, resume_course_rad);
+  }
+
+  // The same with each target's CPA on our present velocity given: cpas[i] must be
+  // compute_cpa(own.motion, targets[i].motion) (a caller that ranked the targets by it this
+  // step has it), and the decisions are then the same bits as step()'s, without computing
+  // it again (two hypot a target). cpas null: computed here.
+  void step(Scalar now_s, const OwnVessel& own, const TrafficTarget* targets, const Cpa* cpas,
+            int n, ColregDecision* out,
+            Scalar resume_course_rad = std::numeric_limits<Scalar>::quiet_NaN()) noexcept {
     resume_course_rad_ = resume_course_rad;
     for (Slot& s : slots_) s.seen = false;
     diag_.insufficient_now = 0;
-    for (int i = 0; i < n; ++i) out[i] = decide(now_s, own, targets[i]);
+    for (int i = 0; i < n; ++i) {
+      const TrafficTarget& t = targets[i];
+      out[i] = decide(now_s, own, t, cpas != nullptr ? cpas[i] : compute_cpa(own.motion, t.motion));
+    }
     for (Slot& s : slots_) {
       if (s.used && !s.seen) {
         s = Slot{};
@@ -234,7 +247,9 @@ class ColregTracker {
     ++diag_.engagements;
   }
 
-  ColregDecision decide(Scalar now_s, const OwnVessel& own, const TrafficTarget& t) noexcept {
+  // `cpa`: compute_cpa(own.motion, t.motion) (step's).
+  ColregDecision decide(Scalar now_s, const OwnVessel& own, const TrafficTarget& t,
+                        const Cpa& cpa) noexcept {
     ColregDecision d;
     d.id = t.id;
     d.course_rad = wrap_two_pi(own.heading_rad);
@@ -244,7 +259,7 @@ class ColregTracker {
       return d;
     }
     const Scalar clearance = t.clearance_m > p_.min_cpa_m ? t.clearance_m : p_.min_cpa_m;
-    d.cpa = compute_cpa(own.motion, t.motion);
+    d.cpa = cpa;
     d.geometry = encounter_geometry(own, t);
     Slot tmp;
     Slot* s = slot_for(t.id);

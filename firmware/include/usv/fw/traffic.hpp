@@ -120,6 +120,7 @@ class Traffic {
   bool ticked_ = false;
   std::array<RankedTarget, kMaxTracked> ranked_{};
   std::array<control::TrafficTarget, kMaxTracked> inputs_{};
+  std::array<control::Cpa, kMaxTracked> cpas_{};  // the ranking's, for the tracker
   std::array<control::ColregDecision, kMaxTracked> decisions_{};
   std::size_t n_ = 0;
   // The last tick's targets and encounters, for the log lines of changes.
