@@ -5,9 +5,14 @@
 // 1, 2 and 4 m/s judged by the distance kept and the side passed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <random>
+#include <type_traits>
 
 #include "usv/control/colreg.hpp"
 
@@ -870,6 +875,109 @@ TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
     EXPECT_GE(r.min_range, 18.0) << "overtaking at " << v;
     EXPECT_EQ(r.side_changes, 0) << "overtaking at " << v;
   }
+}
+
+// The tracker finds a target's held state first in the slot the same rank had at the last
+// step (checked against the id), and takes the caller's CPAs when given them. Neither may
+// change a decision: twelve vessels about us for 300 steps, engaging, altering, returning
+// and released, our course that of the first alteration decided; one tracker is given
+// them in a fixed order and computes the CPAs, the other in an order shuffled every step,
+// with two of them dropped for a while and back, and the CPAs given. Every decision, by
+// id, and the diagnostics are the same bits. A slot taken from the last step's rank
+// without the id check (or a free slot's hint followed) gives another target's state.
+template <typename T>
+bool same_bits(const T& a, const T& b) {
+  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+  static_assert(sizeof(Bits) == sizeof(T), "a float or a double");
+  Bits ua = 0, ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
+}
+
+bool same_decision(const ColregDecision& a, const ColregDecision& b) {
+  return a.id == b.id && a.encounter == b.encounter && a.role == b.role && a.side == b.side &&
+         same_bits(a.alteration_rad, b.alteration_rad) && same_bits(a.course_rad, b.course_rad) &&
+         a.alteration_sufficient == b.alteration_sufficient && a.returning == b.returning &&
+         a.cpa.status == b.cpa.status && same_bits(a.cpa.range_m, b.cpa.range_m) &&
+         same_bits(a.cpa.range_rate_mps, b.cpa.range_rate_mps) &&
+         same_bits(a.cpa.tcpa_s, b.cpa.tcpa_s) && same_bits(a.cpa.dcpa_m, b.cpa.dcpa_m) &&
+         same_bits(a.geometry.relative_bearing_rad, b.geometry.relative_bearing_rad) &&
+         same_bits(a.geometry.aspect_rad, b.geometry.aspect_rad);
+}
+
+TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
+  constexpr int kN = 12;
+  std::array<TrafficTarget, kN> fleet{};
+  const double own_v = 2;
+  for (int k = 0; k < kN; ++k) {
+    const double course = 30.0 * k + 7;
+    fleet[static_cast<std::size_t>(k)] =
+        k % 3 == 2 ? target_at(static_cast<std::uint32_t>(100 + k), 40.0 * k - 200, 300 - 25.0 * k,
+                               course, 1.5)
+                   : collision(static_cast<std::uint32_t>(100 + k), own_v, course, 1 + 0.2 * k,
+                               60 + 8 * k);
+  }
+  OwnVessel own = own_at(0, 0, 0, own_v);
+  ColregTracker<> plain, hinted;
+  std::mt19937 rng(11);
+  std::array<TrafficTarget, kN> in_a{}, in_b{};
+  std::array<Cpa, kN> cpas{};
+  std::array<ColregDecision, kN> out_a{}, out_b{};
+  const double dt = 0.5;
+  int altering_steps = 0;
+  for (int step = 0; step < 300; ++step) {
+    const double now = step * dt;
+    int n = 0;
+    for (int k = 0; k < kN; ++k) {
+      const bool away =
+          (k == 1 && step >= 40 && step < 90) || (k == 4 && step >= 150 && step < 160);
+      if (away) continue;
+      TrafficTarget t = fleet[static_cast<std::size_t>(k)];
+      t.motion.x_m += S(t.motion.vx_mps * now);
+      t.motion.y_m += S(t.motion.vy_mps * now);
+      in_a[static_cast<std::size_t>(n++)] = t;
+    }
+    in_b = in_a;
+    std::shuffle(in_b.begin(), in_b.begin() + n, rng);
+    for (int i = 0; i < n; ++i) {
+      cpas[static_cast<std::size_t>(i)] =
+          compute_cpa(own.motion, in_b[static_cast<std::size_t>(i)].motion);
+    }
+    plain.step(S(now), own, in_a.data(), n, out_a.data());
+    hinted.step(S(now), own, in_b.data(), cpas.data(), n, out_b.data());
+    for (int i = 0; i < n; ++i) {
+      const ColregDecision& a = out_a[static_cast<std::size_t>(i)];
+      int j = 0;
+      while (j < n && out_b[static_cast<std::size_t>(j)].id != a.id) ++j;
+      ASSERT_LT(j, n);
+      ASSERT_TRUE(same_decision(a, out_b[static_cast<std::size_t>(j)]))
+          << "step " << step << " id " << a.id;
+    }
+    // Our course: the first alteration decided (kinematic: the velocity turns at once).
+    double course = 0;
+    for (int i = 0; i < n; ++i) {
+      const ColregDecision& a = out_a[static_cast<std::size_t>(i)];
+      if (a.role == ColregRole::kGiveWay || a.role == ColregRole::kStandOnActing) {
+        course = static_cast<double>(a.course_rad) / kDeg;
+        ++altering_steps;
+        break;
+      }
+    }
+    own.motion.x_m += S(own.motion.vx_mps * dt);
+    own.motion.y_m += S(own.motion.vy_mps * dt);
+    own = own_at(static_cast<double>(own.motion.x_m), static_cast<double>(own.motion.y_m), course,
+                 own_v);
+  }
+  const ColregDiagnostics &da = plain.diagnostics(), &db = hinted.diagnostics();
+  EXPECT_EQ(da.engagements, db.engagements);
+  EXPECT_EQ(da.releases, db.releases);
+  EXPECT_EQ(da.stand_on_actions, db.stand_on_actions);
+  EXPECT_EQ(da.insufficient, db.insufficient);
+  // The run does exercise the tracker: encounters begun, altered for, and ended.
+  EXPECT_GE(da.engagements, 6u);
+  EXPECT_GE(da.releases, 3u);
+  EXPECT_GT(altering_steps, 30);
 }
 
 }  // namespace

@@ -108,12 +108,14 @@ class ColregTracker {
 
   // Decides for targets[0..n) at now_s (seconds, any origin, non-decreasing) into
   // out[0..n). A target not in this call's list is forgotten (its encounter released).
-  // Cost: O(n x Capacity) lookups plus, per giving-way or acting target, one candidate
-  // evaluation while its held alteration still clears it or is the largest searched, and
-  // one alteration search (31 candidates with the defaults) otherwise: when the encounter
-  // begins, and when the held course no longer clears. Failures: a target with a
-  // non-finite field is decided kNone and counted; n beyond Capacity is decided without
-  // memory (engaged afresh each call) and counted in table_full.
+  // Cost: per target a CPA (two hypot) and its slot's lookup, O(1) while the targets keep
+  // their places in the list from step to step, O(Capacity) otherwise; an atan2; plus, per
+  // giving-way or acting target, one candidate evaluation while its held alteration still
+  // clears it or is the largest searched, and one alteration search (31 candidates with the
+  // defaults) otherwise: when the encounter begins, and when the held course no longer
+  // clears. Failures: a target with a non-finite field is decided kNone and counted; n
+  // beyond Capacity is decided without memory (engaged afresh each call) and counted in
+  // table_full.
   //
   // resume_course_rad (compass): the course that will be steered once an alteration is
   // released (the caller's way back to its route, e.g. a rejoin leg aimed ahead on it). An
@@ -140,7 +142,8 @@ class ColregTracker {
     diag_.insufficient_now = 0;
     for (int i = 0; i < n; ++i) {
       const TrafficTarget& t = targets[i];
-      out[i] = decide(now_s, own, t, cpas != nullptr ? cpas[i] : compute_cpa(own.motion, t.motion));
+      out[i] =
+          decide(now_s, own, t, i, cpas != nullptr ? cpas[i] : compute_cpa(own.motion, t.motion));
     }
     for (Slot& s : slots_) {
       if (s.used && !s.seen) {
@@ -189,6 +192,26 @@ class ColregTracker {
     Scalar past_since_s = 0;
     Scalar way_back_since_s = 0;  // on the way back since
   };
+
+  // The slot of target `id`, the i-th of the step: first the slot the i-th target of the last
+  // step had (the ranked list changes little from one step to the next), checked, so only
+  // a slot holding `id` is ever taken from it (a used slot's id is unique: one is made only
+  // when no used slot holds the id); else the search below.
+  Slot* slot_for(std::uint32_t id, int i) noexcept {
+    const bool hinted = i < Capacity;
+    if (hinted) {
+      const int h = hint_[static_cast<std::size_t>(i)];
+      if (h >= 0) {
+        Slot& s = slots_[static_cast<std::size_t>(h)];
+        if (s.used && s.id == id) return &s;
+      }
+    }
+    Slot* s = slot_for(id);
+    if (hinted) {
+      hint_[static_cast<std::size_t>(i)] = s != nullptr ? static_cast<int>(s - slots_.data()) : -1;
+    }
+    return s;
+  }
 
   Slot* slot_for(std::uint32_t id) noexcept {
     Slot* free_slot = nullptr;
@@ -248,7 +271,7 @@ class ColregTracker {
   }
 
   // `cpa`: compute_cpa(own.motion, t.motion) (step's).
-  ColregDecision decide(Scalar now_s, const OwnVessel& own, const TrafficTarget& t,
+  ColregDecision decide(Scalar now_s, const OwnVessel& own, const TrafficTarget& t, int i,
                         const Cpa& cpa) noexcept {
     ColregDecision d;
     d.id = t.id;
@@ -262,7 +285,7 @@ class ColregTracker {
     d.cpa = cpa;
     d.geometry = encounter_geometry(own, t);
     Slot tmp;
-    Slot* s = slot_for(t.id);
+    Slot* s = slot_for(t.id, i);
     if (s == nullptr) {
       ++diag_.table_full;
       s = &tmp;
@@ -447,6 +470,14 @@ class ColregTracker {
   ColregParams p_;
   Scalar resume_course_rad_ = 0;  // of the step in progress
   std::array<Slot, static_cast<std::size_t>(Capacity)> slots_{};
+  // hint_[i]: the slot the i-th target of the last step had (-1: none); a guess, checked.
+  std::array<int, static_cast<std::size_t>(Capacity)> hint_ = make_hints();
+
+  static constexpr std::array<int, static_cast<std::size_t>(Capacity)> make_hints() noexcept {
+    std::array<int, static_cast<std::size_t>(Capacity)> h{};
+    for (int& x : h) x = -1;
+    return h;
+  }
   ColregDiagnostics diag_{};
 };
 
