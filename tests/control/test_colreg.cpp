@@ -980,5 +980,35 @@ TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
   EXPECT_GT(altering_steps, 30);
 }
 
+// The geometry a decision gives is the one its side was chosen with (when the encounter
+// began), held with the side; zero for a target with no encounter.
+TEST(ColregTracker, GeometryIsTheOneTheSideWasChosenWith) {
+  OwnVessel own = own_at(0, 0, 0, 2);
+  ColregTracker<> tr;
+  TrafficTarget t[2] = {target_at(1, 300, 300, 0, 2), collision(2, 2, 270, 2)};
+  ColregDecision d[2];
+  tr.step(0, own, t, 2, d);
+  EXPECT_EQ(d[0].encounter, Encounter::kNone);
+  EXPECT_EQ(double(d[0].geometry.relative_bearing_rad), 0.0);
+  EXPECT_EQ(double(d[0].geometry.aspect_rad), 0.0);
+  ASSERT_EQ(d[1].encounter, Encounter::kCrossingGiveWay);
+  const EncounterGeometry g = encounter_geometry(own, t[1]);
+  EXPECT_TRUE(same_bits(d[1].geometry.relative_bearing_rad, g.relative_bearing_rad));
+  EXPECT_TRUE(same_bits(d[1].geometry.aspect_rad, g.aspect_rad));
+  // 10 s on, both vessels moved: the encounter and its side held, and the geometry with it.
+  for (TrafficTarget& x : t) {
+    x.motion.x_m += 10 * x.motion.vx_mps;
+    x.motion.y_m += 10 * x.motion.vy_mps;
+  }
+  own.motion.y_m += 20;
+  own.motion.x_m += 15;  // off the collision course, on which the bearing would not change
+  tr.step(10, own, t, 2, d);
+  ASSERT_EQ(d[1].encounter, Encounter::kCrossingGiveWay);
+  EXPECT_NE(double(encounter_geometry(own, t[1]).relative_bearing_rad),
+            double(g.relative_bearing_rad));
+  EXPECT_TRUE(same_bits(d[1].geometry.relative_bearing_rad, g.relative_bearing_rad));
+  EXPECT_TRUE(same_bits(d[1].geometry.aspect_rad, g.aspect_rad));
+}
+
 }  // namespace
 }  // namespace usv::control

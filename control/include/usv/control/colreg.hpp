@@ -79,6 +79,9 @@ struct ColregDecision {
   // nearest to the way back that is no risk of collision with this target.
   bool returning = false;
   Cpa cpa;  // on our present velocity
+  // The relative bearing and aspect (encounter_geometry) the side was chosen with: when the
+  // encounter began, or when the stand-on vessel began to act. Zero without an encounter.
+  // (Only then is it computed: held, the side is not judged again.)
   EncounterGeometry geometry;
 };
 
@@ -109,13 +112,13 @@ class ColregTracker {
   // Decides for targets[0..n) at now_s (seconds, any origin, non-decreasing) into
   // out[0..n). A target not in this call's list is forgotten (its encounter released).
   // Cost: per target a CPA (two hypot) and its slot's lookup, O(1) while the targets keep
-  // their places in the list from step to step, O(Capacity) otherwise; an atan2; plus, per
-  // giving-way or acting target, one candidate evaluation while its held alteration still
-  // clears it or is the largest searched, and one alteration search (31 candidates with the
-  // defaults) otherwise: when the encounter begins, and when the held course no longer
-  // clears. Failures: a target with a non-finite field is decided kNone and counted; n
-  // beyond Capacity is decided without memory (engaged afresh each call) and counted in
-  // table_full.
+  // their places in the list from step to step, O(Capacity) otherwise; an atan2 when its
+  // encounter begins or the stand-on vessel acts; plus, per giving-way or acting target,
+  // one candidate evaluation while its held alteration still clears it or is the largest
+  // searched, and one alteration search (31 candidates with the defaults) otherwise: when
+  // the encounter begins, and when the held course no longer clears. Failures: a target
+  // with a non-finite field is decided kNone and counted; n beyond Capacity is decided
+  // without memory (engaged afresh each call) and counted in table_full.
   //
   // resume_course_rad (compass): the course that will be steered once an alteration is
   // released (the caller's way back to its route, e.g. a rejoin leg aimed ahead on it). An
@@ -138,12 +141,13 @@ class ColregTracker {
             int n, ColregDecision* out,
             Scalar resume_course_rad = std::numeric_limits<Scalar>::quiet_NaN()) noexcept {
     resume_course_rad_ = resume_course_rad;
+    own_course_rad_ = wrap_two_pi(own.heading_rad);
     for (Slot& s : slots_) s.seen = false;
     diag_.insufficient_now = 0;
     for (int i = 0; i < n; ++i) {
       const TrafficTarget& t = targets[i];
-      out[i] =
-          decide(now_s, own, t, i, cpas != nullptr ? cpas[i] : compute_cpa(own.motion, t.motion));
+      decide(now_s, own, t, i, cpas != nullptr ? cpas[i] : compute_cpa(own.motion, t.motion),
+             out[i]);
     }
     for (Slot& s : slots_) {
       if (s.used && !s.seen) {
@@ -164,6 +168,7 @@ class ColregTracker {
     Encounter encounter = Encounter::kNone;
     ColregRole role = ColregRole::kNone;
     int side = 0;
+    EncounterGeometry geometry{};  // the geometry `side` was chosen with
     Scalar ref_course_rad = 0;
     Scalar alteration_rad = 0;  // held: it only grows while the encounter lasts (rule 8)
     bool clearing = false;
@@ -270,29 +275,34 @@ class ColregTracker {
     ++diag_.engagements;
   }
 
-  // `cpa`: compute_cpa(own.motion, t.motion) (step's).
-  ColregDecision decide(Scalar now_s, const OwnVessel& own, const TrafficTarget& t, int i,
-                        const Cpa& cpa) noexcept {
-    ColregDecision d;
+  // Into d (written in place: no copy of the decision). `cpa`: compute_cpa(own.motion,
+  // t.motion) (step's).
+  void decide(Scalar now_s, const OwnVessel& own, const TrafficTarget& t, int i, const Cpa& cpa,
+              ColregDecision& d) noexcept {
+    d = ColregDecision{};
     d.id = t.id;
-    d.course_rad = wrap_two_pi(own.heading_rad);
+    d.course_rad = own_course_rad_;
     if (!finite(t)) {
       ++diag_.invalid_targets;
       d.cpa.status = CpaStatus::kNonFinite;
-      return d;
+      return;
     }
     const Scalar clearance = t.clearance_m > p_.min_cpa_m ? t.clearance_m : p_.min_cpa_m;
     d.cpa = cpa;
-    d.geometry = encounter_geometry(own, t);
-    Slot tmp;
     Slot* s = slot_for(t.id, i);
     if (s == nullptr) {
       ++diag_.table_full;
-      s = &tmp;
+      spare_ = Slot{};
+      s = &spare_;
     }
     s->seen = true;
+    // The geometry only where a side is chosen (here and at the stand-on action): no atan2
+    // for the other targets, nor for an encounter held.
     if (s->encounter == Encounter::kNone) {
-      if (collision_risk(d.cpa, clearance, p_)) engage(*s, own, t, d.geometry);
+      if (collision_risk(d.cpa, clearance, p_)) {
+        s->geometry = encounter_geometry(own, t);
+        engage(*s, own, t, s->geometry);
+      }
     } else {
       // Past and clear: opening and well outside the clearance, for clear_hold_s. An
       // overtaking vessel is past only once the target is in the stern sector of the course
@@ -307,12 +317,13 @@ class ColregTracker {
       // encounter, and us on the avoidance course, for ever (usv-sim: a give-way vessel
       // turning late onto our 135 deg avoidance course 36 m off; the goal missed). The
       // tests below (stern sector, the course we had) still apply.
-      const Scalar rel_speed =
-          std::hypot(t.motion.vx_mps - own.motion.vx_mps, t.motion.vy_mps - own.motion.vy_mps);
-      const bool steady = rel_speed < kSteadyRelativeSpeed_mps && d.cpa.range_m > clearance &&
-                          !collision_risk(d.cpa, clearance, p_);
-      bool clear =
-          (d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance) || steady;
+      // (The relative speed's hypot last: only when the rest does not decide.)
+      bool clear = d.cpa.range_rate_mps > 0 && d.cpa.range_m > p_.clear_range_factor * clearance;
+      if (!clear) {
+        clear = d.cpa.range_m > clearance && !collision_risk(d.cpa, clearance, p_) &&
+                std::hypot(t.motion.vx_mps - own.motion.vx_mps,
+                           t.motion.vy_mps - own.motion.vy_mps) < kSteadyRelativeSpeed_mps;
+      }
       // Nor while there is still a vessel to overtake: on the course we had, at our speed,
       // we would gain on it along its course. One that turned away or is the faster one is
       // never brought into that stern sector, and waiting for it held the encounter for
@@ -408,7 +419,8 @@ class ColregTracker {
         d.cpa.tcpa_s < p_.stand_on_act_tcpa_s) {
       s->role = ColregRole::kStandOnActing;
       // 17(c): to starboard for a vessel on our port side; away from an overtaker.
-      s->side = d.geometry.relative_bearing_rad > p_.side_deadband_rad ? -1 : +1;
+      s->geometry = encounter_geometry(own, t);
+      s->side = s->geometry.relative_bearing_rad > p_.side_deadband_rad ? -1 : +1;
       if (s->encounter == Encounter::kCrossingStandOn) s->side = +1;
       ++diag_.stand_on_actions;
     }
@@ -421,6 +433,7 @@ class ColregTracker {
     d.encounter = s->encounter;
     d.role = s->role;
     d.side = s->side;
+    d.geometry = s->geometry;
     if (s->returning &&
         (s->role == ColregRole::kGiveWay || s->role == ColregRole::kStandOnActing)) {
       d.alteration_rad = s->alteration_rad;
@@ -464,14 +477,15 @@ class ColregTracker {
       d.course_rad =
           wrap_two_pi(s->ref_course_rad + static_cast<Scalar>(s->side) * d.alteration_rad);
     }
-    return d;
   }
 
   ColregParams p_;
   Scalar resume_course_rad_ = 0;  // of the step in progress
+  Scalar own_course_rad_ = 0;     // wrap_two_pi(own.heading_rad) of the step in progress
   std::array<Slot, static_cast<std::size_t>(Capacity)> slots_{};
   // hint_[i]: the slot the i-th target of the last step had (-1: none); a guess, checked.
   std::array<int, static_cast<std::size_t>(Capacity)> hint_ = make_hints();
+  Slot spare_{};  // a target decided without memory (no free slot), afresh each time
 
   static constexpr std::array<int, static_cast<std::size_t>(Capacity)> make_hints() noexcept {
     std::array<int, static_cast<std::size_t>(Capacity)> h{};
