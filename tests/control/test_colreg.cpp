@@ -980,6 +980,29 @@ TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
   EXPECT_GT(altering_steps, 30);
 }
 
+// The alteration search's CPA without the range now: status, TCPA and DCPA are
+// compute_cpa's bits, over random geometries, equal velocities and non-finite input.
+TEST(ColregSearch, ClosestApproachIsComputeCpasTcpaAndDcpa) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-800, 800), vel(-6, 6);
+  int checked = 0;
+  for (int k = 0; k < 20000; ++k) {
+    MovingPoint a{S(pos(rng)), S(pos(rng)), S(vel(rng)), S(vel(rng))};
+    MovingPoint b{S(pos(rng)), S(pos(rng)), S(vel(rng)), S(vel(rng))};
+    if (k % 10 == 1) b.vx_mps = a.vx_mps, b.vy_mps = a.vy_mps;  // the relative motion stopped
+    if (k % 10 == 2) b.vx_mps = a.vx_mps + S(5e-5);             // below the minimum speed
+    if (k % 97 == 3) b.x_m = std::numeric_limits<Scalar>::quiet_NaN();
+    if (k % 89 == 4) a.vy_mps = std::numeric_limits<Scalar>::infinity();
+    const Cpa want = compute_cpa(a, b), got = detail::closest_approach(a, b);
+    ASSERT_EQ(got.status, want.status) << k;
+    if (want.status != CpaStatus::kOk) continue;
+    ASSERT_TRUE(same_bits(got.tcpa_s, want.tcpa_s)) << k;
+    ASSERT_TRUE(same_bits(got.dcpa_m, want.dcpa_m)) << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 19000);
+}
+
 // The geometry a decision gives is the one its side was chosen with (when the encounter
 // began), held with the side; zero for a target with no encounter.
 TEST(ColregTracker, GeometryIsTheOneTheSideWasChosenWith) {

@@ -142,6 +142,7 @@ class ColregTracker {
             Scalar resume_course_rad = std::numeric_limits<Scalar>::quiet_NaN()) noexcept {
     resume_course_rad_ = resume_course_rad;
     own_course_rad_ = wrap_two_pi(own.heading_rad);
+    own_speed_known_ = false;
     for (Slot& s : slots_) s.seen = false;
     diag_.insufficient_now = 0;
     for (int i = 0; i < n; ++i) {
@@ -218,6 +219,15 @@ class ColregTracker {
     return s;
   }
 
+  // hypot(own velocity), once per step and only if asked for.
+  Scalar own_speed(const OwnVessel& own) noexcept {
+    if (!own_speed_known_) {
+      own_speed_mps_ = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+      own_speed_known_ = true;
+    }
+    return own_speed_mps_;
+  }
+
   Slot* slot_for(std::uint32_t id) noexcept {
     Slot* free_slot = nullptr;
     for (Slot& s : slots_) {
@@ -241,7 +251,7 @@ class ColregTracker {
   void engage(Slot& s, const OwnVessel& own, const TrafficTarget& t,
               const EncounterGeometry& g) noexcept {
     s.encounter = classify_encounter(own, t, p_);
-    s.ref_course_rad = std::hypot(own.motion.vx_mps, own.motion.vy_mps) > Scalar(0.05)
+    s.ref_course_rad = own_speed(own) > Scalar(0.05)
                            ? std::atan2(own.motion.vx_mps, own.motion.vy_mps)
                            : own.heading_rad;
     s.clearing = false;
@@ -334,7 +344,7 @@ class ColregTracker {
         const bool astern =
             std::fabs(wrap_pi(bearing - s->ref_course_rad)) > p_.overtaking_sector_rad;
         const Scalar tspeed = std::hypot(t.motion.vx_mps, t.motion.vy_mps);
-        const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+        const Scalar speed = own_speed(own);
         const Scalar along = tspeed > p_.stationary_speed_mps
                                  ? speed *
                                        (std::sin(s->ref_course_rad) * t.motion.vx_mps +
@@ -452,7 +462,8 @@ class ColregTracker {
       // still clears the target (it would return the held alteration), nor once it is at
       // the largest searched (one candidate, the held one, says whether it still clears).
       if (held > 0 &&
-          alteration_clears(own, t, s->ref_course_rad + side * held, clearance, astern, p_)) {
+          detail::alteration_clears_at(own, own_speed(own), t, s->ref_course_rad + side * held,
+                                       clearance, astern, p_)) {
         sufficient = true;
       } else if (held > 0 && held >= cap - Scalar(1e-6)) {
         sufficient = false;
@@ -463,8 +474,9 @@ class ColregTracker {
       if (!sufficient && s->role == ColregRole::kStandOnActing &&
           s->encounter == Encounter::kCrossingStandOn) {
         s->alteration_rad = last_resort_alteration(own, t, s->ref_course_rad, from, clearance, p_);
-        sufficient = alteration_clears(own, t, s->ref_course_rad + side * s->alteration_rad,
-                                       clearance, astern, p_);
+        sufficient = detail::alteration_clears_at(own, own_speed(own), t,
+                                                  s->ref_course_rad + side * s->alteration_rad,
+                                                  clearance, astern, p_);
       }
       d.alteration_rad = s->alteration_rad;
       d.alteration_sufficient = sufficient;
@@ -482,6 +494,8 @@ class ColregTracker {
   ColregParams p_;
   Scalar resume_course_rad_ = 0;  // of the step in progress
   Scalar own_course_rad_ = 0;     // wrap_two_pi(own.heading_rad) of the step in progress
+  Scalar own_speed_mps_ = 0;      // own_speed() of the step in progress, once known
+  bool own_speed_known_ = false;
   std::array<Slot, static_cast<std::size_t>(Capacity)> slots_{};
   // hint_[i]: the slot the i-th target of the last step had (-1: none); a guess, checked.
   std::array<int, static_cast<std::size_t>(Capacity)> hint_ = make_hints();

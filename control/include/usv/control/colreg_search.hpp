@@ -16,23 +16,41 @@
 
 namespace usv::control {
 
-// One candidate course: true when, at our present speed on `course_rad` (compass), the
-// target passes at `clearance_m` or more, for `astern` behind it, and the relative motion
-// then carries it out to the release range (clear_range_factor x clearance) within
-// engage_tcpa_s of the closest approach (at once when the range is opening now). The last
-// condition is what a course matching the target's velocity fails: its CPA is the range now,
-// which may well exceed the clearance, but the range never opens and the encounter never
-// ends. Cost: one CPA evaluation and a square root (about 30 flops, no trigonometry beyond
-// the course's sine and cosine). Cannot fail; non-finite input gives false.
-[[nodiscard]] inline bool alteration_clears(const OwnVessel& own, const TrafficTarget& t,
-                                            Scalar course_rad, Scalar clearance_m, bool astern,
-                                            const ColregParams& p) noexcept {
-  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+namespace detail {
+// compute_cpa(own, target) without the range now and its rate (left 0): the same status,
+// tcpa_s and dcpa_m, bit for bit (the same operations), with one hypot instead of two. For
+// the candidates below, which judge only the closest approach.
+[[nodiscard]] inline Cpa closest_approach(const MovingPoint& own,
+                                          const MovingPoint& target) noexcept {
+  Cpa c;
+  const Scalar px = target.x_m - own.x_m, py = target.y_m - own.y_m;
+  const Scalar vx = target.vx_mps - own.vx_mps, vy = target.vy_mps - own.vy_mps;
+  if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(vx) || !std::isfinite(vy)) {
+    c.status = CpaStatus::kNonFinite;
+    return c;
+  }
+  const Scalar pv = px * vx + py * vy;
+  const Scalar vv = vx * vx + vy * vy;
+  Scalar t = 0;
+  if (vv > kCpaMinRelativeSpeed_mps * kCpaMinRelativeSpeed_mps) t = -pv / vv;
+  if (t < Scalar(0)) t = 0;
+  c.tcpa_s = t;
+  c.dcpa_m = std::hypot(px + vx * t, py + vy * t);
+  return c;
+}
+
+// alteration_clears at our speed `speed_mps` (the hypot of our velocity, computed once by
+// the caller for all its candidates).
+[[nodiscard]] inline bool alteration_clears_at(const OwnVessel& own, Scalar speed_mps,
+                                               const TrafficTarget& t, Scalar course_rad,
+                                               Scalar clearance_m, bool astern,
+                                               const ColregParams& p) noexcept {
+  const Scalar speed = speed_mps;
   const Scalar tvx = t.motion.vx_mps, tvy = t.motion.vy_mps;
   MovingPoint m = own.motion;
   m.vx_mps = speed * std::sin(course_rad);
   m.vy_mps = speed * std::cos(course_rad);
-  const Cpa c = compute_cpa(m, t.motion);
+  const Cpa c = closest_approach(m, t.motion);
   if (c.status != CpaStatus::kOk || !(c.dcpa_m >= clearance_m)) return false;
   if (astern) {
     // At the closest approach we are behind the target: our position relative to it has
@@ -55,6 +73,22 @@ namespace usv::control {
   if (t_open < c.tcpa_s) t_open = c.tcpa_s;
   return t_open - c.tcpa_s <= p.engage_tcpa_s;
 }
+}  // namespace detail
+
+// One candidate course: true when, at our present speed on `course_rad` (compass), the
+// target passes at `clearance_m` or more, for `astern` behind it, and the relative motion
+// then carries it out to the release range (clear_range_factor x clearance) within
+// engage_tcpa_s of the closest approach (at once when the range is opening now). The last
+// condition is what a course matching the target's velocity fails: its CPA is the range now,
+// which may well exceed the clearance, but the range never opens and the encounter never
+// ends. Cost: one CPA evaluation and a square root (about 30 flops, no trigonometry beyond
+// the course's sine and cosine; two hypot). Cannot fail; non-finite input gives false.
+[[nodiscard]] inline bool alteration_clears(const OwnVessel& own, const TrafficTarget& t,
+                                            Scalar course_rad, Scalar clearance_m, bool astern,
+                                            const ColregParams& p) noexcept {
+  return detail::alteration_clears_at(own, std::hypot(own.motion.vx_mps, own.motion.vy_mps), t,
+                                      course_rad, clearance_m, astern, p);
+}
 
 // The largest alteration ever steered, whatever max_alteration_rad says: the controller
 // steers the heading error wrap_pi(course - heading), whose sign for a course about 180 deg
@@ -73,16 +107,17 @@ inline constexpr Scalar kMaxAlterationRad = Scalar(170.0 * kPi / 180.0);
 // alteration_cap_rad) from `ref_course_rad` on `side` that clears the target
 // (alteration_clears). Callers pass from = max(min_alteration, the alteration held): the
 // alteration only grows. Cost: up to (cap - from) / step + 1 candidates (31 with the
-// defaults), each about 30 flops, a sine, a cosine and two square roots. `sufficient`
+// defaults), each about 30 flops, a sine, a cosine, a hypot and a square root. `sufficient`
 // false: the largest alteration (the cap) returned.
 [[nodiscard]] inline Scalar find_alteration(const OwnVessel& own, const TrafficTarget& t,
                                             Scalar ref_course_rad, int side, Scalar from_rad,
                                             Scalar clearance_m, bool astern, const ColregParams& p,
                                             bool& sufficient) noexcept {
   const Scalar cap = alteration_cap_rad(p);
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
   for (Scalar d = from_rad; d <= cap + Scalar(1e-6); d += p.alteration_step_rad) {
     const Scalar course = ref_course_rad + static_cast<Scalar>(side) * d;
-    if (alteration_clears(own, t, course, clearance_m, astern, p)) {
+    if (detail::alteration_clears_at(own, speed, t, course, clearance_m, astern, p)) {
       sufficient = true;
       return d;
     }
@@ -116,7 +151,7 @@ namespace detail {
   MovingPoint m = own.motion;
   m.vx_mps = speed_mps * std::sin(course_rad);
   m.vy_mps = speed_mps * std::cos(course_rad);
-  const Cpa c = compute_cpa(m, t.motion);
+  const Cpa c = closest_approach(m, t.motion);
   LastResortCandidate r;
   if (c.status != CpaStatus::kOk) return r;
   r.dcpa_m = c.dcpa_m;
@@ -204,7 +239,7 @@ inline constexpr int kLastResortKept = 96;
 // must give (moves_relative).
 inline constexpr Scalar kWayBackRelativeSpeed = Scalar(0.5);
 // The step of the return course's search.
-inline constexpr Scalar kWayBackStepRad = Scalar(5.0 * 3.14159265358979323846 / 180.0);
+inline constexpr Scalar kWayBackStepRad = deg_to_rad(Scalar(5));
 
 // The way back's risk: the target is a risk on `course_rad` at our speed when the range
 // closes to a DCPA under factor x clearance_m at any time ahead, not only within
