@@ -120,20 +120,28 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
 
 void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
   char line[kLogLineMax];
+  // Bit k: last tick's k-th target is ranked now (found below; both lists hold an MMSI once).
+  static_assert(kMaxTracked <= 32, "one bit a rank");
+  std::uint32_t still_ranked = 0;
   for (std::size_t i = 0; i < n_; ++i) {
     const std::uint32_t mmsi = ranked_[i].mmsi;
     const control::Encounter e = decisions_[i].encounter;
     bool known = false;
     bool was_short = false;
     control::Encounter before = control::Encounter::kNone;
-    // An MMSI is ranked once (one table slot each): the first match is the only one.
-    for (std::size_t k = 0; k < prev_n_; ++k) {
-      if (prev_mmsi_[k] == mmsi) {
-        known = true;
-        before = prev_encounter_[k];
-        was_short = prev_short_[k];
-        break;
-      }
+    // An MMSI is ranked once (one table slot each): the first match is the only one. The
+    // same rank as last tick first (the ranking changes little from tick to tick).
+    std::size_t k = 0;
+    if (i < prev_n_ && prev_mmsi_[i] == mmsi) {
+      k = i;
+    } else {
+      while (k < prev_n_ && prev_mmsi_[k] != mmsi) ++k;
+    }
+    if (k < prev_n_) {
+      still_ranked |= 1u << k;
+      known = true;
+      before = prev_encounter_[k];
+      was_short = prev_short_[k];
     }
     if (!known && tracked_lines_.admit(kTrackedLine, log, now_us)) {
       (void)format_target(line, sizeof line, ranked_[i], own_, nullptr);
@@ -156,10 +164,8 @@ void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
   }
   // A target no longer ranked ends its encounter (the tracker forgets it).
   for (std::size_t k = 0; k < prev_n_; ++k) {
-    if (prev_encounter_[k] == control::Encounter::kNone) continue;
-    bool still = false;
-    for (std::size_t i = 0; i < n_ && !still; ++i) still = ranked_[i].mmsi == prev_mmsi_[k];
-    if (!still && encounter_lines_.admit(kEncounterLine, log, now_us)) {
+    if (prev_encounter_[k] == control::Encounter::kNone || (still_ranked >> k & 1u) != 0) continue;
+    if (encounter_lines_.admit(kEncounterLine, log, now_us)) {
       log_event(log, now_us, "colreg mmsi=%u %s released (no longer tracked)", prev_mmsi_[k],
                 control::to_string(prev_encounter_[k]));
     }

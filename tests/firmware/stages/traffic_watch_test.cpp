@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "../autopilot/ais_frames.hpp"
 #include "stage_fixtures.hpp"
@@ -232,6 +234,92 @@ TEST(TrafficWatch, AnInsufficientDecisionIsLoggedAndRaisesTheAlarmUntilNoneIs) {
   EXPECT_FALSE(alarms.active(Alarm::kColregInsufficient));
   EXPECT_EQ(alarms.alarms().raised_count(Alarm::kColregInsufficient), 1u);
   EXPECT_STREQ(to_string(Alarm::kColregInsufficient), "colreg-insufficient");
+}
+
+// Every line, for the encounter lines' test below.
+class AllLines final : public Logger {
+ public:
+  void line(const char* text) noexcept override { lines.emplace_back(text); }
+  [[nodiscard]] int count(const char* needle) const {
+    int n = 0;
+    for (const auto& l : lines) n += l.find(needle) != std::string::npos ? 1 : 0;
+    return n;
+  }
+  std::vector<std::string> lines;
+};
+
+// The encounter lines follow which vessels are ranked, not the order they are ranked in:
+// two head-on vessels engaged (a line each), then swapping ranks (no line: neither was
+// released nor is new), then the nearer one's reports stop and it is dropped (one "released
+// (no longer tracked)" line, for it alone).
+TEST(TrafficWatch, EncounterLinesFollowTheRankingNotItsOrder) {
+  Rig r;
+  AllLines lines;
+  ModeMachine modes;
+  AlarmLog alarms{lines, modes};
+  TrafficWatch w(r.board, r.mission, r.diag, lines, alarms);
+  control::GeodeticDatum datum{};
+  ASSERT_EQ(control::make_datum(54.0 * kPi / 180.0, 10.0 * kPi / 180.0, 0.0, datum),
+            control::GeodesyStatus::kOk);
+  r.in.set_datum(datum);
+  w.set_datum(datum);
+  std::uint64_t t = 10000000;
+  const auto own_frames = [&]() {
+    n2k::PositionRapid p;
+    p.latitude_deg = 54.0;
+    p.longitude_deg = 10.0;
+    r.take(SensorRole::kPosition, frame_of(p, 10), t);
+    r.take(SensorRole::kCogSog, cog_sog_frame(0.0, 2.0, 10), t);
+    r.take(SensorRole::kHeading, heading_frame(0.0, 10), t);
+    r.est.advance(t, r.in);
+  };
+  std::uint8_t seq = 0;
+  const auto report = [&](std::uint32_t mmsi, double east_m, double north_m) {
+    control::GeodeticPoint g;
+    ASSERT_EQ(control::local_to_geodetic(datum, east_m, north_m, g), control::GeodesyStatus::kOk);
+    AisReport rep;
+    rep.mmsi = mmsi;
+    rep.lat_deg = control::rad_to_deg(g.lat_rad);
+    rep.lon_deg = control::rad_to_deg(g.lon_rad);
+    rep.cog_rad = kPi;
+    rep.sog_mps = 3.0;
+    rep.heading_rad = kPi;
+    for (const auto& f : class_a_frames(rep, 60, seq)) w.traffic().frame(f, t, r.diag);
+    seq = static_cast<std::uint8_t>((seq + 1) & 7);
+  };
+  const std::uint32_t a = 257000021, b = 257000022;
+  own_frames();
+  report(a, 2.0, 300.0);   // TCPA 60 s (closing at 5 m/s)
+  report(b, -2.0, 500.0);  // TCPA 100 s
+  w.tick(t, r.in, r.est);
+  ASSERT_EQ(w.traffic().count(), 2u);
+  EXPECT_EQ(w.traffic().target(0).mmsi, a);
+  EXPECT_EQ(w.traffic().decision(0).encounter, control::Encounter::kHeadOn);
+  EXPECT_EQ(w.traffic().decision(1).encounter, control::Encounter::kHeadOn);
+  EXPECT_EQ(lines.count("colreg mmsi=257000021"), 1);
+  EXPECT_EQ(lines.count("colreg mmsi=257000022"), 1);
+  EXPECT_EQ(lines.count("released"), 0);
+  // a now farther than b: the ranks swap, the encounters held.
+  t += 100000;
+  own_frames();
+  report(a, 2.0, 700.0);
+  w.tick(t, r.in, r.est);
+  ASSERT_EQ(w.traffic().count(), 2u);
+  EXPECT_EQ(w.traffic().target(0).mmsi, b);
+  EXPECT_EQ(w.traffic().decision(1).encounter, control::Encounter::kHeadOn);
+  EXPECT_EQ(lines.count("released"), 0);
+  EXPECT_EQ(lines.count("ais target mmsi="), 2);  // each tracked once, not again
+  // b reported every 2 s, a no more: a is dropped as stale (30 s at 3 m/s, class A).
+  for (int k = 0; k < 20; ++k) {
+    t += 2000000;
+    own_frames();
+    report(b, -2.0, 500.0);
+    w.tick(t, r.in, r.est);
+  }
+  ASSERT_EQ(w.traffic().count(), 1u);
+  EXPECT_EQ(w.traffic().target(0).mmsi, b);
+  EXPECT_EQ(lines.count("colreg mmsi=257000021 head-on released (no longer tracked)"), 1);
+  EXPECT_EQ(lines.count("released"), 1);
 }
 
 }  // namespace
