@@ -39,7 +39,23 @@ void AisTargetTable::refresh(const AisTarget& t) noexcept {
     d.fresh_us = static_cast<std::uint64_t>(d.stale_s * 1e6 * (1.0 - 1e-9));
     d.fresh_us = d.fresh_us > 2 ? d.fresh_us - 2 : 0;
   }
-  pending_ |= 1ull << static_cast<std::size_t>(&t - t_.data());
+  // For a time up to from + fresh_us expire() keeps the slot: after `from` by the
+  // pre-test, at or before it because an age of 0 is not above a limit >= 0.
+  d.fresh_before_us = 0;
+  if (d.stale_s >= 0.0) {
+    const std::uint64_t from = t.have_position ? t.report_us : t.static_us;
+    constexpr std::uint64_t kMax = ~0ull;
+    d.fresh_before_us = from < kMax - d.fresh_us ? from + d.fresh_us + 1 : kMax;
+  }
+  if (d.fresh_before_us < all_fresh_before_us_) all_fresh_before_us_ = d.fresh_before_us;
+  const std::uint64_t bit = 1ull << static_cast<std::size_t>(&t - t_.data());
+  pending_ |= bit;
+  positioned_mask_ = t.used && t.have_position ? positioned_mask_ | bit : positioned_mask_ & ~bit;
+}
+
+void AisTargetTable::forget(std::size_t j) noexcept {
+  t_[j] = AisTarget{};
+  positioned_mask_ &= ~(1ull << j);
 }
 
 AisTarget* AisTargetTable::find_mut(std::uint32_t mmsi) noexcept {
@@ -89,7 +105,7 @@ AisTarget* AisTargetTable::make_room(double new_relevance, bool positioned, cons
     return nullptr;
   }
   ++diag_.evicted;
-  *least = AisTarget{};
+  forget(static_cast<std::size_t>(least - t_.data()));
   return least;
 }
 
@@ -252,17 +268,22 @@ AisIngest AisTargetTable::ingest(const n2k::AisClassBStaticB& s, std::uint64_t r
 }
 
 void AisTargetTable::expire(std::uint64_t now_us) noexcept {
+  if (now_us < all_fresh_before_us_) return;  // every slot below its limit for certain
+  std::uint64_t fresh_before = ~0ull;
   for (std::size_t j = 0; j < kCapacity; ++j) {
     AisTarget& t = t_[j];
     if (!t.used) continue;
     // The limit was set with the report (refresh): the one reporting_interval_s implies.
     const std::uint64_t from = t.have_position ? t.report_us : t.static_us;
-    if (now_us > from && now_us - from <= derived_[j].fresh_us) continue;  // certainly not
-    if (seconds_between(from, now_us) > derived_[j].stale_s) {
-      t = AisTarget{};
+    const bool fresh = now_us > from && now_us - from <= derived_[j].fresh_us;  // certainly not
+    if (!fresh && seconds_between(from, now_us) > derived_[j].stale_s) {
+      forget(j);
       ++diag_.stale_dropped;
+      continue;
     }
+    if (derived_[j].fresh_before_us < fresh_before) fresh_before = derived_[j].fresh_before_us;
   }
+  all_fresh_before_us_ = fresh_before;
 }
 
 void AisTargetTable::evaluate(std::size_t j, const control::MovingPoint& us,
@@ -287,7 +308,6 @@ std::size_t AisTargetTable::choose(std::array<std::size_t, kMaxSelected>& top) c
   };
   std::size_t n = 0;
   const auto insert = [&](std::size_t j) {
-    if (n == kMaxSelected && !before(j, top[n - 1])) return;
     std::size_t k = n < kMaxSelected ? n++ : n - 1;
     for (; k > 0 && before(j, top[k - 1]); --k) top[k] = top[k - 1];
     top[k] = j;
@@ -295,8 +315,27 @@ std::size_t AisTargetTable::choose(std::array<std::size_t, kMaxSelected>& top) c
   for (std::size_t i = 0; i < n_chosen_; ++i) {
     if (positioned(chosen_[i])) insert(chosen_[i]);
   }
-  for (std::size_t j = 0; j < kCapacity; ++j) {
-    if (positioned(j) && (chosen_mask_ >> j & 1u) == 0) insert(j);
+  std::uint64_t rest = positioned_mask_ & ~chosen_mask_;
+  // Until the choice is full every one goes in.
+  for (; rest != 0 && n < kMaxSelected; rest &= rest - 1) {
+    insert(static_cast<std::size_t>(__builtin_ctzll(rest)));
+  }
+  if (rest == 0) return n;
+  // Then only one ranked before the last chosen, whose key is held here (before() on it).
+  std::size_t last = top[kMaxSelected - 1];
+  double last_risk = eval_[last].risk;
+  control::Scalar last_range = eval_[last].cpa.range_m;
+  for (; rest != 0; rest &= rest - 1) {
+    const auto j = static_cast<std::size_t>(__builtin_ctzll(rest));
+    const Evaluated& x = eval_[j];
+    const bool ahead = x.risk != last_risk           ? x.risk > last_risk
+                       : x.cpa.range_m != last_range ? x.cpa.range_m < last_range
+                                                     : j < last;
+    if (!ahead) continue;
+    insert(j);
+    last = top[kMaxSelected - 1];
+    last_risk = eval_[last].risk;
+    last_range = eval_[last].cpa.range_m;
   }
   return n;
 }

@@ -149,6 +149,36 @@ TEST(AisTargets, StaleAfterMissedReportsAtTheM1371Rates) {
   }
 }
 
+// expire() skips its pass while no target can be stale: a newcomer with a shorter limit
+// than every target already there must bring that time forward, and a dropped target must
+// leave the ranking.
+TEST(AisTargets, ExpireSkipsItsPassOnlyWhileNoTargetCanBeStale) {
+  AisTargetTable tab;
+  const auto d = datum();
+  const OwnShip own = own_at(0, 0);
+  auto moored = report(244000020, 500, 500, std::nullopt, 0.0);
+  moored.nav_status = n2k::AisNavStatus::kMoored;  // 180 s interval: 540 s
+  ASSERT_EQ(tab.ingest(moored, d, own, 100 * kS), AisIngest::kAdded);
+  tab.expire(101 * kS);  // a full pass: nothing stale before 640 s
+  EXPECT_EQ(tab.size(), 1u);
+  ASSERT_EQ(tab.ingest(report(244000021, -500, 500, 45, 13.0), d, own, 102 * kS),
+            AisIngest::kAdded);  // 2 s interval: 10 s
+  tab.expire(111 * kS + kS / 2);
+  EXPECT_EQ(tab.size(), 2u);
+  tab.expire(112 * kS + kS / 2);
+  EXPECT_EQ(tab.size(), 1u);
+  EXPECT_EQ(tab.find(244000021), nullptr);
+  RankedTarget out[AisTargetTable::kMaxSelected];
+  ASSERT_EQ(tab.select(113 * kS, own, out, AisTargetTable::kMaxSelected), 1u);
+  EXPECT_EQ(out[0].mmsi, 244000020u);
+  tab.expire(639 * kS + kS / 2);
+  EXPECT_EQ(tab.size(), 1u);
+  tab.expire(640 * kS + kS / 2);
+  EXPECT_EQ(tab.size(), 0u);
+  EXPECT_EQ(tab.select(641 * kS, own, out, AisTargetTable::kMaxSelected), 0u);
+  EXPECT_EQ(tab.diagnostics().stale_dropped, 2u);
+}
+
 TEST(AisTargets, StaticDataBeforeAndAfterThePositionGivesTheSize) {
   AisTargetTable tab;
   const auto d = datum();

@@ -182,7 +182,8 @@ class AisTargetTable {
   AisIngest ingest(const n2k::AisClassBStaticA& s, std::uint64_t rx_us) noexcept;
   AisIngest ingest(const n2k::AisClassBStaticB& s, std::uint64_t rx_us) noexcept;
 
-  // Drops the stale targets (see the top). Cost: O(kCapacity).
+  // Drops the stale targets (see the top). Cost: O(1) until the first time a target could
+  // be stale, then O(kCapacity).
   void expire(std::uint64_t now_us) noexcept;
 
   // The most relevant targets with a position, highest risk first (ties: nearer first,
@@ -216,6 +217,9 @@ class AisTargetTable {
     double domain_m = 0;            // domain_radius_m
     double stale_s = 0;             // expire()'s limit for its age
     std::uint64_t fresh_us = 0;     // an age up to this is below stale_s for certain
+    // Before this time the slot is not stale for certain (its time plus fresh_us, plus 1;
+    // 0: no such time, a limit below 0 or NaN).
+    std::uint64_t fresh_before_us = 0;
   };
   void refresh(const AisTarget& t) noexcept;
   // A slot's last exact evaluation by select(): its key for the choice, and what it hands on.
@@ -227,8 +231,10 @@ class AisTargetTable {
   };
   static_assert(kCapacity <= 64, "one bit a slot in the masks below");
   [[nodiscard]] bool positioned(std::size_t j) const noexcept {
-    return t_[j].used && t_[j].have_position;
+    return (positioned_mask_ >> j & 1u) != 0;
   }
+  // Slot j emptied (expired or evicted): out of the masks.
+  void forget(std::size_t j) noexcept;
   void evaluate(std::size_t j, const control::MovingPoint& us, std::uint64_t now_us) noexcept;
   // The slots of the kMaxSelected highest keys, in rank order; returns how many.
   std::size_t choose(std::array<std::size_t, kMaxSelected>& top) const noexcept;
@@ -240,6 +246,12 @@ class AisTargetTable {
   std::uint64_t calls_ = 0;        // select() calls that evaluated
   std::uint64_t pending_ = 0;      // bit j: slot j reported (or static data) since evaluated
   std::uint64_t chosen_mask_ = 0;  // bit j: slot j among the last call's choice
+  // Bit j: t_[j].used && t_[j].have_position, set by refresh() and cleared by forget().
+  std::uint64_t positioned_mask_ = 0;
+  // Before this time no used slot is stale (each is below its Derived::fresh_before_us):
+  // at most the smallest of the slots' limits, lowered by refresh() and made exact again by
+  // each full pass of expire(), which it lets skip the pass.
+  std::uint64_t all_fresh_before_us_ = 0;
   std::array<std::size_t, kMaxSelected> chosen_{};  // that choice, in rank order
   std::size_t n_chosen_ = 0;
   std::size_t sweep_at_ = 0;  // the first slot of the next call's sweep
