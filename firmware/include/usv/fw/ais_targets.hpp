@@ -59,10 +59,11 @@
 // exact risks of every target now, not the amortised keys).
 //
 // Cost: ingest O(kCapacity) (the MMSI lookup; a full table also ranks every target exactly
-// when a new vessel arrives), expire O(kCapacity), select O(kCapacity x kMaxSelected)
-// compares plus, typically, kMaxSelected + kSweep + the reports since the last call exact
-// evaluations (about 270 instructions each on x86-64: two hypot), at most kCapacity of
-// them; docs/performance.md. No heap, no OS calls, no exceptions.
+// when a new vessel arrives), expire O(1) while no target can be stale, else O(kCapacity),
+// select O(kCapacity x kMaxSelected) compares plus, typically, kMaxSelected + kSweep + the
+// reports since the last call exact evaluations (about 270 instructions each on x86-64:
+// two hypot), at most kCapacity of them; docs/performance.md. No heap, no OS calls, no
+// exceptions.
 // Context: one thread.
 #include <array>
 #include <cstddef>
