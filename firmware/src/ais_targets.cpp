@@ -51,23 +51,24 @@ void AisTargetTable::refresh(const AisTarget& t) noexcept {
   const std::uint64_t bit = 1ull << static_cast<std::size_t>(&t - t_.data());
   pending_ |= bit;
   positioned_mask_ = t.used && t.have_position ? positioned_mask_ | bit : positioned_mask_ & ~bit;
+  mmsi_[static_cast<std::size_t>(&t - t_.data())] = t.used ? t.mmsi : 0;
 }
 
 void AisTargetTable::forget(std::size_t j) noexcept {
   t_[j] = AisTarget{};
   positioned_mask_ &= ~(1ull << j);
+  mmsi_[j] = 0;
 }
 
 AisTarget* AisTargetTable::find_mut(std::uint32_t mmsi) noexcept {
-  for (AisTarget& t : t_) {
-    if (t.used && t.mmsi == mmsi) return &t;
-  }
-  return nullptr;
+  const AisTarget* t = find(mmsi);
+  return t == nullptr ? nullptr : &t_[static_cast<std::size_t>(t - t_.data())];
 }
 
 const AisTarget* AisTargetTable::find(std::uint32_t mmsi) const noexcept {
-  for (const AisTarget& t : t_) {
-    if (t.used && t.mmsi == mmsi) return &t;
+  if (mmsi == 0) return nullptr;  // never a used slot's
+  for (std::size_t j = 0; j < kCapacity; ++j) {
+    if (mmsi_[j] == mmsi) return &t_[j];
   }
   return nullptr;
 }

@@ -249,6 +249,9 @@ class AisTargetTable {
   std::uint64_t chosen_mask_ = 0;  // bit j: slot j among the last call's choice
   // Bit j: t_[j].used && t_[j].have_position, set by refresh() and cleared by forget().
   std::uint64_t positioned_mask_ = 0;
+  // t_[j].mmsi of a used slot, else 0 (an MMSI the table never holds), packed for the
+  // lookup: set by refresh(), cleared by forget().
+  std::array<std::uint32_t, kCapacity> mmsi_{};
   // Before this time no used slot is stale (each is below its Derived::fresh_before_us):
   // at most the smallest of the slots' limits, lowered by refresh() and made exact again by
   // each full pass of expire(), which it lets skip the pass.
