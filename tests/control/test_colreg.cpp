@@ -982,6 +982,21 @@ TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
 
 // The alteration search's CPA without the range now: status, TCPA and DCPA are
 // compute_cpa's bits, over random geometries, equal velocities and non-finite input.
+// Bit for bit where the build rounds every operation as written (x86-64 without FMA);
+// where the compiler may fuse a*b+c into one multiply-add (aarch64 does by default) the two
+// forms may fuse differently, and must agree to rounding of the inputs' magnitude (TCPA's
+// error grows as the relative speed falls: range over speed, up to about 1e6 s here).
+#if (defined(__x86_64__) || defined(_M_X64)) && !defined(__FMA__)
+constexpr bool kRoundsAsWritten = true;
+#else
+constexpr bool kRoundsAsWritten = false;
+#endif
+bool same_to_rounding(Scalar a, Scalar b, Scalar scale) {
+  if (kRoundsAsWritten || !std::isfinite(a) || !std::isfinite(b)) return same_bits(a, b);
+  scale = std::max({scale, std::abs(a), std::abs(b)});
+  return std::abs(a - b) <= Scalar(4096) * std::numeric_limits<Scalar>::epsilon() * scale;
+}
+
 TEST(ColregSearch, ClosestApproachIsComputeCpasTcpaAndDcpa) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> pos(-800, 800), vel(-6, 6);
@@ -996,8 +1011,8 @@ TEST(ColregSearch, ClosestApproachIsComputeCpasTcpaAndDcpa) {
     const Cpa want = compute_cpa(a, b), got = detail::closest_approach(a, b);
     ASSERT_EQ(got.status, want.status) << k;
     if (want.status != CpaStatus::kOk) continue;
-    ASSERT_TRUE(same_bits(got.tcpa_s, want.tcpa_s)) << k;
-    ASSERT_TRUE(same_bits(got.dcpa_m, want.dcpa_m)) << k;
+    ASSERT_TRUE(same_to_rounding(got.tcpa_s, want.tcpa_s, S(1e6))) << k;
+    ASSERT_TRUE(same_to_rounding(got.dcpa_m, want.dcpa_m, S(1e4))) << k;
     ++checked;
   }
   EXPECT_GT(checked, 19000);

@@ -53,7 +53,8 @@ TEST(N2kFields, PutBitsWritesTheFieldAndKeepsEveryOtherBit) {
         ASSERT_EQ(bit_at_a_time(buf.data(), off, len), want) << "off " << off << " len " << len;
         for (unsigned b = 0; b < 8 * buf.size(); ++b) {
           if (b >= off && b < off + len) continue;
-          ASSERT_EQ((buf[b >> 3] >> (b & 7u)) & 1u, (before[b >> 3] >> (b & 7u)) & 1u)
+          ASSERT_EQ((unsigned{buf[b >> 3]} >> (b & 7u)) & 1u,
+                    (unsigned{before[b >> 3]} >> (b & 7u)) & 1u)
               << "bit " << b << " off " << off << " len " << len;
         }
       }
