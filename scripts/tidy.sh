@@ -25,6 +25,9 @@ if ((RECORD)); then
              scripts/tidy.sh scripts/tidy-flags.py CMakeLists.txt CMakePresets.json cmake) ]]; then
     echo "tidy: --record: uncommitted changes in the sources; commit them first"; exit 2
   fi
+  # The commit read is the one checked out now: a commit made during the run (it takes
+  # 15-40 minutes) must not be recorded as clean unread.
+  HEAD_READ=$(git rev-parse HEAD)
 fi
 JOBS=${JOBS:-$(nproc)}
 TIDY=${CLANG_TIDY:-clang-tidy-14}
@@ -75,8 +78,14 @@ cpu=$(cat "$out"/*.cpu | awk '{s += $1} END {printf "%.0f", s}')
 echo "tidy: ${#files[@]} files, $n distinct findings, $nfail files failing, $(( $(date +%s) - start )) s (${cpu} s CPU)"
 ((n == 0 && nfail == 0)) || exit 1
 if ((RECORD)); then
+  if [[ $(git rev-parse HEAD) != "$HEAD_READ" ]] || [[ -n $(git status --porcelain -- control \
+       firmware hal sim_host tests .clang-tidy scripts/tidy.sh scripts/tidy-flags.py \
+       CMakeLists.txt CMakePresets.json cmake) ]]; then
+    echo "tidy: --record: the tree changed during the run (read ${HEAD_READ:0:12}): nothing recorded"
+    exit 1
+  fi
   {
-    git rev-parse HEAD
+    echo "$HEAD_READ"
     echo "# The commit, clang-tidy's version and each translation unit's compile-command hash"
     echo "# (scripts/tidy-flags.py) of the last clean whole-tree run of clang-tidy, written by"
     echo "# scripts/tidy.sh --record. CI's tidy (scripts/test.sh, tidy_files) reads the sources"
@@ -87,5 +96,5 @@ if ((RECORD)); then
     "$ROOT/scripts/tidy-flags.py" "$BUILD" "$ROOT"
   } >"$ROOT/.ci/tidy-clean.new" && mv "$ROOT/.ci/tidy-clean.new" "$ROOT/.ci/tidy-clean" \
     || { echo "tidy: could not write .ci/tidy-clean"; exit 1; }
-  echo "tidy: recorded $(git rev-parse --short HEAD) in .ci/tidy-clean: commit it"
+  echo "tidy: recorded ${HEAD_READ:0:12} in .ci/tidy-clean: commit it"
 fi

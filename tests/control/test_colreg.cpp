@@ -14,6 +14,7 @@
 #include <random>
 #include <type_traits>
 
+#include "same_bits.hpp"
 #include "usv/control/colreg.hpp"
 
 namespace usv::control {
@@ -885,15 +886,7 @@ TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
 // with two of them dropped for a while and back, and the CPAs given. Every decision, by
 // id, and the diagnostics are the same bits. A slot taken from the last step's rank
 // without the id check (or a free slot's hint followed) gives another target's state.
-template <typename T>
-bool same_bits(const T& a, const T& b) {
-  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
-  static_assert(sizeof(Bits) == sizeof(T), "a float or a double");
-  Bits ua = 0, ub = 0;
-  std::memcpy(&ua, &a, sizeof a);
-  std::memcpy(&ub, &b, sizeof b);
-  return ua == ub;
-}
+using usv::test::same_bits;
 
 bool same_decision(const ColregDecision& a, const ColregDecision& b) {
   return a.id == b.id && a.encounter == b.encounter && a.role == b.role && a.side == b.side &&

@@ -13,6 +13,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "same_bits.hpp"
 #include "scalar_cast.hpp"
 #include "usv/control/angles.hpp"
 
@@ -61,15 +62,7 @@ std::vector<T> wrap_samples() {
   return v;
 }
 
-template <typename T>
-bool same_bits(T a, T b) {
-  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
-  static_assert(sizeof(Bits) == sizeof(T), "a float or a double");
-  Bits ua = 0, ub = 0;
-  std::memcpy(&ua, &a, sizeof a);
-  std::memcpy(&ub, &b, sizeof b);
-  return ua == ub;
-}
+using usv::test::same_bits;
 
 template <typename T>
 void expect_wraps_as_fmod() {

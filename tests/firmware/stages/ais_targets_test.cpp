@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "same_bits.hpp"
 #include "usv/control/angles.hpp"
 #include "usv/fw/ais_risk.hpp"
 
@@ -334,15 +335,7 @@ TEST(AisTargets, IngestExpireAndSelectAllocateNothing) {
 // select() against references computed here from the table's slots with predict(),
 // control::compute_cpa and traffic_risk directly (what select computed before it kept
 // velocities, domains and stale limits per report and amortised the ranking).
-template <typename T>
-bool same_bits(T a, T b) {
-  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
-  static_assert(sizeof(Bits) == sizeof(T), "a float or a double");
-  Bits ua = 0, ub = 0;
-  std::memcpy(&ua, &a, sizeof a);
-  std::memcpy(&ub, &b, sizeof b);
-  return ua == ub;
-}
+using usv::test::same_bits;
 
 ::testing::AssertionResult same_target(const RankedTarget& a, const RankedTarget& b) {
   if (a.mmsi != b.mmsi) return ::testing::AssertionFailure() << a.mmsi << " vs " << b.mmsi;

@@ -170,19 +170,21 @@ class Lines final : public Logger {
 // about 14 m off). The decision must not be silent: one log line with the CPA on the course
 // steered, and the colreg-insufficient alarm until no decision falls short (here the target
 // goes stale and is dropped).
-TEST(TrafficWatch, AnInsufficientDecisionIsLoggedAndRaisesTheAlarmUntilNoneIs) {
-  Rig r;
-  Lines lines("no alteration clears");
-  ModeMachine modes;
-  AlarmLog alarms{lines, modes};
-  TrafficWatch w(r.board, r.mission, r.diag, lines, alarms);
+// Our own ship at 54 N 10 E heading north at 2 m/s, fresh every time own_frames() is
+// called, and vessels reported north of it heading south at 3 m/s: the setting of the
+// alarm and encounter-line tests below.
+struct Encounters {
+  Rig& r;
+  TrafficWatch& w;
   control::GeodeticDatum datum{};
-  ASSERT_EQ(control::make_datum(54.0 * kPi / 180.0, 10.0 * kPi / 180.0, 0.0, datum),
-            control::GeodesyStatus::kOk);
-  r.in.set_datum(datum);
-  w.set_datum(datum);
-  std::uint64_t t = 10000000;
-  const auto own_frames = [&]() {
+  std::uint8_t seq = 0;
+  Encounters(Rig& rig, TrafficWatch& watch) : r(rig), w(watch) {
+    EXPECT_EQ(control::make_datum(54.0 * kPi / 180.0, 10.0 * kPi / 180.0, 0.0, datum),
+              control::GeodesyStatus::kOk);
+    r.in.set_datum(datum);
+    w.set_datum(datum);
+  }
+  void own_frames(std::uint64_t t) {
     n2k::PositionRapid p;
     p.latitude_deg = 54.0;
     p.longitude_deg = 10.0;
@@ -190,18 +192,32 @@ TEST(TrafficWatch, AnInsufficientDecisionIsLoggedAndRaisesTheAlarmUntilNoneIs) {
     r.take(SensorRole::kCogSog, cog_sog_frame(0.0, 2.0, 10), t);
     r.take(SensorRole::kHeading, heading_frame(0.0, 10), t);
     r.est.advance(t, r.in);
-  };
-  own_frames();
-  control::GeodeticPoint g;
-  ASSERT_EQ(control::local_to_geodetic(datum, 0.0, 25.0, g), control::GeodesyStatus::kOk);
-  AisReport rep;
-  rep.mmsi = 257000009;
-  rep.lat_deg = control::rad_to_deg(g.lat_rad);
-  rep.lon_deg = control::rad_to_deg(g.lon_rad);
-  rep.cog_rad = kPi;
-  rep.sog_mps = 3.0;
-  rep.heading_rad = kPi;
-  for (const auto& f : class_a_frames(rep, 60, 0)) w.traffic().frame(f, t, r.diag);
+  }
+  void report(std::uint32_t mmsi, double east_m, double north_m, std::uint64_t t) {
+    control::GeodeticPoint g;
+    ASSERT_EQ(control::local_to_geodetic(datum, east_m, north_m, g), control::GeodesyStatus::kOk);
+    AisReport rep;
+    rep.mmsi = mmsi;
+    rep.lat_deg = control::rad_to_deg(g.lat_rad);
+    rep.lon_deg = control::rad_to_deg(g.lon_rad);
+    rep.cog_rad = kPi;
+    rep.sog_mps = 3.0;
+    rep.heading_rad = kPi;
+    for (const auto& f : class_a_frames(rep, 60, seq)) w.traffic().frame(f, t, r.diag);
+    seq = static_cast<std::uint8_t>((seq + 1) & 7);
+  }
+};
+
+TEST(TrafficWatch, AnInsufficientDecisionIsLoggedAndRaisesTheAlarmUntilNoneIs) {
+  Rig r;
+  Lines lines("no alteration clears");
+  ModeMachine modes;
+  AlarmLog alarms{lines, modes};
+  TrafficWatch w(r.board, r.mission, r.diag, lines, alarms);
+  Encounters e(r, w);
+  std::uint64_t t = 10000000;
+  e.own_frames(t);
+  e.report(257000009, 0.0, 25.0, t);
   w.tick(t, r.in, r.est);
   ASSERT_EQ(w.traffic().count(), 1u);
   const control::ColregDecision& d = w.traffic().decision(0);
@@ -221,13 +237,13 @@ TEST(TrafficWatch, AnInsufficientDecisionIsLoggedAndRaisesTheAlarmUntilNoneIs) {
   EXPECT_NE(std::strstr(lines.last, "steering 90deg (starboard 90deg)"), nullptr) << lines.last;
   // Still short the next tick: the alarm stays, no second line.
   t += 100000;
-  own_frames();
+  e.own_frames(t);
   w.tick(t, r.in, r.est);
   EXPECT_TRUE(alarms.active(Alarm::kColregInsufficient));
   EXPECT_EQ(lines.count, 1);
   // No report for a minute: the target is dropped, no decision falls short, cleared.
   t += 60000000;
-  own_frames();
+  e.own_frames(t);
   w.tick(t, r.in, r.est);
   EXPECT_EQ(w.traffic().count(), 0u);
   EXPECT_EQ(r.diag.colreg.insufficient_now, 0u);
@@ -258,39 +274,12 @@ TEST(TrafficWatch, EncounterLinesFollowTheRankingNotItsOrder) {
   ModeMachine modes;
   AlarmLog alarms{lines, modes};
   TrafficWatch w(r.board, r.mission, r.diag, lines, alarms);
-  control::GeodeticDatum datum{};
-  ASSERT_EQ(control::make_datum(54.0 * kPi / 180.0, 10.0 * kPi / 180.0, 0.0, datum),
-            control::GeodesyStatus::kOk);
-  r.in.set_datum(datum);
-  w.set_datum(datum);
+  Encounters e(r, w);
   std::uint64_t t = 10000000;
-  const auto own_frames = [&]() {
-    n2k::PositionRapid p;
-    p.latitude_deg = 54.0;
-    p.longitude_deg = 10.0;
-    r.take(SensorRole::kPosition, frame_of(p, 10), t);
-    r.take(SensorRole::kCogSog, cog_sog_frame(0.0, 2.0, 10), t);
-    r.take(SensorRole::kHeading, heading_frame(0.0, 10), t);
-    r.est.advance(t, r.in);
-  };
-  std::uint8_t seq = 0;
-  const auto report = [&](std::uint32_t mmsi, double east_m, double north_m) {
-    control::GeodeticPoint g;
-    ASSERT_EQ(control::local_to_geodetic(datum, east_m, north_m, g), control::GeodesyStatus::kOk);
-    AisReport rep;
-    rep.mmsi = mmsi;
-    rep.lat_deg = control::rad_to_deg(g.lat_rad);
-    rep.lon_deg = control::rad_to_deg(g.lon_rad);
-    rep.cog_rad = kPi;
-    rep.sog_mps = 3.0;
-    rep.heading_rad = kPi;
-    for (const auto& f : class_a_frames(rep, 60, seq)) w.traffic().frame(f, t, r.diag);
-    seq = static_cast<std::uint8_t>((seq + 1) & 7);
-  };
   const std::uint32_t a = 257000021, b = 257000022;
-  own_frames();
-  report(a, 2.0, 300.0);   // TCPA 60 s (closing at 5 m/s)
-  report(b, -2.0, 500.0);  // TCPA 100 s
+  e.own_frames(t);
+  e.report(a, 2.0, 300.0, t);   // TCPA 60 s (closing at 5 m/s)
+  e.report(b, -2.0, 500.0, t);  // TCPA 100 s
   w.tick(t, r.in, r.est);
   ASSERT_EQ(w.traffic().count(), 2u);
   EXPECT_EQ(w.traffic().target(0).mmsi, a);
@@ -301,8 +290,8 @@ TEST(TrafficWatch, EncounterLinesFollowTheRankingNotItsOrder) {
   EXPECT_EQ(lines.count("released"), 0);
   // a now farther than b: the ranks swap, the encounters held.
   t += 100000;
-  own_frames();
-  report(a, 2.0, 700.0);
+  e.own_frames(t);
+  e.report(a, 2.0, 700.0, t);
   w.tick(t, r.in, r.est);
   ASSERT_EQ(w.traffic().count(), 2u);
   EXPECT_EQ(w.traffic().target(0).mmsi, b);
@@ -312,8 +301,8 @@ TEST(TrafficWatch, EncounterLinesFollowTheRankingNotItsOrder) {
   // b reported every 2 s, a no more: a is dropped as stale (30 s at 3 m/s, class A).
   for (int k = 0; k < 20; ++k) {
     t += 2000000;
-    own_frames();
-    report(b, -2.0, 500.0);
+    e.own_frames(t);
+    e.report(b, -2.0, 500.0, t);
     w.tick(t, r.in, r.est);
   }
   ASSERT_EQ(w.traffic().count(), 1u);
