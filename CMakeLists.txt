@@ -50,6 +50,17 @@ if(CMAKE_CROSSCOMPILING)
   set(USV_BUILD_BENCH OFF)
 endif()
 
+# Whether this build rounds every a*b+c twice, as written: x86-64 without FMA (the host
+# presets), or a target compiled with -ffp-contract=off (the SL-20Y's toolchain). Where it
+# does, two forms of one computation give the same bits and the golden trajectories apply;
+# the tests that compare bit for bit read it (USV_ROUNDS_AS_WRITTEN).
+if((CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_CXX_FLAGS MATCHES "-march|-mfma")
+   OR CMAKE_CXX_FLAGS MATCHES "-ffp-contract=off")
+  set(USV_ROUNDS_AS_WRITTEN 1)
+else()
+  set(USV_ROUNDS_AS_WRITTEN 0)
+endif()
+
 add_subdirectory(control)
 if(NOT USV_ONLY_CONTROL)
 add_subdirectory(hal)

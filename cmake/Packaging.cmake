@@ -74,7 +74,7 @@ if(TARGET usv-autopilot)
   list(APPEND usv_man_programs usv-autopilot)
   set(usv_man_name_usv-autopilot "autopilot for small unmanned surface vessels (NMEA 2000, MPC)")
 endif()
-if(TARGET usv-sim)
+if(TARGET usv-sim AND NOT CMAKE_CROSSCOMPILING)  # not installed by a cross build
   list(APPEND usv_man_programs usv-sim)
   set(usv_man_name_usv-sim "vessel simulator for usv-autopilot: scenarios in process or over a CAN bus")
 endif()

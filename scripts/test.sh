@@ -6,8 +6,9 @@
 #                 the bench smoke runs, including the tick's no-allocation check (label
 #                 bench); it builds their executables only (target usv_release_stage).
 #                 Every unit and closed-loop test runs in host-asan (sanitizers, the
-#                 golden trajectories) and at -O2 on the board's build in aarch64, so a
-#                 third build of them here would repeat work; `ctest --preset
+#                 golden trajectories), the unit tests and the golden runs again at -O2
+#                 on the board's build in aarch64, so a third build of them here would
+#                 repeat work; `ctest --preset
 #                 host-release` after a full build still runs them all
 #   host-debug    static checks on the Debug configuration (assertions on): clang-tidy
 #                 (scripts/tidy.sh, the checks in .clang-tidy) over the project's sources
@@ -20,8 +21,10 @@
 #                 suggests; reports keep function and line), without the binaries only
 #                 vcan tests or nobody (by-hand tools) run
 #   host-float    control/ tests with float as the scalar type
-#   aarch64       the SL-20Y cross build; its unit tests under qemu-aarch64-static; the
-#                 .deb (cpack) and Debian's checker on it (lintian: no error, no warning)
+#   aarch64       the SL-20Y cross build; its unit tests and the golden closed-loop runs
+#                 (usv-sim built for them, against the hashes recorded on x86-64) under
+#                 qemu-aarch64-static; the .deb (cpack) and Debian's checker on it
+#                 (lintian: no error, no warning)
 #   cortex-m4     control/ compiled for a bare-metal Cortex-M4F (size reported)
 #   fuzz          the libFuzzer targets (preset fuzz, clang 14: candump line, every NMEA
 #                 2000 decoder, fast-packet assembly, board, mission and scenario files),

@@ -54,7 +54,11 @@ if(USV_SIM_HAVE_BUS)
   add_executable(usv-sim src/main.cpp)
   target_link_libraries(usv-sim PRIVATE usv_sim usv_fw_config usv_tomlpp usv_warnings)
   target_compile_definitions(usv-sim PRIVATE USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  install(TARGETS usv-sim RUNTIME DESTINATION bin)
+  # The board's package is the autopilot's: a cross build makes the simulator for its
+  # closed-loop tests only (they run under the emulator), not to install.
+  if(NOT CMAKE_CROSSCOMPILING)
+    install(TARGETS usv-sim RUNTIME DESTINATION bin)
+  endif()
 endif()
 
 usv_unity_build(usv_sim)

@@ -35,6 +35,11 @@ usv_control_test(test_control_analysis test_analysis.cpp)
 usv_control_test(test_control_no_alloc test_no_alloc.cpp)
 usv_control_test(test_control_cpa test_cpa.cpp)
 usv_control_test(test_control_colreg test_colreg.cpp)
+# Bit-for-bit comparisons of two forms of a computation where the build rounds as written
+# (top-level CMakeLists.txt), agreement to rounding elsewhere.
+foreach(t test_control_solver test_control_colreg)
+  target_compile_definitions(${t} PRIVATE USV_ROUNDS_AS_WRITTEN=${USV_ROUNDS_AS_WRITTEN})
+endforeach()
 usv_control_test(test_control_identify test_identify.cpp)
 target_link_libraries(test_control_no_alloc PRIVATE usv_test_alloc_counter)
 # It defines EIGEN_RUNTIME_NO_MALLOC before Eigen: no precompiled header (cmake/Pch.cmake).

@@ -975,15 +975,12 @@ TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
 
 // The alteration search's CPA without the range now: status, TCPA and DCPA are
 // compute_cpa's bits, over random geometries, equal velocities and non-finite input.
-// Bit for bit where the build rounds every operation as written (x86-64 without FMA);
-// where the compiler may fuse a*b+c into one multiply-add (aarch64 does by default) the two
-// forms may fuse differently, and must agree to rounding of the inputs' magnitude (TCPA's
-// error grows as the relative speed falls: range over speed, up to about 1e6 s here).
-#if (defined(__x86_64__) || defined(_M_X64)) && !defined(__FMA__)
-constexpr bool kRoundsAsWritten = true;
-#else
-constexpr bool kRoundsAsWritten = false;
-#endif
+// Bit for bit where the build rounds every operation as written (USV_ROUNDS_AS_WRITTEN:
+// x86-64 without FMA, the board's build with -ffp-contract=off); where the compiler may fuse
+// a*b+c into one multiply-add the two forms may fuse differently, and must agree to rounding
+// of the inputs' magnitude (TCPA's error grows as the relative speed falls: range over
+// speed, up to about 1e6 s here).
+constexpr bool kRoundsAsWritten = USV_ROUNDS_AS_WRITTEN != 0;
 bool same_to_rounding(Scalar a, Scalar b, Scalar scale) {
   if (kRoundsAsWritten || !std::isfinite(a) || !std::isfinite(b)) return same_bits(a, b);
   scale = std::max({scale, std::abs(a), std::abs(b)});

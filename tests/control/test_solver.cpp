@@ -461,7 +461,7 @@ TEST(SolverKernels, OneFactorForTwoSolvesGivesTheBitsOfTwoFactors) {
 }
 
 // detail::matvec against Eigen's own product: the same bits where the build rounds as
-// written (x86-64 without FMA, the golden records' condition), and within a few ulps of
+// written (USV_ROUNDS_AS_WRITTEN, the golden records' condition), and within a few ulps of
 // the largest term elsewhere (a target that fuses multiply-adds may fuse the two
 // differently).
 template <int R, int C>
@@ -477,11 +477,7 @@ void check_matvec(std::mt19937& rng) {
     Eigen::Matrix<Scalar, R, 1> ref, y;
     ref.noalias() = A * x;
     detail::matvec(A, x, y);
-#if defined(__x86_64__) && !defined(__FMA__)
-    constexpr bool kBits = !kScalarIsFloat;
-#else
-    constexpr bool kBits = false;
-#endif
+    constexpr bool kBits = USV_ROUNDS_AS_WRITTEN != 0 && !kScalarIsFloat;
     const double big = static_cast<double>((A.cwiseAbs() * x.cwiseAbs()).maxCoeff());
     for (int i = 0; i < R; ++i) {
       if (kBits)

@@ -63,7 +63,8 @@ TEST(Proprietary, ObstacleRoundTripAndRadiusRoundsUp) {
   for (int i = 0; i < 5000; ++i) {
     const auto id = static_cast<std::uint8_t>(rng() % 253);
     const auto range = static_cast<std::int64_t>(rng() % 65533);
-    const auto bearing = static_cast<std::int64_t>(rng() % 62833);
+    // Every bearing code; 62832 (2 pi) is sent as 0, the same direction.
+    const auto bearing = i == 0 ? std::int64_t{62832} : static_cast<std::int64_t>(rng() % 62833);
     const double radius_m = static_cast<double>(rng() % 2520) / 100.0;  // finer than wire
     ObstacleDetection m{id, static_cast<double>(range) * 0.01, static_cast<double>(bearing) * 1e-4,
                         radius_m};
@@ -71,7 +72,7 @@ TEST(Proprietary, ObstacleRoundTripAndRadiusRoundsUp) {
     ASSERT_EQ(encode(m, kOurs, 0x30, f), EncodeStatus::kOk);
     ASSERT_EQ(ref::field(l, f.data.data(), 8, "id"), id);
     ASSERT_EQ(ref::field(l, f.data.data(), 8, "range"), range);
-    ASSERT_EQ(ref::field(l, f.data.data(), 8, "bearing"), bearing);
+    ASSERT_EQ(ref::field(l, f.data.data(), 8, "bearing"), bearing == 62832 ? 0 : bearing);
     const auto radius_raw = ref::field(l, f.data.data(), 8, "radius");
     ASSERT_GE(static_cast<double>(radius_raw) * 0.1 + 1e-9, radius_m) << "radius shrank";
     ASSERT_LT(static_cast<double>(radius_raw) * 0.1, radius_m + 0.1 + 1e-9);
@@ -79,7 +80,7 @@ TEST(Proprietary, ObstacleRoundTripAndRadiusRoundsUp) {
     ASSERT_EQ(decode(f, kOurs, back, d), DecodeStatus::kOk);
     ASSERT_EQ(back.obstacle_id, id);
     ASSERT_NEAR(back.range_m, m.range_m, 1e-9);
-    ASSERT_NEAR(back.bearing_rad, m.bearing_rad, 1e-9);
+    ASSERT_NEAR(back.bearing_rad, bearing == 62832 ? 0.0 : m.bearing_rad, 1e-9);
     ASSERT_GE(back.radius_m + 1e-9, radius_m);
   }
   hal::CanFrame f;

@@ -25,7 +25,15 @@ struct ScaledCase {
   std::int64_t raw_max;
   std::function<void(Msg&, std::optional<double>)> set;
   std::function<std::optional<double>(const Msg&)> get;
+  // A direction (0 to 2 pi): the encoder sends 2 pi (raw 62832) as 0, the same direction,
+  // and the decoders still accept 62832 from others.
+  bool direction = false;
 };
+
+// The raw code the encoder sends for `raw`: 62832 as 0 in a direction field.
+std::int64_t sent_raw(std::int64_t raw, bool direction) {
+  return direction && raw == 62832 ? 0 : raw;
+}
 
 template <typename Msg>
 using EncFn = std::function<EncodeStatus(const Msg&, hal::CanFrame&)>;
@@ -55,11 +63,12 @@ void sweep(unsigned pgn, const Msg& base, const ScaledCase<Msg>& c, const EncFn<
   DecodeDiagnostics diag;
   for (const std::int64_t raw : sample(c.raw_min, c.raw_max, rng)) {
     const double value = static_cast<double>(raw) * res;
+    const std::int64_t sent = sent_raw(raw, c.direction);
     Msg m = base;
     c.set(m, value);
     hal::CanFrame fr;
     ASSERT_EQ(enc(m, fr), EncodeStatus::kOk) << raw;
-    ASSERT_EQ(ref::field(*f, fr.data.data(), fr.len), raw);
+    ASSERT_EQ(ref::field(*f, fr.data.data(), fr.len), sent);
     if (raw % 64 == 0) {
       ASSERT_TRUE(ref::reserved_ok(l, fr.data.data(), fr.len));
     }
@@ -67,7 +76,7 @@ void sweep(unsigned pgn, const Msg& base, const ScaledCase<Msg>& c, const EncFn<
     ASSERT_EQ(dec(fr, back, diag), DecodeStatus::kOk) << raw;
     const auto got = c.get(back);
     ASSERT_TRUE(got.has_value());
-    ASSERT_NEAR(*got, value, std::fabs(res) * 1e-6) << raw;
+    ASSERT_NEAR(*got, static_cast<double>(sent) * res, std::fabs(res) * 1e-6) << raw;
     hal::CanFrame again;
     ASSERT_EQ(enc(back, again), EncodeStatus::kOk);
     ASSERT_EQ(test::bytes_of(again), test::bytes_of(fr));
@@ -136,8 +145,8 @@ TEST(RoundTrip, VesselHeading) {
   const DecFn<VesselHeading> dec = [](const hal::CanFrame& f, VesselHeading& m,
                                       DecodeDiagnostics& d) { return decode(f, m, d); };
   const VesselHeading base{3, 1.0, 0.01, -0.02, DirectionReference::kTrue};
-  sweep<VesselHeading>(127250, base, {"heading", 0, 62832, FIELD(VesselHeading, heading_rad)}, enc,
-                       dec);
+  sweep<VesselHeading>(127250, base, {"heading", 0, 62832, FIELD(VesselHeading, heading_rad), true},
+                       enc, dec);
   sweep<VesselHeading>(127250, base,
                        {"deviation", -31416, 31416, FIELD(VesselHeading, deviation_rad)}, enc, dec);
   sweep<VesselHeading>(127250, base,
@@ -189,8 +198,41 @@ TEST(RoundTrip, CogSogRapid) {
     return decode(f, m, d);
   };
   const CogSogRapid base{1, DirectionReference::kTrue, 1.0, 1.0};
-  sweep<CogSogRapid>(129026, base, {"cog", 0, 62832, FIELD(CogSogRapid, cog_rad)}, enc, dec);
+  sweep<CogSogRapid>(129026, base, {"cog", 0, 62832, FIELD(CogSogRapid, cog_rad), true}, enc, dec);
   sweep<CogSogRapid>(129026, base, {"sog", 0, 0xFFFC, FIELD(CogSogRapid, sog_mps)}, enc, dec);
+}
+
+// A direction just below 2 pi (a wrapped angle west of north) rounds to 62832: sent as 0,
+// north, in every direction field the autopilot and the simulator send, never as 360 deg.
+TEST(RoundTrip, ADirectionThatRoundsTo2PiIsSentAsNorth) {
+  const double just_below = std::nextafter(2.0 * 3.14159265358979323846, 0.0);
+  for (const double a : {just_below, 6.28316, 6.2832}) {
+    SCOPED_TRACE(a);
+    hal::CanFrame f;
+    ASSERT_EQ(encode(VesselHeading{1, a, {}, {}, DirectionReference::kTrue}, 0x23, f),
+              EncodeStatus::kOk);
+    EXPECT_EQ(ref::field(ref::layout(127250), f.data.data(), 8, "heading"), 0);
+    ASSERT_EQ(encode(CogSogRapid{1, DirectionReference::kTrue, a, 1.0}, 0x23, f),
+              EncodeStatus::kOk);
+    EXPECT_EQ(ref::field(ref::layout(129026), f.data.data(), 8, "cog"), 0);
+    HeadingTrackControl m;
+    m.heading_to_steer_rad = a;
+    m.track_rad = a;
+    m.vessel_heading_rad = a;
+    std::array<std::uint8_t, kHeadingTrackControlLen> p{};
+    ASSERT_EQ(encode_payload(m, p), EncodeStatus::kOk);
+    const ref::Layout& l = ref::layout(127237);
+    for (const char* name : {"heading_to_steer", "track", "vessel_heading"}) {
+      const ref::Field* field = ref::find(l, name);
+      ASSERT_NE(field, nullptr) << name;
+      EXPECT_EQ(ref::field(*field, p.data(), p.size()), 0) << name;
+    }
+  }
+  // Half a bit below: still the largest code, 62831.
+  hal::CanFrame f;
+  ASSERT_EQ(encode(VesselHeading{1, 6.28314, {}, {}, DirectionReference::kTrue}, 0x23, f),
+            EncodeStatus::kOk);
+  EXPECT_EQ(ref::field(ref::layout(127250), f.data.data(), 8, "heading"), 62831);
 }
 
 TEST(RoundTrip, CrossTrackError) {
@@ -210,17 +252,18 @@ TEST(RoundTrip, HeadingTrackControlScaledFields) {
     const char* field;
     std::int64_t lo, hi;
     std::optional<double> HeadingTrackControl::*member;
+    bool direction = false;
   };
   const Case cases[] = {
       {"rudder_angle", -15708, 15708, &HeadingTrackControl::commanded_rudder_angle_rad},
-      {"heading_to_steer", 0, 62832, &HeadingTrackControl::heading_to_steer_rad},
-      {"track", 0, 62832, &HeadingTrackControl::track_rad},
+      {"heading_to_steer", 0, 62832, &HeadingTrackControl::heading_to_steer_rad, true},
+      {"track", 0, 62832, &HeadingTrackControl::track_rad, true},
       {"rudder_limit", 0, 15708, &HeadingTrackControl::rudder_limit_rad},
       {"off_heading_limit", 0, 31416, &HeadingTrackControl::off_heading_limit_rad},
       {"radius", -32768, 32764, &HeadingTrackControl::radius_of_turn_order_m},
       {"rate_order", -32768, 32764, &HeadingTrackControl::rate_of_turn_order_radps},
       {"off_track_limit", 0, 32764, &HeadingTrackControl::off_track_limit_m},
-      {"vessel_heading", 0, 62832, &HeadingTrackControl::vessel_heading_rad},
+      {"vessel_heading", 0, 62832, &HeadingTrackControl::vessel_heading_rad, true},
   };
   const ref::Layout& l = ref::layout(127237);
   std::mt19937_64 rng(127237);
@@ -234,13 +277,14 @@ TEST(RoundTrip, HeadingTrackControlScaledFields) {
       m.*(c.member) = static_cast<double>(raw) * f->resolution;
       std::array<std::uint8_t, kHeadingTrackControlLen> p{};
       ASSERT_EQ(encode_payload(m, p), EncodeStatus::kOk) << raw;
-      ASSERT_EQ(ref::field(*f, p.data(), p.size()), raw);
+      const std::int64_t sent = sent_raw(raw, c.direction);
+      ASSERT_EQ(ref::field(*f, p.data(), p.size()), sent);
       if (raw % 64 == 0) {
         ASSERT_TRUE(ref::reserved_ok(l, p.data(), p.size()));
       }
       HeadingTrackControl back;
       ASSERT_EQ(decode_payload(p.data(), p.size(), back, diag), DecodeStatus::kOk);
-      ASSERT_NEAR(*(back.*(c.member)), static_cast<double>(raw) * f->resolution,
+      ASSERT_NEAR(*(back.*(c.member)), static_cast<double>(sent) * f->resolution,
                   std::fabs(f->resolution) * 1e-6);
     }
     HeadingTrackControl m;

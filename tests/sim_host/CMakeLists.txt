@@ -2,27 +2,32 @@
 # every shipped scenario in lock-step over the loopback bus (closedloop); the paper
 # scenarios host-in-the-loop over a real vcan (vcan).
 if(NOT TARGET usv_sim)
-  return()  # USV_BUILD_SIM=OFF (cross and float presets)
+  return()  # USV_BUILD_SIM=OFF (the float preset)
 endif()
-add_executable(usv_sim_unit_test
-  plant_test.cpp
-  maneuvering3dof_test.cpp
-  scenario_test.cpp
-  world_test.cpp
-  metrics_test.cpp
-  traffic_test.cpp)
-target_link_libraries(usv_sim_unit_test PRIVATE usv_sim usv_warnings GTest::gtest_main)
-if(USV_SIM_HAVE_BUS)
-  target_sources(usv_sim_unit_test PRIVATE frames_test.cpp ais_test.cpp)
+# A cross build (the board's) runs the golden closed-loop scenarios only, under its emulator:
+# they show that the board's binary sends what the host's does, frame for frame. The rest of
+# these tests check the simulator itself, which runs on the host: host-asan runs them.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(usv_sim_unit_test
+    plant_test.cpp
+    maneuvering3dof_test.cpp
+    scenario_test.cpp
+    world_test.cpp
+    metrics_test.cpp
+    traffic_test.cpp)
+  target_link_libraries(usv_sim_unit_test PRIVATE usv_sim usv_warnings GTest::gtest_main)
+  if(USV_SIM_HAVE_BUS)
+    target_sources(usv_sim_unit_test PRIVATE frames_test.cpp ais_test.cpp)
+  endif()
+  target_compile_definitions(usv_sim_unit_test PRIVATE
+    USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+    USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
+    USV_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    USV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  usv_unity_build(usv_sim_unit_test)
 endif()
-target_compile_definitions(usv_sim_unit_test PRIVATE
-  USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-  USV_COLREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios/colreg"
-  USV_SIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  USV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  USV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-gtest_discover_tests(usv_sim_unit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-usv_unity_build(usv_sim_unit_test)
 
 if(NOT TARGET usv-sim OR NOT USV_SIM_HAVE_FIRMWARE)
   message(STATUS "tests/sim_host: usv-sim with the firmware not available; closed-loop tests skipped")
@@ -37,22 +42,32 @@ add_executable(usv_sim_check_run check_run_main.cpp)
 target_link_libraries(usv_sim_check_run PRIVATE usv_sim_run_checks usv_warnings)
 
 set(USV_SIM_TEST_OUT "${CMAKE_CURRENT_BINARY_DIR}/out")
+# The test runs usv-sim through a shell: a cross build's through its emulator (a wrapper).
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  set(USV_SIM_RUN "${CMAKE_CURRENT_BINARY_DIR}/usv-sim-emulated")
+  string(JOIN " " _usv_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
+  file(GENERATE OUTPUT "${USV_SIM_RUN}"
+       CONTENT "#!/bin/sh\nexec ${_usv_emulator} \"$<TARGET_FILE:usv-sim>\" \"$@\"\n"
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                        WORLD_READ WORLD_EXECUTE)
+else()
+  set(USV_SIM_RUN "$<TARGET_FILE:usv-sim>")
+endif()
 add_executable(usv_sim_closedloop_test closedloop_test.cpp)
 target_link_libraries(usv_sim_closedloop_test PRIVATE usv_sim_run_checks usv_warnings GTest::gtest)
 add_dependencies(usv_sim_closedloop_test usv-sim)
 target_compile_definitions(usv_sim_closedloop_test PRIVATE
   USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-  USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
+  USV_SIM_EXE="${USV_SIM_RUN}"
   USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}"
   USV_GOLDEN_FILE="${CMAKE_CURRENT_SOURCE_DIR}/golden/trajectories.txt")
 # The golden hashes are of x86_64 builds (SSE2, no FMA, so no contraction of a*b+c: the
-# same rounding at -O1 and -O2); an FMA target rounds differently and checks determinism
-# run against run instead.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_CXX_FLAGS MATCHES "-march|-mfma")
-  target_compile_definitions(usv_sim_closedloop_test PRIVATE USV_GOLDEN_APPLIES=1)
-else()
-  target_compile_definitions(usv_sim_closedloop_test PRIVATE USV_GOLDEN_APPLIES=0)
-endif()
+# same rounding at -O1 and -O2). They apply wherever the build rounds as written
+# (USV_ROUNDS_AS_WRITTEN: the board's aarch64 build too, with -ffp-contract=off; libm's
+# sin, cos, atan2 and hypot give the same bits there); a target that fuses multiply-adds
+# rounds differently and checks determinism run against run instead.
+target_compile_definitions(usv_sim_closedloop_test PRIVATE
+                           USV_GOLDEN_APPLIES=${USV_ROUNDS_AS_WRITTEN})
 
 # One ctest test per shipped scenario. The -as-published ones are compared with their
 # golden record only (their results are recorded in docs/scenarios.md, not asserted).
@@ -71,6 +86,7 @@ foreach(path ${USV_SIM_SCENARIOS})
   set_tests_properties(sim_closedloop.${name} PROPERTIES LABELS closedloop TIMEOUT 300)
 endforeach()
 
+if(NOT CMAKE_CROSSCOMPILING)
 # Every scenario with sensor noise again with seeds 1-10 (the noise and wave streams): the
 # rudder-wear and tracking limits must hold for the noise a user's boat gets, not only for
 # the shipped seed. 0.1-0.2 s of usv-sim per seed on the host: 1.4-2.3 s per scenario.
@@ -97,6 +113,8 @@ target_compile_definitions(usv_sim_colreg_test PRIVATE
   USV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
   USV_SIM_EXE="$<TARGET_FILE:usv-sim>"
   USV_TEST_OUT_DIR="${USV_SIM_TEST_OUT}")
+endif()
+
 # One ctest test PREFIX.NAME (label closedloop) per scenario file NAME.toml of GLOB_DIR:
 # COMMAND followed by SCENARIO_PREFIX + NAME, and by IDENTIFY_ARG for the identify-*
 # scenarios. WHY_DISABLED: "NAME=why it cannot pass yet" entries, registered DISABLED with
@@ -122,6 +140,7 @@ function(usv_add_scenario_tests prefix)
   endforeach()
 endfunction()
 
+if(NOT CMAKE_CROSSCOMPILING)
 # Scenario=why it cannot pass yet; a scenario not listed runs by default.
 # colreg-crossing-port-gives-way passes without any AIS reading too (the USV only has to
 # hold its course): it guards against a COLREG unit that acts where it must stand on.
@@ -133,6 +152,7 @@ usv_add_scenario_tests(sim_colreg
 # crossing-vessel (a sim_closedloop test too) is a rule 15 encounter.
 add_test(NAME sim_colreg.crossing-vessel COMMAND usv_sim_colreg_test crossing-vessel)
 set_tests_properties(sim_colreg.crossing-vessel PROPERTIES LABELS closedloop TIMEOUT 300)
+endif()
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring
 # model Froude-scaled to the SL-20Y. identify-3dof runs IDENTIFY on it with a board that
@@ -155,6 +175,10 @@ usv_add_scenario_tests(sim_plant3dof
   COMMAND usv_sim_closedloop_test
   IDENTIFY_ARG "${USV_BOARD_IDENTIFY_SLOW}"
   WHY_DISABLED ${USV_PLANT3DOF_WHY_DISABLED})
+
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
 
 # The host-sim board with the AHRS (heading and rate of turn) trusted by its ISO NAME
 # instead of by address 10. usv-sim's AHRS claims address 10 with the NAME the board gives

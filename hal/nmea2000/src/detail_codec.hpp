@@ -40,6 +40,20 @@ EncodeStatus put_scaled(std::array<std::uint8_t, N>& p, const Scaled& f,
   return EncodeStatus::kOk;
 }
 
+// Writes a direction (heading, course, bearing; 0 to 2 pi at 1e-4 rad, field maximum
+// kTwoPiRaw) as put_scaled, except that one within half a bit of 2 pi is sent as 0, the
+// same direction: a wrapped angle just below 2 pi rounds up to 62832, which a display
+// shows as 360.0 deg and the AIS fields read as "not available".
+template <std::size_t N>
+EncodeStatus put_direction(std::array<std::uint8_t, N>& p, const Scaled& f,
+                           const std::optional<double>& v) noexcept {
+  std::uint64_t bits = 0;
+  USV_N2K_TRY_ENC(to_raw(f, v, bits, false));
+  if (v && bits == static_cast<std::uint64_t>(kTwoPiRaw)) bits = 0;
+  put_bits(p.data(), f.off, f.len, bits);
+  return EncodeStatus::kOk;
+}
+
 // Writes an enumeration field of `defined` values (n/a for an empty optional); fails as
 // enum_to_raw, leaving p unchanged.
 template <std::size_t N, typename E>

@@ -157,14 +157,14 @@ using detail::put_enum;
 using detail::put_scaled;
 using detail::Scaled;
 constexpr Scaled kCmdRudderF{24, 16, true, kAngleScale, -15708, 15708};
-constexpr Scaled kHeadingToSteerF{40, 16, false, kAngleScale, 0, 62832};
-constexpr Scaled kTrackF{56, 16, false, kAngleScale, 0, 62832};
+constexpr Scaled kHeadingToSteerF{40, 16, false, kAngleScale, 0, detail::kTwoPiRaw};
+constexpr Scaled kTrackF{56, 16, false, kAngleScale, 0, detail::kTwoPiRaw};
 constexpr Scaled kRudderLimitF{72, 16, false, kAngleScale, 0, 15708};
 constexpr Scaled kOffHeadingLimitF{88, 16, false, kAngleScale, 0, 31416};
 constexpr Scaled kRadiusOfTurnOrderF{104, 16, true, 1.0, -32768, 32764};
 constexpr Scaled kRotOrderF{120, 16, true, 32000.0, -32768, 32764};
 constexpr Scaled kOffTrackLimitF{136, 16, true, 1.0, 0, 32764};
-constexpr Scaled kVesselHeadingF{152, 16, false, kAngleScale, 0, 62832};
+constexpr Scaled kVesselHeadingF{152, 16, false, kAngleScale, 0, detail::kTwoPiRaw};
 
 using HeadingTrackControlPayload = std::array<std::uint8_t, kHeadingTrackControlLen>;
 
@@ -197,14 +197,14 @@ EncodeStatus encode_payload(const HeadingTrackControl& m,
   USV_N2K_TRY_ENC(put_enum(p, 14, 2, 2, m.heading_reference));
   USV_N2K_TRY_ENC(put_enum(p, 21, 3, 3, m.commanded_rudder_direction));
   USV_N2K_TRY_ENC(put_scaled(p, kCmdRudderF, m.commanded_rudder_angle_rad));
-  USV_N2K_TRY_ENC(put_scaled(p, kHeadingToSteerF, m.heading_to_steer_rad));
-  USV_N2K_TRY_ENC(put_scaled(p, kTrackF, m.track_rad));
+  USV_N2K_TRY_ENC(detail::put_direction(p, kHeadingToSteerF, m.heading_to_steer_rad));
+  USV_N2K_TRY_ENC(detail::put_direction(p, kTrackF, m.track_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kRudderLimitF, m.rudder_limit_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kOffHeadingLimitF, m.off_heading_limit_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kRadiusOfTurnOrderF, m.radius_of_turn_order_m));
   USV_N2K_TRY_ENC(put_scaled(p, kRotOrderF, m.rate_of_turn_order_radps));
   USV_N2K_TRY_ENC(put_scaled(p, kOffTrackLimitF, m.off_track_limit_m));
-  USV_N2K_TRY_ENC(put_scaled(p, kVesselHeadingF, m.vessel_heading_rad));
+  USV_N2K_TRY_ENC(detail::put_direction(p, kVesselHeadingF, m.vessel_heading_rad));
   out = p;
   return EncodeStatus::kOk;
 }

@@ -71,7 +71,7 @@ EncodeStatus encode(const VesselHeading& m, std::uint8_t source, hal::CanFrame& 
                     std::uint8_t prio) noexcept {
   FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
-  USV_N2K_TRY_ENC(put_scaled(p, kHeadingF, m.heading_rad));
+  USV_N2K_TRY_ENC(detail::put_direction(p, kHeadingF, m.heading_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kDeviationF, m.deviation_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kVariationF, m.variation_rad));
   USV_N2K_TRY_ENC(put_enum(p, 56, 2, 2, m.reference));
@@ -175,7 +175,7 @@ EncodeStatus encode(const CogSogRapid& m, std::uint8_t source, hal::CanFrame& ou
   FramePayload p = ones();
   USV_N2K_TRY_ENC(put_uint(p, 0, 8, m.sid));
   USV_N2K_TRY_ENC(put_enum(p, 8, 2, 2, m.cog_reference));
-  USV_N2K_TRY_ENC(put_scaled(p, kCogF, m.cog_rad));
+  USV_N2K_TRY_ENC(detail::put_direction(p, kCogF, m.cog_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kSogF, m.sog_mps));
   return finish(pgn::kCogSogRapid, prio, source, p, out);
 }

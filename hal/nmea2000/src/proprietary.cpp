@@ -16,11 +16,11 @@ using detail::put_scaled;
 using detail::Scaled;
 
 constexpr Scaled kRangeF{24, 16, false, 100.0, 0, 0xFFFC};
-constexpr Scaled kBearingF{40, 16, false, kAngleScale, 0, 62832};
+constexpr Scaled kBearingF{40, 16, false, kAngleScale, 0, detail::kTwoPiRaw};
 constexpr Scaled kObstacleRadiusF{56, 8, false, 10.0, 0, 252};
 constexpr Scaled kVelEastF{24, 16, true, 100.0, -32768, 32764};
 constexpr Scaled kVelNorthF{40, 16, true, 100.0, -32768, 32764};
-constexpr Scaled kCmdHeadingF{32, 16, false, kAngleScale, 0, 62832};
+constexpr Scaled kCmdHeadingF{32, 16, false, kAngleScale, 0, detail::kTwoPiRaw};
 constexpr std::uint32_t kCountMax = 0xFFFC;
 constexpr Scaled kIdKF{24, 16, false, kAngleScale, 0, 0xFFFC};
 constexpr Scaled kIdTF{40, 16, false, 1.0e3, 0, 0xFFFC};
@@ -83,7 +83,7 @@ EncodeStatus encode(const ObstacleDetection& m, const ProprietaryConfig& cfg, st
   USV_N2K_TRY_ENC(start(cfg, p));
   USV_N2K_TRY_ENC(put_id(p, 16, m.obstacle_id));
   USV_N2K_TRY_ENC(put_scaled(p, kRangeF, m.range_m));
-  USV_N2K_TRY_ENC(put_scaled(p, kBearingF, m.bearing_rad));
+  USV_N2K_TRY_ENC(detail::put_direction(p, kBearingF, m.bearing_rad));
   USV_N2K_TRY_ENC(put_scaled(p, kObstacleRadiusF, m.radius_m, /*ceil=*/true));
   return finish(pgn::kPropObstacle, prio, source, p, out);
 }
@@ -135,9 +135,7 @@ EncodeStatus encode(const AutopilotCommand& m, const ProprietaryConfig& cfg, std
   USV_N2K_TRY_ENC(start(cfg, p));
   put_bits(p.data(), 16, 8, static_cast<std::uint8_t>(m.command));
   USV_N2K_TRY_ENC(put_id(p, 24, m.sequence));
-  std::uint64_t bits = 0;
-  USV_N2K_TRY_ENC(detail::to_raw(kCmdHeadingF, m.heading_rad, bits));
-  put_bits(p.data(), kCmdHeadingF.off, kCmdHeadingF.len, bits);
+  USV_N2K_TRY_ENC(detail::put_direction(p, kCmdHeadingF, m.heading_rad));
   return finish(pgn::kPropAutopilotCommand, prio, source, p, out);
 }
 

@@ -13,6 +13,7 @@ include(GoogleTest)
 add_executable(usv_guidance_test
   geodesy_test.cpp guidance_test.cpp risk_test.cpp current_test.cpp rudder_hold_test.cpp)
 target_link_libraries(usv_guidance_test PRIVATE usv_control usv_warnings GTest::gtest_main)
+target_compile_definitions(usv_guidance_test PRIVATE USV_ROUNDS_AS_WRITTEN=${USV_ROUNDS_AS_WRITTEN})
 gtest_discover_tests(usv_guidance_test PROPERTIES LABELS "unit;control" DISCOVERY_TIMEOUT 120)
 usv_unity_build(usv_guidance_test)
 

@@ -454,20 +454,17 @@ ScalarBits bits_of(Scalar v) {
   std::memcpy(&u, &v, sizeof v);
   return u;
 }
-// Bit for bit where the build rounds every operation as written: double on x86-64 without
-// FMA (the golden records' condition). Elsewhere the compiler may fuse a*b+c into one
+// Bit for bit where the build rounds every operation as written: double with
+// USV_ROUNDS_AS_WRITTEN (x86-64 without FMA, the board's build with -ffp-contract=off; the
+// golden records' condition). Elsewhere the compiler may fuse a*b+c into one
 // multiply-add (aarch64 does by default) differently in the fused passes and in the
 // step-by-step ones, and float carries 24 bits: there the two must agree to 4096 ulps of
 // `scale` (1e-12 relative in double, 5e-4 in float). Each step's value is a sum over the
 // obstacles' potentials, whose terms near an obstacle are far larger than the sum and are
 // added in another order by the fused passes, so the error is relative to the tick's
-// largest magnitude (the caller passes it, at least 1), not to each value: aarch64 in
-// double differs by up to about 320 ulps of a step's own value.
-#if (defined(__x86_64__) || defined(_M_X64)) && !defined(__FMA__)
-constexpr bool kExactArithmetic = sizeof(Scalar) == 8;
-#else
-constexpr bool kExactArithmetic = false;
-#endif
+// largest magnitude (the caller passes it, at least 1), not to each value: aarch64 with
+// multiply-adds fused, in double, differed by up to about 320 ulps of a step's own value.
+constexpr bool kExactArithmetic = USV_ROUNDS_AS_WRITTEN != 0 && sizeof(Scalar) == 8;
 bool same_value(Scalar a, Scalar b, Scalar scale) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   if (kExactArithmetic || std::isinf(a) || std::isinf(b)) return bits_of(a) == bits_of(b);
