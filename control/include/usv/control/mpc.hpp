@@ -416,10 +416,12 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   int active_[kNcU] = {};
   Scalar u_[kNcU + 1] = {};
   VecM lambda_ = VecM::Zero();
-  // primal chains: working set per move (-1 lower, +1 upper, 0 off) and Hs Z by column
+  // primal chains: working set per move (-1 lower, +1 upper, 0 off), Hs Z and the reduced
+  // Hessian Z' Hs Z by slot (one slot per free chain; kept across changes)
   std::int8_t amp_[kNcU] = {};
   std::int8_t rt_[kNcU] = {};
   MatNc HZ_ = MatNc::Zero();
+  MatNc Hr_ = MatNc::Zero();
   // Hs x of the primal start point, when primal_cold_start computed it for the start's
   // cost (solve_primal_chains then starts its gradient from it instead of a product).
   VecNc hx_ = VecNc::Zero();

@@ -274,10 +274,23 @@ bool MpcWorkspace<Np, Nc>::primal_block(const VecNc& f, const VecNc& u_unc, VecN
 // Primal active set on chains of rate-linked moves (docs/control.md). The working set
 // holds at most one amplitude bound per chain of moves joined by active rate bounds, so
 // its null space is spanned by one indicator vector per unpinned chain: the reduced
-// Hessian is a sum of blocks of Hs (no factor to update, m^3/6 to factor with m the
-// number of free chains) and the multipliers follow by a running sum along each chain.
+// Hessian is a sum of blocks of Hs (m^3/6 to factor with m the number of free chains) and
+// the multipliers follow by a running sum along each chain.
+// A change edits the chains in place (a pin set or released, two chains merged by a rate
+// bound, one split where a rate bound leaves) and keeps Hs Z (HZ_) and the reduced
+// Hessian (Hr_) by slot, one slot per free chain: a merge adds one slot's column and row
+// into the other's; a chain that becomes free gets its column of Hs Z from two column
+// prefix sums of Hs and its row of Hr_ by sums over the free chains' moves; a split fills
+// its shorter part so and takes the longer one as the whole less the shorter. Each change
+// then costs O(Nc) bookkeeping and the m x m factor (tens of multiply-adds at the usual
+// m <= 6), where rebuilding the chains and every entry of Hr_ cost O(Nc m). The ratio
+// test reads one room per free chain and side (a free chain moves rigidly). The slots,
+// and so the factor's rows, are not in chain order once chains change: the rounding then
+// differs from a rebuild in the last bits, the decisions only at exact ties.
 // Saturated solutions leave few free chains, which is where the dual method is slowest.
 // Sets x, active_, u_, q_; returns false at the cap (x then feasible, not optimal).
+// Cost per change O(Nc) plus m^3/6 + m^2 for the factor and the solve, per stationary
+// pass O(Nc).
 template <int Np, int Nc>
 bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& iterations) noexcept {
   const Scalar scale = Scalar(1) + f.cwiseAbs().maxCoeff() + c_->h_scale_ * umax_;
@@ -291,95 +304,188 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
   }
   hx_valid_ = false;
   g += f;
-  int start[kNcU + 1] = {}, pin[kNcU] = {};
-  int free_of[kNcU] = {};            // chain -> index among free chains, or -1
-  int fa[kNcU] = {}, fe[kNcU] = {};  // free chain i: moves fa[i] .. fe[i] - 1
+  // Chain c: moves start[c] .. start[c+1]-1; pin[c] its pinned move or -1; slot[c] its
+  // slot if free, else -1. Slot s: moves sa[s] .. se[s]-1, column s of HZ_, row and
+  // column s of Hr_. The slots in use are 0 .. m-1 (a released slot takes the last one's
+  // place), so Hr_'s leading columns are the reduced Hessian as the factor reads it (row
+  // i of a row-major lower triangle is column i of Hr_). The arrays below without an
+  // initialiser are written before they are read.
+  int start[kNcU + 1] = {}, pin[kNcU] = {}, slot[kNcU];
+  int sa[kNcU], se[kNcU];
+  // Per slot, the least room to the upper and to the lower amplitude bound over its moves
+  // and the move that has it. A free chain moves rigidly, so a step changes every room of
+  // it by the same amount: the ratio test reads one room per chain and side instead of
+  // scanning the moves.
+  Scalar rh[kNcU], rl[kNcU];
+  int ih[kNcU], il[kNcU];
+  // Each side is found when a ratio test first needs it and kept until a change edits
+  // the chain.
+  bool vh[kNcU], vl[kNcU];
+  auto room_hi = [&](int s) {
+    Scalar h = amp_hi(sa[s]) - x(sa[s]);
+    int kh = sa[s];
+    for (int k = sa[s] + 1; k < se[s]; ++k) {
+      const Scalar hk = umax_ - x(k);  // amp_hi(k) for k > 0
+      if (hk < h) {
+        h = hk;
+        kh = k;
+      }
+    }
+    rh[s] = h;
+    ih[s] = kh;
+    vh[s] = true;
+  };
+  auto room_lo = [&](int s) {
+    Scalar l = x(sa[s]) - amp_lo(sa[s]);
+    int kl = sa[s];
+    for (int k = sa[s] + 1; k < se[s]; ++k) {
+      const Scalar lk = x(k) + umax_;  // x(k) - amp_lo(k) for k > 0
+      if (lk < l) {
+        l = lk;
+        kl = k;
+      }
+    }
+    rl[s] = l;
+    il[s] = kl;
+    vl[s] = true;
+  };
   Scalar dt[kNcU] = {}, gr[kNcU] = {}, nu[kNcU + 1] = {}, dinv[kNcU] = {};
   Scalar L[kNcU * kNcU];  // written before read (row i, columns <= i)
+  int nch = 0, m = 0;
+  for (int k = 0; k < Nc; ++k) {
+    if (k == 0 || rt_[k] == 0) {
+      start[nch] = k;
+      pin[nch] = -1;
+      ++nch;
+    }
+    if (amp_[k] != 0) pin[nch - 1] = k;
+  }
+  start[nch] = Nc;
+  for (int c = 0; c < nch; ++c) {
+    slot[c] = -1;
+    if (pin[c] >= 0) continue;
+    // The first fill: slots in chain order, the lower triangle summed as in a rebuild.
+    const int s = m++;
+    slot[c] = s;
+    sa[s] = start[c];
+    se[s] = start[c + 1];
+    HZ_.col(s) = c_->Hcum_.col(se[s]) - c_->Hcum_.col(sa[s]);
+    vh[s] = false;
+    vl[s] = false;
+    const Scalar* hz = &HZ_(0, s);
+    for (int t = 0; t <= s; ++t) {
+      Scalar sh = hz[sa[t]];
+      for (int k = sa[t] + 1; k < se[t]; ++k) sh += hz[k];
+      Hr_(s, t) = sh;
+      Hr_(t, s) = sh;
+    }
+  }
+  // Slot s leaves (its chain no longer refers to it): the last slot moves into its place.
+  auto release = [&](int s) {
+    const int last = --m;
+    if (s == last) return;
+    HZ_.col(s) = HZ_.col(last);
+    for (int t = 0; t < m; ++t) {
+      if (t == s) continue;
+      const Scalar v = Hr_(last, t);
+      Hr_(s, t) = v;
+      Hr_(t, s) = v;
+    }
+    Hr_(s, s) = Hr_(last, last);
+    sa[s] = sa[last];
+    se[s] = se[last];
+    rh[s] = rh[last];
+    rl[s] = rl[last];
+    ih[s] = ih[last];
+    il[s] = il[last];
+    vh[s] = vh[last];
+    vl[s] = vl[last];
+    for (int c = 0; c < nch; ++c)
+      if (slot[c] == last) slot[c] = s;
+  };
+  // A slot's column of Hs Z and its row of Hr_ against every free chain (itself included).
+  auto fill = [&](int s) {
+    HZ_.col(s) = c_->Hcum_.col(se[s]) - c_->Hcum_.col(sa[s]);
+    vh[s] = false;
+    vl[s] = false;
+    const Scalar* hz = &HZ_(0, s);
+    for (int c = 0; c < nch; ++c) {
+      const int t = slot[c];
+      if (t < 0) continue;
+      Scalar sh = hz[sa[t]];
+      for (int k = sa[t] + 1; k < se[t]; ++k) sh += hz[k];
+      Hr_(s, t) = sh;
+      Hr_(t, s) = sh;
+    }
+  };
+  auto chain_of = [&](int k) {
+    int c = 0;
+    while (start[c + 1] <= k) ++c;
+    return c;
+  };
   // g is updated along every step; it is recomputed from x only to confirm optimality,
   // so that the certificate and the refinement step see no accumulated rounding. At the
   // start it has just been computed from x, so a start point that is already optimal is
   // confirmed without a second product.
   bool stationary = false, refining = false, fresh = true;
-  // changed: the working set differs from the one the chains (and the factor, if
-  // factored) were built for. The refinement step keeps the working set, so it reuses
-  // the chains and the factor of the step before it.
-  bool changed = true, factored = false;
-  int nch = 0, m = 0;
+  // factored: L holds the factor of the current working set's reduced Hessian. The
+  // refinement step keeps the working set, so it reuses the factor of the step before it.
+  bool factored = false;
   for (;;) {
-    // Chains: start[c] .. start[c+1]-1; pin[c] the pinned move or -1.
-    if (changed) {
-      changed = false;
-      factored = false;
-      nch = 0;
-      m = 0;
-      for (int k = 0; k < Nc; ++k) {
-        if (k == 0 || rt_[k] == 0) {
-          start[nch] = k;
-          pin[nch] = -1;
-          ++nch;
-        }
-        if (amp_[k] != 0) pin[nch - 1] = k;
+    if (!stationary) {
+      if (m == 0) {
+        stationary = true;
+        continue;
       }
-      start[nch] = Nc;
-      for (int c = 0; c < nch; ++c) {
-        if (pin[c] >= 0) {
-          free_of[c] = -1;
-          continue;
-        }
-        free_of[c] = m;
-        fa[m] = start[c];
-        fe[m] = start[c + 1];
-        ++m;
-      }
-    }
-
-    if (!stationary && m > 0) {
-      // Newton step on the free chains' levels: Hr dt = -Z' g, Hr = Z' Hs Z. A chain's
-      // column of Hs Z is a difference of two column prefix sums of Hs.
+      // Newton step on the free chains' levels: Hr dt = -Z' g, Hr = Z' Hs Z.
       for (int i = 0; i < m; ++i) {
-        Scalar sg = g(fa[i]);
-        for (int k = fa[i] + 1; k < fe[i]; ++k) sg += g(k);
+        const int s = i;
+        Scalar sg = g(sa[s]);
+        for (int k = sa[s] + 1; k < se[s]; ++k) sg += g(k);
         gr[i] = -sg;
       }
       if (!factored) {
-        for (int i = 0; i < m; ++i) HZ_.col(i) = c_->Hcum_.col(fe[i]) - c_->Hcum_.col(fa[i]);
         for (int i = 0; i < m; ++i) {
-          const Scalar* hz = &HZ_(0, i);
-          for (int j = 0; j <= i; ++j) {
-            Scalar sh = hz[fa[j]];
-            for (int k = fa[j] + 1; k < fe[j]; ++k) sh += hz[k];
-            L[i * Nc + j] = sh;  // lower triangle, row i
-          }
+          const Scalar* hr = &Hr_(0, i);
+          for (int j = 0; j <= i; ++j) L[i * Nc + j] = hr[j];  // lower triangle, row i
         }
         if (!detail::chol_factor<Nc>(L, m, dinv)) return false;  // cannot happen: Hs > 0
         factored = true;
       }
       for (int i = 0; i < m; ++i) dt[i] = gr[i];
       detail::chol_solve<Nc>(L, m, dinv, dt);
+      if (refining) {
+        // The last step: x only (the certificate computes its own gradient).
+        for (int i = 0; i < m; ++i) {
+          const Scalar d = dt[i];
+          for (int k = sa[i]; k < se[i]; ++k) x(k) += d;
+        }
+        return true;
+      }
       // Ratio test over the bounds the step can reach: amplitude bounds of moving moves,
       // rate bounds across chain boundaries.
       Scalar alpha = Scalar(1);
       int block = -1, block_side = 0;  // block: move k (amplitude) or Nc + k (rate k)
-      for (int i = 0; i < m && !refining; ++i) {
+      for (int i = 0; i < m; ++i) {
+        const int s = i;
         const Scalar d = dt[i];
         if (d == Scalar(0)) continue;
         // room < alpha d, i.e. room / d < alpha, divides only for a new minimum.
         const Scalar ad = std::abs(d);
-        for (int k = fa[i]; k < fe[i]; ++k) {
-          const Scalar room = d > Scalar(0) ? amp_hi(k) - x(k) : x(k) - amp_lo(k);
-          if (room < alpha * ad) {
-            alpha = std::max(Scalar(0), room / ad);
-            block = k;
-            block_side = d > Scalar(0) ? 1 : -1;
-          }
+        if (d > Scalar(0) && !vh[s]) room_hi(s);
+        if (d < Scalar(0) && !vl[s]) room_lo(s);
+        const Scalar room = d > Scalar(0) ? rh[s] : rl[s];
+        if (room < alpha * ad) {
+          alpha = std::max(Scalar(0), room / ad);
+          block = d > Scalar(0) ? ih[s] : il[s];
+          block_side = d > Scalar(0) ? 1 : -1;
         }
       }
-      if (rate_on_ && !refining) {
+      if (rate_on_) {
         for (int c = 1; c < nch; ++c) {
           const int k = start[c];
-          const Scalar dk = free_of[c] >= 0 ? dt[free_of[c]] : Scalar(0);
-          const Scalar dkm = free_of[c - 1] >= 0 ? dt[free_of[c - 1]] : Scalar(0);
+          const Scalar dk = slot[c] >= 0 ? dt[slot[c]] : Scalar(0);
+          const Scalar dkm = slot[c - 1] >= 0 ? dt[slot[c - 1]] : Scalar(0);
           const Scalar dd = dk - dkm;
           if (dd == Scalar(0)) continue;
           const Scalar dx = x(k) - x(k - 1);
@@ -392,39 +498,85 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
           }
         }
       }
-      if (refining) {
-        // The last step: x only (the certificate computes its own gradient).
-        for (int i = 0; i < m; ++i) {
-          const Scalar s = alpha * dt[i];
-          for (int k = fa[i]; k < fe[i]; ++k) x(k) += s;
-        }
-        return true;
-      }
       for (int i = 0; i < m; ++i) {
-        const Scalar s = alpha * dt[i];
-        for (int k = fa[i]; k < fe[i]; ++k) x(k) += s;
-        g += s * HZ_.col(i);
+        const int s = i;
+        const Scalar st = alpha * dt[i];
+        for (int k = sa[s]; k < se[s]; ++k) x(k) += st;
+        rh[s] -= st;  // meaningful only where valid
+        rl[s] += st;
+        g += st * HZ_.col(s);
       }
       fresh = false;
-      if (block >= 0) {
-        if (iterations >= cap) return false;
-        ++iterations;
-        if (block < Nc) {
-          // Snap the pinned move onto its bound (its chain moves rigidly with it).
-          const int k = block;
-          const Scalar b = block_side > 0 ? amp_hi(k) : amp_lo(k);
-          int c = 0;
-          while (start[c + 1] <= k) ++c;
-          const Scalar corr = b - x(k);
-          for (int i = start[c]; i < start[c + 1]; ++i) x(i) += corr;
-          amp_[k] = static_cast<std::int8_t>(block_side);
-        } else {
-          rt_[block - Nc] = static_cast<std::int8_t>(block_side);
-        }
-        changed = true;
+      if (block < 0) {
+        stationary = true;
         continue;
       }
-      stationary = true;
+      if (iterations >= cap) return false;
+      ++iterations;
+      factored = false;
+      if (block < Nc) {
+        // A pin: snap the move onto its bound (its chain moves rigidly with it); the chain
+        // leaves the free set.
+        const int k = block;
+        const Scalar b = block_side > 0 ? amp_hi(k) : amp_lo(k);
+        const int c = chain_of(k);
+        const Scalar corr = b - x(k);
+        for (int i = start[c]; i < start[c + 1]; ++i) x(i) += corr;
+        amp_[k] = static_cast<std::int8_t>(block_side);
+        pin[c] = k;
+        const int s = slot[c];
+        slot[c] = -1;
+        release(s);
+      } else {
+        // A rate bound joins chain c to chain c - 1 (at least one of them free, or the
+        // step would not move the difference; at most one pinned).
+        const int k = block - Nc;
+        rt_[k] = static_cast<std::int8_t>(block_side);
+        int c = 1;
+        while (start[c] != k) ++c;
+        const int s1 = slot[c - 1], s2 = slot[c];
+        if (s1 >= 0 && s2 >= 0) {
+          // Both free: slot s1 takes s2's moves, its row and column of Hr_ the sum.
+          const Scalar h12 = Hr_(s1, s2);
+          const Scalar h11 = Hr_(s1, s1) + h12 + (h12 + Hr_(s2, s2));
+          HZ_.col(s1) += HZ_.col(s2);
+          for (int e = 0; e < nch; ++e) {
+            const int t = slot[e];
+            if (t < 0 || t == s1 || t == s2) continue;
+            const Scalar v = Hr_(s1, t) + Hr_(s2, t);
+            Hr_(s1, t) = v;
+            Hr_(t, s1) = v;
+          }
+          Hr_(s1, s1) = h11;
+          se[s1] = se[s2];
+          vh[s1] = vh[s1] && vh[s2];
+          vl[s1] = vl[s1] && vl[s2];
+          if (rh[s2] < rh[s1]) {
+            rh[s1] = rh[s2];
+            ih[s1] = ih[s2];
+          }
+          if (rl[s2] < rl[s1]) {
+            rl[s1] = rl[s2];
+            il[s1] = il[s2];
+          }
+          slot[c] = -1;
+          release(s2);
+        } else {
+          // One pinned: the joined chain is pinned.
+          slot[c - 1] = -1;
+          slot[c] = -1;
+          release(s1 >= 0 ? s1 : s2);
+          if (pin[c - 1] < 0) pin[c - 1] = pin[c];
+        }
+        for (int e = c; e < nch; ++e) {
+          start[e] = start[e + 1];
+          if (e + 1 < nch) {
+            pin[e] = pin[e + 1];
+            slot[e] = slot[e + 1];
+          }
+        }
+        --nch;
+      }
       continue;
     }
 
@@ -488,12 +640,77 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
     }
     if (iterations >= cap) return false;
     ++iterations;
-    if (worst_k < Nc)
-      amp_[worst_k] = 0;
-    else
-      rt_[worst_k - Nc] = 0;
+    factored = false;
+    if (worst_k < Nc) {
+      // A pin leaves: its chain becomes free.
+      const int p = worst_k;
+      amp_[p] = 0;
+      const int c = chain_of(p);
+      const int s = m++;
+      pin[c] = -1;
+      slot[c] = s;
+      sa[s] = start[c];
+      se[s] = start[c + 1];
+      fill(s);
+    } else {
+      // A rate bound leaves: its chain splits at move k; each part without the pin is free.
+      const int k = worst_k - Nc;
+      rt_[k] = 0;
+      const int c = chain_of(k);
+      for (int e = nch + 1; e >= c + 2; --e) start[e] = start[e - 1];
+      for (int e = nch; e >= c + 2; --e) {
+        pin[e] = pin[e - 1];
+        slot[e] = slot[e - 1];
+      }
+      start[c + 1] = k;
+      ++nch;
+      const int p = pin[c], s = slot[c];
+      pin[c + 1] = -1;
+      slot[c + 1] = -1;
+      if (p >= k) {
+        pin[c] = -1;
+        pin[c + 1] = p;
+      }
+      if (s >= 0) {
+        // Both parts free: a new slot takes the shorter part, filled while s still spans
+        // the whole chain (so its sum against s is the shorter part against the whole);
+        // s keeps the longer part, whose column and row are the whole's less the shorter
+        // part's (the larger entries stay computed, the smaller one subtracted).
+        const int s2 = m++;
+        const int near = k - start[c] <= start[c + 2] - k ? c : c + 1;
+        const int far = near == c ? c + 1 : c;
+        slot[near] = s2;
+        slot[far] = s;
+        sa[s2] = start[near];
+        se[s2] = start[near + 1];
+        fill(s2);
+        const Scalar hnn = Hr_(s2, s2);
+        const Scalar hnf = Hr_(s2, s) - hnn;
+        HZ_.col(s) -= HZ_.col(s2);
+        for (int e = 0; e < nch; ++e) {
+          const int t = slot[e];
+          if (t < 0 || t == s || t == s2) continue;
+          const Scalar v = Hr_(s, t) - Hr_(s2, t);
+          Hr_(s, t) = v;
+          Hr_(t, s) = v;
+        }
+        Hr_(s, s) = Hr_(s, s) - hnn - (hnf + hnf);
+        Hr_(s, s2) = hnf;
+        Hr_(s2, s) = hnf;
+        sa[s] = start[far];
+        se[s] = start[far + 1];
+        vh[s] = false;
+        vl[s] = false;
+      } else {
+        const int part = p >= k ? c : c + 1;
+        const int s2 = m++;
+        slot[part] = s2;
+        sa[s2] = start[part];
+        se[s2] = start[part + 1];
+        fill(s2);
+      }
+    }
     stationary = false;
-    changed = true;
   }
 }
 
