@@ -147,9 +147,11 @@ class RiskModel {
   // 75 instructions each); per obstacle not engaged and out of reach of the horizon (its
   // path's box farther than d0 from the box of the predicted positions) about 150
   // instructions whatever Np; per obstacle in reach or engaged about 25 instructions a step
-  // for the gaps (one square root a step) and about 17 a step for its push. Invalid
-  // obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles uses the first
-  // kMaxObstacles. The result is the same bits as evaluating every obstacle at every step.
+  // for the gaps (one square root a step) and, engaged, about 17 a step for its push over
+  // the steps from the first to the last in its field and not past it (a few a step to
+  // find them). Invalid obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles
+  // uses the first kMaxObstacles. The result is the same bits as evaluating every obstacle at every
+  // step.
   [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,
                                    Eigen::Matrix<Scalar, Np, 1>& risk,
                                    RiskSummary& summary) noexcept {
@@ -265,17 +267,28 @@ class RiskModel {
       const Scalar floor_m = params_.min_gap_m, eta = o.eta;
       const Scalar* const gap = &gap_(0, i);
       const Scalar* const ds = &ds_(0, i);
-      // Every step computed, and the push added times 1 where it acts and times 0 where it
-      // does not (past the obstacle, or out of its field): a finite push times 0 is a zero,
-      // and adding a zero leaves the sum's bits as they are (the sum starts at +0 and is
-      // never -0). Two loops, the 0/1 factors first, so that g++ vectorises both (with the
-      // selection in one loop it computes the push only where it is added, step by step).
-      for (int k = 0; k < Np; ++k) {
-        // As repulsive_force_magnitude(o, gap + a): the distance to the centre and back.
+      // As repulsive_force_magnitude(o, gap + a): the distance to the centre and back. A
+      // step past the obstacle or out of its field adds nothing.
+      const auto acts = [&](int k) {
         const Scalar g_k = (gap[k] + r) - r;
-        keep_(k) = (ds[k] > r) | (g_k > d0) ? Scalar(0) : Scalar(1);
-      }
-      for (int k = 0; k < Np; ++k) {
+        return !((ds[k] > r) | (g_k > d0));
+      };
+      // Only the steps from the first to the last it acts on are computed: before and
+      // after them it would add zeros, which leave the sum's bits as they are (and a push
+      // that is not finite there would only send the sum to push_step_by_step, which adds
+      // nothing there either). An engaged obstacle acting on no step adds nothing.
+      int k_begin = 0;
+      while (k_begin < Np && !acts(k_begin)) ++k_begin;
+      if (k_begin == Np) continue;
+      int k_end = Np;
+      while (!acts(k_end - 1)) --k_end;
+      // Between them every step computed, and the push added times 1 where it acts and
+      // times 0 where it does not: a finite push times 0 is a zero, and adding a zero
+      // leaves the sum's bits as they are (the sum starts at +0 and is never -0). Two
+      // loops, the 0/1 factors first, so that g++ vectorises both (with the selection in
+      // one loop it computes the push only where it is added, step by step).
+      for (int k = k_begin; k < k_end; ++k) keep_(k) = acts(k) ? Scalar(1) : Scalar(0);
+      for (int k = k_begin; k < k_end; ++k) {
         const Scalar g_k = (gap[k] + r) - r;
         const Scalar g = g_k < floor_m ? floor_m : g_k;
         p_(k) += keep_(k) * (sg * (eta / (g * g) * (Scalar(1) / g - inv_d0)));
