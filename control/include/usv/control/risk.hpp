@@ -205,10 +205,8 @@ class RiskModel {
         const Scalar lower = gap_lower_bound(ro, o, box);
         if (lower > d0) {
           // Out of reach: not engaged (update() with no band changes nothing), no push. Its
-          // gap now is still wanted, and its smallest gap only if it could be the smallest
-          // of all (after the loop).
-          const Scalar g0 = gap_now(ro, o);
-          if (g0 < summary.current_gap_m) summary.current_gap_m = g0;
+          // gap now and its smallest gap are wanted only if they could be the smallest of
+          // all (after the loop).
           skipped_[i] = true;
           lower_[i] = lower;
           continue;
@@ -235,11 +233,16 @@ class RiskModel {
         if (l < Scalar(0)) summary.push_port = true;
       }
     }
-    // The smallest predicted gap over the skipped ones too: exactly, where the bound does
-    // not already show it larger than the smallest found (the minimum does not depend on
-    // the order it is taken in).
+    // The gap now and the smallest predicted gap over the skipped ones too: exactly, where
+    // the bound (below every step's gap, the first too) does not already show it larger
+    // than the smallest found (the minimum does not depend on the order it is taken in).
     for (int i = 0; i < n; ++i) {
-      if (!skipped_[i] || lower_[i] > summary.min_predicted_gap_m) continue;
+      if (!skipped_[i]) continue;
+      if (!(lower_[i] > summary.current_gap_m)) {
+        const Scalar g0 = gap_now(ro, obs[i]);
+        if (g0 < summary.current_gap_m) summary.current_gap_m = g0;
+      }
+      if (lower_[i] > summary.min_predicted_gap_m) continue;
       Scalar min_gap = 0, lat_at_min = 0;
       gaps(ro, obs[i], i, min_gap, lat_at_min);
       if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
