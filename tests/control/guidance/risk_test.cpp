@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 #include <type_traits>
+#include <utility>
 
 #include "scalar_cast.hpp"
 
@@ -152,6 +153,38 @@ TEST(SideRule, AHintForcesTheSideFromEngagementAndIsFollowedWhenItChanges) {
   ASSERT_NE(f, nullptr);
   EXPECT_TRUE(free_rule.update(*f, true, true, S(2), S(0.5), 3));
   EXPECT_EQ(f->sigma, -1);
+}
+
+// The lookup with a hint finds the slot the plain search finds, whatever the hint (right,
+// another obstacle's slot, a free one, out of range), and leaves the slots as it does.
+TEST(SideRule, TheHintedLookupFindsWhatThePlainSearchFinds) {
+  std::mt19937 rng(5);
+  SideRule hinted, plain;
+  for (int tick = 0; tick < 300; ++tick) {
+    hinted.begin_tick();
+    plain.begin_tick();
+    const int n = static_cast<int>(rng() % (kMaxObstacles + 1));
+    for (int i = 0; i < n; ++i) {
+      const auto id = static_cast<std::uint32_t>(1 + rng() % 24);
+      const int hint = static_cast<int>(rng() % (kMaxObstacles + 4)) - 2;
+      SideRule::Slot* a = hinted.find_or_add(id, hint);
+      SideRule::Slot* b = plain.find_or_add(id);
+      ASSERT_EQ(a == nullptr, b == nullptr) << tick;
+      if (a == nullptr) continue;
+      ASSERT_EQ(hinted.index_of(*a), static_cast<int>(b - plain.slots().data())) << tick;
+      const bool band = rng() % 2 == 0;
+      (void)hinted.update(*a, band, band, S(0), S(0.5), 3);
+      (void)plain.update(*b, band, band, S(0), S(0.5), 3);
+    }
+    hinted.end_tick();
+    plain.end_tick();
+    for (std::size_t j = 0; j < hinted.slots().size(); ++j) {
+      const SideRule::Slot &a = hinted.slots()[j], &b = plain.slots()[j];
+      ASSERT_TRUE(a.used == b.used && a.id == b.id && a.engaged == b.engaged &&
+                  a.sigma == b.sigma && a.quiet_ticks == b.quiet_ticks)
+          << tick << " slot " << j;
+    }
+  }
 }
 
 TEST(SideRule, HoldsTheSideWithHysteresisAndReleasesAfterQuietTicks) {
@@ -516,6 +549,10 @@ void expect_same_as_step_by_step(unsigned seed, int ticks) {
       }
     }
     if (rng() % 40 == 0) obs[rng() % kMaxObstacles].radius_m = S(-1);  // rejected
+    if (rng() % 8 == 0) {  // two obstacles swap places in the list (the slot lookup's hint)
+      const auto a = rng() % kMaxObstacles, b = rng() % kMaxObstacles;
+      std::swap(obs[a], obs[b]);
+    }
     ro.along0_m = S(along);
     ro.speed_mps = U(0.5, 5);
     ro.Ts_s = S(0.08);

@@ -193,7 +193,9 @@ class RiskModel {
       }
       ++summary.obstacles_valid;
       const Scalar d0 = influence_distance_m(o);
-      SideRule::Slot* slot = sides_.find_or_add(o.id);
+      // Looked up first where this obstacle's index found it at the last tick: the
+      // obstacles mostly come in the same order.
+      SideRule::Slot* slot = sides_.find_or_add(o.id, slot_hint_[i]);
       if (slot == nullptr) {  // cannot happen with n <= kMaxObstacles
         Scalar min_gap = 0, lat_at_min = 0;
         gaps(ro, o, i, min_gap, lat_at_min);
@@ -201,6 +203,7 @@ class RiskModel {
         if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
         continue;
       }
+      slot_hint_[i] = static_cast<std::int8_t>(sides_.index_of(*slot));
       if (!slot->engaged) {
         const Scalar lower = gap_lower_bound(ro, o, box);
         if (lower > d0) {
@@ -468,6 +471,7 @@ class RiskModel {
   bool skipped_[kMaxObstacles]{};  // out of reach this tick: no step-by-step gaps
   Scalar lower_[kMaxObstacles]{};  // ... and the bound of its gaps
   int sigma_[kMaxObstacles]{};
+  std::int8_t slot_hint_[kMaxObstacles]{};  // side rule slot of obstacle i at the last tick
 };
 
 }  // namespace usv::control

@@ -10,6 +10,7 @@
 // An obstacle with a side hint (Obstacle::side_hint: the COLREG side of another vessel) is
 // passed on that side instead, from engagement on, whatever its offset.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "usv/control/obstacle.hpp"
@@ -63,6 +64,26 @@ class SideRule {
       free_slot->seen = true;
     }
     return free_slot;
+  }
+
+  // The same, looking first in slot `hint` (where the caller found this obstacle at the
+  // last tick; any value outside 0..kMaxObstacles-1 is no hint): the ids of the used slots
+  // are distinct, so a match there is the slot the search would find. Cost: O(1) where the
+  // hint holds, else O(kMaxObstacles).
+  [[nodiscard]] Slot* find_or_add(std::uint32_t id, int hint) noexcept {
+    if (hint >= 0 && hint < kMaxObstacles) {
+      Slot& s = slots_[static_cast<std::size_t>(hint)];
+      if (s.used && s.id == id) {
+        s.seen = true;
+        return &s;
+      }
+    }
+    return find_or_add(id);
+  }
+
+  // The index of slot s (one of slots()). Cost: trivial.
+  [[nodiscard]] int index_of(const Slot& s) const noexcept {
+    return static_cast<int>(&s - slots_.data());
   }
 
   // Updates the side memory of one obstacle for this tick. `in_band` = the predicted motion
