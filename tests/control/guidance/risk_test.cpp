@@ -525,6 +525,7 @@ void expect_same_as_step_by_step(unsigned seed, int ticks) {
   // reach of the horizon, some at its edge, some in it), moving up to 3 m/s.
   const double dir = U(0, 6.283);
   RiskRollout<Np> ro;
+  ro.Ts_s = S(0.08);
   ro.leg.x0_m = U(-500, 500), ro.leg.y0_m = U(-500, 500);
   ro.leg.tx = S(std::sin(dir)), ro.leg.ty = S(std::cos(dir));
   ro.leg.length_m = 1000;
@@ -555,7 +556,8 @@ void expect_same_as_step_by_step(unsigned seed, int ticks) {
     }
     ro.along0_m = S(along);
     ro.speed_mps = U(0.5, 5);
-    ro.Ts_s = S(0.08);
+    // Now and then another step (the step times are recomputed only when it changes).
+    if (rng() % 16 == 0) ro.Ts_s = rng() % 2 == 0 ? S(0.08) : U(0.02, 0.3);
     ro.x0 << U(-0.2, 0.2), U(-0.5, 0.5), U(-8, 8), U(-5, 5);
     Scalar psi = ro.x0(1), e = ro.x0(2);
     for (int k = 0; k < Np; ++k) {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "usv/control/guidance.hpp"
@@ -162,15 +163,21 @@ class RiskModel {
     if (obs == nullptr) n = 0;
 
     // Predicted vessel positions in SF coordinates: along s_k, lateral e_k; t_k = k Ts.
+    // The times only when Ts changes (compared bit for bit: a -0 gives other times than a
+    // +0).
     s_(0) = ro.along0_m;
     e_(0) = ro.x0(2);
-    t_(0) = Scalar(0);
     Scalar psi = ro.x0(1);
     for (int k = 1; k < Np; ++k) {
       s_(k) = s_(k - 1) + ro.Ts_s * ro.speed_mps * std::cos(psi);
       e_(k) = ro.x_pred(2, k - 1);
-      t_(k) = Scalar(k) * ro.Ts_s;
       psi = ro.x_pred(1, k - 1);
+    }
+    if (!t_set_ || std::memcmp(&ro.Ts_s, &t_for_Ts_s_, sizeof(Scalar)) != 0) {
+      t_(0) = Scalar(0);
+      for (int k = 1; k < Np; ++k) t_(k) = Scalar(k) * ro.Ts_s;
+      t_for_Ts_s_ = ro.Ts_s;
+      t_set_ = true;
     }
     // The box the predicted positions stay in: an obstacle whose own path over the horizon
     // stays farther than its influence distance from the box cannot engage this tick, and
@@ -460,6 +467,8 @@ class RiskModel {
   // Per step of the horizon; arrays, so the per-obstacle pass is element-wise.
   using ArrNp = Eigen::Array<Scalar, Np, 1>;
   ArrNp s_ = ArrNp::Zero(), e_ = ArrNp::Zero(), t_ = ArrNp::Zero();
+  Scalar t_for_Ts_s_ = 0;  // the Ts that t_ holds the step times of, once t_set_
+  bool t_set_ = false;
   ArrNp q_ = ArrNp::Zero();  // squared distance to the centre, per step (scratch)
   ArrNp p_ = ArrNp::Zero();
   ArrNp keep_ = ArrNp::Zero();  // 1 where one obstacle's push acts, else 0 (scratch)
