@@ -980,6 +980,96 @@ TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
   EXPECT_GT(altering_steps, 30);
 }
 
+// The kept sine and cosine are those of the course asked for, whatever was asked before:
+// the same course again, another, back to the first, -0 after +0, NaN, against std::sin
+// and std::cos bit for bit. Values kept for another course fail it.
+TEST(ColregSearch, CourseTrigIsTheSineAndCosineOfTheCourseAskedFor) {
+  detail::CourseTrig trig;
+  std::mt19937 rng(3);
+  const auto check = [&trig](Scalar c) {
+    trig.at(c);
+    EXPECT_TRUE(same_bits(trig.sin(), std::sin(c)) || (std::isnan(c) && std::isnan(trig.sin())))
+        << static_cast<double>(c);
+    EXPECT_TRUE(same_bits(trig.cos(), std::cos(c)) || (std::isnan(c) && std::isnan(trig.cos())))
+        << static_cast<double>(c);
+  };
+  for (const double c : {0.5, 0.5, 1.25, 0.5, 0.0, -0.0, 0.0, 3.0, 3.0, 1e-9}) check(S(c));
+  check(std::numeric_limits<Scalar>::quiet_NaN());
+  check(S(0.5));
+  for (int i = 0; i < 500; ++i) {
+    const Scalar c = S(std::uniform_real_distribution<double>(-7, 7)(rng));
+    check(c);
+    if (rng() % 2 == 0) check(c);
+  }
+}
+
+// The sine and cosine of each held alteration course kept from step to step
+// (KeepHeldTrig) change no decision: the same twelve vessels, our course that of the
+// first alteration decided (so held courses are judged again step after step, and a new
+// alteration or a new encounter gives a slot another held course); the tracker computing
+// them afresh every time is the reference. Every decision and the diagnostics are the
+// same bits (the kept values themselves: CourseTrigIsTheSineAndCosineOfTheCourseAskedFor;
+// a wrong one here would mostly be hidden by the search that follows a held course judged
+// not to clear).
+TEST(ColregTracker, HeldCourseTrigKeptLeavesEveryDecisionAsItWas) {
+  constexpr int kN = 12;
+  std::array<TrafficTarget, kN> fleet{};
+  const double own_v = 2;
+  for (int k = 0; k < kN; ++k) {
+    const double course = 30.0 * k + 7;
+    fleet[static_cast<std::size_t>(k)] =
+        k % 3 == 2 ? target_at(static_cast<std::uint32_t>(100 + k), 40.0 * k - 200, 300 - 25.0 * k,
+                               course, 1.5)
+                   : collision(static_cast<std::uint32_t>(100 + k), own_v, course, 1 + 0.2 * k,
+                               60 + 8 * k);
+  }
+  OwnVessel own = own_at(0, 0, 0, own_v);
+  ColregTracker<32, false> fresh;
+  ColregTracker<32, true> kept;
+  std::array<TrafficTarget, kN> in{};
+  std::array<ColregDecision, kN> out_a{}, out_b{};
+  const double dt = 0.5;
+  int altering_steps = 0;
+  for (int step = 0; step < 300; ++step) {
+    const double now = step * dt;
+    int n = 0;
+    for (int k = 0; k < kN; ++k) {
+      if (k == 4 && step >= 150 && step < 160) continue;  // gone a while: its slot freed
+      TrafficTarget t = fleet[static_cast<std::size_t>(k)];
+      t.motion.x_m += S(t.motion.vx_mps * now);
+      t.motion.y_m += S(t.motion.vy_mps * now);
+      in[static_cast<std::size_t>(n++)] = t;
+    }
+    fresh.step(S(now), own, in.data(), n, out_a.data());
+    kept.step(S(now), own, in.data(), n, out_b.data());
+    for (int i = 0; i < n; ++i) {
+      ASSERT_TRUE(
+          same_decision(out_a[static_cast<std::size_t>(i)], out_b[static_cast<std::size_t>(i)]))
+          << "step " << step << " id " << out_a[static_cast<std::size_t>(i)].id;
+    }
+    double course = 0;
+    for (int i = 0; i < n; ++i) {
+      const ColregDecision& a = out_a[static_cast<std::size_t>(i)];
+      if (a.role == ColregRole::kGiveWay || a.role == ColregRole::kStandOnActing) {
+        course = static_cast<double>(a.course_rad) / kDeg;
+        ++altering_steps;
+        break;
+      }
+    }
+    own.motion.x_m += S(own.motion.vx_mps * dt);
+    own.motion.y_m += S(own.motion.vy_mps * dt);
+    own = own_at(static_cast<double>(own.motion.x_m), static_cast<double>(own.motion.y_m), course,
+                 own_v);
+  }
+  const ColregDiagnostics &da = fresh.diagnostics(), &db = kept.diagnostics();
+  EXPECT_EQ(da.engagements, db.engagements);
+  EXPECT_EQ(da.releases, db.releases);
+  EXPECT_EQ(da.stand_on_actions, db.stand_on_actions);
+  EXPECT_EQ(da.insufficient, db.insufficient);
+  EXPECT_GE(da.engagements, 6u);
+  EXPECT_GT(altering_steps, 30);
+}
+
 // The alteration search's CPA without the range now: status, TCPA and DCPA are
 // compute_cpa's bits, over random geometries, equal velocities and non-finite input.
 // Bit for bit where the build rounds every operation as written (x86-64 without FMA);

@@ -101,7 +101,10 @@ struct ColregDiagnostics {
 
 // Per-target COLREG state over time (the hysteresis): up to Capacity targets, keyed by id.
 // Context: one thread. Construction allocates nothing; step() allocates nothing.
-template <int Capacity = 32>
+// KeepHeldTrig: the sine and cosine of each target's held alteration course are kept from
+// step to step (the decisions are the same bits either way; false is the reference the
+// tests compare with).
+template <int Capacity = 32, bool KeepHeldTrig = true>
 class ColregTracker {
  public:
   static_assert(Capacity > 0, "capacity must be positive");
@@ -197,6 +200,8 @@ class ColregTracker {
     bool past = false;
     Scalar past_since_s = 0;
     Scalar way_back_since_s = 0;  // on the way back since
+    // The held course last judged and its sine and cosine (KeepHeldTrig).
+    detail::CourseTrig held_trig{};
   };
 
   // The slot of target `id`, the i-th of the step: first the slot the i-th target of the last
@@ -217,6 +222,22 @@ class ColregTracker {
       hint_[static_cast<std::size_t>(i)] = s != nullptr ? static_cast<int>(s - slots_.data()) : -1;
     }
     return s;
+  }
+
+  // detail::alteration_clears_at on the held course `course_rad` of slot s: with
+  // KeepHeldTrig its sine and cosine computed only when it is not the course the slot last
+  // judged (compared bit for bit). The held course stays the same from step to step while
+  // its alteration still clears, and the same argument gives the same sine and cosine.
+  bool held_course_clears(const OwnVessel& own, const TrafficTarget& t, Slot& s, Scalar course_rad,
+                          Scalar clearance_m, bool astern) noexcept {
+    if constexpr (KeepHeldTrig) {
+      s.held_trig.at(course_rad);
+      return detail::alteration_clears_sc(own, own_speed(own), t, s.held_trig.sin(),
+                                          s.held_trig.cos(), clearance_m, astern, p_);
+    } else {
+      return detail::alteration_clears_at(own, own_speed(own), t, course_rad, clearance_m, astern,
+                                          p_);
+    }
   }
 
   // hypot(own velocity), once per step and only if asked for.
@@ -462,8 +483,7 @@ class ColregTracker {
       // still clears the target (it would return the held alteration), nor once it is at
       // the largest searched (one candidate, the held one, says whether it still clears).
       if (held > 0 &&
-          detail::alteration_clears_at(own, own_speed(own), t, s->ref_course_rad + side * held,
-                                       clearance, astern, p_)) {
+          held_course_clears(own, t, *s, s->ref_course_rad + side * held, clearance, astern)) {
         sufficient = true;
       } else if (held > 0 && held >= cap - Scalar(1e-6)) {
         sufficient = false;

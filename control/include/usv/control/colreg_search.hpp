@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
 #include "usv/control/angles.hpp"
@@ -40,16 +41,17 @@ namespace detail {
 }
 
 // alteration_clears at our speed `speed_mps` (the hypot of our velocity, computed once by
-// the caller for all its candidates).
-[[nodiscard]] inline bool alteration_clears_at(const OwnVessel& own, Scalar speed_mps,
-                                               const TrafficTarget& t, Scalar course_rad,
-                                               Scalar clearance_m, bool astern,
+// the caller for all its candidates) on the course whose sine and cosine are given (the
+// caller may keep them for a course it judges again).
+[[nodiscard]] inline bool alteration_clears_sc(const OwnVessel& own, Scalar speed_mps,
+                                               const TrafficTarget& t, Scalar sin_course,
+                                               Scalar cos_course, Scalar clearance_m, bool astern,
                                                const ColregParams& p) noexcept {
   const Scalar speed = speed_mps;
   const Scalar tvx = t.motion.vx_mps, tvy = t.motion.vy_mps;
   MovingPoint m = own.motion;
-  m.vx_mps = speed * std::sin(course_rad);
-  m.vy_mps = speed * std::cos(course_rad);
+  m.vx_mps = speed * sin_course;
+  m.vy_mps = speed * cos_course;
   const Cpa c = closest_approach(m, t.motion);
   if (c.status != CpaStatus::kOk || !(c.dcpa_m >= clearance_m)) return false;
   if (astern) {
@@ -72,6 +74,37 @@ namespace detail {
   Scalar t_open = disc > 0 ? (std::sqrt(disc) - pv) / vv : -pv / vv;
   if (t_open < c.tcpa_s) t_open = c.tcpa_s;
   return t_open - c.tcpa_s <= p.engage_tcpa_s;
+}
+
+// The sine and cosine of the course last asked for, kept: computed again only for another
+// course (compared bit for bit; a NaN course is computed every time). Cost: a compare, and
+// a sine and a cosine when the course changed. Cannot fail.
+class CourseTrig {
+ public:
+  void at(Scalar course_rad) noexcept {
+    if (set_ && std::memcmp(&course_rad, &course_rad_, sizeof(Scalar)) == 0 &&
+        course_rad == course_rad)
+      return;
+    sin_ = std::sin(course_rad);
+    cos_ = std::cos(course_rad);
+    course_rad_ = course_rad;
+    set_ = true;
+  }
+  [[nodiscard]] Scalar sin() const noexcept { return sin_; }
+  [[nodiscard]] Scalar cos() const noexcept { return cos_; }
+
+ private:
+  bool set_ = false;
+  Scalar course_rad_ = 0, sin_ = 0, cos_ = 0;
+};
+
+// alteration_clears_sc on course_rad.
+[[nodiscard]] inline bool alteration_clears_at(const OwnVessel& own, Scalar speed_mps,
+                                               const TrafficTarget& t, Scalar course_rad,
+                                               Scalar clearance_m, bool astern,
+                                               const ColregParams& p) noexcept {
+  return alteration_clears_sc(own, speed_mps, t, std::sin(course_rad), std::cos(course_rad),
+                              clearance_m, astern, p);
 }
 }  // namespace detail
 
