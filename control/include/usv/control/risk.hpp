@@ -272,6 +272,7 @@ class RiskModel {
     // index) as step by step, so the bits are the same, and each obstacle's constants are
     // computed once. A step behind the vessel or out of the field adds nothing.
     p_.setZero();
+    int k_stop = 0;  // no obstacle acts from this step on
     for (int i = 0; i < n; ++i) {
       if (!active_[i]) continue;
       const Obstacle& o = obs[i];
@@ -295,6 +296,7 @@ class RiskModel {
       if (k_begin == Np) continue;
       int k_end = Np;
       while (!acts(k_end - 1)) --k_end;
+      if (k_end > k_stop) k_stop = k_end;
       // Between them every step computed, and the push added times 1 where it acts and
       // times 0 where it does not: a finite push times 0 is a zero, and adding a zero
       // leaves the sum's bits as they are (the sum starts at +0 and is never -0). Two
@@ -311,9 +313,12 @@ class RiskModel {
     // 0 is NaN where nothing was to be added: then the sum is redone step by step with the
     // selection itself.
     if (!p_.allFinite()) push_step_by_step(obs, n);
+    // From k_stop on p_k is +0 (push_step_by_step too adds nothing where none acts): the
+    // cut leaves it as it is, risk holds +0 there already, and the sum is not needed after
+    // the last step computed.
     Scalar cum = 0;  // sum over j < k of (p_j - p_used_j)
     const Scalar D = ro.risk_to_offset;
-    for (int k = 0; k < Np; ++k) {
+    for (int k = 0; k < k_stop; ++k) {
       const Scalar p = p_(k);
       // Predicted U_sum(k+1) without and with this push.
       const Scalar base = ro.x_pred(3, k) + D * (cum - ro.risk_used(k));
