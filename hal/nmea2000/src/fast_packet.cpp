@@ -60,26 +60,25 @@ FastPacketStatus FastPacketAssembler::complete(Slot& s, const hal::CanFrame& f,
 FastPacketStatus FastPacketAssembler::accept(const hal::CanFrame& f,
                                              FastPacketMessage& out) noexcept {
   const std::uint64_t now = f.timestamp_us;
+  // The timeouts and the search for the frame's message in one pass (each slot's timeout
+  // concerns that slot alone); the identifier parsed first, also for a bad frame, which is
+  // dropped after the timeouts as before.
+  const CanId id = parse_id(f.id & hal::CanFrame::kExtIdMask);
+  Slot* slot = nullptr;
   for (std::size_t i = 0; i < slot_count_; ++i) {
     Slot& s = slots_[i];
     if (s.active && now > s.last_us && now - s.last_us > kTimeout_us) {
       s.active = false;
       detail::bump(diag_.timed_out);
     }
+    if (s.active && s.source == id.source && s.pgn == id.pgn) slot = &s;
   }
   if (!f.extended || f.len < 1 || f.len > 8) {
     detail::bump(diag_.bad_frame);
     return FastPacketStatus::kDropped;
   }
-  const CanId id = parse_id(f.id & hal::CanFrame::kExtIdMask);
   const auto seq = static_cast<std::uint8_t>(f.data[0] >> 5);
   const auto index = static_cast<std::uint8_t>(f.data[0] & 0x1Fu);
-
-  Slot* slot = nullptr;
-  for (std::size_t i = 0; i < slot_count_; ++i) {
-    Slot& s = slots_[i];
-    if (s.active && s.source == id.source && s.pgn == id.pgn) slot = &s;
-  }
 
   if (index == 0) {
     if (slot != nullptr) {
