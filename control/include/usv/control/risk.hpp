@@ -183,9 +183,12 @@ class RiskModel {
     // stays farther than its influence distance from the box cannot engage this tick, and
     // (not engaged already) needs no step-by-step gaps. A NaN makes the box NaN and every
     // test against it false: nothing is skipped.
-    const Box box{
-        s_.template minCoeff<Eigen::PropagateNaN>(), s_.template maxCoeff<Eigen::PropagateNaN>(),
-        e_.template minCoeff<Eigen::PropagateNaN>(), e_.template maxCoeff<Eigen::PropagateNaN>()};
+    Box box{s_.template minCoeff<Eigen::PropagateNaN>(),
+            s_.template maxCoeff<Eigen::PropagateNaN>(),
+            e_.template minCoeff<Eigen::PropagateNaN>(),
+            e_.template maxCoeff<Eigen::PropagateNaN>(), 0};
+    box.size = std::fabs(ro.leg.x0_m) + std::fabs(ro.leg.y0_m) + std::fabs(box.s_lo) +
+               std::fabs(box.s_hi) + std::fabs(box.e_lo) + std::fabs(box.e_hi);
     sides_.begin_tick();
     Scalar hi = 0, lo = 0;
     int engaged_count = 0;
@@ -349,6 +352,7 @@ class RiskModel {
   // Bounds of the predicted vessel positions over the horizon, SF frame.
   struct Box {
     Scalar s_lo, s_hi, e_lo, e_hi;
+    Scalar size;  // the leg start's and the box's magnitudes, for the bound's margin
   };
 
   // The obstacle's centre relative to the leg start at step k, along-track and lateral,
@@ -387,11 +391,10 @@ class RiskModel {
     if (co_lo - b.e_hi > l) l = co_lo - b.e_hi;
     if (b.e_lo - co_hi > l) l = b.e_lo - co_hi;
     const Scalar t_end = t_(Np - 1);
-    const Scalar size = std::fabs(o.x_m) + std::fabs(o.y_m) + std::fabs(ro.leg.x0_m) +
-                        std::fabs(ro.leg.y0_m) +
+    // The obstacle's magnitudes, then the tick's (summed once per tick).
+    const Scalar size = std::fabs(o.x_m) + std::fabs(o.y_m) +
                         (std::fabs(o.vx_mps) + std::fabs(o.vy_mps)) * t_end + std::fabs(so0) +
-                        std::fabs(so1) + std::fabs(co0) + std::fabs(co1) + std::fabs(b.s_lo) +
-                        std::fabs(b.s_hi) + std::fabs(b.e_lo) + std::fabs(b.e_hi);
+                        std::fabs(so1) + std::fabs(co0) + std::fabs(co1) + b.size;
     const Scalar margin =
         Scalar(1e-3) + Scalar(1024) * std::numeric_limits<Scalar>::epsilon() * size;
     return std::sqrt(a * a + l * l) - o.radius_m - margin;
