@@ -118,10 +118,11 @@ class ColregTracker {
   // their places in the list from step to step, O(Capacity) otherwise; an atan2 when its
   // encounter begins or the stand-on vessel acts; plus, per giving-way or acting target,
   // one candidate evaluation while its held alteration still clears it or is the largest
-  // searched, and one alteration search (31 candidates with the defaults) otherwise: when
-  // the encounter begins, and when the held course no longer clears. Failures: a target
-  // with a non-finite field is decided kNone and counted; n beyond Capacity is decided
-  // without memory (engaged afresh each call) and counted in table_full.
+  // searched (the held course's sine and cosine computed only when it changes), and one alteration
+  // search (31 candidates with the defaults) otherwise: when the encounter begins, and when the
+  // held course no longer clears. Failures: a target with a non-finite field is decided kNone and
+  // counted; n beyond Capacity is decided without memory (engaged afresh each call) and counted in
+  // table_full.
   //
   // resume_course_rad (compass): the course that will be steered once an alteration is
   // released (the caller's way back to its route, e.g. a rejoin leg aimed ahead on it). An
