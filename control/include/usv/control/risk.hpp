@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "usv/control/guidance.hpp"
@@ -147,9 +148,11 @@ class RiskModel {
   // 75 instructions each); per obstacle not engaged and out of reach of the horizon (its
   // path's box farther than d0 from the box of the predicted positions) about 150
   // instructions whatever Np; per obstacle in reach or engaged about 25 instructions a step
-  // for the gaps (one square root a step) and about 17 a step for its push. Invalid
-  // obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles uses the first
-  // kMaxObstacles. The result is the same bits as evaluating every obstacle at every step.
+  // for the gaps (one square root a step) and, engaged, about 17 a step for its push over
+  // the steps from the first to the last in its field and not past it (a few a step to
+  // find them). Invalid obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles
+  // uses the first kMaxObstacles. The result is the same bits as evaluating every obstacle at every
+  // step.
   [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,
                                    Eigen::Matrix<Scalar, Np, 1>& risk,
                                    RiskSummary& summary) noexcept {
@@ -160,23 +163,32 @@ class RiskModel {
     if (obs == nullptr) n = 0;
 
     // Predicted vessel positions in SF coordinates: along s_k, lateral e_k; t_k = k Ts.
+    // The times only when Ts changes (compared bit for bit: a -0 gives other times than a
+    // +0).
     s_(0) = ro.along0_m;
     e_(0) = ro.x0(2);
-    t_(0) = Scalar(0);
     Scalar psi = ro.x0(1);
     for (int k = 1; k < Np; ++k) {
       s_(k) = s_(k - 1) + ro.Ts_s * ro.speed_mps * std::cos(psi);
       e_(k) = ro.x_pred(2, k - 1);
-      t_(k) = Scalar(k) * ro.Ts_s;
       psi = ro.x_pred(1, k - 1);
+    }
+    if (!t_set_ || std::memcmp(&ro.Ts_s, &t_for_Ts_s_, sizeof(Scalar)) != 0) {
+      t_(0) = Scalar(0);
+      for (int k = 1; k < Np; ++k) t_(k) = Scalar(k) * ro.Ts_s;
+      t_for_Ts_s_ = ro.Ts_s;
+      t_set_ = true;
     }
     // The box the predicted positions stay in: an obstacle whose own path over the horizon
     // stays farther than its influence distance from the box cannot engage this tick, and
     // (not engaged already) needs no step-by-step gaps. A NaN makes the box NaN and every
     // test against it false: nothing is skipped.
-    const Box box{
-        s_.template minCoeff<Eigen::PropagateNaN>(), s_.template maxCoeff<Eigen::PropagateNaN>(),
-        e_.template minCoeff<Eigen::PropagateNaN>(), e_.template maxCoeff<Eigen::PropagateNaN>()};
+    Box box{s_.template minCoeff<Eigen::PropagateNaN>(),
+            s_.template maxCoeff<Eigen::PropagateNaN>(),
+            e_.template minCoeff<Eigen::PropagateNaN>(),
+            e_.template maxCoeff<Eigen::PropagateNaN>(), 0};
+    box.size = std::fabs(ro.leg.x0_m) + std::fabs(ro.leg.y0_m) + std::fabs(box.s_lo) +
+               std::fabs(box.s_hi) + std::fabs(box.e_lo) + std::fabs(box.e_hi);
     sides_.begin_tick();
     Scalar hi = 0, lo = 0;
     int engaged_count = 0;
@@ -191,7 +203,9 @@ class RiskModel {
       }
       ++summary.obstacles_valid;
       const Scalar d0 = influence_distance_m(o);
-      SideRule::Slot* slot = sides_.find_or_add(o.id);
+      // Looked up first where this obstacle's index found it at the last tick: the
+      // obstacles mostly come in the same order.
+      SideRule::Slot* slot = sides_.find_or_add(o.id, slot_hint_[i]);
       if (slot == nullptr) {  // cannot happen with n <= kMaxObstacles
         Scalar min_gap = 0, lat_at_min = 0;
         gaps(ro, o, i, min_gap, lat_at_min);
@@ -199,14 +213,13 @@ class RiskModel {
         if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
         continue;
       }
+      slot_hint_[i] = static_cast<std::int8_t>(sides_.index_of(*slot));
       if (!slot->engaged) {
         const Scalar lower = gap_lower_bound(ro, o, box);
         if (lower > d0) {
           // Out of reach: not engaged (update() with no band changes nothing), no push. Its
-          // gap now is still wanted, and its smallest gap only if it could be the smallest
-          // of all (after the loop).
-          const Scalar g0 = gap_now(ro, o);
-          if (g0 < summary.current_gap_m) summary.current_gap_m = g0;
+          // gap now and its smallest gap are wanted only if they could be the smallest of
+          // all (after the loop).
           skipped_[i] = true;
           lower_[i] = lower;
           continue;
@@ -233,11 +246,16 @@ class RiskModel {
         if (l < Scalar(0)) summary.push_port = true;
       }
     }
-    // The smallest predicted gap over the skipped ones too: exactly, where the bound does
-    // not already show it larger than the smallest found (the minimum does not depend on
-    // the order it is taken in).
+    // The gap now and the smallest predicted gap over the skipped ones too: exactly, where
+    // the bound (below every step's gap, the first too) does not already show it larger
+    // than the smallest found (the minimum does not depend on the order it is taken in).
     for (int i = 0; i < n; ++i) {
-      if (!skipped_[i] || lower_[i] > summary.min_predicted_gap_m) continue;
+      if (!skipped_[i]) continue;
+      if (!(lower_[i] > summary.current_gap_m)) {
+        const Scalar g0 = gap_now(ro, obs[i]);
+        if (g0 < summary.current_gap_m) summary.current_gap_m = g0;
+      }
+      if (lower_[i] > summary.min_predicted_gap_m) continue;
       Scalar min_gap = 0, lat_at_min = 0;
       gaps(ro, obs[i], i, min_gap, lat_at_min);
       if (min_gap < summary.min_predicted_gap_m) summary.min_predicted_gap_m = min_gap;
@@ -257,6 +275,7 @@ class RiskModel {
     // index) as step by step, so the bits are the same, and each obstacle's constants are
     // computed once. A step behind the vessel or out of the field adds nothing.
     p_.setZero();
+    int k_stop = 0;  // no obstacle acts from this step on
     for (int i = 0; i < n; ++i) {
       if (!active_[i]) continue;
       const Obstacle& o = obs[i];
@@ -265,17 +284,29 @@ class RiskModel {
       const Scalar floor_m = params_.min_gap_m, eta = o.eta;
       const Scalar* const gap = &gap_(0, i);
       const Scalar* const ds = &ds_(0, i);
-      // Every step computed, and the push added times 1 where it acts and times 0 where it
-      // does not (past the obstacle, or out of its field): a finite push times 0 is a zero,
-      // and adding a zero leaves the sum's bits as they are (the sum starts at +0 and is
-      // never -0). Two loops, the 0/1 factors first, so that g++ vectorises both (with the
-      // selection in one loop it computes the push only where it is added, step by step).
-      for (int k = 0; k < Np; ++k) {
-        // As repulsive_force_magnitude(o, gap + a): the distance to the centre and back.
+      // As repulsive_force_magnitude(o, gap + a): the distance to the centre and back. A
+      // step past the obstacle or out of its field adds nothing.
+      const auto acts = [&](int k) {
         const Scalar g_k = (gap[k] + r) - r;
-        keep_(k) = (ds[k] > r) | (g_k > d0) ? Scalar(0) : Scalar(1);
-      }
-      for (int k = 0; k < Np; ++k) {
+        return !((ds[k] > r) | (g_k > d0));
+      };
+      // Only the steps from the first to the last it acts on are computed: before and
+      // after them it would add zeros, which leave the sum's bits as they are (and a push
+      // that is not finite there would only send the sum to push_step_by_step, which adds
+      // nothing there either). An engaged obstacle acting on no step adds nothing.
+      int k_begin = 0;
+      while (k_begin < Np && !acts(k_begin)) ++k_begin;
+      if (k_begin == Np) continue;
+      int k_end = Np;
+      while (!acts(k_end - 1)) --k_end;
+      if (k_end > k_stop) k_stop = k_end;
+      // Between them every step computed, and the push added times 1 where it acts and
+      // times 0 where it does not: a finite push times 0 is a zero, and adding a zero
+      // leaves the sum's bits as they are (the sum starts at +0 and is never -0). Two
+      // loops, the 0/1 factors first, so that g++ vectorises both (with the selection in
+      // one loop it computes the push only where it is added, step by step).
+      for (int k = k_begin; k < k_end; ++k) keep_(k) = acts(k) ? Scalar(1) : Scalar(0);
+      for (int k = k_begin; k < k_end; ++k) {
         const Scalar g_k = (gap[k] + r) - r;
         const Scalar g = g_k < floor_m ? floor_m : g_k;
         p_(k) += keep_(k) * (sg * (eta / (g * g) * (Scalar(1) / g - inv_d0)));
@@ -285,9 +316,12 @@ class RiskModel {
     // 0 is NaN where nothing was to be added: then the sum is redone step by step with the
     // selection itself.
     if (!p_.allFinite()) push_step_by_step(obs, n);
+    // From k_stop on p_k is +0 (push_step_by_step too adds nothing where none acts): the
+    // cut leaves it as it is, risk holds +0 there already, and the sum is not needed after
+    // the last step computed.
     Scalar cum = 0;  // sum over j < k of (p_j - p_used_j)
     const Scalar D = ro.risk_to_offset;
-    for (int k = 0; k < Np; ++k) {
+    for (int k = 0; k < k_stop; ++k) {
       const Scalar p = p_(k);
       // Predicted U_sum(k+1) without and with this push.
       const Scalar base = ro.x_pred(3, k) + D * (cum - ro.risk_used(k));
@@ -318,6 +352,7 @@ class RiskModel {
   // Bounds of the predicted vessel positions over the horizon, SF frame.
   struct Box {
     Scalar s_lo, s_hi, e_lo, e_hi;
+    Scalar size;  // the leg start's and the box's magnitudes, for the bound's margin
   };
 
   // The obstacle's centre relative to the leg start at step k, along-track and lateral,
@@ -356,11 +391,10 @@ class RiskModel {
     if (co_lo - b.e_hi > l) l = co_lo - b.e_hi;
     if (b.e_lo - co_hi > l) l = b.e_lo - co_hi;
     const Scalar t_end = t_(Np - 1);
-    const Scalar size = std::fabs(o.x_m) + std::fabs(o.y_m) + std::fabs(ro.leg.x0_m) +
-                        std::fabs(ro.leg.y0_m) +
+    // The obstacle's magnitudes, then the tick's (summed once per tick).
+    const Scalar size = std::fabs(o.x_m) + std::fabs(o.y_m) +
                         (std::fabs(o.vx_mps) + std::fabs(o.vy_mps)) * t_end + std::fabs(so0) +
-                        std::fabs(so1) + std::fabs(co0) + std::fabs(co1) + std::fabs(b.s_lo) +
-                        std::fabs(b.s_hi) + std::fabs(b.e_lo) + std::fabs(b.e_hi);
+                        std::fabs(so1) + std::fabs(co0) + std::fabs(co1) + b.size;
     const Scalar margin =
         Scalar(1e-3) + Scalar(1024) * std::numeric_limits<Scalar>::epsilon() * size;
     return std::sqrt(a * a + l * l) - o.radius_m - margin;
@@ -441,6 +475,8 @@ class RiskModel {
   // Per step of the horizon; arrays, so the per-obstacle pass is element-wise.
   using ArrNp = Eigen::Array<Scalar, Np, 1>;
   ArrNp s_ = ArrNp::Zero(), e_ = ArrNp::Zero(), t_ = ArrNp::Zero();
+  Scalar t_for_Ts_s_ = 0;  // the Ts that t_ holds the step times of, once t_set_
+  bool t_set_ = false;
   ArrNp q_ = ArrNp::Zero();  // squared distance to the centre, per step (scratch)
   ArrNp p_ = ArrNp::Zero();
   ArrNp keep_ = ArrNp::Zero();  // 1 where one obstacle's push acts, else 0 (scratch)
@@ -452,6 +488,7 @@ class RiskModel {
   bool skipped_[kMaxObstacles]{};  // out of reach this tick: no step-by-step gaps
   Scalar lower_[kMaxObstacles]{};  // ... and the bound of its gaps
   int sigma_[kMaxObstacles]{};
+  std::int8_t slot_hint_[kMaxObstacles]{};  // side rule slot of obstacle i at the last tick
 };
 
 }  // namespace usv::control
