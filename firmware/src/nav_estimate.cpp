@@ -58,6 +58,18 @@ void NavEstimate::advance(std::uint64_t now_us, const SensorInputs& in) noexcept
     y_m_ += vn * dt_s;
   }
   speed_mps_ = speed;
+  if (sog_ok && std::isfinite(v.sog_mps)) {
+    if (control_speed_running_) {
+      control_speed_mps_ +=
+          dt_s / (kControlSpeedFilter_s + dt_s) * (v.sog_mps - control_speed_mps_);
+    } else {
+      control_speed_mps_ = v.sog_mps;
+    }
+    control_speed_running_ = true;
+  } else {
+    control_speed_mps_ = speed;  // the nominal speed, or a non-finite SOG passed on
+    control_speed_running_ = false;
+  }
   last_tick_us_ = now_us;
   have_last_tick_ = true;
 }
@@ -70,7 +82,7 @@ void NavEstimate::controller_input(std::uint64_t now_us, const SensorInputs& in,
   const double heading = control::wrap_two_pi(v.heading_rad + v.rate_radps * heading_age_s);
   const double rate = v.rate_radps + (board_.vessel_K_per_s * last_cmd_rad - v.rate_radps) /
                                          board_.vessel_T_s * rate_age_s;
-  double speed = speed_mps_;
+  double speed = control_speed_mps_;
   if (speed < kMinControlSpeed_mps) speed = kMinControlSpeed_mps;
   if (speed > kMaxControlSpeed_mps) speed = kMaxControlSpeed_mps;
   nav.x_m = static_cast<Scalar>(x_m_);

@@ -394,8 +394,8 @@ void load_environment(Reader& rd, const toml::table& root, EnvironmentSpec& e) {
   const std::string k = "environment.";
   rd.keys(t, k,
           {"current_mps", "current_to_deg", "heading_noise_deg", "rate_noise_dps",
-           "position_noise_m", "wave_yaw_rate_dps", "wave_correlation_s", "sensor_latency_s",
-           "obstacle_range_m", "heading_reference", "magnetic_variation_deg",
+           "position_noise_m", "velocity_noise_mps", "wave_yaw_rate_dps", "wave_correlation_s",
+           "sensor_latency_s", "obstacle_range_m", "heading_reference", "magnetic_variation_deg",
            "variation_in_heading", "variation_from_gnss"});
   e.current_mps = rd.number(get(t, "current_mps"), k + "current_mps", 0.0, 3.0, 0.0, t);
   e.current_to_rad =
@@ -407,6 +407,8 @@ void load_environment(Reader& rd, const toml::table& root, EnvironmentSpec& e) {
       rd.number(get(t, "rate_noise_dps"), k + "rate_noise_dps", 0.0, 20.0, 0.0, t) * kDegToRad;
   e.position_noise_m =
       rd.number(get(t, "position_noise_m"), k + "position_noise_m", 0.0, 20.0, 0.0, t);
+  e.velocity_noise_mps =
+      rd.number(get(t, "velocity_noise_mps"), k + "velocity_noise_mps", 0.0, 5.0, 0.0, t);
   e.wave_yaw_rate_radps =
       rd.number(get(t, "wave_yaw_rate_dps"), k + "wave_yaw_rate_dps", 0.0, 30.0, 0.0, t) *
       kDegToRad;

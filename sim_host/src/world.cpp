@@ -30,6 +30,7 @@ World::World(const Scenario& scenario, std::uint64_t step_us)
       rng_heading_(scenario.seed, 2),
       rng_rate_(scenario.seed, 3),
       rng_position_(scenario.seed, 4),
+      rng_velocity_(scenario.seed, 5),
       min_clearance_m_(std::numeric_limits<double>::infinity()),
       traffic_min_clearance_m_(scenario.traffic.size(), std::numeric_limits<double>::infinity()) {
   plant_.rudder_offset_rad = sc_.vessel.rudder_offset_rad;
@@ -113,6 +114,8 @@ Measurements World::measure() {
   const double rn = rng_rate_.normal() * e.rate_noise_radps;
   const double pe = rng_position_.normal() * e.position_noise_m;
   const double pn = rng_position_.normal() * e.position_noise_m;
+  const double ve = rng_velocity_.normal() * e.velocity_noise_mps;
+  const double vn = rng_velocity_.normal() * e.velocity_noise_mps;
   m.heading_rad = control::wrap_two_pi(s.x[kPsi] + hn);
   m.yaw_rate_radps = s.x[kR] + rn;
   m.x_m = s.x[kX] + pe;
@@ -121,8 +124,13 @@ Measurements World::measure() {
   u.current_east_mps = current_e_mps_;
   u.current_north_mps = current_n_mps_;
   const PlantState d = plant_derivative(plant_, s.x, u);
-  m.sog_mps = std::hypot(d[kX], d[kY]);
-  m.cog_rad = control::wrap_two_pi(std::atan2(d[kX], d[kY]));
+  // Without the noise the velocity is the plant's as it is (adding a zero would turn a -0
+  // east component into +0 and move COG from 2 pi to 0 heading north).
+  const bool vnoise = e.velocity_noise_mps > 0.0;
+  const double v_east = vnoise ? d[kX] + ve : d[kX];
+  const double v_north = vnoise ? d[kY] + vn : d[kY];
+  m.sog_mps = std::hypot(v_east, v_north);
+  m.cog_rad = control::wrap_two_pi(std::atan2(v_east, v_north));
   m.rudder_rad = servo_.angle_rad();
 
   const bool hf = fault_active(FaultKind::kHeadingFreeze);

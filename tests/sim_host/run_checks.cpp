@@ -174,6 +174,7 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
   }
   const bool noisy = num(t["environment"]["heading_noise_deg"].node(), 0) > 0 ||
                      num(t["environment"]["position_noise_m"].node(), 0) > 0 ||
+                     num(t["environment"]["velocity_noise_mps"].node(), 0) > 0 ||
                      num(t["environment"]["wave_yaw_rate_dps"].node(), 0) > 0;
   const double t_end = rows.back().t;
   double returned_t = -1.0, sum_sq = 0, worst_last5 = 0;
@@ -203,7 +204,8 @@ std::vector<std::string> check_run(const std::string& scenario_path, const std::
   // RMS over the second half.
   const bool sensor_noise = num(t["environment"]["heading_noise_deg"].node(), 0) > 0 ||
                             num(t["environment"]["rate_noise_dps"].node(), 0) > 0 ||
-                            num(t["environment"]["position_noise_m"].node(), 0) > 0;
+                            num(t["environment"]["position_noise_m"].node(), 0) > 0 ||
+                            num(t["environment"]["velocity_noise_mps"].node(), 0) > 0;
   if (sensor_noise && rows.size() > 1) {
     constexpr double kHysteresisDeg = 0.5;
     constexpr double kMaxReversalsPerMin = 30.0;

@@ -148,6 +148,9 @@ TEST(Scenario, BadFilesGiveClearErrors) {
        ScenarioStatus::kMissingKey, "obstacle[0].eta", "missing"},
       {"negative noise", "[controller]", "[environment]\nheading_noise_deg = -1.0\n[controller]",
        ScenarioStatus::kOutOfRange, "environment.heading_noise_deg", "out of range"},
+      {"velocity noise too large", "[controller]",
+       "[environment]\nvelocity_noise_mps = 6.0\n[controller]", ScenarioStatus::kOutOfRange,
+       "environment.velocity_noise_mps", "out of range"},
       {"not TOML", "duration_s = 10.0", "duration_s = = 10.0", ScenarioStatus::kParseError, "",
        "not valid TOML"},
       // Strict: integers where integers, no key silently ignored.

@@ -68,6 +68,36 @@ TEST(World, HeadingNoiseStatistics) {
   EXPECT_NEAR(std::sqrt(s2 / n), 0.01, 0.0005);
 }
 
+// The GNSS velocity's noise: each axis of the velocity that COG and SOG are taken from has
+// the requested sigma and no bias, against the same world without it; the other sensors'
+// streams are untouched by it (the heading the same bits in both).
+TEST(World, VelocityNoiseStatistics) {
+  Scenario sc = base();
+  sc.environment.heading_noise_rad = 0.01;
+  sc.start.heading_rad = 1.0;
+  World clean(sc, 10000);
+  sc.environment.velocity_noise_mps = 0.1;
+  World noisy(sc, 10000);
+  double se = 0, sn = 0, se2 = 0, sn2 = 0, sen = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const Measurements a = clean.measure(), b = noisy.measure();
+    ASSERT_EQ(a.heading_rad, b.heading_rad);
+    const double de = b.sog_mps * std::sin(b.cog_rad) - a.sog_mps * std::sin(a.cog_rad);
+    const double dn = b.sog_mps * std::cos(b.cog_rad) - a.sog_mps * std::cos(a.cog_rad);
+    se += de;
+    sn += dn;
+    se2 += de * de;
+    sn2 += dn * dn;
+    sen += de * dn;
+  }
+  EXPECT_NEAR(se / n, 0.0, 0.005);
+  EXPECT_NEAR(sn / n, 0.0, 0.005);
+  EXPECT_NEAR(std::sqrt(se2 / n), 0.1, 0.005);
+  EXPECT_NEAR(std::sqrt(sn2 / n), 0.1, 0.005);
+  EXPECT_NEAR(sen / n, 0.0, 0.0005);  // the axes independent
+}
+
 TEST(World, LatencyDelaysTheMeasurement) {
   Scenario sc = base();
   sc.environment.sensor_latency_s = 0.2;

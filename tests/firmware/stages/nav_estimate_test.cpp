@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "stage_fixtures.hpp"
@@ -108,10 +109,60 @@ TEST(NavEstimate, ControllerSpeedKeptInTheMpcRange) {
   control::NavInput nav;
   r.est.controller_input(t0, r.in, 0.0, nav);
   EXPECT_EQ(static_cast<double>(nav.speed_mps), NavEstimate::kMinControlSpeed_mps);
-  r.take(SensorRole::kCogSog, cog_sog_frame(0.0, 9.0, 10), t0 + 80000);
-  r.est.advance(t0 + 80000, r.in);
-  r.est.controller_input(t0 + 80000, r.in, 0.0, nav);
+  // 9 m/s for 5 s: the low-passed speed passes 5 m/s and is held there.
+  std::uint64_t t = t0;
+  for (int k = 0; k < 63; ++k) {
+    t += 80000;
+    r.take(SensorRole::kCogSog, cog_sog_frame(0.0, 9.0, 10), t);
+    r.est.advance(t, r.in);
+  }
+  r.est.controller_input(t, r.in, 0.0, nav);
+  EXPECT_GT(r.est.control_speed_mps(), NavEstimate::kMaxControlSpeed_mps);
   EXPECT_EQ(static_cast<double>(nav.speed_mps), NavEstimate::kMaxControlSpeed_mps);
+}
+
+// The controller's speed is SOG through a first-order low-pass of kControlSpeedFilter_s,
+// computed here from its difference equation: it starts at the first SOG, follows a step
+// as 1 - (tau / (tau + dt))^n, cuts an alternating +-5 cm/s to under a fifth, restarts
+// from the first sample after a stale SOG (the nominal speed meanwhile). Dead reckoning
+// keeps the raw SOG.
+TEST(NavEstimate, ControllerSpeedIsTheSogLowPassed) {
+  Rig r;
+  const double tau = NavEstimate::kControlSpeedFilter_s, dt = 0.08;
+  std::uint64_t t = 10000000;
+  const auto tick = [&](double sog) {
+    t += 80000;
+    r.take(SensorRole::kCogSog, cog_sog_frame(0.0, sog, 10), t);
+    r.est.advance(t, r.in);
+  };
+  tick(2.0);
+  EXPECT_EQ(r.est.control_speed_mps(), 2.0);
+  double ref = 2.0;
+  for (int n = 1; n <= 25; ++n) {  // a step to 3 m/s
+    tick(3.0);
+    ref += dt / (tau + dt) * (3.0 - ref);
+    ASSERT_NEAR(r.est.control_speed_mps(), ref, 1e-12) << n;
+    ASSERT_NEAR(r.est.control_speed_mps(), 3.0 - std::pow(tau / (tau + dt), n), 1e-9) << n;
+    EXPECT_EQ(r.est.speed_mps(), 3.0);
+  }
+  double lo = 1e9, hi = -1e9;
+  for (int n = 0; n < 200; ++n) {
+    tick(n % 2 == 0 ? 2.95 : 3.05);
+    if (n >= 100) {
+      lo = std::min(lo, r.est.control_speed_mps());
+      hi = std::max(hi, r.est.control_speed_mps());
+    }
+  }
+  EXPECT_LT(hi - lo, 0.2 * 0.1);  // peak to peak, against 0.1 in
+  EXPECT_NEAR(0.5 * (hi + lo), 3.0, 1e-3);
+  // SOG stale (no frame for 5 s): the nominal speed; back, restarted from its first sample.
+  t += 5000000;
+  r.est.advance(t, r.in);
+  EXPECT_EQ(r.est.control_speed_mps(), r.board.nominal_speed_mps);
+  tick(1.2);
+  EXPECT_EQ(r.est.control_speed_mps(), 1.2);
+  tick(1.2);
+  EXPECT_EQ(r.est.control_speed_mps(), 1.2);
 }
 
 TEST(NavEstimate, FiltersSettleOnASteadyHeadingAndRestartOnReset) {

@@ -211,7 +211,8 @@ TEST(NavEstimatePlausibility, TurnAtTheModelsRateIsFollowed) {
     h = control::wrap_two_pi(h + rate * 0.1);
     r.take(SensorRole::kHeading, heading_frame(h, 10), t);
     r.take(SensorRole::kRateOfTurn, rate_frame(rate, 10), t);
-    ASSERT_NEAR(r.in.values().heading_rad, h, 1e-4) << k;
+    // As a direction (a heading just below 2 pi is sent as 0, north).
+    ASSERT_NEAR(control::wrap_pi(r.in.values().heading_rad - h), 0.0, 1e-4) << k;
   }
   EXPECT_EQ(r.diag.headings_implausible + r.diag.rates_implausible, 0u);
 }

@@ -3,7 +3,10 @@
 // vessel is and how it moves, in one place.
 // - advance(): once per tick, the position: the newest fix carried forward to now on the
 //   speed over ground along the course (dead reckoning while no new fix comes), and the
-//   speed used (SOG while fresh, else the board's nominal speed).
+//   speed used (SOG while fresh, else the board's nominal speed), and the controller's
+//   speed: that SOG low-passed (kControlSpeedFilter_s), since a receiver's SOG carries
+//   noise of a few cm/s each fix and the MPC's gain follows its speed input tick by tick
+//   (with the raw SOG the rudder reversed up to 30 times a minute in the sensor-noise runs).
 // - controller_input(): the controller's state at now: heading carried forward on the
 //   yaw rate and the yaw rate on the Nomoto model from their own receive times (sampled at
 //   10 Hz against the 12.5 Hz tick they are 0-100 ms old), speed within the MPC's range.
@@ -45,6 +48,9 @@ class NavEstimate {
   // The MPC's speed range: the controller input's speed is kept inside it.
   static constexpr double kMinControlSpeed_mps = 0.3;
   static constexpr double kMaxControlSpeed_mps = 5.0;
+  // Time constant of the controller's speed filter: the noise of a 10 Hz SOG cut to about a
+  // fifth; the hull's own speed changes take seconds.
+  static constexpr double kControlSpeedFilter_s = 1.0;
 
   explicit NavEstimate(const BoardConfig& board) noexcept : board_(board) {}
 
@@ -59,6 +65,9 @@ class NavEstimate {
   [[nodiscard]] double x_m() const noexcept { return x_m_; }
   [[nodiscard]] double y_m() const noexcept { return y_m_; }
   [[nodiscard]] double speed_mps() const noexcept { return speed_mps_; }
+  // The controller's speed before its range clamp: SOG low-passed while fresh (restarted
+  // from the first sample after a stale or non-finite one), else the nominal speed.
+  [[nodiscard]] double control_speed_mps() const noexcept { return control_speed_mps_; }
 
   // The controller's state input at now_us (position, heading, yaw rate, speed, the
   // rudder commanded last tick); the obstacles are not touched.
@@ -76,6 +85,8 @@ class NavEstimate {
   // Position estimate
   double x_m_ = 0, y_m_ = 0;
   double speed_mps_ = 0;
+  double control_speed_mps_ = 0;
+  bool control_speed_running_ = false;  // the filter holds a SOG to continue from
   std::uint32_t used_fix_seq_ = 0;
   std::uint64_t last_tick_us_ = 0;
   bool have_last_tick_ = false;

@@ -89,6 +89,9 @@ struct EnvironmentSpec {
   double heading_noise_rad = 0.0;
   double rate_noise_radps = 0.0;
   double position_noise_m = 0.0;
+  // 1-sigma white noise on each axis (east, north) of the GNSS's ground velocity, from which
+  // 129026's COG and SOG are taken: a receiver's COG wanders the more the slower the boat.
+  double velocity_noise_mps = 0.0;
   double wave_yaw_rate_radps = 0.0;  // RMS yaw rate the disturbance causes, rudder fixed
   double wave_correlation_s = 2.0;
   double sensor_latency_s = 0.0;   // heading, rate and position all arrive this late

@@ -92,6 +92,7 @@ class World {
   Rng rng_heading_;
   Rng rng_rate_;
   Rng rng_position_;
+  Rng rng_velocity_;
   std::deque<Sample> history_;  // newest at the back; length = latency steps + 1
   std::size_t latency_steps_ = 0;
   double min_clearance_m_;
