@@ -20,9 +20,9 @@ namespace {
 
 template <typename Msg>
 struct ScaledCase {
-  const char* field;
-  std::int64_t raw_min;
-  std::int64_t raw_max;
+  const char* field = nullptr;
+  std::int64_t raw_min = 0;
+  std::int64_t raw_max = 0;
   std::function<void(Msg&, std::optional<double>)> set;
   std::function<std::optional<double>(const Msg&)> get;
   // A direction (0 to 2 pi): the encoder sends 2 pi (raw 62832) as 0, the same direction,
@@ -249,9 +249,9 @@ TEST(RoundTrip, CrossTrackError) {
 TEST(RoundTrip, HeadingTrackControlScaledFields) {
   // The sweep helper works on 8-byte frames; 127237 has its own loop over the payload.
   struct Case {
-    const char* field;
-    std::int64_t lo, hi;
-    std::optional<double> HeadingTrackControl::*member;
+    const char* field = nullptr;
+    std::int64_t lo = 0, hi = 0;
+    std::optional<double> HeadingTrackControl::*member = nullptr;
     bool direction = false;
   };
   const Case cases[] = {

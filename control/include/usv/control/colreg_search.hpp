@@ -7,7 +7,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <cstring>
 #include <limits>
 
 #include "usv/control/angles.hpp"
@@ -82,9 +81,7 @@ namespace detail {
 class CourseTrig {
  public:
   void at(Scalar course_rad) noexcept {
-    if (set_ && std::memcmp(&course_rad, &course_rad_, sizeof(Scalar)) == 0 &&
-        course_rad == course_rad)
-      return;
+    if (set_ && same_bits(course_rad, course_rad_) && course_rad == course_rad) return;
     sin_ = std::sin(course_rad);
     cos_ = std::cos(course_rad);
     course_rad_ = course_rad;

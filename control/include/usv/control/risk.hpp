@@ -6,7 +6,6 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 #include "usv/control/guidance.hpp"
@@ -173,7 +172,7 @@ class RiskModel {
       e_(k) = ro.x_pred(2, k - 1);
       psi = ro.x_pred(1, k - 1);
     }
-    if (!t_set_ || std::memcmp(&ro.Ts_s, &t_for_Ts_s_, sizeof(Scalar)) != 0) {
+    if (!t_set_ || !same_bits(ro.Ts_s, t_for_Ts_s_)) {
       t_(0) = Scalar(0);
       for (int k = 1; k < Np; ++k) t_(k) = Scalar(k) * ro.Ts_s;
       t_for_Ts_s_ = ro.Ts_s;

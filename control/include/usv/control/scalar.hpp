@@ -2,6 +2,9 @@
 // The scalar type of control/: double by default, float when USV_SCALAR_FLOAT is defined
 // (the float preset and the Cortex-M4F build). Every control/ type is built from it.
 #include <Eigen/Core>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace usv::control {
 
@@ -23,5 +26,18 @@ using Row4 = Eigen::Matrix<Scalar, 1, kNx>;
 
 // True when the build uses float (tests pick their tolerances from this).
 inline constexpr bool kScalarIsFloat = sizeof(Scalar) == sizeof(float);
+
+// Bit-for-bit equality of two scalars, for caches that keep a result for the very argument
+// it came from (-0 and +0 differ; a NaN equals the same NaN). Cost: two copies and an
+// integer compare. Cannot fail.
+[[nodiscard]] inline bool same_bits(Scalar a, Scalar b) noexcept {
+  using Bits = std::conditional_t<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>;
+  static_assert(sizeof(Bits) == sizeof(Scalar), "Scalar is a float or a double");
+  Bits ua = 0;
+  Bits ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
+}
 
 }  // namespace usv::control
