@@ -14,8 +14,8 @@
 #include <random>
 #include <type_traits>
 
-#include "same_bits.hpp"
 #include "usv/control/colreg.hpp"
+#include "usv/control/scalar.hpp"
 
 namespace usv::control {
 namespace {
@@ -886,7 +886,7 @@ TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
 // with two of them dropped for a while and back, and the CPAs given. Every decision, by
 // id, and the diagnostics are the same bits. A slot taken from the last step's rank
 // without the id check (or a free slot's hint followed) gives another target's state.
-using usv::test::same_bits;
+using usv::control::same_bits;
 
 bool same_decision(const ColregDecision& a, const ColregDecision& b) {
   return a.id == b.id && a.encounter == b.encounter && a.role == b.role && a.side == b.side &&
@@ -899,11 +899,12 @@ bool same_decision(const ColregDecision& a, const ColregDecision& b) {
          same_bits(a.geometry.aspect_rad, b.geometry.aspect_rad);
 }
 
-TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
-  constexpr int kN = 12;
-  std::array<TrafficTarget, kN> fleet{};
-  const double own_v = 2;
-  for (int k = 0; k < kN; ++k) {
+// Twelve vessels for the tracker's bit-for-bit tests: two in three on a collision course
+// from all round the compass, the rest passing clear.
+constexpr int kFleetSize = 12;
+std::array<TrafficTarget, kFleetSize> twelve_vessels(double own_v) {
+  std::array<TrafficTarget, kFleetSize> fleet{};
+  for (int k = 0; k < kFleetSize; ++k) {
     const double course = 30.0 * k + 7;
     fleet[static_cast<std::size_t>(k)] =
         k % 3 == 2 ? target_at(static_cast<std::uint32_t>(100 + k), 40.0 * k - 200, 300 - 25.0 * k,
@@ -911,6 +912,31 @@ TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
                    : collision(static_cast<std::uint32_t>(100 + k), own_v, course, 1 + 0.2 * k,
                                60 + 8 * k);
   }
+  return fleet;
+}
+
+// Moves our vessel on by dt and turns it to the first alteration decided (kinematic: the
+// velocity turns at once), counting the steps that altered.
+void steer_first_alteration(OwnVessel& own, double own_v, double dt, const ColregDecision* out,
+                            int n, int& altering_steps) {
+  double course = 0;
+  for (int i = 0; i < n; ++i) {
+    if (out[i].role == ColregRole::kGiveWay || out[i].role == ColregRole::kStandOnActing) {
+      course = static_cast<double>(out[i].course_rad) / kDeg;
+      ++altering_steps;
+      break;
+    }
+  }
+  own.motion.x_m += S(own.motion.vx_mps * dt);
+  own.motion.y_m += S(own.motion.vy_mps * dt);
+  own = own_at(static_cast<double>(own.motion.x_m), static_cast<double>(own.motion.y_m), course,
+               own_v);
+}
+
+TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
+  constexpr int kN = kFleetSize;
+  const double own_v = 2;
+  const std::array<TrafficTarget, kN> fleet = twelve_vessels(own_v);
   OwnVessel own = own_at(0, 0, 0, own_v);
   ColregTracker<> plain, hinted;
   std::mt19937 rng(11);
@@ -947,20 +973,7 @@ TEST(ColregTracker, SlotHintsAndGivenCpasLeaveEveryDecisionAsItWas) {
       ASSERT_TRUE(same_decision(a, out_b[static_cast<std::size_t>(j)]))
           << "step " << step << " id " << a.id;
     }
-    // Our course: the first alteration decided (kinematic: the velocity turns at once).
-    double course = 0;
-    for (int i = 0; i < n; ++i) {
-      const ColregDecision& a = out_a[static_cast<std::size_t>(i)];
-      if (a.role == ColregRole::kGiveWay || a.role == ColregRole::kStandOnActing) {
-        course = static_cast<double>(a.course_rad) / kDeg;
-        ++altering_steps;
-        break;
-      }
-    }
-    own.motion.x_m += S(own.motion.vx_mps * dt);
-    own.motion.y_m += S(own.motion.vy_mps * dt);
-    own = own_at(static_cast<double>(own.motion.x_m), static_cast<double>(own.motion.y_m), course,
-                 own_v);
+    steer_first_alteration(own, own_v, dt, out_a.data(), n, altering_steps);
   }
   const ColregDiagnostics &da = plain.diagnostics(), &db = hinted.diagnostics();
   EXPECT_EQ(da.engagements, db.engagements);
@@ -1005,17 +1018,9 @@ TEST(ColregSearch, CourseTrigIsTheSineAndCosineOfTheCourseAskedFor) {
 // a wrong one here would mostly be hidden by the search that follows a held course judged
 // not to clear).
 TEST(ColregTracker, HeldCourseTrigKeptLeavesEveryDecisionAsItWas) {
-  constexpr int kN = 12;
-  std::array<TrafficTarget, kN> fleet{};
+  constexpr int kN = kFleetSize;
   const double own_v = 2;
-  for (int k = 0; k < kN; ++k) {
-    const double course = 30.0 * k + 7;
-    fleet[static_cast<std::size_t>(k)] =
-        k % 3 == 2 ? target_at(static_cast<std::uint32_t>(100 + k), 40.0 * k - 200, 300 - 25.0 * k,
-                               course, 1.5)
-                   : collision(static_cast<std::uint32_t>(100 + k), own_v, course, 1 + 0.2 * k,
-                               60 + 8 * k);
-  }
+  const std::array<TrafficTarget, kN> fleet = twelve_vessels(own_v);
   OwnVessel own = own_at(0, 0, 0, own_v);
   ColregTracker<32, false> fresh;
   ColregTracker<32, true> kept;
@@ -1040,19 +1045,7 @@ TEST(ColregTracker, HeldCourseTrigKeptLeavesEveryDecisionAsItWas) {
           same_decision(out_a[static_cast<std::size_t>(i)], out_b[static_cast<std::size_t>(i)]))
           << "step " << step << " id " << out_a[static_cast<std::size_t>(i)].id;
     }
-    double course = 0;
-    for (int i = 0; i < n; ++i) {
-      const ColregDecision& a = out_a[static_cast<std::size_t>(i)];
-      if (a.role == ColregRole::kGiveWay || a.role == ColregRole::kStandOnActing) {
-        course = static_cast<double>(a.course_rad) / kDeg;
-        ++altering_steps;
-        break;
-      }
-    }
-    own.motion.x_m += S(own.motion.vx_mps * dt);
-    own.motion.y_m += S(own.motion.vy_mps * dt);
-    own = own_at(static_cast<double>(own.motion.x_m), static_cast<double>(own.motion.y_m), course,
-                 own_v);
+    steer_first_alteration(own, own_v, dt, out_a.data(), n, altering_steps);
   }
   const ColregDiagnostics &da = fresh.diagnostics(), &db = kept.diagnostics();
   EXPECT_EQ(da.engagements, db.engagements);

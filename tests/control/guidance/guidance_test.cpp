@@ -13,9 +13,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "same_bits.hpp"
 #include "scalar_cast.hpp"
 #include "usv/control/angles.hpp"
+#include "usv/control/scalar.hpp"
 
 namespace {
 using namespace usv::control;
@@ -62,7 +62,7 @@ std::vector<T> wrap_samples() {
   return v;
 }
 
-using usv::test::same_bits;
+using usv::control::same_bits;
 
 template <typename T>
 void expect_wraps_as_fmod() {

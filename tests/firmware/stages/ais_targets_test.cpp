@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "same_bits.hpp"
 #include "usv/control/angles.hpp"
+#include "usv/control/scalar.hpp"
 #include "usv/fw/ais_risk.hpp"
 
 namespace usv::fw::test::ais_targets_test {
@@ -335,7 +335,7 @@ TEST(AisTargets, IngestExpireAndSelectAllocateNothing) {
 // select() against references computed here from the table's slots with predict(),
 // control::compute_cpa and traffic_risk directly (what select computed before it kept
 // velocities, domains and stale limits per report and amortised the ranking).
-using usv::test::same_bits;
+using usv::control::same_bits;
 
 ::testing::AssertionResult same_target(const RankedTarget& a, const RankedTarget& b) {
   if (a.mmsi != b.mmsi) return ::testing::AssertionFailure() << a.mmsi << " vs " << b.mmsi;

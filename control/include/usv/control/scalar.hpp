@@ -27,12 +27,15 @@ using Row4 = Eigen::Matrix<Scalar, 1, kNx>;
 // True when the build uses float (tests pick their tolerances from this).
 inline constexpr bool kScalarIsFloat = sizeof(Scalar) == sizeof(float);
 
-// Bit-for-bit equality of two scalars, for caches that keep a result for the very argument
-// it came from (-0 and +0 differ; a NaN equals the same NaN). Cost: two copies and an
-// integer compare. Cannot fail.
-[[nodiscard]] inline bool same_bits(Scalar a, Scalar b) noexcept {
-  using Bits = std::conditional_t<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>;
-  static_assert(sizeof(Bits) == sizeof(Scalar), "Scalar is a float or a double");
+// Bit-for-bit equality of two floating-point values, for caches that keep a result for the
+// very argument it came from and for tests of changes meant to keep every result as it was
+// (-0 and +0 differ; a NaN equals the same NaN, where == would fail it). Cost: two copies and
+// an integer compare. Cannot fail.
+template <typename T>
+[[nodiscard]] inline bool same_bits(T a, T b) noexcept {
+  static_assert(std::is_floating_point_v<T>, "a float or a double");
+  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+  static_assert(sizeof(Bits) == sizeof(T), "a float or a double");
   Bits ua = 0;
   Bits ub = 0;
   std::memcpy(&ua, &a, sizeof a);
