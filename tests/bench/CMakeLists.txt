@@ -28,4 +28,13 @@ if(USV_HAVE_CALLGRIND_H)
   set_tests_properties(solve_states_sequence_smoke solve_states_sequence_one_tick
                        PROPERTIES LABELS "bench" TIMEOUT 120)
   usv_release_stage_needs(solve_states)
+  # The risk rollout's cost per obstacle (scripts/callgrind-risk.sh); the smoke runs check
+  # that each case comes out as named (exit status 3 otherwise).
+  add_executable(risk_cost risk_cost.cpp)
+  target_link_libraries(risk_cost PRIVATE usv_control usv_warnings)
+  add_test(NAME risk_cost_out_smoke COMMAND risk_cost out 16)
+  add_test(NAME risk_cost_engaged_smoke COMMAND risk_cost engaged 16)
+  set_tests_properties(risk_cost_out_smoke risk_cost_engaged_smoke PROPERTIES LABELS "bench"
+                                                                              TIMEOUT 60)
+  usv_release_stage_needs(risk_cost)
 endif()

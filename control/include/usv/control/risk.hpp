@@ -145,11 +145,12 @@ class RiskModel {
   // sigma_i * rho_i(d_ik), cut where the predicted U_sum would pass the clip. Cost, on
   // x86-64 with SSE2 (docs/performance.md): the predicted positions, Np cosines (about
   // 75 instructions each); per obstacle not engaged and out of reach of the horizon (its
-  // path's box farther than d0 from the box of the predicted positions) about 150
-  // instructions whatever Np; per obstacle in reach or engaged about 25 instructions a step
-  // for the gaps (one square root a step) and, engaged, about 17 a step for its push over
-  // the steps from the first to the last in its field and not past it (a few a step to
-  // find them). Invalid obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles
+  // path's box farther than d0 from the box of the predicted positions) about 180
+  // instructions whatever Np, and once a tick, for the summary's smallest predicted gap,
+  // the gaps of at least one of them at every step (about 1.8 k at Np = 60); per obstacle
+  // in reach or engaged about 25 instructions a step for the gaps (one square root a step)
+  // and, engaged, about 17 a step for its push over the steps from the first to the last in
+  // its field and not past it (a few a step to find them). Invalid obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles
   // uses the first kMaxObstacles. The result is the same bits as evaluating every obstacle at every
   // step.
   [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,

@@ -3,6 +3,8 @@
 // (sequential clamping and the saturated candidates), the block iterations for amplitude
 // bounds only, and the chain method itself.
 // (Included by usv/control/mpc.hpp; do not include directly.)
+#include <functional>
+
 #include "usv/control/mpc/kernels.hpp"
 
 namespace usv::control {
@@ -418,6 +420,20 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
       Hr_(t, s) = sh;
     }
   };
+  // Slot dst's column of Hs Z and its row and column of Hr_ against the other free slots
+  // become op(its own, those of slot src): std::plus for a merge, std::minus for a split;
+  // the entries between the two and the diagonal are the caller's. (The operation is a
+  // type, not a flag: a flag tested in the loop cost 0.8 k on the slowest state.)
+  auto combine = [&](int dst, int src, auto op) {
+    HZ_.col(dst) = op(HZ_.col(dst), HZ_.col(src));
+    for (int e = 0; e < nch; ++e) {
+      const int t = slot[e];
+      if (t < 0 || t == dst || t == src) continue;
+      const Scalar v = op(Hr_(dst, t), Hr_(src, t));
+      Hr_(dst, t) = v;
+      Hr_(t, dst) = v;
+    }
+  };
   auto chain_of = [&](int k) {
     int c = 0;
     while (start[c + 1] <= k) ++c;
@@ -539,14 +555,7 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
           // Both free: slot s1 takes s2's moves, its row and column of Hr_ the sum.
           const Scalar h12 = Hr_(s1, s2);
           const Scalar h11 = Hr_(s1, s1) + h12 + (h12 + Hr_(s2, s2));
-          HZ_.col(s1) += HZ_.col(s2);
-          for (int e = 0; e < nch; ++e) {
-            const int t = slot[e];
-            if (t < 0 || t == s1 || t == s2) continue;
-            const Scalar v = Hr_(s1, t) + Hr_(s2, t);
-            Hr_(s1, t) = v;
-            Hr_(t, s1) = v;
-          }
+          combine(s1, s2, std::plus<>());
           Hr_(s1, s1) = h11;
           se[s1] = se[s2];
           vh[s1] = vh[s1] && vh[s2];
@@ -686,14 +695,7 @@ bool MpcWorkspace<Np, Nc>::solve_primal_chains(const VecNc& f, VecNc& x, int& it
         fill(s2);
         const Scalar hnn = Hr_(s2, s2);
         const Scalar hnf = Hr_(s2, s) - hnn;
-        HZ_.col(s) -= HZ_.col(s2);
-        for (int e = 0; e < nch; ++e) {
-          const int t = slot[e];
-          if (t < 0 || t == s || t == s2) continue;
-          const Scalar v = Hr_(s, t) - Hr_(s2, t);
-          Hr_(s, t) = v;
-          Hr_(t, s) = v;
-        }
+        combine(s, s2, std::minus<>());
         Hr_(s, s) = Hr_(s, s) - hnn - (hnf + hnf);
         Hr_(s, s2) = hnf;
         Hr_(s2, s) = hnf;
