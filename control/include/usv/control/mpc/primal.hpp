@@ -12,33 +12,51 @@ namespace usv::control {
 template <int Np, int Nc>
 void MpcWorkspace<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept {
   // Sequential clamping of target; what clamps a move enters the working set (an
-  // amplitude bound pins the move, a rate bound links it to the previous one).
+  // amplitude bound pins the move, a rate bound links it to the previous one, and where
+  // the two are equal the amplitude bound). The first move's box already holds its rate
+  // bound to u_prev; the others' amplitude bounds are +-umax, so the loop over them needs no
+  // test of k, and the previous move stays in a register (on the warm tick, which clamps
+  // twice, this was a fifth of the solve at 60/10).
   const Scalar snap = kScalarIsFloat ? Scalar(1e-6) : Scalar(1e-10);
-  for (int k = 0; k < Nc; ++k) {
-    Scalar lo = amp_lo(k), hi = amp_hi(k);
+  const auto finite = [&target](int k) { return std::isfinite(target(k)) ? target(k) : Scalar(0); };
+  const Scalar v0 = finite(0);
+  std::int8_t a0 = 0;
+  Scalar prev = v0;
+  if (v0 <= lb0_ + snap) {
+    prev = lb0_;
+    a0 = -1;
+  } else if (v0 >= ub0_ - snap) {
+    prev = ub0_;
+    a0 = 1;
+  }
+  x(0) = prev;
+  amp_[0] = a0;
+  rt_[0] = 0;
+  const Scalar alo = -umax_, ahi = umax_;
+  for (int k = 1; k < Nc; ++k) {
+    Scalar lo = alo, hi = ahi;
     bool lo_rate = false, hi_rate = false;
-    if (rate_on_ && k > 0) {
-      if (x(k - 1) - dmax_ > lo) {
-        lo = x(k - 1) - dmax_;
-        lo_rate = true;
-      }
-      if (x(k - 1) + dmax_ < hi) {
-        hi = x(k - 1) + dmax_;
-        hi_rate = true;
-      }
+    if (rate_on_) {
+      const Scalar rlo = prev - dmax_, rhi = prev + dmax_;
+      lo_rate = rlo > alo;
+      hi_rate = rhi < ahi;
+      if (lo_rate) lo = rlo;
+      if (hi_rate) hi = rhi;
     }
-    const Scalar v = std::isfinite(target(k)) ? target(k) : Scalar(0);
-    amp_[k] = 0;
-    rt_[k] = 0;
+    const Scalar v = finite(k);
+    std::int8_t a = 0, r = 0;
     if (v <= lo + snap) {
-      x(k) = lo;
-      (lo_rate ? rt_[k] : amp_[k]) = -1;
+      prev = lo;
+      (lo_rate ? r : a) = -1;
     } else if (v >= hi - snap) {
-      x(k) = hi;
-      (hi_rate ? rt_[k] : amp_[k]) = 1;
+      prev = hi;
+      (hi_rate ? r : a) = 1;
     } else {
-      x(k) = v;
+      prev = v;
     }
+    x(k) = prev;
+    amp_[k] = a;
+    rt_[k] = r;
   }
 }
 
