@@ -379,16 +379,9 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   void range_backward(Scalar* v) const noexcept;
   bool solve_hildreth(const VecNc& u_unc, VecNc& x, int& iterations) noexcept;
   void primal_start(const VecNc& target, VecNc& x) noexcept;
-  // primal_start of the shifted previous plan: the point and its working set.
-  struct ClampedStart {
-    VecNc x;
-    std::int8_t amp[kNcU] = {};
-    std::int8_t rt[kNcU] = {};
-  };
-  // x_clamped: x and the working set already hold primal_start(u_unc). shifted_clamped,
-  // if given, holds primal_start(*shifted) (computed once for kAuto's choice).
+  // x_clamped: x and the working set already hold primal_start(u_unc).
   void primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x, const VecNc* shifted,
-                         bool x_clamped, const ClampedStart* shifted_clamped = nullptr) noexcept;
+                         bool x_clamped) noexcept;
   bool primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept;
   // Amplitude bounds only: block active-set iterations from the primal start. True: x is
   // optimal and active_, u_, q_ are set; false: x is feasible on the working set, for

@@ -68,12 +68,12 @@ void MpcWorkspace<Np, Nc>::primal_start(const VecNc& target, VecNc& x) noexcept 
 // throughout and that side until the last sign change of the unconstrained optimum (cold),
 // or the previous plan shifted one move ahead (warm: from one tick to the next it is
 // nearly always the best, and the two saturated shapes cost more to evaluate than the
-// changes they would save; measured in docs/control.md). Cost 3 (Nc^2 + Nc) cold, 2 warm;
-// with amplitude bounds only, two of the cold costs take O(Nc).
+// changes they would save; measured in docs/control.md; with the rate bound primal_pick
+// starts a warm tick from the shifted plan alone and does not call this). Cost 3 (Nc^2 +
+// Nc) cold, 2 warm; with amplitude bounds only, two of the cold costs take O(Nc).
 template <int Np, int Nc>
 void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc, VecNc& x,
-                                             const VecNc* shifted, bool x_clamped,
-                                             const ClampedStart* shifted_clamped) noexcept {
+                                             const VecNc* shifted, bool x_clamped) noexcept {
   if (!x_clamped) primal_start(u_unc, x);
   VecNc hv;  // Hs v of the last candidate costed by a product
   auto cost_of = [&](const VecNc& v) {
@@ -108,15 +108,7 @@ void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc,
       amp_best[k] = amp_[k];
       rt_best[k] = rt_[k];
     }
-    if (variant == 2 && shifted_clamped != nullptr) {
-      cand = shifted_clamped->x;
-      for (int k = 0; k < Nc; ++k) {
-        amp_[k] = shifted_clamped->amp[k];
-        rt_[k] = shifted_clamped->rt[k];
-      }
-    } else {
-      primal_start(t, cand);
-    }
+    primal_start(t, cand);
     Scalar c;
     bool has_hv = true;
     if (!rate_on_ && variant < 2) {
@@ -159,30 +151,23 @@ bool MpcWorkspace<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc
     for (int k = 0; k + 1 < Nc; ++k) shifted(k) = prev_U_(k + 1);
     shifted(Nc - 1) = prev_U_(Nc - 1);
   }
-  if (c_->settings_.method != SolverMethod::kAuto || !rate_on_) {
+  if (!rate_on_) {
     // Amplitude bounds only, the block iterations make the primal method the cheaper one
     // on every measured set and horizon (docs/control.md).
     primal_cold_start(f, u_unc, x, warm ? &shifted : nullptr, false);
     return true;
   }
   primal_start(warm ? shifted : u_unc, x);
-  int on_bound = 0;
-  for (int k = 0; k < Nc; ++k)
-    if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
-  if (5 * on_bound < 3 * Nc) return false;
-  if (!warm) {
-    primal_cold_start(f, u_unc, x, nullptr, true);
-    return true;
+  if (c_->settings_.method == SolverMethod::kAuto) {
+    int on_bound = 0;
+    for (int k = 0; k < Nc; ++k)
+      if (amp_[k] != 0 || rt_[k] != 0) ++on_bound;
+    if (5 * on_bound < 3 * Nc) return false;
   }
-  // Warm: x holds the shifted plan clamped, which is also primal_cold_start's last
-  // candidate; it is kept rather than clamped a second time.
-  ClampedStart sc;
-  sc.x = x;
-  for (int k = 0; k < Nc; ++k) {
-    sc.amp[k] = amp_[k];
-    sc.rt[k] = rt_[k];
-  }
-  primal_cold_start(f, u_unc, x, &shifted, false, &sc);
+  // Warm, the shifted plan clamped is the start (x and the working set hold it): costing
+  // the clamped unconstrained optimum beside it, a clamp and two Nc^2 products, cost more
+  // than the changes it saved on the few ticks it won (docs/control.md).
+  if (!warm) primal_cold_start(f, u_unc, x, nullptr, true);
   return true;
 }
 
