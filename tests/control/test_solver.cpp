@@ -152,6 +152,53 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
             << "\n";
 }
 
+// A warm tick starts from the previous plan shifted, alone; after a disturbance that plan
+// is a poor start. The closed-loop sequence with every 25th tick replaced by a random state
+// (a jump, and a jump back on the tick after it): warm and cold give the same U and every
+// solve is certified. The changes on the disturbed ticks are reported, not bounded: the
+// warm start needs more there (docs/control.md, "Warm ticks").
+TYPED_TEST(Solver, WarmStartAfterAJumpStaysExact) {
+  constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
+  if (kScalarIsFloat && Np > 20) {
+    GTEST_SKIP() << "float at Np >= 60: the dual active set can cycle on near-ties and fall "
+                    "back (reported); exactness is a double-only claim (docs/control.md)";
+  }
+  using M = Mpc<Np, Nc>;
+  auto warm = std::make_unique<M>();
+  auto cold = std::make_unique<M>();
+  MpcSettings cs;
+  cs.warm_start = false;
+  ASSERT_EQ(warm->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true)),
+            MpcStatus::kOk);
+  ASSERT_EQ(cold->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true),
+                            OutputSelection::kTrackOffset, cs),
+            MpcStatus::kOk);
+  auto seq = testcfg::closed_loop_inputs(*warm, 400);
+  warm->reset_warm_start();
+  testref::StateSampler sampler(31);
+  const double umax = static_cast<double>(testcfg::limits(true).rudder_limit_rad);
+  int max_w = 0, max_c = 0, disturbed = 0;
+  for (int t = 0; t < 400; ++t) {
+    const bool jump = t % 25 == 12;
+    if (jump) seq[static_cast<std::size_t>(t)] = sampler.template sample<Np>(1.0, umax, t % 2 == 0);
+    MpcSolution<Nc> a, b;
+    ASSERT_EQ(warm->solve(seq[static_cast<std::size_t>(t)], a), SolveStatus::kOptimal) << t;
+    ASSERT_EQ(cold->solve(seq[static_cast<std::size_t>(t)], b), SolveStatus::kOptimal) << t;
+    if (!kScalarIsFloat) {
+      EXPECT_TRUE(a.certified) << "tick " << t;
+      EXPECT_TRUE(b.certified) << "tick " << t;
+    }
+    EXPECT_LE((a.U - b.U).cwiseAbs().maxCoeff(), testref::tol(1e-9, 2e-3)) << "tick " << t;
+    if (jump || t % 25 == 13) {
+      ++disturbed;
+      max_w = std::max(max_w, a.iterations);
+      max_c = std::max(max_c, b.iterations);
+    }
+  }
+  std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << " " << disturbed
+            << " disturbed ticks: most changes warm " << max_w << ", cold " << max_c << "\n";
+}
+
 // The range-space and the null-space (QR) forms run the same Goldfarb-Idnani iteration:
 // on random states, cold and warm, they return the same optimum, and the same number of
 // active-set changes except where rounding breaks a near-tie differently.
