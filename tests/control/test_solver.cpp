@@ -100,22 +100,26 @@ TYPED_TEST(Solver, RandomStatesSatisfyIndependentKKT) {
   }
 }
 
+// The test configuration with the rate bound, warm-started in `warm`, cold in `cold`.
+template <int Np, int Nc>
+bool configure_warm_and_cold(Mpc<Np, Nc>& warm, Mpc<Np, Nc>& cold) {
+  MpcSettings cs;
+  cs.warm_start = false;
+  return warm.configure(testcfg::model(), testcfg::weights(), testcfg::limits(true)) ==
+             MpcStatus::kOk &&
+         cold.configure(testcfg::model(), testcfg::weights(), testcfg::limits(true),
+                        OutputSelection::kTrackOffset, cs) == MpcStatus::kOk;
+}
+
 TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
   constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
   if (kScalarIsFloat && Np > 20) {
     GTEST_SKIP() << "float at Np >= 60: the dual active set can cycle on near-ties and fall "
                     "back (reported); exactness is a double-only claim (docs/control.md)";
   }
-  using M = Mpc<Np, Nc>;
-  auto warm = std::make_unique<M>();
-  auto cold = std::make_unique<M>();
-  MpcSettings cs;
-  cs.warm_start = false;
-  ASSERT_EQ(warm->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true)),
-            MpcStatus::kOk);
-  ASSERT_EQ(cold->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true),
-                            OutputSelection::kTrackOffset, cs),
-            MpcStatus::kOk);
+  auto warm = std::make_unique<Mpc<Np, Nc>>();
+  auto cold = std::make_unique<Mpc<Np, Nc>>();
+  ASSERT_TRUE(configure_warm_and_cold(*warm, *cold));
   const auto seq = testcfg::closed_loop_inputs(*warm, 400);
   warm->reset_warm_start();
   long it_w = 0, it_c = 0;
@@ -163,16 +167,9 @@ TYPED_TEST(Solver, WarmStartAfterAJumpStaysExact) {
     GTEST_SKIP() << "float at Np >= 60: the dual active set can cycle on near-ties and fall "
                     "back (reported); exactness is a double-only claim (docs/control.md)";
   }
-  using M = Mpc<Np, Nc>;
-  auto warm = std::make_unique<M>();
-  auto cold = std::make_unique<M>();
-  MpcSettings cs;
-  cs.warm_start = false;
-  ASSERT_EQ(warm->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true)),
-            MpcStatus::kOk);
-  ASSERT_EQ(cold->configure(testcfg::model(), testcfg::weights(), testcfg::limits(true),
-                            OutputSelection::kTrackOffset, cs),
-            MpcStatus::kOk);
+  auto warm = std::make_unique<Mpc<Np, Nc>>();
+  auto cold = std::make_unique<Mpc<Np, Nc>>();
+  ASSERT_TRUE(configure_warm_and_cold(*warm, *cold));
   auto seq = testcfg::closed_loop_inputs(*warm, 400);
   warm->reset_warm_start();
   testref::StateSampler sampler(31);
