@@ -150,9 +150,10 @@ class RiskModel {
   // the gaps of at least one of them at every step (about 1.8 k at Np = 60); per obstacle
   // in reach or engaged about 25 instructions a step for the gaps (one square root a step)
   // and, engaged, about 17 a step for its push over the steps from the first to the last in
-  // its field and not past it (a few a step to find them). Invalid obstacles are ignored and counted (kObstacleRejected); n > kMaxObstacles
-  // uses the first kMaxObstacles. The result is the same bits as evaluating every obstacle at every
-  // step.
+  // its field and not past it (a few a step to find them); scripts/callgrind-risk.sh
+  // measures these. Invalid obstacles are ignored and counted (kObstacleRejected);
+  // n > kMaxObstacles uses the first kMaxObstacles. The result is the same bits as
+  // evaluating every obstacle at every step.
   [[nodiscard]] RiskStatus compute(const RiskRollout<Np>& ro, const Obstacle* obs, int n,
                                    Eigen::Matrix<Scalar, Np, 1>& risk,
                                    RiskSummary& summary) noexcept {
