@@ -14,7 +14,8 @@
 #                 (scripts/tidy.sh, the checks in .clang-tidy) over the project's sources
 #                 changed since the tree was last found clean (below), and the firmware's
 #                 tick objects compiled without exceptions and RTTI
-#                 (scripts/check-fw-objects.sh); no build: host-asan runs the tests with
+#                 (scripts/check-fw-objects.sh), and clang-format over every source
+#                 (scripts/format-check.sh); no build: host-asan runs the tests with
 #                 assertions on
 #   host-asan     unit and closed-loop tests under AddressSanitizer + UBSan with
 #                 assertions on (no NDEBUG), built -O1 -g1 (the level the ASan manual
@@ -178,6 +179,7 @@ for stage in "${stages[@]}"; do
           TIDY_ALLOW_EMPTY=1 "$ROOT/scripts/tidy.sh" "$ROOT/build/host-debug" "$tidy_re" || ok=0
         fi
         "$ROOT/scripts/check-fw-objects.sh" "$ROOT/build/host-debug" || ok=0
+        "$ROOT/scripts/format-check.sh" || ok=0
       fi ;;
     cortex-m4)
       if [[ -x "$ROOT/scripts/build-cortex-m4.sh" ]]; then
