@@ -157,10 +157,13 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
 }
 
 // A warm tick starts from the previous plan shifted, alone; after a disturbance that plan
-// is a poor start. The closed-loop sequence with every 25th tick replaced by a random state
-// (a jump, and a jump back on the tick after it): warm and cold give the same U and every
-// solve is certified. The changes on the disturbed ticks are reported, not bounded: the
-// warm start needs more there (docs/control.md, "Warm ticks").
+// is a poor start. The closed-loop sequence with every 25th tick disturbed (a jump, and a
+// jump back on the tick after it), two kinds in turn: a random state (the previous rudder
+// jumps too), and the state alone with the previous rudder continuous as on the boat (the
+// cross-track error by +10, -25 or +8 m, the heading error by 0.8 or -1.2 rad: a GNSS
+// jump, a leg switch). Warm and cold give the same U and every solve is certified. The
+// changes on the disturbed ticks are reported, not bounded: the warm start needs more there
+// (docs/control.md, "Warm ticks").
 TYPED_TEST(Solver, WarmStartAfterAJumpStaysExact) {
   constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
   if (kScalarIsFloat && Np > 20) {
@@ -174,10 +177,19 @@ TYPED_TEST(Solver, WarmStartAfterAJumpStaysExact) {
   warm->reset_warm_start();
   testref::StateSampler sampler(31);
   const double umax = static_cast<double>(testcfg::limits(true).rudder_limit_rad);
-  int max_w = 0, max_c = 0, disturbed = 0;
+  int max_w[2] = {}, max_c[2] = {}, disturbed = 0;
   for (int t = 0; t < 400; ++t) {
-    const bool jump = t % 25 == 12;
-    if (jump) seq[static_cast<std::size_t>(t)] = sampler.template sample<Np>(1.0, umax, t % 2 == 0);
+    const int kind = (t / 25) % 2;  // 0: a random state, 1: the state alone
+    if (t % 25 == 12) {
+      MpcInput<Np>& in = seq[static_cast<std::size_t>(t)];
+      if (kind == 0) {
+        in = sampler.template sample<Np>(1.0, umax, t % 2 == 0);
+      } else {
+        const int v = (t / 50) % 4;
+        in.x0(2) += v == 0 ? Scalar(10) : v == 1 ? Scalar(-25) : v == 3 ? Scalar(8) : Scalar(0);
+        in.x0(1) += v == 2 ? Scalar(0.8) : v == 3 ? Scalar(-1.2) : Scalar(0);
+      }
+    }
     MpcSolution<Nc> a, b;
     ASSERT_EQ(warm->solve(seq[static_cast<std::size_t>(t)], a), SolveStatus::kOptimal) << t;
     ASSERT_EQ(cold->solve(seq[static_cast<std::size_t>(t)], b), SolveStatus::kOptimal) << t;
@@ -186,14 +198,15 @@ TYPED_TEST(Solver, WarmStartAfterAJumpStaysExact) {
       EXPECT_TRUE(b.certified) << "tick " << t;
     }
     EXPECT_LE((a.U - b.U).cwiseAbs().maxCoeff(), testref::tol(1e-9, 2e-3)) << "tick " << t;
-    if (jump || t % 25 == 13) {
+    if (t % 25 == 12 || t % 25 == 13) {
       ++disturbed;
-      max_w = std::max(max_w, a.iterations);
-      max_c = std::max(max_c, b.iterations);
+      max_w[kind] = std::max(max_w[kind], a.iterations);
+      max_c[kind] = std::max(max_c[kind], b.iterations);
     }
   }
   std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << " " << disturbed
-            << " disturbed ticks: most changes warm " << max_w << ", cold " << max_c << "\n";
+            << " disturbed ticks, most changes warm / cold: random states " << max_w[0] << " / "
+            << max_c[0] << ", state jumps " << max_w[1] << " / " << max_c[1] << "\n";
 }
 
 // The range-space and the null-space (QR) forms run the same Goldfarb-Idnani iteration:
