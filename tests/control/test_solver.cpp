@@ -145,6 +145,7 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
     max_c = std::max(max_c, b.iterations);
   }
   EXPECT_LE(fallbacks, allowed_fallbacks);
+  EXPECT_EQ(warm->diagnostics().state_jumps, 0u);  // a smooth sequence never looks like a jump
   // The warm start tries the shifted plan only (the cold start's two saturated shapes cost
   // more to evaluate than the changes they save from one tick to the next: docs/control.md,
   // "Warm ticks"), so its total of changes may exceed the cold start's; its slowest tick
@@ -157,13 +158,14 @@ TYPED_TEST(Solver, WarmStartEqualsColdStartOnAClosedLoopSequence) {
 }
 
 // A warm tick starts from the previous plan shifted, alone; after a disturbance that plan
-// is a poor start. The closed-loop sequence with every 25th tick disturbed (a jump, and a
-// jump back on the tick after it), two kinds in turn: a random state (the previous rudder
-// jumps too), and the state alone with the previous rudder continuous as on the boat (the
-// cross-track error by +10, -25 or +8 m, the heading error by 0.8 or -1.2 rad: a GNSS
-// jump, a leg switch). Warm and cold give the same U and every solve is certified. The
-// changes on the disturbed ticks are reported, not bounded: the warm start needs more there
-// (docs/control.md, "Warm ticks").
+// is a poor start, so a tick on which the state jumped is solved cold. The closed-loop
+// sequence with every 25th tick disturbed (a jump, and a jump back on the tick after it),
+// two kinds in turn: a random state (the previous rudder jumps too), and the state alone
+// with the previous rudder continuous as on the boat (the cross-track error by +10, -25 or
+// +8 m, the heading error by 0.8 or -1.2 rad: a GNSS jump, a leg switch). Warm and cold
+// give the same U, every solve is certified, and on the disturbed ticks the warm solver
+// needs no more changes than the cold one (from the shifted plan it needed up to 59 against
+// 18 at 20/20 and 20 against 8 at 60/10; docs/control.md, "Warm ticks").
 TYPED_TEST(Solver, WarmStartAfterAJumpStaysExact) {
   constexpr int Np = TypeParam::np, Nc = TypeParam::nc;
   if (kScalarIsFloat && Np > 20) {
@@ -204,9 +206,14 @@ TYPED_TEST(Solver, WarmStartAfterAJumpStaysExact) {
       max_c[kind] = std::max(max_c[kind], b.iterations);
     }
   }
+  for (int kind = 0; kind < 2; ++kind) EXPECT_LE(max_w[kind], max_c[kind]) << "kind " << kind;
+  const std::uint32_t jumps = warm->diagnostics().state_jumps;
+  EXPECT_GE(jumps, static_cast<std::uint32_t>(disturbed / 2));
+  EXPECT_LE(jumps, static_cast<std::uint32_t>(disturbed));
   std::cout << "[ figures ] Np=" << Np << " Nc=" << Nc << " " << disturbed
             << " disturbed ticks, most changes warm / cold: random states " << max_w[0] << " / "
-            << max_c[0] << ", state jumps " << max_w[1] << " / " << max_c[1] << "\n";
+            << max_c[0] << ", state jumps " << max_w[1] << " / " << max_c[1] << "; " << jumps
+            << " solved cold\n";
 }
 
 // The range-space and the null-space (QR) forms run the same Goldfarb-Idnani iteration:

@@ -428,6 +428,17 @@ class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   int prev_active_[kNcU] = {};
   VecM prev_lambda_ = VecM::Zero();
   VecNc prev_U_ = VecNc::Zero();
+  // The last solve's state, and whether this solve may start from the last one's plan
+  // (warm start on, and the state has not jumped since: solve()).
+  StateVec prev_x0_ = StateVec::Zero();
+  bool warm_ok_ = false;
+  // A jump: the heading error or the cross-track error moved further in one tick than a
+  // boat does (at the 0.08 s tick about 1 deg at a 13.5 deg/s turn-rate limit, 0.4 m at
+  // 5 m/s; sensor noise is a fraction of that). A tick far longer than 0.08 s could take a
+  // fast boat past the offset threshold: it is then solved cold, which costs changes but
+  // never exactness.
+  static constexpr Scalar kJumpHeadingRad = Scalar(0.15);
+  static constexpr Scalar kJumpOffsetM = Scalar(2);
   bool prev_u_valid_ = false;
 };
 

@@ -127,6 +127,7 @@ struct MpcDiagnostics {
   std::uint32_t primal_solves = 0;  // solves by the primal chain method (kAuto's choice or set)
   std::uint32_t rescues = 0;        // kAuto: the chosen method hit the cap, the QR form solved cold
   std::uint32_t block_handoffs = 0;  // block iterations did not settle; one-at-a-time finished
+  std::uint32_t state_jumps = 0;     // warm start on, but the state jumped: solved cold
   std::uint32_t invalid_inputs = 0;
   std::uint32_t not_configured_solves = 0;
   std::uint32_t uncertified = 0;

@@ -12,7 +12,7 @@ bool MpcWorkspace<Np, Nc>::solve_hildreth(const VecNc& u_unc, VecNc& x, int& ite
   VecM w0 = VecM::Zero();
   for (int j = 0; j < m; ++j) w0(j) = cb(j) - cdot(j, u_unc);
   lambda_.setZero();
-  if (c_->settings_.warm_start) lambda_ = prev_lambda_;
+  if (warm_ok_) lambda_ = prev_lambda_;
   for (int j = m; j < kM; ++j) lambda_(j) = Scalar(0);
   bool converged = false;
   iterations = 0;

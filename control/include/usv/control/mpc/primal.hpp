@@ -144,7 +144,7 @@ void MpcWorkspace<Np, Nc>::primal_cold_start(const VecNc& f, const VecNc& u_unc,
 // bound: 60 % or more selects the primal method (measured split, docs/control.md).
 template <int Np, int Nc>
 bool MpcWorkspace<Np, Nc>::primal_pick(const VecNc& f, const VecNc& u_unc, VecNc& x) noexcept {
-  const bool warm = c_->settings_.warm_start && prev_u_valid_;
+  const bool warm = warm_ok_ && prev_u_valid_;
   hx_valid_ = false;
   VecNc shifted;
   if (warm) {

@@ -129,6 +129,17 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
   int iters = 0;
   bool ok;
   grad_valid_ = false;
+  // A tick on which the state jumped (a leg switch, a position fix that jumps, the tests'
+  // random states) is solved cold: the previous plan is then a poor start, from which the
+  // warm start needed 2.5-3.7 times the cold start's changes at 60/10 (docs/control.md,
+  // "Warm ticks").
+  warm_ok_ = c_->settings_.warm_start;
+  if (warm_ok_ && prev_u_valid_ &&
+      (std::abs(in.x0(1) - prev_x0_(1)) > kJumpHeadingRad ||
+       std::abs(in.x0(2) - prev_x0_(2)) > kJumpOffsetM)) {
+    warm_ok_ = false;
+    ++diag_.state_jumps;
+  }
   if (c_->settings_.method == SolverMethod::kHildreth) {
     ok = solve_hildreth(u_unc, x, iters);
   } else if ((c_->settings_.method == SolverMethod::kPrimalActiveSet ||
@@ -152,7 +163,7 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
   } else {
     int guess[kNcU] = {};
     int count = 0;
-    if (c_->settings_.warm_start && prev_q_ > 0) shifted_guess(count, guess);
+    if (warm_ok_ && prev_q_ > 0) shifted_guess(count, guess);
     ok = false;
     const bool range = c_->settings_.method == SolverMethod::kDualActiveSet ||
                        (c_->settings_.method == SolverMethod::kAuto && !kScalarIsFloat);
@@ -246,6 +257,7 @@ SolveStatus MpcWorkspace<Np, Nc>::solve(const MpcCache<Np, Nc>& cache, const Mpc
     for (int i = 0; i < q_; ++i) prev_active_[i] = active_[i];
   }
   prev_U_ = x;
+  prev_x0_ = in.x0;
   prev_u_valid_ = true;
   return out.status;
 }
