@@ -296,7 +296,8 @@ class MpcCache : public detail::MpcTypes<Np, Nc> {
 // memory (the previous solve's active set and plan): one per controller, whatever number
 // of caches it solves with. The warm start is from the previous solve: after solving with
 // another cache (another speed), or a mode change, call reset_warm_start() first (the
-// solve stays exact either way; a stale start only costs changes).
+// solve stays exact either way; a stale start only costs changes). A solve whose state
+// jumped since the previous one (kJumpHeadingRad, kJumpOffsetM) starts cold by itself.
 template <int Np, int Nc>
 class MpcWorkspace : public detail::MpcTypes<Np, Nc> {
   using Base = detail::MpcTypes<Np, Nc>;

@@ -60,6 +60,8 @@ struct MpcSettings {
   // changes take over; < 0 selects the default Nc / 2 + 2, 0 turns them off. Each counts
   // as one change towards max_iterations.
   int block_iterations = -1;
+  // Start from the previous solve's plan (or active set), except where the state jumped
+  // since it (MpcWorkspace: a leg switch, a position fix that jumps).
   bool warm_start = true;
   Scalar speed_step_mps = Scalar(0.1);  // update_speed() recomputes beyond this change
   Scalar kkt_tol = kScalarIsFloat ? Scalar(2e-4) : Scalar(1e-9);         // certificate
