@@ -516,6 +516,55 @@ TEST(TrackController, CaptureBandBoundsTheErrorTheSolveSees) {
   }
 }
 
+// A long approach from outside the capture band: the offset (U_sum) must not integrate the
+// bounded error while the boat is outside the band (with no obstacle it stays exactly 0
+// there), so the capture overshoots the line by little. Integrating the bounded error, the
+// offset settled at -capture_m on the way in and the boat overshot by 2.3-2.8 m (usv-sim,
+// 15-60 m off at 2 and 4 m/s); the bound here is 1 m.
+TEST(TrackController, ApproachFromOutsideTheCaptureBandDoesNotWindTheOffset) {
+  for (const double start_m : {15.0, -15.0, 40.0}) {
+    for (const double speed : {2.0, 4.0}) {
+      TrackControllerConfig c = default_config(speed);
+      c.capture_m = S(4);
+      auto ctl = make_controller(c);
+      ASSERT_EQ(ctl->set_heading_hold(0, 0, 0), RouteStatus::kOk);  // northbound line x = 0
+      test::PlantParams pp;
+      pp.speed_mps = speed;
+      test::NomotoPlant plant(pp);
+      plant.state().x = start_m;
+      NavInput in{};
+      TrackOutput out;
+      double overshoot_m = 0;
+      bool crossed = false;
+      int outside_ticks = 0, wound_ticks = 0;
+      for (int k = 0; k < 2500; ++k) {
+        in.x_m = S(plant.state().x);
+        in.y_m = S(plant.state().y);
+        in.heading_rad = S(wrap_two_pi(plant.state().psi));
+        in.yaw_rate_radps = S(plant.state().r);
+        in.speed_mps = S(speed);
+        in.rudder_prev_rad = S(plant.state().delta);
+        const double offset_before = D(ctl->offset_m());
+        ASSERT_TRUE(command_computed(ctl->step(in, out))) << to_string(out.status);
+        if (std::fabs(D(out.xte_m) - offset_before) > 4.0) {
+          ++outside_ticks;
+          if (D(ctl->offset_m()) != 0.0) ++wound_ticks;
+        }
+        // Cross-track error is positive to starboard of the line: the start side's sign.
+        const double x = plant.state().x;
+        if (x * start_m <= 0) crossed = true;
+        if (crossed) overshoot_m = std::fmax(overshoot_m, -x * (start_m > 0 ? 1.0 : -1.0));
+        plant.advance(D(out.rudder_cmd_rad), 0.08);
+      }
+      EXPECT_TRUE(crossed) << start_m << " m at " << speed << " m/s";
+      EXPECT_GT(outside_ticks, 20) << start_m << " m at " << speed << " m/s";
+      EXPECT_EQ(wound_ticks, 0) << start_m << " m at " << speed << " m/s";
+      EXPECT_LT(overshoot_m, 1.0) << start_m << " m at " << speed << " m/s";
+      EXPECT_LT(std::fabs(plant.state().x), 0.05) << start_m << " m at " << speed << " m/s";
+    }
+  }
+}
+
 TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
   auto ctl = make_controller(default_config(2.0));
   test::Scenario sc = test::scenario3(2.0);

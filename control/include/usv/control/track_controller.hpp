@@ -262,12 +262,13 @@ class TrackController {
     push_port_ = rs.push_port;
     out.min_obstacle_gap_m = rs.current_gap_m;
 
-    // The solve and the risk state's integral of e see the error to the shifted path within
-    // the capture band (TrackControllerConfig::capture_m); the rollout above keeps the real
-    // one.
+    // The solve sees the error to the shifted path within the capture band
+    // (TrackControllerConfig::capture_m); the rollout above keeps the real one.
+    bool outside_band = false;
     if (config_.capture_m > Scalar(0)) {
       const Scalar cap = config_.capture_m;
       const Scalar to_path = mi.x0(2) - mi.x0(3);
+      outside_band = to_path > cap || to_path < -cap;
       mi.x0(2) = mi.x0(3) + (to_path > cap ? cap : (to_path < -cap ? -cap : to_path));
     }
     MpcSolution<Nc>& sol = solution_;
@@ -287,10 +288,15 @@ class TrackController {
     const Scalar cmd = clamp_rudder(sol.u0_rad);
 
     // Advance the risk state with the model's own U_sum row (exact for the discretisation in
-    // use), bounded.
+    // use), bounded. Outside the capture band its integral of e is held and only the risk
+    // moves it: fed the bounded error there, the offset settles at -capture_m on a long
+    // approach, and the boat overshoots the path by most of the band once it is inside.
+    // D_risk(3) alone is the risk's exact step: the risk enters only U_sum, which feeds
+    // nothing back.
     const DiscreteModel& dm = solver.discrete_model();
-    Scalar next = dm.A.row(3).dot(mi.x0) + dm.B(3) * cmd + dm.D_risk(3) * mi.risk(0) +
-                  dm.G_drift(3) * drift_in;
+    Scalar next = outside_band ? mi.x0(3) + dm.D_risk(3) * mi.risk(0)
+                               : dm.A.row(3).dot(mi.x0) + dm.B(3) * cmd +
+                                     dm.D_risk(3) * mi.risk(0) + dm.G_drift(3) * drift_in;
     const Scalar lim = config_.risk.max_offset_m;
     if (!std::isfinite(next)) next = 0;
     if (next > lim) next = lim;
