@@ -10,13 +10,32 @@
 
 namespace usv::sim {
 
+namespace {
+// The firmware's log lines into a file, one a line; nothing when there is no file. A line
+// that cannot be written is dropped (the Logger contract: it cannot fail); the run's
+// outputs do not depend on it.
+class FileLogger final : public fw::Logger {
+ public:
+  explicit FileLogger(std::FILE* f) : f_(f) {}
+  void line(const char* text) noexcept override {
+    if (f_ != nullptr) std::fprintf(f_, "%s\n", text);
+  }
+  void identified(const char* vessel_table) noexcept override {
+    if (f_ != nullptr) std::fprintf(f_, "identified [vessel] table:\n%s\n", vessel_table);
+  }
+
+ private:
+  std::FILE* f_;
+};
+}  // namespace
+
 struct LoopbackFirmware::Impl {
-  explicit Impl(hal::LoopbackNetwork& net) : bus(net, 4096) {}
+  Impl(hal::LoopbackNetwork& net, std::FILE* log) : bus(net, 4096), logger(log) {}
   fw::BoardConfig board;
   fw::MissionConfig mission;
   hal::LoopbackBus bus;
   std::unique_ptr<fw::LockstepBus> lockstep;  // over bus, once the board file is read
-  fw::NullLogger logger;
+  FileLogger logger;
   std::unique_ptr<fw::Autopilot> ap;
   std::uint64_t iterations_max = 0;
   std::uint64_t sim_now_us = 0;
@@ -28,8 +47,8 @@ LoopbackFirmware::~LoopbackFirmware() = default;
 std::unique_ptr<LoopbackFirmware> LoopbackFirmware::create(const std::string& board_path,
                                                            const std::string& scenario_path,
                                                            hal::LoopbackNetwork& net,
-                                                           std::string& error) {
-  auto impl = std::make_unique<Impl>(net);
+                                                           std::FILE* log, std::string& error) {
+  auto impl = std::make_unique<Impl>(net, log);
   fw::ConfigError err;
   if (fw::load_board(board_path, impl->board, err) != fw::ConfigStatus::kOk) {
     error = err.message;

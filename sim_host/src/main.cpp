@@ -24,6 +24,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,7 +63,8 @@ void usage(std::FILE* out) {
       "--can IFACE: a real SocketCAN interface; usv-autopilot runs as its own process,\n"
       "  started by usv-sim with --autopilot PATH (recommended: it is then listening\n"
       "  before the autopilot claims its address), or by the caller AFTER usv-sim.\n"
-      "Outputs in DIR: trajectory.csv, metrics.json, candump.log, plot.png (+ autopilot.log).\n"
+      "Outputs in DIR: trajectory.csv, metrics.json, candump.log, plot.png, autopilot.log\n"
+      "  (the firmware's log: in-process, or the one --autopilot starts).\n"
       "Exit status of run: 0 goal reached; 1 collision; 2 usage or scenario error; 3 no\n"
       "  answer from the autopilot / bus error; 4 output error; 5 goal not reached.\n"
       "  sweep: 0 when every case exited 0, else 1.\n");
@@ -163,7 +165,16 @@ int do_run(RunArgs& a) {
     hal::LoopbackNetwork net(stamp);
     hal::LoopbackBus sim_bus(net, 8192);
     std::string ferr;
-    auto fw = sim::LoopbackFirmware::create(a.board, a.scenario, net, ferr);
+    // The firmware's log, as --can --autopilot writes it.
+    const std::string log_path = a.out + "/autopilot.log";
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(std::fopen(log_path.c_str(), "w"),
+                                                        &std::fclose);
+    if (!log) {
+      std::fprintf(stderr, "usv-sim: %s: cannot write: %s\n", log_path.c_str(),
+                   std::strerror(errno));
+      return 4;
+    }
+    auto fw = sim::LoopbackFirmware::create(a.board, a.scenario, net, log.get(), ferr);
     if (!fw) {
       std::fprintf(stderr, "usv-sim: %s\n", ferr.c_str());
       return 2;

@@ -214,6 +214,41 @@ TEST(Colreg, BeingOvertakenStandsOn) {
   EXPECT_EQ(d.side, 0);
 }
 
+// The stand-on action against an overtaker does not take its side from the bearing: a
+// vessel overtaking 8 m to starboard of our track, close astern, with our heading 35 deg to
+// port of the course we had (the MPC's avoidance of its domain turns us so), so that it now
+// bears on our port quarter. Judged by its bearing the action went to starboard, across its
+// bow; the port alterations pass it (overtaker_action_side).
+TEST(Colreg, StandOnActionAgainstAnOvertakerIsNotSidedByItsBearing) {
+  for (const double heading_deg : {-35.0, 0.0, 20.0}) {
+    ColregTracker<> tr;
+    // Engaged far astern on our course north at 1 m/s; it comes up at 1.8 m/s.
+    TrafficTarget t = target_at(9, 8, -47, 0, 1.8, 30);
+    ColregDecision d;
+    tr.step(0, own_at(0, 0, 0, 1), &t, 1, &d);
+    ASSERT_EQ(d.encounter, Encounter::kBeingOvertaken);
+    ASSERT_EQ(d.role, ColregRole::kStandOn);
+    // 30 s on: 23 m astern, 10 m to starboard of us; TCPA under 30 s.
+    t.motion.y_m = S(-47 + 1.8 * 30);
+    const OwnVessel own = own_at(-2, 30, heading_deg, 1);
+    const double beta = std::atan2(10.0, -23.0) / kDeg - heading_deg;
+    tr.step(30, own, &t, 1, &d);
+    ASSERT_EQ(d.role, ColregRole::kStandOnActing) << heading_deg;
+    EXPECT_EQ(d.side, -1) << "heading " << heading_deg << " deg, target bearing " << beta
+                          << " deg: a vessel passing to starboard is passed by turning to port";
+    EXPECT_LT(double(wrap_pi(d.course_rad - own.heading_rad)), 0.0) << heading_deg;
+  }
+  // Passing to port of our track, our heading 20 deg to starboard: to starboard.
+  ColregTracker<> tr;
+  TrafficTarget t = target_at(10, -8, -47, 0, 1.8, 30);
+  ColregDecision d;
+  tr.step(0, own_at(0, 0, 0, 1), &t, 1, &d);
+  t.motion.y_m = S(-47 + 1.8 * 30);
+  tr.step(30, own_at(2, 30, 20, 1), &t, 1, &d);
+  ASSERT_EQ(d.role, ColregRole::kStandOnActing);
+  EXPECT_EQ(d.side, +1);
+}
+
 TEST(Colreg, PrivilegedVesselOnOurPortSideIsGivenWayToStarboard) {
   const OwnVessel own = own_at(0, 0, 0, 2);
   TrafficTarget t = collision(9, 2, 90, 2);
@@ -464,7 +499,9 @@ TEST(Colreg, NeverAPortTurnForAVesselOnOurPortSide) {
       tr.step(dt, o2, arr, 1, &d);
     }
     if (d.side != 0) ++decided;
-    if (d.side < 0) {
+    // Rule 17(c) is about crossing vessels: the action against an overtaker may go to
+    // either side (overtaker_action_side).
+    if (d.side < 0 && d.encounter != Encounter::kBeingOvertaken) {
       EXPECT_GT(double(d.geometry.relative_bearing_rad), 0.0) << "case " << k;
     }
   }
@@ -854,6 +891,19 @@ TEST(ColregClosedLoop, TheSideChosenIsHeldWhenTheTargetPassesAstern) {
   EXPECT_EQ(r.side_changes, 0) << "the turn side flipped mid-action";
   ASSERT_GT(r.acted_range, 0.0) << "never acted";
   EXPECT_GE(r.min_range, r.acted_range - 0.5) << "the action closed the range";
+}
+
+// A faster vessel overtaking from the port quarter that crosses our bow (usv-sim: we at
+// 4 m/s north, a 6.7 m vessel at 4.94 m/s on 15 deg from 75 m west, 50 m south). Turning
+// away from the side it passes on (starboard) took us to port across its track: hulls
+// 0.1 m apart. The action must keep it outside the minimum clearance, and act at all.
+TEST(ColregClosedLoop, StandOnActionAgainstAnOvertakerCrossingOurBowKeepsClear) {
+  const double clearance = 20 + std::hypot(6.7, 2.2) + 3 * 4.94;
+  const PassResult r = simulate(4.0, target_at(12, -75, -50, 15, 4.94, clearance));
+  EXPECT_EQ(r.encounter, Encounter::kBeingOvertaken);
+  ASSERT_GT(r.acted_range, 0.0) << "never acted";
+  EXPECT_GE(r.min_range, 20.0);
+  EXPECT_EQ(r.side_changes, 0);
 }
 
 TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {

@@ -152,6 +152,12 @@ usv_add_scenario_tests(sim_colreg
 # crossing-vessel (a sim_closedloop test too) is a rule 15 encounter.
 add_test(NAME sim_colreg.crossing-vessel COMMAND usv_sim_colreg_test crossing-vessel)
 set_tests_properties(sim_colreg.crossing-vessel PROPERTIES LABELS closedloop TIMEOUT 300)
+# 200 generated encounters (usv_sim_colreg_test --random: one vessel from any direction at
+# 0.3-2 times our speed on a near-collision course, our speed 1, 2 or 4 m/s): no hull
+# touched, the clearance kept, no port turn where the rules forbid one, the goal reached in
+# nine runs of ten. About 10 s on the host.
+add_test(NAME sim_colreg.random-encounters COMMAND usv_sim_colreg_test --random 0-199)
+set_tests_properties(sim_colreg.random-encounters PROPERTIES LABELS closedloop TIMEOUT 600)
 endif()
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring

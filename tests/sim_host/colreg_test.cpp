@@ -20,6 +20,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,8 +38,9 @@ constexpr double kMaxSaturation = 0.25;           // rudder at its limit at most
 constexpr double kBackOnRoute_m = 1.0;            // |xte| at the end
 
 std::string scenario_arg;
-std::string outputs_arg;  // judge this run instead of making one
-std::string same_as_arg;  // and require this run's trajectory
+std::string outputs_arg;                 // judge this run instead of making one
+std::string same_as_arg;                 // and require this run's trajectory
+int random_first = 0, random_last = -1;  // --random A-B: generated encounters A to B
 
 struct Leg {
   double t, course, speed;
@@ -90,6 +92,13 @@ struct Judged {
   double bearing_at_cpa_deg = 0;              // of the target from the USV's bow, + starboard
   std::string crossed = "none";               // the USV crossing the target's course line
   double port_alt_deg = 0, stbd_alt_deg = 0;  // before the CPA, from the heading at t = 0
+  // The largest turn to port, summed (a round turn to starboard is no turn to port), from
+  // the start until the target is passed: the CPA, or earlier the first moment the range
+  // opens with the target abaft our beam or beyond twice the clearance (past and clear:
+  // turning back to the route after that is no alteration for it, even where the return
+  // brings the closest approach, 90 m off, later).
+  double port_turn_approach_deg = 0;
+  double approach_end_t = 0;
 };
 
 Judged judge(const Vessel& v, const std::vector<Row>& rows) {
@@ -119,7 +128,87 @@ Judged judge(const Vessel& v, const std::vector<Row>& rows) {
     j.stbd_alt_deg = std::max(j.stbd_alt_deg, a);
     j.port_alt_deg = std::max(j.port_alt_deg, -a);
   }
+  double turned_deg = 0, last_range = 1e18;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Row& r = rows[k];
+    if (k > 0) turned_deg += wrap180((r.hdg_rad - rows[k - 1].hdg_rad) * 180.0 / kPi);
+    double tx, ty, tc;
+    v.at(r.t, tx, ty, tc);
+    const double range = std::hypot(tx - r.x, ty - r.y);
+    const double beta = wrap180((std::atan2(tx - r.x, ty - r.y) - r.hdg_rad) * 180.0 / kPi);
+    const bool passed = r.t >= j.cpa_t ||
+                        (range > last_range && (std::fabs(beta) > 90.0 || range > 2.0 * kMinCpa_m));
+    last_range = range;
+    if (passed) {
+      j.approach_end_t = r.t;
+      break;
+    }
+    j.port_turn_approach_deg = std::max(j.port_turn_approach_deg, -turned_deg);
+  }
   return j;
+}
+
+// The [[traffic]] vessels of a scenario file.
+std::vector<Vessel> load_vessels(const toml::table& t) {
+  std::vector<Vessel> vessels;
+  if (const toml::array* a = t["traffic"].as_array()) {
+    for (const auto& n : *a) {
+      const toml::table& vt = *n.as_table();
+      Vessel v;
+      v.mmsi = static_cast<std::uint32_t>(vt["mmsi"].value_or(std::int64_t{0}));
+      v.x = num(vt.get("x_m"));
+      v.y = num(vt.get("y_m"));
+      v.course = num(vt.get("course_deg")) * kPi / 180.0;
+      v.speed = num(vt.get("speed_mps"));
+      v.length = num(vt.get("length_m"));
+      v.beam = num(vt.get("beam_m"));
+      v.ais = vt["ais"].value_or(true);
+      if (const toml::array* legs = vt["legs"].as_array()) {
+        for (const auto& l : *legs) {
+          const toml::array& q = *l.as_array();
+          v.legs.push_back({num(q.get(0)), num(q.get(1)) * kPi / 180.0, num(q.get(2))});
+        }
+      }
+      vessels.push_back(v);
+    }
+  }
+  return vessels;
+}
+
+// The smallest distance from the USV's centre to the vessel's hull box over the run (the
+// USV is 1.05 m long: below 0.525 m the hulls touch).
+double hull_clearance_m(const Vessel& v, const std::vector<Row>& rows) {
+  double worst = 1e18;
+  for (const Row& r : rows) {
+    double tx, ty, tc;
+    v.at(r.t, tx, ty, tc);
+    const double along = std::fabs(std::sin(tc) * (r.x - tx) + std::cos(tc) * (r.y - ty));
+    const double across = std::fabs(std::cos(tc) * (r.x - tx) - std::sin(tc) * (r.y - ty));
+    worst = std::min(worst, std::max(along - 0.5 * v.length, across - 0.5 * v.beam));
+  }
+  return worst;
+}
+
+// trajectory.csv's rows, and how many of them have the rudder within 0.5 deg of its limit.
+bool read_rows(const std::string& path, double limit_deg, std::vector<Row>& rows,
+               std::size_t& saturated) {
+  std::ifstream csv(path);
+  std::string line;
+  if (!std::getline(csv, line)) return false;
+  rows.clear();
+  saturated = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream ss(line);
+    Row r{};
+    double yaw, herr, order;
+    char c;
+    ss >> r.t >> c >> r.x >> c >> r.y >> c >> r.hdg_rad >> c >> yaw >> c >> r.xte >> c >> herr >>
+        c >> order >> c >> r.rud;
+    r.hdg_rad *= kPi / 180.0;
+    if (std::fabs(r.rud) >= limit_deg - 0.5) ++saturated;
+    rows.push_back(r);
+  }
+  return true;
 }
 
 // What a scenario asks of the encounter with one vessel (by MMSI).
@@ -245,6 +334,7 @@ std::map<std::uint32_t, std::map<std::string, std::string>> traffic_json(const s
 }
 
 TEST(Colreg, ScenarioKeepsTheRules) {
+  if (random_last >= random_first) GTEST_SKIP() << "--random: RandomEncountersKeepClear instead";
   ASSERT_FALSE(scenario_arg.empty()) << "pass the scenario name";
   ASSERT_TRUE(rules().count(scenario_arg)) << "no rules for " << scenario_arg;
   // sim_host/scenarios/colreg first, then sim_host/scenarios (crossing-vessel, which the
@@ -282,28 +372,7 @@ TEST(Colreg, ScenarioKeepsTheRules) {
   toml::parse_result pr = toml::parse_file(scenario);
   ASSERT_TRUE(pr) << scenario;
   const toml::table& t = pr.table();
-  std::vector<Vessel> vessels;
-  if (const toml::array* a = t["traffic"].as_array()) {
-    for (const auto& n : *a) {
-      const toml::table& vt = *n.as_table();
-      Vessel v;
-      v.mmsi = static_cast<std::uint32_t>(vt["mmsi"].value_or(std::int64_t{0}));
-      v.x = num(vt.get("x_m"));
-      v.y = num(vt.get("y_m"));
-      v.course = num(vt.get("course_deg")) * kPi / 180.0;
-      v.speed = num(vt.get("speed_mps"));
-      v.length = num(vt.get("length_m"));
-      v.beam = num(vt.get("beam_m"));
-      v.ais = vt["ais"].value_or(true);
-      if (const toml::array* legs = vt["legs"].as_array()) {
-        for (const auto& l : *legs) {
-          const toml::array& q = *l.as_array();
-          v.legs.push_back({num(q.get(0)), num(q.get(1)) * kPi / 180.0, num(q.get(2))});
-        }
-      }
-      vessels.push_back(v);
-    }
-  }
+  const std::vector<Vessel> vessels = load_vessels(t);
   ASSERT_FALSE(vessels.empty());
   struct Buoy {
     double x, y, radius;
@@ -317,37 +386,17 @@ TEST(Colreg, ScenarioKeepsTheRules) {
   }
   const double limit_deg = num(t["vessel"]["rudder_limit_deg"].node(), 30.0);
 
-  std::ifstream csv(out + "/trajectory.csv");
-  std::string line;
-  ASSERT_TRUE(std::getline(csv, line)) << out << "/trajectory.csv";
   std::vector<Row> rows;
   std::size_t saturated = 0;
-  while (std::getline(csv, line)) {
-    std::stringstream ss(line);
-    Row r{};
-    double yaw, herr, order;
-    char c;
-    ss >> r.t >> c >> r.x >> c >> r.y >> c >> r.hdg_rad >> c >> yaw >> c >> r.xte >> c >> herr >>
-        c >> order >> c >> r.rud;
-    r.hdg_rad *= kPi / 180.0;
-    if (std::fabs(r.rud) >= limit_deg - 0.5) ++saturated;
-    rows.push_back(r);
-  }
+  ASSERT_TRUE(read_rows(out + "/trajectory.csv", limit_deg, rows, saturated))
+      << out << "/trajectory.csv";
   ASSERT_GT(rows.size(), 100u);
   const auto json = traffic_json(out + "/metrics.json");
   ASSERT_EQ(json.size(), vessels.size()) << "metrics.json: one traffic entry per vessel";
 
   // No hull touched, by any vessel (the USV is 1.05 m long; the targets are boxes).
   for (const Vessel& v : vessels) {
-    double worst = 1e18;
-    for (const Row& r : rows) {
-      double tx, ty, tc;
-      v.at(r.t, tx, ty, tc);
-      const double along = std::fabs(std::sin(tc) * (r.x - tx) + std::cos(tc) * (r.y - ty));
-      const double across = std::fabs(std::cos(tc) * (r.x - tx) - std::sin(tc) * (r.y - ty));
-      worst = std::min(worst, std::max(along - 0.5 * v.length, across - 0.5 * v.beam));
-    }
-    EXPECT_GT(worst, 0.525) << "MMSI " << v.mmsi << " hit";
+    EXPECT_GT(hull_clearance_m(v, rows), 0.525) << "MMSI " << v.mmsi << " hit";
     const Judged j = judge(v, rows);
     // metrics.json agrees with the recomputation.
     const auto& m = json.at(v.mmsi);
@@ -415,10 +464,155 @@ TEST(Colreg, ScenarioKeepsTheRules) {
   EXPECT_LE(std::fabs(rows.back().xte), kBackOnRoute_m) << "not back on the route at the end";
 }
 
+// Random encounters (--random A-B): case i is one vessel on a course that meets the USV's
+// route near its track at a time 40-80 s ahead, missing by up to 10 m if neither acts, from
+// any direction, at 0.3-2 times the USV's speed (1, 2 or 4 m/s by turns), 4-20 m long,
+// class A or B; it never manoeuvres. Generated from the case's index alone (its own
+// mt19937), so a failing case reruns alone: --random 17-17. What is asked of every case:
+//   - no hull touched, and the closest approach at least kStandOnMinCpa_m;
+//   - where the USV gives way (head-on, crossing from starboard, overtaking) the scenario
+//     suite's clearance: 20 m (10 m overtaking, rule 13 asks only to keep out of the way);
+//   - no turn to port beyond 5 deg until the vessel is passed (the closest point, or the
+//     range opening with it abaft our beam or beyond twice the clearance), where rules 14,
+//     15 and 17(c) forbid it (head-on, crossing from starboard or from port);
+//   - the goal reached within the run (the route's length at speed plus 300 s), in at least
+//     kRandomGoalShare of the cases (a long manoeuvre against a slow vessel can take more;
+//     each miss is printed).
+constexpr double kStandOnMinCpa_m = 10.0;
+constexpr double kRandomGoalShare = 0.9;
+
+struct Encounter {
+  double usv_speed, speed, course_deg, x, y, length;
+  bool class_b;
+  double route_m, duration_s;
+};
+
+Encounter make_encounter(int index) {
+  std::mt19937 rng(0x5eed0000u + static_cast<std::uint32_t>(index));
+  const auto uniform = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
+  };
+  Encounter e{};
+  const double speeds[3] = {1.0, 2.0, 4.0};
+  e.usv_speed = speeds[index % 3];
+  for (;;) {
+    e.speed = e.usv_speed * uniform(0.3, 2.0);
+    e.course_deg = uniform(0.0, 360.0);
+    const double c = e.course_deg * kPi / 180.0;
+    // Relative speed: a vessel that keeps pace with us is no encounter.
+    const double rel = std::hypot(e.speed * std::sin(c), e.speed * std::cos(c) - e.usv_speed);
+    if (rel < 0.3 * e.usv_speed) continue;
+    const double meet_s = uniform(40.0, 80.0);
+    const double miss_m = uniform(-10.0, 10.0);
+    const double py = e.usv_speed * meet_s;
+    e.x = -e.speed * meet_s * std::sin(c) + miss_m * std::cos(c);
+    e.y = py - e.speed * meet_s * std::cos(c) - miss_m * std::sin(c);
+    if (std::hypot(e.x, e.y) < 40.0) continue;  // starting at close quarters is another test
+    e.length = uniform(4.0, 20.0);
+    e.class_b = uniform(0.0, 1.0) < 0.25;
+    e.route_m = py + std::max(100.0, 30.0 * e.usv_speed);
+    e.duration_s = e.route_m / e.usv_speed + 300.0;
+    return e;
+  }
+}
+
+std::string encounter_toml(int index, const Encounter& e) {
+  char buf[1400];
+  std::snprintf(buf, sizeof buf,
+                "name = \"random-encounter-%d\"\nduration_s = %.1f\nseed = 1\n\n"
+                "[vessel]\nK = 0.6463\nT = 1.0674\nspeed_mps = %.1f\nmodel = \"nomoto1\"\n"
+                "rudder_limit_deg = 30.0\nrudder_rate_dps = 40.0\n\n"
+                "[start]\nx_m = 0.0\ny_m = 0.0\nheading_deg = 0.0\n\n"
+                "[route]\nwaypoints_m = [[0.0, 0.0], [0.0, %.3f]]\ndatum_lat_deg = 30.25\n"
+                "datum_lon_deg = 120.15\nacceptance_radius_m = 3.0\n\n"
+                "[[traffic]]\nmmsi = %u\nais_class = \"%s\"\nname = \"RANDOM %d\"\n"
+                "length_m = %.3f\nbeam_m = %.3f\nx_m = %.3f\ny_m = %.3f\ncourse_deg = %.3f\n"
+                "speed_mps = %.3f\n",
+                index, e.duration_s, e.usv_speed, e.route_m,
+                258000000u + static_cast<unsigned>(index), e.class_b ? "B" : "A", index, e.length,
+                std::max(1.5, e.length / 3.0), e.x, e.y, e.course_deg, e.speed);
+  return buf;
+}
+
+TEST(Colreg, RandomEncountersKeepClear) {
+  if (random_last < random_first) GTEST_SKIP() << "no --random given";
+  int cases = 0, goals = 0;
+  for (int i = random_first; i <= random_last; ++i) {
+    const Encounter e = make_encounter(i);
+    const std::string dir = std::string(USV_TEST_OUT_DIR) + "/colreg-random/" + std::to_string(i);
+    const std::string file = dir + "/scenario.toml";
+    ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
+    {
+      std::ofstream f(file);
+      f << encounter_toml(i, e);
+      ASSERT_TRUE(f.good()) << file;
+    }
+    const std::string cmd = "'" + std::string(USV_SIM_EXE) + "' run '" + file + "' --out '" + dir +
+                            "' --loopback --no-plot > '" + dir + "/sim.log' 2>&1";
+    const int rc = std::system(cmd.c_str());
+    const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    const std::string who = "case " + std::to_string(i) + " (" + dir + "): ";
+    // 0 the goal reached, 5 the goal missed in the run time; 1 is a collision.
+    EXPECT_TRUE(status == 0 || status == 5) << who << "usv-sim exit " << status;
+    ++cases;
+    if (status == 0) ++goals;
+
+    toml::parse_result pr = toml::parse_file(file);
+    ASSERT_TRUE(pr) << file;
+    const std::vector<Vessel> vessels = load_vessels(pr.table());
+    ASSERT_EQ(vessels.size(), 1u) << who;
+    std::vector<Row> rows;
+    std::size_t saturated = 0;
+    ASSERT_TRUE(read_rows(dir + "/trajectory.csv", 30.0, rows, saturated)) << who;
+    ASSERT_GT(rows.size(), 100u) << who;
+    const auto json = traffic_json(dir + "/metrics.json");
+    ASSERT_EQ(json.count(vessels[0].mmsi), 1u) << who << "metrics.json";
+    const std::string encounter = json.at(vessels[0].mmsi).at("encounter");
+    const Judged j = judge(vessels[0], rows);
+    const double hull_m = hull_clearance_m(vessels[0], rows);
+    std::printf(
+        "case %d: %s, us %.1f m/s, it %.2f m/s course %.0f deg from (%.0f, %.0f), "
+        "%.1f m %s: cpa %.1f m at %.1f s (hull %.1f m), target %s, crossed %s, "
+        "port %.1f (approach %.1f, to %.0f s) / starboard %.1f deg, %s\n",
+        i, encounter.c_str(), e.usv_speed, e.speed, e.course_deg, e.x, e.y, e.length,
+        e.class_b ? "B" : "A", j.cpa_m, j.cpa_t, hull_m,
+        j.bearing_at_cpa_deg < 0 ? "port" : "starboard", j.crossed.c_str(), j.port_alt_deg,
+        j.port_turn_approach_deg, j.approach_end_t, j.stbd_alt_deg,
+        status == 0 ? "goal" : "GOAL MISSED");
+    EXPECT_GT(hull_m, 0.525) << who << "hull touched";
+    EXPECT_GE(j.cpa_m, kStandOnMinCpa_m) << who << encounter;
+    if (encounter == "head_on" || encounter == "crossing_starboard") {
+      EXPECT_GE(j.cpa_m, kMinCpa_m) << who << encounter << ": the give-way vessel's clearance";
+    } else if (encounter == "overtaking") {
+      EXPECT_GE(j.cpa_m, 10.0) << who << "overtaking: kept out of the way";
+    }
+    if (encounter == "head_on" || encounter == "crossing_starboard" ||
+        encounter == "crossing_port") {
+      EXPECT_LE(j.port_turn_approach_deg, kStandOnTolerance_deg)
+          << who << encounter << ": turned to port before passing it (to t = " << j.approach_end_t
+          << " s)";
+    }
+  }
+  std::printf("random encounters %d-%d: %d of %d reached the goal\n", random_first, random_last,
+              goals, cases);
+  EXPECT_GE(static_cast<double>(goals), kRandomGoalShare * cases) << "goals reached";
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  const char* const usage =
+      "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n"
+      "       %s --random A-B   (generated encounters A to B, 0 <= A <= B)\n";
+  if (argc == 3 && std::strcmp(argv[1], "--random") == 0) {
+    char tail = 0;
+    if (std::sscanf(argv[2], "%d-%d%c", &random_first, &random_last, &tail) != 2 ||
+        random_first < 0 || random_last < random_first) {
+      std::fprintf(stderr, "--random wants A-B with 0 <= A <= B, got %s\n", argv[2]);
+      return 2;
+    }
+    return RUN_ALL_TESTS();
+  }
   if (argc > 1) scenario_arg = argv[1];
   for (int i = 2; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--outputs") == 0) {
@@ -426,12 +620,12 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(argv[i], "--same-as") == 0) {
       same_as_arg = argv[i + 1];
     } else {
-      std::fprintf(stderr, "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n", argv[0]);
+      std::fprintf(stderr, usage, argv[0], argv[0]);
       return 2;
     }
   }
   if ((argc % 2) != 0 && argc > 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n", argv[0]);
+    std::fprintf(stderr, usage, argv[0], argv[0]);
     return 2;
   }
   return RUN_ALL_TESTS();

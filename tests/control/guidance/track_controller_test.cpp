@@ -565,6 +565,49 @@ TEST(TrackController, ApproachFromOutsideTheCaptureBandDoesNotWindTheOffset) {
   }
 }
 
+// A vessel overtaking close to starboard (a moving obstacle, its 30 m safety domain): the
+// risk pushes the offset to port faster than the boat follows, so the boat is soon outside
+// the capture band, and the solve then sees the error moved to the band's edge. Its
+// predicted offset drifts from the rollout's by that shift; with the push's clip judged
+// on the rollout's offset the push that holds the offset was cut to nothing, the solve
+// predicted the offset decaying back unopposed and turned to starboard, toward the vessel
+// (39 deg in usv-sim, the firmware's run). The boat must turn away, to port, and never
+// toward it.
+TEST(TrackController, OutsideTheCaptureBandARiskPushIsFollowedNotFought) {
+  TrackControllerConfig c = default_config(1.0);
+  c.capture_m = S(4);
+  auto ctl = make_controller(c);
+  ASSERT_EQ(ctl->set_heading_hold(0, 0, 0), RouteStatus::kOk);  // northbound line x = 0
+  test::PlantParams pp;
+  pp.speed_mps = 1.0;
+  test::NomotoPlant plant(pp);
+  NavInput in{};
+  TrackOutput out;
+  double max_stbd_deg = 0, min_heading_deg = 0;
+  int outside = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double t_s = 0.08 * k;
+    in.x_m = S(plant.state().x);
+    in.y_m = S(plant.state().y);
+    in.heading_rad = S(wrap_two_pi(plant.state().psi));
+    in.yaw_rate_radps = S(plant.state().r);
+    in.speed_mps = S(1.0);
+    in.rudder_prev_rad = S(plant.state().delta);
+    in.obstacle_count = 1;
+    in.obstacles[0] = Obstacle{7, S(8), S(-30 + 1.8 * t_s), S(30), 0, S(1.8), S(1.5), S(10)};
+    const double offset_before = D(ctl->offset_m());
+    ASSERT_TRUE(command_computed(ctl->step(in, out))) << to_string(out.status);
+    if (std::fabs(D(out.xte_m) - offset_before) > 4.0) ++outside;
+    plant.advance(D(out.rudder_cmd_rad), 0.08);
+    const double h = std::remainder(plant.state().psi, 2 * M_PI) * 180 / M_PI;
+    max_stbd_deg = std::fmax(max_stbd_deg, h);
+    min_heading_deg = std::fmin(min_heading_deg, h);
+  }
+  EXPECT_GT(outside, 10) << "the boat never lagged the offset by more than the band";
+  EXPECT_LT(max_stbd_deg, 2.0) << "turned toward the vessel overtaking to starboard";
+  EXPECT_LT(min_heading_deg, -10.0) << "never turned away from it";
+}
+
 TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
   auto ctl = make_controller(default_config(2.0));
   test::Scenario sc = test::scenario3(2.0);

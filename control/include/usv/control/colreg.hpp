@@ -450,9 +450,15 @@ class ColregTracker {
     if (s->role == ColregRole::kStandOn && d.cpa.dcpa_m < clearance && d.cpa.range_rate_mps < 0 &&
         d.cpa.tcpa_s < p_.stand_on_act_tcpa_s) {
       s->role = ColregRole::kStandOnActing;
-      // 17(c): to starboard for a vessel on our port side; away from an overtaker.
+      // 17(c): to starboard for a vessel on our port side; from an overtaker, to the side
+      // whose alterations pass it better (overtaker_action_side). Judged by the bearing it
+      // has now, a vessel close astern bears on either quarter as our heading wanders (the
+      // MPC's own avoidance of its domain turns us), and the action went to starboard across
+      // the bow of one passing to starboard (usv-sim: hulls 2.7 m into each other).
       s->geometry = encounter_geometry(own, t);
       s->side = s->geometry.relative_bearing_rad > p_.side_deadband_rad ? -1 : +1;
+      if (s->encounter == Encounter::kBeingOvertaken)
+        s->side = overtaker_action_side(own, t, s->ref_course_rad, clearance, p_);
       if (s->encounter == Encounter::kCrossingStandOn) s->side = +1;
       ++diag_.stand_on_actions;
     }

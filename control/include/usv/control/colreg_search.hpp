@@ -163,6 +163,48 @@ inline constexpr Scalar kSteadyRelativeSpeed_mps = Scalar(0.15);
 // DCPAs within this of each other are equal for the last resort's choice.
 inline constexpr Scalar kLastResortCpaTie_m = Scalar(0.5);
 
+// The side of the stand-on vessel's action against a vessel overtaking it (rule 17(b); the
+// port-turn restraint of 17(c) is for crossing vessels): of the alterations from
+// `ref_course_rad` from min_alteration_rad to alteration_cap_rad on each side, the side
+// with the smaller one that clears the target (alteration_clears), starboard on a tie; when
+// neither side has one, the side whose candidate passes the target farthest at our present
+// speed (largest DCPA), starboard within kLastResortCpaTie_m. Neither the bearing it has
+// now nor the side it will pass on decides: an overtaker close astern bears on either
+// quarter as our heading wanders, and a turn away from its passing side ran across the
+// track of one crossing our bow from the port quarter (usv-sim: hulls 0.1 m apart, where a
+// turn to starboard passed it at 42 m). Returns +1 or -1. Cost:
+// up to 2 x 31 candidates with the defaults (one CPA, a sine and a cosine each), once per
+// encounter. Cannot fail; non-finite input gives +1.
+[[nodiscard]] inline int overtaker_action_side(const OwnVessel& own, const TrafficTarget& t,
+                                               Scalar ref_course_rad, Scalar clearance_m,
+                                               const ColregParams& p) noexcept {
+  const Scalar cap = alteration_cap_rad(p);
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  Scalar first_clear[2] = {-1, -1};  // starboard, port
+  Scalar best_dcpa[2] = {-1, -1};
+  for (int i = 0; i < 2; ++i) {
+    const Scalar side = i == 0 ? Scalar(1) : Scalar(-1);
+    for (Scalar d = p.min_alteration_rad; d <= cap + Scalar(1e-6); d += p.alteration_step_rad) {
+      const Scalar course = ref_course_rad + side * d;
+      MovingPoint m = own.motion;
+      m.vx_mps = speed * std::sin(course);
+      m.vy_mps = speed * std::cos(course);
+      const Cpa c = detail::closest_approach(m, t.motion);
+      if (c.status == CpaStatus::kOk && c.dcpa_m > best_dcpa[i]) best_dcpa[i] = c.dcpa_m;
+      if (first_clear[i] < 0 &&
+          detail::alteration_clears_at(own, speed, t, course, clearance_m, false, p)) {
+        first_clear[i] = d;
+      }
+    }
+  }
+  if (first_clear[0] >= 0 || first_clear[1] >= 0) {
+    if (first_clear[1] < 0) return +1;
+    if (first_clear[0] < 0) return -1;
+    return first_clear[1] < first_clear[0] ? -1 : +1;
+  }
+  return best_dcpa[1] > best_dcpa[0] + kLastResortCpaTie_m ? -1 : +1;
+}
+
 // For the last resort: the candidate course's DCPA, and when the range, opening, reaches
 // the release range K = clear_range_factor x clearance (the later root of |p + v t| = K,
 // p and v the target's position and velocity relative to ours; the closest approach when

@@ -248,6 +248,27 @@ class TrackController {
     ro.risk_to_offset = solver.discrete_model().D_risk(3);
     solver.predict(mi.x0, plan_, plan_risk_, drift_in, ro.x_pred);
 
+    // The solve sees the error to the shifted path within the capture band
+    // (TrackControllerConfig::capture_m): its e moved by band_shift_m, the rollout's kept
+    // real (the risk's geometry). Its U_sum then drifts from the rollout's by A(3, 2) x the
+    // shift a step (e enters only U_sum; nothing feeds back), and the risk's clip must hold
+    // the U_sum the solve predicts: against the rollout's, a push that holds the offset was
+    // cut to nothing, and the solve, predicting the offset's decay unopposed, steered after
+    // it, away from the shifted path (a 29 m offset from a vessel overtaking close to
+    // starboard: a full turn toward it).
+    bool outside_band = false;
+    Scalar band_shift_m = 0;
+    if (config_.capture_m > Scalar(0)) {
+      const Scalar cap = config_.capture_m;
+      const Scalar to_path = mi.x0(2) - mi.x0(3);
+      outside_band = to_path > cap || to_path < -cap;
+      if (outside_band) band_shift_m = (to_path > cap ? cap : -cap) - to_path;
+    }
+    if (outside_band) {
+      const Scalar per_step = solver.discrete_model().A(3, 2) * band_shift_m;
+      for (int k = 0; k < Np; ++k) ro.x_pred(3, k) += Scalar(k + 1) * per_step;
+    }
+
     RiskSummary rs{};
     const int n_obs = in.obstacle_count < 0
                           ? 0
@@ -262,15 +283,7 @@ class TrackController {
     push_port_ = rs.push_port;
     out.min_obstacle_gap_m = rs.current_gap_m;
 
-    // The solve sees the error to the shifted path within the capture band
-    // (TrackControllerConfig::capture_m); the rollout above keeps the real one.
-    bool outside_band = false;
-    if (config_.capture_m > Scalar(0)) {
-      const Scalar cap = config_.capture_m;
-      const Scalar to_path = mi.x0(2) - mi.x0(3);
-      outside_band = to_path > cap || to_path < -cap;
-      mi.x0(2) = mi.x0(3) + (to_path > cap ? cap : (to_path < -cap ? -cap : to_path));
-    }
+    if (outside_band) mi.x0(2) += band_shift_m;
     MpcSolution<Nc>& sol = solution_;
     const SolveStatus sst = workspace_.solve(solver, mi, sol);
     out.solve_status = sst;
@@ -288,13 +301,14 @@ class TrackController {
     const Scalar cmd = clamp_rudder(sol.u0_rad);
 
     // Advance the risk state with the model's own U_sum row (exact for the discretisation in
-    // use), bounded. Outside the capture band its integral of e is held and only the risk
-    // moves it: fed the bounded error there, the offset settles at -capture_m on a long
-    // approach, and the boat overshoots the path by most of the band once it is inside.
-    // D_risk(3) alone is the risk's exact step: the risk enters only U_sum, which feeds
-    // nothing back.
+    // use), bounded. Outside the capture band it moves as it would with the boat on the
+    // shifted path (e = U_sum): its own decay and the risk, not an integral of the bounded
+    // error, which on a long approach settles the offset at -capture_m and makes the boat
+    // overshoot the path by most of the band once inside it. The decay is kept, or a risk
+    // push that outruns the boat would no longer be pulled back. A(3, 2) + A(3, 3) and
+    // D_risk(3) are that step exactly: e and the risk enter only U_sum.
     const DiscreteModel& dm = solver.discrete_model();
-    Scalar next = outside_band ? mi.x0(3) + dm.D_risk(3) * mi.risk(0)
+    Scalar next = outside_band ? (dm.A(3, 2) + dm.A(3, 3)) * mi.x0(3) + dm.D_risk(3) * mi.risk(0)
                                : dm.A.row(3).dot(mi.x0) + dm.B(3) * cmd +
                                      dm.D_risk(3) * mi.risk(0) + dm.G_drift(3) * drift_in;
     const Scalar lim = config_.risk.max_offset_m;
