@@ -579,6 +579,16 @@ TEST(Colreg, RandomEncountersKeepClear) {
         j.bearing_at_cpa_deg < 0 ? "port" : "starboard", j.crossed.c_str(), j.port_alt_deg,
         j.port_turn_approach_deg, j.approach_end_t, j.stbd_alt_deg,
         status == 0 ? "goal" : "GOAL MISSED");
+    // The in-process firmware's log: its start and its decision on this vessel.
+    {
+      std::ifstream lf(dir + "/autopilot.log");
+      std::stringstream text;
+      text << lf.rdbuf();
+      EXPECT_NE(text.str().find("start address="), std::string::npos) << who << "autopilot.log";
+      EXPECT_NE(text.str().find("colreg mmsi=" + std::to_string(vessels[0].mmsi)),
+                std::string::npos)
+          << who << "autopilot.log: no COLREG decision logged";
+    }
     EXPECT_GT(hull_m, 0.525) << who << "hull touched";
     EXPECT_GE(j.cpa_m, kStandOnMinCpa_m) << who << encounter;
     if (encounter == "head_on" || encounter == "crossing_starboard") {
