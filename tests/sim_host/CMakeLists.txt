@@ -158,6 +158,15 @@ set_tests_properties(sim_colreg.crossing-vessel PROPERTIES LABELS closedloop TIM
 # nine runs of ten. About 10 s on the host.
 add_test(NAME sim_colreg.random-encounters COMMAND usv_sim_colreg_test --random 0-199)
 set_tests_properties(sim_colreg.random-encounters PROPERTIES LABELS closedloop TIMEOUT 600)
+# The same with two vessels each (--vessels 2; the one-vessel checks that two vessels can
+# make contradictory are not asked). Not passed yet: registered DISABLED with the reason.
+add_test(NAME sim_colreg.random-encounters-two-vessels
+         COMMAND usv_sim_colreg_test --random 0-149 --vessels 2)
+set_tests_properties(sim_colreg.random-encounters-two-vessels PROPERTIES LABELS closedloop
+                     TIMEOUT 600 DISABLED TRUE)
+message(STATUS "sim_colreg.random-encounters-two-vessels disabled: where two encounters ask "
+               "for alterations the avoidance leg takes the higher-ranked one's course alone "
+               "(3 of 150 cases touch hulls, 5 at dd59dc3)")
 endif()
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring

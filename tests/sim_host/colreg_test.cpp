@@ -41,6 +41,7 @@ std::string scenario_arg;
 std::string outputs_arg;                 // judge this run instead of making one
 std::string same_as_arg;                 // and require this run's trajectory
 int random_first = 0, random_last = -1;  // --random A-B: generated encounters A to B
+int random_vessels = 1;                  // --vessels N: each with N vessels
 
 struct Leg {
   double t, course, speed;
@@ -481,42 +482,58 @@ TEST(Colreg, ScenarioKeepsTheRules) {
 constexpr double kStandOnMinCpa_m = 10.0;
 constexpr double kRandomGoalShare = 0.9;
 
-struct Encounter {
-  double usv_speed, speed, course_deg, x, y, length;
+struct RandomTarget {
+  double speed, course_deg, x, y, length;
   bool class_b;
-  double route_m, duration_s;
+};
+struct Encounter {
+  double usv_speed = 0, route_m = 0, duration_s = 0;
+  std::vector<RandomTarget> targets;
 };
 
-Encounter make_encounter(int index) {
-  std::mt19937 rng(0x5eed0000u + static_cast<std::uint32_t>(index));
+// Case `index` with `vessels` vessels (their own seed for each count: the one-vessel cases
+// do not change when more are asked for).
+Encounter make_encounter(int index, int vessels) {
+  std::mt19937 rng(0x5eed0000u + 100000u * static_cast<std::uint32_t>(vessels - 1) +
+                   static_cast<std::uint32_t>(index));
   const auto uniform = [&rng](double lo, double hi) {
     return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
   };
-  Encounter e{};
+  Encounter e;
   const double speeds[3] = {1.0, 2.0, 4.0};
   e.usv_speed = speeds[index % 3];
-  for (;;) {
-    e.speed = e.usv_speed * uniform(0.3, 2.0);
-    e.course_deg = uniform(0.0, 360.0);
-    const double c = e.course_deg * kPi / 180.0;
+  double last_meet_y = 0;
+  while (static_cast<int>(e.targets.size()) < vessels) {
+    RandomTarget v{};
+    v.speed = e.usv_speed * uniform(0.3, 2.0);
+    v.course_deg = uniform(0.0, 360.0);
+    const double c = v.course_deg * kPi / 180.0;
     // Relative speed: a vessel that keeps pace with us is no encounter.
-    const double rel = std::hypot(e.speed * std::sin(c), e.speed * std::cos(c) - e.usv_speed);
+    const double rel = std::hypot(v.speed * std::sin(c), v.speed * std::cos(c) - e.usv_speed);
     if (rel < 0.3 * e.usv_speed) continue;
     const double meet_s = uniform(40.0, 80.0);
     const double miss_m = uniform(-10.0, 10.0);
     const double py = e.usv_speed * meet_s;
-    e.x = -e.speed * meet_s * std::sin(c) + miss_m * std::cos(c);
-    e.y = py - e.speed * meet_s * std::cos(c) - miss_m * std::sin(c);
-    if (std::hypot(e.x, e.y) < 40.0) continue;  // starting at close quarters is another test
-    e.length = uniform(4.0, 20.0);
-    e.class_b = uniform(0.0, 1.0) < 0.25;
-    e.route_m = py + std::max(100.0, 30.0 * e.usv_speed);
-    e.duration_s = e.route_m / e.usv_speed + 300.0;
-    return e;
+    v.x = -v.speed * meet_s * std::sin(c) + miss_m * std::cos(c);
+    v.y = py - v.speed * meet_s * std::cos(c) - miss_m * std::sin(c);
+    if (std::hypot(v.x, v.y) < 40.0) continue;  // starting at close quarters is another test
+    v.length = uniform(4.0, 20.0);
+    v.class_b = uniform(0.0, 1.0) < 0.25;
+    last_meet_y = std::max(last_meet_y, py);
+    e.targets.push_back(v);
   }
+  e.route_m = last_meet_y + std::max(100.0, 30.0 * e.usv_speed);
+  e.duration_s = e.route_m / e.usv_speed + 300.0;
+  return e;
 }
 
-std::string encounter_toml(int index, const Encounter& e) {
+std::uint32_t random_mmsi(int index, int vessels, int k) {
+  return vessels == 1 ? 258000000u + static_cast<std::uint32_t>(index)
+                      : 258000000u + 100000u * static_cast<std::uint32_t>(vessels - 1) +
+                            10u * static_cast<std::uint32_t>(index) + static_cast<std::uint32_t>(k);
+}
+
+std::string encounter_toml(int index, int vessels, const Encounter& e) {
   char buf[1400];
   std::snprintf(buf, sizeof buf,
                 "name = \"random-encounter-%d\"\nduration_s = %.1f\nseed = 1\n\n"
@@ -524,27 +541,35 @@ std::string encounter_toml(int index, const Encounter& e) {
                 "rudder_limit_deg = 30.0\nrudder_rate_dps = 40.0\n\n"
                 "[start]\nx_m = 0.0\ny_m = 0.0\nheading_deg = 0.0\n\n"
                 "[route]\nwaypoints_m = [[0.0, 0.0], [0.0, %.3f]]\ndatum_lat_deg = 30.25\n"
-                "datum_lon_deg = 120.15\nacceptance_radius_m = 3.0\n\n"
-                "[[traffic]]\nmmsi = %u\nais_class = \"%s\"\nname = \"RANDOM %d\"\n"
-                "length_m = %.3f\nbeam_m = %.3f\nx_m = %.3f\ny_m = %.3f\ncourse_deg = %.3f\n"
-                "speed_mps = %.3f\n",
-                index, e.duration_s, e.usv_speed, e.route_m,
-                258000000u + static_cast<unsigned>(index), e.class_b ? "B" : "A", index, e.length,
-                std::max(1.5, e.length / 3.0), e.x, e.y, e.course_deg, e.speed);
-  return buf;
+                "datum_lon_deg = 120.15\nacceptance_radius_m = 3.0\n",
+                index, e.duration_s, e.usv_speed, e.route_m);
+  std::string out = buf;
+  for (std::size_t k = 0; k < e.targets.size(); ++k) {
+    const RandomTarget& v = e.targets[k];
+    std::snprintf(buf, sizeof buf,
+                  "\n[[traffic]]\nmmsi = %u\nais_class = \"%s\"\nname = \"RANDOM %d\"\n"
+                  "length_m = %.3f\nbeam_m = %.3f\nx_m = %.3f\ny_m = %.3f\ncourse_deg = %.3f\n"
+                  "speed_mps = %.3f\n",
+                  random_mmsi(index, vessels, static_cast<int>(k)), v.class_b ? "B" : "A", index,
+                  v.length, std::max(1.5, v.length / 3.0), v.x, v.y, v.course_deg, v.speed);
+    out += buf;
+  }
+  return out;
 }
 
 TEST(Colreg, RandomEncountersKeepClear) {
   if (random_last < random_first) GTEST_SKIP() << "no --random given";
   int cases = 0, goals = 0;
   for (int i = random_first; i <= random_last; ++i) {
-    const Encounter e = make_encounter(i);
-    const std::string dir = std::string(USV_TEST_OUT_DIR) + "/colreg-random/" + std::to_string(i);
+    const Encounter e = make_encounter(i, random_vessels);
+    const std::string dir = std::string(USV_TEST_OUT_DIR) + "/colreg-random" +
+                            (random_vessels == 1 ? "" : "-" + std::to_string(random_vessels)) +
+                            "/" + std::to_string(i);
     const std::string file = dir + "/scenario.toml";
     ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
     {
       std::ofstream f(file);
-      f << encounter_toml(i, e);
+      f << encounter_toml(i, random_vessels, e);
       ASSERT_TRUE(f.good()) << file;
     }
     const std::string cmd = "'" + std::string(USV_SIM_EXE) + "' run '" + file + "' --out '" + dir +
@@ -560,51 +585,55 @@ TEST(Colreg, RandomEncountersKeepClear) {
     toml::parse_result pr = toml::parse_file(file);
     ASSERT_TRUE(pr) << file;
     const std::vector<Vessel> vessels = load_vessels(pr.table());
-    ASSERT_EQ(vessels.size(), 1u) << who;
+    ASSERT_EQ(vessels.size(), e.targets.size()) << who;
     std::vector<Row> rows;
     std::size_t saturated = 0;
     ASSERT_TRUE(read_rows(dir + "/trajectory.csv", 30.0, rows, saturated)) << who;
     ASSERT_GT(rows.size(), 100u) << who;
     const auto json = traffic_json(dir + "/metrics.json");
-    ASSERT_EQ(json.count(vessels[0].mmsi), 1u) << who << "metrics.json";
-    const std::string encounter = json.at(vessels[0].mmsi).at("encounter");
-    const Judged j = judge(vessels[0], rows);
-    const double hull_m = hull_clearance_m(vessels[0], rows);
-    std::printf(
-        "case %d: %s, us %.1f m/s, it %.2f m/s course %.0f deg from (%.0f, %.0f), "
-        "%.1f m %s: cpa %.1f m at %.1f s (hull %.1f m), target %s, crossed %s, "
-        "port %.1f (approach %.1f, to %.0f s) / starboard %.1f deg, %s\n",
-        i, encounter.c_str(), e.usv_speed, e.speed, e.course_deg, e.x, e.y, e.length,
-        e.class_b ? "B" : "A", j.cpa_m, j.cpa_t, hull_m,
-        j.bearing_at_cpa_deg < 0 ? "port" : "starboard", j.crossed.c_str(), j.port_alt_deg,
-        j.port_turn_approach_deg, j.approach_end_t, j.stbd_alt_deg,
-        status == 0 ? "goal" : "GOAL MISSED");
-    // The in-process firmware's log: its start and its decision on this vessel.
-    {
-      std::ifstream lf(dir + "/autopilot.log");
-      std::stringstream text;
-      text << lf.rdbuf();
-      EXPECT_NE(text.str().find("start address="), std::string::npos) << who << "autopilot.log";
-      EXPECT_NE(text.str().find("colreg mmsi=" + std::to_string(vessels[0].mmsi)),
-                std::string::npos)
-          << who << "autopilot.log: no COLREG decision logged";
-    }
-    EXPECT_GT(hull_m, 0.525) << who << "hull touched";
-    EXPECT_GE(j.cpa_m, kStandOnMinCpa_m) << who << encounter;
-    if (encounter == "head_on" || encounter == "crossing_starboard") {
-      EXPECT_GE(j.cpa_m, kMinCpa_m) << who << encounter << ": the give-way vessel's clearance";
-    } else if (encounter == "overtaking") {
-      EXPECT_GE(j.cpa_m, 10.0) << who << "overtaking: kept out of the way";
-    }
-    if (encounter == "head_on" || encounter == "crossing_starboard" ||
-        encounter == "crossing_port") {
-      EXPECT_LE(j.port_turn_approach_deg, kStandOnTolerance_deg)
-          << who << encounter << ": turned to port before passing it (to t = " << j.approach_end_t
-          << " s)";
+    std::ifstream lf(dir + "/autopilot.log");
+    std::stringstream log;
+    log << lf.rdbuf();
+    // The in-process firmware's log: its start, and its decision on each vessel below.
+    EXPECT_NE(log.str().find("start address="), std::string::npos) << who << "autopilot.log";
+    for (std::size_t k = 0; k < vessels.size(); ++k) {
+      const Vessel& v = vessels[k];
+      const RandomTarget& g = e.targets[k];
+      ASSERT_EQ(json.count(v.mmsi), 1u) << who << "metrics.json";
+      const std::string encounter = json.at(v.mmsi).at("encounter");
+      const Judged j = judge(v, rows);
+      const double hull_m = hull_clearance_m(v, rows);
+      std::printf(
+          "case %d: %s, us %.1f m/s, it %.2f m/s course %.0f deg from (%.0f, %.0f), "
+          "%.1f m %s: cpa %.1f m at %.1f s (hull %.1f m), target %s, crossed %s, "
+          "port %.1f (approach %.1f, to %.0f s) / starboard %.1f deg, %s\n",
+          i, encounter.c_str(), e.usv_speed, g.speed, g.course_deg, g.x, g.y, g.length,
+          g.class_b ? "B" : "A", j.cpa_m, j.cpa_t, hull_m,
+          j.bearing_at_cpa_deg < 0 ? "port" : "starboard", j.crossed.c_str(), j.port_alt_deg,
+          j.port_turn_approach_deg, j.approach_end_t, j.stbd_alt_deg,
+          status == 0 ? "goal" : "GOAL MISSED");
+      EXPECT_NE(log.str().find("colreg mmsi=" + std::to_string(v.mmsi)), std::string::npos)
+          << who << "autopilot.log: no COLREG decision logged for " << v.mmsi;
+      EXPECT_GT(hull_m, 0.525) << who << v.mmsi << " hull touched";
+      EXPECT_GE(j.cpa_m, kStandOnMinCpa_m) << who << v.mmsi << " " << encounter;
+      // What one encounter asks, judged where it is the only one (with two, what one
+      // vessel asks can be what the other forbids).
+      if (vessels.size() != 1) continue;
+      if (encounter == "head_on" || encounter == "crossing_starboard") {
+        EXPECT_GE(j.cpa_m, kMinCpa_m) << who << encounter << ": the give-way vessel's clearance";
+      } else if (encounter == "overtaking") {
+        EXPECT_GE(j.cpa_m, 10.0) << who << "overtaking: kept out of the way";
+      }
+      if (encounter == "head_on" || encounter == "crossing_starboard" ||
+          encounter == "crossing_port") {
+        EXPECT_LE(j.port_turn_approach_deg, kStandOnTolerance_deg)
+            << who << encounter << ": turned to port before passing it (to t = " << j.approach_end_t
+            << " s)";
+      }
     }
   }
-  std::printf("random encounters %d-%d: %d of %d reached the goal\n", random_first, random_last,
-              goals, cases);
+  std::printf("random encounters %d-%d (%d vessels each): %d of %d reached the goal\n",
+              random_first, random_last, random_vessels, goals, cases);
   EXPECT_GE(static_cast<double>(goals), kRandomGoalShare * cases) << "goals reached";
 }
 }  // namespace
@@ -613,13 +642,22 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   const char* const usage =
       "usage: %s SCENARIO [--outputs DIR [--same-as OTHER_DIR]]\n"
-      "       %s --random A-B   (generated encounters A to B, 0 <= A <= B)\n";
-  if (argc == 3 && std::strcmp(argv[1], "--random") == 0) {
+      "       %s --random A-B [--vessels N]   (generated encounters A to B, 0 <= A <= B,\n"
+      "                                        N vessels each, 1 to 4; default 1)\n";
+  if ((argc == 3 || argc == 5) && std::strcmp(argv[1], "--random") == 0) {
     char tail = 0;
     if (std::sscanf(argv[2], "%d-%d%c", &random_first, &random_last, &tail) != 2 ||
         random_first < 0 || random_last < random_first) {
       std::fprintf(stderr, "--random wants A-B with 0 <= A <= B, got %s\n", argv[2]);
       return 2;
+    }
+    if (argc == 5) {
+      if (std::strcmp(argv[3], "--vessels") != 0 ||
+          std::sscanf(argv[4], "%d%c", &random_vessels, &tail) != 1 || random_vessels < 1 ||
+          random_vessels > 4) {
+        std::fprintf(stderr, usage, argv[0], argv[0]);
+        return 2;
+      }
     }
     return RUN_ALL_TESTS();
   }
