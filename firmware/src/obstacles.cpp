@@ -105,7 +105,9 @@ int ObstacleTracks::fill(std::uint64_t now_us, std::uint64_t start_us, control::
     o.radius_m = static_cast<Scalar>(t.domain_radius_m);
     o.lambda0 = static_cast<Scalar>(kAisLambda0);
     o.eta = static_cast<Scalar>(board_.perception_eta);
-    o.side_hint = static_cast<std::int8_t>(acts ? d.side : 0);
+    // A course judged against several vessels may pass this one on the other side from
+    // its own decision's: the side rule then chooses.
+    o.side_hint = static_cast<std::int8_t>(acts && !traffic->joint_course() ? d.side : 0);
     o.id = kAisIdBase | t.mmsi;
   }
   assert(n <= kCap && "the controller's obstacle list is never overfilled");

@@ -112,6 +112,33 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
       static_cast<control::Scalar>(static_cast<double>(now_us - first_tick_us_) * 1e-6);
   tracker_.step(now_s, me, inputs_.data(), cpas_.data(), static_cast<int>(n_), decisions_.data(),
                 static_cast<control::Scalar>(resume_course_rad));
+  int first = -1;
+  for (std::size_t i = 0; i < n_ && first < 0; ++i) {
+    const control::ColregRole r = decisions_[i].role;
+    if (r == control::ColregRole::kGiveWay || r == control::ColregRole::kStandOnActing)
+      first = static_cast<int>(i);
+  }
+  // The course steered last tick while several encounters were engaged or the course was
+  // not the decision's own (control::joint_avoidance_course keeps it where the decision's
+  // course does not clear every vessel engaged and it does). A single encounter throughout
+  // steers its decision's course, as the tracker decides it.
+  const control::Scalar held = avoiding_ && (several_ || joint_)
+                                   ? avoid_course_rad_
+                                   : std::numeric_limits<control::Scalar>::quiet_NaN();
+  std::size_t engaged = 0;
+  for (std::size_t i = 0; i < n_; ++i)
+    engaged += decisions_[i].encounter != control::Encounter::kNone ? 1u : 0u;
+  several_ = engaged >= 2;
+  avoiding_ = first >= 0;
+  joint_ = false;
+  if (avoiding_) {
+    bool all_clear = true;
+    avoid_course_rad_ =
+        control::joint_avoidance_course(me, inputs_.data(), decisions_.data(), static_cast<int>(n_),
+                                        first, held, tracker_.params(), all_clear);
+    joint_ = !control::same_bits(avoid_course_rad_,
+                                 decisions_[static_cast<std::size_t>(first)].course_rad);
+  }
   log_changes(now_us, log);
   tracked_lines_.flush(kTrackedLine, log, now_us);
   encounter_lines_.flush(kEncounterLine, log, now_us);

@@ -906,6 +906,111 @@ TEST(ColregClosedLoop, StandOnActionAgainstAnOvertakerCrossingOurBowKeepsClear) 
   EXPECT_EQ(r.side_changes, 0);
 }
 
+// Two vessels (usv-sim, a generated case): we at 2 m/s north overtake a slow vessel 56 m
+// ahead (0.77 m/s on 353 deg, 11.9 m) while a head-on vessel comes down our track from
+// 225 m (1.53 m/s, 17.8 m). Overtaking asks for a turn to port (the slow vessel is on our
+// starboard bow), head-on for one to starboard. In usv-sim, steering the higher-ranked
+// decision's course alone ran into the head-on vessel (hulls 2.9 m into each other); here,
+// kinematic (the course turned at 10 deg/s), the head-on course clears both, and once the
+// head-on vessel is past, the overtaking decision's course, grown to 90 deg to port while
+// we steered the other, crosses the slow vessel's bow (4 m). With joint_avoidance_course
+// (the course steered kept while it clears both) both stay clear. The decisions' own
+// courses alone are run too, so the test shows what it guards against.
+struct TwoVesselRun {
+  double min_range[2] = {1e9, 1e9};
+  int joint_ticks = 0;
+};
+TwoVesselRun run_two_vessels(bool joint) {
+  const ColregParams p;
+  ColregTracker<> tr(p);
+  OwnVessel own = own_at(0, 0, 0, 2);
+  // The head-on vessel ranked first, as the firmware ranked it.
+  TrafficTarget t[2] = {target_at(22, -1, 225, 180, 1.53, 20 + std::hypot(17.8, 5.9) + 3 * 1.53),
+                        target_at(21, 5, 56, 353, 0.77, 20 + std::hypot(11.9, 4.0) + 3 * 0.77)};
+  ColregDecision d[2];
+  Scalar course = 0, held = std::numeric_limits<Scalar>::quiet_NaN();
+  TwoVesselRun r;
+  const Scalar dt = S(0.5);
+  for (int k = 0; k < 400; ++k) {
+    tr.step(S(k) * dt, own, t, 2, d);
+    int first = -1;
+    for (int i = 0; i < 2 && first < 0; ++i)
+      if (d[i].role == ColregRole::kGiveWay || d[i].role == ColregRole::kStandOnActing) first = i;
+    Scalar want = 0;
+    if (first >= 0) {
+      bool all_clear = true;
+      want = joint ? joint_avoidance_course(own, t, d, 2, first, held, p, all_clear)
+                   : d[first].course_rad;
+      if (!same_bits(want, d[first].course_rad)) ++r.joint_ticks;
+    }
+    held = first >= 0 ? want : std::numeric_limits<Scalar>::quiet_NaN();
+    const Scalar err = wrap_pi(want - course);
+    const Scalar step = S(10 * kDeg) * dt;
+    course += err > step ? step : (err < -step ? -step : err);
+    own.heading_rad = wrap_two_pi(course);
+    own.motion.vx_mps = S(2) * std::sin(course);
+    own.motion.vy_mps = S(2) * std::cos(course);
+    own.motion.x_m += own.motion.vx_mps * dt;
+    own.motion.y_m += own.motion.vy_mps * dt;
+    for (int i = 0; i < 2; ++i) {
+      t[i].motion.x_m += t[i].motion.vx_mps * dt;
+      t[i].motion.y_m += t[i].motion.vy_mps * dt;
+      r.min_range[i] = std::min(
+          r.min_range[i],
+          double(std::hypot(own.motion.x_m - t[i].motion.x_m, own.motion.y_m - t[i].motion.y_m)));
+    }
+  }
+  return r;
+}
+
+TEST(ColregClosedLoop, TwoEncountersAskingOppositeTurnsAreBothCleared) {
+  const TwoVesselRun alone = run_two_vessels(false);
+  const TwoVesselRun joint = run_two_vessels(true);
+  EXPECT_LT(std::min(alone.min_range[0], alone.min_range[1]), 20.0)
+      << "the geometry no longer needs the joint course";
+  EXPECT_GT(joint.joint_ticks, 0);
+  EXPECT_GE(joint.min_range[0], 20.0) << "the head-on vessel";
+  EXPECT_GE(joint.min_range[1], 20.0) << "the vessel overtaken";
+}
+
+// The joint course: the first decision's own where it clears every engaged target (and
+// with one engaged, always); never to port of a head-on or crossing decision's reference;
+// a held course kept while it clears.
+TEST(Colreg, JointCourseIsTheFirstDecisionsWhereThatClearsAll) {
+  const ColregParams p;
+  ColregTracker<> tr(p);
+  const OwnVessel own = own_at(0, 0, 0, 2);
+  TrafficTarget t[2] = {target_at(31, 0, 200, 180, 2), target_at(32, 600, 600, 270, 1)};
+  ColregDecision d[2];
+  tr.step(0, own, t, 2, d);
+  ASSERT_EQ(d[0].encounter, Encounter::kHeadOn);
+  ASSERT_EQ(d[1].encounter, Encounter::kNone);
+  bool all_clear = false;
+  const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+  EXPECT_TRUE(
+      same_bits(joint_avoidance_course(own, t, d, 2, 0, nan, p, all_clear), d[0].course_rad));
+  EXPECT_TRUE(all_clear);
+  // A second vessel that the head-on course (30 deg to starboard) runs into: from 45 deg
+  // on our starboard bow, crossing to port, so that a turn to starboard meets it.
+  TrafficTarget u[2] = {target_at(31, 0, 200, 180, 2), target_at(33, 60, 104, 300, 1)};
+  ColregTracker<> tr2(p);
+  tr2.step(0, own, u, 2, d);
+  ASSERT_NE(d[1].encounter, Encounter::kNone);
+  const Scalar c = joint_avoidance_course(own, u, d, 2, 0, nan, p, all_clear);
+  // Not to port of the head-on decision's reference (north).
+  EXPECT_GE(double(wrap_pi(c)), 0.0);
+  if (all_clear) {
+    for (const TrafficTarget& x : u) {
+      OwnVessel o = own;
+      o.motion.vx_mps = S(2) * std::sin(c);
+      o.motion.vy_mps = S(2) * std::cos(c);
+      EXPECT_GE(double(compute_cpa(o.motion, x.motion, S(1e9)).dcpa_m), 20.0 - 1e-6) << x.id;
+    }
+    // Held: kept while it clears.
+    EXPECT_TRUE(same_bits(joint_avoidance_course(own, u, d, 2, 0, c, p, all_clear), c));
+  }
+}
+
 TEST(ColregClosedLoop, EachEncounterAtOneTwoAndFourMetresPerSecond) {
   for (const double v : {1.0, 2.0, 4.0}) {
     // Head-on, slightly to starboard (the awkward case: a starboard turn must still clear).

@@ -164,9 +164,10 @@ add_test(NAME sim_colreg.random-encounters-two-vessels
          COMMAND usv_sim_colreg_test --random 0-149 --vessels 2)
 set_tests_properties(sim_colreg.random-encounters-two-vessels PROPERTIES LABELS closedloop
                      TIMEOUT 600 DISABLED TRUE)
-message(STATUS "sim_colreg.random-encounters-two-vessels disabled: where two encounters ask "
-               "for alterations the avoidance leg takes the higher-ranked one's course alone "
-               "(3 of 150 cases touch hulls, 5 at dd59dc3)")
+message(STATUS "sim_colreg.random-encounters-two-vessels disabled: one case of 150 (two "
+               "vessels faster than our 1 m/s, from port and from astern, neither giving way) "
+               "comes within 8.7 m, and 134 reach the goal in the run time where 135 are asked; "
+               "no hull is touched (3 cases before the joint course, 5 at dd59dc3)")
 endif()
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring

@@ -536,4 +536,122 @@ class ColregTracker {
   ColregDiagnostics diag_{};
 };
 
+// The course to steer when more than one encounter is in force: decisions[first]'s course
+// (the caller's choice: the highest-ranked encounter that asks us to alter) when it clears
+// every engaged target, else the course steered last tick (`held_rad`, NaN: none) when that
+// does, else the course nearest to decisions[first]'s that does, else the one that passes
+// the targets best. Alone, each decision clears only its own target, and two can ask for
+// opposite turns: a head-on vessel (starboard) met while overtaking one on our starboard
+// bow (port); the higher-ranked course alone ran into the other vessel (usv-sim, generated
+// two-vessel encounters: hulls 2.9 m into each other).
+//
+// A candidate (decisions[first]'s course +- k alteration_step_rad, up to kMaxAlterationRad
+// each way) must respect the side of every decision that alters for a head-on or crossing
+// encounter: no turn to port of the course we had when it began (rules 14, 15 and 17(c)).
+// Overtaking, being overtaken and stationary allow either side, and a decision holding our
+// course sets none (its reference would be our heading, and a side judged from the heading
+// ratchets: the course crept to starboard tick by tick, round in circles), nor does one on
+// its way back (returning). A candidate clears a target we alter for as alteration_clears
+// does (behind a crossing give-way target); one we hold for, when it passes it no closer
+// than our present course does, or at the clearance, or beyond engage_tcpa_s (asking more
+// ran the boat hundreds of metres off its route to clear vessels whose duty it is to keep
+// out of our way). Among candidates clearing all, the one nearest to decisions[first]'s
+// course (starboard first); when none does, the one whose smallest DCPA over the targets, as
+// a share of each one's clearance, is largest (ties within 1 % to the nearer).
+//
+// The held course also keeps the course from hopping between near-equal candidates as the
+// geometry moves, and keeps a decision that becomes first from being taken blind: it was
+// kept up to date for a course we did not steer (its alteration grown to the cap while we
+// steered another's), and taken at once it ran across the bow of the vessel we were
+// overtaking, 4 m off. So with one encounter engaged: its decision's course when it is the
+// course steered last (or none was: the tracker's search and last resort judge a single
+// encounter), or when it clears its target; else the held course if that does, else the
+// search below (the decision's last resort, from an alteration grown while we steered
+// another course, held us at 170 deg onto a slow vessel's track: hulls 2.2 m into each
+// other).
+//
+// `all_clear`: whether the course returned clears every engaged target. `first` out of
+// range gives own.heading_rad. Cost: one check of the course (about 35 flops per engaged
+// target), a second for the held course; when neither clears, up to 69 candidates x the
+// engaged targets, each a CPA and a square root (16 targets: about 40 k flops). Cannot fail;
+// non-finite input gives the first decision's course.
+[[nodiscard]] inline Scalar joint_avoidance_course(
+    const OwnVessel& own, const TrafficTarget* targets, const ColregDecision* decisions, int n,
+    int first, Scalar held_rad, const ColregParams& p, bool& all_clear) noexcept {
+  all_clear = true;
+  if (first < 0 || first >= n) return own.heading_rad;
+  const Scalar base = decisions[first].course_rad;
+  int engaged = 0;
+  for (int i = 0; i < n; ++i) engaged += decisions[i].encounter != Encounter::kNone ? 1 : 0;
+  // One encounter left after a joint course: its decision's course was kept up to date for a
+  // course we did not steer (its alteration grown, held for a position we are not at), so it
+  // is judged like any other until it clears (the joint course held meanwhile).
+  const bool changed = std::isfinite(held_rad) && !same_bits(held_rad, base);
+  if (engaged < 2 && !changed) return base;
+  const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
+  // How well `course` passes target i, as a share of its clearance (>= 1 clears it), and
+  // whether it respects the side target i allows.
+  const auto judge = [&](Scalar course, Scalar& worst_share, bool& allowed, bool& clears) {
+    worst_share = std::numeric_limits<Scalar>::infinity();
+    allowed = true;
+    clears = true;
+    const Scalar s = std::sin(course), c = std::cos(course);
+    for (int i = 0; i < n; ++i) {
+      const ColregDecision& d = decisions[i];
+      if (d.encounter == Encounter::kNone) continue;
+      const TrafficTarget& t = targets[i];
+      const bool alters = d.role == ColregRole::kGiveWay || d.role == ColregRole::kStandOnActing;
+      const bool starboard_only = d.encounter == Encounter::kHeadOn ||
+                                  d.encounter == Encounter::kCrossingGiveWay ||
+                                  d.encounter == Encounter::kCrossingStandOn;
+      if (starboard_only && alters && !d.returning) {
+        // From the course we had when the encounter began.
+        const Scalar ref = d.course_rad - static_cast<Scalar>(d.side) * d.alteration_rad;
+        if (wrap_pi(course - ref) < Scalar(-1e-6)) allowed = false;
+      }
+      const Scalar clearance = t.clearance_m > p.min_cpa_m ? t.clearance_m : p.min_cpa_m;
+      MovingPoint m = own.motion;
+      m.vx_mps = speed * s;
+      m.vy_mps = speed * c;
+      const Cpa cpa = detail::closest_approach(m, t.motion);
+      const Scalar share = cpa.status == CpaStatus::kOk ? cpa.dcpa_m / clearance : Scalar(0);
+      if (share < worst_share) worst_share = share;
+      const bool ok =
+          alters ? detail::alteration_clears_sc(own, speed, t, s, c, clearance,
+                                                d.encounter == Encounter::kCrossingGiveWay, p)
+                 : share >= Scalar(1) || cpa.tcpa_s > p.engage_tcpa_s;
+      if (!ok) clears = false;
+    }
+  };
+  Scalar share = 0;
+  bool allowed = true, clears = true;
+  judge(base, share, allowed, clears);
+  if (!std::isfinite(base) || (allowed && clears)) return base;
+  if (std::isfinite(held_rad)) {
+    judge(held_rad, share, allowed, clears);
+    if (allowed && clears) return held_rad;
+  }
+  Scalar best = base, best_share = -1;
+  bool found_clear = false;
+  for (Scalar a = p.alteration_step_rad; a <= kMaxAlterationRad + Scalar(1e-6) && !found_clear;
+       a += p.alteration_step_rad) {
+    for (const Scalar side : {Scalar(1), Scalar(-1)}) {
+      const Scalar course = wrap_two_pi(base + side * a);
+      judge(course, share, allowed, clears);
+      if (!allowed) continue;
+      if (clears) {
+        best = course;
+        found_clear = true;
+        break;
+      }
+      if (share > best_share + Scalar(0.01)) {
+        best_share = share;
+        best = course;
+      }
+    }
+  }
+  all_clear = found_clear;
+  return best;
+}
+
 }  // namespace usv::control

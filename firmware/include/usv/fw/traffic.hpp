@@ -82,19 +82,19 @@ class Traffic {
   }
 
   // The course of the avoidance leg (compass, true) while we give way to, or act for, a
-  // ranked vessel: the COLREG course of the most relevant such one (rank order). False when
-  // no encounter asks us to alter (none, or only stand-on ones): the route leg is kept.
-  // O(kMaxTracked).
+  // ranked vessel: the COLREG course of the most relevant such one (rank order), or, where
+  // that does not clear every vessel in an encounter, the course judged against all of them
+  // (control::joint_avoidance_course; joint_course() says so). False when no encounter
+  // asks us to alter (none, or only stand-on ones): the route leg is kept. O(1): decided
+  // by tick().
   [[nodiscard]] bool avoidance_course(double& course_rad) const noexcept {
-    for (std::size_t i = 0; i < n_; ++i) {
-      const control::ColregRole r = decisions_[i].role;
-      if (r == control::ColregRole::kGiveWay || r == control::ColregRole::kStandOnActing) {
-        course_rad = static_cast<double>(decisions_[i].course_rad);
-        return true;
-      }
-    }
-    return false;
+    if (!avoiding_) return false;
+    course_rad = static_cast<double>(avoid_course_rad_);
+    return true;
   }
+  // The avoidance course is not the most relevant decision's own (several encounters:
+  // the decisions' sides no longer tell the side each vessel is passed on).
+  [[nodiscard]] bool joint_course() const noexcept { return avoiding_ && joint_; }
 
   [[nodiscard]] const AisTargetTable& table() const noexcept { return table_; }
   [[nodiscard]] const control::ColregDiagnostics& colreg_diagnostics() const noexcept {
@@ -128,6 +128,11 @@ class Traffic {
   std::array<control::Encounter, kMaxTracked> prev_encounter_{};
   std::array<bool, kMaxTracked> prev_short_{};  // its decision did not clear it
   std::size_t prev_n_ = 0;
+  // The avoidance course decided by the last tick.
+  bool avoiding_ = false;
+  bool joint_ = false;    // judged against every encounter: not decisions_[first]'s own
+  bool several_ = false;  // two or more encounters engaged
+  control::Scalar avoid_course_rad_ = 0;
   LineBudget tracked_lines_{10};
   LineBudget encounter_lines_{20};
   LineBudget insufficient_lines_{10};
