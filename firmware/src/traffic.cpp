@@ -122,22 +122,33 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
   // not the decision's own (control::joint_avoidance_course keeps it where the decision's
   // course does not clear every vessel engaged and it does). A single encounter throughout
   // steers its decision's course, as the tracker decides it.
-  const control::Scalar held = avoiding_ && (several_ || joint_)
-                                   ? avoid_course_rad_
-                                   : std::numeric_limits<control::Scalar>::quiet_NaN();
+  const bool was_several = avoiding_ && (several_ || joint_);
+  const control::Scalar held =
+      was_several ? avoid_course_rad_ : std::numeric_limits<control::Scalar>::quiet_NaN();
   std::size_t engaged = 0;
   for (std::size_t i = 0; i < n_; ++i)
     engaged += decisions_[i].encounter != control::Encounter::kNone ? 1u : 0u;
   several_ = engaged >= 2;
   avoiding_ = first >= 0;
-  joint_ = false;
-  if (avoiding_) {
+  if (!avoiding_) {
+    joint_ = false;
+  } else {
+    // With several encounters the course steered is judged against all of them every tick,
+    // the decision's own first unless a course judged against all of them is held; the
+    // decision's own again, and the search for one that clears them all when neither does,
+    // when the encounter asking first changes and every 2 s between (a pass over every
+    // engaged vessel costs about 1.5 k instructions a tick with the AIS table full, a search
+    // up to 150 k where nothing clears them all: every tick it was 650 k a tick).
+    const control::ColregDecision& d0 = decisions_[static_cast<std::size_t>(first)];
+    const bool due =
+        !was_several || d0.id != joint_first_id_ || ticks_since_search_ >= kJointSearchTicks;
     bool all_clear = true;
-    avoid_course_rad_ =
-        control::joint_avoidance_course(me, inputs_.data(), decisions_.data(), static_cast<int>(n_),
-                                        first, held, tracker_.params(), all_clear);
-    joint_ = !control::same_bits(avoid_course_rad_,
-                                 decisions_[static_cast<std::size_t>(first)].course_rad);
+    avoid_course_rad_ = control::joint_avoidance_course(
+        me, inputs_.data(), decisions_.data(), static_cast<int>(n_), first, held, due || !joint_,
+        due, tracker_.params(), all_clear);
+    joint_first_id_ = d0.id;
+    ticks_since_search_ = due ? 0 : ticks_since_search_ + 1;
+    joint_ = !control::same_bits(avoid_course_rad_, d0.course_rad);
   }
   log_changes(now_us, log);
   tracked_lines_.flush(kTrackedLine, log, now_us);

@@ -939,7 +939,7 @@ TwoVesselRun run_two_vessels(bool joint) {
     Scalar want = 0;
     if (first >= 0) {
       bool all_clear = true;
-      want = joint ? joint_avoidance_course(own, t, d, 2, first, held, p, all_clear)
+      want = joint ? joint_avoidance_course(own, t, d, 2, first, held, true, true, p, all_clear)
                    : d[first].course_rad;
       if (!same_bits(want, d[first].course_rad)) ++r.joint_ticks;
     }
@@ -987,8 +987,8 @@ TEST(Colreg, JointCourseIsTheFirstDecisionsWhereThatClearsAll) {
   ASSERT_EQ(d[1].encounter, Encounter::kNone);
   bool all_clear = false;
   const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
-  EXPECT_TRUE(
-      same_bits(joint_avoidance_course(own, t, d, 2, 0, nan, p, all_clear), d[0].course_rad));
+  EXPECT_TRUE(same_bits(joint_avoidance_course(own, t, d, 2, 0, nan, true, true, p, all_clear),
+                        d[0].course_rad));
   EXPECT_TRUE(all_clear);
   // A second vessel that the head-on course (30 deg to starboard) runs into: from 45 deg
   // on our starboard bow, crossing to port, so that a turn to starboard meets it.
@@ -996,7 +996,7 @@ TEST(Colreg, JointCourseIsTheFirstDecisionsWhereThatClearsAll) {
   ColregTracker<> tr2(p);
   tr2.step(0, own, u, 2, d);
   ASSERT_NE(d[1].encounter, Encounter::kNone);
-  const Scalar c = joint_avoidance_course(own, u, d, 2, 0, nan, p, all_clear);
+  const Scalar c = joint_avoidance_course(own, u, d, 2, 0, nan, true, true, p, all_clear);
   // Not to port of the head-on decision's reference (north).
   EXPECT_GE(double(wrap_pi(c)), 0.0);
   if (all_clear) {
@@ -1007,7 +1007,7 @@ TEST(Colreg, JointCourseIsTheFirstDecisionsWhereThatClearsAll) {
       EXPECT_GE(double(compute_cpa(o.motion, x.motion, S(1e9)).dcpa_m), 20.0 - 1e-6) << x.id;
     }
     // Held: kept while it clears.
-    EXPECT_TRUE(same_bits(joint_avoidance_course(own, u, d, 2, 0, c, p, all_clear), c));
+    EXPECT_TRUE(same_bits(joint_avoidance_course(own, u, d, 2, 0, c, true, true, p, all_clear), c));
   }
 }
 

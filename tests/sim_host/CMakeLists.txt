@@ -166,8 +166,7 @@ set_tests_properties(sim_colreg.random-encounters-two-vessels PROPERTIES LABELS 
                      TIMEOUT 600 DISABLED TRUE)
 message(STATUS "sim_colreg.random-encounters-two-vessels disabled: one case of 150 (two "
                "vessels faster than our 1 m/s, from port and from astern, neither giving way) "
-               "comes within 8.7 m, and 134 reach the goal in the run time where 135 are asked; "
-               "no hull is touched (3 cases before the joint course, 5 at dd59dc3)")
+               "comes within 7.7 m; no hull is touched (5 cases at dd59dc3)")
 endif()
 
 # The 3-DOF plant (sim_host/scenarios/plant3dof): CyberShip II's published manoeuvring

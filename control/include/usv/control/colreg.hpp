@@ -552,12 +552,11 @@ class ColregTracker {
 // course sets none (its reference would be our heading, and a side judged from the heading
 // ratchets: the course crept to starboard tick by tick, round in circles), nor does one on
 // its way back (returning). A candidate clears a target we alter for as alteration_clears
-// does (behind a crossing give-way target); one we hold for, when it passes it no closer
-// than our present course does, or at the clearance, or beyond engage_tcpa_s (asking more
-// ran the boat hundreds of metres off its route to clear vessels whose duty it is to keep
-// out of our way). Among candidates clearing all, the one nearest to decisions[first]'s
-// course (starboard first); when none does, the one whose smallest DCPA over the targets, as
-// a share of each one's clearance, is largest (ties within 1 % to the nearer).
+// does (behind a crossing give-way target); one we hold for, when it passes it at the
+// clearance or its closest approach is beyond engage_tcpa_s. Among candidates clearing all, the one
+// nearest to decisions[first]'s course (starboard first); when none does, the one whose smallest
+// DCPA over the targets, as a share of each one's clearance, is largest (ties within 1 % to the
+// nearer).
 //
 // The held course also keeps the course from hopping between near-equal candidates as the
 // geometry moves, and keeps a decision that becomes first from being taken blind: it was
@@ -570,46 +569,65 @@ class ColregTracker {
 // another course, held us at 170 deg onto a slow vessel's track: hulls 2.2 m into each
 // other).
 //
-// `all_clear`: whether the course returned clears every engaged target. `first` out of
-// range gives own.heading_rad. Cost: one check of the course (about 35 flops per engaged
-// target), a second for the held course; when neither clears, up to 69 candidates x the
-// engaged targets, each a CPA and a square root (16 targets: about 40 k flops). Cannot fail;
-// non-finite input gives the first decision's course.
-[[nodiscard]] inline Scalar joint_avoidance_course(
-    const OwnVessel& own, const TrafficTarget* targets, const ColregDecision* decisions, int n,
-    int first, Scalar held_rad, const ColregParams& p, bool& all_clear) noexcept {
+// `judge_first` false judges the held course before decisions[first]'s and keeps it when it
+// is allowed and clears (the caller goes back to the decision's own now and then: a pass
+// over every engaged target is not free), and `search` false skips the search (the caller runs it
+// now and then: it is the dear part); when neither course judged clears, the held one (if allowed,
+// else the first decision's) is returned. `all_clear`: whether the course returned clears every
+// engaged target. `first` out of range gives own.heading_rad. Cost: the sides (no trigonometry),
+// then one pass over the engaged targets for the course (about 35 flops each), a second for the
+// held course; a search, up to 69 candidates, each a pass that stops at a failing target once the
+// candidate cannot be the best (16 targets: at most about 40 k flops). Cannot fail; non-finite
+// input gives the first decision's course.
+[[nodiscard]] inline Scalar joint_avoidance_course(const OwnVessel& own,
+                                                   const TrafficTarget* targets,
+                                                   const ColregDecision* decisions, int n,
+                                                   int first, Scalar held_rad, bool judge_first,
+                                                   bool search, const ColregParams& p,
+                                                   bool& all_clear) noexcept {
   all_clear = true;
   if (first < 0 || first >= n) return own.heading_rad;
   const Scalar base = decisions[first].course_rad;
   int engaged = 0;
   for (int i = 0; i < n; ++i) engaged += decisions[i].encounter != Encounter::kNone ? 1 : 0;
-  // One encounter left after a joint course: its decision's course was kept up to date for a
-  // course we did not steer (its alteration grown, held for a position we are not at), so it
-  // is judged like any other until it clears (the joint course held meanwhile).
   const bool changed = std::isfinite(held_rad) && !same_bits(held_rad, base);
   if (engaged < 2 && !changed) return base;
   const Scalar speed = std::hypot(own.motion.vx_mps, own.motion.vy_mps);
-  // How well `course` passes target i, as a share of its clearance (>= 1 clears it), and
-  // whether it respects the side target i allows.
-  const auto judge = [&](Scalar course, Scalar& worst_share, bool& allowed, bool& clears) {
+  // Whether `course` respects every side asked (no CPA: cheap, so first).
+  const auto allowed = [&](Scalar course) {
+    for (int i = 0; i < n; ++i) {
+      const ColregDecision& d = decisions[i];
+      if (d.encounter != Encounter::kHeadOn && d.encounter != Encounter::kCrossingGiveWay &&
+          d.encounter != Encounter::kCrossingStandOn)
+        continue;
+      if (!(d.role == ColregRole::kGiveWay || d.role == ColregRole::kStandOnActing) || d.returning)
+        continue;
+      // From the course we had when the encounter began.
+      const Scalar ref = d.course_rad - static_cast<Scalar>(d.side) * d.alteration_rad;
+      if (wrap_pi(course - ref) < Scalar(-1e-6)) return false;
+    }
+    return true;
+  };
+  // Whether `course` clears every engaged target, and its smallest DCPA as a share of each
+  // one's clearance; the pass stops at a target it fails once that share is at or below
+  // `bound` (it can then be neither chosen nor the best).
+  const auto judge = [&](Scalar course, Scalar bound, Scalar& worst_share) {
     worst_share = std::numeric_limits<Scalar>::infinity();
-    allowed = true;
-    clears = true;
+    bool clears = true;
     const Scalar s = std::sin(course), c = std::cos(course);
     for (int i = 0; i < n; ++i) {
       const ColregDecision& d = decisions[i];
       if (d.encounter == Encounter::kNone) continue;
       const TrafficTarget& t = targets[i];
       const bool alters = d.role == ColregRole::kGiveWay || d.role == ColregRole::kStandOnActing;
-      const bool starboard_only = d.encounter == Encounter::kHeadOn ||
-                                  d.encounter == Encounter::kCrossingGiveWay ||
-                                  d.encounter == Encounter::kCrossingStandOn;
-      if (starboard_only && alters && !d.returning) {
-        // From the course we had when the encounter began.
-        const Scalar ref = d.course_rad - static_cast<Scalar>(d.side) * d.alteration_rad;
-        if (wrap_pi(course - ref) < Scalar(-1e-6)) allowed = false;
-      }
       const Scalar clearance = t.clearance_m > p.min_cpa_m ? t.clearance_m : p.min_cpa_m;
+      // Judging a course alone (no bound), a target we alter for needs no share.
+      if (alters && !std::isfinite(bound)) {
+        if (!detail::alteration_clears_sc(own, speed, t, s, c, clearance,
+                                          d.encounter == Encounter::kCrossingGiveWay, p))
+          return false;
+        continue;
+      }
       MovingPoint m = own.motion;
       m.vx_mps = speed * s;
       m.vy_mps = speed * c;
@@ -621,36 +639,35 @@ class ColregTracker {
                                                 d.encounter == Encounter::kCrossingGiveWay, p)
                  : share >= Scalar(1) || cpa.tcpa_s > p.engage_tcpa_s;
       if (!ok) clears = false;
+      if (!clears && worst_share <= bound) return false;
     }
+    return clears;
   };
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
   Scalar share = 0;
-  bool allowed = true, clears = true;
-  judge(base, share, allowed, clears);
-  if (!std::isfinite(base) || (allowed && clears)) return base;
-  if (std::isfinite(held_rad)) {
-    judge(held_rad, share, allowed, clears);
-    if (allowed && clears) return held_rad;
+  if (!std::isfinite(base)) return base;
+  const bool held_allowed = std::isfinite(held_rad) && allowed(held_rad);
+  if (!judge_first && held_allowed && judge(held_rad, inf, share)) return held_rad;
+  if (allowed(base) && judge(base, inf, share)) return base;
+  if (judge_first && held_allowed && judge(held_rad, inf, share)) return held_rad;
+  if (!search) {
+    all_clear = false;
+    return held_allowed ? held_rad : base;
   }
-  Scalar best = base, best_share = -1;
-  bool found_clear = false;
-  for (Scalar a = p.alteration_step_rad; a <= kMaxAlterationRad + Scalar(1e-6) && !found_clear;
+  Scalar best = held_allowed ? held_rad : base, best_share = -1;
+  for (Scalar a = p.alteration_step_rad; a <= kMaxAlterationRad + Scalar(1e-6);
        a += p.alteration_step_rad) {
     for (const Scalar side : {Scalar(1), Scalar(-1)}) {
       const Scalar course = wrap_two_pi(base + side * a);
-      judge(course, share, allowed, clears);
-      if (!allowed) continue;
-      if (clears) {
-        best = course;
-        found_clear = true;
-        break;
-      }
+      if (!allowed(course)) continue;
+      if (judge(course, best_share + Scalar(0.01), share)) return course;
       if (share > best_share + Scalar(0.01)) {
         best_share = share;
         best = course;
       }
     }
   }
-  all_clear = found_clear;
+  all_clear = false;
   return best;
 }
 

@@ -132,6 +132,10 @@ class Traffic {
   bool avoiding_ = false;
   bool joint_ = false;    // judged against every encounter: not decisions_[first]'s own
   bool several_ = false;  // two or more encounters engaged
+  // The joint course's judgement: ticks since it last ran, and the encounter first then.
+  static constexpr int kJointSearchTicks = 25;
+  int ticks_since_search_ = 0;
+  std::uint32_t joint_first_id_ = 0;
   control::Scalar avoid_course_rad_ = 0;
   LineBudget tracked_lines_{10};
   LineBudget encounter_lines_{20};
