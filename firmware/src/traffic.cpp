@@ -123,6 +123,7 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
   // course does not clear every vessel engaged and it does). A single encounter throughout
   // steers its decision's course, as the tracker decides it.
   const bool was_several = avoiding_ && (several_ || joint_);
+  const bool was_joint = avoiding_ && joint_;
   const control::Scalar held =
       was_several ? avoid_course_rad_ : std::numeric_limits<control::Scalar>::quiet_NaN();
   std::size_t engaged = 0;
@@ -149,6 +150,15 @@ void Traffic::tick(std::uint64_t now_us, const OwnShip& own, double own_heading_
     joint_first_id_ = d0.id;
     ticks_since_search_ = due ? 0 : ticks_since_search_ + 1;
     joint_ = !control::same_bits(avoid_course_rad_, d0.course_rad);
+    // Once each time such a course is taken up: what is steered instead of the decision's.
+    if (joint_ && !was_joint && encounter_lines_.admit(kEncounterLine, log, now_us)) {
+      log_event(log, now_us,
+                "colreg: steering %.0fdeg judged against %zu vessels engaged (mmsi=%u's own "
+                "%.0fdeg)%s",
+                deg(static_cast<double>(avoid_course_rad_)), engaged, d0.id,
+                deg(static_cast<double>(d0.course_rad)),
+                all_clear ? "" : ", no course clears them all");
+    }
   }
   log_changes(now_us, log);
   tracked_lines_.flush(kTrackedLine, log, now_us);
@@ -220,9 +230,10 @@ void Traffic::log_changes(std::uint64_t now_us, Logger& log) noexcept {
 void Traffic::log_insufficient(std::uint64_t now_us, std::size_t i, Logger& log) const noexcept {
   const control::ColregDecision& d = decisions_[i];
   // The CPA on the course steered, at our present speed (the decision's own is on our
-  // present velocity, before the turn).
+  // present velocity, before the turn): the decision's course, or the one judged against
+  // several vessels while that is steered.
   const double speed = std::hypot(own_.vx_mps, own_.vy_mps);
-  const double course = static_cast<double>(d.course_rad);
+  const double course = static_cast<double>(joint_course() ? avoid_course_rad_ : d.course_rad);
   control::MovingPoint m;
   m.x_m = static_cast<control::Scalar>(own_.x_m);
   m.y_m = static_cast<control::Scalar>(own_.y_m);
