@@ -1,6 +1,7 @@
 #include "usv/sim/loopback_peer.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "usv/fw/autopilot.hpp"
 #include "usv/fw/board_config.hpp"
@@ -10,26 +11,25 @@
 
 namespace usv::sim {
 
-namespace {
-// The firmware's log lines into a file, one a line; nothing when there is no file. A line
-// that cannot be written is dropped (the Logger contract: it cannot fail); the run's
-// outputs do not depend on it.
-class FileLogger final : public fw::Logger {
- public:
-  explicit FileLogger(std::FILE* f) : f_(f) {}
-  void line(const char* text) noexcept override {
-    if (f_ != nullptr) std::fprintf(f_, "%s\n", text);
-  }
-  void identified(const char* vessel_table) noexcept override {
-    if (f_ != nullptr) std::fprintf(f_, "identified [vessel] table:\n%s\n", vessel_table);
-  }
-
- private:
-  std::FILE* f_;
-};
-}  // namespace
-
 struct LoopbackFirmware::Impl {
+  // The firmware's log lines into a file, one a line; nothing when there is no file. A line
+  // that cannot be written is dropped (the Logger contract: it cannot fail); the run's
+  // outputs do not depend on it. (A member type of Impl, not in an anonymous namespace:
+  // Impl has external linkage.)
+  class FileLogger final : public fw::Logger {
+   public:
+    explicit FileLogger(std::FILE* f) : f_(f) {}
+    void line(const char* text) noexcept override {
+      if (f_ != nullptr) std::fprintf(f_, "%s\n", text);
+    }
+    void identified(const char* vessel_table) noexcept override {
+      if (f_ != nullptr) std::fprintf(f_, "identified [vessel] table:\n%s\n", vessel_table);
+    }
+
+   private:
+    std::FILE* f_;
+  };
+
   Impl(hal::LoopbackNetwork& net, std::FILE* log) : bus(net, 4096), logger(log) {}
   fw::BoardConfig board;
   fw::MissionConfig mission;
