@@ -113,6 +113,17 @@ struct Metrics {
   double max_offset_m = 0;   // max |U_sum|
 };
 
+// The plant's exact state as the controller's navigation input at `speed_mps` (the
+// obstacles are left as they are).
+inline void sense(const PlantState& s, double speed_mps, NavInput& in) {
+  in.x_m = static_cast<Scalar>(s.x);
+  in.y_m = static_cast<Scalar>(s.y);
+  in.heading_rad = static_cast<Scalar>(wrap_two_pi(s.psi));
+  in.yaw_rate_radps = static_cast<Scalar>(s.r);
+  in.speed_mps = static_cast<Scalar>(speed_mps);
+  in.rudder_prev_rad = static_cast<Scalar>(s.delta);
+}
+
 inline TrackControllerConfig default_config(double speed_mps) {
   TrackControllerConfig c;
   c.model.K = Scalar(0.6463);
@@ -185,12 +196,7 @@ Metrics run_closed_loop(const Scenario& sc, const TrackControllerConfig& cfg,
   for (int k = 0; k < n_ticks; ++k) {
     const double t = k * Ts;
     PlantState& s = plant.state();
-    in.x_m = static_cast<Scalar>(s.x);
-    in.y_m = static_cast<Scalar>(s.y);
-    in.heading_rad = static_cast<Scalar>(wrap_two_pi(s.psi));
-    in.yaw_rate_radps = static_cast<Scalar>(s.r);
-    in.speed_mps = static_cast<Scalar>(sc.speed_mps);
-    in.rudder_prev_rad = static_cast<Scalar>(s.delta);
+    sense(s, sc.speed_mps, in);
     in.obstacle_count = static_cast<int>(sc.obstacles.size());
     for (std::size_t i = 0; i < sc.obstacles.size(); ++i) {
       const ObstacleSpec& o = sc.obstacles[i];

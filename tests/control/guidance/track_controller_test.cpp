@@ -538,12 +538,7 @@ TEST(TrackController, ApproachFromOutsideTheCaptureBandDoesNotWindTheOffset) {
       bool crossed = false;
       int outside_ticks = 0, wound_ticks = 0;
       for (int k = 0; k < 2500; ++k) {
-        in.x_m = S(plant.state().x);
-        in.y_m = S(plant.state().y);
-        in.heading_rad = S(wrap_two_pi(plant.state().psi));
-        in.yaw_rate_radps = S(plant.state().r);
-        in.speed_mps = S(speed);
-        in.rudder_prev_rad = S(plant.state().delta);
+        test::sense(plant.state(), speed, in);
         const double offset_before = D(ctl->offset_m());
         ASSERT_TRUE(command_computed(ctl->step(in, out))) << to_string(out.status);
         if (std::fabs(D(out.xte_m) - offset_before) > 4.0) {
@@ -587,12 +582,7 @@ TEST(TrackController, OutsideTheCaptureBandARiskPushIsFollowedNotFought) {
   int outside = 0;
   for (int k = 0; k < 400; ++k) {
     const double t_s = 0.08 * k;
-    in.x_m = S(plant.state().x);
-    in.y_m = S(plant.state().y);
-    in.heading_rad = S(wrap_two_pi(plant.state().psi));
-    in.yaw_rate_radps = S(plant.state().r);
-    in.speed_mps = S(1.0);
-    in.rudder_prev_rad = S(plant.state().delta);
+    test::sense(plant.state(), 1.0, in);
     in.obstacle_count = 1;
     in.obstacles[0] = Obstacle{7, S(8), S(-30 + 1.8 * t_s), S(30), 0, S(1.8), S(1.5), S(10)};
     const double offset_before = D(ctl->offset_m());
@@ -622,12 +612,7 @@ TEST(TrackController, NoHeapInStepOverThousandsOfTicks) {
   for (int k = 0; k < 4000; ++k) {
     const double speed = k < 2000 ? 2.0 : 2.5 + 0.5 * std::sin(k * 0.01);  // entry switches too
     plant.set_speed(speed);
-    in.x_m = S(plant.state().x);
-    in.y_m = S(plant.state().y);
-    in.heading_rad = S(wrap_two_pi(plant.state().psi));
-    in.yaw_rate_radps = S(plant.state().r);
-    in.speed_mps = S(speed);
-    in.rudder_prev_rad = S(plant.state().delta);
+    test::sense(plant.state(), speed, in);
     in.obstacle_count = 2;
     in.obstacles[0] = Obstacle{1, S(30), S(30), S(1.5), 0, 0, S(5), S(10)};
     in.obstacles[1] = Obstacle{2, S(50), S(50), S(3), 0, 0, S(5), S(15)};
